@@ -1,0 +1,36 @@
+//! Evaluation from the tables (Bruneton 2017's public functions): sky
+//! radiance along a ray and to a point, sun and sky irradiance, transmittance
+//! between points, solar radiance. Positions are in metres with the planet
+//! centre at the origin; directions need not be normalised.
+
+mod sky;
+
+pub use sky::SkySample;
+
+use crate::params::AtmosphereParameters;
+use crate::tables::parameterization::{IrradianceGrid, ScatteringGrid, TransmittanceGrid};
+use crate::tables::TableSet;
+
+/// An atmosphere with its tables, ready to answer queries.
+#[derive(Debug, Clone)]
+pub struct AtmosphereModel {
+    pub params: AtmosphereParameters,
+    pub tables: TableSet,
+    tgrid: TransmittanceGrid,
+    sgrid: ScatteringGrid,
+    igrid: IrradianceGrid,
+}
+
+impl AtmosphereModel {
+    pub fn new(params: AtmosphereParameters, tables: TableSet) -> Self {
+        let sgrid = crate::precompute::scattering_grid(&params, &tables.resolution);
+        let shell = params.shell();
+        AtmosphereModel {
+            tgrid: TransmittanceGrid { shell },
+            igrid: IrradianceGrid { shell },
+            sgrid,
+            params,
+            tables,
+        }
+    }
+}

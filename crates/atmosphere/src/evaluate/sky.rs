@@ -1,0 +1,252 @@
+//! Sky radiance, aerial perspective, irradiance and transmittance from the
+//! tables (Bruneton 2017 `GetSkyRadiance`, `GetSkyRadianceToPoint`,
+//! `GetSunAndSkyIrradiance`).
+
+use super::AtmosphereModel;
+use crate::physics::phase::rayleigh_phase;
+use crate::tables::lookup::{
+    irradiance, scattering, transmittance_along_ray, transmittance_to_sun,
+    transmittance_to_top_atmosphere_boundary,
+};
+use glam::DVec3;
+
+/// In-scattered radiance (W m⁻² sr⁻¹ nm⁻¹) and transmittance of a segment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SkySample {
+    pub radiance: DVec3,
+    pub transmittance: DVec3,
+}
+
+/// Half-width in μ of the band around the horizon where aerial perspective
+/// is interpolated between a ray just above and one just below it. Inside
+/// it, the table's split at the horizon makes the difference of two lookups
+/// unreliable (Bruneton 2017 issue #26, the horizon seam); Bruneton 2008
+/// interpolated the same way.
+pub const HORIZON_BAND_MU: f64 = 0.004;
+
+/// A ray that starts inside (or on) the atmosphere: radius, cosines, and
+/// the camera position after moving it to the top boundary if it was outside.
+struct RayInAtmosphere {
+    r: f64,
+    mu: f64,
+    mu_s: f64,
+    nu: f64,
+    /// Distance the camera was moved forward to enter the atmosphere, m.
+    entry_m: f64,
+}
+
+impl AtmosphereModel {
+    /// Radiance of the sun disc at the top of the atmosphere.
+    pub fn solar_radiance(&self) -> DVec3 {
+        self.params.solar_radiance()
+    }
+
+    /// Transmittance from radius r along zenith cosine μ to the top boundary
+    /// (ignoring the ground).
+    pub fn transmittance_to_top(&self, r: f64, mu: f64) -> DVec3 {
+        let r = self.params.shell().clamp_radius(r);
+        transmittance_to_top_atmosphere_boundary(&self.tables.transmittance, &self.tgrid, r, mu)
+    }
+
+    /// Transmittance of sunlight to radius r, including the part of the sun
+    /// disc hidden below the horizon.
+    pub fn transmittance_to_sun(&self, r: f64, mu_s: f64) -> DVec3 {
+        let r = self.params.shell().clamp_radius(r);
+        transmittance_to_sun(
+            &self.tables.transmittance,
+            &self.tgrid,
+            self.params.sun_angular_radius_rad,
+            r,
+            mu_s,
+        )
+    }
+
+    /// Moves a camera outside the atmosphere to where its ray enters it;
+    /// `None` if the ray misses the atmosphere.
+    fn enter(&self, camera: DVec3, view: DVec3, sun: DVec3) -> Option<RayInAtmosphere> {
+        let top = self.params.top_radius_m;
+        let mut r = camera.length();
+        let mut rmu = camera.dot(view);
+        let mut entry_m = 0.0;
+        if r > top {
+            let disc = rmu * rmu - r * r + top * top;
+            let d = -rmu - disc.max(0.0).sqrt();
+            if disc < 0.0 || d <= 0.0 {
+                return None;
+            }
+            r = top;
+            rmu += d;
+            entry_m = d;
+        }
+        let cam = camera + view * entry_m;
+        Some(RayInAtmosphere {
+            r,
+            mu: (rmu / r).clamp(-1.0, 1.0),
+            mu_s: (cam.dot(sun) / r).clamp(-1.0, 1.0),
+            nu: view.dot(sun).clamp(-1.0, 1.0),
+            entry_m,
+        })
+    }
+
+    /// The two scattering tables at a geometry: (Rayleigh + multiple / p_R,
+    /// single Mie without phase).
+    fn combined_scattering(&self, r: f64, mu: f64, mu_s: f64, nu: f64, ground: bool) -> (DVec3, DVec3) {
+        let rm = self.sgrid.r_mu_weights(r, mu, ground);
+        let sn = self.sgrid.mu_s_nu_weights(mu_s, nu);
+        (
+            self.tables.scattering.sample(&rm, &sn),
+            self.tables.single_mie_scattering.sample(&rm, &sn),
+        )
+    }
+
+    fn apply_phases(&self, (s, m): (DVec3, DVec3), nu: f64) -> DVec3 {
+        s * rayleigh_phase(nu) + m * self.params.mie_phase(nu)
+    }
+
+    /// Sky radiance along the ray from `camera` in direction `view` until it
+    /// leaves the atmosphere or meets the ground sphere, excluding the sun
+    /// disc and light reflected at the end point; transmittance of that
+    /// segment (0 where the ray meets the ground).
+    pub fn sky_radiance(&self, camera: DVec3, view: DVec3, sun: DVec3) -> SkySample {
+        let view = view.normalize();
+        let sun = sun.normalize();
+        let Some(ray) = self.enter(camera, view, sun) else {
+            return SkySample {
+                radiance: DVec3::ZERO,
+                transmittance: DVec3::ONE,
+            };
+        };
+        let shell = self.params.shell();
+        let ground = shell.ray_intersects_ground(ray.r, ray.mu);
+        let transmittance = if ground {
+            DVec3::ZERO
+        } else {
+            self.transmittance_to_top(ray.r, ray.mu)
+        };
+        let s = self.combined_scattering(ray.r, ray.mu, ray.mu_s, ray.nu, ground);
+        SkySample {
+            radiance: self.apply_phases(s, ray.nu),
+            transmittance,
+        }
+    }
+
+    /// In-scattering and transmittance of the segment (r, μ) → distance d,
+    /// as the difference of two table lookups (the paper's rough-terrain
+    /// correction, section 5.2).
+    fn scattering_to_distance(&self, r: f64, mu: f64, mu_s: f64, nu: f64, d: f64) -> (DVec3, DVec3) {
+        let shell = self.params.shell();
+        let ground = shell.ray_intersects_ground(r, mu);
+        let t = transmittance_along_ray(&self.tables.transmittance, &self.tgrid, r, mu, d, ground);
+        let (s0, m0) = self.combined_scattering(r, mu, mu_s, nu, ground);
+        let (r_p, mu_p) = shell.point_along_ray(r, mu, d);
+        let r_p = shell.clamp_radius(r_p);
+        let mu_s_p = ((r * mu_s + d * nu) / r_p).clamp(-1.0, 1.0);
+        let (s1, m1) = self.combined_scattering(r_p, mu_p, mu_s_p, nu, ground);
+        let s = (s0 - t * s1).max(DVec3::ZERO);
+        let m = (m0 - t * m1).max(DVec3::ZERO);
+        (self.apply_phases((s, m), nu), t)
+    }
+
+    /// Sky radiance between `camera` and `point` (aerial perspective):
+    /// in-scattered radiance of the segment and its transmittance. Works for
+    /// points above or below the ground sphere (terrain).
+    pub fn sky_radiance_to_point(&self, camera: DVec3, point: DVec3, sun: DVec3) -> SkySample {
+        let sun = sun.normalize();
+        let to_point = point - camera;
+        let dist = to_point.length();
+        if dist == 0.0 {
+            return SkySample {
+                radiance: DVec3::ZERO,
+                transmittance: DVec3::ONE,
+            };
+        }
+        let view = to_point / dist;
+        let Some(ray) = self.enter(camera, view, sun) else {
+            return SkySample {
+                radiance: DVec3::ZERO,
+                transmittance: DVec3::ONE,
+            };
+        };
+        let d = dist - ray.entry_m;
+        if d <= 0.0 {
+            return SkySample {
+                radiance: DVec3::ZERO,
+                transmittance: DVec3::ONE,
+            };
+        }
+        let shell = self.params.shell();
+        let mu_h = shell.mu_horizon(ray.r);
+        let (radiance, transmittance) = if (ray.mu - mu_h).abs() < HORIZON_BAND_MU {
+            // Interpolate between rays at the band's edges, the lower one
+            // shortened so it ends no further than its ground point.
+            let mu_lo = mu_h - HORIZON_BAND_MU;
+            let mu_hi = mu_h + HORIZON_BAND_MU;
+            let d_lo = d.min(shell.distance_to_bottom_boundary(ray.r, mu_lo));
+            let (l0, t0) = self.scattering_to_distance(ray.r, mu_lo, ray.mu_s, ray.nu, d_lo);
+            let (l1, t1) = self.scattering_to_distance(ray.r, mu_hi, ray.mu_s, ray.nu, d);
+            let f = (ray.mu - mu_lo) / (mu_hi - mu_lo);
+            (l0.lerp(l1, f), t0.lerp(t1, f))
+        } else {
+            self.scattering_to_distance(ray.r, ray.mu, ray.mu_s, ray.nu, d)
+        };
+        SkySample {
+            radiance,
+            transmittance,
+        }
+    }
+
+    /// Sun and sky irradiance (W m⁻² nm⁻¹) on a surface at `point` with
+    /// `normal`. The sky part scales the horizontal-surface table by
+    /// (1 + n·z)/2 (Bruneton's approximation for tilted surfaces).
+    pub fn sun_and_sky_irradiance(&self, point: DVec3, normal: DVec3, sun: DVec3) -> (DVec3, DVec3) {
+        let sun = sun.normalize();
+        let normal = normal.normalize();
+        let r = point.length();
+        let up = point / r;
+        let mu_s = up.dot(sun).clamp(-1.0, 1.0);
+        let rc = self.params.shell().clamp_radius(r);
+        let sky = irradiance(&self.tables.irradiance, &self.igrid, rc, mu_s)
+            * (0.5 * (1.0 + normal.dot(up)));
+        let sun_e = self.params.solar_irradiance
+            * self.transmittance_to_sun(rc, mu_s)
+            * normal.dot(sun).max(0.0);
+        (sun_e, sky)
+    }
+
+    /// Transmittance of the straight segment a → b (0 if it passes through
+    /// the planet; the part outside the atmosphere is transparent).
+    pub fn transmittance_between(&self, a: DVec3, b: DVec3) -> DVec3 {
+        let shell = self.params.shell();
+        let to_b = b - a;
+        let dist = to_b.length();
+        if dist == 0.0 {
+            return DVec3::ONE;
+        }
+        let view = to_b / dist;
+        let Some(ray) = self.enter(a, view, DVec3::Z) else {
+            return DVec3::ONE;
+        };
+        let ground = shell.ray_intersects_ground(ray.r, ray.mu);
+        let mut d = dist - ray.entry_m;
+        if d <= 0.0 {
+            return DVec3::ONE;
+        }
+        if ground && d > shell.distance_to_bottom_boundary(ray.r, ray.mu) * (1.0 + 1e-9) + 1e-3 {
+            return DVec3::ZERO;
+        }
+        if !ground {
+            d = d.min(shell.distance_to_top_boundary(ray.r, ray.mu));
+        }
+        transmittance_along_ray(&self.tables.transmittance, &self.tgrid, ray.r, ray.mu, d, ground)
+    }
+
+    /// A scattering-table value, for tests and tools: (Rayleigh-like, Mie)
+    /// at (r, μ, μs, ν).
+    pub fn raw_scattering(&self, r: f64, mu: f64, mu_s: f64, nu: f64) -> (DVec3, DVec3) {
+        let ground = self.params.shell().ray_intersects_ground(r, mu);
+        (
+            scattering(&self.tables.scattering, &self.sgrid, r, mu, mu_s, nu, ground),
+            scattering(&self.tables.single_mie_scattering, &self.sgrid, r, mu, mu_s, nu, ground),
+        )
+    }
+}

@@ -1,0 +1,91 @@
+//! Density profiles (Bruneton 2017 `DensityProfile`): layers of
+//! exp_term·exp(exp_scale·h) + linear_term·h + constant_term, clamped to
+//! [0, 1], with h the altitude above the ground in metres.
+
+/// One layer. `width_m` is ignored for the last layer (it extends to the top).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DensityLayer {
+    /// Layer thickness, metres.
+    pub width_m: f64,
+    /// Dimensionless factor of the exponential term.
+    pub exp_term: f64,
+    /// m⁻¹ (−1 / scale height for an exponential profile).
+    pub exp_scale_per_m: f64,
+    /// m⁻¹.
+    pub linear_term_per_m: f64,
+    /// Dimensionless.
+    pub constant_term: f64,
+}
+
+impl DensityLayer {
+    /// An exponential layer exp(−h / H), `scale_height_m` = H.
+    pub fn exponential(scale_height_m: f64) -> Self {
+        DensityLayer {
+            exp_term: 1.0,
+            exp_scale_per_m: -1.0 / scale_height_m,
+            ..Default::default()
+        }
+    }
+
+    /// Uniform density 1 (a homogeneous layer).
+    pub fn constant() -> Self {
+        DensityLayer {
+            constant_term: 1.0,
+            ..Default::default()
+        }
+    }
+
+    /// Layer density at altitude `altitude_m`, clamped to [0, 1].
+    pub fn density(&self, altitude_m: f64) -> f64 {
+        let d = self.exp_term * (self.exp_scale_per_m * altitude_m).exp()
+            + self.linear_term_per_m * altitude_m
+            + self.constant_term;
+        d.clamp(0.0, 1.0)
+    }
+}
+
+/// Layers stacked from the ground up; altitudes are absolute (above ground),
+/// not relative to the layer's base, as in Bruneton 2017.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DensityProfile {
+    pub layers: Vec<DensityLayer>,
+}
+
+impl DensityProfile {
+    pub fn new(layers: Vec<DensityLayer>) -> Self {
+        DensityProfile { layers }
+    }
+
+    /// Density ratio (dimensionless, in [0, 1]) at `altitude_m`; 0 without layers.
+    pub fn density(&self, altitude_m: f64) -> f64 {
+        let mut base = 0.0;
+        for (i, layer) in self.layers.iter().enumerate() {
+            if i + 1 == self.layers.len() || altitude_m < base + layer.width_m {
+                return layer.density(altitude_m);
+            }
+            base += layer.width_m;
+        }
+        0.0
+    }
+
+    /// Altitudes (m) of the boundaries between layers, where the density may
+    /// have a kink; quadrature splits there.
+    pub fn layer_boundaries_m(&self) -> Vec<f64> {
+        let mut out = Vec::new();
+        let mut base = 0.0;
+        for layer in self.layers.iter().take(self.layers.len().saturating_sub(1)) {
+            base += layer.width_m;
+            out.push(base);
+        }
+        out
+    }
+
+    /// Smallest exponential scale height (m) among the layers, if any.
+    pub fn min_scale_height_m(&self) -> Option<f64> {
+        self.layers
+            .iter()
+            .filter(|l| l.exp_term != 0.0 && l.exp_scale_per_m != 0.0)
+            .map(|l| 1.0 / l.exp_scale_per_m.abs())
+            .reduce(f64::min)
+    }
+}

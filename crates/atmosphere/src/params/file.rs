@@ -1,0 +1,350 @@
+//! The atmosphere TOML format (documented in `docs/atmosphere-format.md`).
+//!
+//! Parsing goes through plain serde structs that mirror the file (unknown
+//! keys are errors), then [`validate`] turns them into
+//! [`AtmosphereParameters`], naming the key of any bad value.
+
+use super::{
+    AbsorptionComponent, AtmosphereParameters, DensityLayer, DensityProfile, MieComponent,
+    RayleighComponent,
+};
+use crate::error::{Error, Result};
+use crate::physics::phase::PhaseFunction;
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AtmosphereFile {
+    name: String,
+    bottom_radius: f64,
+    top_radius: f64,
+    wavelengths: Vec<f64>,
+    solar_irradiance: Vec<f64>,
+    sun_angular_radius: f64,
+    max_sun_zenith_angle: f64,
+    ground_albedo: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    rayleigh: Option<RayleighFile>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    mie: Option<MieFile>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    absorption: Option<AbsorptionFile>,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RayleighFile {
+    scattering: Vec<f64>,
+    density: Vec<LayerFile>,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MieFile {
+    scattering: Vec<f64>,
+    extinction: Vec<f64>,
+    phase: PhaseFile,
+    density: Vec<LayerFile>,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AbsorptionFile {
+    extinction: Vec<f64>,
+    density: Vec<LayerFile>,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LayerFile {
+    #[serde(default, skip_serializing_if = "is_zero")]
+    width: f64,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    exp_term: f64,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    exp_scale: f64,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    linear_term: f64,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    constant_term: f64,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(untagged)]
+enum OneOrMany {
+    One(f64),
+    Many(Vec<f64>),
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]
+enum PhaseFile {
+    CornetteShanks { g: OneOrMany },
+    HenyeyGreenstein { g: OneOrMany },
+}
+
+/// Parses an atmosphere from TOML text; `source_name` (a path or preset name)
+/// prefixes error messages.
+pub fn parse_atmosphere_toml(text: &str, source_name: &str) -> Result<AtmosphereParameters> {
+    let file: AtmosphereFile = toml::from_str(text).map_err(|e| Error::Parse {
+        source_name: source_name.to_string(),
+        message: e.to_string().trim_end().to_string(),
+    })?;
+    validate(file).map_err(|e| match e {
+        Error::InvalidParameter { field, reason } => Error::InvalidParameter {
+            field: format!("{source_name}: {field}"),
+            reason,
+        },
+        other => other,
+    })
+}
+
+/// Reads and parses an atmosphere TOML file.
+pub fn load_atmosphere_file(path: &Path) -> Result<AtmosphereParameters> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    parse_atmosphere_toml(&text, &path.display().to_string())
+}
+
+/// Writes the parameters in the TOML format (round-trips through
+/// [`parse_atmosphere_toml`]).
+pub fn to_toml_string(p: &AtmosphereParameters) -> String {
+    let layers = |d: &DensityProfile| -> Vec<LayerFile> {
+        d.layers
+            .iter()
+            .map(|l| LayerFile {
+                width: l.width_m,
+                exp_term: l.exp_term,
+                exp_scale: l.exp_scale_per_m,
+                linear_term: l.linear_term_per_m,
+                constant_term: l.constant_term,
+            })
+            .collect()
+    };
+    let g_file = |g: DVec3| {
+        if g.x == g.y && g.y == g.z {
+            OneOrMany::One(g.x)
+        } else {
+            OneOrMany::Many(g.to_array().to_vec())
+        }
+    };
+    let file = AtmosphereFile {
+        name: p.name.clone(),
+        bottom_radius: p.bottom_radius_m,
+        top_radius: p.top_radius_m,
+        wavelengths: p.wavelengths_nm.to_array().to_vec(),
+        solar_irradiance: p.solar_irradiance.to_array().to_vec(),
+        sun_angular_radius: p.sun_angular_radius_rad,
+        max_sun_zenith_angle: p.max_sun_zenith_angle_deg,
+        ground_albedo: p.ground_albedo.to_array().to_vec(),
+        rayleigh: p.rayleigh.as_ref().map(|c| RayleighFile {
+            scattering: c.scattering_per_m.to_array().to_vec(),
+            density: layers(&c.density),
+        }),
+        mie: p.mie.as_ref().map(|c| MieFile {
+            scattering: c.scattering_per_m.to_array().to_vec(),
+            extinction: c.extinction_per_m.to_array().to_vec(),
+            phase: match &c.phase {
+                PhaseFunction::CornetteShanks { g } => PhaseFile::CornetteShanks { g: g_file(*g) },
+                PhaseFunction::HenyeyGreenstein { g } => {
+                    PhaseFile::HenyeyGreenstein { g: g_file(*g) }
+                }
+            },
+            density: layers(&c.density),
+        }),
+        absorption: p.absorption.as_ref().map(|c| AbsorptionFile {
+            extinction: c.extinction_per_m.to_array().to_vec(),
+            density: layers(&c.density),
+        }),
+    };
+    toml::to_string(&file).expect("atmosphere parameters always serialise")
+}
+
+fn finite(field: &str, x: f64) -> Result<f64> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(Error::invalid(field, format!("must be a finite number, got {x}")))
+    }
+}
+
+fn channels(field: &str, v: &[f64]) -> Result<DVec3> {
+    if v.len() != 3 {
+        return Err(Error::invalid(
+            field,
+            format!(
+                "expected 3 values (one per entry of `wavelengths`), got {}",
+                v.len()
+            ),
+        ));
+    }
+    for (i, &x) in v.iter().enumerate() {
+        finite(&format!("{field}[{i}]"), x)?;
+    }
+    Ok(DVec3::new(v[0], v[1], v[2]))
+}
+
+fn non_negative_channels(field: &str, v: &[f64]) -> Result<DVec3> {
+    let c = channels(field, v)?;
+    for (i, x) in c.to_array().into_iter().enumerate() {
+        if x < 0.0 {
+            return Err(Error::invalid(
+                format!("{field}[{i}]"),
+                format!("must be ≥ 0, got {x}"),
+            ));
+        }
+    }
+    Ok(c)
+}
+
+fn profile(field: &str, layers: &[LayerFile]) -> Result<DensityProfile> {
+    if layers.is_empty() {
+        return Err(Error::invalid(field, "needs at least one layer"));
+    }
+    let mut out = Vec::with_capacity(layers.len());
+    for (i, l) in layers.iter().enumerate() {
+        let f = |name: &str, x: f64| finite(&format!("{field}[{i}].{name}"), x);
+        let layer = DensityLayer {
+            width_m: f("width", l.width)?,
+            exp_term: f("exp_term", l.exp_term)?,
+            exp_scale_per_m: f("exp_scale", l.exp_scale)?,
+            linear_term_per_m: f("linear_term", l.linear_term)?,
+            constant_term: f("constant_term", l.constant_term)?,
+        };
+        if layer.width_m < 0.0 {
+            return Err(Error::invalid(
+                format!("{field}[{i}].width"),
+                format!("must be ≥ 0 metres, got {}", layer.width_m),
+            ));
+        }
+        out.push(layer);
+    }
+    Ok(DensityProfile::new(out))
+}
+
+fn asymmetry(field: &str, g: &OneOrMany) -> Result<DVec3> {
+    let g = match g {
+        OneOrMany::One(x) => DVec3::splat(finite(field, *x)?),
+        OneOrMany::Many(v) => channels(field, v)?,
+    };
+    for x in g.to_array() {
+        if !(x > -1.0 && x < 1.0) {
+            return Err(Error::invalid(
+                field,
+                format!("asymmetry parameter must lie in (−1, 1), got {x}"),
+            ));
+        }
+    }
+    Ok(g)
+}
+
+fn validate(f: AtmosphereFile) -> Result<AtmosphereParameters> {
+    let bottom = finite("bottom_radius", f.bottom_radius)?;
+    if bottom <= 0.0 {
+        return Err(Error::invalid(
+            "bottom_radius",
+            format!("must be > 0 metres, got {bottom}"),
+        ));
+    }
+    let top = finite("top_radius", f.top_radius)?;
+    if top <= bottom {
+        return Err(Error::invalid(
+            "top_radius",
+            format!("must be greater than bottom_radius ({bottom} m), got {top} m"),
+        ));
+    }
+    let wavelengths = channels("wavelengths", &f.wavelengths)?;
+    if wavelengths.min_element() <= 0.0 {
+        return Err(Error::invalid("wavelengths", "must be > 0 nm"));
+    }
+    let solar = non_negative_channels("solar_irradiance", &f.solar_irradiance)?;
+    let alpha = finite("sun_angular_radius", f.sun_angular_radius)?;
+    if !(alpha > 0.0 && alpha < 0.5) {
+        return Err(Error::invalid(
+            "sun_angular_radius",
+            format!("must lie in (0, 0.5) radians, got {alpha}"),
+        ));
+    }
+    let max_sza = finite("max_sun_zenith_angle", f.max_sun_zenith_angle)?;
+    if !(max_sza > 90.0 && max_sza <= 180.0) {
+        return Err(Error::invalid(
+            "max_sun_zenith_angle",
+            format!("must lie in (90, 180] degrees, got {max_sza}"),
+        ));
+    }
+    let albedo = non_negative_channels("ground_albedo", &f.ground_albedo)?;
+    if albedo.max_element() > 1.0 {
+        return Err(Error::invalid("ground_albedo", "must lie in [0, 1]"));
+    }
+    let rayleigh = match &f.rayleigh {
+        None => None,
+        Some(r) => Some(RayleighComponent {
+            scattering_per_m: non_negative_channels("rayleigh.scattering", &r.scattering)?,
+            density: profile("rayleigh.density", &r.density)?,
+        }),
+    };
+    let mie = match &f.mie {
+        None => None,
+        Some(m) => {
+            let scattering = non_negative_channels("mie.scattering", &m.scattering)?;
+            let extinction = non_negative_channels("mie.extinction", &m.extinction)?;
+            for i in 0..3 {
+                // Tolerate rounding in files that give both to a few digits.
+                if scattering[i] > extinction[i] * (1.0 + 1e-9) {
+                    return Err(Error::invalid(
+                        format!("mie.extinction[{i}]"),
+                        format!(
+                            "must be ≥ mie.scattering[{i}] ({}), got {} (single-scattering albedo > 1)",
+                            scattering[i], extinction[i]
+                        ),
+                    ));
+                }
+            }
+            let phase = match &m.phase {
+                PhaseFile::CornetteShanks { g } => PhaseFunction::CornetteShanks {
+                    g: asymmetry("mie.phase.g", g)?,
+                },
+                PhaseFile::HenyeyGreenstein { g } => PhaseFunction::HenyeyGreenstein {
+                    g: asymmetry("mie.phase.g", g)?,
+                },
+            };
+            Some(MieComponent {
+                scattering_per_m: scattering,
+                extinction_per_m: extinction,
+                phase,
+                density: profile("mie.density", &m.density)?,
+            })
+        }
+    };
+    let absorption = match &f.absorption {
+        None => None,
+        Some(a) => Some(AbsorptionComponent {
+            extinction_per_m: non_negative_channels("absorption.extinction", &a.extinction)?,
+            density: profile("absorption.density", &a.density)?,
+        }),
+    };
+    Ok(AtmosphereParameters {
+        name: f.name,
+        bottom_radius_m: bottom,
+        top_radius_m: top,
+        wavelengths_nm: wavelengths,
+        solar_irradiance: solar,
+        sun_angular_radius_rad: alpha,
+        max_sun_zenith_angle_deg: max_sza,
+        ground_albedo: albedo,
+        rayleigh,
+        mie,
+        absorption,
+    })
+}
+
+/// Validates parameters built in code (presets, tests) with the same rules
+/// as files, by round-tripping through the file format.
+pub fn validate_parameters(p: &AtmosphereParameters) -> Result<()> {
+    parse_atmosphere_toml(&to_toml_string(p), &p.name).map(|_| ())
+}

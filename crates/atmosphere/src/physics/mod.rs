@@ -1,0 +1,6 @@
+//! Physics functions: scattering coefficients, phase functions, ray geometry.
+//! Each function names the equation it computes.
+
+pub mod geometry;
+pub mod phase;
+pub mod rayleigh;

@@ -1,0 +1,253 @@
+//! Precomputation of the table set on the CPU (rayon, all cores), in the
+//! order of Bruneton 2017's `Model::Init`:
+//!
+//! 1. transmittance to the top boundary,
+//! 2. direct irradiance (used for ground reflection; not stored),
+//! 3. single scattering (Rayleigh and Mie, per channel),
+//! 4. for each order n = 2 … N: scattering density from order n − 1 (and
+//!    ground light of order n − 2), indirect irradiance from order n − 1,
+//!    multiple scattering of order n; accumulated into the tables.
+
+pub mod irradiance;
+pub mod multiple_scattering;
+pub mod path;
+pub mod quadrature;
+pub mod radiance;
+pub mod scattering_density;
+pub mod single_scattering;
+pub mod transmittance;
+
+use crate::error::{Error, Result};
+use crate::params::file::validate_parameters;
+use crate::params::AtmosphereParameters;
+use crate::physics::phase::rayleigh_phase;
+use crate::tables::parameterization::{IrradianceGrid, ScatteringGrid};
+use crate::tables::{Table2D, Table4D, TableResolution, TableSet};
+use quadrature::RayQuadrature;
+use radiance::PreviousOrder;
+use scattering_density::{DensityQuadrature, GroundIrradiance, PhaseKernels};
+use serde::{Deserialize, Serialize};
+
+/// Quality settings of the precomputation. Changing any of them changes the
+/// tables (and the cache key).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PrecomputeSettings {
+    pub resolution: TableResolution,
+    /// Number of scattering orders (1 = single scattering only).
+    pub scattering_orders: usize,
+    /// Gauss–Legendre points per ray piece for transmittance.
+    pub transmittance_gauss_order: usize,
+    /// Gauss–Legendre points per ray piece for single and multiple scattering.
+    pub scattering_gauss_order: usize,
+    /// Sphere sampling of the scattering density.
+    pub density: DensityQuadrature,
+    /// Zenith-angle cells of the indirect-irradiance hemisphere integral.
+    pub irradiance_polar: usize,
+    /// Azimuths of the indirect-irradiance integral over 2π (even).
+    pub irradiance_azimuth: usize,
+}
+
+impl Default for PrecomputeSettings {
+    fn default() -> Self {
+        PrecomputeSettings {
+            resolution: TableResolution::default(),
+            scattering_orders: 4,
+            transmittance_gauss_order: 6,
+            scattering_gauss_order: 4,
+            density: DensityQuadrature::default(),
+            irradiance_polar: 16,
+            irradiance_azimuth: 32,
+        }
+    }
+}
+
+/// Most scattering orders accepted.
+pub const MAX_SCATTERING_ORDERS: usize = 100;
+
+impl PrecomputeSettings {
+    /// Default quality with another number of orders.
+    pub fn with_orders(orders: usize) -> Self {
+        PrecomputeSettings {
+            scattering_orders: orders,
+            ..Default::default()
+        }
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        self.resolution.validate()?;
+        let check = |name: &str, v: usize, lo: usize, hi: usize| {
+            if v < lo || v > hi {
+                Err(Error::invalid(name, format!("must lie in [{lo}, {hi}], got {v}")))
+            } else {
+                Ok(())
+            }
+        };
+        check("orders", self.scattering_orders, 1, MAX_SCATTERING_ORDERS)?;
+        check("transmittance_gauss_order", self.transmittance_gauss_order, 1, 64)?;
+        check("scattering_gauss_order", self.scattering_gauss_order, 1, 64)?;
+        check("density.polar", self.density.polar, 2, 512)?;
+        check("density.azimuth", self.density.azimuth, 4, 1024)?;
+        check("density.kernel_polar_subsamples", self.density.kernel_polar_subsamples, 1, 64)?;
+        check("density.kernel_azimuth_samples", self.density.kernel_azimuth_samples, 4, 16384)?;
+        check("irradiance_polar", self.irradiance_polar, 2, 512)?;
+        check("irradiance_azimuth", self.irradiance_azimuth, 4, 1024)?;
+        for (name, v) in [
+            ("density.azimuth", self.density.azimuth),
+            ("irradiance_azimuth", self.irradiance_azimuth),
+        ] {
+            if v % 2 != 0 {
+                return Err(Error::invalid(name, format!("must be even, got {v}")));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A step of the precomputation, reported to the progress callback.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    Transmittance,
+    SingleScattering,
+    PhaseKernels,
+    /// Scattering order n (≥ 2) of `total`.
+    Order { n: usize, total: usize },
+    Done,
+}
+
+impl Stage {
+    /// Steps completed before this stage, out of [`Stage::total_steps`].
+    pub fn step(&self) -> usize {
+        match *self {
+            Stage::Transmittance => 0,
+            Stage::SingleScattering => 1,
+            Stage::PhaseKernels => 2,
+            Stage::Order { n, .. } => n + 1,
+            Stage::Done => usize::MAX,
+        }
+    }
+
+    pub fn total_steps(orders: usize) -> usize {
+        orders + 2
+    }
+}
+
+pub(crate) fn scattering_grid(params: &AtmosphereParameters, res: &TableResolution) -> ScatteringGrid {
+    ScatteringGrid {
+        shell: params.shell(),
+        mu_s_min: params.mu_s_min(),
+        dims: [
+            res.scattering_r,
+            res.scattering_mu,
+            res.scattering_mu_s,
+            res.scattering_nu,
+        ],
+    }
+}
+
+/// Adds `delta / p_R(ν)` to `acc` texel by texel (Bruneton stores multiple
+/// scattering divided by the Rayleigh phase so that one phase multiply at
+/// lookup serves both).
+fn accumulate_divided_by_rayleigh_phase(acc: &mut Table4D, delta: &Table4D, grid: &ScatteringGrid) {
+    let [n_r, n_mu, n_mus, n_nu] = grid.dims;
+    for ir in 0..n_r {
+        let r = grid.texel_r(ir);
+        for imu in 0..n_mu {
+            let (mu, _) = grid.texel_mu(r, imu);
+            for imus in 0..n_mus {
+                let mu_s = grid.texel_mu_s(imus);
+                for inu in 0..n_nu {
+                    let inv_p = 1.0 / rayleigh_phase(grid.texel_nu(inu, mu, mu_s)) as f32;
+                    let o = 3 * acc.texel_index(ir, imu, imus, inu);
+                    for c in 0..3 {
+                        acc.data[o + c] += delta.data[o + c] * inv_p;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Computes the table set. `progress` is told each stage as it starts.
+pub fn precompute(
+    params: &AtmosphereParameters,
+    settings: &PrecomputeSettings,
+    progress: &(dyn Fn(Stage) + Sync),
+) -> Result<TableSet> {
+    validate_parameters(params)?;
+    settings.validate()?;
+    let res = &settings.resolution;
+    let grid = scattering_grid(params, res);
+    let igrid = IrradianceGrid {
+        shell: params.shell(),
+    };
+
+    progress(Stage::Transmittance);
+    let t_quad = RayQuadrature::new(params, settings.transmittance_gauss_order);
+    let transmittance = transmittance::compute_transmittance_table(params, &t_quad, res);
+
+    progress(Stage::SingleScattering);
+    let s_quad = RayQuadrature::new(params, settings.scattering_gauss_order);
+    let single =
+        single_scattering::compute_single_scattering(params, &s_quad, &grid, &transmittance);
+
+    let mut scattering = single.rayleigh.clone();
+    let mut irradiance_sum = Table2D::new(res.irradiance_mu_s, res.irradiance_r);
+    if settings.scattering_orders >= 2 {
+        progress(Stage::PhaseKernels);
+        let kernels = PhaseKernels::compute(params, &grid, &settings.density);
+        let mut delta_irradiance: Option<Table2D> = None;
+        let mut delta_multiple: Option<Table4D> = None;
+        for n in 2..=settings.scattering_orders {
+            progress(Stage::Order {
+                n,
+                total: settings.scattering_orders,
+            });
+            let previous = match &delta_multiple {
+                None => PreviousOrder::Single {
+                    rayleigh: &single.rayleigh,
+                    mie: &single.mie,
+                },
+                Some(t) => PreviousOrder::Multiple(t),
+            };
+            let ground = match &delta_irradiance {
+                None => GroundIrradiance::Direct,
+                Some(t) => GroundIrradiance::Table(t),
+            };
+            let density = scattering_density::compute_scattering_density(
+                params,
+                &grid,
+                &settings.density,
+                &kernels,
+                &transmittance,
+                &previous,
+                &ground,
+            );
+            let e = irradiance::compute_indirect_irradiance(
+                params,
+                &grid,
+                &igrid,
+                &previous,
+                res.irradiance_mu_s,
+                res.irradiance_r,
+                settings.irradiance_polar,
+                settings.irradiance_azimuth,
+            );
+            for (a, b) in irradiance_sum.data.iter_mut().zip(&e.data) {
+                *a += *b;
+            }
+            let delta =
+                multiple_scattering::compute_multiple_scattering(params, &s_quad, &grid, &density);
+            accumulate_divided_by_rayleigh_phase(&mut scattering, &delta, &grid);
+            delta_irradiance = Some(e);
+            delta_multiple = Some(delta);
+        }
+    }
+    progress(Stage::Done);
+    Ok(TableSet {
+        resolution: *res,
+        transmittance,
+        irradiance: irradiance_sum,
+        scattering,
+        single_mie_scattering: single.mie,
+    })
+}

@@ -1,0 +1,47 @@
+//! The radiance of the previous scattering order, as seen along a ray: the
+//! source of the next order's scattering density and irradiance.
+
+use crate::params::AtmosphereParameters;
+use crate::physics::phase::rayleigh_phase;
+use crate::tables::lookup::scattering;
+use crate::tables::parameterization::ScatteringGrid;
+use crate::tables::Table4D;
+use glam::DVec3;
+
+pub enum PreviousOrder<'a> {
+    /// Order 1: Rayleigh and Mie tables without their phase functions.
+    Single {
+        rayleigh: &'a Table4D,
+        mie: &'a Table4D,
+    },
+    /// Order ≥ 2: radiance of that order (phase functions included).
+    Multiple(&'a Table4D),
+}
+
+impl PreviousOrder<'_> {
+    /// Radiance (W m⁻² sr⁻¹ nm⁻¹) arriving at radius r from direction (μ, ν).
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn radiance(
+        &self,
+        params: &AtmosphereParameters,
+        grid: &ScatteringGrid,
+        r: f64,
+        mu: f64,
+        mu_s: f64,
+        nu: f64,
+        intersects_ground: bool,
+    ) -> DVec3 {
+        match self {
+            PreviousOrder::Single { rayleigh, mie } => {
+                let rm = grid.r_mu_weights(r, mu, intersects_ground);
+                let sn = grid.mu_s_nu_weights(mu_s, nu);
+                rayleigh.sample(&rm, &sn) * rayleigh_phase(nu)
+                    + mie.sample(&rm, &sn) * params.mie_phase(nu)
+            }
+            PreviousOrder::Multiple(t) => {
+                scattering(t, grid, r, mu, mu_s, nu, intersects_ground)
+            }
+        }
+    }
+}

@@ -1,0 +1,261 @@
+//! Scattering density of order n (Bruneton 2017 `ComputeScatteringDensity`,
+//! paper eq. 9), split into per-scatterer parts:
+//!
+//! J(y, v) = β_R ρ_R(h) F_R(y, v) + β_M ρ_M(h) ⊙ F_M(y, v),
+//! F_X(y, v) = ∫_{4π} L_{n−1}(y, ω) p_X(v·ω) dω,
+//!
+//! where L_{n−1} is the radiance of the previous order arriving at y
+//! (including light of order n−2 reflected by the ground). Tabulating F
+//! instead of J keeps the exponential densities out of the interpolation:
+//! the next order multiplies them back in exactly at its quadrature nodes.
+//!
+//! # How the sphere integral is done
+//!
+//! At a table point (r, μs) the incoming field L is sampled on `polar`
+//! zenith-angle cells × `azimuth` azimuths measured from the sun's vertical
+//! plane, where it is mirror-symmetric, and expanded in a cosine series in
+//! azimuth, L(θ_k, φ) = Σ_m a_km cos mφ. Because the phase function depends
+//! only on the azimuth difference, the convolution is diagonal in m:
+//!
+//! F(μ_v, φ_v) = Σ_m cos(mφ_v) Σ_k a_km B_km(μ_v),
+//! B_km(μ_v) = ∫_{cell k} dμ ∫₀^{2π} p(μ_v μ + √(1−μ_v²)√(1−μ²) cos ψ) cos mψ dψ.
+//!
+//! The kernels B are integrated finely once (polar sub-samples and a
+//! periodic trapezoid in ψ), so a forward lobe much narrower than a cell is
+//! integrated exactly against the band-limited L rather than point-sampled
+//! (Bruneton evaluates p at 16 × 32 directions only, which under-resolves a
+//! dusty Mars's forward peak). Energy: with L ≡ 1, F = Σ_k B_k0 = ∫ p dω.
+
+use super::irradiance::compute_direct_irradiance;
+use super::radiance::PreviousOrder;
+use crate::params::AtmosphereParameters;
+use crate::physics::phase::rayleigh_phase;
+use crate::tables::lookup::{irradiance, transmittance_along_ray};
+use crate::tables::parameterization::{IrradianceGrid, ScatteringGrid, TransmittanceGrid};
+use crate::tables::{Table2D, Table4D};
+use glam::DVec3;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Sampling of the sphere integral of the scattering density.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct DensityQuadrature {
+    /// Zenith-angle cells of the incoming field (Bruneton: 16).
+    pub polar: usize,
+    /// Azimuths of the incoming field over 2π, even (Bruneton: 32).
+    pub azimuth: usize,
+    /// Sub-samples per polar cell when integrating the phase kernels.
+    pub kernel_polar_subsamples: usize,
+    /// Trapezoid intervals over ψ ∈ [0, π] when integrating the kernels.
+    pub kernel_azimuth_samples: usize,
+}
+
+impl Default for DensityQuadrature {
+    fn default() -> Self {
+        DensityQuadrature {
+            polar: 16,
+            azimuth: 32,
+            kernel_polar_subsamples: 4,
+            kernel_azimuth_samples: 128,
+        }
+    }
+}
+
+/// Phase kernels B_km for every (r, μ) of the scattering grid: per k, m,
+/// four values (Rayleigh, Mie per channel).
+pub struct PhaseKernels {
+    polar: usize,
+    modes: usize,
+    mu_count: usize,
+    data: Vec<[f32; 4]>,
+}
+
+impl PhaseKernels {
+    pub fn compute(params: &AtmosphereParameters, grid: &ScatteringGrid, q: &DensityQuadrature) -> Self {
+        let polar = q.polar;
+        let modes = q.azimuth / 2;
+        let n_psi = q.kernel_azimuth_samples;
+        let sub = q.kernel_polar_subsamples;
+        let psi: Vec<(f64, f64)> = (0..=n_psi)
+            .map(|j| {
+                let w = if j == 0 || j == n_psi { 0.5 } else { 1.0 };
+                // ×2: the integral over [π, 2π] mirrors [0, π].
+                (PI * j as f64 / n_psi as f64, 2.0 * w * PI / n_psi as f64)
+            })
+            .collect();
+        let cos_m_psi: Vec<f64> = psi
+            .iter()
+            .flat_map(|&(p, _)| (0..modes).map(move |m| (m as f64 * p).cos()))
+            .collect();
+        let [n_r, n_mu, _, _] = grid.dims;
+        let per_view = polar * modes;
+        let mut data = vec![[0.0f32; 4]; n_r * n_mu * per_view];
+        data.par_chunks_mut(per_view)
+            .enumerate()
+            .for_each(|(i, out)| {
+                let r = grid.texel_r(i / n_mu);
+                let (mu_v, _) = grid.texel_mu(r, i % n_mu);
+                let sin_v = (1.0 - mu_v * mu_v).max(0.0).sqrt();
+                let mut acc = vec![[0.0f64; 4]; modes];
+                for k in 0..polar {
+                    let mu_hi = (PI * k as f64 / polar as f64).cos();
+                    let mu_lo = (PI * (k + 1) as f64 / polar as f64).cos();
+                    let dmu = (mu_hi - mu_lo) / sub as f64;
+                    acc.iter_mut().for_each(|a| *a = [0.0; 4]);
+                    for s in 0..sub {
+                        let mu = mu_lo + (s as f64 + 0.5) * dmu;
+                        let sin_i = (1.0 - mu * mu).max(0.0).sqrt();
+                        for (j, &(p, w)) in psi.iter().enumerate() {
+                            let nu = (mu_v * mu + sin_v * sin_i * p.cos()).clamp(-1.0, 1.0);
+                            let pr = rayleigh_phase(nu) * w * dmu;
+                            let pm = params.mie_phase(nu) * (w * dmu);
+                            let c = &cos_m_psi[j * modes..(j + 1) * modes];
+                            for m in 0..modes {
+                                let a = &mut acc[m];
+                                a[0] += pr * c[m];
+                                a[1] += pm.x * c[m];
+                                a[2] += pm.y * c[m];
+                                a[3] += pm.z * c[m];
+                            }
+                        }
+                    }
+                    for m in 0..modes {
+                        out[k * modes + m] = acc[m].map(|x| x as f32);
+                    }
+                }
+            });
+        PhaseKernels {
+            polar,
+            modes,
+            mu_count: n_mu,
+            data,
+        }
+    }
+
+    fn view(&self, ir: usize, imu: usize) -> &[[f32; 4]] {
+        let n = self.polar * self.modes;
+        let o = (ir * self.mu_count + imu) * n;
+        &self.data[o..o + n]
+    }
+}
+
+/// Where the ground's irradiance of order n−2 comes from.
+pub enum GroundIrradiance<'a> {
+    /// Order 2: direct sunlight, computed from the transmittance table.
+    Direct,
+    /// Order > 2: the indirect irradiance of order n−2.
+    Table(&'a Table2D),
+}
+
+/// The F_R and F_M tables of one order.
+pub struct ScatteringDensity {
+    pub rayleigh: Table4D,
+    pub mie: Table4D,
+}
+
+#[allow(clippy::too_many_arguments)]
+pub fn compute_scattering_density(
+    params: &AtmosphereParameters,
+    grid: &ScatteringGrid,
+    q: &DensityQuadrature,
+    kernels: &PhaseKernels,
+    transmittance: &Table2D,
+    previous: &PreviousOrder,
+    ground: &GroundIrradiance,
+) -> ScatteringDensity {
+    let [n_r, n_mu, n_mus, n_nu] = grid.dims;
+    let tgrid = TransmittanceGrid { shell: grid.shell };
+    let igrid = IrradianceGrid { shell: grid.shell };
+    let polar = q.polar;
+    let modes = q.azimuth / 2;
+    let dphi = 2.0 * PI / q.azimuth as f64;
+    let albedo_over_pi = params.ground_albedo / PI;
+    let bottom = params.bottom_radius_m;
+    let mut out = ScatteringDensity {
+        rayleigh: Table4D::new(grid.dims),
+        mie: Table4D::new(grid.dims),
+    };
+    let block = 3 * n_mu * n_mus * n_nu;
+    out.rayleigh
+        .data
+        .par_chunks_mut(block)
+        .zip(out.mie.data.par_chunks_mut(block))
+        .enumerate()
+        .for_each(|(ir, (fr_block, fm_block))| {
+            let r = grid.texel_r(ir);
+            let mut a = vec![DVec3::ZERO; polar * modes];
+            let mut g_r = vec![DVec3::ZERO; modes];
+            let mut g_m = vec![DVec3::ZERO; modes];
+            let mut cos_m = vec![0.0; modes];
+            for imus in 0..n_mus {
+                let mu_s = grid.texel_mu_s(imus);
+                let sin_s = (1.0 - mu_s * mu_s).max(0.0).sqrt();
+                // Cosine series of the incoming field, per polar cell.
+                a.iter_mut().for_each(|x| *x = DVec3::ZERO);
+                for k in 0..polar {
+                    let th = PI * (k as f64 + 0.5) / polar as f64;
+                    let (mu_i, sin_i) = (th.cos(), th.sin());
+                    let hits_ground = grid.shell.ray_intersects_ground(r, mu_i);
+                    for l in 0..q.azimuth / 2 {
+                        let phi = (l as f64 + 0.5) * dphi;
+                        let nu_i = sin_i * phi.cos() * sin_s + mu_i * mu_s;
+                        let mut li = previous.radiance(params, grid, r, mu_i, mu_s, nu_i, hits_ground);
+                        if hits_ground {
+                            let d = grid.shell.distance_to_bottom_boundary(r, mu_i);
+                            let t = transmittance_along_ray(transmittance, &tgrid, r, mu_i, d, true);
+                            let mu_s_g = ((r * mu_s + d * nu_i) / bottom).clamp(-1.0, 1.0);
+                            let e = match ground {
+                                GroundIrradiance::Direct => {
+                                    compute_direct_irradiance(params, transmittance, bottom, mu_s_g)
+                                }
+                                GroundIrradiance::Table(tab) => irradiance(tab, &igrid, bottom, mu_s_g),
+                            };
+                            li += t * albedo_over_pi * e;
+                        }
+                        // Both mirror halves: a_0 = mean, a_m = 2·mean(L cos mφ).
+                        let base = 2.0 / q.azimuth as f64;
+                        for m in 0..modes {
+                            let f = if m == 0 { base } else { 2.0 * base * (m as f64 * phi).cos() };
+                            a[k * modes + m] += li * f;
+                        }
+                    }
+                }
+                for imu in 0..n_mu {
+                    let (mu_v, _) = grid.texel_mu(r, imu);
+                    let sin_v = (1.0 - mu_v * mu_v).max(0.0).sqrt();
+                    let kern = kernels.view(ir, imu);
+                    g_r.iter_mut().for_each(|x| *x = DVec3::ZERO);
+                    g_m.iter_mut().for_each(|x| *x = DVec3::ZERO);
+                    for k in 0..polar {
+                        for m in 0..modes {
+                            let b = kern[k * modes + m];
+                            let ak = a[k * modes + m];
+                            g_r[m] += ak * b[0] as f64;
+                            g_m[m] += ak * DVec3::new(b[1] as f64, b[2] as f64, b[3] as f64);
+                        }
+                    }
+                    for inu in 0..n_nu {
+                        let nu = grid.texel_nu(inu, mu_v, mu_s);
+                        let denom = sin_v * sin_s;
+                        let cos_phi = if denom > 1e-12 {
+                            ((nu - mu_v * mu_s) / denom).clamp(-1.0, 1.0)
+                        } else {
+                            1.0
+                        };
+                        let phi_v = cos_phi.acos();
+                        for (m, c) in cos_m.iter_mut().enumerate() {
+                            *c = (m as f64 * phi_v).cos();
+                        }
+                        let fr: DVec3 = g_r.iter().zip(&cos_m).map(|(g, c)| *g * *c).sum();
+                        let fm: DVec3 = g_m.iter().zip(&cos_m).map(|(g, c)| *g * *c).sum();
+                        let o = 3 * ((imu * n_mus + imus) * n_nu + inu);
+                        fr_block[o..o + 3].copy_from_slice(&fr.max(DVec3::ZERO).as_vec3().to_array());
+                        fm_block[o..o + 3].copy_from_slice(&fm.max(DVec3::ZERO).as_vec3().to_array());
+                    }
+                }
+            }
+        });
+    let _ = n_r;
+    out
+}

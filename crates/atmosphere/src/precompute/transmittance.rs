@@ -1,0 +1,51 @@
+//! Transmittance to the top boundary (Bruneton 2017
+//! `ComputeTransmittanceToTopAtmosphereBoundaryTexture`): T(r, μ) =
+//! exp(−∫ β_e dt) from (r, μ) to the top, ignoring the ground.
+
+use super::path::optical_depth;
+use super::quadrature::RayQuadrature;
+use crate::params::AtmosphereParameters;
+use crate::tables::parameterization::TransmittanceGrid;
+use crate::tables::{Table2D, TableResolution};
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// Transmittance from (r, μ) to the top boundary by direct integration.
+pub fn compute_transmittance_to_top_atmosphere_boundary(
+    params: &AtmosphereParameters,
+    quad: &RayQuadrature,
+    r: f64,
+    mu: f64,
+) -> DVec3 {
+    let d = params.shell().distance_to_top_boundary(r, mu);
+    let tau = optical_depth(params, quad, r, mu, d);
+    DVec3::new((-tau.x).exp(), (-tau.y).exp(), (-tau.z).exp())
+}
+
+/// The transmittance table, [r][μ].
+pub fn compute_transmittance_table(
+    params: &AtmosphereParameters,
+    quad: &RayQuadrature,
+    res: &TableResolution,
+) -> Table2D {
+    let grid = TransmittanceGrid {
+        shell: params.shell(),
+    };
+    let (w, h) = (res.transmittance_mu, res.transmittance_r);
+    let mut table = Table2D::new(w, h);
+    table
+        .data
+        .par_chunks_mut(3 * w)
+        .enumerate()
+        .for_each(|(y, row)| {
+            for x in 0..w {
+                let (r, mu) = grid.r_mu_from_unit(
+                    x as f64 / (w - 1) as f64,
+                    y as f64 / (h - 1) as f64,
+                );
+                let t = compute_transmittance_to_top_atmosphere_boundary(params, quad, r, mu);
+                row[3 * x..3 * x + 3].copy_from_slice(&t.as_vec3().to_array());
+            }
+        });
+    table
+}

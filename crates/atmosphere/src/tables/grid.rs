@@ -1,0 +1,136 @@
+//! Dense f32 RGB grids with multilinear interpolation. Sample positions are
+//! vertex-centred: index i ↔ unit coordinate i / (n − 1), which is the
+//! texel-centred GPU convention of Bruneton 2017 after its
+//! `GetTextureCoordFromUnitRange` remapping.
+
+use glam::DVec3;
+
+/// Index of the lower neighbour and the interpolation weight of the upper one
+/// for a unit coordinate `x` on `n` samples.
+#[inline]
+pub fn lerp_index(x: f64, n: usize) -> (usize, f64) {
+    let f = x.clamp(0.0, 1.0) * (n - 1) as f64;
+    let i = (f as usize).min(n - 2);
+    (i, f - i as f64)
+}
+
+#[inline]
+fn read(data: &[f32], texel: usize) -> DVec3 {
+    let o = 3 * texel;
+    DVec3::new(data[o] as f64, data[o + 1] as f64, data[o + 2] as f64)
+}
+
+/// A 2D RGB table, row-major [y][x] with x the fast index.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table2D {
+    pub width: usize,
+    pub height: usize,
+    pub data: Vec<f32>,
+}
+
+impl Table2D {
+    pub fn new(width: usize, height: usize) -> Self {
+        Table2D {
+            width,
+            height,
+            data: vec![0.0; 3 * width * height],
+        }
+    }
+
+    pub fn get(&self, x: usize, y: usize) -> DVec3 {
+        read(&self.data, y * self.width + x)
+    }
+
+    pub fn set(&mut self, x: usize, y: usize, v: DVec3) {
+        let o = 3 * (y * self.width + x);
+        self.data[o..o + 3].copy_from_slice(&v.as_vec3().to_array());
+    }
+
+    /// Bilinear sample at unit coordinates (x, y) ∈ [0, 1]².
+    pub fn sample(&self, x: f64, y: f64) -> DVec3 {
+        let (ix, fx) = lerp_index(x, self.width);
+        let (iy, fy) = lerp_index(y, self.height);
+        let a = self.get(ix, iy).lerp(self.get(ix + 1, iy), fx);
+        let b = self.get(ix, iy + 1).lerp(self.get(ix + 1, iy + 1), fx);
+        a.lerp(b, fy)
+    }
+}
+
+/// A 4D RGB table indexed [r][μ][μs][ν] (ν fastest).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table4D {
+    /// Sizes (r, μ, μs, ν).
+    pub dims: [usize; 4],
+    pub data: Vec<f32>,
+}
+
+/// Interpolation indices and weights of the (r, μ) part of a 4D lookup. The
+/// μ index is already offset into the half of the table the ray belongs to.
+#[derive(Debug, Clone, Copy)]
+pub struct RMuWeights {
+    pub ir: usize,
+    pub fr: f64,
+    pub imu: usize,
+    pub fmu: f64,
+}
+
+/// Interpolation indices and weights of the (μs, ν) part of a 4D lookup.
+#[derive(Debug, Clone, Copy)]
+pub struct MuSNuWeights {
+    pub imus: usize,
+    pub fmus: f64,
+    pub inu: usize,
+    pub fnu: f64,
+}
+
+impl Table4D {
+    pub fn new(dims: [usize; 4]) -> Self {
+        Table4D {
+            dims,
+            data: vec![0.0; 3 * dims.iter().product::<usize>()],
+        }
+    }
+
+    #[inline]
+    pub fn texel_index(&self, ir: usize, imu: usize, imus: usize, inu: usize) -> usize {
+        ((ir * self.dims[1] + imu) * self.dims[2] + imus) * self.dims[3] + inu
+    }
+
+    pub fn get(&self, ir: usize, imu: usize, imus: usize, inu: usize) -> DVec3 {
+        read(&self.data, self.texel_index(ir, imu, imus, inu))
+    }
+
+    /// Texels of one (r, μ) row: all (μs, ν) values, as a mutable slice of
+    /// 3·μs·ν floats.
+    pub fn row_mut(&mut self, ir: usize, imu: usize) -> &mut [f32] {
+        let n = 3 * self.dims[2] * self.dims[3];
+        let o = 3 * self.texel_index(ir, imu, 0, 0);
+        &mut self.data[o..o + n]
+    }
+
+    /// Quadrilinear interpolation with precomputed weights.
+    #[inline]
+    pub fn sample(&self, rm: &RMuWeights, sn: &MuSNuWeights) -> DVec3 {
+        let mut acc = DVec3::ZERO;
+        let nu_taps: &[(usize, f64)] = if sn.fnu == 0.0 {
+            &[(0, 1.0)]
+        } else {
+            &[(0, 1.0 - sn.fnu), (1, sn.fnu)]
+        };
+        for (dr, wr) in [(0, 1.0 - rm.fr), (1, rm.fr)] {
+            for (dm, wm) in [(0, 1.0 - rm.fmu), (1, rm.fmu)] {
+                for (ds, ws) in [(0, 1.0 - sn.fmus), (1, sn.fmus)] {
+                    let w = wr * wm * ws;
+                    if w == 0.0 {
+                        continue;
+                    }
+                    for &(dn, wn) in nu_taps {
+                        let t = self.texel_index(rm.ir + dr, rm.imu + dm, sn.imus + ds, sn.inu + dn);
+                        acc += read(&self.data, t) * (w * wn);
+                    }
+                }
+            }
+        }
+        acc
+    }
+}

@@ -1,0 +1,101 @@
+//! Table lookups (Bruneton 2017's `GetTransmittance…`, `GetScattering`,
+//! `GetIrradiance`), used by the precomputation of higher orders and by the
+//! evaluation. Radii in metres, angles as cosines.
+
+use super::grid::{Table2D, Table4D};
+use super::parameterization::{IrradianceGrid, ScatteringGrid, TransmittanceGrid};
+use crate::physics::geometry::safe_sqrt;
+use glam::DVec3;
+
+/// Transmittance from (r, μ) to the top boundary, from the table.
+#[inline]
+pub fn transmittance_to_top_atmosphere_boundary(
+    table: &Table2D,
+    grid: &TransmittanceGrid,
+    r: f64,
+    mu: f64,
+) -> DVec3 {
+    let (x, y) = grid.unit_from_r_mu(r, mu);
+    table.sample(x, y)
+}
+
+/// Transmittance over distance d (m) along (r, μ), as the ratio of two
+/// transmittances to the top boundary (reversed rays for rays that meet the
+/// ground, so neither lookup crosses the ground).
+pub fn transmittance_along_ray(
+    table: &Table2D,
+    grid: &TransmittanceGrid,
+    r: f64,
+    mu: f64,
+    d: f64,
+    intersects_ground: bool,
+) -> DVec3 {
+    let (r_d, mu_d) = grid.shell.point_along_ray(r, mu, d);
+    let r_d = grid.shell.clamp_radius(r_d);
+    let ratio = if intersects_ground {
+        transmittance_to_top_atmosphere_boundary(table, grid, r_d, -mu_d)
+            / transmittance_to_top_atmosphere_boundary(table, grid, r, -mu)
+    } else {
+        transmittance_to_top_atmosphere_boundary(table, grid, r, mu)
+            / transmittance_to_top_atmosphere_boundary(table, grid, r_d, mu_d)
+    };
+    let fix = |x: f64| if x.is_finite() { x.min(1.0) } else { 0.0 };
+    DVec3::new(fix(ratio.x), fix(ratio.y), fix(ratio.z))
+}
+
+/// Fraction of the sun disc (angular radius α) above the horizon at radius
+/// r, for sun zenith cosine μs; Bruneton's smoothstep approximation of the
+/// visible area.
+#[inline]
+pub fn sun_visible_fraction(grid: &TransmittanceGrid, sun_angular_radius: f64, r: f64, mu_s: f64) -> f64 {
+    let sin_theta_h = grid.shell.bottom_radius_m / r;
+    let cos_theta_h = -safe_sqrt(1.0 - sin_theta_h * sin_theta_h);
+    let e = sin_theta_h * sun_angular_radius;
+    smoothstep(-e, e, mu_s - cos_theta_h)
+}
+
+/// Transmittance of sunlight to radius r at sun zenith cosine μs, including
+/// the fraction of the disc hidden by the planet.
+#[inline]
+pub fn transmittance_to_sun(
+    table: &Table2D,
+    grid: &TransmittanceGrid,
+    sun_angular_radius: f64,
+    r: f64,
+    mu_s: f64,
+) -> DVec3 {
+    let v = sun_visible_fraction(grid, sun_angular_radius, r, mu_s);
+    if v == 0.0 {
+        return DVec3::ZERO;
+    }
+    transmittance_to_top_atmosphere_boundary(table, grid, r, mu_s) * v
+}
+
+/// A 4D scattering table at (r, μ, μs, ν).
+#[inline]
+pub fn scattering(
+    table: &Table4D,
+    grid: &ScatteringGrid,
+    r: f64,
+    mu: f64,
+    mu_s: f64,
+    nu: f64,
+    intersects_ground: bool,
+) -> DVec3 {
+    let rm = grid.r_mu_weights(r, mu, intersects_ground);
+    let sn = grid.mu_s_nu_weights(mu_s, nu);
+    table.sample(&rm, &sn)
+}
+
+/// Sky irradiance table at (r, μs).
+#[inline]
+pub fn irradiance(table: &Table2D, grid: &IrradianceGrid, r: f64, mu_s: f64) -> DVec3 {
+    let (x, y) = grid.unit_from_r_mu_s(r, mu_s);
+    table.sample(x, y)
+}
+
+#[inline]
+pub fn smoothstep(e0: f64, e1: f64, x: f64) -> f64 {
+    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}

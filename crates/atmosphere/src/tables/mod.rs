@@ -1,0 +1,142 @@
+//! The precomputed tables, their resolutions, the mapping between texture
+//! coordinates and ray geometry ([`parameterization`]), and lookups with
+//! interpolation ([`lookup`]).
+
+pub mod grid;
+pub mod lookup;
+pub mod parameterization;
+
+pub use grid::{Table2D, Table4D};
+
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// Table sizes. Defaults are Bruneton 2017's: transmittance 256 (μ) × 64 (r),
+/// irradiance 64 (μs) × 16 (r), scattering 32 (r) × 128 (μ) × 32 (μs) × 8 (ν).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TableResolution {
+    pub transmittance_mu: usize,
+    pub transmittance_r: usize,
+    pub irradiance_mu_s: usize,
+    pub irradiance_r: usize,
+    pub scattering_r: usize,
+    pub scattering_mu: usize,
+    pub scattering_mu_s: usize,
+    pub scattering_nu: usize,
+}
+
+impl Default for TableResolution {
+    fn default() -> Self {
+        TableResolution {
+            transmittance_mu: 256,
+            transmittance_r: 64,
+            irradiance_mu_s: 64,
+            irradiance_r: 16,
+            scattering_r: 32,
+            scattering_mu: 128,
+            scattering_mu_s: 32,
+            scattering_nu: 8,
+        }
+    }
+}
+
+/// Largest scattering table accepted, in texels (16 Mi texels: 192 MiB per
+/// f32 RGB table; precomputation holds about six such tables).
+pub const MAX_SCATTERING_TEXELS: usize = 1 << 24;
+/// Largest 2D table accepted, in texels.
+pub const MAX_2D_TEXELS: usize = 1 << 22;
+
+impl TableResolution {
+    /// Reduced sizes for fast tests and previews (about 1/16 of the texels).
+    pub fn small() -> Self {
+        TableResolution {
+            transmittance_mu: 128,
+            transmittance_r: 32,
+            irradiance_mu_s: 32,
+            irradiance_r: 8,
+            scattering_r: 16,
+            scattering_mu: 64,
+            scattering_mu_s: 16,
+            scattering_nu: 8,
+        }
+    }
+
+    pub fn scattering_texels(&self) -> usize {
+        self.scattering_r * self.scattering_mu * self.scattering_mu_s * self.scattering_nu
+    }
+
+    /// Rejects zero, degenerate and absurd sizes, naming the dimension.
+    pub fn validate(&self) -> Result<()> {
+        let dims = [
+            ("transmittance_mu", self.transmittance_mu),
+            ("transmittance_r", self.transmittance_r),
+            ("irradiance_mu_s", self.irradiance_mu_s),
+            ("irradiance_r", self.irradiance_r),
+            ("scattering_r", self.scattering_r),
+            ("scattering_mu", self.scattering_mu),
+            ("scattering_mu_s", self.scattering_mu_s),
+            ("scattering_nu", self.scattering_nu),
+        ];
+        for (name, n) in dims {
+            if n < 2 {
+                return Err(Error::invalid(
+                    format!("resolution.{name}"),
+                    format!("must be at least 2, got {n}"),
+                ));
+            }
+            if n > 65536 {
+                return Err(Error::invalid(
+                    format!("resolution.{name}"),
+                    format!("{n} is absurdly large (at most 65536)"),
+                ));
+            }
+        }
+        if self.scattering_mu < 4 || self.scattering_mu % 2 != 0 {
+            return Err(Error::invalid(
+                "resolution.scattering_mu",
+                format!(
+                    "must be even and at least 4 (half for rays that meet the ground), got {}",
+                    self.scattering_mu
+                ),
+            ));
+        }
+        let texels = self.scattering_texels();
+        if texels > MAX_SCATTERING_TEXELS {
+            return Err(Error::invalid(
+                "resolution.scattering",
+                format!(
+                    "{texels} texels ({} MiB per table) exceeds the limit of {MAX_SCATTERING_TEXELS} texels",
+                    texels * 12 >> 20
+                ),
+            ));
+        }
+        for (name, n) in [
+            ("transmittance", self.transmittance_mu * self.transmittance_r),
+            ("irradiance", self.irradiance_mu_s * self.irradiance_r),
+        ] {
+            if n > MAX_2D_TEXELS {
+                return Err(Error::invalid(
+                    format!("resolution.{name}"),
+                    format!("{n} texels exceeds the limit of {MAX_2D_TEXELS}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The complete table set of one atmosphere, in f32 RGB (channel order of the
+/// atmosphere's wavelengths).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableSet {
+    pub resolution: TableResolution,
+    /// Transmittance to the top boundary, indexed [r][μ] (dimensionless).
+    pub transmittance: Table2D,
+    /// Indirect (sky) irradiance on a horizontal surface, [r][μs], W m⁻² nm⁻¹.
+    pub irradiance: Table2D,
+    /// Single Rayleigh scattering plus all higher orders divided by the
+    /// Rayleigh phase function, [r][μ][μs][ν], W m⁻² sr⁻¹ nm⁻¹ · sr.
+    pub scattering: Table4D,
+    /// Single Mie scattering without its phase function, per channel.
+    pub single_mie_scattering: Table4D,
+}

@@ -1,0 +1,258 @@
+//! Mapping between table coordinates and ray geometry, following Bruneton
+//! 2017 ("Precomputed Atmospheric Scattering: a New Implementation"),
+//! sections on the transmittance, scattering and irradiance textures.
+//!
+//! All maps use unit coordinates x ∈ [0, 1] at sample positions
+//! i / (n − 1); see [`super::grid`]. With ρ = √(r² − bottom²) and
+//! H = √(top² − bottom²):
+//!
+//! - r ↦ ρ / H (dense near the ground where density changes fastest),
+//! - μ ↦ the distance to the boundary the ray ends on, normalised between its
+//!   extremes; the scattering table keeps rays that meet the ground in its
+//!   first half (horizon at index 0, nadir at n/2 − 1) and the others in the
+//!   second half (zenith at n/2, horizon at n − 1), so no interpolation
+//!   crosses the horizon,
+//! - μs ↦ Bruneton's distance-based map, densest near the horizon,
+//! - ν ↦ (ν + 1) / 2.
+
+use super::grid::{lerp_index, MuSNuWeights, RMuWeights};
+use crate::physics::geometry::{clamp_cosine, safe_sqrt, Shell};
+
+/// Transmittance table grid: x = μ, y = r.
+#[derive(Debug, Clone, Copy)]
+pub struct TransmittanceGrid {
+    pub shell: Shell,
+}
+
+impl TransmittanceGrid {
+    /// Unit coordinates (x_μ, x_r) of the ray (r, μ) (Bruneton's
+    /// `GetTransmittanceTextureUvFromRMu` without the texel-centre remap).
+    #[inline]
+    pub fn unit_from_r_mu(&self, r: f64, mu: f64) -> (f64, f64) {
+        let h = self.shell.horizon_length_m();
+        let rho = safe_sqrt(r * r - self.shell.bottom_radius_m.powi(2));
+        let d = self.shell.distance_to_top_boundary(r, mu);
+        let d_min = self.shell.top_radius_m - r;
+        let d_max = rho + h;
+        let x_mu = if d_max > d_min {
+            (d - d_min) / (d_max - d_min)
+        } else {
+            0.0
+        };
+        (x_mu, rho / h)
+    }
+
+    /// Inverse of [`Self::unit_from_r_mu`].
+    pub fn r_mu_from_unit(&self, x_mu: f64, x_r: f64) -> (f64, f64) {
+        let h = self.shell.horizon_length_m();
+        let rho = h * x_r;
+        let r = (rho * rho + self.shell.bottom_radius_m.powi(2)).sqrt();
+        let d_min = self.shell.top_radius_m - r;
+        let d_max = rho + h;
+        let d = d_min + x_mu * (d_max - d_min);
+        let mu = if d == 0.0 {
+            1.0
+        } else {
+            clamp_cosine((h * h - rho * rho - d * d) / (2.0 * r * d))
+        };
+        (r, mu)
+    }
+}
+
+/// Scattering table grid: (r, μ, μs, ν).
+#[derive(Debug, Clone, Copy)]
+pub struct ScatteringGrid {
+    pub shell: Shell,
+    /// cos of the largest sun zenith angle covered.
+    pub mu_s_min: f64,
+    /// Sizes (r, μ, μs, ν).
+    pub dims: [usize; 4],
+}
+
+impl ScatteringGrid {
+    fn half_mu(&self) -> usize {
+        self.dims[1] / 2
+    }
+
+    /// Unit coordinate of r.
+    #[inline]
+    pub fn unit_from_r(&self, r: f64) -> f64 {
+        let rho = safe_sqrt(r * r - self.shell.bottom_radius_m.powi(2));
+        rho / self.shell.horizon_length_m()
+    }
+
+    /// Unit coordinate of μ within its half of the table.
+    #[inline]
+    pub fn unit_from_mu(&self, r: f64, mu: f64, intersects_ground: bool) -> f64 {
+        let bottom = self.shell.bottom_radius_m;
+        let h = self.shell.horizon_length_m();
+        let rho = safe_sqrt(r * r - bottom * bottom);
+        let r_mu = r * mu;
+        let disc = r_mu * r_mu - r * r + bottom * bottom;
+        if intersects_ground {
+            let d = -r_mu - safe_sqrt(disc);
+            let d_min = r - bottom;
+            let d_max = rho;
+            if d_max == d_min {
+                0.0
+            } else {
+                ((d - d_min) / (d_max - d_min)).clamp(0.0, 1.0)
+            }
+        } else {
+            let d = -r_mu + safe_sqrt(disc + h * h);
+            let d_min = self.shell.top_radius_m - r;
+            let d_max = rho + h;
+            ((d - d_min) / (d_max - d_min)).clamp(0.0, 1.0)
+        }
+    }
+
+    /// Unit coordinate of μs (Bruneton 2017's map, independent of r).
+    #[inline]
+    pub fn unit_from_mu_s(&self, mu_s: f64) -> f64 {
+        let bottom = self.shell.bottom_radius_m;
+        let d_min = self.shell.top_radius_m - bottom;
+        let d_max = self.shell.horizon_length_m();
+        let d = self.shell.distance_to_top_boundary(bottom, mu_s);
+        let a = (d - d_min) / (d_max - d_min);
+        let big_d = self.shell.distance_to_top_boundary(bottom, self.mu_s_min);
+        let big_a = (big_d - d_min) / (d_max - d_min);
+        ((1.0 - a / big_a).max(0.0) / (1.0 + a)).clamp(0.0, 1.0)
+    }
+
+    #[inline]
+    pub fn unit_from_nu(nu: f64) -> f64 {
+        0.5 * (nu + 1.0)
+    }
+
+    /// Interpolation weights for the (r, μ) part of a lookup.
+    #[inline]
+    pub fn r_mu_weights(&self, r: f64, mu: f64, intersects_ground: bool) -> RMuWeights {
+        let (ir, fr) = lerp_index(self.unit_from_r(r), self.dims[0]);
+        let half = self.half_mu();
+        let x = self.unit_from_mu(r, mu, intersects_ground);
+        let (imu, fmu) = if intersects_ground {
+            // Reversed: index 0 is the horizon (x = 1), half − 1 the nadir.
+            lerp_index(1.0 - x, half)
+        } else {
+            let (i, f) = lerp_index(x, half);
+            (i + half, f)
+        };
+        RMuWeights { ir, fr, imu, fmu }
+    }
+
+    /// Interpolation weights for the (μs, ν) part of a lookup.
+    #[inline]
+    pub fn mu_s_nu_weights(&self, mu_s: f64, nu: f64) -> MuSNuWeights {
+        let (imus, fmus) = lerp_index(self.unit_from_mu_s(mu_s), self.dims[2]);
+        let (inu, fnu) = lerp_index(Self::unit_from_nu(nu), self.dims[3]);
+        // Texels sit exactly on ν slices; snap rounding noise so the lookup
+        // reads one slice.
+        let (inu, fnu) = if fnu < 1e-9 {
+            (inu, 0.0)
+        } else if fnu > 1.0 - 1e-9 {
+            (inu + 1, 0.0)
+        } else {
+            (inu, fnu)
+        };
+        MuSNuWeights {
+            imus,
+            fmus,
+            inu: inu.min(self.dims[3] - 1),
+            fnu: if inu + 1 >= self.dims[3] { 0.0 } else { fnu },
+        }
+    }
+
+    /// Radius (m) of the r index.
+    pub fn texel_r(&self, ir: usize) -> f64 {
+        let h = self.shell.horizon_length_m();
+        let rho = h * ir as f64 / (self.dims[0] - 1) as f64;
+        (rho * rho + self.shell.bottom_radius_m.powi(2)).sqrt()
+    }
+
+    /// (μ, intersects_ground) of the μ index at radius r.
+    pub fn texel_mu(&self, r: f64, imu: usize) -> (f64, bool) {
+        let bottom = self.shell.bottom_radius_m;
+        let h = self.shell.horizon_length_m();
+        let rho = safe_sqrt(r * r - bottom * bottom);
+        let half = self.half_mu();
+        if imu < half {
+            let x = (half - 1 - imu) as f64 / (half - 1) as f64;
+            let d_min = r - bottom;
+            let d_max = rho;
+            let d = d_min + (d_max - d_min) * x;
+            let mu = if d == 0.0 {
+                -1.0
+            } else {
+                clamp_cosine(-(rho * rho + d * d) / (2.0 * r * d))
+            };
+            (mu, true)
+        } else {
+            let x = (imu - half) as f64 / (half - 1) as f64;
+            let d_min = self.shell.top_radius_m - r;
+            let d_max = rho + h;
+            let d = d_min + (d_max - d_min) * x;
+            let mu = if d == 0.0 {
+                1.0
+            } else {
+                clamp_cosine((h * h - rho * rho - d * d) / (2.0 * r * d))
+            };
+            (mu, false)
+        }
+    }
+
+    /// μs of the μs index.
+    pub fn texel_mu_s(&self, imus: usize) -> f64 {
+        let x = imus as f64 / (self.dims[2] - 1) as f64;
+        let bottom = self.shell.bottom_radius_m;
+        let d_min = self.shell.top_radius_m - bottom;
+        let d_max = self.shell.horizon_length_m();
+        let big_d = self.shell.distance_to_top_boundary(bottom, self.mu_s_min);
+        let big_a = (big_d - d_min) / (d_max - d_min);
+        let a = (big_a - x * big_a) / (1.0 + x * big_a);
+        let d = d_min + a.min(big_a) * (d_max - d_min);
+        if d == 0.0 {
+            1.0
+        } else {
+            clamp_cosine((d_max * d_max - d * d) / (2.0 * bottom * d))
+        }
+    }
+
+    /// ν of the ν index, clamped to the values possible for (μ, μs).
+    pub fn texel_nu(&self, inu: usize, mu: f64, mu_s: f64) -> f64 {
+        let nu = -1.0 + 2.0 * inu as f64 / (self.dims[3] - 1) as f64;
+        clamp_nu(nu, mu, mu_s)
+    }
+}
+
+/// Clamps ν = cos(view, sun) to [μμs − √((1−μ²)(1−μs²)), μμs + √(…)].
+#[inline]
+pub fn clamp_nu(nu: f64, mu: f64, mu_s: f64) -> f64 {
+    let s = safe_sqrt((1.0 - mu * mu) * (1.0 - mu_s * mu_s));
+    nu.clamp(mu * mu_s - s, mu * mu_s + s)
+}
+
+/// Irradiance table grid: x = μs ∈ [−0.2, 1] linear, y = r linear in altitude.
+#[derive(Debug, Clone, Copy)]
+pub struct IrradianceGrid {
+    pub shell: Shell,
+}
+
+/// Lowest μs of the irradiance table (Bruneton 2017's choice).
+pub const IRRADIANCE_MU_S_MIN: f64 = -0.2;
+
+impl IrradianceGrid {
+    #[inline]
+    pub fn unit_from_r_mu_s(&self, r: f64, mu_s: f64) -> (f64, f64) {
+        let x_r = (r - self.shell.bottom_radius_m)
+            / (self.shell.top_radius_m - self.shell.bottom_radius_m);
+        let x_mu_s = (mu_s - IRRADIANCE_MU_S_MIN) / (1.0 - IRRADIANCE_MU_S_MIN);
+        (x_mu_s, x_r)
+    }
+
+    pub fn r_mu_s_from_unit(&self, x_mu_s: f64, x_r: f64) -> (f64, f64) {
+        let r = self.shell.bottom_radius_m
+            + x_r * (self.shell.top_radius_m - self.shell.bottom_radius_m);
+        let mu_s = clamp_cosine(IRRADIANCE_MU_S_MIN + x_mu_s * (1.0 - IRRADIANCE_MU_S_MIN));
+        (r, mu_s)
+    }
+}
