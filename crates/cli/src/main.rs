@@ -1,1 +1,38 @@
-fn main() {}
+//! `aresky`: command line of the aresky atmosphere renderer.
+
+mod options;
+mod precompute_cmd;
+mod query;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "aresky", version, about = "Physically based planetary atmospheres (Mars, Earth)")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Precompute the tables of an atmosphere and write them to a folder.
+    Precompute(precompute_cmd::PrecomputeArgs),
+    /// Answer radiance queries (JSON Lines on stdin, one JSON line each on stdout).
+    Query(query::QueryArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Precompute(a) => precompute_cmd::run(a),
+        Command::Query(a) => query::run(a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

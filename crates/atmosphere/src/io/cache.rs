@@ -1,0 +1,85 @@
+//! The table cache: one folder per cache key under `ARESKY_CACHE_DIR`
+//! (default `$XDG_CACHE_HOME/aresky` or `~/.cache/aresky`). An entry that is
+//! missing, stale or corrupt is recomputed and replaced, never trusted.
+
+use super::table_files::{cache_key, read_tables, write_tables};
+use crate::error::{Error, Result};
+use crate::params::AtmosphereParameters;
+use crate::precompute::{precompute, PrecomputeSettings, Stage};
+use crate::tables::TableSet;
+use std::path::PathBuf;
+
+/// The cache folder from the environment.
+pub fn cache_dir() -> PathBuf {
+    if let Some(d) = std::env::var_os("ARESKY_CACHE_DIR") {
+        return PathBuf::from(d);
+    }
+    if let Some(d) = std::env::var_os("XDG_CACHE_HOME") {
+        return PathBuf::from(d).join("aresky");
+    }
+    if let Some(h) = std::env::var_os("HOME") {
+        return PathBuf::from(h).join(".cache").join("aresky");
+    }
+    std::env::temp_dir().join("aresky-cache")
+}
+
+/// How the tables were obtained.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum CacheOutcome {
+    Loaded,
+    /// Computed; `reason` says why the cache was not used.
+    Computed { reason: String },
+}
+
+/// Loads the tables from the cache, or computes and stores them. With
+/// `use_cache` false, always computes (and refreshes the cache entry).
+/// A cache that cannot be written is reported in the outcome, not fatal.
+pub fn load_or_compute(
+    params: &AtmosphereParameters,
+    settings: &PrecomputeSettings,
+    use_cache: bool,
+    progress: &(dyn Fn(Stage) + Sync),
+) -> Result<(TableSet, CacheOutcome)> {
+    let dir = cache_dir().join(cache_key(params, settings));
+    let reason = if !use_cache {
+        "cache disabled".to_string()
+    } else if !dir.exists() {
+        "not in cache".to_string()
+    } else {
+        match read_tables(&dir, params, settings) {
+            Ok(t) => return Ok((t, CacheOutcome::Loaded)),
+            Err(e) => format!("cache entry rejected: {e}"),
+        }
+    };
+    let tables = precompute(params, settings, progress)?;
+    let reason = match store(&dir, params, settings, &tables) {
+        Ok(()) => reason,
+        Err(e) => format!("{reason}; could not write cache: {e}"),
+    };
+    Ok((tables, CacheOutcome::Computed { reason }))
+}
+
+/// Writes an entry into a temporary folder, then renames it into place.
+fn store(
+    dir: &std::path::Path,
+    params: &AtmosphereParameters,
+    settings: &PrecomputeSettings,
+    tables: &TableSet,
+) -> Result<()> {
+    let parent = dir.parent().expect("cache entry has a parent");
+    std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
+    let tmp = parent.join(format!(
+        ".{}.tmp{}",
+        dir.file_name().unwrap().to_string_lossy(),
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&tmp);
+    write_tables(&tmp, params, settings, tables)?;
+    if dir.exists() {
+        std::fs::remove_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    }
+    std::fs::rename(&tmp, dir).map_err(|e| {
+        let _ = std::fs::remove_dir_all(&tmp);
+        Error::io(dir, e)
+    })
+}

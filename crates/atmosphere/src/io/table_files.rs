@@ -1,0 +1,250 @@
+//! Writing and reading a table folder (`manifest.json` + `.npy` files).
+
+use super::fnv1a64;
+use super::npy::{decode_f32, encode_f32};
+use crate::error::{Error, Result};
+use crate::params::file::to_toml_string;
+use crate::params::AtmosphereParameters;
+use crate::precompute::PrecomputeSettings;
+use crate::tables::{Table2D, Table4D, TableSet};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Version of the table folder layout; bump when files change meaning.
+pub const FORMAT_VERSION: u32 = 1;
+pub const MANIFEST: &str = "manifest.json";
+
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct TableEntry {
+    pub file: String,
+    pub shape: Vec<usize>,
+    pub axes: Vec<String>,
+    pub units: String,
+    pub description: String,
+    /// `fnv1a64:` + hex digest of the whole `.npy` file.
+    pub checksum: String,
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+pub struct Manifest {
+    pub format: String,
+    pub version: u32,
+    /// Cache key: a hash of the format version, parameters and settings.
+    pub key: String,
+    pub wavelengths_nm: [f64; 3],
+    pub bottom_radius_m: f64,
+    pub top_radius_m: f64,
+    pub mu_s_min: f64,
+    pub parameterization: String,
+    pub settings: PrecomputeSettings,
+    /// The atmosphere in its TOML format.
+    pub atmosphere_toml: String,
+    pub tables: BTreeMap<String, TableEntry>,
+}
+
+/// The cache key of a parameter set and settings.
+pub fn cache_key(params: &AtmosphereParameters, settings: &PrecomputeSettings) -> String {
+    let text = format!(
+        "aresky-tables v{FORMAT_VERSION}\n{}\n{}",
+        to_toml_string(params),
+        serde_json::to_string(settings).expect("settings serialise")
+    );
+    format!("{:016x}", fnv1a64(text.as_bytes()))
+}
+
+fn checksum(bytes: &[u8]) -> String {
+    format!("fnv1a64:{:016x}", fnv1a64(bytes))
+}
+
+/// Writes `bytes` to `path` via a temporary file and a rename.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
+    let tmp = path.with_extension(format!(
+        "{}.tmp{}",
+        path.extension().and_then(|e| e.to_str()).unwrap_or(""),
+        std::process::id()
+    ));
+    std::fs::write(&tmp, bytes).map_err(|e| Error::io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::io(path, e)
+    })
+}
+
+struct TableSpec<'a> {
+    name: &'static str,
+    shape: Vec<usize>,
+    axes: &'static [&'static str],
+    units: &'static str,
+    description: &'static str,
+    data: &'a [f32],
+}
+
+fn specs(t: &TableSet) -> Vec<TableSpec<'_>> {
+    let sd = t.scattering.dims;
+    vec![
+        TableSpec {
+            name: "transmittance",
+            shape: vec![t.transmittance.height, t.transmittance.width, 3],
+            axes: &["r", "mu", "channel"],
+            units: "dimensionless",
+            description: "transmittance from (r, mu) to the top of the atmosphere",
+            data: &t.transmittance.data,
+        },
+        TableSpec {
+            name: "irradiance",
+            shape: vec![t.irradiance.height, t.irradiance.width, 3],
+            axes: &["r", "mu_s", "channel"],
+            units: "W m^-2 nm^-1",
+            description: "indirect (sky) irradiance on a horizontal surface, orders >= 2",
+            data: &t.irradiance.data,
+        },
+        TableSpec {
+            name: "scattering",
+            shape: vec![sd[0], sd[1], sd[2], sd[3], 3],
+            axes: &["r", "mu", "mu_s", "nu", "channel"],
+            units: "W m^-2 nm^-1 (radiance x sr: multiply by the Rayleigh phase function in sr^-1)",
+            description: "single Rayleigh scattering + all higher orders divided by the Rayleigh phase function",
+            data: &t.scattering.data,
+        },
+        TableSpec {
+            name: "single_mie_scattering",
+            shape: vec![sd[0], sd[1], sd[2], sd[3], 3],
+            axes: &["r", "mu", "mu_s", "nu", "channel"],
+            units: "W m^-2 nm^-1 (multiply by the Mie phase function in sr^-1)",
+            description: "single Mie scattering without its phase function, per channel",
+            data: &t.single_mie_scattering.data,
+        },
+    ]
+}
+
+/// Writes the table set to `dir` (created if missing).
+pub fn write_tables(
+    dir: &Path,
+    params: &AtmosphereParameters,
+    settings: &PrecomputeSettings,
+    tables: &TableSet,
+) -> Result<Manifest> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let mut entries = BTreeMap::new();
+    for s in specs(tables) {
+        let bytes = encode_f32(&s.shape, s.data);
+        let file = format!("{}.npy", s.name);
+        write_atomically(&dir.join(&file), &bytes)?;
+        entries.insert(
+            s.name.to_string(),
+            TableEntry {
+                file,
+                shape: s.shape,
+                axes: s.axes.iter().map(|a| a.to_string()).collect(),
+                units: s.units.to_string(),
+                description: s.description.to_string(),
+                checksum: checksum(&bytes),
+            },
+        );
+    }
+    let manifest = Manifest {
+        format: "aresky-tables".into(),
+        version: FORMAT_VERSION,
+        key: cache_key(params, settings),
+        wavelengths_nm: params.wavelengths_nm.to_array(),
+        bottom_radius_m: params.bottom_radius_m,
+        top_radius_m: params.top_radius_m,
+        mu_s_min: params.mu_s_min(),
+        parameterization: "bruneton-2017; see docs/tables.md".into(),
+        settings: *settings,
+        atmosphere_toml: to_toml_string(params),
+        tables: entries,
+    };
+    let json = serde_json::to_string_pretty(&manifest).expect("manifest serialises");
+    write_atomically(&dir.join(MANIFEST), json.as_bytes())?;
+    Ok(manifest)
+}
+
+/// Reads the manifest of a table folder.
+pub fn read_manifest(dir: &Path) -> Result<Manifest> {
+    let path = dir.join(MANIFEST);
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let m: Manifest = serde_json::from_str(&text).map_err(|e| Error::TableFile {
+        path: path.clone(),
+        reason: format!("malformed manifest: {e}"),
+    })?;
+    if m.format != "aresky-tables" || m.version != FORMAT_VERSION {
+        return Err(Error::TableFile {
+            path,
+            reason: format!(
+                "format {} v{} is not aresky-tables v{FORMAT_VERSION}",
+                m.format, m.version
+            ),
+        });
+    }
+    Ok(m)
+}
+
+fn load_table(dir: &Path, m: &Manifest, name: &str, expected_shape: &[usize]) -> Result<Vec<f32>> {
+    let entry = m.tables.get(name).ok_or_else(|| Error::TableFile {
+        path: dir.join(MANIFEST),
+        reason: format!("no table `{name}`"),
+    })?;
+    let path: PathBuf = dir.join(&entry.file);
+    let bytes = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
+    let bad = |reason: String| Error::TableFile {
+        path: path.clone(),
+        reason,
+    };
+    if checksum(&bytes) != entry.checksum {
+        return Err(bad("checksum does not match the manifest (corrupt file)".into()));
+    }
+    let (shape, data) = decode_f32(&bytes, &path)?;
+    if shape != expected_shape || entry.shape != expected_shape {
+        return Err(bad(format!("shape {shape:?}, expected {expected_shape:?}")));
+    }
+    if data.iter().any(|v| !v.is_finite()) {
+        return Err(bad("contains non-finite values".into()));
+    }
+    Ok(data)
+}
+
+/// Reads a table folder written for `params` and `settings`; a folder made
+/// for other parameters, or with a corrupt file, is an error.
+pub fn read_tables(
+    dir: &Path,
+    params: &AtmosphereParameters,
+    settings: &PrecomputeSettings,
+) -> Result<TableSet> {
+    let m = read_manifest(dir)?;
+    let key = cache_key(params, settings);
+    if m.key != key || m.settings != *settings || m.atmosphere_toml != to_toml_string(params) {
+        return Err(Error::TableFile {
+            path: dir.join(MANIFEST),
+            reason: format!("made for other parameters (key {}, expected {key})", m.key),
+        });
+    }
+    let res = settings.resolution;
+    let sd = [
+        res.scattering_r,
+        res.scattering_mu,
+        res.scattering_mu_s,
+        res.scattering_nu,
+    ];
+    let t = load_table(dir, &m, "transmittance", &[res.transmittance_r, res.transmittance_mu, 3])?;
+    let e = load_table(dir, &m, "irradiance", &[res.irradiance_r, res.irradiance_mu_s, 3])?;
+    let s4 = [sd[0], sd[1], sd[2], sd[3], 3];
+    let s = load_table(dir, &m, "scattering", &s4)?;
+    let mie = load_table(dir, &m, "single_mie_scattering", &s4)?;
+    Ok(TableSet {
+        resolution: res,
+        transmittance: Table2D {
+            width: res.transmittance_mu,
+            height: res.transmittance_r,
+            data: t,
+        },
+        irradiance: Table2D {
+            width: res.irradiance_mu_s,
+            height: res.irradiance_r,
+            data: e,
+        },
+        scattering: Table4D { dims: sd, data: s },
+        single_mie_scattering: Table4D { dims: sd, data: mie },
+    })
+}

@@ -1,0 +1,91 @@
+//! Options shared by the subcommands: the atmosphere, orders, table sizes,
+//! the cache, and the progress bar.
+
+use anyhow::{bail, Context, Result};
+use aresky_atmosphere::io::cache::{load_or_compute, CacheOutcome};
+use aresky_atmosphere::params::presets::preset_or_file;
+use aresky_atmosphere::params::AtmosphereParameters;
+use aresky_atmosphere::precompute::{PrecomputeSettings, Stage};
+use aresky_atmosphere::tables::{TableResolution, TableSet};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+
+#[derive(Args, Debug, Clone)]
+pub struct AtmosphereArgs {
+    /// A preset (earth, mars-collienne) or an atmosphere TOML file.
+    #[arg(long)]
+    pub atmosphere: String,
+    /// Number of scattering orders.
+    #[arg(long, default_value_t = 4)]
+    pub orders: usize,
+    /// Table sizes: `default`, `small`, or R,MU,MUS,NU for the scattering
+    /// table (2D tables keep their default sizes).
+    #[arg(long, default_value = "default")]
+    pub resolution: String,
+    /// Recompute even if the cache has the tables.
+    #[arg(long)]
+    pub no_cache: bool,
+}
+
+fn parse_resolution(s: &str) -> Result<TableResolution> {
+    match s {
+        "default" => Ok(TableResolution::default()),
+        "small" => Ok(TableResolution::small()),
+        _ => {
+            let v: Vec<usize> = s
+                .split(',')
+                .map(|x| x.trim().parse::<usize>())
+                .collect::<std::result::Result<_, _>>()
+                .with_context(|| format!("--resolution `{s}`: expected default, small or R,MU,MUS,NU"))?;
+            if v.len() != 4 {
+                bail!("--resolution `{s}`: expected 4 sizes R,MU,MUS,NU, got {}", v.len());
+            }
+            Ok(TableResolution {
+                scattering_r: v[0],
+                scattering_mu: v[1],
+                scattering_mu_s: v[2],
+                scattering_nu: v[3],
+                ..TableResolution::default()
+            })
+        }
+    }
+}
+
+impl AtmosphereArgs {
+    pub fn params(&self) -> Result<AtmosphereParameters> {
+        Ok(preset_or_file(&self.atmosphere)?)
+    }
+
+    pub fn settings(&self) -> Result<PrecomputeSettings> {
+        let s = PrecomputeSettings {
+            resolution: parse_resolution(&self.resolution)?,
+            ..PrecomputeSettings::with_orders(self.orders)
+        };
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// The tables, from the cache or computed, with a progress bar on a terminal.
+    pub fn tables(&self, params: &AtmosphereParameters, settings: &PrecomputeSettings) -> Result<TableSet> {
+        let bar = ProgressBar::new(Stage::total_steps(settings.scattering_orders) as u64);
+        bar.set_style(
+            ProgressStyle::with_template("{spinner} precompute [{bar:30}] {pos}/{len} {msg} ({elapsed})")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+        let progress = |s: Stage| {
+            if s == Stage::Done {
+                bar.finish_and_clear();
+            } else {
+                bar.set_position(s.step() as u64);
+                bar.set_message(format!("{s:?}"));
+            }
+        };
+        let (tables, outcome) = load_or_compute(params, settings, !self.no_cache, &progress)?;
+        bar.finish_and_clear();
+        if let CacheOutcome::Computed { reason } = outcome {
+            eprintln!("aresky: computed tables for `{}` ({reason})", params.name);
+        }
+        Ok(tables)
+    }
+}

@@ -1,0 +1,44 @@
+//! `aresky precompute`: tables of an atmosphere into a folder.
+
+use crate::options::AtmosphereArgs;
+use anyhow::{Context, Result};
+use aresky_atmosphere::io::table_files::write_tables;
+use clap::Args;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Args, Debug)]
+pub struct PrecomputeArgs {
+    #[command(flatten)]
+    pub atmosphere: AtmosphereArgs,
+    /// Output folder (created if missing): manifest.json and one .npy per table.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Fails early, before minutes of work, if `dir` cannot be written.
+fn check_writable(dir: &std::path::Path) -> Result<()> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("--out {}: cannot create the folder", dir.display()))?;
+    let probe = dir.join(format!(".aresky-write-test{}", std::process::id()));
+    std::fs::write(&probe, b"")
+        .with_context(|| format!("--out {}: folder is not writable", dir.display()))?;
+    let _ = std::fs::remove_file(probe);
+    Ok(())
+}
+
+pub fn run(args: PrecomputeArgs) -> Result<ExitCode> {
+    let params = args.atmosphere.params()?;
+    let settings = args.atmosphere.settings()?;
+    check_writable(&args.out)?;
+    let tables = args.atmosphere.tables(&params, &settings)?;
+    let manifest = write_tables(&args.out, &params, &settings, &tables)?;
+    println!(
+        "wrote {} tables for `{}` to {} (key {})",
+        manifest.tables.len(),
+        params.name,
+        args.out.display(),
+        manifest.key
+    );
+    Ok(ExitCode::SUCCESS)
+}
