@@ -7,7 +7,9 @@ fn main() {
     let p = presets::preset(&name).unwrap();
     let t0 = Instant::now();
     let last = std::sync::Mutex::new(Instant::now());
-    let tables = precompute(&p, &PrecomputeSettings::with_orders(orders), &|s| {
+    let mut st = PrecomputeSettings::with_orders(orders);
+    if let Some(pol) = std::env::args().nth(3) { st.density.polar = pol.parse().unwrap(); }
+    let tables = precompute(&p, &st, &|s| {
         let mut l = last.lock().unwrap();
         eprintln!("{:?} at {:.2}s (+{:.2})", s, t0.elapsed().as_secs_f64(), l.elapsed().as_secs_f64());
         *l = Instant::now();

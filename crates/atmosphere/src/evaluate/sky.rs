@@ -41,11 +41,15 @@ impl AtmosphereModel {
         self.params.solar_radiance()
     }
 
-    /// Transmittance from radius r along zenith cosine μ to the top boundary
-    /// (ignoring the ground).
+    /// Transmittance from radius r along zenith cosine μ to the top
+    /// boundary; 0 for rays that meet the ground (the light is blocked).
     pub fn transmittance_to_top(&self, r: f64, mu: f64) -> DVec3 {
-        let r = self.params.shell().clamp_radius(r);
-        transmittance_to_top_atmosphere_boundary(&self.tables.transmittance, &self.tgrid, r, mu)
+        let shell = self.params.shell();
+        let r = shell.clamp_radius(r);
+        if shell.ray_intersects_ground(r, mu) {
+            return DVec3::ZERO;
+        }
+        transmittance_to_top_atmosphere_boundary(&self.tables.optical_depth, &self.tgrid, r, mu)
     }
 
     /// Transmittance of sunlight to radius r, including the part of the sun
@@ -53,7 +57,7 @@ impl AtmosphereModel {
     pub fn transmittance_to_sun(&self, r: f64, mu_s: f64) -> DVec3 {
         let r = self.params.shell().clamp_radius(r);
         transmittance_to_sun(
-            &self.tables.transmittance,
+            &self.tables.optical_depth,
             &self.tgrid,
             self.params.sun_angular_radius_rad,
             r,
@@ -136,7 +140,7 @@ impl AtmosphereModel {
     fn scattering_to_distance(&self, r: f64, mu: f64, mu_s: f64, nu: f64, d: f64) -> (DVec3, DVec3) {
         let shell = self.params.shell();
         let ground = shell.ray_intersects_ground(r, mu);
-        let t = transmittance_along_ray(&self.tables.transmittance, &self.tgrid, r, mu, d, ground);
+        let t = transmittance_along_ray(&self.tables.optical_depth, &self.tgrid, r, mu, d, ground);
         let (s0, m0) = self.combined_scattering(r, mu, mu_s, nu, ground);
         let (r_p, mu_p) = shell.point_along_ray(r, mu, d);
         let r_p = shell.clamp_radius(r_p);
@@ -237,7 +241,7 @@ impl AtmosphereModel {
         if !ground {
             d = d.min(shell.distance_to_top_boundary(ray.r, ray.mu));
         }
-        transmittance_along_ray(&self.tables.transmittance, &self.tgrid, ray.r, ray.mu, d, ground)
+        transmittance_along_ray(&self.tables.optical_depth, &self.tgrid, ray.r, ray.mu, d, ground)
     }
 
     /// A scattering-table value, for tests and tools: (Rayleigh-like, Mie)

@@ -84,12 +84,12 @@ fn specs(t: &TableSet) -> Vec<TableSpec<'_>> {
     let sd = t.scattering.dims;
     vec![
         TableSpec {
-            name: "transmittance",
-            shape: vec![t.transmittance.height, t.transmittance.width, 3],
+            name: "optical_depth",
+            shape: vec![t.optical_depth.height, t.optical_depth.width, 3],
             axes: &["r", "mu", "channel"],
             units: "dimensionless",
-            description: "transmittance from (r, mu) to the top of the atmosphere",
-            data: &t.transmittance.data,
+            description: "optical depth from (r, mu) to the top of the atmosphere; transmittance = exp(-value)",
+            data: &t.optical_depth.data,
         },
         TableSpec {
             name: "irradiance",
@@ -227,14 +227,14 @@ pub fn read_tables(
         res.scattering_mu_s,
         res.scattering_nu,
     ];
-    let t = load_table(dir, &m, "transmittance", &[res.transmittance_r, res.transmittance_mu, 3])?;
+    let t = load_table(dir, &m, "optical_depth", &[res.transmittance_r, res.transmittance_mu, 3])?;
     let e = load_table(dir, &m, "irradiance", &[res.irradiance_r, res.irradiance_mu_s, 3])?;
     let s4 = [sd[0], sd[1], sd[2], sd[3], 3];
     let s = load_table(dir, &m, "scattering", &s4)?;
     let mie = load_table(dir, &m, "single_mie_scattering", &s4)?;
     Ok(TableSet {
         resolution: res,
-        transmittance: Table2D {
+        optical_depth: Table2D {
             width: res.transmittance_mu,
             height: res.transmittance_r,
             data: t,

@@ -49,6 +49,15 @@ impl PhaseFunction {
         }
     }
 
+    /// Whether all channels have the same phase function.
+    pub fn is_channel_independent(&self) -> bool {
+        match self {
+            PhaseFunction::CornetteShanks { g } | PhaseFunction::HenyeyGreenstein { g } => {
+                g.x == g.y && g.y == g.z
+            }
+        }
+    }
+
     /// A short name of the model, as in the atmosphere file.
     pub fn model_name(&self) -> &'static str {
         match self {

@@ -15,7 +15,7 @@ use std::f64::consts::PI;
 /// sun disc above the horizon (Bruneton's approximation near μs = 0).
 pub fn compute_direct_irradiance(
     params: &AtmosphereParameters,
-    transmittance: &Table2D,
+    optical_depth: &Table2D,
     r: f64,
     mu_s: f64,
 ) -> DVec3 {
@@ -31,7 +31,7 @@ pub fn compute_direct_irradiance(
         shell: params.shell(),
     };
     params.solar_irradiance
-        * transmittance_to_top_atmosphere_boundary(transmittance, &tgrid, r, mu_s)
+        * transmittance_to_top_atmosphere_boundary(optical_depth, &tgrid, r, mu_s)
         * average_cosine
 }
 

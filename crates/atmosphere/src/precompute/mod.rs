@@ -183,12 +183,12 @@ pub fn precompute(
 
     progress(Stage::Transmittance);
     let t_quad = RayQuadrature::new(params, settings.transmittance_gauss_order);
-    let transmittance = transmittance::compute_transmittance_table(params, &t_quad, res);
+    let optical_depth = transmittance::compute_optical_depth_table(params, &t_quad, res);
 
     progress(Stage::SingleScattering);
     let s_quad = RayQuadrature::new(params, settings.scattering_gauss_order);
     let single =
-        single_scattering::compute_single_scattering(params, &s_quad, &grid, &transmittance);
+        single_scattering::compute_single_scattering(params, &s_quad, &grid, &optical_depth);
 
     let mut scattering = single.rayleigh.clone();
     let mut irradiance_sum = Table2D::new(res.irradiance_mu_s, res.irradiance_r);
@@ -218,7 +218,7 @@ pub fn precompute(
                 &grid,
                 &settings.density,
                 &kernels,
-                &transmittance,
+                &optical_depth,
                 &previous,
                 &ground,
             );
@@ -245,7 +245,7 @@ pub fn precompute(
     progress(Stage::Done);
     Ok(TableSet {
         resolution: *res,
-        transmittance,
+        optical_depth,
         irradiance: irradiance_sum,
         scattering,
         single_mie_scattering: single.mie,

@@ -14,15 +14,14 @@ use crate::params::AtmosphereParameters;
 use crate::tables::grid::RMuWeights;
 use crate::tables::parameterization::ScatteringGrid;
 use crate::tables::Table4D;
-use glam::DVec3;
 use rayon::prelude::*;
 
 struct Node {
     t: f64,
     r: f64,
     rm: RMuWeights,
-    rayleigh: DVec3,
-    mie: DVec3,
+    /// T(x, y) w β_R ρ_R and T(x, y) w β_M ρ_M at the node.
+    coefficients: [f32; 6],
 }
 
 /// Radiance of order n on the scattering grid, W m⁻² sr⁻¹ nm⁻¹.
@@ -56,23 +55,29 @@ pub fn compute_multiple_scattering(
                     t: n.t,
                     r: n.r,
                     rm: grid.r_mu_weights(n.r, n.mu, ground),
-                    rayleigh: w * beta_r * n.rayleigh_density,
-                    mie: w * beta_m * n.mie_density,
+                    coefficients: {
+                        let a = (w * beta_r * n.rayleigh_density).as_vec3();
+                        let b = (w * beta_m * n.mie_density).as_vec3();
+                        [a.x, a.y, a.z, b.x, b.y, b.z]
+                    },
                 }
             })
             .collect();
         for (imus, &mu_s) in mu_s_values.iter().enumerate() {
             for inu in 0..n_nu {
                 let nu = grid.texel_nu(inu, mu, mu_s);
-                let mut l = DVec3::ZERO;
+                let mut l = [0.0f32; 3];
                 for n in &nodes {
                     let mu_s_t = ((r * mu_s + n.t * nu) / n.r).clamp(-1.0, 1.0);
                     let sn = grid.mu_s_nu_weights(mu_s_t, nu);
-                    l += n.rayleigh * density.rayleigh.sample(&n.rm, &sn)
-                        + n.mie * density.mie.sample(&n.rm, &sn);
+                    let f = density.table.sample(&n.rm, &sn);
+                    let c = &n.coefficients;
+                    for ch in 0..3 {
+                        l[ch] += c[ch] * f[ch] + c[ch + 3] * f[ch + 3];
+                    }
                 }
                 let o = 3 * (imus * n_nu + inu);
-                row[o..o + 3].copy_from_slice(&l.as_vec3().to_array());
+                row[o..o + 3].copy_from_slice(&l);
             }
         }
     });

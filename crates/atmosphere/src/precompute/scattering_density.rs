@@ -32,7 +32,7 @@ use crate::params::AtmosphereParameters;
 use crate::physics::phase::rayleigh_phase;
 use crate::tables::lookup::{irradiance, transmittance_along_ray};
 use crate::tables::parameterization::{IrradianceGrid, ScatteringGrid, TransmittanceGrid};
-use crate::tables::{Table2D, Table4D};
+use crate::tables::{Table2D, Table4DInterleaved};
 use glam::DVec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -41,7 +41,8 @@ use std::f64::consts::PI;
 /// Sampling of the sphere integral of the scattering density.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct DensityQuadrature {
-    /// Zenith-angle cells of the incoming field (Bruneton: 16).
+    /// Zenith-angle cells of the incoming field (Bruneton: 16; 32 here, which
+    /// resolves the bright horizon band at low sun, see the tests).
     pub polar: usize,
     /// Azimuths of the incoming field over 2π, even (Bruneton: 32).
     pub azimuth: usize,
@@ -54,7 +55,7 @@ pub struct DensityQuadrature {
 impl Default for DensityQuadrature {
     fn default() -> Self {
         DensityQuadrature {
-            polar: 16,
+            polar: 32,
             azimuth: 32,
             kernel_polar_subsamples: 4,
             kernel_azimuth_samples: 128,
@@ -90,6 +91,8 @@ impl PhaseKernels {
             .collect();
         let [n_r, n_mu, _, _] = grid.dims;
         let per_view = polar * modes;
+        // The same phase function in every channel needs one Mie kernel.
+        let grey_mie = params.mie.as_ref().is_none_or(|m| m.phase.is_channel_independent());
         let mut data = vec![[0.0f32; 4]; n_r * n_mu * per_view];
         data.par_chunks_mut(per_view)
             .enumerate()
@@ -111,16 +114,27 @@ impl PhaseKernels {
                             let pr = rayleigh_phase(nu) * w * dmu;
                             let pm = params.mie_phase(nu) * (w * dmu);
                             let c = &cos_m_psi[j * modes..(j + 1) * modes];
-                            for m in 0..modes {
-                                let a = &mut acc[m];
-                                a[0] += pr * c[m];
-                                a[1] += pm.x * c[m];
-                                a[2] += pm.y * c[m];
-                                a[3] += pm.z * c[m];
+                            if grey_mie {
+                                for m in 0..modes {
+                                    acc[m][0] += pr * c[m];
+                                    acc[m][1] += pm.x * c[m];
+                                }
+                            } else {
+                                for m in 0..modes {
+                                    let a = &mut acc[m];
+                                    a[0] += pr * c[m];
+                                    a[1] += pm.x * c[m];
+                                    a[2] += pm.y * c[m];
+                                    a[3] += pm.z * c[m];
+                                }
                             }
                         }
                     }
                     for m in 0..modes {
+                        if grey_mie {
+                            acc[m][2] = acc[m][1];
+                            acc[m][3] = acc[m][1];
+                        }
                         out[k * modes + m] = acc[m].map(|x| x as f32);
                     }
                 }
@@ -148,10 +162,10 @@ pub enum GroundIrradiance<'a> {
     Table(&'a Table2D),
 }
 
-/// The F_R and F_M tables of one order.
+/// F_R and F_M of one order, interleaved per texel: (F_R rgb, F_M rgb),
+/// W m⁻² sr⁻¹ nm⁻¹ (radiance convolved with a normalised phase function).
 pub struct ScatteringDensity {
-    pub rayleigh: Table4D,
-    pub mie: Table4D,
+    pub table: Table4DInterleaved<6>,
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -160,11 +174,11 @@ pub fn compute_scattering_density(
     grid: &ScatteringGrid,
     q: &DensityQuadrature,
     kernels: &PhaseKernels,
-    transmittance: &Table2D,
+    optical_depth: &Table2D,
     previous: &PreviousOrder,
     ground: &GroundIrradiance,
 ) -> ScatteringDensity {
-    let [n_r, n_mu, n_mus, n_nu] = grid.dims;
+    let [_, n_mu, n_mus, n_nu] = grid.dims;
     let tgrid = TransmittanceGrid { shell: grid.shell };
     let igrid = IrradianceGrid { shell: grid.shell };
     let polar = q.polar;
@@ -173,16 +187,22 @@ pub fn compute_scattering_density(
     let albedo_over_pi = params.ground_albedo / PI;
     let bottom = params.bottom_radius_m;
     let mut out = ScatteringDensity {
-        rayleigh: Table4D::new(grid.dims),
-        mie: Table4D::new(grid.dims),
+        table: Table4DInterleaved::new(grid.dims),
     };
-    let block = 3 * n_mu * n_mus * n_nu;
-    out.rayleigh
+    // cos(mφ_l) of the incoming azimuths, shared by all table points.
+    let half_az = q.azimuth / 2;
+    let cos_in: Vec<f64> = (0..half_az)
+        .flat_map(|l| {
+            let phi = (l as f64 + 0.5) * dphi;
+            (0..modes).map(move |m| (m as f64 * phi).cos())
+        })
+        .collect();
+    let block = 6 * n_mu * n_mus * n_nu;
+    out.table
         .data
         .par_chunks_mut(block)
-        .zip(out.mie.data.par_chunks_mut(block))
         .enumerate()
-        .for_each(|(ir, (fr_block, fm_block))| {
+        .for_each(|(ir, f_block)| {
             let r = grid.texel_r(ir);
             let mut a = vec![DVec3::ZERO; polar * modes];
             let mut g_r = vec![DVec3::ZERO; modes];
@@ -197,17 +217,17 @@ pub fn compute_scattering_density(
                     let th = PI * (k as f64 + 0.5) / polar as f64;
                     let (mu_i, sin_i) = (th.cos(), th.sin());
                     let hits_ground = grid.shell.ray_intersects_ground(r, mu_i);
-                    for l in 0..q.azimuth / 2 {
+                    for l in 0..half_az {
                         let phi = (l as f64 + 0.5) * dphi;
                         let nu_i = sin_i * phi.cos() * sin_s + mu_i * mu_s;
                         let mut li = previous.radiance(params, grid, r, mu_i, mu_s, nu_i, hits_ground);
                         if hits_ground {
                             let d = grid.shell.distance_to_bottom_boundary(r, mu_i);
-                            let t = transmittance_along_ray(transmittance, &tgrid, r, mu_i, d, true);
+                            let t = transmittance_along_ray(optical_depth, &tgrid, r, mu_i, d, true);
                             let mu_s_g = ((r * mu_s + d * nu_i) / bottom).clamp(-1.0, 1.0);
                             let e = match ground {
                                 GroundIrradiance::Direct => {
-                                    compute_direct_irradiance(params, transmittance, bottom, mu_s_g)
+                                    compute_direct_irradiance(params, optical_depth, bottom, mu_s_g)
                                 }
                                 GroundIrradiance::Table(tab) => irradiance(tab, &igrid, bottom, mu_s_g),
                             };
@@ -215,9 +235,10 @@ pub fn compute_scattering_density(
                         }
                         // Both mirror halves: a_0 = mean, a_m = 2·mean(L cos mφ).
                         let base = 2.0 / q.azimuth as f64;
-                        for m in 0..modes {
-                            let f = if m == 0 { base } else { 2.0 * base * (m as f64 * phi).cos() };
-                            a[k * modes + m] += li * f;
+                        let c = &cos_in[l * modes..(l + 1) * modes];
+                        a[k * modes] += li * base;
+                        for m in 1..modes {
+                            a[k * modes + m] += li * (2.0 * base * c[m]);
                         }
                     }
                 }
@@ -243,19 +264,22 @@ pub fn compute_scattering_density(
                         } else {
                             1.0
                         };
-                        let phi_v = cos_phi.acos();
-                        for (m, c) in cos_m.iter_mut().enumerate() {
-                            *c = (m as f64 * phi_v).cos();
+                        // cos(mφ) by the Chebyshev recurrence.
+                        cos_m[0] = 1.0;
+                        if modes > 1 {
+                            cos_m[1] = cos_phi;
+                        }
+                        for m in 2..modes {
+                            cos_m[m] = 2.0 * cos_phi * cos_m[m - 1] - cos_m[m - 2];
                         }
                         let fr: DVec3 = g_r.iter().zip(&cos_m).map(|(g, c)| *g * *c).sum();
                         let fm: DVec3 = g_m.iter().zip(&cos_m).map(|(g, c)| *g * *c).sum();
-                        let o = 3 * ((imu * n_mus + imus) * n_nu + inu);
-                        fr_block[o..o + 3].copy_from_slice(&fr.max(DVec3::ZERO).as_vec3().to_array());
-                        fm_block[o..o + 3].copy_from_slice(&fm.max(DVec3::ZERO).as_vec3().to_array());
+                        let o = 6 * ((imu * n_mus + imus) * n_nu + inu);
+                        f_block[o..o + 3].copy_from_slice(&fr.max(DVec3::ZERO).as_vec3().to_array());
+                        f_block[o + 3..o + 6].copy_from_slice(&fm.max(DVec3::ZERO).as_vec3().to_array());
                     }
                 }
             }
         });
-    let _ = n_r;
     out
 }

@@ -43,7 +43,7 @@ pub(crate) fn for_each_row_pair(
 fn integrate_texel(
     params: &AtmosphereParameters,
     tgrid: &TransmittanceGrid,
-    transmittance: &Table2D,
+    optical_depth: &Table2D,
     nodes: &[PathNode],
     r: f64,
     mu_s: f64,
@@ -54,7 +54,7 @@ fn integrate_texel(
     for n in nodes {
         let mu_s_t = ((r * mu_s + n.t * nu) / n.r).clamp(-1.0, 1.0);
         let t_sun = transmittance_to_sun(
-            transmittance,
+            optical_depth,
             tgrid,
             params.sun_angular_radius_rad,
             n.r,
@@ -74,7 +74,7 @@ pub fn compute_single_scattering(
     params: &AtmosphereParameters,
     quad: &RayQuadrature,
     grid: &ScatteringGrid,
-    transmittance: &Table2D,
+    optical_depth: &Table2D,
 ) -> SingleScattering {
     let tgrid = TransmittanceGrid { shell: grid.shell };
     let mut rayleigh = Table4D::new(grid.dims);
@@ -91,7 +91,7 @@ pub fn compute_single_scattering(
             for inu in 0..n_nu {
                 let nu = grid.texel_nu(inu, mu, mu_s);
                 let (lr, lm) =
-                    integrate_texel(params, &tgrid, transmittance, &nodes, r, mu_s, nu);
+                    integrate_texel(params, &tgrid, optical_depth, &nodes, r, mu_s, nu);
                 let o = 3 * (imus * n_nu + inu);
                 row_r[o..o + 3].copy_from_slice(&lr.as_vec3().to_array());
                 row_m[o..o + 3].copy_from_slice(&lm.as_vec3().to_array());

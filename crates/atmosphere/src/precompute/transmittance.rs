@@ -1,6 +1,11 @@
 //! Transmittance to the top boundary (Bruneton 2017
 //! `ComputeTransmittanceToTopAtmosphereBoundaryTexture`): T(r, μ) =
-//! exp(−∫ β_e dt) from (r, μ) to the top, ignoring the ground.
+//! exp(−τ), τ = ∫ β_e dt from (r, μ) to the top.
+//!
+//! The table stores τ (per channel), not T: τ varies smoothly where T spans
+//! orders of magnitude (rays near the horizon), so bilinear interpolation of τ
+//! is about ten times more accurate there, and transmittance between two
+//! points becomes exp of a difference instead of a ratio that underflows.
 
 use super::path::optical_depth;
 use super::quadrature::RayQuadrature;
@@ -22,8 +27,8 @@ pub fn compute_transmittance_to_top_atmosphere_boundary(
     DVec3::new((-tau.x).exp(), (-tau.y).exp(), (-tau.z).exp())
 }
 
-/// The transmittance table, [r][μ].
-pub fn compute_transmittance_table(
+/// The optical-depth table τ(r, μ) to the top boundary, [r][μ].
+pub fn compute_optical_depth_table(
     params: &AtmosphereParameters,
     quad: &RayQuadrature,
     res: &TableResolution,
@@ -43,8 +48,9 @@ pub fn compute_transmittance_table(
                     x as f64 / (w - 1) as f64,
                     y as f64 / (h - 1) as f64,
                 );
-                let t = compute_transmittance_to_top_atmosphere_boundary(params, quad, r, mu);
-                row[3 * x..3 * x + 3].copy_from_slice(&t.as_vec3().to_array());
+                let d = params.shell().distance_to_top_boundary(r, mu);
+                let tau = optical_depth(params, quad, r, mu, d);
+                row[3 * x..3 * x + 3].copy_from_slice(&tau.as_vec3().to_array());
             }
         });
     table

@@ -134,3 +134,55 @@ impl Table4D {
         acc
     }
 }
+
+/// A 4D table with `K` interleaved channels per texel (used for the
+/// scattering density's Rayleigh and Mie parts, K = 6), same indexing as
+/// [`Table4D`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table4DInterleaved<const K: usize> {
+    pub dims: [usize; 4],
+    pub data: Vec<f32>,
+}
+
+impl<const K: usize> Table4DInterleaved<K> {
+    pub fn new(dims: [usize; 4]) -> Self {
+        Table4DInterleaved {
+            dims,
+            data: vec![0.0; K * dims.iter().product::<usize>()],
+        }
+    }
+
+    /// Quadrilinear interpolation of all K channels (f32 accumulation).
+    #[inline]
+    pub fn sample(&self, rm: &RMuWeights, sn: &MuSNuWeights) -> [f32; K] {
+        let [_, n_mu, n_mus, n_nu] = self.dims;
+        let mut acc = [0.0f32; K];
+        let (fr, fmu, fmus, fnu) = (rm.fr as f32, rm.fmu as f32, sn.fmus as f32, sn.fnu as f32);
+        let nu_taps = if sn.fnu == 0.0 { 1 } else { 2 };
+        for (dr, wr) in [(0, 1.0 - fr), (1, fr)] {
+            for (dm, wm) in [(0, 1.0 - fmu), (1, fmu)] {
+                let base = ((rm.ir + dr) * n_mu + rm.imu + dm) * n_mus;
+                for (ds, ws) in [(0, 1.0 - fmus), (1, fmus)] {
+                    let w = wr * wm * ws;
+                    if w == 0.0 {
+                        continue;
+                    }
+                    let t0 = ((base + sn.imus + ds) * n_nu + sn.inu) * K;
+                    if nu_taps == 1 {
+                        let v = &self.data[t0..t0 + K];
+                        for c in 0..K {
+                            acc[c] += w * v[c];
+                        }
+                    } else {
+                        let v = &self.data[t0..t0 + 2 * K];
+                        let (w0, w1) = (w * (1.0 - fnu), w * fnu);
+                        for c in 0..K {
+                            acc[c] += w0 * v[c] + w1 * v[K + c];
+                        }
+                    }
+                }
+            }
+        }
+        acc
+    }
+}

@@ -7,9 +7,10 @@ use super::parameterization::{IrradianceGrid, ScatteringGrid, TransmittanceGrid}
 use crate::physics::geometry::safe_sqrt;
 use glam::DVec3;
 
-/// Transmittance from (r, μ) to the top boundary, from the table.
+/// Optical depth from (r, μ) to the top boundary, from the table (rays
+/// below the horizon read the horizon's value: the table has no others).
 #[inline]
-pub fn transmittance_to_top_atmosphere_boundary(
+pub fn optical_depth_to_top_atmosphere_boundary(
     table: &Table2D,
     grid: &TransmittanceGrid,
     r: f64,
@@ -19,8 +20,25 @@ pub fn transmittance_to_top_atmosphere_boundary(
     table.sample(x, y)
 }
 
-/// Transmittance over distance d (m) along (r, μ), as the ratio of two
-/// transmittances to the top boundary (reversed rays for rays that meet the
+#[inline]
+fn exp_neg(v: DVec3) -> DVec3 {
+    DVec3::new((-v.x).exp(), (-v.y).exp(), (-v.z).exp())
+}
+
+/// Transmittance from (r, μ) to the top boundary, from the optical-depth
+/// table.
+#[inline]
+pub fn transmittance_to_top_atmosphere_boundary(
+    table: &Table2D,
+    grid: &TransmittanceGrid,
+    r: f64,
+    mu: f64,
+) -> DVec3 {
+    exp_neg(optical_depth_to_top_atmosphere_boundary(table, grid, r, mu))
+}
+
+/// Transmittance over distance d (m) along (r, μ), from the difference of two
+/// optical depths to the top boundary (reversed rays for rays that meet the
 /// ground, so neither lookup crosses the ground).
 pub fn transmittance_along_ray(
     table: &Table2D,
@@ -32,15 +50,14 @@ pub fn transmittance_along_ray(
 ) -> DVec3 {
     let (r_d, mu_d) = grid.shell.point_along_ray(r, mu, d);
     let r_d = grid.shell.clamp_radius(r_d);
-    let ratio = if intersects_ground {
-        transmittance_to_top_atmosphere_boundary(table, grid, r_d, -mu_d)
-            / transmittance_to_top_atmosphere_boundary(table, grid, r, -mu)
+    let tau = if intersects_ground {
+        optical_depth_to_top_atmosphere_boundary(table, grid, r_d, -mu_d)
+            - optical_depth_to_top_atmosphere_boundary(table, grid, r, -mu)
     } else {
-        transmittance_to_top_atmosphere_boundary(table, grid, r, mu)
-            / transmittance_to_top_atmosphere_boundary(table, grid, r_d, mu_d)
+        optical_depth_to_top_atmosphere_boundary(table, grid, r, mu)
+            - optical_depth_to_top_atmosphere_boundary(table, grid, r_d, mu_d)
     };
-    let fix = |x: f64| if x.is_finite() { x.min(1.0) } else { 0.0 };
-    DVec3::new(fix(ratio.x), fix(ratio.y), fix(ratio.z))
+    exp_neg(tau.max(DVec3::ZERO))
 }
 
 /// Fraction of the sun disc (angular radius α) above the horizon at radius

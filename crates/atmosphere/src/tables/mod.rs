@@ -6,7 +6,7 @@ pub mod grid;
 pub mod lookup;
 pub mod parameterization;
 
-pub use grid::{Table2D, Table4D};
+pub use grid::{Table2D, Table4D, Table4DInterleaved};
 
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -130,8 +130,9 @@ impl TableResolution {
 #[derive(Debug, Clone, PartialEq)]
 pub struct TableSet {
     pub resolution: TableResolution,
-    /// Transmittance to the top boundary, indexed [r][μ] (dimensionless).
-    pub transmittance: Table2D,
+    /// Optical depth τ to the top boundary, indexed [r][μ] (dimensionless;
+    /// transmittance is exp(−τ)).
+    pub optical_depth: Table2D,
     /// Indirect (sky) irradiance on a horizontal surface, [r][μs], W m⁻² nm⁻¹.
     pub irradiance: Table2D,
     /// Single Rayleigh scattering plus all higher orders divided by the
