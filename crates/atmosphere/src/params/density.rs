@@ -68,14 +68,27 @@ impl DensityProfile {
         0.0
     }
 
-    /// Altitudes (m) of the boundaries between layers, where the density may
-    /// have a kink; quadrature splits there.
-    pub fn layer_boundaries_m(&self) -> Vec<f64> {
+    /// Altitudes (m) where the density may have a kink: the boundaries
+    /// between layers and, for linear layers, where the clamp to [0, 1]
+    /// starts or stops acting. Quadrature splits there.
+    pub fn kink_altitudes_m(&self) -> Vec<f64> {
         let mut out = Vec::new();
         let mut base = 0.0;
-        for layer in self.layers.iter().take(self.layers.len().saturating_sub(1)) {
-            base += layer.width_m;
-            out.push(base);
+        let n = self.layers.len();
+        for (i, layer) in self.layers.iter().enumerate() {
+            let top = if i + 1 == n { f64::INFINITY } else { base + layer.width_m };
+            if layer.exp_term == 0.0 && layer.linear_term_per_m != 0.0 {
+                for level in [0.0, 1.0] {
+                    let h = (level - layer.constant_term) / layer.linear_term_per_m;
+                    if h > base && h < top {
+                        out.push(h);
+                    }
+                }
+            }
+            if i + 1 < n {
+                out.push(top);
+            }
+            base = top;
         }
         out
     }

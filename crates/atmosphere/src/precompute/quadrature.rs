@@ -4,7 +4,8 @@
 //! ~1 km) and may have kinks at layer boundaries (ozone), while rays run for
 //! up to thousands of km. A uniform rule (the paper's 50-sample trapezoid)
 //! puts one or two samples in the bottom kilometre of a slant ray. Here a ray
-//! is cut where it crosses a set of altitude levels — every layer boundary
+//! is cut where it crosses a set of altitude levels — every density kink
+//! (layer boundaries, clamps of linear layers)
 //! and a geometric ladder h₀·2^k anchored at a quarter of the smallest scale
 //! height — and at its lowest point (tangent point), and each piece gets a
 //! Gauss–Legendre rule. Pieces longer than `max_segment_m` are split so that
@@ -72,7 +73,7 @@ impl RayQuadrature {
     pub fn new(params: &AtmosphereParameters, order: usize) -> Self {
         let shell = params.shell();
         let thickness = shell.top_radius_m - shell.bottom_radius_m;
-        let mut levels: Vec<f64> = params.profiles().flat_map(|p| p.layer_boundaries_m()).collect();
+        let mut levels: Vec<f64> = params.profiles().flat_map(|p| p.kink_altitudes_m()).collect();
         let h_min = params
             .profiles()
             .filter_map(|p| p.min_scale_height_m())
