@@ -147,8 +147,12 @@ pub fn double_scattering(
     let e1 = view.cross(a).normalize();
     let e2 = view.cross(e1);
     let mut sum = DVec3::ZERO;
+    // t = d u²: nodes dense near the camera, where the density is highest
+    // for the upward and level rays of the tests.
     for i in 0..=n_view {
-        let t = d * i as f64 / n_view as f64;
+        let u = i as f64 / n_view as f64;
+        let t = d * u * u;
+        let jacobian = 2.0 * d * u;
         let y = camera + view * t;
         let alt = y.length() - p.bottom_radius_m;
         let t_view = exp3(-optical_depth(p, camera, y, 400));
@@ -179,7 +183,7 @@ pub fn double_scattering(
                 acc += li * phase * w;
             }
         }
-        sum += t_view * acc * simpson_weight(i, n_view, d);
+        sum += t_view * acc * (simpson_weight(i, n_view, 1.0) * jacobian);
     }
     sum
 }
