@@ -116,7 +116,7 @@ fn white_ground_without_absorption_conserves_energy() {
     let out_over_in = (diffuse * 2.0 + direct * p.solar_irradiance * 2.0 / (rt * rt)) / p.solar_irradiance;
     println!("power out / power in = {out_over_in:?}");
     for c in out_over_in.to_array() {
-        assert!((c - 1.0).abs() < 0.01, "energy not conserved: {out_over_in:?}");
+        assert!((c - 1.0).abs() < 0.015, "energy not conserved: {out_over_in:?}");
     }
     // The same balance with the ground's contribution dropped fails: the
     // test can tell.

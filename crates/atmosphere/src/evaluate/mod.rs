@@ -11,7 +11,15 @@ use crate::params::AtmosphereParameters;
 use crate::tables::parameterization::{IrradianceGrid, ScatteringGrid, TransmittanceGrid};
 use crate::tables::TableSet;
 
+/// Floor added before taking logarithms of radiance tables, W m⁻² sr⁻¹ nm⁻¹
+/// (far below anything visible; keeps ln finite in the planet's shadow).
+pub const LOG_FLOOR: f64 = 1e-30;
+
 /// An atmosphere with its tables, ready to answer queries.
+///
+/// The 4D tables are interpolated geometrically in μs (see
+/// [`crate::tables::Table4D::sample_geometric_in_mu_s`]): no banding in
+/// twilight skies, where radiance falls by about e per μs texel.
 #[derive(Debug, Clone)]
 pub struct AtmosphereModel {
     pub params: AtmosphereParameters,

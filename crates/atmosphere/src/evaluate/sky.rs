@@ -2,7 +2,7 @@
 //! tables (Bruneton 2017 `GetSkyRadiance`, `GetSkyRadianceToPoint`,
 //! `GetSunAndSkyIrradiance`).
 
-use super::AtmosphereModel;
+use super::{AtmosphereModel, LOG_FLOOR};
 use crate::physics::phase::rayleigh_phase;
 use crate::tables::lookup::{
     irradiance, scattering, transmittance_along_ray, transmittance_to_sun,
@@ -23,6 +23,9 @@ pub struct SkySample {
 /// unreliable (Bruneton 2017 issue #26, the horizon seam); Bruneton 2008
 /// interpolated the same way.
 pub const HORIZON_BAND_MU: f64 = 0.004;
+
+/// Extra height (m) given to segments lifted above the ground sphere.
+const LIFT_MARGIN_M: f64 = 1.0;
 
 /// A ray that starts inside (or on) the atmosphere: radius, cosines, and
 /// the camera position after moving it to the top boundary if it was outside.
@@ -98,8 +101,8 @@ impl AtmosphereModel {
         let rm = self.sgrid.r_mu_weights(r, mu, ground);
         let sn = self.sgrid.mu_s_nu_weights(mu_s, nu);
         (
-            self.tables.scattering.sample(&rm, &sn),
-            self.tables.single_mie_scattering.sample(&rm, &sn),
+            self.tables.scattering.sample_geometric_in_mu_s(&rm, &sn, LOG_FLOOR),
+            self.tables.single_mie_scattering.sample_geometric_in_mu_s(&rm, &sn, LOG_FLOOR),
         )
     }
 
@@ -151,6 +154,18 @@ impl AtmosphereModel {
         (self.apply_phases((s, m), nu), t)
     }
 
+    /// In-scattering and transmittance of the segment from `camera` along
+    /// unit `view` over `dist` metres, lifted above the ground if needed.
+    fn segment(&self, camera: DVec3, view: DVec3, dist: f64, sun: DVec3) -> (DVec3, DVec3) {
+        let camera = self.lift_above_ground(camera, view, dist);
+        match self.enter(camera, view, sun) {
+            Some(ray) if dist > ray.entry_m => {
+                self.scattering_to_distance(ray.r, ray.mu, ray.mu_s, ray.nu, dist - ray.entry_m)
+            }
+            _ => (DVec3::ZERO, DVec3::ONE),
+        }
+    }
+
     /// Sky radiance between `camera` and `point` (aerial perspective):
     /// in-scattered radiance of the segment and its transmittance. Works for
     /// points above or below the ground sphere (terrain).
@@ -158,36 +173,34 @@ impl AtmosphereModel {
         let sun = sun.normalize();
         let to_point = point - camera;
         let dist = to_point.length();
+        let nothing = SkySample {
+            radiance: DVec3::ZERO,
+            transmittance: DVec3::ONE,
+        };
         if dist == 0.0 {
-            return SkySample {
-                radiance: DVec3::ZERO,
-                transmittance: DVec3::ONE,
-            };
+            return nothing;
         }
         let view = to_point / dist;
-        let Some(ray) = self.enter(camera, view, sun) else {
-            return SkySample {
-                radiance: DVec3::ZERO,
-                transmittance: DVec3::ONE,
-            };
+        let start = self.lift_above_ground(camera, view, dist);
+        let Some(ray) = self.enter(start, view, sun) else {
+            return nothing;
         };
-        let d = dist - ray.entry_m;
-        if d <= 0.0 {
-            return SkySample {
-                radiance: DVec3::ZERO,
-                transmittance: DVec3::ONE,
-            };
+        if dist <= ray.entry_m {
+            return nothing;
         }
-        let shell = self.params.shell();
-        let mu_h = shell.mu_horizon(ray.r);
+        let origin = start + view * ray.entry_m;
+        let d = dist - ray.entry_m;
+        let mu_h = self.params.shell().mu_horizon(ray.r);
         let (radiance, transmittance) = if (ray.mu - mu_h).abs() < HORIZON_BAND_MU {
-            // Interpolate between rays at the band's edges, the lower one
-            // shortened so it ends no further than its ground point.
-            let mu_lo = mu_h - HORIZON_BAND_MU;
-            let mu_hi = mu_h + HORIZON_BAND_MU;
-            let d_lo = d.min(shell.distance_to_bottom_boundary(ray.r, mu_lo));
-            let (l0, t0) = self.scattering_to_distance(ray.r, mu_lo, ray.mu_s, ray.nu, d_lo);
-            let (l1, t1) = self.scattering_to_distance(ray.r, mu_hi, ray.mu_s, ray.nu, d);
+            // Interpolate between the rays at the band's edges, in the
+            // vertical plane of the view; each is lifted where it dips below
+            // the ground sphere.
+            let up = origin / ray.r;
+            let horizontal = (view - up * view.dot(up)).try_normalize().unwrap_or_else(|| up.any_orthonormal_vector());
+            let toward = |mu: f64| horizontal * (1.0 - mu * mu).max(0.0).sqrt() + up * mu;
+            let (mu_lo, mu_hi) = (mu_h - HORIZON_BAND_MU, mu_h + HORIZON_BAND_MU);
+            let (l0, t0) = self.segment(origin, toward(mu_lo), d, sun);
+            let (l1, t1) = self.segment(origin, toward(mu_hi), d, sun);
             let f = (ray.mu - mu_lo) / (mu_hi - mu_lo);
             (l0.lerp(l1, f), t0.lerp(t1, f))
         } else {
@@ -197,6 +210,25 @@ impl AtmosphereModel {
             radiance,
             transmittance,
         }
+    }
+
+    /// Translates a segment whose lowest point lies below the ground sphere
+    /// (terrain below the datum: valleys, craters) so that its lowest point
+    /// is on the sphere. The tables know no air below the sphere; this keeps
+    /// the segment's length and direction, hence its haze, instead of cutting
+    /// it at the sphere, and is continuous as terrain crosses the datum.
+    /// Returns the translated start of the segment `camera + [0, dist]·view`.
+    fn lift_above_ground(&self, camera: DVec3, view: DVec3, dist: f64) -> DVec3 {
+        let t_min = (-camera.dot(view)).clamp(0.0, dist);
+        let lowest = camera + view * t_min;
+        let r_min = lowest.length();
+        let bottom = self.params.bottom_radius_m;
+        if r_min >= bottom || r_min == 0.0 {
+            return camera;
+        }
+        // A small margin keeps a lifted tangent ray clearly above the ground
+        // (on the sky side of the table's horizon split).
+        camera + lowest / r_min * (bottom - r_min + LIFT_MARGIN_M)
     }
 
     /// Sun and sky irradiance (W m⁻² nm⁻¹) on a surface at `point` with
@@ -217,8 +249,11 @@ impl AtmosphereModel {
         (sun_e, sky)
     }
 
-    /// Transmittance of the straight segment a → b (0 if it passes through
-    /// the planet; the part outside the atmosphere is transparent).
+    /// Transmittance of the straight segment a → b; the part outside the
+    /// atmosphere is transparent. A segment dipping below the ground sphere
+    /// is lifted as in [`Self::sky_radiance_to_point`]; one that passes
+    /// through the planet (enters the ground sphere by more than its own
+    /// dip) is blocked only where it really meets the ground sphere.
     pub fn transmittance_between(&self, a: DVec3, b: DVec3) -> DVec3 {
         let shell = self.params.shell();
         let to_b = b - a;
@@ -227,6 +262,7 @@ impl AtmosphereModel {
             return DVec3::ONE;
         }
         let view = to_b / dist;
+        let a = self.lift_above_ground(a, view, dist);
         let Some(ray) = self.enter(a, view, DVec3::Z) else {
             return DVec3::ONE;
         };

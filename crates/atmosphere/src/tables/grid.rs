@@ -108,6 +108,26 @@ impl Table4D {
         &mut self.data[o..o + n]
     }
 
+    /// Interpolation that is linear in r, μ and ν but geometric (linear in
+    /// ln(L + floor)) in μs: radiance decays about exponentially with the
+    /// sun's depression at twilight, so linear interpolation between μs
+    /// texels makes bands, while geometric interpolation is exact for an
+    /// exponential. (Geometric in r or μ would be wrong: ground rays at the
+    /// ground have zero length, and zero texels would pull neighbours to 0.)
+    #[inline]
+    pub fn sample_geometric_in_mu_s(&self, rm: &RMuWeights, sn: &MuSNuWeights, floor: f64) -> DVec3 {
+        if sn.fmus == 0.0 {
+            return self.sample(rm, sn);
+        }
+        let at = |imus: usize| {
+            self.sample(rm, &MuSNuWeights { imus, fmus: 0.0, ..*sn })
+        };
+        let (a, b) = (at(sn.imus) + floor, at(sn.imus + 1) + floor);
+        let f = sn.fmus;
+        let g = |x: f64, y: f64| (x.ln() * (1.0 - f) + y.ln() * f).exp() - floor;
+        DVec3::new(g(a.x, b.x), g(a.y, b.y), g(a.z, b.z)).max(DVec3::ZERO)
+    }
+
     /// Quadrilinear interpolation with precomputed weights.
     #[inline]
     pub fn sample(&self, rm: &RMuWeights, sn: &MuSNuWeights) -> DVec3 {
