@@ -4,7 +4,9 @@ mod common;
 
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::presets::preset;
-use aresky_atmosphere::params::{AtmosphereParameters, DensityLayer, DensityProfile, RayleighComponent};
+use aresky_atmosphere::params::{
+    AtmosphereParameters, DensityLayer, DensityProfile, RayleighComponent,
+};
 use aresky_atmosphere::physics::phase::rayleigh_phase;
 use aresky_atmosphere::precompute::path::optical_depth as library_optical_depth;
 use aresky_atmosphere::precompute::quadrature::RayQuadrature;
@@ -55,7 +57,11 @@ fn transmittance_table_matches_direct_integral() {
                 }
             }
         }
-        println!("{name}: transmittance error {:.4}% (μ−μh > 0.17), {:.4}% near the horizon", worst_far * 100.0, worst_near * 100.0);
+        println!(
+            "{name}: transmittance error {:.4}% (μ−μh > 0.17), {:.4}% near the horizon",
+            worst_far * 100.0,
+            worst_near * 100.0
+        );
         assert!(worst_far < 1e-3, "{name}: {worst_far}");
         assert!(worst_near < 5e-3, "{name}: {worst_near}");
     }
@@ -64,7 +70,10 @@ fn transmittance_table_matches_direct_integral() {
 #[test]
 fn rays_that_meet_the_ground_have_no_transmittance_to_top() {
     let m = single_model("earth");
-    assert_eq!(m.transmittance_to_top(m.params.bottom_radius_m + 1000.0, -0.5), DVec3::ZERO);
+    assert_eq!(
+        m.transmittance_to_top(m.params.bottom_radius_m + 1000.0, -0.5),
+        DVec3::ZERO
+    );
 }
 
 #[test]
@@ -75,7 +84,13 @@ fn ray_quadrature_converges_where_uniform_sampling_does_not() {
     let p = preset("earth").unwrap();
     let quad = RayQuadrature::new(&p, 4);
     let shell = p.shell();
-    for (h, mu) in [(60_000.0, -0.14), (60_000.0, -0.2), (20_000.0, -0.06), (0.0, 0.001), (1000.0, -0.01)] {
+    for (h, mu) in [
+        (60_000.0, -0.14),
+        (60_000.0, -0.2),
+        (20_000.0, -0.06),
+        (0.0, 0.001),
+        (1000.0, -0.01),
+    ] {
         let r = p.bottom_radius_m + h - 1.0;
         let ground = shell.ray_intersects_ground(r, mu);
         let d = shell.distance_to_nearest_boundary(r, mu, ground);
@@ -95,7 +110,10 @@ fn ray_quadrature_converges_where_uniform_sampling_does_not() {
             .sum();
         let e_trap = max_rel_err(trap, reference);
         println!("h={h} mu={mu}: segmented GL {e:.1e}, 50-trapezoid {e_trap:.1e}");
-        assert!(e_trap > 30.0 * e, "the uniform rule should be far worse here");
+        assert!(
+            e_trap > 30.0 * e,
+            "the uniform rule should be far worse here"
+        );
     }
 }
 
@@ -104,13 +122,25 @@ fn ray_quadrature_converges_where_uniform_sampling_does_not() {
 fn single_scattering_cases(p: &AtmosphereParameters) -> Vec<(DVec3, DVec3, DVec3)> {
     let mut cases = Vec::new();
     for h in [0.0, 1000.0] {
-        for (vz, sz, az) in [(0.0, 0.0, 0.0), (0.0, 60.0, 0.0), (45.0, 30.0, 90.0), (80.0, 50.0, 180.0), (60.0, 70.0, 30.0), (85.0, 80.0, 0.0), (75.0, 20.0, 120.0)] {
+        for (vz, sz, az) in [
+            (0.0, 0.0, 0.0),
+            (0.0, 60.0, 0.0),
+            (45.0, 30.0, 90.0),
+            (80.0, 50.0, 180.0),
+            (60.0, 70.0, 30.0),
+            (85.0, 80.0, 0.0),
+            (75.0, 20.0, 120.0),
+        ] {
             cases.push((camera_at(p, h), direction(vz, 0.0), direction(sz, az)));
         }
     }
     // In space: 1000 km above the pole, looking down at the limb and the disc.
     let cam = camera_at(p, 1.0e6);
-    for (tilt, sz, az) in [(170.0, 30.0, 0.0), (160.0, 60.0, 90.0), (150.0, 10.0, 180.0)] {
+    for (tilt, sz, az) in [
+        (170.0, 30.0, 0.0),
+        (160.0, 60.0, 90.0),
+        (150.0, 10.0, 180.0),
+    ] {
         cases.push((cam, direction(tilt, 0.0), direction(sz, az)));
     }
     cases
@@ -135,9 +165,16 @@ fn single_scattering_matches_direct_integral() {
             let reference = single_scattering(p, start, view, sun, 4000, 1500);
             let e = max_rel_err(ours, reference);
             worst = worst.max(e);
-            assert!(e < 0.01, "{name} camera {cam:?} view {view:?} sun {sun:?}: {:.3}%", e * 100.0);
+            assert!(
+                e < 0.01,
+                "{name} camera {cam:?} view {view:?} sun {sun:?}: {:.3}%",
+                e * 100.0
+            );
         }
-        println!("{name}: worst single-scattering error {:.3}%", worst * 100.0);
+        println!(
+            "{name}: worst single-scattering error {:.3}%",
+            worst * 100.0
+        );
     }
 }
 
@@ -159,7 +196,10 @@ fn homogeneous(beta: f64) -> AtmosphereParameters {
 fn homogeneous_atmosphere_matches_closed_forms() {
     let p = homogeneous(1e-5);
     let beta = p.rayleigh.as_ref().unwrap().scattering_per_m;
-    let m = AtmosphereModel::new(p.clone(), precompute(&p, &PrecomputeSettings::with_orders(1), &|_| {}).unwrap());
+    let m = AtmosphereModel::new(
+        p.clone(),
+        precompute(&p, &PrecomputeSettings::with_orders(1), &|_| {}).unwrap(),
+    );
     let shell = p.shell();
     let exp = |v: DVec3| DVec3::new(v.x.exp(), v.y.exp(), v.z.exp());
     // Transmittance: exp(−β · chord length), at any geometry above the horizon.
@@ -175,13 +215,19 @@ fn homogeneous_atmosphere_matches_closed_forms() {
     // photon path has length D, so L = E β p(1) D e^{−βD}.
     let d = p.top_radius_m - p.bottom_radius_m;
     let want = p.solar_irradiance * beta * rayleigh_phase(1.0) * d * exp(-beta * d);
-    let got = m.sky_radiance(camera_at(&p, 0.0), DVec3::Z, DVec3::Z).radiance;
+    let got = m
+        .sky_radiance(camera_at(&p, 0.0), DVec3::Z, DVec3::Z)
+        .radiance;
     let e = max_rel_err(got, want);
-    assert!(e < 1e-3, "zenith single scattering: {e} ({got:?} vs {want:?})");
+    assert!(
+        e < 1e-3,
+        "zenith single scattering: {e} ({got:?} vs {want:?})"
+    );
     // Sun at the zenith, view at the nadir from the top (no ground
     // reflection): L = E β p(−1) (1 − e^{−2βD}) / (2β).
     let cam = camera_at(&p, d);
-    let want = p.solar_irradiance * rayleigh_phase(-1.0) * (DVec3::ONE - exp(-2.0 * beta * d)) * 0.5;
+    let want =
+        p.solar_irradiance * rayleigh_phase(-1.0) * (DVec3::ONE - exp(-2.0 * beta * d)) * 0.5;
     let got = m.sky_radiance(cam, -DVec3::Z, DVec3::Z).radiance;
     let e = max_rel_err(got, want);
     assert!(e < 1e-3, "nadir single scattering: {e}");

@@ -28,12 +28,19 @@ fn model(name: &str) -> &'static AtmosphereModel {
 /// mean step do not count.
 fn worst_isolated_jump(values: &[f64]) -> f64 {
     let steps: Vec<f64> = values.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
-    let (lo, hi) = values.iter().fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+    let (lo, hi) = values
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
     let mean_step = (hi - lo) / steps.len() as f64 + 1e-300;
     steps
         .windows(3)
         .enumerate()
-        .map(|(i, w)| w[1] / w[0].max(w[2]).max(mean_step).max(0.003 * values[i + 1].abs()))
+        .map(|(i, w)| {
+            w[1] / w[0]
+                .max(w[2])
+                .max(mean_step)
+                .max(0.003 * values[i + 1].abs())
+        })
         .fold(0.0, f64::max)
 }
 
@@ -61,11 +68,18 @@ fn aerial_perspective_has_no_horizon_seam() {
             for i in 0..=200 {
                 let mu = mu_h + 0.03 * (i as f64 / 100.0 - 1.0);
                 let dir = DVec3::new((1.0 - mu * mu).sqrt(), 0.0, mu);
-                column.push(m.sky_radiance_to_point(cam, cam + dir * dist, sun).radiance.y);
+                column.push(
+                    m.sky_radiance_to_point(cam, cam + dir * dist, sun)
+                        .radiance
+                        .y,
+                );
             }
             let ratio = worst_isolated_jump(&column);
             println!("{name} h={h} m, d={dist} m: worst step / neighbouring steps = {ratio:.2}");
-            assert!(ratio < 3.0, "{name}: seam at the horizon (ratio {ratio:.1})");
+            assert!(
+                ratio < 3.0,
+                "{name}: seam at the horizon (ratio {ratio:.1})"
+            );
         }
     }
 }
@@ -75,7 +89,11 @@ fn twilight_is_smooth_and_dims_monotonically() {
     for name in ["earth", "mars-collienne"] {
         let m = model(name);
         let cam = camera_at(&m.params, 0.0);
-        for view in [direction(0.0, 0.0), direction(80.0, 0.0), direction(80.0, 180.0)] {
+        for view in [
+            direction(0.0, 0.0),
+            direction(80.0, 0.0),
+            direction(80.0, 180.0),
+        ] {
             let values: Vec<f64> = (0..=300)
                 .map(|i| {
                     let sz = 88.0 + 20.0 * i as f64 / 300.0;
@@ -83,7 +101,10 @@ fn twilight_is_smooth_and_dims_monotonically() {
                 })
                 .collect();
             for w in values.windows(2) {
-                assert!(w[1] <= w[0] * (1.0 + 1e-9), "{name}: sky brightens as the sun sets");
+                assert!(
+                    w[1] <= w[0] * (1.0 + 1e-9),
+                    "{name}: sky brightens as the sun sets"
+                );
             }
             // Relative steps: twilight spans decades, look at log radiance.
             let logs: Vec<f64> = values.iter().map(|v| v.max(1e-30).ln()).collect();
@@ -127,7 +148,10 @@ fn radiance_to_a_point_on_the_boundary_equals_sky_radiance() {
             let d = exit_distance(cam, view, p.top_radius_m).unwrap();
             let to_point = m.sky_radiance_to_point(cam, cam + view * d, sun);
             let sky = m.sky_radiance(cam, view, sun);
-            assert!(max_rel_err(to_point.radiance, sky.radiance) < 0.01, "{name} vz={vz}");
+            assert!(
+                max_rel_err(to_point.radiance, sky.radiance) < 0.01,
+                "{name} vz={vz}"
+            );
             assert!(max_rel_err(to_point.transmittance, sky.transmittance) < 1e-3);
         }
     }
@@ -148,7 +172,11 @@ fn aerial_perspective_is_additive_along_a_ray() {
         let ab = m.sky_radiance_to_point(a, b, sun);
         let bc = m.sky_radiance_to_point(b, c, sun);
         let sum = ab.radiance + ab.transmittance * bc.radiance;
-        assert!(max_rel_err(sum, ac.radiance) < 0.03, "h={h} mu={mu}: {sum:?} vs {:?}", ac.radiance);
+        assert!(
+            max_rel_err(sum, ac.radiance) < 0.03,
+            "h={h} mu={mu}: {sum:?} vs {:?}",
+            ac.radiance
+        );
         assert!(max_rel_err(ab.transmittance * bc.transmittance, ac.transmittance) < 1e-3);
         // And against the direct transmittance integral.
         let t_ref = exp3(-optical_depth(p, a, c, 20_000));
@@ -176,17 +204,29 @@ fn sky_irradiance_is_the_hemisphere_integral_of_sky_radiance() {
             let (n_t, n_p) = (64, 64);
             let mut integral = DVec3::ZERO;
             for k in 0..n_t {
-                let (a, b) = (PI / 2.0 * k as f64 / n_t as f64, PI / 2.0 * (k + 1) as f64 / n_t as f64);
+                let (a, b) = (
+                    PI / 2.0 * k as f64 / n_t as f64,
+                    PI / 2.0 * (k + 1) as f64 / n_t as f64,
+                );
                 let th = 0.5 * (a + b);
                 let w = 0.5 * (a.cos().powi(2) - b.cos().powi(2)) * 2.0 * PI / n_p as f64;
                 for l in 0..n_p {
                     let phi = 2.0 * PI * (l as f64 + 0.5) / n_p as f64;
-                    integral += n3.sky_radiance(g, direction(th.to_degrees(), phi.to_degrees()), sun).radiance * w;
+                    integral += n3
+                        .sky_radiance(g, direction(th.to_degrees(), phi.to_degrees()), sun)
+                        .radiance
+                        * w;
                 }
             }
             let e = max_rel_err(table, integral);
-            println!("{name} sun {sz}°: sky irradiance table vs integral {:.2}%", e * 100.0);
-            assert!(e < 0.03, "{name} sun {sz}°: table {table:?} vs integral {integral:?}");
+            println!(
+                "{name} sun {sz}°: sky irradiance table vs integral {:.2}%",
+                e * 100.0
+            );
+            assert!(
+                e < 0.03,
+                "{name} sun {sz}°: table {table:?} vs integral {integral:?}"
+            );
         }
     }
 }
@@ -210,7 +250,10 @@ fn terrain_below_the_datum_is_hazed_continuously() {
         })
         .collect();
     let ratio = worst_isolated_jump(&values);
-    assert!(ratio < 3.0, "haze jumps as terrain crosses the datum ({ratio:.1})");
+    assert!(
+        ratio < 3.0,
+        "haze jumps as terrain crosses the datum ({ratio:.1})"
+    );
     for dist in [5_000.0, 10_000.0, 20_000.0, 40_000.0] {
         let target = DVec3::new(0.0, 0.0, p.bottom_radius_m - 150.0) + horiz * dist;
         let l = m.sky_radiance_to_point(cam, target, sun).radiance.y;

@@ -5,7 +5,9 @@ mod common;
 
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::presets::preset;
-use aresky_atmosphere::params::{AtmosphereParameters, DensityLayer, DensityProfile, RayleighComponent};
+use aresky_atmosphere::params::{
+    AtmosphereParameters, DensityLayer, DensityProfile, RayleighComponent,
+};
 use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
 use aresky_atmosphere::tables::TableResolution;
 use common::*;
@@ -24,7 +26,13 @@ fn second_order_matches_independent_integral() {
         let p = preset(name).unwrap();
         let o1 = model(&p, &PrecomputeSettings::with_orders(1));
         let o2 = model(&p, &PrecomputeSettings::with_orders(2));
-        for (h, vz, sz, az) in [(0.0, 0.0, 30.0, 0.0), (0.0, 60.0, 60.0, 180.0), (0.0, 80.0, 80.0, 0.0), (0.0, 45.0, 85.0, 90.0), (1000.0, 89.0, 88.0, 10.0)] {
+        for (h, vz, sz, az) in [
+            (0.0, 0.0, 30.0, 0.0),
+            (0.0, 60.0, 60.0, 180.0),
+            (0.0, 80.0, 80.0, 0.0),
+            (0.0, 45.0, 85.0, 90.0),
+            (1000.0, 89.0, 88.0, 10.0),
+        ] {
             let cam = camera_at(&p, h);
             let (v, s) = (direction(vz, 0.0), direction(sz, az));
             let total = o2.sky_radiance(cam, v, s).radiance;
@@ -99,7 +107,10 @@ fn white_ground_without_absorption_conserves_energy() {
     let m = model(&p, &settings);
     let mut grid: Vec<f64> = (0..=40).map(|i| -0.2 + 0.4 * i as f64 / 40.0).collect();
     grid.extend((1..=16).map(|i| 0.2 + 0.8 * i as f64 / 16.0));
-    let flux: Vec<DVec3> = grid.iter().map(|&mu_s| upward_flux_at_top(&m, mu_s)).collect();
+    let flux: Vec<DVec3> = grid
+        .iter()
+        .map(|&mu_s| upward_flux_at_top(&m, mu_s))
+        .collect();
     let diffuse: DVec3 = (1..grid.len())
         .map(|i| (flux[i] + flux[i - 1]) * (0.5 * (grid[i] - grid[i - 1])))
         .sum();
@@ -109,18 +120,30 @@ fn white_ground_without_absorption_conserves_energy() {
         .map(|i| {
             let b = r + (rt - r) * (i as f64 + 0.5) / n as f64;
             let half = (rt * rt - b * b).sqrt();
-            let t = exp3(-optical_depth(&p, DVec3::new(b, 0.0, -half), DVec3::new(b, 0.0, half), 4000));
+            let t = exp3(-optical_depth(
+                &p,
+                DVec3::new(b, 0.0, -half),
+                DVec3::new(b, 0.0, half),
+                4000,
+            ));
             t * (b * (rt - r) / n as f64)
         })
         .sum();
-    let out_over_in = (diffuse * 2.0 + direct * p.solar_irradiance * 2.0 / (rt * rt)) / p.solar_irradiance;
+    let out_over_in =
+        (diffuse * 2.0 + direct * p.solar_irradiance * 2.0 / (rt * rt)) / p.solar_irradiance;
     println!("power out / power in = {out_over_in:?}");
     for c in out_over_in.to_array() {
-        assert!((c - 1.0).abs() < 0.015, "energy not conserved: {out_over_in:?}");
+        assert!(
+            (c - 1.0).abs() < 0.015,
+            "energy not conserved: {out_over_in:?}"
+        );
     }
     // The same balance with the ground's contribution dropped fails: the
     // test can tell.
-    assert!(flux.iter().zip(&grid).all(|(f, &mu)| mu <= 0.0 || f.y > 0.5 * p.solar_irradiance.y * mu));
+    assert!(flux
+        .iter()
+        .zip(&grid)
+        .all(|(f, &mu)| mu <= 0.0 || f.y > 0.5 * p.solar_irradiance.y * mu));
 }
 
 #[test]
@@ -139,7 +162,11 @@ fn higher_orders_add_less_and_less() {
         let l = model(&p, &settings).sky_radiance(cam, v, s).radiance;
         let step = (l - prev).y;
         assert!(step > 0.0, "order {orders} did not add light");
-        assert!(step < prev_step, "order {orders} added more than order {}", orders - 1);
+        assert!(
+            step < prev_step,
+            "order {orders} added more than order {}",
+            orders - 1
+        );
         prev_step = step;
         prev = l;
     }

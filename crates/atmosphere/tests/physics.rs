@@ -10,7 +10,11 @@ const RILEY_EARTH: [(f64, f64); 3] = [(680e-9, 5.8e-6), (550e-9, 13.5e-6), (440e
 #[test]
 fn rayleigh_coefficient_reproduces_riley_with_physical_form() {
     for (lambda, beta) in RILEY_EARTH {
-        let b = rayleigh_scattering_coefficient(1.0003092, EARTH_SEA_LEVEL_NUMBER_DENSITY_PER_M3, lambda);
+        let b = rayleigh_scattering_coefficient(
+            1.0003092,
+            EARTH_SEA_LEVEL_NUMBER_DENSITY_PER_M3,
+            lambda,
+        );
         assert!((b / beta - 1.0).abs() < 0.01, "λ={lambda}: {b} vs {beta}");
     }
 }
@@ -23,13 +27,21 @@ fn paper_printed_form_needs_the_papers_refractive_index() {
             EARTH_SEA_LEVEL_NUMBER_DENSITY_PER_M3,
             lambda,
         );
-        assert!((printed / beta - 1.0).abs() < 0.01, "λ={lambda}: {printed} vs {beta}");
+        assert!(
+            (printed / beta - 1.0).abs() < 0.01,
+            "λ={lambda}: {printed} vs {beta}"
+        );
         // The same n in the physical form gives a much smaller coefficient.
-        let physical = rayleigh_scattering_coefficient(1.000206102, EARTH_SEA_LEVEL_NUMBER_DENSITY_PER_M3, lambda);
+        let physical = rayleigh_scattering_coefficient(
+            1.000206102,
+            EARTH_SEA_LEVEL_NUMBER_DENSITY_PER_M3,
+            lambda,
+        );
         assert!(physical < 0.5 * beta);
     }
     // Dry air at 15 °C (reference facts): 4.62e-6 m⁻¹ at 680 nm.
-    let dry = rayleigh_scattering_coefficient(1.000276, EARTH_SEA_LEVEL_NUMBER_DENSITY_PER_M3, 680e-9);
+    let dry =
+        rayleigh_scattering_coefficient(1.000276, EARTH_SEA_LEVEL_NUMBER_DENSITY_PER_M3, 680e-9);
     assert!((dry / 4.62e-6 - 1.0).abs() < 0.01, "{dry}");
 }
 
@@ -90,7 +102,11 @@ fn gauss_legendre_is_exact_for_degree_2n_minus_1() {
         let (x, w) = gauss_legendre(n);
         for k in 0..2 * n {
             let q: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(k as i32)).sum();
-            let exact = if k % 2 == 1 { 0.0 } else { 2.0 / (k as f64 + 1.0) };
+            let exact = if k % 2 == 1 {
+                0.0
+            } else {
+                2.0 / (k as f64 + 1.0)
+            };
             assert!((q - exact).abs() < 1e-12, "n={n} k={k}: {q} vs {exact}");
         }
     }

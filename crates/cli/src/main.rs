@@ -8,7 +8,11 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "aresky", version, about = "Physically based planetary atmospheres (Mars, Earth)")]
+#[command(
+    name = "aresky",
+    version,
+    about = "Physically based planetary atmospheres (Mars, Earth)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -36,9 +36,14 @@ fn parse_resolution(s: &str) -> Result<TableResolution> {
                 .split(',')
                 .map(|x| x.trim().parse::<usize>())
                 .collect::<std::result::Result<_, _>>()
-                .with_context(|| format!("--resolution `{s}`: expected default, small or R,MU,MUS,NU"))?;
+                .with_context(|| {
+                    format!("--resolution `{s}`: expected default, small or R,MU,MUS,NU")
+                })?;
             if v.len() != 4 {
-                bail!("--resolution `{s}`: expected 4 sizes R,MU,MUS,NU, got {}", v.len());
+                bail!(
+                    "--resolution `{s}`: expected 4 sizes R,MU,MUS,NU, got {}",
+                    v.len()
+                );
             }
             Ok(TableResolution {
                 scattering_r: v[0],
@@ -66,12 +71,18 @@ impl AtmosphereArgs {
     }
 
     /// The tables, from the cache or computed, with a progress bar on a terminal.
-    pub fn tables(&self, params: &AtmosphereParameters, settings: &PrecomputeSettings) -> Result<TableSet> {
+    pub fn tables(
+        &self,
+        params: &AtmosphereParameters,
+        settings: &PrecomputeSettings,
+    ) -> Result<TableSet> {
         let bar = ProgressBar::new(Stage::total_steps(settings.scattering_orders) as u64);
         bar.set_style(
-            ProgressStyle::with_template("{spinner} precompute [{bar:30}] {pos}/{len} {msg} ({elapsed})")
-                .expect("valid template")
-                .progress_chars("=> "),
+            ProgressStyle::with_template(
+                "{spinner} precompute [{bar:30}] {pos}/{len} {msg} ({elapsed})",
+            )
+            .expect("valid template")
+            .progress_chars("=> "),
         );
         let progress = |s: Stage| {
             if s == Stage::Done {

@@ -141,7 +141,10 @@ pub fn run(args: QueryArgs) -> Result<ExitCode> {
                 q.get("id").cloned(),
                 answer(&model, &q).map_err(|e| format!("line {}: {e}", n + 1)),
             ),
-            Ok(_) => (None, Err(format!("line {}: a query must be a JSON object", n + 1))),
+            Ok(_) => (
+                None,
+                Err(format!("line {}: a query must be a JSON object", n + 1)),
+            ),
             Err(e) => (None, Err(format!("line {}: invalid JSON: {e}", n + 1))),
         };
         let mut obj = Map::new();

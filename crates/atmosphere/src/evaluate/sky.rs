@@ -97,12 +97,23 @@ impl AtmosphereModel {
 
     /// The two scattering tables at a geometry: (Rayleigh + multiple / p_R,
     /// single Mie without phase).
-    fn combined_scattering(&self, r: f64, mu: f64, mu_s: f64, nu: f64, ground: bool) -> (DVec3, DVec3) {
+    fn combined_scattering(
+        &self,
+        r: f64,
+        mu: f64,
+        mu_s: f64,
+        nu: f64,
+        ground: bool,
+    ) -> (DVec3, DVec3) {
         let rm = self.sgrid.r_mu_weights(r, mu, ground);
         let sn = self.sgrid.mu_s_nu_weights(mu_s, nu);
         (
-            self.tables.scattering.sample_geometric_in_mu_s(&rm, &sn, LOG_FLOOR),
-            self.tables.single_mie_scattering.sample_geometric_in_mu_s(&rm, &sn, LOG_FLOOR),
+            self.tables
+                .scattering
+                .sample_geometric_in_mu_s(&rm, &sn, LOG_FLOOR),
+            self.tables
+                .single_mie_scattering
+                .sample_geometric_in_mu_s(&rm, &sn, LOG_FLOOR),
         )
     }
 
@@ -140,7 +151,14 @@ impl AtmosphereModel {
     /// In-scattering and transmittance of the segment (r, μ) → distance d,
     /// as the difference of two table lookups (the paper's rough-terrain
     /// correction, section 5.2).
-    fn scattering_to_distance(&self, r: f64, mu: f64, mu_s: f64, nu: f64, d: f64) -> (DVec3, DVec3) {
+    fn scattering_to_distance(
+        &self,
+        r: f64,
+        mu: f64,
+        mu_s: f64,
+        nu: f64,
+        d: f64,
+    ) -> (DVec3, DVec3) {
         let shell = self.params.shell();
         let ground = shell.ray_intersects_ground(r, mu);
         let t = transmittance_along_ray(&self.tables.optical_depth, &self.tgrid, r, mu, d, ground);
@@ -196,7 +214,9 @@ impl AtmosphereModel {
             // vertical plane of the view; each is lifted where it dips below
             // the ground sphere.
             let up = origin / ray.r;
-            let horizontal = (view - up * view.dot(up)).try_normalize().unwrap_or_else(|| up.any_orthonormal_vector());
+            let horizontal = (view - up * view.dot(up))
+                .try_normalize()
+                .unwrap_or_else(|| up.any_orthonormal_vector());
             let toward = |mu: f64| horizontal * (1.0 - mu * mu).max(0.0).sqrt() + up * mu;
             let (mu_lo, mu_hi) = (mu_h - HORIZON_BAND_MU, mu_h + HORIZON_BAND_MU);
             let (l0, t0) = self.segment(origin, toward(mu_lo), d, sun);
@@ -234,7 +254,12 @@ impl AtmosphereModel {
     /// Sun and sky irradiance (W m⁻² nm⁻¹) on a surface at `point` with
     /// `normal`. The sky part scales the horizontal-surface table by
     /// (1 + n·z)/2 (Bruneton's approximation for tilted surfaces).
-    pub fn sun_and_sky_irradiance(&self, point: DVec3, normal: DVec3, sun: DVec3) -> (DVec3, DVec3) {
+    pub fn sun_and_sky_irradiance(
+        &self,
+        point: DVec3,
+        normal: DVec3,
+        sun: DVec3,
+    ) -> (DVec3, DVec3) {
         let sun = sun.normalize();
         let normal = normal.normalize();
         let r = point.length();
@@ -277,7 +302,14 @@ impl AtmosphereModel {
         if !ground {
             d = d.min(shell.distance_to_top_boundary(ray.r, ray.mu));
         }
-        transmittance_along_ray(&self.tables.optical_depth, &self.tgrid, ray.r, ray.mu, d, ground)
+        transmittance_along_ray(
+            &self.tables.optical_depth,
+            &self.tgrid,
+            ray.r,
+            ray.mu,
+            d,
+            ground,
+        )
     }
 
     /// A scattering-table value, for tests and tools: (Rayleigh-like, Mie)
@@ -285,8 +317,24 @@ impl AtmosphereModel {
     pub fn raw_scattering(&self, r: f64, mu: f64, mu_s: f64, nu: f64) -> (DVec3, DVec3) {
         let ground = self.params.shell().ray_intersects_ground(r, mu);
         (
-            scattering(&self.tables.scattering, &self.sgrid, r, mu, mu_s, nu, ground),
-            scattering(&self.tables.single_mie_scattering, &self.sgrid, r, mu, mu_s, nu, ground),
+            scattering(
+                &self.tables.scattering,
+                &self.sgrid,
+                r,
+                mu,
+                mu_s,
+                nu,
+                ground,
+            ),
+            scattering(
+                &self.tables.single_mie_scattering,
+                &self.sgrid,
+                r,
+                mu,
+                mu_s,
+                nu,
+                ground,
+            ),
         )
     }
 }

@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::params::AtmosphereParameters;
 use crate::precompute::{precompute, PrecomputeSettings, Stage};
 use crate::tables::TableSet;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The cache folder from the environment.
 pub fn cache_dir() -> PathBuf {
@@ -28,11 +28,13 @@ pub fn cache_dir() -> PathBuf {
 pub enum CacheOutcome {
     Loaded,
     /// Computed; `reason` says why the cache was not used.
-    Computed { reason: String },
+    Computed {
+        reason: String,
+    },
 }
 
-/// Loads the tables from the cache, or computes and stores them. With
-/// `use_cache` false, always computes (and refreshes the cache entry).
+/// Loads the tables from the cache in [`cache_dir`], or computes and stores
+/// them. With `use_cache` false, always computes (and refreshes the entry).
 /// A cache that cannot be written is reported in the outcome, not fatal.
 pub fn load_or_compute(
     params: &AtmosphereParameters,
@@ -40,7 +42,18 @@ pub fn load_or_compute(
     use_cache: bool,
     progress: &(dyn Fn(Stage) + Sync),
 ) -> Result<(TableSet, CacheOutcome)> {
-    let dir = cache_dir().join(cache_key(params, settings));
+    load_or_compute_in(&cache_dir(), params, settings, use_cache, progress)
+}
+
+/// [`load_or_compute`] with an explicit cache folder.
+pub fn load_or_compute_in(
+    cache_root: &Path,
+    params: &AtmosphereParameters,
+    settings: &PrecomputeSettings,
+    use_cache: bool,
+    progress: &(dyn Fn(Stage) + Sync),
+) -> Result<(TableSet, CacheOutcome)> {
+    let dir = cache_root.join(cache_key(params, settings));
     let reason = if !use_cache {
         "cache disabled".to_string()
     } else if !dir.exists() {
@@ -61,7 +74,7 @@ pub fn load_or_compute(
 
 /// Writes an entry into a temporary folder, then renames it into place.
 fn store(
-    dir: &std::path::Path,
+    dir: &Path,
     params: &AtmosphereParameters,
     settings: &PrecomputeSettings,
     tables: &TableSet,

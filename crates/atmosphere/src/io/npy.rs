@@ -8,7 +8,11 @@ const MAGIC: &[u8] = b"\x93NUMPY";
 
 /// Encodes an f32 array of `shape` as `.npy` bytes.
 pub fn encode_f32(shape: &[usize], data: &[f32]) -> Vec<u8> {
-    assert_eq!(shape.iter().product::<usize>(), data.len(), "shape/data mismatch");
+    assert_eq!(
+        shape.iter().product::<usize>(),
+        data.len(),
+        "shape/data mismatch"
+    );
     let dims: Vec<String> = shape.iter().map(|d| d.to_string()).collect();
     let shape_txt = if dims.len() == 1 {
         format!("({},)", dims[0])
@@ -56,8 +60,14 @@ pub fn decode_f32(bytes: &[u8], path: &Path) -> Result<(Vec<usize>, Vec<f32>)> {
     if !header.contains("'fortran_order': False") {
         return Err(bad("array is not C-ordered"));
     }
-    let start = header.find("'shape': (").ok_or_else(|| bad("no shape in header"))? + 10;
-    let end = start + header[start..].find(')').ok_or_else(|| bad("malformed shape"))?;
+    let start = header
+        .find("'shape': (")
+        .ok_or_else(|| bad("no shape in header"))?
+        + 10;
+    let end = start
+        + header[start..]
+            .find(')')
+            .ok_or_else(|| bad("malformed shape"))?;
     let shape: Vec<usize> = header[start..end]
         .split(',')
         .map(str::trim)

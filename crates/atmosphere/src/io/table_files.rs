@@ -193,7 +193,9 @@ fn load_table(dir: &Path, m: &Manifest, name: &str, expected_shape: &[usize]) ->
         reason,
     };
     if checksum(&bytes) != entry.checksum {
-        return Err(bad("checksum does not match the manifest (corrupt file)".into()));
+        return Err(bad(
+            "checksum does not match the manifest (corrupt file)".into()
+        ));
     }
     let (shape, data) = decode_f32(&bytes, &path)?;
     if shape != expected_shape || entry.shape != expected_shape {
@@ -227,8 +229,18 @@ pub fn read_tables(
         res.scattering_mu_s,
         res.scattering_nu,
     ];
-    let t = load_table(dir, &m, "optical_depth", &[res.transmittance_r, res.transmittance_mu, 3])?;
-    let e = load_table(dir, &m, "irradiance", &[res.irradiance_r, res.irradiance_mu_s, 3])?;
+    let t = load_table(
+        dir,
+        &m,
+        "optical_depth",
+        &[res.transmittance_r, res.transmittance_mu, 3],
+    )?;
+    let e = load_table(
+        dir,
+        &m,
+        "irradiance",
+        &[res.irradiance_r, res.irradiance_mu_s, 3],
+    )?;
     let s4 = [sd[0], sd[1], sd[2], sd[3], 3];
     let s = load_table(dir, &m, "scattering", &s4)?;
     let mie = load_table(dir, &m, "single_mie_scattering", &s4)?;
@@ -245,6 +257,9 @@ pub fn read_tables(
             data: e,
         },
         scattering: Table4D { dims: sd, data: s },
-        single_mie_scattering: Table4D { dims: sd, data: mie },
+        single_mie_scattering: Table4D {
+            dims: sd,
+            data: mie,
+        },
     })
 }

@@ -76,7 +76,11 @@ impl DensityProfile {
         let mut base = 0.0;
         let n = self.layers.len();
         for (i, layer) in self.layers.iter().enumerate() {
-            let top = if i + 1 == n { f64::INFINITY } else { base + layer.width_m };
+            let top = if i + 1 == n {
+                f64::INFINITY
+            } else {
+                base + layer.width_m
+            };
             if layer.exp_term == 0.0 && layer.linear_term_per_m != 0.0 {
                 for level in [0.0, 1.0] {
                     let h = (level - layer.constant_term) / layer.linear_term_per_m;

@@ -169,7 +169,10 @@ fn finite(field: &str, x: f64) -> Result<f64> {
     if x.is_finite() {
         Ok(x)
     } else {
-        Err(Error::invalid(field, format!("must be a finite number, got {x}")))
+        Err(Error::invalid(
+            field,
+            format!("must be a finite number, got {x}"),
+        ))
     }
 }
 

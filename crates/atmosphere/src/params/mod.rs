@@ -92,7 +92,9 @@ impl AtmosphereParameters {
 
     /// Rayleigh density ratio at `h_m` (0 without Rayleigh scatterers).
     pub fn rayleigh_density(&self, h_m: f64) -> f64 {
-        self.rayleigh.as_ref().map_or(0.0, |c| c.density.density(h_m))
+        self.rayleigh
+            .as_ref()
+            .map_or(0.0, |c| c.density.density(h_m))
     }
 
     /// Mie density ratio at `h_m` (0 without aerosols).
@@ -101,11 +103,15 @@ impl AtmosphereParameters {
     }
 
     pub fn rayleigh_scattering_per_m(&self) -> DVec3 {
-        self.rayleigh.as_ref().map_or(DVec3::ZERO, |c| c.scattering_per_m)
+        self.rayleigh
+            .as_ref()
+            .map_or(DVec3::ZERO, |c| c.scattering_per_m)
     }
 
     pub fn mie_scattering_per_m(&self) -> DVec3 {
-        self.mie.as_ref().map_or(DVec3::ZERO, |c| c.scattering_per_m)
+        self.mie
+            .as_ref()
+            .map_or(DVec3::ZERO, |c| c.scattering_per_m)
     }
 
     /// Total extinction coefficient (m⁻¹) at altitude `h_m`: Rayleigh

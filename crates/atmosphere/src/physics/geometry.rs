@@ -63,7 +63,11 @@ impl Shell {
     /// Radius and zenith cosine at distance d along the ray (r, μ).
     pub fn point_along_ray(&self, r: f64, mu: f64, d: f64) -> (f64, f64) {
         let r_d = (d * d + 2.0 * r * mu * d + r * r).sqrt();
-        let mu_d = if r_d > 0.0 { clamp_cosine((r * mu + d) / r_d) } else { 1.0 };
+        let mu_d = if r_d > 0.0 {
+            clamp_cosine((r * mu + d) / r_d)
+        } else {
+            1.0
+        };
         (r_d, mu_d)
     }
 }

@@ -77,25 +77,43 @@ impl PrecomputeSettings {
         self.resolution.validate()?;
         let check = |name: &str, v: usize, lo: usize, hi: usize| {
             if v < lo || v > hi {
-                Err(Error::invalid(name, format!("must lie in [{lo}, {hi}], got {v}")))
+                Err(Error::invalid(
+                    name,
+                    format!("must lie in [{lo}, {hi}], got {v}"),
+                ))
             } else {
                 Ok(())
             }
         };
         check("orders", self.scattering_orders, 1, MAX_SCATTERING_ORDERS)?;
-        check("transmittance_gauss_order", self.transmittance_gauss_order, 1, 64)?;
+        check(
+            "transmittance_gauss_order",
+            self.transmittance_gauss_order,
+            1,
+            64,
+        )?;
         check("scattering_gauss_order", self.scattering_gauss_order, 1, 64)?;
         check("density.polar", self.density.polar, 2, 512)?;
         check("density.azimuth", self.density.azimuth, 4, 1024)?;
-        check("density.kernel_polar_subsamples", self.density.kernel_polar_subsamples, 1, 64)?;
-        check("density.kernel_azimuth_samples", self.density.kernel_azimuth_samples, 4, 16384)?;
+        check(
+            "density.kernel_polar_subsamples",
+            self.density.kernel_polar_subsamples,
+            1,
+            64,
+        )?;
+        check(
+            "density.kernel_azimuth_samples",
+            self.density.kernel_azimuth_samples,
+            4,
+            16384,
+        )?;
         check("irradiance_polar", self.irradiance_polar, 2, 512)?;
         check("irradiance_azimuth", self.irradiance_azimuth, 4, 1024)?;
         for (name, v) in [
             ("density.azimuth", self.density.azimuth),
             ("irradiance_azimuth", self.irradiance_azimuth),
         ] {
-            if v % 2 != 0 {
+            if !v.is_multiple_of(2) {
                 return Err(Error::invalid(name, format!("must be even, got {v}")));
             }
         }
@@ -110,7 +128,10 @@ pub enum Stage {
     SingleScattering,
     PhaseKernels,
     /// Scattering order n (≥ 2) of `total`.
-    Order { n: usize, total: usize },
+    Order {
+        n: usize,
+        total: usize,
+    },
     Done,
 }
 
@@ -131,7 +152,10 @@ impl Stage {
     }
 }
 
-pub(crate) fn scattering_grid(params: &AtmosphereParameters, res: &TableResolution) -> ScatteringGrid {
+pub(crate) fn scattering_grid(
+    params: &AtmosphereParameters,
+    res: &TableResolution,
+) -> ScatteringGrid {
     ScatteringGrid {
         shell: params.shell(),
         mu_s_min: params.mu_s_min(),

@@ -41,45 +41,45 @@ pub fn compute_multiple_scattering(
         .par_chunks_mut(3 * n_mus * n_nu)
         .enumerate()
         .for_each(|(i, row)| {
-        let (ir, imu) = (i / n_mu, i % n_mu);
-        let r = grid.texel_r(ir);
-        let (mu, ground) = grid.texel_mu(r, imu);
-        let d = grid.shell.distance_to_nearest_boundary(r, mu, ground);
-        let mut path = Vec::new();
-        trace_path(params, quad, r, mu, d, &mut path);
-        let nodes: Vec<Node> = path
-            .iter()
-            .map(|n| {
-                let w = n.transmittance * n.weight;
-                Node {
-                    t: n.t,
-                    r: n.r,
-                    rm: grid.r_mu_weights(n.r, n.mu, ground),
-                    coefficients: {
-                        let a = (w * beta_r * n.rayleigh_density).as_vec3();
-                        let b = (w * beta_m * n.mie_density).as_vec3();
-                        [a.x, a.y, a.z, b.x, b.y, b.z]
-                    },
-                }
-            })
-            .collect();
-        for (imus, &mu_s) in mu_s_values.iter().enumerate() {
-            for inu in 0..n_nu {
-                let nu = grid.texel_nu(inu, mu, mu_s);
-                let mut l = [0.0f32; 3];
-                for n in &nodes {
-                    let mu_s_t = ((r * mu_s + n.t * nu) / n.r).clamp(-1.0, 1.0);
-                    let sn = grid.mu_s_nu_weights(mu_s_t, nu);
-                    let f = density.table.sample(&n.rm, &sn);
-                    let c = &n.coefficients;
-                    for ch in 0..3 {
-                        l[ch] += c[ch] * f[ch] + c[ch + 3] * f[ch + 3];
+            let (ir, imu) = (i / n_mu, i % n_mu);
+            let r = grid.texel_r(ir);
+            let (mu, ground) = grid.texel_mu(r, imu);
+            let d = grid.shell.distance_to_nearest_boundary(r, mu, ground);
+            let mut path = Vec::new();
+            trace_path(params, quad, r, mu, d, &mut path);
+            let nodes: Vec<Node> = path
+                .iter()
+                .map(|n| {
+                    let w = n.transmittance * n.weight;
+                    Node {
+                        t: n.t,
+                        r: n.r,
+                        rm: grid.r_mu_weights(n.r, n.mu, ground),
+                        coefficients: {
+                            let a = (w * beta_r * n.rayleigh_density).as_vec3();
+                            let b = (w * beta_m * n.mie_density).as_vec3();
+                            [a.x, a.y, a.z, b.x, b.y, b.z]
+                        },
                     }
+                })
+                .collect();
+            for (imus, &mu_s) in mu_s_values.iter().enumerate() {
+                for inu in 0..n_nu {
+                    let nu = grid.texel_nu(inu, mu, mu_s);
+                    let mut l = [0.0f32; 3];
+                    for n in &nodes {
+                        let mu_s_t = ((r * mu_s + n.t * nu) / n.r).clamp(-1.0, 1.0);
+                        let sn = grid.mu_s_nu_weights(mu_s_t, nu);
+                        let f = density.table.sample(&n.rm, &sn);
+                        let c = &n.coefficients;
+                        for ch in 0..3 {
+                            l[ch] += c[ch] * f[ch] + c[ch + 3] * f[ch + 3];
+                        }
+                    }
+                    let o = 3 * (imus * n_nu + inu);
+                    row[o..o + 3].copy_from_slice(&l);
                 }
-                let o = 3 * (imus * n_nu + inu);
-                row[o..o + 3].copy_from_slice(&l);
             }
-        }
-    });
+        });
     out
 }

@@ -73,7 +73,10 @@ impl RayQuadrature {
     pub fn new(params: &AtmosphereParameters, order: usize) -> Self {
         let shell = params.shell();
         let thickness = shell.top_radius_m - shell.bottom_radius_m;
-        let mut levels: Vec<f64> = params.profiles().flat_map(|p| p.kink_altitudes_m()).collect();
+        let mut levels: Vec<f64> = params
+            .profiles()
+            .flat_map(|p| p.kink_altitudes_m())
+            .collect();
         let h_min = params
             .profiles()
             .filter_map(|p| p.min_scale_height_m())
@@ -140,7 +143,11 @@ impl RayQuadrature {
             for k in 0..pieces {
                 out.push(Segment {
                     t0: a + k as f64 * step,
-                    t1: if k + 1 == pieces { b } else { a + (k + 1) as f64 * step },
+                    t1: if k + 1 == pieces {
+                        b
+                    } else {
+                        a + (k + 1) as f64 * step
+                    },
                 });
             }
         }

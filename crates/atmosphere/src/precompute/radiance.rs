@@ -39,9 +39,7 @@ impl PreviousOrder<'_> {
                 rayleigh.sample(&rm, &sn) * rayleigh_phase(nu)
                     + mie.sample(&rm, &sn) * params.mie_phase(nu)
             }
-            PreviousOrder::Multiple(t) => {
-                scattering(t, grid, r, mu, mu_s, nu, intersects_ground)
-            }
+            PreviousOrder::Multiple(t) => scattering(t, grid, r, mu, mu_s, nu, intersects_ground),
         }
     }
 }

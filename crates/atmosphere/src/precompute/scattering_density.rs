@@ -73,7 +73,11 @@ pub struct PhaseKernels {
 }
 
 impl PhaseKernels {
-    pub fn compute(params: &AtmosphereParameters, grid: &ScatteringGrid, q: &DensityQuadrature) -> Self {
+    pub fn compute(
+        params: &AtmosphereParameters,
+        grid: &ScatteringGrid,
+        q: &DensityQuadrature,
+    ) -> Self {
         let polar = q.polar;
         let modes = q.azimuth / 2;
         let n_psi = q.kernel_azimuth_samples;
@@ -92,7 +96,10 @@ impl PhaseKernels {
         let [n_r, n_mu, _, _] = grid.dims;
         let per_view = polar * modes;
         // The same phase function in every channel needs one Mie kernel.
-        let grey_mie = params.mie.as_ref().is_none_or(|m| m.phase.is_channel_independent());
+        let grey_mie = params
+            .mie
+            .as_ref()
+            .is_none_or(|m| m.phase.is_channel_independent());
         let mut data = vec![[0.0f32; 4]; n_r * n_mu * per_view];
         data.par_chunks_mut(per_view)
             .enumerate()
@@ -220,16 +227,20 @@ pub fn compute_scattering_density(
                     for l in 0..half_az {
                         let phi = (l as f64 + 0.5) * dphi;
                         let nu_i = sin_i * phi.cos() * sin_s + mu_i * mu_s;
-                        let mut li = previous.radiance(params, grid, r, mu_i, mu_s, nu_i, hits_ground);
+                        let mut li =
+                            previous.radiance(params, grid, r, mu_i, mu_s, nu_i, hits_ground);
                         if hits_ground {
                             let d = grid.shell.distance_to_bottom_boundary(r, mu_i);
-                            let t = transmittance_along_ray(optical_depth, &tgrid, r, mu_i, d, true);
+                            let t =
+                                transmittance_along_ray(optical_depth, &tgrid, r, mu_i, d, true);
                             let mu_s_g = ((r * mu_s + d * nu_i) / bottom).clamp(-1.0, 1.0);
                             let e = match ground {
                                 GroundIrradiance::Direct => {
                                     compute_direct_irradiance(params, optical_depth, bottom, mu_s_g)
                                 }
-                                GroundIrradiance::Table(tab) => irradiance(tab, &igrid, bottom, mu_s_g),
+                                GroundIrradiance::Table(tab) => {
+                                    irradiance(tab, &igrid, bottom, mu_s_g)
+                                }
                             };
                             li += t * albedo_over_pi * e;
                         }
@@ -275,8 +286,10 @@ pub fn compute_scattering_density(
                         let fr: DVec3 = g_r.iter().zip(&cos_m).map(|(g, c)| *g * *c).sum();
                         let fm: DVec3 = g_m.iter().zip(&cos_m).map(|(g, c)| *g * *c).sum();
                         let o = 6 * ((imu * n_mus + imus) * n_nu + inu);
-                        f_block[o..o + 3].copy_from_slice(&fr.max(DVec3::ZERO).as_vec3().to_array());
-                        f_block[o + 3..o + 6].copy_from_slice(&fm.max(DVec3::ZERO).as_vec3().to_array());
+                        f_block[o..o + 3]
+                            .copy_from_slice(&fr.max(DVec3::ZERO).as_vec3().to_array());
+                        f_block[o + 3..o + 6]
+                            .copy_from_slice(&fm.max(DVec3::ZERO).as_vec3().to_array());
                     }
                 }
             }

@@ -90,8 +90,7 @@ pub fn compute_single_scattering(
         for (imus, &mu_s) in mu_s_values.iter().enumerate() {
             for inu in 0..n_nu {
                 let nu = grid.texel_nu(inu, mu, mu_s);
-                let (lr, lm) =
-                    integrate_texel(params, &tgrid, optical_depth, &nodes, r, mu_s, nu);
+                let (lr, lm) = integrate_texel(params, &tgrid, optical_depth, &nodes, r, mu_s, nu);
                 let o = 3 * (imus * n_nu + inu);
                 row_r[o..o + 3].copy_from_slice(&lr.as_vec3().to_array());
                 row_m[o..o + 3].copy_from_slice(&lm.as_vec3().to_array());

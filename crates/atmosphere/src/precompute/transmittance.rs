@@ -44,10 +44,8 @@ pub fn compute_optical_depth_table(
         .enumerate()
         .for_each(|(y, row)| {
             for x in 0..w {
-                let (r, mu) = grid.r_mu_from_unit(
-                    x as f64 / (w - 1) as f64,
-                    y as f64 / (h - 1) as f64,
-                );
+                let (r, mu) =
+                    grid.r_mu_from_unit(x as f64 / (w - 1) as f64, y as f64 / (h - 1) as f64);
                 let d = params.shell().distance_to_top_boundary(r, mu);
                 let tau = optical_depth(params, quad, r, mu, d);
                 row[3 * x..3 * x + 3].copy_from_slice(&tau.as_vec3().to_array());

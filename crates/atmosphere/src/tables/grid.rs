@@ -115,12 +115,24 @@ impl Table4D {
     /// exponential. (Geometric in r or μ would be wrong: ground rays at the
     /// ground have zero length, and zero texels would pull neighbours to 0.)
     #[inline]
-    pub fn sample_geometric_in_mu_s(&self, rm: &RMuWeights, sn: &MuSNuWeights, floor: f64) -> DVec3 {
+    pub fn sample_geometric_in_mu_s(
+        &self,
+        rm: &RMuWeights,
+        sn: &MuSNuWeights,
+        floor: f64,
+    ) -> DVec3 {
         if sn.fmus == 0.0 {
             return self.sample(rm, sn);
         }
         let at = |imus: usize| {
-            self.sample(rm, &MuSNuWeights { imus, fmus: 0.0, ..*sn })
+            self.sample(
+                rm,
+                &MuSNuWeights {
+                    imus,
+                    fmus: 0.0,
+                    ..*sn
+                },
+            )
         };
         let (a, b) = (at(sn.imus) + floor, at(sn.imus + 1) + floor);
         let f = sn.fmus;
@@ -145,7 +157,8 @@ impl Table4D {
                         continue;
                     }
                     for &(dn, wn) in nu_taps {
-                        let t = self.texel_index(rm.ir + dr, rm.imu + dm, sn.imus + ds, sn.inu + dn);
+                        let t =
+                            self.texel_index(rm.ir + dr, rm.imu + dm, sn.imus + ds, sn.inu + dn);
                         acc += read(&self.data, t) * (w * wn);
                     }
                 }

@@ -64,7 +64,12 @@ pub fn transmittance_along_ray(
 /// r, for sun zenith cosine μs; Bruneton's smoothstep approximation of the
 /// visible area.
 #[inline]
-pub fn sun_visible_fraction(grid: &TransmittanceGrid, sun_angular_radius: f64, r: f64, mu_s: f64) -> f64 {
+pub fn sun_visible_fraction(
+    grid: &TransmittanceGrid,
+    sun_angular_radius: f64,
+    r: f64,
+    mu_s: f64,
+) -> f64 {
     let sin_theta_h = grid.shell.bottom_radius_m / r;
     let cos_theta_h = -safe_sqrt(1.0 - sin_theta_h * sin_theta_h);
     let e = sin_theta_h * sun_angular_radius;

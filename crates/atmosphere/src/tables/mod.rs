@@ -91,7 +91,7 @@ impl TableResolution {
                 ));
             }
         }
-        if self.scattering_mu < 4 || self.scattering_mu % 2 != 0 {
+        if self.scattering_mu < 4 || !self.scattering_mu.is_multiple_of(2) {
             return Err(Error::invalid(
                 "resolution.scattering_mu",
                 format!(
@@ -106,12 +106,15 @@ impl TableResolution {
                 "resolution.scattering",
                 format!(
                     "{texels} texels ({} MiB per table) exceeds the limit of {MAX_SCATTERING_TEXELS} texels",
-                    texels * 12 >> 20
+                    (texels * 12) >> 20
                 ),
             ));
         }
         for (name, n) in [
-            ("transmittance", self.transmittance_mu * self.transmittance_r),
+            (
+                "transmittance",
+                self.transmittance_mu * self.transmittance_r,
+            ),
             ("irradiance", self.irradiance_mu_s * self.irradiance_r),
         ] {
             if n > MAX_2D_TEXELS {

@@ -58,8 +58,15 @@ pub fn exp3(v: DVec3) -> DVec3 {
 }
 
 /// Transmittance from p along dir to the top of the atmosphere (ignoring the ground).
-pub fn transmittance_to_top(params: &AtmosphereParameters, p: DVec3, dir: DVec3, n: usize) -> DVec3 {
-    let d = exit_distance(p, dir, params.top_radius_m).unwrap_or(0.0).max(0.0);
+pub fn transmittance_to_top(
+    params: &AtmosphereParameters,
+    p: DVec3,
+    dir: DVec3,
+    n: usize,
+) -> DVec3 {
+    let d = exit_distance(p, dir, params.top_radius_m)
+        .unwrap_or(0.0)
+        .max(0.0);
     exp3(-optical_depth(params, p, p + dir * d, n))
 }
 
@@ -143,7 +150,11 @@ pub fn double_scattering(
     let d = ground_distance(camera, view, p.bottom_radius_m)
         .unwrap_or_else(|| exit_distance(camera, view, p.top_radius_m).unwrap());
     // Frame around the view direction.
-    let a = if view.x.abs() < 0.9 { DVec3::X } else { DVec3::Y };
+    let a = if view.x.abs() < 0.9 {
+        DVec3::X
+    } else {
+        DVec3::Y
+    };
     let e1 = view.cross(a).normalize();
     let e2 = view.cross(e1);
     let mut sum = DVec3::ZERO;
@@ -163,7 +174,10 @@ pub fn double_scattering(
         for k in 0..n_theta {
             let u0 = k as f64 / n_theta as f64;
             let u1 = (k + 1) as f64 / n_theta as f64;
-            let (th0, th1) = (std::f64::consts::PI * u0 * u0, std::f64::consts::PI * u1 * u1);
+            let (th0, th1) = (
+                std::f64::consts::PI * u0 * u0,
+                std::f64::consts::PI * u1 * u1,
+            );
             let th = 0.5 * (th0 + th1);
             let dmu = th0.cos() - th1.cos();
             let nu_scatter = th.cos();
