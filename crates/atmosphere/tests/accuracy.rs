@@ -13,17 +13,9 @@ use aresky_atmosphere::precompute::quadrature::RayQuadrature;
 use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
 use common::*;
 use glam::DVec3;
-use std::sync::OnceLock;
 
 fn single_model(name: &str) -> &'static AtmosphereModel {
-    static EARTH: OnceLock<AtmosphereModel> = OnceLock::new();
-    static MARS: OnceLock<AtmosphereModel> = OnceLock::new();
-    let cell = if name == "earth" { &EARTH } else { &MARS };
-    cell.get_or_init(|| {
-        let p = preset(name).unwrap();
-        let t = precompute(&p, &PrecomputeSettings::with_orders(1), &|_| {}).unwrap();
-        AtmosphereModel::new(p, t)
-    })
+    preset_model(name, 1)
 }
 
 #[test]

@@ -9,17 +9,9 @@ use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
 use common::*;
 use glam::DVec3;
 use std::f64::consts::PI;
-use std::sync::OnceLock;
 
 fn model(name: &str) -> &'static AtmosphereModel {
-    static EARTH: OnceLock<AtmosphereModel> = OnceLock::new();
-    static MARS: OnceLock<AtmosphereModel> = OnceLock::new();
-    let cell = if name == "earth" { &EARTH } else { &MARS };
-    cell.get_or_init(|| {
-        let p = preset(name).unwrap();
-        let t = precompute(&p, &PrecomputeSettings::default(), &|_| {}).unwrap();
-        AtmosphereModel::new(p, t)
-    })
+    preset_model(name, 4)
 }
 
 /// Largest step relative to the larger of its two neighbouring steps: a
@@ -282,4 +274,41 @@ fn sun_irradiance_is_attenuated_solar_irradiance() {
     let rad = m.solar_radiance();
     let disc = PI * p.sun_angular_radius_rad.powi(2);
     assert!(max_rel_err(rad * disc, p.solar_irradiance) < 1e-12);
+}
+
+#[test]
+fn segments_through_the_planet_are_blocked() {
+    let m = model("earth");
+    let p = &m.params;
+    let near = camera_at(p, 1000.0);
+    let far = -near;
+    assert_eq!(m.transmittance_between(near, far), DVec3::ZERO);
+    // A point behind the horizon: only the air before the ground is seen.
+    let sun = direction(30.0, 0.0);
+    let behind = DVec3::new(2.0e6, 0.0, 0.0);
+    let s = m.sky_radiance_to_point(near, behind, sun);
+    let to_ground = m.sky_radiance(near, behind - near, sun);
+    assert!(
+        max_rel_err(s.radiance, to_ground.radiance) < 0.02,
+        "{:?} vs {:?}",
+        s.radiance,
+        to_ground.radiance
+    );
+}
+
+#[test]
+fn camera_below_the_datum_sees_the_sky_of_the_datum() {
+    // Gale crater's floor is ~4.5 km below Mars' datum.
+    let m = model("mars-collienne");
+    let p = &m.params;
+    let sun = direction(40.0, 0.0);
+    let below = camera_at(p, -4500.0);
+    let on = camera_at(p, 0.0);
+    for vz in [0.0, 45.0, 85.0] {
+        let v = direction(vz, 90.0);
+        let a = m.sky_radiance(below, v, sun);
+        let b = m.sky_radiance(on, v, sun);
+        assert!(max_rel_err(a.radiance, b.radiance) < 1e-9);
+        assert!(a.radiance.min_element() > 0.0);
+    }
 }

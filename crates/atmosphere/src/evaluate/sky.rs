@@ -5,7 +5,7 @@
 use super::{AtmosphereModel, LOG_FLOOR};
 use crate::physics::phase::rayleigh_phase;
 use crate::tables::lookup::{
-    irradiance, scattering, transmittance_along_ray, transmittance_to_sun,
+    irradiance, transmittance_along_ray, transmittance_to_sun,
     transmittance_to_top_atmosphere_boundary,
 };
 use glam::DVec3;
@@ -26,6 +26,11 @@ pub const HORIZON_BAND_MU: f64 = 0.004;
 
 /// Extra height (m) given to segments lifted above the ground sphere.
 const LIFT_MARGIN_M: f64 = 1.0;
+
+/// Deepest dip below the ground sphere that is treated as terrain, as a
+/// fraction of the atmosphere's thickness (30 km on Earth, 40 km on Mars:
+/// deeper than any valley; deeper segments pass through the planet).
+pub const MAX_LIFT_FRACTION: f64 = 0.5;
 
 /// A ray that starts inside (or on) the atmosphere: radius, cosines, and
 /// the camera position after moving it to the top boundary if it was outside.
@@ -69,9 +74,17 @@ impl AtmosphereModel {
     }
 
     /// Moves a camera outside the atmosphere to where its ray enters it;
-    /// `None` if the ray misses the atmosphere.
+    /// `None` if the ray misses the atmosphere. A camera below the ground
+    /// sphere (terrain below the datum) is placed on it, straight up.
     fn enter(&self, camera: DVec3, view: DVec3, sun: DVec3) -> Option<RayInAtmosphere> {
         let top = self.params.top_radius_m;
+        let bottom = self.params.bottom_radius_m;
+        let r0 = camera.length();
+        let camera = if r0 < bottom && r0 > 0.0 {
+            camera * (bottom / r0)
+        } else {
+            camera
+        };
         let mut r = camera.length();
         let mut rmu = camera.dot(view);
         let mut entry_m = 0.0;
@@ -161,6 +174,12 @@ impl AtmosphereModel {
     ) -> (DVec3, DVec3) {
         let shell = self.params.shell();
         let ground = shell.ray_intersects_ground(r, mu);
+        // Nothing beyond the ground is seen.
+        let d = if ground {
+            d.min(shell.distance_to_bottom_boundary(r, mu))
+        } else {
+            d
+        };
         let t = transmittance_along_ray(&self.tables.optical_depth, &self.tgrid, r, mu, d, ground);
         let (s0, m0) = self.combined_scattering(r, mu, mu_s, nu, ground);
         let (r_p, mu_p) = shell.point_along_ray(r, mu, d);
@@ -233,17 +252,20 @@ impl AtmosphereModel {
     }
 
     /// Translates a segment whose lowest point lies below the ground sphere
+    /// by at most [`MAX_LIFT_FRACTION`] of the atmosphere's thickness
     /// (terrain below the datum: valleys, craters) so that its lowest point
     /// is on the sphere. The tables know no air below the sphere; this keeps
     /// the segment's length and direction, hence its haze, instead of cutting
     /// it at the sphere, and is continuous as terrain crosses the datum.
+    /// Deeper dips are lines through the planet and are left alone (blocked).
     /// Returns the translated start of the segment `camera + [0, dist]·view`.
     fn lift_above_ground(&self, camera: DVec3, view: DVec3, dist: f64) -> DVec3 {
         let t_min = (-camera.dot(view)).clamp(0.0, dist);
         let lowest = camera + view * t_min;
         let r_min = lowest.length();
         let bottom = self.params.bottom_radius_m;
-        if r_min >= bottom || r_min == 0.0 {
+        let max_dip = MAX_LIFT_FRACTION * (self.params.top_radius_m - bottom);
+        if r_min >= bottom || r_min == 0.0 || bottom - r_min > max_dip {
             return camera;
         }
         // A small margin keeps a lifted tangent ray clearly above the ground
@@ -275,10 +297,9 @@ impl AtmosphereModel {
     }
 
     /// Transmittance of the straight segment a → b; the part outside the
-    /// atmosphere is transparent. A segment dipping below the ground sphere
-    /// is lifted as in [`Self::sky_radiance_to_point`]; one that passes
-    /// through the planet (enters the ground sphere by more than its own
-    /// dip) is blocked only where it really meets the ground sphere.
+    /// atmosphere is transparent. A segment dipping slightly below the
+    /// ground sphere (terrain) is lifted as in [`Self::sky_radiance_to_point`];
+    /// one through the planet is blocked (0).
     pub fn transmittance_between(&self, a: DVec3, b: DVec3) -> DVec3 {
         let shell = self.params.shell();
         let to_b = b - a;
@@ -309,32 +330,6 @@ impl AtmosphereModel {
             ray.mu,
             d,
             ground,
-        )
-    }
-
-    /// A scattering-table value, for tests and tools: (Rayleigh-like, Mie)
-    /// at (r, μ, μs, ν).
-    pub fn raw_scattering(&self, r: f64, mu: f64, mu_s: f64, nu: f64) -> (DVec3, DVec3) {
-        let ground = self.params.shell().ray_intersects_ground(r, mu);
-        (
-            scattering(
-                &self.tables.scattering,
-                &self.sgrid,
-                r,
-                mu,
-                mu_s,
-                nu,
-                ground,
-            ),
-            scattering(
-                &self.tables.single_mie_scattering,
-                &self.sgrid,
-                r,
-                mu,
-                mu_s,
-                nu,
-                ground,
-            ),
         )
     }
 }

@@ -3,9 +3,27 @@
 //! library's quadrature or parameterisation code.
 #![allow(dead_code)]
 
+use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_atmosphere::params::presets::preset;
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::physics::phase::rayleigh_phase;
+use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
 use glam::DVec3;
+use std::collections::HashMap;
+use std::sync::{Mutex, OnceLock};
+
+/// A preset's model at the default resolution with `orders` orders,
+/// computed once per test binary.
+pub fn preset_model(name: &str, orders: usize) -> &'static AtmosphereModel {
+    static MODELS: OnceLock<Mutex<HashMap<(String, usize), &'static AtmosphereModel>>> =
+        OnceLock::new();
+    let mut models = MODELS.get_or_init(Default::default).lock().unwrap();
+    models.entry((name.to_string(), orders)).or_insert_with(|| {
+        let p = preset(name).unwrap();
+        let t = precompute(&p, &PrecomputeSettings::with_orders(orders), &|_| {}).unwrap();
+        Box::leak(Box::new(AtmosphereModel::new(p, t)))
+    })
+}
 
 /// Composite Simpson weights for n (even) intervals over length `len`.
 pub fn simpson_weight(i: usize, n: usize, len: f64) -> f64 {
