@@ -15,9 +15,10 @@ pub struct AtmosphereArgs {
     /// A preset (earth, mars-collienne) or an atmosphere TOML file.
     #[arg(long)]
     pub atmosphere: String,
-    /// Number of scattering orders.
-    #[arg(long, default_value_t = 4)]
-    pub orders: usize,
+    /// Number of scattering orders, or `auto`: add orders until one adds
+    /// less than 0.1 % (dusty Mars needs ten or more).
+    #[arg(long, default_value = "4")]
+    pub orders: String,
     /// Table sizes: `default`, `small`, or R,MU,MUS,NU for the scattering
     /// table (2D tables keep their default sizes).
     #[arg(long, default_value = "default")]
@@ -62,9 +63,17 @@ impl AtmosphereArgs {
     }
 
     pub fn settings(&self) -> Result<PrecomputeSettings> {
+        let base = if self.orders == "auto" {
+            PrecomputeSettings::converged_orders()
+        } else {
+            let n = self.orders.parse::<usize>().with_context(|| {
+                format!("--orders `{}`: expected a number or `auto`", self.orders)
+            })?;
+            PrecomputeSettings::with_orders(n)
+        };
         let s = PrecomputeSettings {
             resolution: parse_resolution(&self.resolution)?,
-            ..PrecomputeSettings::with_orders(self.orders)
+            ..base
         };
         s.validate()?;
         Ok(s)
@@ -95,7 +104,13 @@ impl AtmosphereArgs {
         let (tables, outcome) = load_or_compute(params, settings, !self.no_cache, &progress)?;
         bar.finish_and_clear();
         if let CacheOutcome::Computed { reason } = outcome {
-            eprintln!("aresky: computed tables for `{}` ({reason})", params.name);
+            let c = &tables.order_contributions;
+            eprintln!(
+                "aresky: computed tables for `{}` ({reason}); {} orders, the last added {:.3} %",
+                params.name,
+                c.len(),
+                100.0 * c.last().copied().unwrap_or(0.0)
+            );
         }
         Ok(tables)
     }

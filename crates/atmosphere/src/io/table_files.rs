@@ -40,6 +40,9 @@ pub struct Manifest {
     pub settings: PrecomputeSettings,
     /// The atmosphere in its TOML format.
     pub atmosphere_toml: String,
+    /// Per order computed, the fraction of radiance it added (see
+    /// `TableSet::order_contributions`).
+    pub order_contributions: Vec<f64>,
     pub tables: BTreeMap<String, TableEntry>,
 }
 
@@ -154,6 +157,7 @@ pub fn write_tables(
         parameterization: "bruneton-2017; see docs/tables.md".into(),
         settings: *settings,
         atmosphere_toml: to_toml_string(params),
+        order_contributions: tables.order_contributions.clone(),
         tables: entries,
     };
     let json = serde_json::to_string_pretty(&manifest).expect("manifest serialises");
@@ -261,5 +265,6 @@ pub fn read_tables(
             dims: sd,
             data: mie,
         },
+        order_contributions: m.order_contributions,
     })
 }

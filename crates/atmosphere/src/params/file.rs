@@ -4,15 +4,19 @@
 //! keys are errors), then [`validate`] turns them into
 //! [`AtmosphereParameters`], naming the key of any bad value.
 
+use super::dust::{DustComponent, RefractiveIndexTable};
 use super::{
     AbsorptionComponent, AtmosphereParameters, DensityLayer, DensityProfile, MieComponent,
     RayleighComponent,
 };
 use crate::error::{Error, Result};
+use crate::physics::mie::SizeDistribution;
 use crate::physics::phase::PhaseFunction;
+use crate::physics::phase::TabulatedPhase;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+use std::sync::Arc;
 
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -31,6 +35,36 @@ struct AtmosphereFile {
     mie: Option<MieFile>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     absorption: Option<AbsorptionFile>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    dust: Option<DustFile>,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DustFile {
+    optical_depth: f64,
+    reference_wavelength: f64,
+    size_distribution: SizeDistributionFile,
+    refractive_index: RefractiveIndexFile,
+    density: Vec<LayerFile>,
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]
+enum SizeDistributionFile {
+    ModifiedGamma { r_eff: f64, v_eff: f64 },
+    LogNormal { r_eff: f64, v_eff: f64 },
+}
+
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(untagged)]
+enum RefractiveIndexFile {
+    Named(String),
+    Table {
+        wavelengths: Vec<f64>,
+        n: Vec<f64>,
+        k: Vec<f64>,
+    },
 }
 
 #[derive(Debug, Serialize, Deserialize)]
@@ -85,8 +119,17 @@ enum OneOrMany {
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(tag = "model", rename_all = "kebab-case", deny_unknown_fields)]
 enum PhaseFile {
-    CornetteShanks { g: OneOrMany },
-    HenyeyGreenstein { g: OneOrMany },
+    CornetteShanks {
+        g: OneOrMany,
+    },
+    HenyeyGreenstein {
+        g: OneOrMany,
+    },
+    /// `angles` in degrees from 0 to 180, `values` one [r, g, b] per angle.
+    Tabulated {
+        angles: Vec<f64>,
+        values: Vec<Vec<f64>>,
+    },
 }
 
 /// Parses an atmosphere from TOML text; `source_name` (a path or preset name)
@@ -146,20 +189,55 @@ pub fn to_toml_string(p: &AtmosphereParameters) -> String {
             scattering: c.scattering_per_m.to_array().to_vec(),
             density: layers(&c.density),
         }),
-        mie: p.mie.as_ref().map(|c| MieFile {
-            scattering: c.scattering_per_m.to_array().to_vec(),
-            extinction: c.extinction_per_m.to_array().to_vec(),
-            phase: match &c.phase {
-                PhaseFunction::CornetteShanks { g } => PhaseFile::CornetteShanks { g: g_file(*g) },
-                PhaseFunction::HenyeyGreenstein { g } => {
-                    PhaseFile::HenyeyGreenstein { g: g_file(*g) }
-                }
-            },
-            density: layers(&c.density),
-        }),
+        mie: p
+            .mie
+            .as_ref()
+            .filter(|_| p.dust.is_none())
+            .map(|c| MieFile {
+                scattering: c.scattering_per_m.to_array().to_vec(),
+                extinction: c.extinction_per_m.to_array().to_vec(),
+                phase: match &c.phase {
+                    PhaseFunction::CornetteShanks { g } => {
+                        PhaseFile::CornetteShanks { g: g_file(*g) }
+                    }
+                    PhaseFunction::HenyeyGreenstein { g } => {
+                        PhaseFile::HenyeyGreenstein { g: g_file(*g) }
+                    }
+                    PhaseFunction::Tabulated(t) => PhaseFile::Tabulated {
+                        angles: t.angles_deg.clone(),
+                        values: t.values.iter().map(|v| v.to_vec()).collect(),
+                    },
+                },
+                density: layers(&c.density),
+            }),
         absorption: p.absorption.as_ref().map(|c| AbsorptionFile {
             extinction: c.extinction_per_m.to_array().to_vec(),
             density: layers(&c.density),
+        }),
+        dust: p.dust.as_ref().map(|d| DustFile {
+            optical_depth: d.optical_depth,
+            reference_wavelength: d.reference_wavelength_nm,
+            size_distribution: match d.size_distribution {
+                SizeDistribution::ModifiedGamma { r_eff_m, v_eff } => {
+                    SizeDistributionFile::ModifiedGamma {
+                        r_eff: r_eff_m,
+                        v_eff,
+                    }
+                }
+                SizeDistribution::LogNormal { r_eff_m, v_eff } => SizeDistributionFile::LogNormal {
+                    r_eff: r_eff_m,
+                    v_eff,
+                },
+            },
+            refractive_index: match &d.refractive_index.name {
+                Some(name) => RefractiveIndexFile::Named(name.clone()),
+                None => RefractiveIndexFile::Table {
+                    wavelengths: d.refractive_index.wavelengths_nm.clone(),
+                    n: d.refractive_index.n.clone(),
+                    k: d.refractive_index.k.clone(),
+                },
+            },
+            density: layers(&d.density),
         }),
     };
     toml::to_string(&file).expect("atmosphere parameters always serialise")
@@ -315,6 +393,7 @@ fn validate(f: AtmosphereFile) -> Result<AtmosphereParameters> {
                 PhaseFile::HenyeyGreenstein { g } => PhaseFunction::HenyeyGreenstein {
                     g: asymmetry("mie.phase.g", g)?,
                 },
+                PhaseFile::Tabulated { angles, values } => tabulated_phase(angles, values)?,
             };
             Some(MieComponent {
                 scattering_per_m: scattering,
@@ -323,6 +402,20 @@ fn validate(f: AtmosphereFile) -> Result<AtmosphereParameters> {
                 density: profile("mie.density", &m.density)?,
             })
         }
+    };
+    if f.dust.is_some() && f.mie.is_some() {
+        return Err(Error::invalid(
+            "dust",
+            "give either [mie] (coefficients) or [dust] (Mie theory), not both",
+        ));
+    }
+    let dust = match &f.dust {
+        None => None,
+        Some(d) => Some(dust_component(d, wavelengths, top - bottom)?),
+    };
+    let mie = match &dust {
+        Some(d) => Some(d.mie_component()),
+        None => mie,
     };
     let absorption = match &f.absorption {
         None => None,
@@ -343,7 +436,162 @@ fn validate(f: AtmosphereFile) -> Result<AtmosphereParameters> {
         rayleigh,
         mie,
         absorption,
+        dust,
     })
+}
+
+fn tabulated_phase(angles: &[f64], values: &[Vec<f64>]) -> Result<PhaseFunction> {
+    let field = "mie.phase";
+    if angles.len() < 2 || angles.len() != values.len() {
+        return Err(Error::invalid(
+            field,
+            format!(
+                "needs at least 2 angles and one [r, g, b] row per angle, got {} angles and {} rows",
+                angles.len(),
+                values.len()
+            ),
+        ));
+    }
+    if angles[0] != 0.0 || *angles.last().unwrap() != 180.0 {
+        return Err(Error::invalid(
+            format!("{field}.angles"),
+            "must run from 0 to 180 degrees",
+        ));
+    }
+    if angles.windows(2).any(|w| !(w[1] > w[0])) {
+        return Err(Error::invalid(
+            format!("{field}.angles"),
+            "must increase strictly",
+        ));
+    }
+    let mut rows = Vec::with_capacity(values.len());
+    for (i, v) in values.iter().enumerate() {
+        let c = channels(&format!("{field}.values[{i}]"), v)?;
+        if c.min_element() <= 0.0 {
+            return Err(Error::invalid(
+                format!("{field}.values[{i}]"),
+                "must be > 0",
+            ));
+        }
+        rows.push(c.to_array());
+    }
+    Ok(PhaseFunction::Tabulated(Arc::new(TabulatedPhase::new(
+        angles.to_vec(),
+        rows,
+    ))))
+}
+
+fn dust_component(d: &DustFile, wavelengths: DVec3, thickness_m: f64) -> Result<DustComponent> {
+    let tau = finite("dust.optical_depth", d.optical_depth)?;
+    if tau < 0.0 {
+        return Err(Error::invalid(
+            "dust.optical_depth",
+            format!("must be ≥ 0, got {tau}"),
+        ));
+    }
+    let reference = finite("dust.reference_wavelength", d.reference_wavelength)?;
+    if reference <= 0.0 {
+        return Err(Error::invalid(
+            "dust.reference_wavelength",
+            "must be > 0 nm",
+        ));
+    }
+    let (r_eff, v_eff, gamma) = match d.size_distribution {
+        SizeDistributionFile::ModifiedGamma { r_eff, v_eff } => (r_eff, v_eff, true),
+        SizeDistributionFile::LogNormal { r_eff, v_eff } => (r_eff, v_eff, false),
+    };
+    let r_eff = finite("dust.size_distribution.r_eff", r_eff)?;
+    if !(r_eff > 0.0 && r_eff < 1e-3) {
+        return Err(Error::invalid(
+            "dust.size_distribution.r_eff",
+            format!("must lie in (0, 1e-3) metres, got {r_eff}"),
+        ));
+    }
+    let v_eff = finite("dust.size_distribution.v_eff", v_eff)?;
+    let v_max = if gamma { 0.5 } else { 3.0 };
+    if !(v_eff > 0.0 && v_eff < v_max) {
+        return Err(Error::invalid(
+            "dust.size_distribution.v_eff",
+            format!("must lie in (0, {v_max}), got {v_eff}"),
+        ));
+    }
+    let size_distribution = if gamma {
+        SizeDistribution::ModifiedGamma {
+            r_eff_m: r_eff,
+            v_eff,
+        }
+    } else {
+        SizeDistribution::LogNormal {
+            r_eff_m: r_eff,
+            v_eff,
+        }
+    };
+    let index = match &d.refractive_index {
+        RefractiveIndexFile::Named(name) => RefractiveIndexTable::named(name).ok_or_else(|| {
+            Error::invalid(
+                "dust.refractive_index",
+                format!("unknown table `{name}` (built in: wolff-2009)"),
+            )
+        })?,
+        RefractiveIndexFile::Table { wavelengths, n, k } => {
+            let field = "dust.refractive_index";
+            if wavelengths.len() < 2 || n.len() != wavelengths.len() || k.len() != wavelengths.len()
+            {
+                return Err(Error::invalid(
+                    field,
+                    "needs ≥ 2 wavelengths and as many n and k values",
+                ));
+            }
+            if wavelengths.windows(2).any(|w| !(w[1] > w[0])) {
+                return Err(Error::invalid(
+                    format!("{field}.wavelengths"),
+                    "must increase strictly",
+                ));
+            }
+            for (i, (&ni, &ki)) in n.iter().zip(k).enumerate() {
+                if !(ni.is_finite() && ni > 0.0) {
+                    return Err(Error::invalid(
+                        format!("{field}.n[{i}]"),
+                        format!("must be > 0, got {ni}"),
+                    ));
+                }
+                if !(ki.is_finite() && ki >= 0.0) {
+                    return Err(Error::invalid(
+                        format!("{field}.k[{i}]"),
+                        format!("must be ≥ 0, got {ki}"),
+                    ));
+                }
+            }
+            RefractiveIndexTable {
+                name: None,
+                wavelengths_nm: wavelengths.clone(),
+                n: n.clone(),
+                k: k.clone(),
+            }
+        }
+    };
+    for w in [wavelengths.x, wavelengths.y, wavelengths.z, reference] {
+        if index.at(w).is_none() {
+            return Err(Error::invalid(
+                "dust.refractive_index",
+                format!(
+                    "does not cover {w} nm (table spans {}–{} nm)",
+                    index.wavelengths_nm[0],
+                    index.wavelengths_nm.last().unwrap()
+                ),
+            ));
+        }
+    }
+    let density = profile("dust.density", &d.density)?;
+    Ok(DustComponent::new(
+        tau,
+        reference,
+        size_distribution,
+        index,
+        density,
+        wavelengths,
+        thickness_m,
+    ))
 }
 
 /// Validates parameters built in code (presets, tests) with the same rules

@@ -3,6 +3,7 @@
 //! ([`presets`]).
 
 pub mod density;
+pub mod dust;
 pub mod file;
 pub mod presets;
 
@@ -59,11 +60,26 @@ pub struct AtmosphereParameters {
     /// Lambertian ground albedo per channel, in [0, 1].
     pub ground_albedo: DVec3,
     pub rayleigh: Option<RayleighComponent>,
+    /// Aerosols; derived from `dust` when that is given.
     pub mie: Option<MieComponent>,
     pub absorption: Option<AbsorptionComponent>,
+    /// Aerosols described physically (Mie theory); sets `mie`.
+    pub dust: Option<dust::DustComponent>,
 }
 
 impl AtmosphereParameters {
+    /// The same atmosphere with another dust optical depth (at the dust's
+    /// reference wavelength): only the column amount changes, so Mie theory
+    /// is not rerun. No-op without dust.
+    pub fn with_dust_optical_depth(&self, optical_depth: f64) -> Self {
+        let mut p = self.clone();
+        if let Some(d) = &mut p.dust {
+            d.optical_depth = optical_depth;
+            p.mie = Some(d.mie_component());
+        }
+        p
+    }
+
     pub fn shell(&self) -> Shell {
         Shell {
             bottom_radius_m: self.bottom_radius_m,

@@ -1,18 +1,30 @@
 //! Built-in atmospheres, usable by name wherever a file is accepted. Each is
 //! also shipped as a TOML file under `atmospheres/` (a test holds them equal).
 
+use super::dust::{DustComponent, RefractiveIndexTable};
 use super::file::load_atmosphere_file;
 use super::{
     AbsorptionComponent, AtmosphereParameters, DensityLayer, DensityProfile, MieComponent,
     RayleighComponent,
 };
 use crate::error::{Error, Result};
+use crate::physics::mie::SizeDistribution;
 use crate::physics::phase::PhaseFunction;
 use glam::DVec3;
 use std::path::Path;
 
 /// Names accepted by [`preset`].
-pub const PRESET_NAMES: &[&str] = &["earth", "mars-collienne"];
+pub const PRESET_NAMES: &[&str] = &[
+    "earth",
+    "mars-collienne",
+    "mars",
+    "mars-clear",
+    "mars-dusty",
+    "mars-dust-storm",
+];
+
+/// Boltzmann constant, J K⁻¹.
+const BOLTZMANN_J_PER_K: f64 = 1.380_649e-23;
 
 /// Mean Sun–Mars distance, astronomical units (semi-major axis).
 pub const MARS_MEAN_DISTANCE_AU: f64 = 1.523_679;
@@ -66,6 +78,7 @@ pub fn earth() -> AtmosphereParameters {
                 },
             ]),
         }),
+        dust: None,
     }
 }
 
@@ -100,6 +113,55 @@ pub fn mars_collienne() -> AtmosphereParameters {
             density: DensityProfile::new(vec![DensityLayer::exponential(3_200.0)]),
         }),
         absorption: None,
+        dust: None,
+    }
+}
+
+/// A physically based Mars (reference facts): CO₂ Rayleigh scattering from
+/// the cross-sections (Sneep & Ubachs 2005) and the number density of a
+/// 610 Pa, 210 K surface, scale height 11.1 km; dust from Mie theory with the
+/// Wolff et al. 2009 refractive index, a modified gamma size distribution
+/// (r_eff 1.5 µm, v_eff 0.3), well mixed with scale height 11.56 km (Lemmon
+/// 2004), and `optical_depth` at 550 nm. Top of the atmosphere 100 km up.
+/// Sun as seen from the mean distance: approximate 1 AU solar spectral
+/// irradiance (1.51, 1.87, 1.80 W m⁻² nm⁻¹ at 680/550/440 nm, smoothed over
+/// Fraunhofer lines) over 1.5237². Ground albedo of bright dusty terrain,
+/// approx. (0.30, 0.20, 0.10).
+pub fn mars_with_dust(name: &str, optical_depth: f64) -> AtmosphereParameters {
+    let d2 = MARS_MEAN_DISTANCE_AU * MARS_MEAN_DISTANCE_AU;
+    let wavelengths = DVec3::new(680.0, 550.0, 440.0);
+    let number_density = 610.0 / (BOLTZMANN_J_PER_K * 210.0);
+    let co2_cross_section_m2 = DVec3::new(4.84e-31, 1.15e-30, 2.89e-30);
+    let bottom = 3_389_500.0;
+    let top = bottom + 100_000.0;
+    let dust = DustComponent::new(
+        optical_depth,
+        550.0,
+        SizeDistribution::ModifiedGamma {
+            r_eff_m: 1.5e-6,
+            v_eff: 0.3,
+        },
+        RefractiveIndexTable::wolff_2009(),
+        DensityProfile::new(vec![DensityLayer::exponential(11_560.0)]),
+        wavelengths,
+        top - bottom,
+    );
+    AtmosphereParameters {
+        name: name.into(),
+        bottom_radius_m: bottom,
+        top_radius_m: top,
+        wavelengths_nm: wavelengths,
+        solar_irradiance: DVec3::new(1.51, 1.87, 1.80) / d2,
+        sun_angular_radius_rad: 0.00935 / 2.0 / MARS_MEAN_DISTANCE_AU,
+        max_sun_zenith_angle_deg: 120.0,
+        ground_albedo: DVec3::new(0.30, 0.20, 0.10),
+        rayleigh: Some(RayleighComponent {
+            scattering_per_m: co2_cross_section_m2 * number_density,
+            density: DensityProfile::new(vec![DensityLayer::exponential(11_100.0)]),
+        }),
+        mie: Some(dust.mie_component()),
+        absorption: None,
+        dust: Some(dust),
     }
 }
 
@@ -108,6 +170,12 @@ pub fn preset(name: &str) -> Option<AtmosphereParameters> {
     match name {
         "earth" => Some(earth()),
         "mars-collienne" => Some(mars_collienne()),
+        // Typical season (τ 0.5), clear season (0.3), MER-like dusty (0.9),
+        // and a global dust storm (5; the 2018 storm peaked at 8.5 at Gale).
+        "mars" => Some(mars_with_dust("mars", 0.5)),
+        "mars-clear" => Some(mars_with_dust("mars-clear", 0.3)),
+        "mars-dusty" => Some(mars_with_dust("mars-dusty", 0.9)),
+        "mars-dust-storm" => Some(mars_with_dust("mars-dust-storm", 5.0)),
         _ => None,
     }
 }

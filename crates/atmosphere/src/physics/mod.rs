@@ -2,5 +2,6 @@
 //! Each function names the equation it computes.
 
 pub mod geometry;
+pub mod mie;
 pub mod phase;
 pub mod rayleigh;

@@ -3,6 +3,7 @@
 
 use glam::DVec3;
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// Rayleigh phase function (paper eq. 2): p(ν) = 3/(16π) (1 + ν²).
 pub fn rayleigh_phase(nu: f64) -> f64 {
@@ -23,6 +24,76 @@ pub fn henyey_greenstein_phase(g: f64, nu: f64) -> f64 {
     (1.0 - g * g) / (4.0 * PI * denom * denom.sqrt())
 }
 
+/// Points of the resampled tabulated phase function, uniform in
+/// u = sin(θ/2) (Δθ ≈ 0.06° at the forward peak, 0.1° at 90°).
+pub const TABULATED_PHASE_POINTS: usize = 2049;
+
+/// A phase function given as a table, per channel: kept as given (for
+/// files) and resampled on a grid uniform in u = sin(θ/2), as ln p, and
+/// renormalised so that ∫ p dω = 1 exactly on that grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TabulatedPhase {
+    /// Scattering angles of the source table, degrees, increasing from 0 to 180.
+    pub angles_deg: Vec<f64>,
+    /// Source values per angle (one per channel), any positive scale.
+    pub values: Vec<[f64; 3]>,
+    ln_p: Vec<[f64; 3]>,
+}
+
+impl TabulatedPhase {
+    /// Builds the table; `angles_deg` must increase from 0 to 180 and
+    /// values be positive (checked by the file parser).
+    pub fn new(angles_deg: Vec<f64>, values: Vec<[f64; 3]>) -> Self {
+        let n = TABULATED_PHASE_POINTS;
+        let theta: Vec<f64> = angles_deg.iter().map(|a| a.to_radians()).collect();
+        let mut ln_p = vec![[0.0; 3]; n];
+        for (i, out) in ln_p.iter_mut().enumerate() {
+            let u = i as f64 / (n - 1) as f64;
+            let th = 2.0 * u.clamp(0.0, 1.0).asin();
+            let j = theta
+                .partition_point(|&t| t <= th)
+                .clamp(1, theta.len() - 1);
+            let f = ((th - theta[j - 1]) / (theta[j] - theta[j - 1])).clamp(0.0, 1.0);
+            for c in 0..3 {
+                out[c] = values[j - 1][c].ln() * (1.0 - f) + values[j][c].ln() * f;
+            }
+        }
+        // ∫ p dω = ∫₀¹ p(u) 8πu du (μ = 1 − 2u²), trapezoid on the grid.
+        for c in 0..3 {
+            let integral: f64 = (0..n)
+                .map(|i| {
+                    let u = i as f64 / (n - 1) as f64;
+                    let w = if i == 0 || i == n - 1 { 0.5 } else { 1.0 };
+                    w * ln_p[i][c].exp() * 8.0 * PI * u / (n - 1) as f64
+                })
+                .sum();
+            let shift = integral.ln();
+            ln_p.iter_mut().for_each(|v| v[c] -= shift);
+        }
+        TabulatedPhase {
+            angles_deg,
+            values,
+            ln_p,
+        }
+    }
+
+    /// Phase function per channel at scattering cosine ν, sr⁻¹.
+    #[inline]
+    pub fn evaluate(&self, nu: f64) -> DVec3 {
+        let n = self.ln_p.len();
+        let u = (0.5 * (1.0 - nu)).max(0.0).sqrt();
+        let x = u.min(1.0) * (n - 1) as f64;
+        let i = (x as usize).min(n - 2);
+        let f = x - i as f64;
+        let (a, b) = (self.ln_p[i], self.ln_p[i + 1]);
+        DVec3::new(
+            (a[0] + (b[0] - a[0]) * f).exp(),
+            (a[1] + (b[1] - a[1]) * f).exp(),
+            (a[2] + (b[2] - a[2]) * f).exp(),
+        )
+    }
+}
+
 /// The aerosol ("Mie") phase function of an atmosphere, one per channel.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PhaseFunction {
@@ -30,6 +101,8 @@ pub enum PhaseFunction {
     CornetteShanks { g: DVec3 },
     /// Henyey–Greenstein with an asymmetry parameter per channel.
     HenyeyGreenstein { g: DVec3 },
+    /// A table per channel (e.g. from Mie theory).
+    Tabulated(Arc<TabulatedPhase>),
 }
 
 impl PhaseFunction {
@@ -46,6 +119,7 @@ impl PhaseFunction {
                 henyey_greenstein_phase(g.y, nu),
                 henyey_greenstein_phase(g.z, nu),
             ),
+            PhaseFunction::Tabulated(t) => t.evaluate(nu),
         }
     }
 
@@ -55,6 +129,7 @@ impl PhaseFunction {
             PhaseFunction::CornetteShanks { g } | PhaseFunction::HenyeyGreenstein { g } => {
                 g.x == g.y && g.y == g.z
             }
+            PhaseFunction::Tabulated(t) => t.ln_p.iter().all(|v| v[0] == v[1] && v[1] == v[2]),
         }
     }
 
@@ -63,6 +138,7 @@ impl PhaseFunction {
         match self {
             PhaseFunction::CornetteShanks { .. } => "cornette-shanks",
             PhaseFunction::HenyeyGreenstein { .. } => "henyey-greenstein",
+            PhaseFunction::Tabulated(_) => "tabulated",
         }
     }
 }

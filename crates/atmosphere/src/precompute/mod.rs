@@ -8,6 +8,7 @@
 //!    ground light of order n − 2), indirect irradiance from order n − 1,
 //!    multiple scattering of order n; accumulated into the tables.
 
+pub mod delta_scaling;
 pub mod irradiance;
 pub mod multiple_scattering;
 pub mod path;
@@ -30,11 +31,15 @@ use serde::{Deserialize, Serialize};
 
 /// Quality settings of the precomputation. Changing any of them changes the
 /// tables (and the cache key).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PrecomputeSettings {
     pub resolution: TableResolution,
-    /// Number of scattering orders (1 = single scattering only).
+    /// Number of scattering orders (1 = single scattering only); with
+    /// `order_tolerance`, the most orders computed.
     pub scattering_orders: usize,
+    /// Stop adding orders once one adds less than this fraction of the
+    /// radiance accumulated so far (summed over the scattering table).
+    pub order_tolerance: Option<f64>,
     /// Gauss–Legendre points per ray piece for transmittance.
     pub transmittance_gauss_order: usize,
     /// Gauss–Legendre points per ray piece for single and multiple scattering.
@@ -52,6 +57,7 @@ impl Default for PrecomputeSettings {
         PrecomputeSettings {
             resolution: TableResolution::default(),
             scattering_orders: 4,
+            order_tolerance: None,
             transmittance_gauss_order: 6,
             scattering_gauss_order: 4,
             density: DensityQuadrature::default(),
@@ -73,6 +79,15 @@ impl PrecomputeSettings {
         }
     }
 
+    /// Orders added until one contributes less than 0.1 % (at most 60).
+    pub fn converged_orders() -> Self {
+        PrecomputeSettings {
+            scattering_orders: 60,
+            order_tolerance: Some(1e-3),
+            ..Default::default()
+        }
+    }
+
     pub fn validate(&self) -> Result<()> {
         self.resolution.validate()?;
         let check = |name: &str, v: usize, lo: usize, hi: usize| {
@@ -86,6 +101,14 @@ impl PrecomputeSettings {
             }
         };
         check("orders", self.scattering_orders, 1, MAX_SCATTERING_ORDERS)?;
+        if let Some(t) = self.order_tolerance {
+            if !(t > 0.0 && t < 1.0) {
+                return Err(Error::invalid(
+                    "order_tolerance",
+                    format!("must lie in (0, 1), got {t}"),
+                ));
+            }
+        }
         check(
             "transmittance_gauss_order",
             self.transmittance_gauss_order,
@@ -215,10 +238,31 @@ pub fn precompute(
         single_scattering::compute_single_scattering(params, &s_quad, &grid, &optical_depth);
 
     let mut scattering = single.rayleigh.clone();
+    let total_of = |t: &Table4D| t.data.iter().map(|&v| v as f64).sum::<f64>();
+    let mut accumulated = total_of(&single.rayleigh) + total_of(&single.mie);
+    let mut order_contributions = vec![1.0];
     let mut irradiance_sum = Table2D::new(res.irradiance_mu_s, res.irradiance_r);
     if settings.scattering_orders >= 2 {
+        // Orders ≥ 2 in the δ-M scaled atmosphere if the aerosol peak is
+        // narrower than the density's polar cells (see `delta_scaling`).
+        let theta_c = std::f64::consts::PI / settings.density.polar as f64;
+        let scaled = delta_scaling::delta_scaled(params, theta_c);
+        let chain = scaled.as_ref().unwrap_or(params);
+        let (chain_depth, chain_single) = match &scaled {
+            None => (None, None),
+            Some(sp) => {
+                let q = RayQuadrature::new(sp, settings.transmittance_gauss_order);
+                let depth = transmittance::compute_optical_depth_table(sp, &q, res);
+                let q = RayQuadrature::new(sp, settings.scattering_gauss_order);
+                let single = single_scattering::compute_single_scattering(sp, &q, &grid, &depth);
+                (Some(depth), Some(single))
+            }
+        };
+        let chain_depth = chain_depth.as_ref().unwrap_or(&optical_depth);
+        let chain_single = chain_single.as_ref().unwrap_or(&single);
+        let chain_quad = RayQuadrature::new(chain, settings.scattering_gauss_order);
         progress(Stage::PhaseKernels);
-        let kernels = PhaseKernels::compute(params, &grid, &settings.density);
+        let kernels = PhaseKernels::compute(chain, &grid, &settings.density);
         let mut delta_irradiance: Option<Table2D> = None;
         let mut delta_multiple: Option<Table4D> = None;
         for n in 2..=settings.scattering_orders {
@@ -228,8 +272,8 @@ pub fn precompute(
             });
             let previous = match &delta_multiple {
                 None => PreviousOrder::Single {
-                    rayleigh: &single.rayleigh,
-                    mie: &single.mie,
+                    rayleigh: &chain_single.rayleigh,
+                    mie: &chain_single.mie,
                 },
                 Some(t) => PreviousOrder::Multiple(t),
             };
@@ -238,19 +282,30 @@ pub fn precompute(
                 Some(t) => GroundIrradiance::Table(t),
             };
             let density = scattering_density::compute_scattering_density(
-                params,
+                chain,
                 &grid,
                 &settings.density,
                 &kernels,
-                &optical_depth,
+                chain_depth,
                 &previous,
                 &ground,
             );
+            // Sky irradiance of order 1 from the exact single scattering
+            // (it holds the aureole the scaled atmosphere counts as direct).
+            let exact_single = PreviousOrder::Single {
+                rayleigh: &single.rayleigh,
+                mie: &single.mie,
+            };
+            let (irr_params, irr_source) = if n == 2 {
+                (params, &exact_single)
+            } else {
+                (chain, &previous)
+            };
             let e = irradiance::compute_indirect_irradiance(
-                params,
+                irr_params,
                 &grid,
                 &igrid,
-                &previous,
+                irr_source,
                 res.irradiance_mu_s,
                 res.irradiance_r,
                 settings.irradiance_polar,
@@ -259,11 +314,40 @@ pub fn precompute(
             for (a, b) in irradiance_sum.data.iter_mut().zip(&e.data) {
                 *a += *b;
             }
-            let delta =
-                multiple_scattering::compute_multiple_scattering(params, &s_quad, &grid, &density);
+            let delta = multiple_scattering::compute_multiple_scattering(
+                chain,
+                &chain_quad,
+                &grid,
+                &density,
+            );
             accumulate_divided_by_rayleigh_phase(&mut scattering, &delta, &grid);
-            delta_irradiance = Some(e);
+            let added = total_of(&delta);
+            accumulated += added;
+            let fraction = if accumulated > 0.0 {
+                added / accumulated
+            } else {
+                0.0
+            };
+            order_contributions.push(fraction);
+            // The ground of the scaled chain is lit by its own sun.
+            delta_irradiance = Some(if n == 2 && scaled.is_some() {
+                irradiance::compute_indirect_irradiance(
+                    chain,
+                    &grid,
+                    &igrid,
+                    &previous,
+                    res.irradiance_mu_s,
+                    res.irradiance_r,
+                    settings.irradiance_polar,
+                    settings.irradiance_azimuth,
+                )
+            } else {
+                e
+            });
             delta_multiple = Some(delta);
+            if settings.order_tolerance.is_some_and(|t| fraction < t) {
+                break;
+            }
         }
     }
     progress(Stage::Done);
@@ -273,5 +357,6 @@ pub fn precompute(
         irradiance: irradiance_sum,
         scattering,
         single_mie_scattering: single.mie,
+        order_contributions,
     })
 }

@@ -154,6 +154,19 @@ impl PhaseKernels {
         }
     }
 
+    /// ∫ p dω as the kernels integrate it (Σ_k B_k0) for the view (ir, imu):
+    /// (Rayleigh, Mie per channel); 1 for an exact integration.
+    pub fn energy(&self, ir: usize, imu: usize) -> [f64; 4] {
+        let mut e = [0.0; 4];
+        for k in 0..self.polar {
+            let b = self.view(ir, imu)[k * self.modes];
+            for c in 0..4 {
+                e[c] += b[c] as f64;
+            }
+        }
+        e
+    }
+
     fn view(&self, ir: usize, imu: usize) -> &[[f32; 4]] {
         let n = self.polar * self.modes;
         let o = (ir * self.mu_count + imu) * n;

@@ -143,4 +143,8 @@ pub struct TableSet {
     pub scattering: Table4D,
     /// Single Mie scattering without its phase function, per channel.
     pub single_mie_scattering: Table4D,
+    /// For each order computed (1, 2, …), the fraction of the radiance
+    /// accumulated up to it that it added (summed over the table; 1 for
+    /// order 1). Its length is the number of orders in the tables.
+    pub order_contributions: Vec<f64>,
 }

@@ -1,0 +1,71 @@
+//! δ-M scaling of a sharply forward-peaked aerosol phase function for the
+//! multiple-scattering orders (Wiscombe 1977), with single scattering kept
+//! exact (the TMS idea of Nakajima & Tanaka 1988).
+//!
+//! The scattering density samples incoming light on cells ~π/polar wide.
+//! Dust's diffraction peak (a few degrees) is narrower: point-sampling the
+//! aureole it makes in the incoming field mis-counts its energy, and over the
+//! ten to twenty orders a dusty Mars needs the error compounds (diffuse light
+//! exceeding the incoming sunlight). So for orders ≥ 2 the part of the
+//! phase function above its value at the cell width θ_c is treated as not
+//! scattered at all — a fraction f of scattering that continues forward:
+//!
+//! p* = min(p, p(θ_c)) / (1 − f),  β_s* = (1 − f) β_s,  β_e* = β_e − f β_s,
+//!
+//! while single scattering, the sun's aureole and the direct sun use the
+//! true phase function and extinction.
+
+use crate::params::{AtmosphereParameters, MieComponent};
+use crate::physics::phase::{PhaseFunction, TabulatedPhase, TABULATED_PHASE_POINTS};
+use glam::DVec3;
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+/// Truncations smaller than this (per channel) are left alone, so that the
+/// orders keep their classic meaning where the grid resolves the phase
+/// function: at 5.6° Earth's Cornette–Shanks g = 0.8 has f = 1.3 %, the
+/// paper's Mars g = 0.76 0.7 %, Martian dust 8–22 %.
+pub const MIN_TRUNCATION: f64 = 0.05;
+
+/// The flat-topped phase function and the truncated fraction f per channel.
+pub fn truncate_phase(phase: &PhaseFunction, theta_c: f64) -> (PhaseFunction, DVec3) {
+    let n = TABULATED_PHASE_POINTS;
+    let cap = phase.evaluate(theta_c.cos());
+    let mut values = Vec::with_capacity(n);
+    let mut angles = Vec::with_capacity(n);
+    let mut kept = DVec3::ZERO;
+    for i in 0..n {
+        let u = i as f64 / (n - 1) as f64;
+        let nu = 1.0 - 2.0 * u * u;
+        let p = phase.evaluate(nu).min(cap).max(DVec3::splat(1e-300));
+        // ∫ p dω = ∫ p(u) 8πu du, trapezoid.
+        let w = if i == 0 || i == n - 1 { 0.5 } else { 1.0 };
+        kept += p * (w * 8.0 * PI * u / (n - 1) as f64);
+        angles.push((2.0 * u.asin()).to_degrees());
+        values.push(p.to_array());
+    }
+    let f = (DVec3::ONE - kept).max(DVec3::ZERO);
+    (
+        PhaseFunction::Tabulated(Arc::new(TabulatedPhase::new(angles, values))),
+        f,
+    )
+}
+
+/// The atmosphere the orders ≥ 2 are computed in, or None if its aerosols
+/// have no peak narrower than `theta_c` worth truncating.
+pub fn delta_scaled(params: &AtmosphereParameters, theta_c: f64) -> Option<AtmosphereParameters> {
+    let mie = params.mie.as_ref()?;
+    let (phase, f) = truncate_phase(&mie.phase, theta_c);
+    if f.max_element() < MIN_TRUNCATION {
+        return None;
+    }
+    let mut scaled = params.clone();
+    scaled.dust = None;
+    scaled.mie = Some(MieComponent {
+        scattering_per_m: mie.scattering_per_m * (DVec3::ONE - f),
+        extinction_per_m: mie.extinction_per_m - mie.scattering_per_m * f,
+        phase,
+        density: mie.density.clone(),
+    });
+    Some(scaled)
+}
