@@ -440,6 +440,12 @@ fn validate(f: AtmosphereFile) -> Result<AtmosphereParameters> {
     })
 }
 
+/// Also false for NaN entries.
+fn strictly_increasing(v: &[f64]) -> bool {
+    v.windows(2)
+        .all(|w| w[1].partial_cmp(&w[0]) == Some(std::cmp::Ordering::Greater))
+}
+
 fn tabulated_phase(angles: &[f64], values: &[Vec<f64>]) -> Result<PhaseFunction> {
     let field = "mie.phase";
     if angles.len() < 2 || angles.len() != values.len() {
@@ -458,7 +464,7 @@ fn tabulated_phase(angles: &[f64], values: &[Vec<f64>]) -> Result<PhaseFunction>
             "must run from 0 to 180 degrees",
         ));
     }
-    if angles.windows(2).any(|w| !(w[1] > w[0])) {
+    if !strictly_increasing(angles) {
         return Err(Error::invalid(
             format!("{field}.angles"),
             "must increase strictly",
@@ -542,7 +548,7 @@ fn dust_component(d: &DustFile, wavelengths: DVec3, thickness_m: f64) -> Result<
                     "needs ≥ 2 wavelengths and as many n and k values",
                 ));
             }
-            if wavelengths.windows(2).any(|w| !(w[1] > w[0])) {
+            if !strictly_increasing(wavelengths) {
                 return Err(Error::invalid(
                     format!("{field}.wavelengths"),
                     "must increase strictly",

@@ -48,13 +48,13 @@ pub fn mie_sphere(x: f64, m: Complex64) -> MieSphere {
     let mut b = Vec::with_capacity(n_max);
     let (mut q_ext, mut q_sca, mut g_sum) = (0.0, 0.0, 0.0);
     let (mut a_prev, mut b_prev) = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
-    for n in 1..=n_max {
+    for (n, &dn) in d.iter().enumerate().take(n_max + 1).skip(1) {
         let nf = n as f64;
         let psi = (2.0 * nf - 1.0) * psi1 / x - psi0;
         let chi = (2.0 * nf - 1.0) * chi1 / x - chi0;
         let xi = Complex64::new(psi, -chi);
-        let da = d[n] / m + nf / x;
-        let db = d[n] * m + nf / x;
+        let da = dn / m + nf / x;
+        let db = dn * m + nf / x;
         let an = (da * psi - psi1) / (da * xi - xi1);
         let bn = (db * psi - psi1) / (db * xi - xi1);
         q_ext += (2.0 * nf + 1.0) * (an.re + bn.re);

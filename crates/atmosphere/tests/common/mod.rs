@@ -219,3 +219,61 @@ pub fn double_scattering(
     }
     sum
 }
+
+/// Global energy balance of a model without absorption: (power out through
+/// the top sphere + direct beam through the limb + power absorbed by the
+/// ground) / power in, per channel (see tests/multiple.rs for the form).
+pub fn global_energy_balance(m: &AtmosphereModel) -> DVec3 {
+    use std::f64::consts::PI;
+    let p = &m.params;
+    let (r, rt) = (p.bottom_radius_m, p.top_radius_m);
+    let fluxes = |mu_s: f64| {
+        let cam = DVec3::new(0.0, 0.0, rt);
+        let sun = DVec3::new((1.0 - mu_s * mu_s).sqrt(), 0.0, mu_s);
+        let mut up = DVec3::ZERO;
+        for k in 0..64 {
+            let a = PI / 2.0 * (1.0 + k as f64 / 64.0);
+            let b = PI / 2.0 * (1.0 + (k + 1) as f64 / 64.0);
+            let th = 0.5 * (a + b);
+            let w = 0.5 * (b.cos().powi(2) - a.cos().powi(2)).abs() * 2.0 * PI / 48.0;
+            for l in 0..48 {
+                let phi = PI * (l as f64 + 0.5) / 48.0;
+                let dir = DVec3::new(th.sin() * phi.cos(), th.sin() * phi.sin(), th.cos());
+                let mut l_out = m.sky_radiance(cam, dir, sun).radiance;
+                if let Some(dg) = ground_distance(cam, dir, r) {
+                    let g = cam + dir * dg;
+                    let (e_sun, e_sky) = m.sun_and_sky_irradiance(g, g, sun);
+                    l_out +=
+                        m.transmittance_between(cam, g) * p.ground_albedo / PI * (e_sun + e_sky);
+                }
+                up += l_out * w;
+            }
+        }
+        let g = DVec3::new(0.0, 0.0, r);
+        let (e_sun, e_sky) = m.sun_and_sky_irradiance(g, g, sun);
+        (up, (e_sun + e_sky) * (DVec3::ONE - p.ground_albedo))
+    };
+    let mut grid: Vec<f64> = (0..=40).map(|i| -0.2 + 0.4 * i as f64 / 40.0).collect();
+    grid.extend((1..=16).map(|i| 0.2 + 0.8 * i as f64 / 16.0));
+    let vals: Vec<(DVec3, DVec3)> = grid.iter().map(|&mu| fluxes(mu)).collect();
+    let (mut up, mut absorbed) = (DVec3::ZERO, DVec3::ZERO);
+    for i in 1..grid.len() {
+        let w = 0.5 * (grid[i] - grid[i - 1]);
+        up += (vals[i].0 + vals[i - 1].0) * w;
+        absorbed += (vals[i].1 + vals[i - 1].1) * w;
+    }
+    let direct: DVec3 = (0..400)
+        .map(|i| {
+            let b = r + (rt - r) * (i as f64 + 0.5) / 400.0;
+            let half = (rt * rt - b * b).sqrt();
+            exp3(-optical_depth(
+                p,
+                DVec3::new(b, 0.0, -half),
+                DVec3::new(b, 0.0, half),
+                4000,
+            )) * (b * (rt - r) / 400.0)
+        })
+        .sum();
+    let e = p.solar_irradiance;
+    (up * 2.0 + absorbed * 2.0 * (r * r) / (rt * rt)) / e + direct * 2.0 / (rt * rt)
+}
