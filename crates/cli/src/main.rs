@@ -3,6 +3,7 @@
 mod options;
 mod precompute_cmd;
 mod query;
+mod sun;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -24,6 +25,8 @@ enum Command {
     Precompute(precompute_cmd::PrecomputeArgs),
     /// Answer radiance queries (JSON Lines on stdin, one JSON line each on stdout).
     Query(query::QueryArgs),
+    /// The sun's position on Mars or Earth for a UTC time and a site (JSON).
+    Sun(sun::SunArgs),
 }
 
 fn main() -> ExitCode {
@@ -31,6 +34,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Precompute(a) => precompute_cmd::run(a),
         Command::Query(a) => query::run(a),
+        Command::Sun(a) => sun::run(a),
     };
     match result {
         Ok(code) => code,

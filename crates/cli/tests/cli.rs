@@ -236,3 +236,85 @@ fn bad_input_fails_cleanly() {
     ]);
     assert!(e.contains("--out"), "{e}");
 }
+
+#[test]
+fn sun_prints_json_and_refuses_bad_input() {
+    let cache = tempfile::tempdir().unwrap();
+    let out = aresky(
+        &[
+            "sun",
+            "--body",
+            "mars",
+            "--site",
+            "gale",
+            "--utc",
+            "2000-01-06T00:00:00Z",
+        ],
+        "",
+        cache.path(),
+    );
+    assert!(out.status.success());
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "ls",
+        "subsolar_latitude",
+        "subsolar_longitude_west",
+        "lmst",
+        "ltst",
+        "solar_zenith",
+        "solar_azimuth",
+        "distance_au",
+    ] {
+        assert!(v[key].is_f64(), "missing {key}: {v}");
+    }
+    // The reference facts' worked example (Λ = 0 there; Ls does not depend on the site).
+    assert!((v["ls"].as_f64().unwrap() - 277.187589).abs() < 1e-4);
+    let earth = aresky(
+        &[
+            "sun",
+            "--body",
+            "earth",
+            "--site",
+            "-33.9,18.4",
+            "--utc",
+            "2024-03-20T10:50:00Z",
+        ],
+        "",
+        cache.path(),
+    );
+    let e: Value = serde_json::from_slice(&earth.stdout).unwrap();
+    assert!(e["solar_zenith"].as_f64().unwrap() < 40.0, "{e}");
+    for (args, needle) in [
+        (
+            vec!["sun", "--site", "olympus", "--utc", "2015-04-15T23:10:00Z"],
+            "gale",
+        ),
+        (
+            vec!["sun", "--site", "95,0", "--utc", "2015-04-15T23:10:00Z"],
+            "latitude",
+        ),
+        (
+            vec!["sun", "--site", "gale", "--utc", "2015-04-15T23:10:61Z"],
+            "utc",
+        ),
+        (
+            vec![
+                "sun",
+                "--body",
+                "earth",
+                "--site",
+                "gale",
+                "--utc",
+                "2015-04-15T23:10:00Z",
+            ],
+            "Mars",
+        ),
+    ] {
+        let o = aresky(&args, "", cache.path());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success() && err.contains(needle) && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+}
