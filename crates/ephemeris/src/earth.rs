@@ -26,21 +26,21 @@ impl EarthSun {
     pub fn at(t: &UtcTime) -> Self {
         // Meeus uses dynamical time; the ~70 s difference is far below this
         // algorithm's accuracy, but TT is what the formulas expect.
-        let jc = (t.julian_date_tt() - 2_451_545.0) / 36_525.0;
-        let l0 = (280.46646 + jc * (36_000.76983 + jc * 0.000_3032)).rem_euclid(360.0);
-        let m = 357.52911 + jc * (35_999.05029 - 0.000_1537 * jc);
-        let e = 0.016_708_634 - jc * (0.000_042_037 + 0.000_000_1267 * jc);
-        let c = rad(m).sin() * (1.914_602 - jc * (0.004_817 + 0.000_014 * jc))
-            + rad(2.0 * m).sin() * (0.019_993 - 0.000_101 * jc)
-            + rad(3.0 * m).sin() * 0.000_289;
+        let jc = (t.julian_date_tt() - 2451545.0) / 36525.0;
+        let l0 = (280.46646 + jc * (36000.76983 + jc * 0.0003032)).rem_euclid(360.0);
+        let m = 357.52911 + jc * (35999.05029 - 0.0001537 * jc);
+        let e = 0.016708634 - jc * (0.000042037 + 0.0000001267 * jc);
+        let c = rad(m).sin() * (1.914602 - jc * (0.004817 + 0.000014 * jc))
+            + rad(2.0 * m).sin() * (0.019993 - 0.000101 * jc)
+            + rad(3.0 * m).sin() * 0.000289;
         let true_longitude = l0 + c;
         let true_anomaly = m + c;
-        let distance_au = 1.000_001_018 * (1.0 - e * e) / (1.0 + e * rad(true_anomaly).cos());
+        let distance_au = 1.000001018 * (1.0 - e * e) / (1.0 + e * rad(true_anomaly).cos());
         let omega = 125.04 - 1934.136 * jc;
-        let lambda = true_longitude - 0.005_69 - 0.004_78 * rad(omega).sin();
+        let lambda = true_longitude - 0.00569 - 0.00478 * rad(omega).sin();
         let eps0 = 23.0
-            + (26.0 + (21.448 - jc * (46.815 + jc * (0.000_59 - jc * 0.001_813))) / 60.0) / 60.0;
-        let eps = eps0 + 0.002_56 * rad(omega).cos();
+            + (26.0 + (21.448 - jc * (46.815 + jc * (0.00059 - jc * 0.001813))) / 60.0) / 60.0;
+        let eps = eps0 + 0.00256 * rad(omega).cos();
         let declination = (rad(eps).sin() * rad(lambda).sin()).asin().to_degrees();
         let y = (rad(eps) / 2.0).tan().powi(2);
         let eot_rad = y * (2.0 * rad(l0)).sin() - 2.0 * e * rad(m).sin()
