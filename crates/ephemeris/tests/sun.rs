@@ -22,7 +22,7 @@ fn mars24_worked_example() {
     close(o.equation_of_center, 4.441927, 1e-4, "ν − M");
     close(o.ls, 277.187589, 1e-4, "Ls");
     close(o.eot, -5.187746, 1e-4, "EOT");
-    close(o.msd, 44_795.99976, 1e-5, "MSD");
+    close(o.msd, 44795.99976, 1e-5, "MSD");
     close(o.mtc, 23.994249, 1e-4, "MTC");
     close(
         o.subsolar_longitude_west,
