@@ -21,5 +21,31 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group!(benches, bench, bench_tau);
 criterion_main!(benches);
+
+/// Dust optical depth as a live parameter: Mie theory and the phase kernels
+/// are kept; the rest is recomputed (issue target on a GPU: ≤ 50 ms).
+fn bench_tau(c: &mut Criterion) {
+    use aresky_atmosphere::precompute::Precomputer;
+    let mut g = c.benchmark_group("dust-optical-depth");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(40))
+        .warm_up_time(Duration::from_secs(1));
+    let mars = preset("mars").unwrap();
+    let warm = Precomputer::default();
+    let s = PrecomputeSettings::with_orders(4);
+    warm.precompute(&mars, &s, &|_| {}).unwrap();
+    let mut tau = 0.5;
+    g.bench_function("mars/change-tau/4-orders", |b| {
+        b.iter(|| {
+            tau = if tau == 0.5 { 0.9 } else { 0.5 };
+            warm.precompute(&mars.with_dust_optical_depth(tau), &s, &|_| {})
+                .unwrap()
+        })
+    });
+    g.bench_function("mars/cold/4-orders", |b| {
+        b.iter(|| precompute(&mars.with_dust_optical_depth(0.7), &s, &|_| {}).unwrap())
+    });
+    g.finish();
+}

@@ -38,8 +38,8 @@ impl EarthSun {
         let distance_au = 1.000001018 * (1.0 - e * e) / (1.0 + e * rad(true_anomaly).cos());
         let omega = 125.04 - 1934.136 * jc;
         let lambda = true_longitude - 0.00569 - 0.00478 * rad(omega).sin();
-        let eps0 = 23.0
-            + (26.0 + (21.448 - jc * (46.815 + jc * (0.00059 - jc * 0.001813))) / 60.0) / 60.0;
+        let eps0 =
+            23.0 + (26.0 + (21.448 - jc * (46.815 + jc * (0.00059 - jc * 0.001813))) / 60.0) / 60.0;
         let eps = eps0 + 0.00256 * rad(omega).cos();
         let declination = (rad(eps).sin() * rad(lambda).sin()).asin().to_degrees();
         let y = (rad(eps) / 2.0).tan().powi(2);

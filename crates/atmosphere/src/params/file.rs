@@ -601,7 +601,18 @@ fn dust_component(d: &DustFile, wavelengths: DVec3, thickness_m: f64) -> Result<
 }
 
 /// Validates parameters built in code (presets, tests) with the same rules
-/// as files, by round-tripping through the file format.
+/// as files, by round-tripping through the file format. Dust is checked
+/// through the aerosol coefficients it produced (a negative or NaN optical
+/// depth shows there), so Mie theory is not rerun.
 pub fn validate_parameters(p: &AtmosphereParameters) -> Result<()> {
-    parse_atmosphere_toml(&to_toml_string(p), &p.name).map(|_| ())
+    let mut q = p.clone();
+    if let Some(d) = q.dust.take() {
+        if d.optical_depth.is_nan() || d.optical_depth < 0.0 {
+            return Err(Error::invalid(
+                format!("{}: dust.optical_depth", p.name),
+                format!("must be ≥ 0, got {}", d.optical_depth),
+            ));
+        }
+    }
+    parse_atmosphere_toml(&to_toml_string(&q), &p.name).map(|_| ())
 }

@@ -220,6 +220,71 @@ pub fn precompute(
     settings: &PrecomputeSettings,
     progress: &(dyn Fn(Stage) + Sync),
 ) -> Result<TableSet> {
+    Precomputer::default().precompute(params, settings, progress)
+}
+
+/// What the phase kernels depend on: the grid, the sphere quadrature and the
+/// phase functions — not the amounts of gas and dust.
+#[derive(PartialEq)]
+struct KernelKey {
+    dims: [usize; 4],
+    radii_m: (f64, f64),
+    mu_s_min: f64,
+    density: DensityQuadrature,
+    mie_phase: Option<crate::physics::phase::PhaseFunction>,
+}
+
+/// Runs precomputations one after another, keeping what does not depend on
+/// the amount of scatterers (the phase kernels) for the next run: changing
+/// the dust optical depth, a density profile or a coefficient recomputes
+/// only what depends on it.
+#[derive(Default)]
+pub struct Precomputer {
+    kernels: std::sync::Mutex<Option<(KernelKey, std::sync::Arc<PhaseKernels>)>>,
+}
+
+impl Precomputer {
+    fn kernels(
+        &self,
+        params: &AtmosphereParameters,
+        grid: &ScatteringGrid,
+        q: &DensityQuadrature,
+    ) -> std::sync::Arc<PhaseKernels> {
+        let key = KernelKey {
+            dims: grid.dims,
+            radii_m: (params.bottom_radius_m, params.top_radius_m),
+            mu_s_min: grid.mu_s_min,
+            density: *q,
+            mie_phase: params.mie.as_ref().map(|m| m.phase.clone()),
+        };
+        let mut slot = self.kernels.lock().expect("kernel cache lock");
+        if let Some((k, kernels)) = slot.as_ref() {
+            if *k == key {
+                return kernels.clone();
+            }
+        }
+        let kernels = std::sync::Arc::new(PhaseKernels::compute(params, grid, q));
+        *slot = Some((key, kernels.clone()));
+        kernels
+    }
+
+    /// As [`precompute`], reusing the kernels of the previous run if they apply.
+    pub fn precompute(
+        &self,
+        params: &AtmosphereParameters,
+        settings: &PrecomputeSettings,
+        progress: &(dyn Fn(Stage) + Sync),
+    ) -> Result<TableSet> {
+        precompute_with(self, params, settings, progress)
+    }
+}
+
+fn precompute_with(
+    cache: &Precomputer,
+    params: &AtmosphereParameters,
+    settings: &PrecomputeSettings,
+    progress: &(dyn Fn(Stage) + Sync),
+) -> Result<TableSet> {
     validate_parameters(params)?;
     settings.validate()?;
     let res = &settings.resolution;
@@ -262,7 +327,7 @@ pub fn precompute(
         let chain_single = chain_single.as_ref().unwrap_or(&single);
         let chain_quad = RayQuadrature::new(chain, settings.scattering_gauss_order);
         progress(Stage::PhaseKernels);
-        let kernels = PhaseKernels::compute(chain, &grid, &settings.density);
+        let kernels = cache.kernels(chain, &grid, &settings.density);
         let mut delta_irradiance: Option<Table2D> = None;
         let mut delta_multiple: Option<Table4D> = None;
         for n in 2..=settings.scattering_orders {
