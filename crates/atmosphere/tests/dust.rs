@@ -340,3 +340,31 @@ fn mars_sky_colours_match_observations() {
     let l = mc.sky_radiance(cam, DVec3::Z, noon).radiance / clear.solar_irradiance;
     assert!(l.z > l.x, "a dust-free Martian sky is bluish");
 }
+
+#[test]
+fn phase_kernels_integrate_each_phase_function_to_one() {
+    use aresky_atmosphere::precompute::scattering_density::{DensityQuadrature, PhaseKernels};
+    use aresky_atmosphere::tables::parameterization::ScatteringGrid;
+    for name in ["earth", "mars"] {
+        let p = preset(name).unwrap();
+        let grid = ScatteringGrid {
+            shell: p.shell(),
+            mu_s_min: p.mu_s_min(),
+            dims: [8, 32, 4, 4],
+        };
+        let k = PhaseKernels::compute(&p, &grid, &DensityQuadrature::default());
+        for ir in 0..8 {
+            for imu in 0..32 {
+                for (c, e) in k.energy(ir, imu).iter().enumerate() {
+                    // Rayleigh and Cornette–Shanks to 0.2 %; Martian dust's
+                    // diffraction peak (untruncated here) to 2 %.
+                    let tol = if name == "mars" && c > 0 { 0.02 } else { 0.002 };
+                    assert!(
+                        (e - 1.0).abs() < tol,
+                        "{name} ({ir},{imu}) channel {c}: {e}"
+                    );
+                }
+            }
+        }
+    }
+}

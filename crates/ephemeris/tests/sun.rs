@@ -220,3 +220,25 @@ fn earth_sun_at_the_2024_equinox_and_solstice() {
     close(s.solar_zenith, 48.0 - sol.declination, 1e-6, "noon zenith");
     close(s.solar_azimuth, 180.0, 1e-6, "noon azimuth");
 }
+
+#[test]
+fn sun_direction_in_the_local_frame() {
+    let up = aresky_ephemeris::SunAtSite {
+        solar_zenith: 0.0,
+        solar_azimuth: 123.0,
+    }
+    .direction_enu();
+    assert!((up[2] - 1.0).abs() < 1e-12);
+    let east = aresky_ephemeris::SunAtSite {
+        solar_zenith: 90.0,
+        solar_azimuth: 90.0,
+    }
+    .direction_enu();
+    assert!((east[0] - 1.0).abs() < 1e-12 && east[1].abs() < 1e-12 && east[2].abs() < 1e-12);
+    let north = aresky_ephemeris::SunAtSite {
+        solar_zenith: 60.0,
+        solar_azimuth: 0.0,
+    }
+    .direction_enu();
+    assert!(north[0].abs() < 1e-12 && (north[1] - 60f64.to_radians().sin()).abs() < 1e-12);
+}

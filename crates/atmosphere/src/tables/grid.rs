@@ -100,14 +100,6 @@ impl Table4D {
         read(&self.data, self.texel_index(ir, imu, imus, inu))
     }
 
-    /// Texels of one (r, μ) row: all (μs, ν) values, as a mutable slice of
-    /// 3·μs·ν floats.
-    pub fn row_mut(&mut self, ir: usize, imu: usize) -> &mut [f32] {
-        let n = 3 * self.dims[2] * self.dims[3];
-        let o = 3 * self.texel_index(ir, imu, 0, 0);
-        &mut self.data[o..o + n]
-    }
-
     /// Interpolation that is linear in r, μ and ν but geometric (linear in
     /// ln(L + floor)) in μs: radiance decays about exponentially with the
     /// sun's depression at twilight, so linear interpolation between μs
