@@ -106,10 +106,11 @@ impl AtmosphereArgs {
         if let CacheOutcome::Computed { reason } = outcome {
             let c = &tables.order_contributions;
             eprintln!(
-                "aresky: computed tables for `{}` ({reason}); {} orders, the last added {:.3} %",
+                "aresky: computed tables for `{}` ({reason}); {} orders, the last added {:.3} %, extrapolated tail {:.3} %",
                 params.name,
                 c.len(),
-                100.0 * c.last().copied().unwrap_or(0.0)
+                100.0 * c.last().copied().unwrap_or(0.0),
+                100.0 * tables.extrapolated_tail
             );
         }
         Ok(tables)

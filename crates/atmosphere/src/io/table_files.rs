@@ -43,6 +43,8 @@ pub struct Manifest {
     /// Per order computed, the fraction of radiance it added (see
     /// `TableSet::order_contributions`).
     pub order_contributions: Vec<f64>,
+    /// Geometric tail added for the orders not computed.
+    pub extrapolated_tail: f64,
     pub tables: BTreeMap<String, TableEntry>,
 }
 
@@ -158,6 +160,7 @@ pub fn write_tables(
         settings: *settings,
         atmosphere_toml: to_toml_string(params),
         order_contributions: tables.order_contributions.clone(),
+        extrapolated_tail: tables.extrapolated_tail,
         tables: entries,
     };
     let json = serde_json::to_string_pretty(&manifest).expect("manifest serialises");
@@ -266,5 +269,6 @@ pub fn read_tables(
             data: mie,
         },
         order_contributions: m.order_contributions,
+        extrapolated_tail: m.extrapolated_tail,
     })
 }

@@ -37,8 +37,11 @@ pub struct PrecomputeSettings {
     /// Number of scattering orders (1 = single scattering only); with
     /// `order_tolerance`, the most orders computed.
     pub scattering_orders: usize,
-    /// Stop adding orders once one adds less than this fraction of the
-    /// radiance accumulated so far (summed over the scattering table).
+    /// Stop adding orders once the orders still missing are estimated to
+    /// add less than this fraction of the radiance accumulated so far
+    /// (summed over the scattering table): with r the ratio of the last two
+    /// orders, the rest is a geometric tail Δ_N r / (1 − r); once r is
+    /// steady that tail is added to the tables and the loop stops.
     pub order_tolerance: Option<f64>,
     /// Gauss–Legendre points per ray piece for transmittance.
     pub transmittance_gauss_order: usize,
@@ -79,7 +82,7 @@ impl PrecomputeSettings {
         }
     }
 
-    /// Orders added until one contributes less than 0.1 % (at most 60).
+    /// Orders added until the estimated remainder is below 0.1 % (at most 60).
     pub fn converged_orders() -> Self {
         PrecomputeSettings {
             scattering_orders: 60,
@@ -306,6 +309,8 @@ fn precompute_with(
     let total_of = |t: &Table4D| t.data.iter().map(|&v| v as f64).sum::<f64>();
     let mut accumulated = total_of(&single.rayleigh) + total_of(&single.mie);
     let mut order_contributions = vec![1.0];
+    let mut extrapolated_tail = 0.0;
+    let (mut previous_added, mut previous_ratio) = (0.0f64, f64::INFINITY);
     let mut irradiance_sum = Table2D::new(res.irradiance_mu_s, res.irradiance_r);
     if settings.scattering_orders >= 2 {
         // Orders ≥ 2 in the δ-M scaled atmosphere if the aerosol peak is
@@ -394,6 +399,14 @@ fn precompute_with(
                 0.0
             };
             order_contributions.push(fraction);
+            let ratio = if previous_added > 0.0 {
+                added / previous_added
+            } else {
+                f64::INFINITY
+            };
+            let steady = (ratio - previous_ratio).abs() < 0.005 * ratio;
+            previous_ratio = ratio;
+            previous_added = added;
             // The ground of the scaled chain is lit by its own sun.
             delta_irradiance = Some(if n == 2 && scaled.is_some() {
                 irradiance::compute_indirect_irradiance(
@@ -409,10 +422,27 @@ fn precompute_with(
             } else {
                 e
             });
-            delta_multiple = Some(delta);
-            if settings.order_tolerance.is_some_and(|t| fraction < t) {
-                break;
+            if let Some(tol) = settings.order_tolerance {
+                let tail = if ratio < 1.0 {
+                    ratio / (1.0 - ratio)
+                } else {
+                    f64::INFINITY
+                };
+                if fraction * tail < tol || (steady && n >= 8 && ratio < 0.99) {
+                    // The remaining orders as a geometric series of this one.
+                    let scale = tail as f32;
+                    let mut rest = delta;
+                    rest.data.iter_mut().for_each(|v| *v *= scale);
+                    accumulate_divided_by_rayleigh_phase(&mut scattering, &rest, &grid);
+                    let e_last = delta_irradiance.as_ref().expect("set above");
+                    for (a, b) in irradiance_sum.data.iter_mut().zip(&e_last.data) {
+                        *a += *b * scale;
+                    }
+                    extrapolated_tail = fraction * tail;
+                    break;
+                }
             }
+            delta_multiple = Some(delta);
         }
     }
     progress(Stage::Done);
@@ -423,5 +453,6 @@ fn precompute_with(
         scattering,
         single_mie_scattering: single.mie,
         order_contributions,
+        extrapolated_tail,
     })
 }

@@ -147,4 +147,7 @@ pub struct TableSet {
     /// accumulated up to it that it added (summed over the table; 1 for
     /// order 1). Its length is the number of orders in the tables.
     pub order_contributions: Vec<f64>,
+    /// Fraction of the accumulated radiance added at the end as the
+    /// geometric tail of the orders not computed (0 if none).
+    pub extrapolated_tail: f64,
 }
