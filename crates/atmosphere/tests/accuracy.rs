@@ -40,8 +40,7 @@ fn transmittance_table_matches_direct_integral() {
                     continue;
                 }
                 let e = max_rel_err(m.transmittance_to_top(r, mu), reference);
-                // ≥ ~10° above the horizon; below it, the 64 r samples of the
-                // default table limit accuracy in a 1.2 km aerosol layer.
+                // ≥ ~10° above the horizon, and nearer it.
                 if mu - mu_h > 0.17 {
                     worst_far = worst_far.max(e);
                 } else {
@@ -54,8 +53,8 @@ fn transmittance_table_matches_direct_integral() {
             worst_far * 100.0,
             worst_near * 100.0
         );
-        assert!(worst_far < 1e-3, "{name}: {worst_far}");
-        assert!(worst_near < 5e-3, "{name}: {worst_near}");
+        assert!(worst_far < 2e-4, "{name}: {worst_far}");
+        assert!(worst_near < 1e-3, "{name}: {worst_near}");
     }
 }
 

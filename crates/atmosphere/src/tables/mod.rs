@@ -11,8 +11,11 @@ pub use grid::{Table2D, Table4D, Table4DInterleaved};
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 
-/// Table sizes. Defaults are Bruneton 2017's: transmittance 256 (μ) × 64 (r),
-/// irradiance 64 (μs) × 16 (r), scattering 32 (r) × 128 (μ) × 32 (μs) × 8 (ν).
+/// Table sizes. Defaults are Bruneton 2017's — irradiance 64 (μs) × 16 (r),
+/// scattering 32 (r) × 128 (μ) × 32 (μs) × 8 (ν) — except transmittance,
+/// 512 (μ) × 128 (r) instead of 256 × 64: near the horizon at low altitude
+/// the 1.2 km aerosol layer needs it for 0.1 % (0.39 % at 256 × 64); it is
+/// still under 1 MB.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TableResolution {
     pub transmittance_mu: usize,
@@ -28,8 +31,8 @@ pub struct TableResolution {
 impl Default for TableResolution {
     fn default() -> Self {
         TableResolution {
-            transmittance_mu: 256,
-            transmittance_r: 64,
+            transmittance_mu: 512,
+            transmittance_r: 128,
             irradiance_mu_s: 64,
             irradiance_r: 16,
             scattering_r: 32,
