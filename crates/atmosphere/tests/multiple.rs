@@ -171,3 +171,26 @@ fn higher_orders_add_less_and_less() {
         prev = l;
     }
 }
+
+#[test]
+fn converged_orders_stop_at_once_without_scatterers() {
+    let p = AtmosphereParameters {
+        name: "vacuum".into(),
+        rayleigh: None,
+        mie: None,
+        absorption: None,
+        ..preset("earth").unwrap()
+    };
+    let settings = PrecomputeSettings {
+        resolution: TableResolution::small(),
+        ..PrecomputeSettings::converged_orders()
+    };
+    let t = precompute(&p, &settings, &|_| {}).unwrap();
+    assert_eq!(
+        t.order_contributions.len(),
+        2,
+        "{:?}",
+        t.order_contributions
+    );
+    assert!(t.scattering.data.iter().all(|&v| v == 0.0));
+}

@@ -282,6 +282,62 @@ impl Precomputer {
     }
 }
 
+/// Tracks the series of scattering orders to decide when it has converged:
+/// with r the ratio of the last two orders' radiance (summed over the
+/// table), the orders still missing are ≈ Δ_N r / (1 − r).
+struct Convergence {
+    accumulated: f64,
+    previous_added: f64,
+    previous_ratio: f64,
+}
+
+struct OrderStep {
+    /// This order's share of the radiance accumulated so far.
+    fraction: f64,
+    /// r / (1 − r): the remaining orders in units of this one (∞ if r ≥ 1).
+    tail: f64,
+    /// The ratio has settled (to 0.5 %, from order 8, r < 0.99): the tail
+    /// estimate can be trusted.
+    steady: bool,
+}
+
+impl Convergence {
+    fn new(single_scattering_total: f64) -> Self {
+        Convergence {
+            accumulated: single_scattering_total,
+            previous_added: 0.0,
+            previous_ratio: f64::INFINITY,
+        }
+    }
+
+    fn add(&mut self, order: usize, added: f64) -> OrderStep {
+        self.accumulated += added;
+        let fraction = if self.accumulated > 0.0 {
+            added / self.accumulated
+        } else {
+            0.0
+        };
+        let ratio = if self.previous_added > 0.0 {
+            added / self.previous_added
+        } else {
+            f64::INFINITY
+        };
+        let steady =
+            (ratio - self.previous_ratio).abs() < 0.005 * ratio && order >= 8 && ratio < 0.99;
+        self.previous_ratio = ratio;
+        self.previous_added = added;
+        OrderStep {
+            fraction,
+            tail: if ratio < 1.0 {
+                ratio / (1.0 - ratio)
+            } else {
+                f64::INFINITY
+            },
+            steady,
+        }
+    }
+}
+
 fn precompute_with(
     cache: &Precomputer,
     params: &AtmosphereParameters,
@@ -307,10 +363,9 @@ fn precompute_with(
 
     let mut scattering = single.rayleigh.clone();
     let total_of = |t: &Table4D| t.data.iter().map(|&v| v as f64).sum::<f64>();
-    let mut accumulated = total_of(&single.rayleigh) + total_of(&single.mie);
+    let mut convergence = Convergence::new(total_of(&single.rayleigh) + total_of(&single.mie));
     let mut order_contributions = vec![1.0];
     let mut extrapolated_tail = 0.0;
-    let (mut previous_added, mut previous_ratio) = (0.0f64, f64::INFINITY);
     let mut irradiance_sum = Table2D::new(res.irradiance_mu_s, res.irradiance_r);
     if settings.scattering_orders >= 2 {
         // Orders ≥ 2 in the δ-M scaled atmosphere if the aerosol peak is
@@ -391,22 +446,8 @@ fn precompute_with(
                 &density,
             );
             accumulate_divided_by_rayleigh_phase(&mut scattering, &delta, &grid);
-            let added = total_of(&delta);
-            accumulated += added;
-            let fraction = if accumulated > 0.0 {
-                added / accumulated
-            } else {
-                0.0
-            };
-            order_contributions.push(fraction);
-            let ratio = if previous_added > 0.0 {
-                added / previous_added
-            } else {
-                f64::INFINITY
-            };
-            let steady = (ratio - previous_ratio).abs() < 0.005 * ratio;
-            previous_ratio = ratio;
-            previous_added = added;
+            let step = convergence.add(n, total_of(&delta));
+            order_contributions.push(step.fraction);
             // The ground of the scaled chain is lit by its own sun.
             delta_irradiance = Some(if n == 2 && scaled.is_some() {
                 irradiance::compute_indirect_irradiance(
@@ -423,14 +464,12 @@ fn precompute_with(
                 e
             });
             if let Some(tol) = settings.order_tolerance {
-                let tail = if ratio < 1.0 {
-                    ratio / (1.0 - ratio)
-                } else {
-                    f64::INFINITY
-                };
-                if fraction * tail < tol || (steady && n >= 8 && ratio < 0.99) {
+                if step.fraction == 0.0 {
+                    break; // nothing scatters: no further orders either
+                }
+                if step.fraction * step.tail < tol || step.steady {
                     // The remaining orders as a geometric series of this one.
-                    let scale = tail as f32;
+                    let scale = step.tail as f32;
                     let mut rest = delta;
                     rest.data.iter_mut().for_each(|v| *v *= scale);
                     accumulate_divided_by_rayleigh_phase(&mut scattering, &rest, &grid);
@@ -438,7 +477,7 @@ fn precompute_with(
                     for (a, b) in irradiance_sum.data.iter_mut().zip(&e_last.data) {
                         *a += *b * scale;
                     }
-                    extrapolated_tail = fraction * tail;
+                    extrapolated_tail = step.fraction * step.tail;
                     break;
                 }
             }
