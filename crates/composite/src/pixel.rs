@@ -1,0 +1,226 @@
+//! Per-pixel compositing on the CPU (rayon over rows).
+
+use crate::frame::{CameraFrame, PlanetFrame, Unprojector};
+use crate::{Error, Result};
+use aresky_atmosphere::evaluate::AtmosphereModel;
+use glam::DVec3;
+use rayon::prelude::*;
+use std::f64::consts::PI;
+
+/// A linear RGB image, row-major, top row first. Channels follow the
+/// atmosphere's wavelengths; values are radiance (W m⁻² sr⁻¹ nm⁻¹) or, for
+/// [`SurfaceMode::Albedo`], reflectance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearImage {
+    pub width: usize,
+    pub height: usize,
+    pub data: Vec<[f32; 3]>,
+}
+
+impl LinearImage {
+    pub fn new(width: usize, height: usize) -> Self {
+        LinearImage {
+            width,
+            height,
+            data: vec![[0.0; 3]; width * height],
+        }
+    }
+}
+
+/// What the renderer's colour means on surface pixels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SurfaceMode {
+    /// The paper's mode: the colour is the surface radiance the renderer
+    /// computed with the unattenuated sun (same units as the atmosphere's
+    /// solar irradiance). The pass attenuates it twice — by the sun's
+    /// transmittance to the point and by the point-to-camera transmittance —
+    /// and adds no sky light (the albedo is unknown).
+    LitColor,
+    /// A G-buffer: the colour is the Lambertian albedo and `Inputs::normals`
+    /// the world-space normal; the pass lights it with sun and sky
+    /// irradiance from the tables (Bruneton 2017).
+    Albedo,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CompositeSettings {
+    /// Direction toward the sun in the renderer's world.
+    pub sun_direction_world: DVec3,
+    /// Factor applied to the output radiance.
+    pub exposure: f64,
+    pub surface: SurfaceMode,
+    /// Draw the sun disc on sky pixels.
+    pub sun_disc: bool,
+}
+
+/// The renderer's buffers (all `width × height`, row-major, top row first).
+#[derive(Debug, Clone, Copy)]
+pub struct Inputs<'a> {
+    pub color: &'a LinearImage,
+    /// Depth in [0, 1] in the camera's convention.
+    pub depth: &'a [f32],
+    /// World-space normals, for [`SurfaceMode::Albedo`].
+    pub normals: Option<&'a [[f32; 3]]>,
+}
+
+fn validate(planet: &PlanetFrame, settings: &CompositeSettings, inputs: &Inputs) -> Result<()> {
+    let (w, h) = (inputs.color.width, inputs.color.height);
+    if w == 0 || h == 0 {
+        return Err(Error::input("color", "image is empty"));
+    }
+    if inputs.color.data.len() != w * h {
+        return Err(Error::input(
+            "color",
+            format!(
+                "has {} pixels, {w}×{h} needs {}",
+                inputs.color.data.len(),
+                w * h
+            ),
+        ));
+    }
+    if inputs.depth.len() != w * h {
+        return Err(Error::input(
+            "depth",
+            format!(
+                "has {} values, the colour image is {w}×{h} ({} pixels)",
+                inputs.depth.len(),
+                w * h
+            ),
+        ));
+    }
+    if inputs.depth.iter().any(|d| !d.is_finite()) {
+        return Err(Error::input("depth", "contains non-finite values"));
+    }
+    match (settings.surface, inputs.normals) {
+        (SurfaceMode::Albedo, None) => {
+            return Err(Error::input(
+                "normals",
+                "the albedo surface mode needs normals",
+            ))
+        }
+        (SurfaceMode::Albedo, Some(n)) if n.len() != w * h => {
+            return Err(Error::input(
+                "normals",
+                format!("has {} values, the colour image is {w}×{h}", n.len()),
+            ))
+        }
+        _ => {}
+    }
+    let sun = settings.sun_direction_world;
+    if !(sun.is_finite() && sun.length() > 0.0) {
+        return Err(Error::input(
+            "sun direction",
+            "must be a finite, non-zero vector",
+        ));
+    }
+    if !(settings.exposure.is_finite() && settings.exposure >= 0.0) {
+        return Err(Error::input("exposure", "must be finite and ≥ 0"));
+    }
+    if !(planet.metres_per_unit.is_finite() && planet.metres_per_unit > 0.0) {
+        return Err(Error::input(
+            "planet length unit",
+            "metres per unit must be finite and > 0",
+        ));
+    }
+    if !(planet.center.is_finite()
+        && planet.orientation.is_finite()
+        && planet.orientation.length() > 0.0)
+    {
+        return Err(Error::input(
+            "planet frame",
+            "centre and orientation must be finite",
+        ));
+    }
+    Ok(())
+}
+
+/// Distance to the first hit of a sphere of `radius` from `p` along unit `d`.
+fn sphere_hit(p: DVec3, d: DVec3, radius: f64) -> Option<f64> {
+    let b = p.dot(d);
+    let disc = b * b - (p.length_squared() - radius * radius);
+    if disc < 0.0 {
+        return None;
+    }
+    let t = -b - disc.sqrt();
+    (t > 0.0).then_some(t)
+}
+
+/// Composites the atmosphere over the renderer's image.
+pub fn composite(
+    model: &AtmosphereModel,
+    camera: &CameraFrame,
+    planet: &PlanetFrame,
+    settings: &CompositeSettings,
+    inputs: &Inputs,
+) -> Result<LinearImage> {
+    validate(planet, settings, inputs)?;
+    let un = Unprojector::new(camera)?;
+    let (w, h) = (inputs.color.width, inputs.color.height);
+    let cam = planet.point_to_planet_m(un.camera_world);
+    let sun = planet
+        .direction_to_planet(settings.sun_direction_world)
+        .normalize();
+    let p = &model.params;
+    let cos_sun_radius = p.sun_angular_radius_rad.cos();
+    let solar_radiance = model.solar_radiance();
+    let mut out = LinearImage::new(w, h);
+    out.data.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
+        let ndc_y = 1.0 - 2.0 * (y as f64 + 0.5) / h as f64;
+        for (x, px) in row.iter_mut().enumerate() {
+            let i = y * w + x;
+            let ndc_x = 2.0 * (x as f64 + 0.5) / w as f64 - 1.0;
+            let view = planet
+                .direction_to_planet(un.ray_direction(ndc_x, ndc_y))
+                .normalize();
+            let depth = inputs.depth[i];
+            let radiance = if camera.depth.is_far(depth) {
+                match sphere_hit(cam, view, p.bottom_radius_m) {
+                    // Nothing drawn where the planet is: an analytic
+                    // ground sphere with the atmosphere's albedo.
+                    Some(t) => {
+                        let g = cam + view * t;
+                        let seg = model.sky_radiance_to_point(cam, g, sun);
+                        let (e_sun, e_sky) = model.sun_and_sky_irradiance(g, g, sun);
+                        seg.radiance + seg.transmittance * p.ground_albedo / PI * (e_sun + e_sky)
+                    }
+                    None => {
+                        let sky = model.sky_radiance(cam, view, sun);
+                        let disc = settings.sun_disc && view.dot(sun) > cos_sun_radius;
+                        sky.radiance
+                            + if disc {
+                                sky.transmittance * solar_radiance
+                            } else {
+                                DVec3::ZERO
+                            }
+                    }
+                }
+            } else {
+                let offset = un.offset(ndc_x, ndc_y, depth as f64);
+                let point = cam + planet.direction_to_planet(offset) * planet.metres_per_unit;
+                let seg = model.sky_radiance_to_point(cam, point, sun);
+                let c = inputs.color.data[i];
+                let colour = DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64);
+                let surface = match settings.surface {
+                    SurfaceMode::LitColor => {
+                        let r = point.length();
+                        colour * model.transmittance_to_sun(r, point.dot(sun) / r)
+                    }
+                    SurfaceMode::Albedo => {
+                        let n = inputs.normals.expect("validated")[i];
+                        let normal = planet.direction_to_planet(DVec3::new(
+                            n[0] as f64,
+                            n[1] as f64,
+                            n[2] as f64,
+                        ));
+                        let normal = normal.try_normalize().unwrap_or(point.normalize());
+                        let (e_sun, e_sky) = model.sun_and_sky_irradiance(point, normal, sun);
+                        colour / PI * (e_sun + e_sky)
+                    }
+                };
+                seg.radiance + seg.transmittance * surface
+            };
+            *px = (radiance * settings.exposure).as_vec3().to_array();
+        }
+    });
+    Ok(out)
+}

@@ -1,0 +1,326 @@
+//! The CPU compositing against the evaluation functions, across depth
+//! conventions and length units, and with bad input.
+
+use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_atmosphere::params::presets::preset;
+use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
+use aresky_atmosphere::tables::TableResolution;
+use aresky_composite::*;
+use glam::{DMat4, DQuat, DVec3, DVec4};
+use std::f64::consts::PI;
+use std::sync::OnceLock;
+
+fn model() -> &'static AtmosphereModel {
+    static M: OnceLock<AtmosphereModel> = OnceLock::new();
+    M.get_or_init(|| {
+        let p = preset("mars-collienne").unwrap();
+        let s = PrecomputeSettings {
+            resolution: TableResolution::small(),
+            ..PrecomputeSettings::with_orders(2)
+        };
+        AtmosphereModel::new(p.clone(), precompute(&p, &s, &|_| {}).unwrap())
+    })
+}
+
+const W: usize = 48;
+const H: usize = 32;
+const TERRAIN_ABOVE_DATUM_M: f64 = 500.0;
+
+/// A renderer's frame: planet centred at `center` (world units), camera at
+/// `altitude_m` above the pole looking `pitch_deg` below the horizon;
+/// world unit = `unit_m` metres.
+struct Scene {
+    camera: CameraFrame,
+    planet: PlanetFrame,
+    color: LinearImage,
+    depth: Vec<f32>,
+    normals: Vec<[f32; 3]>,
+}
+
+fn scene(altitude_m: f64, pitch_deg: f64, unit_m: f64, convention: DepthConvention) -> Scene {
+    let r_datum = model().params.bottom_radius_m;
+    let center = DVec3::new(1.0e5, -2.0e5, 3.0e4) / unit_m; // not at the origin
+    let eye = center + DVec3::Z * (r_datum + altitude_m) / unit_m;
+    let pitch = pitch_deg.to_radians();
+    let forward = DVec3::new(pitch.cos(), 0.0, -pitch.sin());
+    let view = glam::dcamera::rh::view::look_at_mat4(eye, eye + forward, DVec3::Z);
+    let (fov, aspect) = (60f64.to_radians(), W as f64 / H as f64);
+    // A near plane scaled to the altitude, as an orbit camera would use
+    // (standard-Z f32 depth loses ~1 % of distance at 1000 km with 10 m).
+    let near = (10.0f64).max(altitude_m / 100.0) / unit_m;
+    let projection = match convention {
+        DepthConvention::Standard => {
+            glam::dcamera::rh::proj::directx::perspective(fov, aspect, near, 2.0e6 / unit_m)
+        }
+        DepthConvention::ReversedZ => {
+            glam::dcamera::rh::proj::directx::perspective_infinite_reverse(fov, aspect, near)
+        }
+    };
+    let camera = CameraFrame {
+        view,
+        projection,
+        depth: convention,
+    };
+    let inv = (projection * view).inverse();
+    let r_terrain = (r_datum + TERRAIN_ABOVE_DATUM_M) / unit_m;
+    let mut depth = vec![convention.far_plane_depth() as f32; W * H];
+    let mut color = LinearImage::new(W, H);
+    let mut normals = vec![[0.0f32, 0.0, 1.0]; W * H];
+    for y in 0..H {
+        for x in 0..W {
+            let ndc = DVec4::new(
+                2.0 * (x as f64 + 0.5) / W as f64 - 1.0,
+                1.0 - 2.0 * (y as f64 + 0.5) / H as f64,
+                0.5,
+                1.0,
+            );
+            let p = inv * ndc;
+            let dir = (p.truncate() / p.w - eye).normalize();
+            let rel = eye - center;
+            let b = rel.dot(dir);
+            let disc = b * b - (rel.length_squared() - r_terrain * r_terrain);
+            if disc < 0.0 {
+                continue;
+            }
+            let t = -b - disc.sqrt();
+            if t <= 0.0 {
+                continue;
+            }
+            let hit = eye + dir * t;
+            let clip = projection * view * hit.extend(1.0);
+            let i = y * W + x;
+            depth[i] = (clip.z / clip.w) as f32;
+            color.data[i] = [0.05, 0.03, 0.02];
+            let n = (hit - center).normalize();
+            normals[i] = [n.x as f32, n.y as f32, n.z as f32];
+        }
+    }
+    Scene {
+        camera,
+        planet: PlanetFrame {
+            center,
+            orientation: DQuat::IDENTITY,
+            metres_per_unit: unit_m,
+        },
+        color,
+        depth,
+        normals,
+    }
+}
+
+fn settings(surface: SurfaceMode) -> CompositeSettings {
+    CompositeSettings {
+        sun_direction_world: DVec3::new(0.6, 0.2, 0.5),
+        exposure: 1.0,
+        surface,
+        sun_disc: true,
+    }
+}
+
+fn run(s: &Scene, mode: SurfaceMode) -> LinearImage {
+    let inputs = Inputs {
+        color: &s.color,
+        depth: &s.depth,
+        normals: Some(&s.normals),
+    };
+    composite(model(), &s.camera, &s.planet, &settings(mode), &inputs).unwrap()
+}
+
+fn max_rel_diff(a: &LinearImage, b: &LinearImage) -> f64 {
+    a.data
+        .iter()
+        .zip(&b.data)
+        .flat_map(|(p, q)| {
+            (0..3).map(move |c| ((p[c] - q[c]).abs() / q[c].abs().max(1e-12)) as f64)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn pixels_equal_the_evaluation_functions() {
+    let s = scene(2000.0, 5.0, 1.0, DepthConvention::Standard);
+    let img = run(&s, SurfaceMode::LitColor);
+    let m = model();
+    let cam = DVec3::Z * (m.params.bottom_radius_m + 2000.0);
+    let sun = settings(SurfaceMode::LitColor)
+        .sun_direction_world
+        .normalize();
+    let inv = (s.camera.projection * s.camera.view).inverse();
+    let (mut sky, mut ground) = (0, 0);
+    for y in (0..H).step_by(5) {
+        for x in (0..W).step_by(7) {
+            let i = y * W + x;
+            let ndc = DVec4::new(
+                2.0 * (x as f64 + 0.5) / W as f64 - 1.0,
+                1.0 - 2.0 * (y as f64 + 0.5) / H as f64,
+                0.5,
+                1.0,
+            );
+            let p = inv * ndc;
+            let dir = (p.truncate() / p.w - (s.planet.center + cam)).normalize();
+            let want = if s.depth[i] >= 1.0 {
+                sky += 1;
+                m.sky_radiance(cam, dir, sun).radiance
+            } else {
+                ground += 1;
+                let clip_point = inv * DVec4::new(ndc.x, ndc.y, s.depth[i] as f64, 1.0);
+                let point = clip_point.truncate() / clip_point.w - s.planet.center;
+                let seg = m.sky_radiance_to_point(cam, point, sun);
+                let r = point.length();
+                seg.radiance
+                    + seg.transmittance
+                        * DVec3::new(0.05, 0.03, 0.02)
+                        * m.transmittance_to_sun(r, point.dot(sun) / r)
+            };
+            let got = DVec3::new(
+                img.data[i][0] as f64,
+                img.data[i][1] as f64,
+                img.data[i][2] as f64,
+            );
+            assert!(
+                ((got - want).abs() / want.abs().max(DVec3::splat(1e-12))).max_element() < 2e-3,
+                "pixel ({x},{y}): {got:?} vs {want:?}"
+            );
+        }
+    }
+    assert!(
+        sky > 3 && ground > 3,
+        "the view must show sky and ground ({sky}, {ground})"
+    );
+}
+
+#[test]
+fn depth_conventions_and_length_units_give_the_same_image() {
+    for (altitude, pitch) in [(2.0, 2.0), (2000.0, 10.0), (400_000.0, 25.0)] {
+        let standard = run(
+            &scene(altitude, pitch, 1.0, DepthConvention::Standard),
+            SurfaceMode::LitColor,
+        );
+        let reversed = run(
+            &scene(altitude, pitch, 1.0, DepthConvention::ReversedZ),
+            SurfaceMode::LitColor,
+        );
+        let km = run(
+            &scene(altitude, pitch, 1000.0, DepthConvention::Standard),
+            SurfaceMode::LitColor,
+        );
+        let d_rev = max_rel_diff(&reversed, &standard);
+        let d_km = max_rel_diff(&km, &standard);
+        println!("altitude {altitude} m: reversed-Z vs standard {d_rev:.2e}, km vs m {d_km:.2e}");
+        assert!(d_rev < 5e-3, "reversed-Z differs by {d_rev}");
+        assert!(d_km < 5e-3, "kilometres differ by {d_km}");
+    }
+}
+
+#[test]
+fn albedo_mode_lights_the_surface_with_sun_and_sky() {
+    let s = scene(2000.0, 20.0, 1.0, DepthConvention::ReversedZ);
+    let lit = run(&s, SurfaceMode::Albedo);
+    let m = model();
+    let i = (H - 2) * W + W / 2; // a ground pixel near the bottom
+    assert!(s.depth[i] > 0.0, "test pixel must be ground");
+    let sun = settings(SurfaceMode::Albedo)
+        .sun_direction_world
+        .normalize();
+    let inv = (s.camera.projection * s.camera.view).inverse();
+    let ndc = DVec4::new(
+        2.0 * (W / 2) as f64 / W as f64 + 1.0 / W as f64 - 1.0,
+        1.0 - 2.0 * ((H - 2) as f64 + 0.5) / H as f64,
+        s.depth[i] as f64,
+        1.0,
+    );
+    let q = inv * ndc;
+    let point = q.truncate() / q.w - s.planet.center;
+    let cam = DVec3::Z * (m.params.bottom_radius_m + 2000.0);
+    let seg = m.sky_radiance_to_point(cam, point, sun);
+    let (e_sun, e_sky) = m.sun_and_sky_irradiance(point, point.normalize(), sun);
+    let want =
+        seg.radiance + seg.transmittance * DVec3::new(0.05, 0.03, 0.02) / PI * (e_sun + e_sky);
+    let got = DVec3::new(
+        lit.data[i][0] as f64,
+        lit.data[i][1] as f64,
+        lit.data[i][2] as f64,
+    );
+    assert!(
+        ((got - want).abs() / want).max_element() < 2e-3,
+        "{got:?} vs {want:?}"
+    );
+}
+
+#[test]
+fn sky_pixels_over_the_planet_fall_back_to_a_ground_sphere() {
+    // Orbit view with nothing drawn: the planet still appears.
+    let mut s = scene(400_000.0, 30.0, 1.0, DepthConvention::Standard);
+    s.depth.iter_mut().for_each(|d| *d = 1.0);
+    let img = run(&s, SurfaceMode::LitColor);
+    let bottom = img.data[(H - 1) * W + W / 2];
+    assert!(
+        bottom.iter().all(|v| *v > 0.0),
+        "lit ground sphere expected: {bottom:?}"
+    );
+}
+
+#[test]
+fn bad_inputs_are_errors() {
+    let s = scene(2000.0, 5.0, 1.0, DepthConvention::Standard);
+    let m = model();
+    let ok = settings(SurfaceMode::LitColor);
+    let inputs = Inputs {
+        color: &s.color,
+        depth: &s.depth,
+        normals: None,
+    };
+    let short = &s.depth[..10];
+    let e = composite(
+        m,
+        &s.camera,
+        &s.planet,
+        &ok,
+        &Inputs {
+            depth: short,
+            ..inputs
+        },
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("depth") && e.to_string().contains("48×32"),
+        "{e}"
+    );
+    let singular = CameraFrame {
+        projection: DMat4::ZERO,
+        ..s.camera
+    };
+    assert!(composite(m, &singular, &s.planet, &ok, &inputs)
+        .unwrap_err()
+        .to_string()
+        .contains("singular"));
+    let nan = CameraFrame {
+        view: DMat4::from_cols_array(&[f64::NAN; 16]),
+        ..s.camera
+    };
+    assert!(composite(m, &nan, &s.planet, &ok, &inputs)
+        .unwrap_err()
+        .to_string()
+        .contains("non-finite"));
+    let no_sun = CompositeSettings {
+        sun_direction_world: DVec3::ZERO,
+        ..ok
+    };
+    assert!(composite(m, &s.camera, &s.planet, &no_sun, &inputs)
+        .unwrap_err()
+        .to_string()
+        .contains("sun"));
+    let albedo = CompositeSettings {
+        surface: SurfaceMode::Albedo,
+        ..ok
+    };
+    assert!(composite(m, &s.camera, &s.planet, &albedo, &inputs)
+        .unwrap_err()
+        .to_string()
+        .contains("normals"));
+    let bad_unit = PlanetFrame {
+        metres_per_unit: 0.0,
+        ..s.planet
+    };
+    assert!(composite(m, &s.camera, &bad_unit, &ok, &inputs).is_err());
+}
