@@ -223,3 +223,37 @@ fn homogeneous_atmosphere_matches_closed_forms() {
     let e = max_rel_err(got, want);
     assert!(e < 1e-3, "nadir single scattering: {e}");
 }
+
+#[test]
+fn single_scattering_from_inside_the_atmosphere() {
+    // Cameras at 5–40 km, between r samples: radiance of upward rays falls
+    // about exponentially with altitude, and the evaluation interpolates it
+    // geometrically in r (linear interpolation was 1.5 % off here).
+    for name in ["earth", "mars-collienne"] {
+        let m = single_model(name);
+        let p = &m.params;
+        let mut worst = 0.0f64;
+        for h in [5000.0, 10_000.0, 20_000.0, 40_000.0] {
+            for (vz, sz, az) in [
+                (0.0, 0.0, 0.0),
+                (0.0, 60.0, 0.0),
+                (45.0, 30.0, 90.0),
+                (80.0, 50.0, 180.0),
+                (60.0, 70.0, 30.0),
+            ] {
+                let cam = camera_at(p, h);
+                let reference =
+                    single_scattering(p, cam, direction(vz, 0.0), direction(sz, az), 4000, 1500);
+                let ours = m
+                    .sky_radiance(cam, direction(vz, 0.0), direction(sz, az))
+                    .radiance;
+                worst = worst.max(max_rel_err(ours, reference));
+            }
+        }
+        println!(
+            "{name}: worst single-scattering error, cameras at 5–40 km: {:.3}%",
+            worst * 100.0
+        );
+        assert!(worst < 0.005, "{name}: {worst}");
+    }
+}

@@ -120,13 +120,34 @@ impl AtmosphereModel {
     ) -> (DVec3, DVec3) {
         let rm = self.sgrid.r_mu_weights(r, mu, ground);
         let sn = self.sgrid.mu_s_nu_weights(mu_s, nu);
+        let sample = |t: &crate::tables::Table4D| {
+            if ground || rm.fr == 0.0 {
+                return t.sample_geometric_in_mu_s(&rm, &sn, LOG_FLOOR);
+            }
+            // Sky rays: radiance falls about exponentially with altitude.
+            let lo = t.sample_geometric_in_mu_s(
+                &crate::tables::grid::RMuWeights { fr: 0.0, ..rm },
+                &sn,
+                LOG_FLOOR,
+            );
+            let hi = t.sample_geometric_in_mu_s(
+                &crate::tables::grid::RMuWeights {
+                    ir: rm.ir + 1,
+                    fr: 0.0,
+                    ..rm
+                },
+                &sn,
+                LOG_FLOOR,
+            );
+            let g = |a: f64, b: f64| {
+                ((a + LOG_FLOOR).ln() * (1.0 - rm.fr) + (b + LOG_FLOOR).ln() * rm.fr).exp()
+                    - LOG_FLOOR
+            };
+            DVec3::new(g(lo.x, hi.x), g(lo.y, hi.y), g(lo.z, hi.z)).max(DVec3::ZERO)
+        };
         (
-            self.tables
-                .scattering
-                .sample_geometric_in_mu_s(&rm, &sn, LOG_FLOOR),
-            self.tables
-                .single_mie_scattering
-                .sample_geometric_in_mu_s(&rm, &sn, LOG_FLOOR),
+            sample(&self.tables.scattering),
+            sample(&self.tables.single_mie_scattering),
         )
     }
 
