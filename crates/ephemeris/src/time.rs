@@ -220,15 +220,7 @@ impl UtcTime {
 
     /// ISO 8601 text of the instant (to the millisecond, Z).
     pub fn to_iso(&self) -> String {
-        let z = self.day + 719_468;
-        let era = z.div_euclid(146_097);
-        let doe = z - era * 146_097;
-        let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-        let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-        let mp = (5 * doy + 2) / 153;
-        let d = doy - (153 * mp + 2) / 5 + 1;
-        let m = if mp < 10 { mp + 3 } else { mp - 9 };
-        let y = yoe + era * 400 + if m <= 2 { 1 } else { 0 };
+        let (y, m, d) = civil_from_days(self.day);
         let ms = (self.seconds_of_day * 1000.0).round() as i64;
         let (h, mi, sec, milli) = (ms / 3_600_000, ms / 60_000 % 60, ms / 1000 % 60, ms % 1000);
         format!("{y:04}-{m:02}-{d:02}T{h:02}:{mi:02}:{sec:02}.{milli:03}Z")
@@ -240,14 +232,22 @@ impl UtcTime {
     }
 }
 
-fn civil_month(day: i64) -> (i32, u32) {
+/// (year, month, day) of a day count since 1970-01-01 (inverse of
+/// `days_from_civil`, same algorithm).
+fn civil_from_days(day: i64) -> (i32, u32, u32) {
     let z = day + 719_468;
     let era = z.div_euclid(146_097);
     let doe = z - era * 146_097;
     let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
     let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
     let mp = (5 * doy + 2) / 153;
+    let d = (doy - (153 * mp + 2) / 5 + 1) as u32;
     let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
     let y = (yoe + era * 400 + if m <= 2 { 1 } else { 0 }) as i32;
+    (y, m, d)
+}
+
+fn civil_month(day: i64) -> (i32, u32) {
+    let (y, m, _) = civil_from_days(day);
     (y, m)
 }
