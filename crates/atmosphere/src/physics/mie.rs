@@ -206,7 +206,7 @@ pub fn mie_ensemble(
         .iter()
         .map(|u| 1.0 - 2.0 * u * u)
         .collect();
-    let (mut g_area, mut c_ext, mut c_sca, mut gc) = (0.0, 0.0, 0.0, 0.0);
+    let (mut norm, mut g_area, mut c_ext, mut c_sca, mut gc) = (0.0, 0.0, 0.0, 0.0, 0.0);
     let mut num = vec![0.0; phase_points];
     let ln_peak_n = scan
         .iter()
@@ -219,6 +219,7 @@ pub fn mie_ensemble(
         let w = (dist.ln_density(r) - ln_peak_n).exp() * r * (l_hi - l_lo) / radii as f64;
         let s = mie_sphere(k * r, m);
         let area = std::f64::consts::PI * r * r;
+        norm += w; // ∫ n dr over the same rule: the number normalisation
         g_area += w * area;
         c_ext += w * s.q_ext * area;
         c_sca += w * s.q_sca * area;
@@ -228,16 +229,6 @@ pub fn mie_ensemble(
         }
     }
     let phase = num.iter().map(|v| v / c_sca).collect();
-    let norm: f64 = {
-        // Number density normalisation of w (∫ n dr over the same rule).
-        (0..radii)
-            .map(|i| {
-                let lr = l_lo + (l_hi - l_lo) * (i as f64 + 0.5) / radii as f64;
-                let r = lr.exp();
-                (dist.ln_density(r) - ln_peak_n).exp() * r * (l_hi - l_lo) / radii as f64
-            })
-            .sum()
-    };
     MieEnsemble {
         c_ext_m2: c_ext / norm,
         c_sca_m2: c_sca / norm,
