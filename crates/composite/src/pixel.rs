@@ -134,17 +134,6 @@ fn validate(planet: &PlanetFrame, settings: &CompositeSettings, inputs: &Inputs)
     Ok(())
 }
 
-/// Distance to the first hit of a sphere of `radius` from `p` along unit `d`.
-fn sphere_hit(p: DVec3, d: DVec3, radius: f64) -> Option<f64> {
-    let b = p.dot(d);
-    let disc = b * b - (p.length_squared() - radius * radius);
-    if disc < 0.0 {
-        return None;
-    }
-    let t = -b - disc.sqrt();
-    (t > 0.0).then_some(t)
-}
-
 /// Composites the atmosphere over the renderer's image.
 pub fn composite(
     model: &AtmosphereModel,
@@ -161,6 +150,8 @@ pub fn composite(
         .direction_to_planet(settings.sun_direction_world)
         .normalize();
     let p = &model.params;
+    let shell = p.shell();
+    let (cam_r, cam_up) = (cam.length(), cam.normalize());
     let cos_sun_radius = p.sun_angular_radius_rad.cos();
     let solar_radiance = model.solar_radiance();
     let mut out = LinearImage::new(w, h);
@@ -174,25 +165,25 @@ pub fn composite(
                 .normalize();
             let depth = inputs.depth[i];
             let radiance = if camera.depth.is_far(depth) {
-                match sphere_hit(cam, view, p.bottom_radius_m) {
+                let mu = view.dot(cam_up);
+                let ground = shell.ray_intersects_ground(cam_r, mu);
+                let t = shell.distance_to_bottom_boundary(cam_r, mu);
+                if ground && t > 0.0 {
                     // Nothing drawn where the planet is: an analytic
                     // ground sphere with the atmosphere's albedo.
-                    Some(t) => {
-                        let g = cam + view * t;
-                        let seg = model.sky_radiance_to_point(cam, g, sun);
-                        let (e_sun, e_sky) = model.sun_and_sky_irradiance(g, g, sun);
-                        seg.radiance + seg.transmittance * p.ground_albedo / PI * (e_sun + e_sky)
-                    }
-                    None => {
-                        let sky = model.sky_radiance(cam, view, sun);
-                        let disc = settings.sun_disc && view.dot(sun) > cos_sun_radius;
-                        sky.radiance
-                            + if disc {
-                                sky.transmittance * solar_radiance
-                            } else {
-                                DVec3::ZERO
-                            }
-                    }
+                    let g = cam + view * t;
+                    let seg = model.sky_radiance_to_point(cam, g, sun);
+                    let (e_sun, e_sky) = model.sun_and_sky_irradiance(g, g, sun);
+                    seg.radiance + seg.transmittance * p.ground_albedo / PI * (e_sun + e_sky)
+                } else {
+                    let sky = model.sky_radiance(cam, view, sun);
+                    let disc = settings.sun_disc && view.dot(sun) > cos_sun_radius;
+                    sky.radiance
+                        + if disc {
+                            sky.transmittance * solar_radiance
+                        } else {
+                            DVec3::ZERO
+                        }
                 }
             } else {
                 let offset = un.offset(ndc_x, ndc_y, depth as f64);
