@@ -46,12 +46,7 @@ fn bench(c: &mut Criterion) {
             }
         })
         .collect();
-    let settings = CompositeSettings {
-        sun_direction_world: DVec3::new(0.3, 0.2, 0.9),
-        exposure: 1.0,
-        surface: SurfaceMode::LitColor,
-        sun_disc: true,
-    };
+    let settings = CompositeSettings::new(DVec3::new(0.3, 0.2, 0.9));
     let inputs = Inputs {
         color: &color,
         depth: &depth,

@@ -14,6 +14,7 @@
 
 pub mod frame;
 pub mod pixel;
+pub mod synthetic;
 
 pub use frame::{CameraFrame, DepthConvention, PlanetFrame};
 pub use pixel::{composite, CompositeSettings, Inputs, LinearImage, SurfaceMode};

@@ -51,6 +51,44 @@ pub struct CompositeSettings {
     pub surface: SurfaceMode,
     /// Draw the sun disc on sky pixels.
     pub sun_disc: bool,
+    /// Solar irradiance relative to the atmosphere's (e.g. (a/r)² from the
+    /// sun's distance). Everything the atmosphere adds scales with it (the
+    /// tables are linear in the solar irradiance); a lit colour from the
+    /// renderer does not.
+    pub solar_scale: f64,
+    /// Angular radius of the sun disc, radians; `None`: the atmosphere's.
+    pub sun_angular_radius_rad: Option<f64>,
+}
+
+impl CompositeSettings {
+    /// Defaults: exposure 1, the paper's lit-colour mode, sun disc drawn,
+    /// the atmosphere's sun.
+    pub fn new(sun_direction_world: DVec3) -> Self {
+        CompositeSettings {
+            sun_direction_world,
+            exposure: 1.0,
+            surface: SurfaceMode::LitColor,
+            sun_disc: true,
+            solar_scale: 1.0,
+            sun_angular_radius_rad: None,
+        }
+    }
+
+    /// cos of the disc's angular radius and the factor on the atmosphere's
+    /// disc radiance (0 without a disc). The radiance of the disc does not
+    /// depend on distance: E scales as α², so the factor is
+    /// solar_scale · (α_atmosphere / α)².
+    pub fn sun_disc(&self, atmosphere_sun_radius_rad: f64) -> (f64, f64) {
+        let alpha = self
+            .sun_angular_radius_rad
+            .unwrap_or(atmosphere_sun_radius_rad);
+        let scale = if self.sun_disc {
+            self.solar_scale * (atmosphere_sun_radius_rad / alpha).powi(2)
+        } else {
+            0.0
+        };
+        (alpha.cos(), scale)
+    }
 }
 
 /// The renderer's buffers (all `width × height`, row-major, top row first).
@@ -116,6 +154,17 @@ fn validate(planet: &PlanetFrame, settings: &CompositeSettings, inputs: &Inputs)
     if !(settings.exposure.is_finite() && settings.exposure >= 0.0) {
         return Err(Error::input("exposure", "must be finite and ≥ 0"));
     }
+    if !(settings.solar_scale.is_finite() && settings.solar_scale >= 0.0) {
+        return Err(Error::input("solar scale", "must be finite and ≥ 0"));
+    }
+    if let Some(a) = settings.sun_angular_radius_rad {
+        if !(a.is_finite() && a > 0.0 && a < 0.5) {
+            return Err(Error::input(
+                "sun angular radius",
+                format!("{a} rad is not in (0, 0.5)"),
+            ));
+        }
+    }
     if !(planet.metres_per_unit.is_finite() && planet.metres_per_unit > 0.0) {
         return Err(Error::input(
             "planet length unit",
@@ -152,8 +201,9 @@ pub fn composite(
     let p = &model.params;
     let shell = p.shell();
     let (cam_r, cam_up) = (cam.length(), cam.normalize());
-    let cos_sun_radius = p.sun_angular_radius_rad.cos();
-    let solar_radiance = model.solar_radiance();
+    let (cos_sun_radius, disc_scale) = settings.sun_disc(p.sun_angular_radius_rad);
+    let disc_radiance = model.solar_radiance() * disc_scale;
+    let scale = settings.solar_scale;
     let mut out = LinearImage::new(w, h);
     out.data.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
         let ndc_y = 1.0 - 2.0 * (y as f64 + 0.5) / h as f64;
@@ -174,13 +224,14 @@ pub fn composite(
                     let g = cam + view * t;
                     let seg = model.sky_radiance_to_point(cam, g, sun);
                     let (e_sun, e_sky) = model.sun_and_sky_irradiance(g, g, sun);
-                    seg.radiance + seg.transmittance * p.ground_albedo / PI * (e_sun + e_sky)
+                    (seg.radiance + seg.transmittance * p.ground_albedo / PI * (e_sun + e_sky))
+                        * scale
                 } else {
                     let sky = model.sky_radiance(cam, view, sun);
-                    let disc = settings.sun_disc && view.dot(sun) > cos_sun_radius;
-                    sky.radiance
+                    let disc = disc_scale > 0.0 && view.dot(sun) > cos_sun_radius;
+                    sky.radiance * scale
                         + if disc {
-                            sky.transmittance * solar_radiance
+                            sky.transmittance * disc_radiance
                         } else {
                             DVec3::ZERO
                         }
@@ -205,10 +256,10 @@ pub fn composite(
                         ));
                         let normal = normal.try_normalize().unwrap_or(point.normalize());
                         let (e_sun, e_sky) = model.sun_and_sky_irradiance(point, normal, sun);
-                        colour / PI * (e_sun + e_sky)
+                        colour / PI * (e_sun + e_sky) * scale
                     }
                 };
-                seg.radiance + seg.transmittance * surface
+                seg.radiance * scale + seg.transmittance * surface
             };
             *px = (radiance * settings.exposure).as_vec3().to_array();
         }

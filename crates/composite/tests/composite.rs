@@ -5,8 +5,9 @@ use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::presets::preset;
 use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
 use aresky_atmosphere::tables::TableResolution;
+use aresky_composite::synthetic::{sphere_frame, SphereFrameSpec, SyntheticFrame};
 use aresky_composite::*;
-use glam::{DMat4, DQuat, DVec3, DVec4};
+use glam::{DMat4, DVec3, DVec4};
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 
@@ -26,94 +27,25 @@ const W: usize = 48;
 const H: usize = 32;
 const TERRAIN_ABOVE_DATUM_M: f64 = 500.0;
 
-/// A renderer's frame: planet centred at `center` (world units), camera at
-/// `altitude_m` above the pole looking `pitch_deg` below the horizon;
-/// world unit = `unit_m` metres.
-struct Scene {
-    camera: CameraFrame,
-    planet: PlanetFrame,
-    color: LinearImage,
-    depth: Vec<f32>,
-    normals: Vec<[f32; 3]>,
-}
+type Scene = SyntheticFrame;
 
+/// Camera at `altitude_m` above the pole looking `pitch_deg` below the
+/// horizon; world unit = `unit_m` metres.
 fn scene(altitude_m: f64, pitch_deg: f64, unit_m: f64, convention: DepthConvention) -> Scene {
-    let r_datum = model().params.bottom_radius_m;
-    let center = DVec3::new(1.0e5, -2.0e5, 3.0e4) / unit_m; // not at the origin
-    let eye = center + DVec3::Z * (r_datum + altitude_m) / unit_m;
-    let pitch = pitch_deg.to_radians();
-    let forward = DVec3::new(pitch.cos(), 0.0, -pitch.sin());
-    let view = glam::dcamera::rh::view::look_at_mat4(eye, eye + forward, DVec3::Z);
-    let (fov, aspect) = (60f64.to_radians(), W as f64 / H as f64);
-    // A near plane scaled to the altitude, as an orbit camera would use
-    // (standard-Z f32 depth loses ~1 % of distance at 1000 km with 10 m).
-    let near = (10.0f64).max(altitude_m / 100.0) / unit_m;
-    let projection = match convention {
-        DepthConvention::Standard => {
-            glam::dcamera::rh::proj::directx::perspective(fov, aspect, near, 2.0e6 / unit_m)
-        }
-        DepthConvention::ReversedZ => {
-            glam::dcamera::rh::proj::directx::perspective_infinite_reverse(fov, aspect, near)
-        }
-    };
-    let camera = CameraFrame {
-        view,
-        projection,
+    sphere_frame(&SphereFrameSpec {
+        terrain_above_datum_m: TERRAIN_ABOVE_DATUM_M,
+        altitude_m,
+        pitch_deg,
+        unit_m,
         depth: convention,
-    };
-    let inv = (projection * view).inverse();
-    let r_terrain = (r_datum + TERRAIN_ABOVE_DATUM_M) / unit_m;
-    let mut depth = vec![convention.far_plane_depth() as f32; W * H];
-    let mut color = LinearImage::new(W, H);
-    let mut normals = vec![[0.0f32, 0.0, 1.0]; W * H];
-    for y in 0..H {
-        for x in 0..W {
-            let ndc = DVec4::new(
-                2.0 * (x as f64 + 0.5) / W as f64 - 1.0,
-                1.0 - 2.0 * (y as f64 + 0.5) / H as f64,
-                0.5,
-                1.0,
-            );
-            let p = inv * ndc;
-            let dir = (p.truncate() / p.w - eye).normalize();
-            let rel = eye - center;
-            let b = rel.dot(dir);
-            let disc = b * b - (rel.length_squared() - r_terrain * r_terrain);
-            if disc < 0.0 {
-                continue;
-            }
-            let t = -b - disc.sqrt();
-            if t <= 0.0 {
-                continue;
-            }
-            let hit = eye + dir * t;
-            let clip = projection * view * hit.extend(1.0);
-            let i = y * W + x;
-            depth[i] = (clip.z / clip.w) as f32;
-            color.data[i] = [0.05, 0.03, 0.02];
-            let n = (hit - center).normalize();
-            normals[i] = [n.x as f32, n.y as f32, n.z as f32];
-        }
-    }
-    Scene {
-        camera,
-        planet: PlanetFrame {
-            center,
-            orientation: DQuat::IDENTITY,
-            metres_per_unit: unit_m,
-        },
-        color,
-        depth,
-        normals,
-    }
+        ..SphereFrameSpec::new(W, H, model().params.bottom_radius_m)
+    })
 }
 
 fn settings(surface: SurfaceMode) -> CompositeSettings {
     CompositeSettings {
-        sun_direction_world: DVec3::new(0.6, 0.2, 0.5),
-        exposure: 1.0,
         surface,
-        sun_disc: true,
+        ..CompositeSettings::new(DVec3::new(0.6, 0.2, 0.5))
     }
 }
 
@@ -323,4 +255,47 @@ fn bad_inputs_are_errors() {
         ..s.planet
     };
     assert!(composite(m, &s.camera, &bad_unit, &ok, &inputs).is_err());
+}
+
+#[test]
+fn solar_scale_scales_the_atmosphere_but_not_a_lit_colour() {
+    let s = scene(2000.0, 5.0, 1.0, DepthConvention::ReversedZ);
+    let base = run(&s, SurfaceMode::LitColor);
+    let inputs = Inputs {
+        color: &s.color,
+        depth: &s.depth,
+        normals: None,
+    };
+    let half = CompositeSettings {
+        solar_scale: 0.5,
+        sun_disc: false,
+        ..settings(SurfaceMode::LitColor)
+    };
+    let img = composite(model(), &s.camera, &s.planet, &half, &inputs).unwrap();
+    let black = LinearImage::new(W, H);
+    let no_surface = composite(
+        model(),
+        &s.camera,
+        &s.planet,
+        &settings(SurfaceMode::LitColor),
+        &Inputs {
+            color: &black,
+            ..inputs
+        },
+    )
+    .unwrap();
+    for i in 0..W * H {
+        for c in 0..3 {
+            // Sky pixels: exactly half (the sun is above the view). Surface
+            // pixels: half the air light plus the unchanged attenuated colour.
+            let air = no_surface.data[i][c] as f64;
+            let surface = base.data[i][c] as f64 - air;
+            let want = 0.5 * air + surface;
+            let got = img.data[i][c] as f64;
+            assert!(
+                (got - want).abs() <= 1e-4 * want.abs().max(1e-9),
+                "pixel {i} channel {c}: {got} vs {want}"
+            );
+        }
+    }
 }
