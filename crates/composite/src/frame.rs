@@ -66,7 +66,7 @@ pub struct CameraFrame {
 /// the camera, so a camera millions of units from the origin keeps full
 /// precision near it.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Unprojector {
+pub struct Unprojector {
     inverse_relative: DMat4,
     pub camera_world: DVec3,
     far_depth: f64,
@@ -101,6 +101,17 @@ impl Unprojector {
             camera_world: cam.truncate() / cam.w,
             far_depth: camera.depth.far_plane_depth(),
         })
+    }
+
+    /// NDC → homogeneous offset from the camera (world units), the inverse
+    /// of projection × (view without its translation).
+    pub fn inverse_relative(&self) -> DMat4 {
+        self.inverse_relative
+    }
+
+    /// Depth of the far plane in the camera's convention.
+    pub fn far_depth(&self) -> f64 {
+        self.far_depth
     }
 
     /// Unit world direction of the view ray through NDC (x, y), from the

@@ -16,8 +16,8 @@ pub mod frame;
 pub mod pixel;
 pub mod synthetic;
 
-pub use frame::{CameraFrame, DepthConvention, PlanetFrame};
-pub use pixel::{composite, CompositeSettings, Inputs, LinearImage, SurfaceMode};
+pub use frame::{CameraFrame, DepthConvention, PlanetFrame, Unprojector};
+pub use pixel::{composite, validate_frame, CompositeSettings, Inputs, LinearImage, SurfaceMode};
 
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum Error {

@@ -103,6 +103,11 @@ pub struct Inputs<'a> {
 
 fn validate(planet: &PlanetFrame, settings: &CompositeSettings, inputs: &Inputs) -> Result<()> {
     let (w, h) = (inputs.color.width, inputs.color.height);
+    validate_frame(
+        planet,
+        settings,
+        settings.surface == SurfaceMode::Albedo && inputs.normals.is_none(),
+    )?;
     if w == 0 || h == 0 {
         return Err(Error::input("color", "image is empty"));
     }
@@ -130,12 +135,6 @@ fn validate(planet: &PlanetFrame, settings: &CompositeSettings, inputs: &Inputs)
         return Err(Error::input("depth", "contains non-finite values"));
     }
     match (settings.surface, inputs.normals) {
-        (SurfaceMode::Albedo, None) => {
-            return Err(Error::input(
-                "normals",
-                "the albedo surface mode needs normals",
-            ))
-        }
         (SurfaceMode::Albedo, Some(n)) if n.len() != w * h => {
             return Err(Error::input(
                 "normals",
@@ -143,6 +142,22 @@ fn validate(planet: &PlanetFrame, settings: &CompositeSettings, inputs: &Inputs)
             ))
         }
         _ => {}
+    }
+    Ok(())
+}
+
+/// Checks the planet frame and the settings (shared with the GPU pass);
+/// `missing_normals`: the albedo mode was asked for without normals.
+pub fn validate_frame(
+    planet: &PlanetFrame,
+    settings: &CompositeSettings,
+    missing_normals: bool,
+) -> Result<()> {
+    if missing_normals {
+        return Err(Error::input(
+            "normals",
+            "the albedo surface mode needs normals",
+        ));
     }
     let sun = settings.sun_direction_world;
     if !(sun.is_finite() && sun.length() > 0.0) {

@@ -77,6 +77,12 @@ impl TabulatedPhase {
         }
     }
 
+    /// The resampled table: ln p (sr⁻¹) per channel at u = sin(θ/2) =
+    /// i / (n − 1) (what the GPU uploads).
+    pub fn ln_values(&self) -> &[[f64; 3]] {
+        &self.ln_p
+    }
+
     /// Phase function per channel at scattering cosine ν, sr⁻¹.
     #[inline]
     pub fn evaluate(&self, nu: f64) -> DVec3 {

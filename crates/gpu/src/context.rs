@@ -1,0 +1,82 @@
+//! A wgpu device for the atmosphere: Vulkan (wgpu's GL backend on llvmpipe
+//! silently drops writes to 3D storage textures), or the renderer's own
+//! device when the pass is plugged into an existing program.
+
+use crate::{Error, Result};
+
+/// A device and queue, with what the atmosphere learned about the adapter.
+pub struct GpuContext {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub adapter_info: wgpu::AdapterInfo,
+    /// Whether GPU timestamps can be queried (benchmarks).
+    pub timestamps: bool,
+}
+
+impl GpuContext {
+    /// The first Vulkan adapter (a discrete GPU if there is one), with
+    /// timestamp queries when the adapter has them.
+    pub fn new() -> Result<Self> {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+            backends: wgpu::Backends::VULKAN,
+            ..wgpu::InstanceDescriptor::new_without_display_handle()
+        });
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            ..Default::default()
+        }))
+        .map_err(|e| Error::NoAdapter(e.to_string()))?;
+        let wanted = wgpu::Features::TIMESTAMP_QUERY;
+        let features = adapter.features() & wanted;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("aresky"),
+            required_features: features,
+            required_limits: wgpu::Limits::default(),
+            ..Default::default()
+        }))
+        .map_err(|e| Error::Device(e.to_string()))?;
+        Ok(GpuContext {
+            device,
+            queue,
+            adapter_info: adapter.get_info(),
+            timestamps: features.contains(wgpu::Features::TIMESTAMP_QUERY),
+        })
+    }
+
+    /// A one-line description of the adapter ("NVIDIA H100 (Vulkan, …)").
+    pub fn describe(&self) -> String {
+        let i = &self.adapter_info;
+        format!(
+            "{} ({:?}, {:?}, driver {})",
+            i.name, i.backend, i.device_type, i.driver_info
+        )
+    }
+
+    /// Waits until the device is idle.
+    pub fn wait(&self) -> Result<()> {
+        wait(&self.device)
+    }
+}
+
+pub(crate) fn wait(device: &wgpu::Device) -> Result<()> {
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map(|_| ())
+        .map_err(|e| Error::Device(e.to_string()))
+}
+
+/// For tests: a context, or `None` with the reason printed when there is no
+/// adapter — unless `ARESKY_REQUIRE_GPU=1`, where a missing adapter panics
+/// (CI runs the GPU tests on lavapipe and must not skip them).
+pub fn test_context() -> Option<GpuContext> {
+    match GpuContext::new() {
+        Ok(c) => Some(c),
+        Err(e) => {
+            if std::env::var("ARESKY_REQUIRE_GPU").as_deref() == Ok("1") {
+                panic!("ARESKY_REQUIRE_GPU=1 but no GPU adapter: {e}");
+            }
+            eprintln!("skipping GPU test: {e}");
+            None
+        }
+    }
+}

@@ -1,0 +1,45 @@
+//! # aresky-gpu
+//!
+//! The atmosphere on the GPU with wgpu and WGSL:
+//!
+//! - [`GpuAtmosphere`]: the table set in textures (uploaded from the CPU
+//!   precomputation or computed on the GPU, [`precompute`]) with the
+//!   atmosphere's constants;
+//! - [`AtmospherePass`]: the post-process over any renderer's colour and
+//!   depth (Collienne et al., section 5), the GPU twin of
+//!   `aresky_composite::composite` with the same inputs and steps.
+//!
+//! The WGSL in `src/shaders/` mirrors the Rust functions of the same names
+//! (see the comments there); the tests compare the two.
+
+pub mod context;
+pub mod pass;
+pub mod tables;
+pub mod transfer;
+
+pub use context::{test_context, GpuContext};
+pub use pass::{AtmospherePass, PassConfig, PassInputs};
+pub use tables::GpuAtmosphere;
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error("no GPU adapter: {0}")]
+    NoAdapter(String),
+    #[error("GPU device: {0}")]
+    Device(String),
+    #[error("{what}: {reason}")]
+    Input { what: String, reason: String },
+    #[error(transparent)]
+    Composite(#[from] aresky_composite::Error),
+}
+
+impl Error {
+    pub(crate) fn input(what: impl Into<String>, reason: impl Into<String>) -> Self {
+        Error::Input {
+            what: what.into(),
+            reason: reason.into(),
+        }
+    }
+}
+
+pub type Result<T> = std::result::Result<T, Error>;

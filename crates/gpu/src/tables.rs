@@ -1,0 +1,350 @@
+//! The table set in wgpu textures, with the atmosphere's constants in a
+//! uniform buffer: bind group 0 of every atmosphere shader
+//! (`shaders/atmosphere.wgsl`).
+
+use crate::transfer::{read_texture_rgba32f, to_rgba};
+use crate::Result;
+use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_atmosphere::params::AtmosphereParameters;
+use aresky_atmosphere::physics::phase::PhaseFunction;
+use aresky_atmosphere::tables::{Table2D, Table4D, TableResolution, TableSet};
+use bytemuck::{Pod, Zeroable};
+use wgpu::util::DeviceExt;
+
+/// The WGSL `Atmosphere` struct.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub(crate) struct AtmosphereUniform {
+    solar_irradiance: [f32; 4],
+    solar_radiance: [f32; 4],
+    ground_albedo: [f32; 4],
+    mie_phase_g: [f32; 4],
+    bottom_radius: f32,
+    top_radius: f32,
+    mu_s_min: f32,
+    sun_angular_radius: f32,
+    mie_phase_model: u32,
+    phase_points: u32,
+    _pad: [u32; 2],
+    scattering_dims: [u32; 4],
+    table_dims: [u32; 4],
+}
+
+fn v4(v: glam::DVec3) -> [f32; 4] {
+    [v.x as f32, v.y as f32, v.z as f32, 0.0]
+}
+
+impl AtmosphereUniform {
+    fn new(p: &AtmosphereParameters, res: &TableResolution, phase_points: u32) -> Self {
+        let (model, g) = match p.mie.as_ref().map(|m| &m.phase) {
+            None => (0, glam::DVec3::ZERO),
+            Some(PhaseFunction::CornetteShanks { g }) => (1, *g),
+            Some(PhaseFunction::HenyeyGreenstein { g }) => (2, *g),
+            Some(PhaseFunction::Tabulated(_)) => (3, glam::DVec3::ZERO),
+        };
+        AtmosphereUniform {
+            solar_irradiance: v4(p.solar_irradiance),
+            solar_radiance: v4(p.solar_radiance()),
+            ground_albedo: v4(p.ground_albedo),
+            mie_phase_g: v4(g),
+            bottom_radius: p.bottom_radius_m as f32,
+            top_radius: p.top_radius_m as f32,
+            mu_s_min: p.mu_s_min() as f32,
+            sun_angular_radius: p.sun_angular_radius_rad as f32,
+            mie_phase_model: model,
+            phase_points,
+            _pad: [0; 2],
+            scattering_dims: [
+                res.scattering_r as u32,
+                res.scattering_mu as u32,
+                res.scattering_mu_s as u32,
+                res.scattering_nu as u32,
+            ],
+            table_dims: [
+                res.transmittance_mu as u32,
+                res.transmittance_r as u32,
+                res.irradiance_mu_s as u32,
+                res.irradiance_r as u32,
+            ],
+        }
+    }
+}
+
+/// ln p of the tabulated phase function (one vec4 per point), or one unused
+/// entry.
+fn phase_table(p: &AtmosphereParameters) -> Vec<[f32; 4]> {
+    match p.mie.as_ref().map(|m| &m.phase) {
+        Some(PhaseFunction::Tabulated(t)) => t
+            .ln_values()
+            .iter()
+            .map(|v| [v[0] as f32, v[1] as f32, v[2] as f32, 0.0])
+            .collect(),
+        _ => vec![[0.0; 4]],
+    }
+}
+
+/// An atmosphere on the GPU: its parameters, its four tables and the bind
+/// group the shaders read them through.
+pub struct GpuAtmosphere {
+    pub params: AtmosphereParameters,
+    pub resolution: TableResolution,
+    pub optical_depth: wgpu::Texture,
+    pub irradiance: wgpu::Texture,
+    pub scattering: wgpu::Texture,
+    pub single_mie_scattering: wgpu::Texture,
+    /// The constants (WGSL `Atmosphere`) and the phase table; bound in
+    /// `bind_group`.
+    pub(crate) uniform: wgpu::Buffer,
+    pub(crate) phase: wgpu::Buffer,
+    pub(crate) layout: wgpu::BindGroupLayout,
+    pub(crate) bind_group: wgpu::BindGroup,
+}
+
+const TABLE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+
+fn table_texture(device: &wgpu::Device, label: &str, size: [u32; 3]) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: size[0],
+            height: size[1],
+            depth_or_array_layers: size[2],
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: if size[2] > 1 {
+            wgpu::TextureDimension::D3
+        } else {
+            wgpu::TextureDimension::D2
+        },
+        format: TABLE_FORMAT,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::STORAGE_BINDING
+            | wgpu::TextureUsages::COPY_DST
+            | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
+}
+
+/// Layout of bind group 0 (the atmosphere), as `atmosphere.wgsl` declares it.
+pub(crate) fn atmosphere_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    let vis = wgpu::ShaderStages::COMPUTE | wgpu::ShaderStages::FRAGMENT;
+    let tex = |binding, dim| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: vis,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            view_dimension: dim,
+            multisampled: false,
+        },
+        count: None,
+    };
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("aresky atmosphere"),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: vis,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            },
+            tex(1, wgpu::TextureViewDimension::D2),
+            tex(2, wgpu::TextureViewDimension::D2),
+            tex(3, wgpu::TextureViewDimension::D3),
+            tex(4, wgpu::TextureViewDimension::D3),
+            wgpu::BindGroupLayoutEntry {
+                binding: 5,
+                visibility: vis,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Storage { read_only: true },
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            },
+        ],
+    })
+}
+
+impl GpuAtmosphere {
+    /// Empty tables of `resolution` for the atmosphere `params` (to be
+    /// filled by [`Self::write_tables`] or the GPU precomputation).
+    pub fn new(
+        device: &wgpu::Device,
+        params: &AtmosphereParameters,
+        resolution: &TableResolution,
+    ) -> Result<Self> {
+        resolution
+            .validate()
+            .map_err(|e| crate::Error::input("table resolution", e.to_string()))?;
+        let r = resolution;
+        let optical_depth = table_texture(
+            device,
+            "aresky optical depth",
+            [r.transmittance_mu as u32, r.transmittance_r as u32, 1],
+        );
+        let irradiance = table_texture(
+            device,
+            "aresky irradiance",
+            [r.irradiance_mu_s as u32, r.irradiance_r as u32, 1],
+        );
+        let size4 = [
+            (r.scattering_mu_s * r.scattering_nu) as u32,
+            r.scattering_mu as u32,
+            r.scattering_r as u32,
+        ];
+        let scattering = table_texture(device, "aresky scattering", size4);
+        let single_mie_scattering = table_texture(device, "aresky single Mie scattering", size4);
+        let phase_data = phase_table(params);
+        let phase = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("aresky phase table"),
+            contents: bytemuck::cast_slice(&phase_data),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let uniform_data = AtmosphereUniform::new(params, resolution, phase_data.len() as u32);
+        let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("aresky atmosphere constants"),
+            contents: bytemuck::bytes_of(&uniform_data),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let layout = atmosphere_layout(device);
+        let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("aresky atmosphere"),
+            layout: &layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: uniform.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&view(&optical_depth)),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(&view(&irradiance)),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::TextureView(&view(&scattering)),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: wgpu::BindingResource::TextureView(&view(&single_mie_scattering)),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 5,
+                    resource: phase.as_entire_binding(),
+                },
+            ],
+        });
+        Ok(GpuAtmosphere {
+            params: params.clone(),
+            resolution: *resolution,
+            optical_depth,
+            irradiance,
+            scattering,
+            single_mie_scattering,
+            uniform,
+            phase,
+            layout,
+            bind_group,
+        })
+    }
+
+    /// Uploads a CPU-precomputed model.
+    pub fn upload(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        model: &AtmosphereModel,
+    ) -> Result<Self> {
+        let a = Self::new(device, &model.params, &model.tables.resolution)?;
+        a.write_tables(queue, &model.tables);
+        Ok(a)
+    }
+
+    /// Copies a table set (of this resolution) into the textures.
+    pub fn write_tables(&self, queue: &wgpu::Queue, tables: &TableSet) {
+        let write = |texture: &wgpu::Texture, data: &[f32]| {
+            let size = texture.size();
+            queue.write_texture(
+                texture.as_image_copy(),
+                bytemuck::cast_slice(&to_rgba(data)),
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(size.width * 16),
+                    rows_per_image: Some(size.height),
+                },
+                size,
+            );
+        };
+        write(&self.optical_depth, &tables.optical_depth.data);
+        write(&self.irradiance, &tables.irradiance.data);
+        write(&self.scattering, &tables.scattering.data);
+        write(
+            &self.single_mie_scattering,
+            &tables.single_mie_scattering.data,
+        );
+    }
+
+    /// Reads the four tables back (order statistics are not on the GPU).
+    pub fn read_tables(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<TableSet> {
+        let rgb = |t: &wgpu::Texture| -> Result<Vec<f32>> {
+            Ok(read_texture_rgba32f(device, queue, t)?
+                .iter()
+                .flat_map(|v| [v[0], v[1], v[2]])
+                .collect())
+        };
+        let r = &self.resolution;
+        let dims4 = [
+            r.scattering_r,
+            r.scattering_mu,
+            r.scattering_mu_s,
+            r.scattering_nu,
+        ];
+        Ok(TableSet {
+            resolution: *r,
+            optical_depth: Table2D {
+                width: r.transmittance_mu,
+                height: r.transmittance_r,
+                data: rgb(&self.optical_depth)?,
+            },
+            irradiance: Table2D {
+                width: r.irradiance_mu_s,
+                height: r.irradiance_r,
+                data: rgb(&self.irradiance)?,
+            },
+            scattering: Table4D {
+                dims: dims4,
+                data: rgb(&self.scattering)?,
+            },
+            single_mie_scattering: Table4D {
+                dims: dims4,
+                data: rgb(&self.single_mie_scattering)?,
+            },
+            order_contributions: Vec::new(),
+            extrapolated_tail: 0.0,
+        })
+    }
+
+    /// WGSL of the evaluation functions (`shaders/atmosphere.wgsl`), to
+    /// prepend to a shader that uses them with this bind group as group 0.
+    pub fn wgsl() -> &'static str {
+        include_str!("shaders/atmosphere.wgsl")
+    }
+
+    /// The bind group layout of group 0.
+    pub fn bind_group_layout(&self) -> &wgpu::BindGroupLayout {
+        &self.layout
+    }
+
+    /// Bind group 0 for shaders that use [`Self::wgsl`].
+    pub fn bind_group(&self) -> &wgpu::BindGroup {
+        &self.bind_group
+    }
+}

@@ -1,0 +1,86 @@
+//! Shared helpers of the GPU tests: small-table models and a runner that
+//! composites the same synthetic frame on the GPU.
+
+#![allow(dead_code)]
+
+use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_atmosphere::params::presets::preset;
+use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
+use aresky_atmosphere::tables::TableResolution;
+use aresky_composite::synthetic::SyntheticFrame;
+use aresky_composite::{CompositeSettings, LinearImage};
+use aresky_gpu::transfer::{output_texture, read_image, upload_depth, upload_rgb};
+use aresky_gpu::{AtmospherePass, GpuAtmosphere, GpuContext, PassConfig, PassInputs};
+use std::collections::HashMap;
+use std::sync::{Mutex, OnceLock};
+
+/// A preset precomputed at the reduced resolution with `orders` orders.
+pub fn small_model(name: &str, orders: usize) -> &'static AtmosphereModel {
+    static MODELS: OnceLock<Mutex<HashMap<(String, usize), &'static AtmosphereModel>>> =
+        OnceLock::new();
+    let mut models = MODELS.get_or_init(Default::default).lock().unwrap();
+    models.entry((name.to_string(), orders)).or_insert_with(|| {
+        let p = preset(name).unwrap();
+        let s = PrecomputeSettings {
+            resolution: TableResolution::small(),
+            ..PrecomputeSettings::with_orders(orders)
+        };
+        let t = precompute(&p, &s, &|_| {}).unwrap();
+        Box::leak(Box::new(AtmosphereModel::new(p, t)))
+    })
+}
+
+/// Composites `frame` with the GPU pass and reads the result back.
+pub fn gpu_composite(
+    ctx: &GpuContext,
+    pass: &AtmospherePass,
+    frame: &SyntheticFrame,
+    settings: &CompositeSettings,
+) -> LinearImage {
+    let (w, h) = (frame.color.width, frame.color.height);
+    let (device, queue) = (&ctx.device, &ctx.queue);
+    let color = upload_rgb(device, queue, w, h, &frame.color.data).unwrap();
+    let depth = upload_depth(device, queue, w, h, &frame.depth).unwrap();
+    let normals = upload_rgb(device, queue, w, h, &frame.normals).unwrap();
+    let out = output_texture(device, w as u32, h as u32);
+    let mut encoder = device.create_command_encoder(&Default::default());
+    let inputs = PassInputs {
+        color: &color,
+        depth: &depth,
+        normals: Some(&normals),
+        camera: frame.camera,
+        planet: frame.planet,
+        settings: *settings,
+    };
+    pass.encode(&mut encoder, &inputs, &out.create_view(&Default::default()))
+        .unwrap();
+    queue.submit([encoder.finish()]);
+    read_image(device, queue, &out).unwrap()
+}
+
+/// The atmosphere uploaded and its pass.
+pub fn gpu_pass(ctx: &GpuContext, model: &AtmosphereModel) -> AtmospherePass {
+    let t = std::time::Instant::now();
+    let atmosphere = GpuAtmosphere::upload(&ctx.device, &ctx.queue, model).unwrap();
+    let pass = AtmospherePass::new(&ctx.device, &atmosphere, PassConfig::default()).unwrap();
+    eprintln!("pass built in {:.2} s", t.elapsed().as_secs_f64());
+    pass
+}
+
+/// PSNR (dB) of `test` against `reference`, peak = the reference's largest
+/// value.
+pub fn psnr(test: &LinearImage, reference: &LinearImage) -> f64 {
+    let peak = reference
+        .data
+        .iter()
+        .flat_map(|p| p.iter())
+        .fold(0.0f32, |a, &b| a.max(b)) as f64;
+    let mse = test
+        .data
+        .iter()
+        .zip(&reference.data)
+        .flat_map(|(a, b)| (0..3).map(move |c| (a[c] as f64 - b[c] as f64).powi(2)))
+        .sum::<f64>()
+        / (3 * test.data.len()) as f64;
+    10.0 * (peak * peak / mse.max(1e-300)).log10()
+}
