@@ -14,11 +14,13 @@
 
 pub mod context;
 pub mod pass;
+pub mod precompute;
 pub mod tables;
 pub mod transfer;
 
 pub use context::{test_context, GpuContext};
 pub use pass::{AtmospherePass, PassConfig, PassInputs};
+pub use precompute::GpuPrecomputer;
 pub use tables::GpuAtmosphere;
 
 #[derive(Debug, thiserror::Error)]

@@ -243,7 +243,8 @@ impl AtmospherePass {
             .direction_to_planet(inputs.settings.sun_direction_world)
             .normalize();
         let (cos_radius, disc_scale) = inputs.settings.sun_disc(self.sun_angular_radius_rad);
-        if !(cam.length() > 0.5 * self.bottom_radius_m) {
+        let r = cam.length();
+        if r.is_nan() || r <= 0.5 * self.bottom_radius_m {
             return Err(Error::input(
                 "camera",
                 "is near the planet's centre (check the planet frame and the length unit)",

@@ -178,10 +178,8 @@ impl Stage {
     }
 }
 
-pub(crate) fn scattering_grid(
-    params: &AtmosphereParameters,
-    res: &TableResolution,
-) -> ScatteringGrid {
+/// The scattering table's grid for an atmosphere and a resolution.
+pub fn scattering_grid(params: &AtmosphereParameters, res: &TableResolution) -> ScatteringGrid {
     ScatteringGrid {
         shell: params.shell(),
         mu_s_min: params.mu_s_min(),

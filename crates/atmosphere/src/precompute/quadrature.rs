@@ -105,6 +105,21 @@ impl RayQuadrature {
         self.gl_x.len()
     }
 
+    /// Altitudes (m above the ground) where rays are cut, ascending.
+    pub fn levels_m(&self) -> &[f64] {
+        &self.levels_m
+    }
+
+    /// Gauss–Legendre nodes on [−1, 1] and their weights.
+    pub fn rule(&self) -> (&[f64], &[f64]) {
+        (&self.gl_x, &self.gl_w)
+    }
+
+    /// Longest piece of a ray given one rule, m.
+    pub fn max_segment_m(&self) -> f64 {
+        self.max_segment_m
+    }
+
     /// The pieces of the ray (r, μ) over [0, d].
     pub fn segments(&self, r: f64, mu: f64, d: f64, out: &mut Vec<Segment>) {
         out.clear();

@@ -167,6 +167,17 @@ impl PhaseKernels {
         e
     }
 
+    /// All kernels, indexed [(ir · n_μ + imu) · polar + k] · modes + m:
+    /// (Rayleigh, Mie per channel) (what the GPU uploads).
+    pub fn data(&self) -> &[[f32; 4]] {
+        &self.data
+    }
+
+    /// (polar cells, azimuthal modes).
+    pub fn shape(&self) -> (usize, usize) {
+        (self.polar, self.modes)
+    }
+
     fn view(&self, ir: usize, imu: usize) -> &[[f32; 4]] {
         let n = self.polar * self.modes;
         let o = (ir * self.mu_count + imu) * n;

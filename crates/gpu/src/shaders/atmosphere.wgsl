@@ -194,8 +194,13 @@ fn sample_geometric_in_mu_s(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWei
 
 // TransmittanceGrid::unit_from_r_mu: (x_μ, x_r).
 fn transmittance_unit_from_r_mu(r: f32, mu: f32) -> vec2<f32> {
+    return transmittance_unit_from_r_rho_mu(r, safe_sqrt(rho_squared(r)), mu);
+}
+
+// The same with ρ = √(r² − bottom²) given (precise near the ground, where
+// r − bottom is below f32 resolution).
+fn transmittance_unit_from_r_rho_mu(r: f32, rho: f32, mu: f32) -> vec2<f32> {
     let h = horizon_length_m();
-    let rho = safe_sqrt(rho_squared(r));
     let d = distance_to_top_boundary(r, mu);
     let d_min = atmosphere.top_radius - r;
     let d_max = rho + h;
@@ -296,6 +301,11 @@ fn optical_depth_to_top_atmosphere_boundary(r: f32, mu: f32) -> vec3<f32> {
     return sample_table_2d(optical_depth_texture, uv.x, uv.y, atmosphere.table_dims.xy);
 }
 
+fn optical_depth_to_top_atmosphere_boundary_rho(r: f32, rho: f32, mu: f32) -> vec3<f32> {
+    let uv = transmittance_unit_from_r_rho_mu(r, rho, mu);
+    return sample_table_2d(optical_depth_texture, uv.x, uv.y, atmosphere.table_dims.xy);
+}
+
 fn transmittance_to_top_atmosphere_boundary(r: f32, mu: f32) -> vec3<f32> {
     return exp(-optical_depth_to_top_atmosphere_boundary(r, mu));
 }
@@ -318,8 +328,12 @@ fn transmittance_along_ray(r: f32, mu: f32, d: f32, intersects_ground: bool) -> 
 
 // Fraction of the sun disc above the horizon (Bruneton's smoothstep).
 fn sun_visible_fraction(r: f32, mu_s: f32) -> f32 {
+    return sun_visible_fraction_rho(r, safe_sqrt(rho_squared(r)), mu_s);
+}
+
+fn sun_visible_fraction_rho(r: f32, rho: f32, mu_s: f32) -> f32 {
     let sin_theta_h = atmosphere.bottom_radius / r;
-    let cos_theta_h = -safe_sqrt(rho_squared(r)) / r;
+    let cos_theta_h = -rho / r;
     let e = sin_theta_h * atmosphere.sun_angular_radius;
     return smoothstep(-e, e, mu_s - cos_theta_h);
 }
@@ -332,6 +346,15 @@ fn transmittance_to_sun(r_in: f32, mu_s: f32) -> vec3<f32> {
         return vec3<f32>(0.0);
     }
     return transmittance_to_top_atmosphere_boundary(r, mu_s) * v;
+}
+
+// transmittance_to_sun at radius r (in the shell) with ρ given.
+fn transmittance_to_sun_rho(r: f32, rho: f32, mu_s: f32) -> vec3<f32> {
+    let v = sun_visible_fraction_rho(r, rho, mu_s);
+    if v == 0.0 {
+        return vec3<f32>(0.0);
+    }
+    return exp(-optical_depth_to_top_atmosphere_boundary_rho(r, rho, mu_s)) * v;
 }
 
 // AtmosphereModel::transmittance_to_top (0 for rays that meet the ground).

@@ -1,0 +1,797 @@
+//! The precomputation on the GPU (`shaders/precompute.wgsl`), step for step
+//! the CPU's (`aresky_atmosphere::precompute`): the same quadratures along
+//! rays (pieces cut at the same altitude levels, the same Gauss–Legendre
+//! rules), the same Fourier-in-azimuth scattering density with the phase
+//! kernels (computed once on the CPU, cached: they do not depend on the
+//! amount of gas or dust), the same δ-M scaled chain for orders ≥ 2.
+//!
+//! Differences: a fixed number of orders (no convergence test and tail
+//! extrapolation: they need reductions over the table), f32 geometry, and
+//! at most 32 polar cells × 32 azimuths for the density and 4 layers per
+//! density profile.
+
+use crate::tables::GpuAtmosphere;
+use crate::{Error, Result};
+use aresky_atmosphere::params::density::DensityProfile;
+use aresky_atmosphere::params::file::validate_parameters;
+use aresky_atmosphere::params::AtmosphereParameters;
+use aresky_atmosphere::physics::phase::PhaseFunction;
+use aresky_atmosphere::precompute::delta_scaling::delta_scaled;
+use aresky_atmosphere::precompute::quadrature::RayQuadrature;
+use aresky_atmosphere::precompute::scattering_density::{DensityQuadrature, PhaseKernels};
+use aresky_atmosphere::precompute::{scattering_grid, PrecomputeSettings};
+use bytemuck::{Pod, Zeroable};
+use std::sync::{Arc, Mutex};
+use wgpu::util::DeviceExt;
+
+const MAX_LAYERS: usize = 4;
+const MAX_LEVELS: usize = 32;
+const MAX_RULE: usize = 16;
+const MAX_POLAR: usize = 32;
+const MAX_MODES: usize = 16;
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct LayerUniform {
+    width_m: f32,
+    exp_term: f32,
+    exp_scale_per_m: f32,
+    linear_term_per_m: f32,
+    constant_term: f32,
+    _pad: [f32; 3],
+}
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct ProfileUniform {
+    layers: [LayerUniform; MAX_LAYERS],
+    layer_count: u32,
+    _pad: [u32; 3],
+}
+
+/// The WGSL `Precompute` struct.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct PrecomputeUniform {
+    rayleigh_scattering: [f32; 4],
+    mie_scattering: [f32; 4],
+    mie_extinction: [f32; 4],
+    absorption_extinction: [f32; 4],
+    profiles: [ProfileUniform; 3],
+    levels: [[f32; 4]; MAX_LEVELS / 4],
+    rule: [[f32; 4]; MAX_RULE],
+    level_count: u32,
+    rule_order: u32,
+    max_segment_m: f32,
+    order: u32,
+    density_polar: u32,
+    density_azimuth: u32,
+    irradiance_polar: u32,
+    irradiance_azimuth: u32,
+}
+
+fn v4(v: glam::DVec3) -> [f32; 4] {
+    [v.x as f32, v.y as f32, v.z as f32, 0.0]
+}
+
+fn profile_uniform(p: Option<&DensityProfile>, what: &str) -> Result<ProfileUniform> {
+    let mut u = ProfileUniform::zeroed();
+    let Some(p) = p else { return Ok(u) };
+    if p.layers.len() > MAX_LAYERS {
+        return Err(Error::input(
+            format!("{what} density"),
+            format!(
+                "has {} layers; the GPU takes at most {MAX_LAYERS}",
+                p.layers.len()
+            ),
+        ));
+    }
+    for (o, l) in u.layers.iter_mut().zip(&p.layers) {
+        *o = LayerUniform {
+            width_m: l.width_m as f32,
+            exp_term: l.exp_term as f32,
+            exp_scale_per_m: l.exp_scale_per_m as f32,
+            linear_term_per_m: l.linear_term_per_m as f32,
+            constant_term: l.constant_term as f32,
+            _pad: [0.0; 3],
+        };
+    }
+    u.layer_count = p.layers.len() as u32;
+    Ok(u)
+}
+
+impl PrecomputeUniform {
+    fn new(
+        p: &AtmosphereParameters,
+        quad: &RayQuadrature,
+        settings: &PrecomputeSettings,
+        order: u32,
+    ) -> Result<Self> {
+        let levels = quad.levels_m();
+        if levels.len() > MAX_LEVELS {
+            return Err(Error::input(
+                "atmosphere",
+                format!(
+                    "needs {} quadrature levels; the GPU takes at most {MAX_LEVELS}",
+                    levels.len()
+                ),
+            ));
+        }
+        let (x, w) = quad.rule();
+        if x.len() > MAX_RULE {
+            return Err(Error::input(
+                "gauss order",
+                format!("{} points; the GPU takes at most {MAX_RULE}", x.len()),
+            ));
+        }
+        let mut u = PrecomputeUniform::zeroed();
+        u.rayleigh_scattering = v4(p.rayleigh_scattering_per_m());
+        u.mie_scattering = v4(p.mie_scattering_per_m());
+        u.mie_extinction = v4(p
+            .mie
+            .as_ref()
+            .map_or(glam::DVec3::ZERO, |m| m.extinction_per_m));
+        u.absorption_extinction = v4(p
+            .absorption
+            .as_ref()
+            .map_or(glam::DVec3::ZERO, |a| a.extinction_per_m));
+        u.profiles = [
+            profile_uniform(p.rayleigh.as_ref().map(|c| &c.density), "rayleigh")?,
+            profile_uniform(p.mie.as_ref().map(|c| &c.density), "mie")?,
+            profile_uniform(p.absorption.as_ref().map(|c| &c.density), "absorption")?,
+        ];
+        for (i, l) in levels.iter().enumerate() {
+            u.levels[i / 4][i % 4] = *l as f32;
+        }
+        for (i, (x, w)) in x.iter().zip(w).enumerate() {
+            u.rule[i] = [*x as f32, *w as f32, 0.0, 0.0];
+        }
+        u.level_count = levels.len() as u32;
+        u.rule_order = x.len() as u32;
+        u.max_segment_m = quad.max_segment_m() as f32;
+        u.order = order;
+        u.density_polar = settings.density.polar as u32;
+        u.density_azimuth = settings.density.azimuth as u32;
+        u.irradiance_polar = settings.irradiance_polar as u32;
+        u.irradiance_azimuth = settings.irradiance_azimuth as u32;
+        Ok(u)
+    }
+}
+
+struct Pipelines {
+    optical_depth: wgpu::ComputePipeline,
+    single: wgpu::ComputePipeline,
+    density: wgpu::ComputePipeline,
+    irradiance: wgpu::ComputePipeline,
+    multiple: wgpu::ComputePipeline,
+    accumulate_scattering: wgpu::ComputePipeline,
+    accumulate_irradiance: wgpu::ComputePipeline,
+}
+
+/// What the phase kernels depend on (as the CPU's cache key).
+#[derive(PartialEq)]
+struct KernelKey {
+    dims: [usize; 4],
+    radii_m: (f64, f64),
+    mu_s_min: f64,
+    density: DensityQuadrature,
+    mie_phase: Option<PhaseFunction>,
+}
+
+/// Placeholders for bindings a step does not use (distinct textures for
+/// sampled and storage use, so no two uses of one texture conflict).
+struct Dummies {
+    sampled_2d: wgpu::Texture,
+    sampled_3d: wgpu::Texture,
+    storage_2d: wgpu::Texture,
+    storage_3d_a: wgpu::Texture,
+    storage_3d_b: wgpu::Texture,
+    kernels: wgpu::Buffer,
+    density: wgpu::Buffer,
+}
+
+/// The resources of one dispatch's group 1; `None` binds a placeholder.
+#[derive(Default)]
+struct Step<'a> {
+    uniform: Option<&'a wgpu::Buffer>,
+    out_2d: Option<&'a wgpu::Texture>,
+    out_3d_a: Option<&'a wgpu::Texture>,
+    out_3d_b: Option<&'a wgpu::Texture>,
+    in_3d_a: Option<&'a wgpu::Texture>,
+    in_3d_b: Option<&'a wgpu::Texture>,
+    in_2d: Option<&'a wgpu::Texture>,
+    in_2d_b: Option<&'a wgpu::Texture>,
+    kernels: Option<&'a wgpu::Buffer>,
+    density: Option<&'a wgpu::Buffer>,
+}
+
+/// Compiled pipelines and cached phase kernels; one per device.
+pub struct GpuPrecomputer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    pipelines: Pipelines,
+    atmosphere_layout: wgpu::BindGroupLayout,
+    step_layout: wgpu::BindGroupLayout,
+    dummies: Dummies,
+    kernels: Mutex<Option<(KernelKey, Arc<wgpu::Buffer>)>>,
+}
+
+fn texture(device: &wgpu::Device, label: &str, size: [u32; 3]) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: size[0],
+            height: size[1],
+            depth_or_array_layers: size[2],
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: if size[2] > 1 {
+            wgpu::TextureDimension::D3
+        } else {
+            wgpu::TextureDimension::D2
+        },
+        format: wgpu::TextureFormat::Rgba32Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::STORAGE_BINDING
+            | wgpu::TextureUsages::COPY_SRC
+            | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    })
+}
+
+fn texture_3d(device: &wgpu::Device, label: &str, size: [u32; 3]) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: size[0],
+            height: size[1],
+            depth_or_array_layers: size[2],
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D3,
+        format: wgpu::TextureFormat::Rgba32Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::STORAGE_BINDING
+            | wgpu::TextureUsages::COPY_SRC
+            | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    })
+}
+
+fn step_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    let c = wgpu::ShaderStages::COMPUTE;
+    let storage_tex = |binding, view_dimension| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: c,
+        ty: wgpu::BindingType::StorageTexture {
+            access: wgpu::StorageTextureAccess::WriteOnly,
+            format: wgpu::TextureFormat::Rgba32Float,
+            view_dimension,
+        },
+        count: None,
+    };
+    let tex = |binding, view_dimension| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: c,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            view_dimension,
+            multisampled: false,
+        },
+        count: None,
+    };
+    let buffer = |binding, ty| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: c,
+        ty: wgpu::BindingType::Buffer {
+            ty,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    };
+    use wgpu::TextureViewDimension::{D2, D3};
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("aresky precompute step"),
+        entries: &[
+            buffer(0, wgpu::BufferBindingType::Uniform),
+            storage_tex(1, D2),
+            storage_tex(2, D3),
+            storage_tex(3, D3),
+            tex(4, D3),
+            tex(5, D3),
+            tex(6, D2),
+            buffer(7, wgpu::BufferBindingType::Storage { read_only: true }),
+            buffer(8, wgpu::BufferBindingType::Storage { read_only: false }),
+            tex(9, D2),
+        ],
+    })
+}
+
+fn workgroups(n: u32, size: u32) -> u32 {
+    n.div_ceil(size)
+}
+
+impl GpuPrecomputer {
+    /// Compiles the precomputation's pipelines for `device`.
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
+        let source = format!(
+            "{}\n{}",
+            GpuAtmosphere::wgsl(),
+            include_str!("shaders/precompute.wgsl")
+        );
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("aresky precompute"),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
+        });
+        let atmosphere_layout = crate::tables::atmosphere_layout(device);
+        let step_layout = step_layout(device);
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("aresky precompute"),
+            bind_group_layouts: &[Some(&atmosphere_layout), Some(&step_layout)],
+            immediate_size: 0,
+        });
+        let pipeline = |entry: &str| {
+            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(entry),
+                layout: Some(&layout),
+                module: &module,
+                entry_point: Some(entry),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+        };
+        let pipelines = Pipelines {
+            optical_depth: pipeline("compute_optical_depth_table"),
+            single: pipeline("compute_single_scattering"),
+            density: pipeline("compute_scattering_density"),
+            irradiance: pipeline("compute_indirect_irradiance"),
+            multiple: pipeline("compute_multiple_scattering"),
+            accumulate_scattering: pipeline("accumulate_scattering"),
+            accumulate_irradiance: pipeline("accumulate_irradiance"),
+        };
+        let small = |usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("aresky placeholder"),
+                size: 64,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        let dummies = Dummies {
+            sampled_2d: texture(device, "aresky placeholder", [1, 1, 1]),
+            sampled_3d: texture_3d(device, "aresky placeholder", [1, 1, 1]),
+            storage_2d: texture(device, "aresky placeholder", [1, 1, 1]),
+            storage_3d_a: texture_3d(device, "aresky placeholder", [1, 1, 1]),
+            storage_3d_b: texture_3d(device, "aresky placeholder", [1, 1, 1]),
+            kernels: small(wgpu::BufferUsages::STORAGE),
+            density: small(wgpu::BufferUsages::STORAGE),
+        };
+        GpuPrecomputer {
+            device: device.clone(),
+            queue: queue.clone(),
+            pipelines,
+            atmosphere_layout,
+            step_layout,
+            dummies,
+            kernels: Mutex::new(None),
+        }
+    }
+
+    /// Group 0 for a step: the atmosphere's constants and phase table, and
+    /// its optical depth if `with_optical_depth` (not while writing it).
+    fn atmosphere_group(&self, a: &GpuAtmosphere, with_optical_depth: bool) -> wgpu::BindGroup {
+        let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+        let depth = if with_optical_depth {
+            &a.optical_depth
+        } else {
+            &self.dummies.sampled_2d
+        };
+        let d3 = view(&self.dummies.sampled_3d);
+        self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("aresky precompute atmosphere"),
+            layout: &self.atmosphere_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: a.uniform.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&view(depth)),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(&view(&self.dummies.sampled_2d)),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::TextureView(&d3),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: wgpu::BindingResource::TextureView(&d3),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 5,
+                    resource: a.phase.as_entire_binding(),
+                },
+            ],
+        })
+    }
+
+    fn step_group(&self, s: &Step) -> wgpu::BindGroup {
+        let d = &self.dummies;
+        let view = |t: Option<&wgpu::Texture>, dummy: &wgpu::Texture| {
+            t.unwrap_or(dummy).create_view(&Default::default())
+        };
+        let views = [
+            view(s.out_2d, &d.storage_2d),
+            view(s.out_3d_a, &d.storage_3d_a),
+            view(s.out_3d_b, &d.storage_3d_b),
+            view(s.in_3d_a, &d.sampled_3d),
+            view(s.in_3d_b, &d.sampled_3d),
+            view(s.in_2d, &d.sampled_2d),
+        ];
+        let in_2d_b = view(s.in_2d_b, &d.sampled_2d);
+        let tv = |binding, v| wgpu::BindGroupEntry {
+            binding,
+            resource: wgpu::BindingResource::TextureView(v),
+        };
+        self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("aresky precompute step"),
+            layout: &self.step_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: s
+                        .uniform
+                        .expect("every step has constants")
+                        .as_entire_binding(),
+                },
+                tv(1, &views[0]),
+                tv(2, &views[1]),
+                tv(3, &views[2]),
+                tv(4, &views[3]),
+                tv(5, &views[4]),
+                tv(6, &views[5]),
+                wgpu::BindGroupEntry {
+                    binding: 7,
+                    resource: s.kernels.unwrap_or(&d.kernels).as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 8,
+                    resource: s.density.unwrap_or(&d.density).as_entire_binding(),
+                },
+                tv(9, &in_2d_b),
+            ],
+        })
+    }
+
+    fn dispatch(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        pipeline: &wgpu::ComputePipeline,
+        atmosphere: &wgpu::BindGroup,
+        step: &Step,
+        groups: [u32; 3],
+    ) {
+        let group = self.step_group(step);
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, atmosphere, &[]);
+        pass.set_bind_group(1, &group, &[]);
+        pass.dispatch_workgroups(groups[0], groups[1], groups[2]);
+    }
+
+    fn uniform(&self, u: &PrecomputeUniform) -> wgpu::Buffer {
+        self.device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("aresky precompute constants"),
+                contents: bytemuck::bytes_of(u),
+                usage: wgpu::BufferUsages::UNIFORM,
+            })
+    }
+
+    fn kernels(
+        &self,
+        chain: &AtmosphereParameters,
+        settings: &PrecomputeSettings,
+    ) -> Arc<wgpu::Buffer> {
+        let grid = scattering_grid(chain, &settings.resolution);
+        let key = KernelKey {
+            dims: grid.dims,
+            radii_m: (chain.bottom_radius_m, chain.top_radius_m),
+            mu_s_min: grid.mu_s_min,
+            density: settings.density,
+            mie_phase: chain.mie.as_ref().map(|m| m.phase.clone()),
+        };
+        let mut slot = self.kernels.lock().expect("kernel cache lock");
+        if let Some((k, b)) = slot.as_ref() {
+            if *k == key {
+                return b.clone();
+            }
+        }
+        let kernels = PhaseKernels::compute(chain, &grid, &settings.density);
+        let buffer = Arc::new(
+            self.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("aresky phase kernels"),
+                    contents: bytemuck::cast_slice(kernels.data()),
+                    usage: wgpu::BufferUsages::STORAGE,
+                }),
+        );
+        *slot = Some((key, buffer.clone()));
+        buffer
+    }
+
+    fn check(&self, params: &AtmosphereParameters, settings: &PrecomputeSettings) -> Result<()> {
+        validate_parameters(params).map_err(|e| Error::input("atmosphere", e.to_string()))?;
+        settings
+            .validate()
+            .map_err(|e| Error::input("precompute settings", e.to_string()))?;
+        let q = &settings.density;
+        if q.polar > MAX_POLAR || q.azimuth / 2 > MAX_MODES {
+            return Err(Error::input(
+                "density quadrature",
+                format!(
+                    "{} polar cells × {} azimuths; the GPU takes at most {MAX_POLAR} × {}",
+                    q.polar,
+                    q.azimuth,
+                    2 * MAX_MODES
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Transmittance and single scattering of `a` into its optical depth,
+    /// `rayleigh` and `mie`.
+    fn first_order(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        a: &GpuAtmosphere,
+        settings: &PrecomputeSettings,
+        rayleigh: &wgpu::Texture,
+        mie: &wgpu::Texture,
+    ) -> Result<()> {
+        let res = &settings.resolution;
+        let t_quad = RayQuadrature::new(&a.params, settings.transmittance_gauss_order);
+        let t_uniform = self.uniform(&PrecomputeUniform::new(&a.params, &t_quad, settings, 1)?);
+        self.dispatch(
+            encoder,
+            &self.pipelines.optical_depth,
+            &self.atmosphere_group(a, false),
+            &Step {
+                uniform: Some(&t_uniform),
+                out_2d: Some(&a.optical_depth),
+                ..Default::default()
+            },
+            [
+                workgroups(res.transmittance_mu as u32, 8),
+                workgroups(res.transmittance_r as u32, 8),
+                1,
+            ],
+        );
+        let s_quad = RayQuadrature::new(&a.params, settings.scattering_gauss_order);
+        let s_uniform = self.uniform(&PrecomputeUniform::new(&a.params, &s_quad, settings, 1)?);
+        self.dispatch(
+            encoder,
+            &self.pipelines.single,
+            &self.atmosphere_group(a, true),
+            &Step {
+                uniform: Some(&s_uniform),
+                out_3d_a: Some(rayleigh),
+                out_3d_b: Some(mie),
+                ..Default::default()
+            },
+            scattering_groups(res),
+        );
+        Ok(())
+    }
+
+    /// Computes the table set of `params` on the GPU with
+    /// `settings.scattering_orders` orders (`order_tolerance` is ignored).
+    /// The work is submitted, not waited for.
+    pub fn precompute(
+        &self,
+        params: &AtmosphereParameters,
+        settings: &PrecomputeSettings,
+    ) -> Result<GpuAtmosphere> {
+        self.check(params, settings)?;
+        let device = &self.device;
+        let res = &settings.resolution;
+        let a = GpuAtmosphere::new(device, params, res)?;
+        let size4 = [
+            (res.scattering_mu_s * res.scattering_nu) as u32,
+            res.scattering_mu as u32,
+            res.scattering_r as u32,
+        ];
+        let size_irr = [res.irradiance_mu_s as u32, res.irradiance_r as u32, 1];
+        let mut sums = [
+            texture_3d(device, "aresky scattering sum", size4),
+            texture_3d(device, "aresky scattering sum", size4),
+        ];
+        let mut encoder = device.create_command_encoder(&Default::default());
+        // Single Rayleigh starts the sum; single Mie is final.
+        self.first_order(
+            &mut encoder,
+            &a,
+            settings,
+            &sums[0],
+            &a.single_mie_scattering,
+        )?;
+        let mut irradiance_sums = [
+            texture(device, "aresky irradiance sum", size_irr),
+            texture(device, "aresky irradiance sum", size_irr),
+        ];
+        if settings.scattering_orders >= 2 {
+            let theta_c = std::f64::consts::PI / settings.density.polar as f64;
+            let scaled = delta_scaled(params, theta_c)
+                .map(|sp| GpuAtmosphere::new(device, &sp, res))
+                .transpose()?;
+            if let Some(c) = &scaled {
+                self.first_order(
+                    &mut encoder,
+                    c,
+                    settings,
+                    &c.scattering,
+                    &c.single_mie_scattering,
+                )?;
+            }
+            let chain = scaled.as_ref().unwrap_or(&a);
+            let chain_mie = scaled
+                .as_ref()
+                .map_or(&a.single_mie_scattering, |c| &c.single_mie_scattering);
+            let kernels = self.kernels(&chain.params, settings);
+            let density = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("aresky scattering density"),
+                size: (24 * res.scattering_texels()) as u64,
+                usage: wgpu::BufferUsages::STORAGE,
+                mapped_at_creation: false,
+            });
+            let delta_irradiance = texture(device, "aresky delta irradiance", size_irr);
+            let delta_multiple = texture_3d(device, "aresky delta multiple", size4);
+            let chain_quad = RayQuadrature::new(&chain.params, settings.scattering_gauss_order);
+            let exact_quad = RayQuadrature::new(params, settings.scattering_gauss_order);
+            let a_group = self.atmosphere_group(&a, true);
+            let c_group = self.atmosphere_group(chain, true);
+            for n in 2..=settings.scattering_orders as u32 {
+                // Single Rayleigh of the chain (read at order 2 only, while
+                // the unscaled sum still holds nothing else).
+                let chain_rayleigh = scaled.as_ref().map_or(&sums[0], |c| &c.scattering);
+                let cu = self.uniform(&PrecomputeUniform::new(
+                    &chain.params,
+                    &chain_quad,
+                    settings,
+                    n,
+                )?);
+                let previous = if n == 2 {
+                    chain_rayleigh
+                } else {
+                    &delta_multiple
+                };
+                self.dispatch(
+                    &mut encoder,
+                    &self.pipelines.density,
+                    &c_group,
+                    &Step {
+                        uniform: Some(&cu),
+                        in_3d_a: Some(previous),
+                        in_3d_b: Some(chain_mie),
+                        in_2d: Some(&delta_irradiance),
+                        kernels: Some(&kernels),
+                        density: Some(&density),
+                        ..Default::default()
+                    },
+                    [res.scattering_mu_s as u32, res.scattering_r as u32, 1],
+                );
+                let irr_groups = [
+                    workgroups(res.irradiance_mu_s as u32, 8),
+                    workgroups(res.irradiance_r as u32, 8),
+                    1,
+                ];
+                // Sky irradiance of order 1 from the exact single scattering.
+                let exact_uniform;
+                let (group, uniform, rayleigh, mie) = if n == 2 {
+                    exact_uniform =
+                        self.uniform(&PrecomputeUniform::new(params, &exact_quad, settings, 2)?);
+                    (&a_group, &exact_uniform, &sums[0], &a.single_mie_scattering)
+                } else {
+                    (&c_group, &cu, &delta_multiple, &self.dummies.sampled_3d)
+                };
+                self.dispatch(
+                    &mut encoder,
+                    &self.pipelines.irradiance,
+                    group,
+                    &Step {
+                        uniform: Some(uniform),
+                        in_3d_a: Some(rayleigh),
+                        in_3d_b: Some(mie),
+                        out_2d: Some(&delta_irradiance),
+                        ..Default::default()
+                    },
+                    irr_groups,
+                );
+                self.dispatch(
+                    &mut encoder,
+                    &self.pipelines.accumulate_irradiance,
+                    &a_group,
+                    &Step {
+                        uniform: Some(&cu),
+                        in_2d: Some(&irradiance_sums[0]),
+                        in_2d_b: Some(&delta_irradiance),
+                        out_2d: Some(&irradiance_sums[1]),
+                        ..Default::default()
+                    },
+                    irr_groups,
+                );
+                irradiance_sums.swap(0, 1);
+                if n == 2 && scaled.is_some() {
+                    // The ground of the scaled chain is lit by its own sun.
+                    self.dispatch(
+                        &mut encoder,
+                        &self.pipelines.irradiance,
+                        &c_group,
+                        &Step {
+                            uniform: Some(&cu),
+                            in_3d_a: Some(chain_rayleigh),
+                            in_3d_b: Some(chain_mie),
+                            out_2d: Some(&delta_irradiance),
+                            ..Default::default()
+                        },
+                        irr_groups,
+                    );
+                }
+                self.dispatch(
+                    &mut encoder,
+                    &self.pipelines.multiple,
+                    &c_group,
+                    &Step {
+                        uniform: Some(&cu),
+                        density: Some(&density),
+                        out_3d_a: Some(&delta_multiple),
+                        ..Default::default()
+                    },
+                    scattering_groups(res),
+                );
+                self.dispatch(
+                    &mut encoder,
+                    &self.pipelines.accumulate_scattering,
+                    &a_group,
+                    &Step {
+                        uniform: Some(&cu),
+                        in_3d_a: Some(&sums[0]),
+                        in_3d_b: Some(&delta_multiple),
+                        out_3d_a: Some(&sums[1]),
+                        ..Default::default()
+                    },
+                    scattering_groups(res),
+                );
+                sums.swap(0, 1);
+            }
+        }
+        encoder.copy_texture_to_texture(
+            sums[0].as_image_copy(),
+            a.scattering.as_image_copy(),
+            a.scattering.size(),
+        );
+        encoder.copy_texture_to_texture(
+            irradiance_sums[0].as_image_copy(),
+            a.irradiance.as_image_copy(),
+            a.irradiance.size(),
+        );
+        self.queue.submit([encoder.finish()]);
+        Ok(a)
+    }
+}
+
+fn scattering_groups(res: &aresky_atmosphere::tables::TableResolution) -> [u32; 3] {
+    [
+        workgroups((res.scattering_mu_s * res.scattering_nu) as u32, 8),
+        workgroups(res.scattering_mu as u32, 8),
+        res.scattering_r as u32,
+    ]
+}

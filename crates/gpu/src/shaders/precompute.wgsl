@@ -1,0 +1,645 @@
+// The precomputation on the GPU: one compute entry point per step of
+// aresky_atmosphere::precompute (same names, same quadratures). Prepended:
+// atmosphere.wgsl (group 0: constants, optical depth, phase table).
+
+struct DensityLayer {
+    width_m: f32,
+    exp_term: f32,
+    exp_scale_per_m: f32,
+    linear_term_per_m: f32,
+    constant_term: f32,
+    _pad0: f32,
+    _pad1: f32,
+    _pad2: f32,
+}
+
+struct DensityProfile {
+    layers: array<DensityLayer, 4>,
+    layer_count: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
+struct Precompute {
+    // m⁻¹ per channel.
+    rayleigh_scattering: vec4<f32>,
+    mie_scattering: vec4<f32>,
+    mie_extinction: vec4<f32>,
+    absorption_extinction: vec4<f32>,
+    // Rayleigh, Mie, absorption (no layers: absent).
+    profiles: array<DensityProfile, 3>,
+    // RayQuadrature::levels_m, 4 per entry.
+    levels: array<vec4<f32>, 8>,
+    // Gauss–Legendre rule: x = node on [−1, 1], y = weight.
+    rule: array<vec4<f32>, 16>,
+    level_count: u32,
+    rule_order: u32,
+    max_segment_m: f32,
+    // Scattering order being computed (≥ 2 for the density).
+    order: u32,
+    density_polar: u32,
+    density_azimuth: u32,
+    irradiance_polar: u32,
+    irradiance_azimuth: u32,
+}
+
+@group(1) @binding(0) var<uniform> pc: Precompute;
+@group(1) @binding(1) var out_2d: texture_storage_2d<rgba32float, write>;
+@group(1) @binding(2) var out_3d_a: texture_storage_3d<rgba32float, write>;
+@group(1) @binding(3) var out_3d_b: texture_storage_3d<rgba32float, write>;
+@group(1) @binding(4) var in_3d_a: texture_3d<f32>;
+@group(1) @binding(5) var in_3d_b: texture_3d<f32>;
+@group(1) @binding(6) var in_2d: texture_2d<f32>;
+// Phase kernels B_km (PhaseKernels::data).
+@group(1) @binding(7) var<storage, read> kernels: array<vec4<f32>>;
+// Scattering density F_R, F_M: 6 floats per texel (Table4DInterleaved<6>).
+@group(1) @binding(8) var<storage, read_write> density: array<f32>;
+@group(1) @binding(9) var in_2d_b: texture_2d<f32>;
+
+const MAX_CUTS: u32 = 80u;
+// Largest density quadrature on the GPU: polar cells × azimuthal modes.
+const MAX_POLAR: u32 = 32u;
+const MAX_MODES: u32 = 16u;
+
+// ---- params: densities and extinction --------------------------------------
+
+// DensityLayer::density
+fn layer_density(l: DensityLayer, h: f32) -> f32 {
+    return clamp(l.exp_term * exp(l.exp_scale_per_m * h) + l.linear_term_per_m * h + l.constant_term, 0.0, 1.0);
+}
+
+// DensityProfile::density (altitudes absolute, as Bruneton 2017).
+fn profile_density(i: u32, h: f32) -> f32 {
+    let n = pc.profiles[i].layer_count;
+    var base = 0.0;
+    for (var k = 0u; k < n; k++) {
+        let l = pc.profiles[i].layers[k];
+        if k + 1u == n || h < base + l.width_m {
+            return layer_density(l, h);
+        }
+        base += l.width_m;
+    }
+    return 0.0;
+}
+
+// AtmosphereParameters::extinction_at, m⁻¹.
+fn extinction_at(h: f32) -> vec3<f32> {
+    return pc.rayleigh_scattering.xyz * profile_density(0u, h)
+        + pc.mie_extinction.xyz * profile_density(1u, h)
+        + pc.absorption_extinction.xyz * profile_density(2u, h);
+}
+
+// ---- precompute::quadrature and path ---------------------------------------
+
+// A point at distance t along the ray (r, μ): radius, ρ = √(r² − bottom²)
+// and altitude, from ρ₀² of the ray's start (exact for table texels) so
+// that altitudes near the ground keep their precision in f32, where
+// r − bottom would be below the resolution of r.
+struct RayPoint {
+    r: f32,
+    rho: f32,
+    h: f32,
+}
+
+fn point_at(r: f32, mu: f32, rho2: f32, t: f32) -> RayPoint {
+    let rho_t2 = max(t * t + 2.0 * r * mu * t + rho2, 0.0);
+    let b = atmosphere.bottom_radius;
+    let r_t = sqrt(rho_t2 + b * b);
+    return RayPoint(r_t, sqrt(rho_t2), rho_t2 / (r_t + b));
+}
+
+struct Cuts {
+    t: array<f32, MAX_CUTS>,
+    count: u32,
+}
+
+// RayQuadrature::segments: the ray (r, μ) over [0, d] cut at the tangent
+// point and where it crosses each level, sorted.
+fn ray_cuts(r: f32, mu: f32, d: f32) -> Cuts {
+    var c: Cuts;
+    c.t[0] = 0.0;
+    c.t[1] = d;
+    c.count = 2u;
+    let r_mu = r * mu;
+    if -r_mu > 0.0 && -r_mu < d {
+        c.t[c.count] = -r_mu;
+        c.count++;
+    }
+    for (var i = 0u; i < pc.level_count; i++) {
+        let rl = atmosphere.bottom_radius + pc.levels[i / 4u][i % 4u];
+        let disc = r_mu * r_mu - (r - rl) * (r + rl);
+        if disc < 0.0 {
+            continue;
+        }
+        let s = sqrt(disc);
+        for (var j = 0u; j < 2u; j++) {
+            let t = select(-r_mu - s, -r_mu + s, j == 1u);
+            if t > 0.0 && t < d && c.count < MAX_CUTS {
+                c.t[c.count] = t;
+                c.count++;
+            }
+        }
+    }
+    // Insertion sort (a few dozen values).
+    for (var i = 1u; i < c.count; i++) {
+        let v = c.t[i];
+        var j = i;
+        while j > 0u && c.t[j - 1u] > v {
+            c.t[j] = c.t[j - 1u];
+            j--;
+        }
+        c.t[j] = v;
+    }
+    return c;
+}
+
+// Number of pieces [a, b] is split into (RayQuadrature: ≤ max_segment_m).
+fn piece_count(a: f32, b: f32) -> u32 {
+    return max(u32(ceil((b - a) / pc.max_segment_m)), 1u);
+}
+
+// ∫ β_e dt over [t0, t1] along (r, μ) with the rule; ρ₀² = r² − bottom².
+fn segment_optical_depth(r: f32, mu: f32, rho2: f32, t0: f32, t1: f32) -> vec3<f32> {
+    let half = 0.5 * (t1 - t0);
+    let mid = 0.5 * (t1 + t0);
+    var tau = vec3<f32>(0.0);
+    for (var j = 0u; j < pc.rule_order; j++) {
+        let t = mid + half * pc.rule[j].x;
+        tau += extinction_at(point_at(r, mu, rho2, t).h) * (half * pc.rule[j].y);
+    }
+    return tau;
+}
+
+// path::optical_depth over [0, d].
+fn optical_depth(r: f32, mu: f32, rho2: f32, d: f32) -> vec3<f32> {
+    let cuts = ray_cuts(r, mu, d);
+    var tau = vec3<f32>(0.0);
+    for (var c = 0u; c + 1u < cuts.count; c++) {
+        let a = cuts.t[c];
+        let b = cuts.t[c + 1u];
+        if b - a <= 1e-7 * d {
+            continue;
+        }
+        let n = piece_count(a, b);
+        let step = (b - a) / f32(n);
+        for (var k = 0u; k < n; k++) {
+            let t1 = select(a + f32(k + 1u) * step, b, k + 1u == n);
+            tau += segment_optical_depth(r, mu, rho2, a + f32(k) * step, t1);
+        }
+    }
+    return tau;
+}
+
+// ---- table texels (ScatteringGrid::texel_*, r_mu_from_unit) -----------------
+
+fn texel_rho(ir: u32) -> f32 {
+    return horizon_length_m() * f32(ir) / f32(atmosphere.scattering_dims.x - 1u);
+}
+
+fn texel_r(ir: u32) -> f32 {
+    let rho = texel_rho(ir);
+    return sqrt(rho * rho + atmosphere.bottom_radius * atmosphere.bottom_radius);
+}
+
+struct TexelMu {
+    mu: f32,
+    ground: bool,
+}
+
+fn texel_mu(r: f32, imu: u32) -> TexelMu {
+    let b = atmosphere.bottom_radius;
+    let h = horizon_length_m();
+    let rho = safe_sqrt(rho_squared(r));
+    let half = atmosphere.scattering_dims.y / 2u;
+    if imu < half {
+        let x = f32(half - 1u - imu) / f32(half - 1u);
+        let d_min = r - b;
+        let d = d_min + (rho - d_min) * x;
+        if d == 0.0 {
+            return TexelMu(-1.0, true);
+        }
+        return TexelMu(clamp_cosine(-(rho * rho + d * d) / (2.0 * r * d)), true);
+    }
+    let x = f32(imu - half) / f32(half - 1u);
+    let d_min = atmosphere.top_radius - r;
+    let d = d_min + (rho + h - d_min) * x;
+    if d == 0.0 {
+        return TexelMu(1.0, false);
+    }
+    return TexelMu(clamp_cosine((h * h - rho * rho - d * d) / (2.0 * r * d)), false);
+}
+
+fn texel_mu_s(imus: u32) -> f32 {
+    let x = f32(imus) / f32(atmosphere.scattering_dims.z - 1u);
+    let b = atmosphere.bottom_radius;
+    let d_min = atmosphere.top_radius - b;
+    let d_max = horizon_length_m();
+    let big_d = distance_to_top_boundary(b, atmosphere.mu_s_min);
+    let big_a = (big_d - d_min) / (d_max - d_min);
+    let a = (big_a - x * big_a) / (1.0 + x * big_a);
+    let d = d_min + min(a, big_a) * (d_max - d_min);
+    if d == 0.0 {
+        return 1.0;
+    }
+    return clamp_cosine((d_max * d_max - d * d) / (2.0 * b * d));
+}
+
+// parameterization::clamp_nu
+fn clamp_nu(nu: f32, mu: f32, mu_s: f32) -> f32 {
+    let s = safe_sqrt((1.0 - mu * mu) * (1.0 - mu_s * mu_s));
+    return clamp(nu, mu * mu_s - s, mu * mu_s + s);
+}
+
+fn texel_nu(inu: u32, mu: f32, mu_s: f32) -> f32 {
+    return clamp_nu(-1.0 + 2.0 * f32(inu) / f32(atmosphere.scattering_dims.w - 1u), mu, mu_s);
+}
+
+// The texel (r, μ, μs, ν) of a 3D-texture coordinate.
+struct Texel {
+    // ρ² = r² − bottom², exact.
+    rho2: f32,
+    ir: u32,
+    imu: u32,
+    imus: u32,
+    inu: u32,
+    r: f32,
+    mu: f32,
+    ground: bool,
+    mu_s: f32,
+    nu: f32,
+}
+
+fn texel_of(id: vec3<u32>) -> Texel {
+    let n_nu = atmosphere.scattering_dims.w;
+    let imus = id.x / n_nu;
+    let inu = id.x % n_nu;
+    let r = texel_r(id.z);
+    let m = texel_mu(r, id.y);
+    let mu_s = texel_mu_s(imus);
+    let rho = texel_rho(id.z);
+    return Texel(rho * rho, id.z, id.y, imus, inu, r, m.mu, m.ground, mu_s, texel_nu(inu, m.mu, mu_s));
+}
+
+fn in_scattering_table(id: vec3<u32>) -> bool {
+    let d = atmosphere.scattering_dims;
+    return id.x < d.z * d.w && id.y < d.y && id.z < d.x;
+}
+
+// ---- transmittance ----------------------------------------------------------
+
+// transmittance::compute_optical_depth_table: τ to the top boundary.
+@compute @workgroup_size(8, 8, 1)
+fn compute_optical_depth_table(@builtin(global_invocation_id) id: vec3<u32>) {
+    let dims = atmosphere.table_dims.xy;
+    if id.x >= dims.x || id.y >= dims.y {
+        return;
+    }
+    // TransmittanceGrid::r_mu_from_unit
+    let h = horizon_length_m();
+    let rho = h * f32(id.y) / f32(dims.y - 1u);
+    let r = sqrt(rho * rho + atmosphere.bottom_radius * atmosphere.bottom_radius);
+    let d_min = atmosphere.top_radius - r;
+    let d_max = rho + h;
+    let d = d_min + f32(id.x) / f32(dims.x - 1u) * (d_max - d_min);
+    var mu = 1.0;
+    if d != 0.0 {
+        mu = clamp_cosine((h * h - rho * rho - d * d) / (2.0 * r * d));
+    }
+    let tau = optical_depth(r, mu, rho * rho, distance_to_top_boundary(r, mu));
+    textureStore(out_2d, id.xy, vec4<f32>(tau, 1.0));
+}
+
+// ---- single scattering ------------------------------------------------------
+
+fn distance_to_nearest_boundary(r: f32, mu: f32, ground: bool) -> f32 {
+    if ground {
+        return distance_to_bottom_boundary(r, mu);
+    }
+    return distance_to_top_boundary(r, mu);
+}
+
+// single_scattering::compute_single_scattering: Rayleigh → out_3d_a,
+// Mie → out_3d_b (no phase functions).
+@compute @workgroup_size(8, 8, 1)
+fn compute_single_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
+    if !in_scattering_table(id) {
+        return;
+    }
+    let x = texel_of(id);
+    let d = distance_to_nearest_boundary(x.r, x.mu, x.ground);
+    let cuts = ray_cuts(x.r, x.mu, d);
+    var ray = vec3<f32>(0.0);
+    var mie = vec3<f32>(0.0);
+    var depth_before = vec3<f32>(0.0);
+    for (var c = 0u; c + 1u < cuts.count; c++) {
+        let a = cuts.t[c];
+        let b = cuts.t[c + 1u];
+        if b - a <= 1e-7 * d {
+            continue;
+        }
+        let n = piece_count(a, b);
+        let step = (b - a) / f32(n);
+        for (var k = 0u; k < n; k++) {
+            let t0 = a + f32(k) * step;
+            let t1 = select(a + f32(k + 1u) * step, b, k + 1u == n);
+            let half = 0.5 * (t1 - t0);
+            let mid = 0.5 * (t1 + t0);
+            for (var j = 0u; j < pc.rule_order; j++) {
+                let t = mid + half * pc.rule[j].x;
+                let tau = depth_before + segment_optical_depth(x.r, x.mu, x.rho2, t0, t);
+                let p = point_at(x.r, x.mu, x.rho2, t);
+                let h = p.h;
+                let r_c = clamp_radius(p.r);
+                let mu_s_t = clamp((x.r * x.mu_s + t * x.nu) / r_c, -1.0, 1.0);
+                let t_sun = transmittance_to_sun_rho(r_c, min(p.rho, horizon_length_m()), mu_s_t);
+                let w = exp(-tau) * t_sun * (half * pc.rule[j].y);
+                ray += w * profile_density(0u, h);
+                mie += w * profile_density(1u, h);
+            }
+            depth_before += segment_optical_depth(x.r, x.mu, x.rho2, t0, t1);
+        }
+    }
+    let e = atmosphere.solar_irradiance.xyz;
+    textureStore(out_3d_a, id, vec4<f32>(ray * e * pc.rayleigh_scattering.xyz, 1.0));
+    textureStore(out_3d_b, id, vec4<f32>(mie * e * pc.mie_scattering.xyz, 1.0));
+}
+
+// ---- the previous order and the ground --------------------------------------
+
+// PreviousOrder::radiance: order 1 from the single tables (in_3d_a Rayleigh,
+// in_3d_b Mie), later orders from in_3d_a.
+fn previous_radiance(r: f32, mu: f32, mu_s: f32, nu: f32, ground: bool) -> vec3<f32> {
+    let rm = r_mu_weights(r, mu, ground);
+    let sn = mu_s_nu_weights(mu_s, nu);
+    if pc.order == 2u {
+        return sample_table_4d(in_3d_a, rm, sn) * rayleigh_phase(nu)
+            + sample_table_4d(in_3d_b, rm, sn) * mie_phase(nu);
+    }
+    return sample_table_4d(in_3d_a, rm, sn);
+}
+
+// irradiance::compute_direct_irradiance, W m⁻² nm⁻¹.
+fn compute_direct_irradiance(r: f32, mu_s: f32) -> vec3<f32> {
+    let alpha = atmosphere.sun_angular_radius;
+    var average_cosine = mu_s;
+    if mu_s < -alpha {
+        average_cosine = 0.0;
+    } else if mu_s <= alpha {
+        average_cosine = (mu_s + alpha) * (mu_s + alpha) / (4.0 * alpha);
+    }
+    return atmosphere.solar_irradiance.xyz * transmittance_to_top_atmosphere_boundary(r, mu_s) * average_cosine;
+}
+
+// ---- scattering density -----------------------------------------------------
+
+// Cosine series of the incoming field per (polar cell, mode).
+var<workgroup> field_modes: array<vec4<f32>, 512>;
+
+// scattering_density::compute_scattering_density for one (r, μs): the
+// workgroup expands the incoming field (one polar cell per invocation),
+// then convolves it with the phase kernels for every (μ, ν).
+@compute @workgroup_size(64, 1, 1)
+fn compute_scattering_density(
+    @builtin(workgroup_id) wg: vec3<u32>,
+    @builtin(local_invocation_index) lid: u32,
+) {
+    let imus = wg.x;
+    let ir = wg.y;
+    let dims = atmosphere.scattering_dims;
+    let polar = pc.density_polar;
+    let modes = pc.density_azimuth / 2u;
+    let half_az = pc.density_azimuth / 2u;
+    let dphi = 2.0 * PI / f32(pc.density_azimuth);
+    let r = texel_r(ir);
+    let mu_s = texel_mu_s(imus);
+    let sin_s = safe_sqrt(1.0 - mu_s * mu_s);
+    let bottom = atmosphere.bottom_radius;
+    if lid < polar {
+        let k = lid;
+        let th = PI * (f32(k) + 0.5) / f32(polar);
+        let mu_i = cos(th);
+        let sin_i = sin(th);
+        let hits_ground = ray_intersects_ground(r, mu_i);
+        var a: array<vec3<f32>, MAX_MODES>;
+        let base = 2.0 / f32(pc.density_azimuth);
+        for (var l = 0u; l < half_az; l++) {
+            let phi = (f32(l) + 0.5) * dphi;
+            let nu_i = sin_i * cos(phi) * sin_s + mu_i * mu_s;
+            var li = previous_radiance(r, mu_i, mu_s, nu_i, hits_ground);
+            if hits_ground {
+                let d = distance_to_bottom_boundary(r, mu_i);
+                let t = transmittance_along_ray(r, mu_i, d, true);
+                let mu_s_g = clamp((r * mu_s + d * nu_i) / bottom, -1.0, 1.0);
+                var e: vec3<f32>;
+                if pc.order == 2u {
+                    e = compute_direct_irradiance(bottom, mu_s_g);
+                } else {
+                    let uv = irradiance_unit_from_r_mu_s(bottom, mu_s_g);
+                    e = sample_table_2d(in_2d, uv.x, uv.y, atmosphere.table_dims.zw);
+                }
+                li += t * atmosphere.ground_albedo.xyz / PI * e;
+            }
+            a[0] += li * base;
+            for (var m = 1u; m < modes; m++) {
+                a[m] += li * (2.0 * base * cos(f32(m) * phi));
+            }
+        }
+        for (var m = 0u; m < modes; m++) {
+            field_modes[k * modes + m] = vec4<f32>(a[m], 0.0);
+        }
+    }
+    workgroupBarrier();
+    let n_mu = dims.y;
+    let n_nu = dims.w;
+    for (var imu = lid; imu < n_mu; imu += 64u) {
+        let mu_v = texel_mu(r, imu).mu;
+        let sin_v = safe_sqrt(1.0 - mu_v * mu_v);
+        let kbase = (ir * n_mu + imu) * polar * modes;
+        var g_r: array<vec3<f32>, MAX_MODES>;
+        var g_m: array<vec3<f32>, MAX_MODES>;
+        for (var k = 0u; k < polar; k++) {
+            for (var m = 0u; m < modes; m++) {
+                let b = kernels[kbase + k * modes + m];
+                let ak = field_modes[k * modes + m].xyz;
+                g_r[m] += ak * b.x;
+                g_m[m] += ak * b.yzw;
+            }
+        }
+        for (var inu = 0u; inu < n_nu; inu++) {
+            let nu = texel_nu(inu, mu_v, mu_s);
+            let denom = sin_v * sin_s;
+            var cos_phi = 1.0;
+            if denom > 1e-6 {
+                cos_phi = clamp((nu - mu_v * mu_s) / denom, -1.0, 1.0);
+            }
+            // cos(mφ) by the Chebyshev recurrence.
+            var c_prev = 1.0;
+            var c = cos_phi;
+            var fr = g_r[0];
+            var fm = g_m[0];
+            for (var m = 1u; m < modes; m++) {
+                fr += g_r[m] * c;
+                fm += g_m[m] * c;
+                let c_next = 2.0 * cos_phi * c - c_prev;
+                c_prev = c;
+                c = c_next;
+            }
+            let o = 6u * (((ir * n_mu + imu) * dims.z + imus) * n_nu + inu);
+            let pr = max(fr, vec3<f32>(0.0));
+            let pm = max(fm, vec3<f32>(0.0));
+            density[o] = pr.x;
+            density[o + 1u] = pr.y;
+            density[o + 2u] = pr.z;
+            density[o + 3u] = pm.x;
+            density[o + 4u] = pm.y;
+            density[o + 5u] = pm.z;
+        }
+    }
+}
+
+// ---- indirect irradiance ----------------------------------------------------
+
+// irradiance::compute_indirect_irradiance → out_2d.
+@compute @workgroup_size(8, 8, 1)
+fn compute_indirect_irradiance(@builtin(global_invocation_id) id: vec3<u32>) {
+    let dims = atmosphere.table_dims.zw;
+    if id.x >= dims.x || id.y >= dims.y {
+        return;
+    }
+    // IrradianceGrid::r_mu_s_from_unit
+    let b = atmosphere.bottom_radius;
+    let r = b + f32(id.y) / f32(dims.y - 1u) * (atmosphere.top_radius - b);
+    let mu_s = clamp_cosine(IRRADIANCE_MU_S_MIN + f32(id.x) / f32(dims.x - 1u) * (1.0 - IRRADIANCE_MU_S_MIN));
+    let sin_s = safe_sqrt(1.0 - mu_s * mu_s);
+    let polar = pc.irradiance_polar;
+    let half_az = pc.irradiance_azimuth / 2u;
+    let dphi = 2.0 * PI / f32(pc.irradiance_azimuth);
+    var e = vec3<f32>(0.0);
+    for (var k = 0u; k < polar; k++) {
+        let th0 = 0.5 * PI * f32(k) / f32(polar);
+        let th1 = 0.5 * PI * f32(k + 1u) / f32(polar);
+        let th = 0.5 * (th0 + th1);
+        let mu = cos(th);
+        let sin_t = sin(th);
+        let w = 0.5 * (cos(th0) * cos(th0) - cos(th1) * cos(th1)) * dphi * 2.0;
+        for (var l = 0u; l < half_az; l++) {
+            let phi = (f32(l) + 0.5) * dphi;
+            let nu = sin_t * cos(phi) * sin_s + mu * mu_s;
+            e += previous_radiance(r, mu, mu_s, nu, false) * w;
+        }
+    }
+    textureStore(out_2d, id.xy, vec4<f32>(e, 1.0));
+}
+
+// ---- multiple scattering ----------------------------------------------------
+
+fn load_density(ir: u32, imu: u32, imus: u32, inu: u32) -> array<f32, 6> {
+    let d = atmosphere.scattering_dims;
+    let o = 6u * (((ir * d.y + imu) * d.z + imus) * d.w + inu);
+    return array<f32, 6>(density[o], density[o + 1u], density[o + 2u], density[o + 3u], density[o + 4u], density[o + 5u]);
+}
+
+// Table4DInterleaved::sample: F_R (x) and F_M (y) at a lookup.
+struct DensityPair {
+    rayleigh: vec3<f32>,
+    mie: vec3<f32>,
+}
+
+fn sample_density(rm: RMuWeights, sn: MuSNuWeights) -> DensityPair {
+    var fr = vec3<f32>(0.0);
+    var fm = vec3<f32>(0.0);
+    for (var dr = 0u; dr < 2u; dr++) {
+        let wr = select(1.0 - rm.fr, rm.fr, dr == 1u);
+        for (var dm = 0u; dm < 2u; dm++) {
+            let wm = select(1.0 - rm.fmu, rm.fmu, dm == 1u);
+            for (var ds = 0u; ds < 2u; ds++) {
+                let w = wr * wm * select(1.0 - sn.fmus, sn.fmus, ds == 1u);
+                if w == 0.0 {
+                    continue;
+                }
+                for (var dn = 0u; dn < 2u; dn++) {
+                    if dn == 1u && sn.fnu == 0.0 {
+                        break;
+                    }
+                    let wn = w * select(1.0 - sn.fnu, sn.fnu, dn == 1u);
+                    let v = load_density(rm.ir + dr, rm.imu + dm, sn.imus + ds, sn.inu + dn);
+                    fr += vec3<f32>(v[0], v[1], v[2]) * wn;
+                    fm += vec3<f32>(v[3], v[4], v[5]) * wn;
+                }
+            }
+        }
+    }
+    return DensityPair(fr, fm);
+}
+
+// multiple_scattering::compute_multiple_scattering → out_3d_a.
+@compute @workgroup_size(8, 8, 1)
+fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
+    if !in_scattering_table(id) {
+        return;
+    }
+    let x = texel_of(id);
+    let d = distance_to_nearest_boundary(x.r, x.mu, x.ground);
+    let cuts = ray_cuts(x.r, x.mu, d);
+    var l = vec3<f32>(0.0);
+    var depth_before = vec3<f32>(0.0);
+    for (var c = 0u; c + 1u < cuts.count; c++) {
+        let a = cuts.t[c];
+        let b = cuts.t[c + 1u];
+        if b - a <= 1e-7 * d {
+            continue;
+        }
+        let n = piece_count(a, b);
+        let step = (b - a) / f32(n);
+        for (var k = 0u; k < n; k++) {
+            let t0 = a + f32(k) * step;
+            let t1 = select(a + f32(k + 1u) * step, b, k + 1u == n);
+            let half = 0.5 * (t1 - t0);
+            let mid = 0.5 * (t1 + t0);
+            for (var j = 0u; j < pc.rule_order; j++) {
+                let t = mid + half * pc.rule[j].x;
+                let tau = depth_before + segment_optical_depth(x.r, x.mu, x.rho2, t0, t);
+                let p = point_at(x.r, x.mu, x.rho2, t);
+                let r_t = p.r;
+                let h = p.h;
+                let r_c = clamp_radius(r_t);
+                var mu_t = 1.0;
+                if r_t > 0.0 {
+                    mu_t = clamp((x.r * x.mu + t) / r_t, -1.0, 1.0);
+                }
+                let w = exp(-tau) * (half * pc.rule[j].y);
+                let mu_s_t = clamp((x.r * x.mu_s + t * x.nu) / r_c, -1.0, 1.0);
+                let f = sample_density(r_mu_weights(r_c, mu_t, x.ground), mu_s_nu_weights(mu_s_t, x.nu));
+                l += w * (pc.rayleigh_scattering.xyz * profile_density(0u, h) * f.rayleigh
+                    + pc.mie_scattering.xyz * profile_density(1u, h) * f.mie);
+            }
+            depth_before += segment_optical_depth(x.r, x.mu, x.rho2, t0, t1);
+        }
+    }
+    textureStore(out_3d_a, id, vec4<f32>(l, 1.0));
+}
+
+// ---- accumulation -----------------------------------------------------------
+
+// accumulate_divided_by_rayleigh_phase: out_3d_a = in_3d_a + in_3d_b / p_R(ν).
+@compute @workgroup_size(8, 8, 1)
+fn accumulate_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
+    if !in_scattering_table(id) {
+        return;
+    }
+    let x = texel_of(id);
+    let sum = textureLoad(in_3d_a, id, 0).rgb + textureLoad(in_3d_b, id, 0).rgb / rayleigh_phase(x.nu);
+    textureStore(out_3d_a, id, vec4<f32>(sum, 1.0));
+}
+
+// out_2d = in_2d + in_2d_b (the irradiance sum).
+@compute @workgroup_size(8, 8, 1)
+fn accumulate_irradiance(@builtin(global_invocation_id) id: vec3<u32>) {
+    let dims = atmosphere.table_dims.zw;
+    if id.x >= dims.x || id.y >= dims.y {
+        return;
+    }
+    let sum = textureLoad(in_2d, id.xy, 0).rgb + textureLoad(in_2d_b, id.xy, 0).rgb;
+    textureStore(out_2d, id.xy, vec4<f32>(sum, 1.0));
+}

@@ -1,0 +1,79 @@
+//! GPU tables against CPU tables of the same atmosphere and settings, per
+//! table and per number of orders (f32 against f32).
+
+mod common;
+
+use aresky_atmosphere::params::presets::preset;
+use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
+use aresky_atmosphere::tables::{TableResolution, TableSet};
+use aresky_gpu::{test_context, GpuPrecomputer};
+
+/// Largest relative difference over the texels, ignoring values below
+/// 1e-4 of the table's largest (invisible, and where f32 geometry of
+/// zero-length rays decides).
+fn worst_relative(gpu: &[f32], cpu: &[f32]) -> (f64, usize) {
+    let peak = cpu.iter().fold(0.0f32, |a, &b| a.max(b.abs())) as f64;
+    let floor = 1e-4 * peak;
+    let mut worst = (0.0, 0);
+    for (i, (g, c)) in gpu.iter().zip(cpu).enumerate() {
+        let d = (*g as f64 - *c as f64).abs() / (c.abs() as f64).max(floor).max(1e-30);
+        if d > worst.0 {
+            worst = (d, i);
+        }
+    }
+    worst
+}
+
+fn compare(name: &str, orders: usize, gpu: &TableSet, cpu: &TableSet) -> Vec<(String, f64)> {
+    let tables: [(&str, &[f32], &[f32]); 4] = [
+        (
+            "optical depth",
+            &gpu.optical_depth.data,
+            &cpu.optical_depth.data,
+        ),
+        ("irradiance", &gpu.irradiance.data, &cpu.irradiance.data),
+        ("scattering", &gpu.scattering.data, &cpu.scattering.data),
+        (
+            "single Mie",
+            &gpu.single_mie_scattering.data,
+            &cpu.single_mie_scattering.data,
+        ),
+    ];
+    tables
+        .iter()
+        .filter(|(t, _, _)| !(orders == 1 && *t == "irradiance"))
+        .map(|(t, g, c)| {
+            let (w, i) = worst_relative(g, c);
+            println!(
+                "{name}, {orders} orders, {t}: worst {w:.2e} at value {i} (cpu {:.4e}, gpu {:.4e})",
+                c[i], g[i]
+            );
+            (format!("{name} {orders} orders {t}"), w)
+        })
+        .collect()
+}
+
+#[test]
+fn gpu_tables_match_cpu_tables_per_order() {
+    let Some(ctx) = test_context() else { return };
+    let gpu = GpuPrecomputer::new(&ctx.device, &ctx.queue);
+    let mut failures = Vec::new();
+    for name in ["earth", "mars-collienne", "mars"] {
+        let params = preset(name).unwrap();
+        for orders in [1, 2, 4] {
+            let settings = PrecomputeSettings {
+                resolution: TableResolution::small(),
+                ..PrecomputeSettings::with_orders(orders)
+            };
+            let cpu = precompute(&params, &settings, &|_| {}).unwrap();
+            let atmosphere = gpu.precompute(&params, &settings).unwrap();
+            let tables = atmosphere.read_tables(&ctx.device, &ctx.queue).unwrap();
+            for (what, w) in compare(name, orders, &tables, &cpu) {
+                if w > 5e-3 {
+                    failures.push(format!("{what}: {w:.2e}"));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "GPU vs CPU above 0.5 %: {failures:#?}");
+}
