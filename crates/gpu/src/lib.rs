@@ -16,6 +16,7 @@ pub mod context;
 pub mod pass;
 pub mod precompute;
 pub mod tables;
+pub mod timing;
 pub mod transfer;
 
 pub use context::{test_context, GpuContext};

@@ -11,6 +11,7 @@
 //! density profile.
 
 use crate::tables::GpuAtmosphere;
+use crate::timing::GpuTimer;
 use crate::{Error, Result};
 use aresky_atmosphere::params::density::DensityProfile;
 use aresky_atmosphere::params::file::validate_parameters;
@@ -600,6 +601,17 @@ impl GpuPrecomputer {
         params: &AtmosphereParameters,
         settings: &PrecomputeSettings,
     ) -> Result<GpuAtmosphere> {
+        self.precompute_timed(params, settings, None)
+    }
+
+    /// [`Self::precompute`] with GPU timestamps around all of it (the
+    /// timer must support timestamps inside encoders).
+    pub fn precompute_timed(
+        &self,
+        params: &AtmosphereParameters,
+        settings: &PrecomputeSettings,
+        timer: Option<&GpuTimer>,
+    ) -> Result<GpuAtmosphere> {
         self.check(params, settings)?;
         let device = &self.device;
         let res = &settings.resolution;
@@ -615,6 +627,9 @@ impl GpuPrecomputer {
             texture_3d(device, "aresky scattering sum", size4),
         ];
         let mut encoder = device.create_command_encoder(&Default::default());
+        if let Some(t) = timer {
+            t.write(&mut encoder, 0);
+        }
         // Single Rayleigh starts the sum; single Mie is final.
         self.first_order(
             &mut encoder,
@@ -783,6 +798,10 @@ impl GpuPrecomputer {
             a.irradiance.as_image_copy(),
             a.irradiance.size(),
         );
+        if let Some(t) = timer {
+            t.write(&mut encoder, 1);
+            t.resolve(&mut encoder);
+        }
         self.queue.submit([encoder.finish()]);
         Ok(a)
     }

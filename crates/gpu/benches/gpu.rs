@@ -1,0 +1,116 @@
+//! GPU precomputation and atmosphere pass. Measured with GPU timestamps
+//! where the adapter has them (`iter_custom`), wall clock otherwise. Skips
+//! with a message when there is no adapter. On lavapipe (a CPU) each
+//! iteration takes seconds.
+
+use aresky_atmosphere::params::presets::preset;
+use aresky_atmosphere::precompute::PrecomputeSettings;
+use aresky_atmosphere::tables::TableResolution;
+use aresky_composite::synthetic::{sphere_frame, SphereFrameSpec};
+use aresky_composite::CompositeSettings;
+use aresky_gpu::timing::GpuTimer;
+use aresky_gpu::transfer::{output_texture, upload_depth, upload_rgb};
+use aresky_gpu::{AtmospherePass, GpuContext, GpuPrecomputer, PassConfig, PassInputs};
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::time::{Duration, Instant};
+
+fn gpu(c: &mut Criterion) {
+    let ctx = match GpuContext::new() {
+        Ok(ctx) => ctx,
+        Err(e) => {
+            eprintln!("skipping GPU benchmarks: {e}");
+            return;
+        }
+    };
+    eprintln!("adapter: {}", ctx.describe());
+    let timer = GpuTimer::new(&ctx);
+    let encoder_timer = timer.as_ref().filter(|t| t.inside_encoders);
+    let precomputer = GpuPrecomputer::new(&ctx.device, &ctx.queue);
+    let mut group = c.benchmark_group("gpu");
+    group.sample_size(10);
+    let mars = preset("mars").unwrap();
+    for (label, resolution) in [
+        ("small", TableResolution::small()),
+        ("default", TableResolution::default()),
+    ] {
+        let settings = PrecomputeSettings {
+            resolution,
+            ..PrecomputeSettings::with_orders(4)
+        };
+        precomputer.precompute(&mars, &settings).unwrap(); // phase kernels
+        group.bench_function(format!("precompute mars {label} 4 orders"), |b| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    let t = Instant::now();
+                    precomputer
+                        .precompute_timed(&mars, &settings, encoder_timer)
+                        .unwrap();
+                    ctx.wait().unwrap();
+                    total += match encoder_timer {
+                        Some(tm) => {
+                            Duration::from_secs_f64(tm.read_ms(&ctx.device).unwrap() * 1e-3)
+                        }
+                        None => t.elapsed(),
+                    };
+                }
+                total
+            })
+        });
+    }
+    let settings = PrecomputeSettings::with_orders(4);
+    let atmosphere = precomputer.precompute(&mars, &settings).unwrap();
+    let pass = AtmospherePass::new(&ctx.device, &atmosphere, PassConfig::default()).unwrap();
+    for (w, h) in [(1920, 1080), (3840, 2160)] {
+        let frame = sphere_frame(&SphereFrameSpec {
+            altitude_m: 2.0,
+            pitch_deg: -5.0,
+            terrain_above_datum_m: -30.0,
+            ..SphereFrameSpec::new(w, h, mars.bottom_radius_m)
+        });
+        let color = upload_rgb(&ctx.device, &ctx.queue, w, h, &frame.color.data).unwrap();
+        let depth = upload_depth(&ctx.device, &ctx.queue, w, h, &frame.depth).unwrap();
+        let out = output_texture(&ctx.device, w as u32, h as u32);
+        let view = out.create_view(&Default::default());
+        let inputs = PassInputs {
+            color: &color,
+            depth: &depth,
+            normals: None,
+            camera: frame.camera,
+            planet: frame.planet,
+            settings: CompositeSettings::new(glam::DVec3::new(0.6, 0.2, 0.4)),
+        };
+        group.bench_function(format!("pass mars {w}x{h}"), |b| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    let t = Instant::now();
+                    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+                    pass.encode_timed(
+                        &mut encoder,
+                        &inputs,
+                        &view,
+                        timer.as_ref().map(|t| t.render_pass_writes()),
+                    )
+                    .unwrap();
+                    if let Some(tm) = &timer {
+                        tm.resolve(&mut encoder);
+                    }
+                    ctx.queue.submit([encoder.finish()]);
+                    ctx.wait().unwrap();
+                    total += match &timer {
+                        Some(tm) => {
+                            Duration::from_secs_f64(tm.read_ms(&ctx.device).unwrap() * 1e-3)
+                        }
+                        None => t.elapsed(),
+                    };
+                }
+                total
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, gpu);
+criterion_main!(benches);

@@ -1,0 +1,167 @@
+//! Times the GPU precomputation and the atmosphere pass and prints one JSON
+//! object per figure (GPU timestamps where the adapter has them, wall clock
+//! otherwise):
+//!
+//! ```text
+//! cargo run --release -p aresky-gpu --example gpu_benchmark [-- --quick]
+//! ```
+//!
+//! `--quick` uses the reduced table resolution and 960×540 / 1920×1080
+//! frames (for lavapipe).
+
+use aresky_atmosphere::params::presets::preset;
+use aresky_atmosphere::precompute::PrecomputeSettings;
+use aresky_atmosphere::tables::TableResolution;
+use aresky_composite::synthetic::{sphere_frame, SphereFrameSpec};
+use aresky_composite::CompositeSettings;
+use aresky_gpu::timing::GpuTimer;
+use aresky_gpu::transfer::{output_texture, upload_depth, upload_rgb};
+use aresky_gpu::{AtmospherePass, GpuContext, GpuPrecomputer, PassConfig, PassInputs};
+use std::time::Instant;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn report(what: &str, wall_ms: f64, gpu_ms: Option<f64>) {
+    let gpu = gpu_ms.map_or("null".to_string(), |g| format!("{g:.3}"));
+    println!("{{\"what\": \"{what}\", \"wall_ms\": {wall_ms:.3}, \"gpu_ms\": {gpu}}}");
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let ctx = GpuContext::new()?;
+    println!("{{\"adapter\": \"{}\"}}", ctx.describe());
+    let timer = GpuTimer::new(&ctx);
+    let encoder_timer = timer.as_ref().filter(|t| t.inside_encoders);
+    let t = Instant::now();
+    let gpu = GpuPrecomputer::new(&ctx.device, &ctx.queue);
+    report(
+        "compile precompute pipelines",
+        t.elapsed().as_secs_f64() * 1e3,
+        None,
+    );
+    let resolution = if quick {
+        TableResolution::small()
+    } else {
+        TableResolution::default()
+    };
+    let settings = PrecomputeSettings {
+        resolution,
+        ..PrecomputeSettings::with_orders(4)
+    };
+    let runs = if quick { 2 } else { 5 };
+    let mut mars_tables = None;
+    for name in ["earth", "mars-collienne", "mars"] {
+        let params = preset(name).ok_or("unknown preset")?;
+        // The first run computes the phase kernels on the CPU (cached).
+        let t = Instant::now();
+        gpu.precompute(&params, &settings)?;
+        ctx.wait()?;
+        report(
+            &format!("{name}: first precompute, 4 orders (with CPU phase kernels)"),
+            t.elapsed().as_secs_f64() * 1e3,
+            None,
+        );
+        let (mut wall, mut gpu_ms) = (Vec::new(), Vec::new());
+        for _ in 0..runs {
+            let t = Instant::now();
+            let a = gpu.precompute_timed(&params, &settings, encoder_timer)?;
+            ctx.wait()?;
+            wall.push(t.elapsed().as_secs_f64() * 1e3);
+            if let Some(tm) = encoder_timer {
+                gpu_ms.push(tm.read_ms(&ctx.device)?);
+            }
+            if name == "mars" {
+                mars_tables = Some(a);
+            }
+        }
+        report(
+            &format!("{name}: precompute, 4 orders"),
+            median(wall),
+            (!gpu_ms.is_empty()).then(|| median(gpu_ms)),
+        );
+    }
+    // Dust optical depth as a live parameter: only the amounts change, the
+    // phase kernels are reused.
+    let mars = preset("mars").ok_or("unknown preset")?;
+    let (mut wall, mut gpu_ms) = (Vec::new(), Vec::new());
+    for (i, tau) in [0.3, 0.9, 1.5, 0.5, 2.0]
+        .iter()
+        .take(runs.max(3))
+        .enumerate()
+    {
+        let p = mars.with_dust_optical_depth(*tau);
+        let t = Instant::now();
+        gpu.precompute_timed(&p, &settings, encoder_timer)?;
+        ctx.wait()?;
+        if i > 0 {
+            wall.push(t.elapsed().as_secs_f64() * 1e3);
+            if let Some(tm) = encoder_timer {
+                gpu_ms.push(tm.read_ms(&ctx.device)?);
+            }
+        }
+    }
+    report(
+        "mars: dust optical depth changed, 4 orders",
+        median(wall),
+        (!gpu_ms.is_empty()).then(|| median(gpu_ms)),
+    );
+
+    let atmosphere = mars_tables.expect("mars was precomputed");
+    let pass = AtmospherePass::new(&ctx.device, &atmosphere, PassConfig::default())?;
+    let sizes: &[(usize, usize)] = if quick {
+        &[(960, 540), (1920, 1080)]
+    } else {
+        &[(1920, 1080), (3840, 2160)]
+    };
+    for &(w, h) in sizes {
+        let frame = sphere_frame(&SphereFrameSpec {
+            altitude_m: 2.0,
+            pitch_deg: -5.0,
+            terrain_above_datum_m: -30.0,
+            ..SphereFrameSpec::new(w, h, atmosphere.params.bottom_radius_m)
+        });
+        let color = upload_rgb(&ctx.device, &ctx.queue, w, h, &frame.color.data)?;
+        let depth = upload_depth(&ctx.device, &ctx.queue, w, h, &frame.depth)?;
+        let out = output_texture(&ctx.device, w as u32, h as u32);
+        let view = out.create_view(&Default::default());
+        let inputs = PassInputs {
+            color: &color,
+            depth: &depth,
+            normals: None,
+            camera: frame.camera,
+            planet: frame.planet,
+            settings: CompositeSettings::new(glam::DVec3::new(0.6, 0.2, 0.4)),
+        };
+        let (mut wall, mut gpu_ms) = (Vec::new(), Vec::new());
+        for i in 0..runs + 1 {
+            let t = Instant::now();
+            let mut encoder = ctx.device.create_command_encoder(&Default::default());
+            pass.encode_timed(
+                &mut encoder,
+                &inputs,
+                &view,
+                timer.as_ref().map(|t| t.render_pass_writes()),
+            )?;
+            if let Some(tm) = &timer {
+                tm.resolve(&mut encoder);
+            }
+            ctx.queue.submit([encoder.finish()]);
+            ctx.wait()?;
+            if i > 0 {
+                wall.push(t.elapsed().as_secs_f64() * 1e3);
+                if let Some(tm) = &timer {
+                    gpu_ms.push(tm.read_ms(&ctx.device)?);
+                }
+            }
+        }
+        report(
+            &format!("mars pass {w}x{h}"),
+            median(wall),
+            (!gpu_ms.is_empty()).then(|| median(gpu_ms)),
+        );
+    }
+    Ok(())
+}
