@@ -15,6 +15,7 @@
 pub mod frame;
 pub mod pixel;
 pub mod synthetic;
+pub mod tonemap;
 
 pub use frame::{CameraFrame, DepthConvention, PlanetFrame, Unprojector};
 pub use pixel::{composite, validate_frame, CompositeSettings, Inputs, LinearImage, SurfaceMode};

@@ -7,7 +7,7 @@
 //! ```
 //!
 //! `--quick` uses the reduced table resolution and 960×540 / 1920×1080
-//! frames (for lavapipe).
+//! frames (for lavapipe); `--runs N` sets the repetitions (default 5).
 
 use aresky_atmosphere::params::presets::preset;
 use aresky_atmosphere::precompute::PrecomputeSettings;
@@ -51,7 +51,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         resolution,
         ..PrecomputeSettings::with_orders(4)
     };
-    let runs = if quick { 2 } else { 5 };
+    let args: Vec<String> = std::env::args().collect();
+    let runs = args
+        .iter()
+        .position(|a| a == "--runs")
+        .and_then(|i| args.get(i + 1))
+        .and_then(|n| n.parse::<usize>().ok())
+        .unwrap_or(if quick { 2 } else { 5 })
+        .max(1);
     let mut mars_tables = None;
     for name in ["earth", "mars-collienne", "mars"] {
         let params = preset(name).ok_or("unknown preset")?;
