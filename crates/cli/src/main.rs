@@ -1,8 +1,11 @@
 //! `aresky`: command line of the aresky atmosphere renderer.
 
+mod composite_cmd;
+mod image_io;
 mod options;
 mod precompute_cmd;
 mod query;
+mod render;
 mod sun;
 
 use clap::{Parser, Subcommand};
@@ -27,6 +30,10 @@ enum Command {
     Query(query::QueryArgs),
     /// The sun's position on Mars or Earth for a UTC time and a site (JSON).
     Sun(sun::SunArgs),
+    /// Render a scene (built-in or TOML file) to PNG (and EXR).
+    Render(render::RenderArgs),
+    /// Add the atmosphere to another renderer's EXR colour + depth.
+    Composite(composite_cmd::CompositeArgs),
 }
 
 fn main() -> ExitCode {
@@ -35,6 +42,8 @@ fn main() -> ExitCode {
         Command::Precompute(a) => precompute_cmd::run(a),
         Command::Query(a) => query::run(a),
         Command::Sun(a) => sun::run(a),
+        Command::Render(a) => render::run(a),
+        Command::Composite(a) => composite_cmd::run(a),
     };
     match result {
         Ok(code) => code,

@@ -218,6 +218,12 @@ impl UtcTime {
         }
     }
 
+    /// UTC seconds from `earlier` to this instant (leap seconds in between
+    /// not counted, as [`Self::plus_seconds`]).
+    pub fn seconds_since(&self, earlier: &UtcTime) -> f64 {
+        (self.day - earlier.day) as f64 * 86_400.0 + self.seconds_of_day - earlier.seconds_of_day
+    }
+
     /// ISO 8601 text of the instant (to the millisecond, Z).
     pub fn to_iso(&self) -> String {
         let (y, m, d) = civil_from_days(self.day);

@@ -23,6 +23,7 @@ pub use context::{test_context, GpuContext};
 pub use pass::{AtmospherePass, PassConfig, PassInputs};
 pub use precompute::GpuPrecomputer;
 pub use tables::GpuAtmosphere;
+pub use wgpu;
 
 #[derive(Debug, thiserror::Error)]
 pub enum Error {

@@ -1,0 +1,239 @@
+//! `aresky composite`: the atmosphere as a tool for any renderer that writes
+//! EXR: its colour and depth images and a camera file (matrices, depth
+//! convention, planet frame, length unit) in, the image with the
+//! atmosphere out (EXR linear, or PNG tone-mapped).
+
+use crate::image_io::{write_exr, write_png, ExrChannels};
+use crate::options::AtmosphereArgs;
+use anyhow::{bail, Context, Result};
+use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_composite::tonemap::{to_srgb8, ToneMapper};
+use aresky_composite::{
+    composite, CameraFrame, CompositeSettings, DepthConvention, Inputs, LinearImage, PlanetFrame,
+    SurfaceMode,
+};
+use clap::Args;
+use glam::{DMat4, DQuat, DVec3};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Args, Debug)]
+pub struct CompositeArgs {
+    /// Linear colour (R, G, B): the lit surface without atmosphere, or the
+    /// albedo with `--surface albedo`.
+    #[arg(long)]
+    pub color: PathBuf,
+    /// Depth buffer in [0, 1] (channel Z, or the only channel).
+    #[arg(long)]
+    pub depth: PathBuf,
+    /// World-space normals (R, G, B = x, y, z), for `--surface albedo`.
+    #[arg(long)]
+    pub normals: Option<PathBuf>,
+    /// Camera file (TOML): view, projection, depth, planet frame; see
+    /// docs/composite.md.
+    #[arg(long)]
+    pub camera: PathBuf,
+    #[command(flatten)]
+    pub atmosphere: AtmosphereArgs,
+    /// Direction toward the sun in the renderer's world, X,Y,Z.
+    #[arg(long, allow_hyphen_values = true)]
+    pub sun: String,
+    /// `lit` (the paper's mode) or `albedo`.
+    #[arg(long, default_value = "lit")]
+    pub surface: String,
+    /// Output: .exr (linear) or .png (tone-mapped).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Exposure for PNG output.
+    #[arg(long, default_value = "10")]
+    pub exposure: f32,
+    #[arg(long, default_value = "exponential")]
+    pub tone_mapper: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraFile {
+    /// World → view, 16 numbers, column-major (glam / wgpu convention).
+    view: Vec<f64>,
+    /// View → clip with depth in [0, 1], column-major.
+    projection: Vec<f64>,
+    /// "standard" or "reversed-z".
+    depth: String,
+    /// Planet centre in world units.
+    planet_center: Vec<f64>,
+    /// Planet → world rotation as a quaternion x, y, z, w (default identity).
+    planet_orientation: Option<Vec<f64>>,
+    /// Metres per world unit.
+    metres_per_unit: f64,
+}
+
+fn matrix(path: &Path, key: &str, v: &[f64]) -> Result<DMat4> {
+    if v.len() != 16 {
+        bail!(
+            "`{}`: {key}: expected 16 numbers (column-major), got {}",
+            path.display(),
+            v.len()
+        );
+    }
+    Ok(DMat4::from_cols_slice(v))
+}
+
+fn load_camera(path: &Path) -> Result<(CameraFrame, PlanetFrame)> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("camera file `{}`: cannot read it", path.display()))?;
+    let f: CameraFile = toml::from_str(&text).map_err(|e| {
+        anyhow::anyhow!("camera file `{}`: {}", path.display(), e.to_string().trim())
+    })?;
+    let depth = match f.depth.as_str() {
+        "standard" => DepthConvention::Standard,
+        "reversed-z" => DepthConvention::ReversedZ,
+        o => bail!(
+            "`{}`: depth: expected \"standard\" or \"reversed-z\", got \"{o}\"",
+            path.display()
+        ),
+    };
+    if f.planet_center.len() != 3 {
+        bail!("`{}`: planet_center: expected 3 numbers", path.display());
+    }
+    let orientation = match f.planet_orientation.as_deref() {
+        None => DQuat::IDENTITY,
+        Some([x, y, z, w]) => DQuat::from_xyzw(*x, *y, *z, *w).normalize(),
+        Some(_) => bail!(
+            "`{}`: planet_orientation: expected x, y, z, w",
+            path.display()
+        ),
+    };
+    Ok((
+        CameraFrame {
+            view: matrix(path, "view", &f.view)?,
+            projection: matrix(path, "projection", &f.projection)?,
+            depth,
+        },
+        PlanetFrame {
+            center: DVec3::from_slice(&f.planet_center),
+            orientation,
+            metres_per_unit: f.metres_per_unit,
+        },
+    ))
+}
+
+fn rgb(path: &Path, img: &ExrChannels) -> Result<LinearImage> {
+    let (r, g, b) = (
+        img.channel(path, "R")?,
+        img.channel(path, "G")?,
+        img.channel(path, "B")?,
+    );
+    Ok(LinearImage {
+        width: img.width,
+        height: img.height,
+        data: (0..r.len()).map(|i| [r[i], g[i], b[i]]).collect(),
+    })
+}
+
+pub fn run(args: CompositeArgs) -> Result<ExitCode> {
+    let ext = args
+        .output
+        .extension()
+        .map(|e| e.to_string_lossy().to_lowercase());
+    let png = match ext.as_deref() {
+        Some("png") => true,
+        Some("exr") => false,
+        _ => bail!(
+            "--output `{}`: must end in .png or .exr",
+            args.output.display()
+        ),
+    };
+    let tone = ToneMapper::parse(&args.tone_mapper).with_context(|| {
+        format!(
+            "--tone-mapper `{}`: known: {}",
+            args.tone_mapper,
+            ToneMapper::NAMES.join(", ")
+        )
+    })?;
+    let surface = match args.surface.as_str() {
+        "lit" => SurfaceMode::LitColor,
+        "albedo" => SurfaceMode::Albedo,
+        o => bail!("--surface `{o}`: expected lit or albedo"),
+    };
+    let sun: Vec<f64> = args
+        .sun
+        .split(',')
+        .map(|v| v.trim().parse::<f64>())
+        .collect::<std::result::Result<_, _>>()
+        .with_context(|| format!("--sun `{}`: expected X,Y,Z", args.sun))?;
+    let [x, y, z] = sun[..] else {
+        bail!("--sun `{}`: expected 3 numbers X,Y,Z", args.sun);
+    };
+    let (camera, planet) = load_camera(&args.camera)?;
+    let color_exr = ExrChannels::read(&args.color)?;
+    let color = rgb(&args.color, &color_exr)?;
+    let depth_exr = ExrChannels::read(&args.depth)?;
+    let depth = match depth_exr.channel(&args.depth, "Z") {
+        Ok(z) => z.to_vec(),
+        Err(e) if depth_exr.channels.len() == 1 => {
+            let _ = e;
+            depth_exr.channels[0].1.clone()
+        }
+        Err(e) => return Err(e),
+    };
+    if (depth_exr.width, depth_exr.height) != (color.width, color.height) {
+        bail!(
+            "--depth `{}` is {}×{}, --color `{}` is {}×{}",
+            args.depth.display(),
+            depth_exr.width,
+            depth_exr.height,
+            args.color.display(),
+            color.width,
+            color.height
+        );
+    }
+    let normals = match &args.normals {
+        None => None,
+        Some(p) => {
+            let n = ExrChannels::read(p)?;
+            if (n.width, n.height) != (color.width, color.height) {
+                bail!(
+                    "--normals `{}` is {}×{}, --color is {}×{}",
+                    p.display(),
+                    n.width,
+                    n.height,
+                    color.width,
+                    color.height
+                );
+            }
+            Some(rgb(p, &n)?.data)
+        }
+    };
+    let params = args.atmosphere.params()?;
+    let settings = args.atmosphere.settings()?;
+    let tables = args.atmosphere.tables(&params, &settings)?;
+    let model = AtmosphereModel::new(params, tables);
+    let out = composite(
+        &model,
+        &camera,
+        &planet,
+        &CompositeSettings {
+            surface,
+            ..CompositeSettings::new(DVec3::new(x, y, z))
+        },
+        &Inputs {
+            color: &color,
+            depth: &depth,
+            normals: normals.as_deref(),
+        },
+    )?;
+    if png {
+        write_png(
+            &args.output,
+            out.width,
+            out.height,
+            &to_srgb8(&out, args.exposure, tone),
+        )?;
+    } else {
+        write_exr(&args.output, &out, None)?;
+    }
+    eprintln!("aresky: wrote {}", args.output.display());
+    Ok(ExitCode::SUCCESS)
+}

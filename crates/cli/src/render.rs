@@ -1,0 +1,516 @@
+//! `aresky render`: a scene through the planet renderer (aresky-scene, CPU
+//! ray marching) and the atmosphere post-process (GPU pass or its CPU twin),
+//! to a tone-mapped PNG and optionally a linear EXR; sequences and shards.
+
+use crate::image_io::{write_exr, write_png};
+use crate::options::AtmosphereArgs;
+use anyhow::{bail, Context, Result};
+use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_composite::tonemap::{to_srgb8, ToneMapper};
+use aresky_composite::{
+    composite, CompositeSettings, Inputs, LinearImage, PlanetFrame, SurfaceMode,
+};
+use aresky_ephemeris::{earth::EarthSun, mars24::MarsOrbit, sites::parse_site, UtcTime};
+use aresky_scene::heightfield::tangent_basis;
+use aresky_scene::terrain::direction;
+use aresky_scene::{Heightfield, Orders, PlacedCamera, Scene, SceneCamera, Shading, SunSpec};
+use clap::{Args, ValueEnum};
+use glam::{DQuat, DVec3};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Device {
+    /// A GPU adapter if there is one (not a CPU driver such as lavapipe),
+    /// else the CPU.
+    Auto,
+    Gpu,
+    Cpu,
+}
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// A built-in scene (mars-noon, mars-sunset, mars-orbit, earth-noon,
+    /// earth-sunset, earth-orbit, mars-sunset-gale-sol956, mars-noon-jezero,
+    /// mars-dust-storm) or a scene TOML file.
+    pub scene: String,
+    /// Output PNG (tone-mapped sRGB).
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Also write linear radiance (W m⁻² sr⁻¹ nm⁻¹) and distance (Z, m) as EXR.
+    #[arg(long)]
+    pub exr: Option<PathBuf>,
+    #[arg(long)]
+    pub width: Option<usize>,
+    #[arg(long)]
+    pub height: Option<usize>,
+    /// Where the atmosphere pass runs.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub device: Device,
+    /// Render a sequence of N frames (the scene's [sequence] says what
+    /// moves), written as OUT-0000.png, OUT-0001.png, …
+    #[arg(long)]
+    pub frames: Option<usize>,
+    /// Render only frames i with i mod N = K (0-based), e.g. a Slurm array
+    /// task `--shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT`.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Table sizes (default, small, or R,MU,MUS,NU).
+    #[arg(long, default_value = "default")]
+    pub resolution: String,
+    /// Recompute the tables even if the cache has them.
+    #[arg(long)]
+    pub no_cache: bool,
+    /// Also write the planet renderer's own output to this folder —
+    /// color.exr (no atmosphere), depth.exr (reversed-Z buffer),
+    /// normals.exr, camera.toml and the `aresky composite` command that
+    /// adds the atmosphere to them (single frames only).
+    #[arg(long)]
+    pub export_inputs: Option<PathBuf>,
+}
+
+/// Writes the renderer's buffers and camera for `aresky composite`.
+fn export_inputs(
+    dir: &Path,
+    frame: &aresky_scene::RenderedFrame,
+    camera: &PlacedCamera,
+    sun: DVec3,
+    atmosphere: &AtmosphereArgs,
+) -> Result<()> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("--export-inputs `{}`: cannot create it", dir.display()))?;
+    write_exr(&dir.join("color.exr"), &frame.color, None)?;
+    let depth = LinearImage {
+        width: frame.color.width,
+        height: frame.color.height,
+        data: frame.depth.iter().map(|d| [*d; 3]).collect(),
+    };
+    let z_only = |path: &Path| -> Result<()> {
+        use exr::prelude::*;
+        let layer = Layer::new(
+            (depth.width, depth.height),
+            LayerAttributes::named("depth"),
+            Encoding::FAST_LOSSLESS,
+            AnyChannels::sort(
+                vec![AnyChannel::new("Z", FlatSamples::F32(frame.depth.clone()))].into(),
+            ),
+        );
+        Image::from_layer(layer)
+            .write()
+            .to_file(path)
+            .with_context(|| format!("cannot write `{}`", path.display()))
+    };
+    z_only(&dir.join("depth.exr"))?;
+    let normals = LinearImage {
+        width: frame.color.width,
+        height: frame.color.height,
+        data: frame.normals.clone(),
+    };
+    write_exr(&dir.join("normals.exr"), &normals, None)?;
+    let list = |m: glam::DMat4| {
+        m.to_cols_array()
+            .iter()
+            .map(|v| format!("{v:e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let toml = format!(
+        "# Camera of an aresky render, for `aresky composite` (world = planet frame, metres).\n\
+         view = [{}]\nprojection = [{}]\ndepth = \"reversed-z\"\nplanet_center = [0.0, 0.0, 0.0]\nmetres_per_unit = 1.0\n",
+        list(camera.frame.view),
+        list(camera.frame.projection)
+    );
+    std::fs::write(dir.join("camera.toml"), toml)?;
+    let d = dir.display();
+    std::fs::write(
+        dir.join("composite-command.txt"),
+        format!(
+            "aresky composite --color {d}/color.exr --depth {d}/depth.exr --camera {d}/camera.toml --atmosphere {} --orders {} --resolution {} --sun {:e},{:e},{:e} -o out.exr\n",
+            atmosphere.atmosphere, atmosphere.orders, atmosphere.resolution, sun.x, sun.y, sun.z
+        ),
+    )?;
+    Ok(())
+}
+
+fn load_scene(name: &str) -> Result<Scene> {
+    let path = Path::new(name);
+    if name.ends_with(".toml") || path.exists() {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("scene file `{name}`: cannot read it"))?;
+        Ok(Scene::parse(&text, name)?)
+    } else {
+        Ok(Scene::builtin(name)?)
+    }
+}
+
+fn parse_shard(s: &str) -> Result<(usize, usize)> {
+    let err = || format!("--shard `{s}`: expected K/N with 0 ≤ K < N");
+    let (k, n) = s.split_once('/').with_context(err)?;
+    let (k, n): (usize, usize) = (
+        k.trim().parse().with_context(err)?,
+        n.trim().parse().with_context(err)?,
+    );
+    if n == 0 || k >= n {
+        bail!(err());
+    }
+    Ok((k, n))
+}
+
+fn available_memory_bytes() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// Bytes of the per-pixel buffers of one frame (colour, depth, normals,
+/// distance, composite, PNG and EXR copies).
+const BYTES_PER_PIXEL: u64 = 12 + 4 + 12 + 4 + 12 + 3 + 16;
+
+fn check_size(w: usize, h: usize) -> Result<()> {
+    let max = aresky_scene::scene::MAX_SIDE;
+    for (name, v) in [("width", w), ("height", h)] {
+        if v == 0 || v > max {
+            bail!("--{name} {v}: must be in [1, {max}]");
+        }
+    }
+    let need = w as u64 * h as u64 * BYTES_PER_PIXEL;
+    if let Some(avail) = available_memory_bytes() {
+        if need > avail {
+            bail!(
+                "{w}×{h}: the frame's buffers need {:.1} GiB, only {:.1} GiB of memory is available",
+                need as f64 / (1u64 << 30) as f64,
+                avail as f64 / (1u64 << 30) as f64
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Frame `i` of `n` of the scene (the sequence's values interpolated).
+fn frame_of(scene: &Scene, i: usize, n: usize) -> Result<(SceneCamera, SunSpec)> {
+    let f = if n > 1 {
+        i as f64 / (n - 1) as f64
+    } else {
+        0.0
+    };
+    let mut camera = scene.camera;
+    let mut sun = scene.sun.clone();
+    let Some(q) = &scene.sequence else {
+        return Ok((camera, sun));
+    };
+    let lerp = |a: f64, b: Option<f64>| b.map_or(a, |b| a + (b - a) * f);
+    camera.altitude_m = lerp(camera.altitude_m, q.camera_altitude_end_m);
+    camera.heading_deg = lerp(camera.heading_deg, q.camera_heading_end_deg);
+    camera.pitch_deg = lerp(camera.pitch_deg, q.camera_pitch_end_deg);
+    camera.latitude_deg = lerp(camera.latitude_deg, q.camera_latitude_end_deg);
+    camera.longitude_deg = lerp(camera.longitude_deg, q.camera_longitude_end_deg);
+    sun = match sun {
+        SunSpec::Local {
+            azimuth_deg,
+            elevation_deg,
+        } => SunSpec::Local {
+            azimuth_deg: lerp(azimuth_deg, q.sun_azimuth_end_deg),
+            elevation_deg: lerp(elevation_deg, q.sun_elevation_end_deg),
+        },
+        SunSpec::Dated { utc, site, earth } => {
+            let utc = match &q.utc_end {
+                None => utc,
+                Some(end) => {
+                    let (a, b) = (UtcTime::parse(&utc)?, UtcTime::parse(end)?);
+                    let span = b.seconds_since(&a);
+                    a.plus_seconds(span * f).to_iso()
+                }
+            };
+            SunSpec::Dated { utc, site, earth }
+        }
+    };
+    Ok((camera, sun))
+}
+
+/// Sun direction in the planet frame and the solar irradiance factor.
+fn sun_direction(sun: &SunSpec, camera: &PlacedCamera) -> Result<(DVec3, f64)> {
+    Ok(match sun {
+        SunSpec::Local {
+            azimuth_deg,
+            elevation_deg,
+        } => {
+            let (a, e) = (azimuth_deg.to_radians(), elevation_deg.to_radians());
+            let d = camera.east * (a.sin() * e.cos())
+                + camera.north * (a.cos() * e.cos())
+                + camera.up * e.sin();
+            (d, 1.0)
+        }
+        SunSpec::Dated { utc, site, earth } => {
+            let t = UtcTime::parse(utc)?;
+            let (lat, lon) = parse_site(site)?;
+            let (s, factor) = if *earth {
+                let e = EarthSun::at(&t);
+                (e.sun_at(lat, lon), e.irradiance_factor())
+            } else {
+                let o = MarsOrbit::at(&t);
+                (o.sun_at(lat, lon), o.irradiance_factor())
+            };
+            let up = direction(lat, lon);
+            let (east, north) = tangent_basis(up);
+            let [x, y, z] = s.direction_enu();
+            (east * x + north * y + up * z, factor)
+        }
+    })
+}
+
+enum Pass {
+    Cpu,
+    Gpu(Box<GpuPass>),
+}
+
+struct GpuPass {
+    ctx: aresky_gpu::GpuContext,
+    pass: aresky_gpu::AtmospherePass,
+}
+
+fn choose_device(device: Device, model: &AtmosphereModel) -> Result<Pass> {
+    if device == Device::Cpu {
+        eprintln!(
+            "aresky: atmosphere pass on the CPU ({} threads)",
+            rayon::current_num_threads()
+        );
+        return Ok(Pass::Cpu);
+    }
+    match aresky_gpu::GpuContext::new() {
+        Ok(ctx) => {
+            let is_cpu_driver = ctx.adapter_info.device_type == wgpu_device_type_cpu();
+            if device == Device::Auto && is_cpu_driver {
+                eprintln!(
+                    "aresky: atmosphere pass on the CPU ({} threads); the only adapter, {}, is a CPU driver (slower than the CPU path)",
+                    rayon::current_num_threads(),
+                    ctx.describe()
+                );
+                return Ok(Pass::Cpu);
+            }
+            eprintln!("aresky: atmosphere pass on the GPU: {}", ctx.describe());
+            let atmosphere = aresky_gpu::GpuAtmosphere::upload(&ctx.device, &ctx.queue, model)?;
+            let pass = aresky_gpu::AtmospherePass::new(
+                &ctx.device,
+                &atmosphere,
+                aresky_gpu::PassConfig::default(),
+            )?;
+            Ok(Pass::Gpu(Box::new(GpuPass { ctx, pass })))
+        }
+        Err(e) if device == Device::Auto => {
+            eprintln!(
+                "aresky: atmosphere pass on the CPU ({} threads): {e}",
+                rayon::current_num_threads()
+            );
+            Ok(Pass::Cpu)
+        }
+        Err(e) => bail!("--device gpu: {e}"),
+    }
+}
+
+fn wgpu_device_type_cpu() -> aresky_gpu::wgpu::DeviceType {
+    aresky_gpu::wgpu::DeviceType::Cpu
+}
+
+fn numbered(path: &Path, i: usize) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let ext = path.extension().map(|e| e.to_string_lossy().into_owned());
+    let name = match ext {
+        Some(e) => format!("{stem}-{i:04}.{e}"),
+        None => format!("{stem}-{i:04}"),
+    };
+    path.with_file_name(name)
+}
+
+pub fn run(args: RenderArgs) -> Result<ExitCode> {
+    let mut scene = load_scene(&args.scene)?;
+    if let Some(w) = args.width {
+        scene.camera.width = w;
+    }
+    if let Some(h) = args.height {
+        scene.camera.height = h;
+    }
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    check_size(w, h)?;
+    let frames = match (args.frames, &scene.sequence) {
+        (Some(0), _) => bail!("--frames 0: must be at least 1"),
+        (Some(n), Some(_)) => n,
+        (Some(n), None) if n > 1 => bail!(
+            "--frames {n}: scene `{}` has no [sequence] table saying what moves",
+            scene.name
+        ),
+        (Some(n), None) => n,
+        (None, _) => 1,
+    };
+    if args.export_inputs.is_some() && frames > 1 {
+        bail!("--export-inputs: only for single frames");
+    }
+    let (shard, shards) = match &args.shard {
+        Some(s) => parse_shard(s)?,
+        None => (0, 1),
+    };
+    let tone = ToneMapper::parse(&scene.tone_mapper).expect("validated");
+
+    let atmosphere = AtmosphereArgs {
+        atmosphere: scene.atmosphere.clone(),
+        orders: match scene.orders {
+            Orders::Auto => "auto".into(),
+            Orders::Fixed(n) => n.to_string(),
+        },
+        resolution: args.resolution.clone(),
+        no_cache: args.no_cache,
+    };
+    let mut params = atmosphere
+        .params()
+        .with_context(|| format!("scene `{}`: atmosphere", scene.name))?;
+    if let Some(tau) = scene.dust_optical_depth {
+        if params.dust.is_none() {
+            bail!(
+                "scene `{}`: dust_optical_depth is set but atmosphere `{}` has no [dust]",
+                scene.name,
+                scene.atmosphere
+            );
+        }
+        params = params.with_dust_optical_depth(tau);
+    }
+    let settings = atmosphere.settings()?;
+    let tables = atmosphere.tables(&params, &settings)?;
+    let model = AtmosphereModel::new(params, tables);
+    let radius = model.params.bottom_radius_m;
+    let pass = choose_device(args.device, &model)?;
+
+    for i in (0..frames).filter(|i| i % shards == shard) {
+        let (scene_camera, sun_spec) = frame_of(&scene, i, frames)?;
+        let started = std::time::Instant::now();
+        let site = direction(scene_camera.latitude_deg, scene_camera.longitude_deg);
+        let terrain = aresky_scene::presets::terrain(&scene.terrain, radius, scene.seed, site)
+            .expect("validated terrain");
+        let clearance = match scene_camera.altitude_reference {
+            aresky_scene::AltitudeReference::Terrain => scene_camera.altitude_m,
+            aresky_scene::AltitudeReference::Datum => scene_camera.altitude_m.abs().max(1.0),
+        };
+        let hf = Heightfield::new(&terrain, site, (clearance * 0.25).max(0.25), 3.0e6);
+        let heightfield_s = started.elapsed().as_secs_f64();
+        let ground = hf.height(site);
+        if scene_camera.altitude_reference == aresky_scene::AltitudeReference::Datum
+            && scene_camera.altitude_m <= ground
+        {
+            bail!(
+                "scene `{}`: camera.altitude_m {} m (above the datum) is below the terrain there ({ground:.1} m)",
+                scene.name,
+                scene_camera.altitude_m
+            );
+        }
+        let camera = scene_camera.place(radius, ground);
+        let (sun, solar_scale) = sun_direction(&sun_spec, &camera)?;
+        let bar = ProgressBar::new(h as u64);
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{spinner} render [{bar:30}] {pos}/{len} rows ({elapsed})",
+            )
+            .expect("valid template")
+            .progress_chars("=> "),
+        );
+        let shading = if scene.albedo_mode {
+            Shading::Albedo
+        } else {
+            Shading::Lit
+        };
+        let lighting = aresky_scene::Lighting {
+            sun,
+            sun_irradiance: model.params.solar_irradiance * solar_scale,
+            shading,
+        };
+        let frame = aresky_scene::render(&hf, &terrain, &camera, &lighting, &|| bar.inc(1));
+        bar.finish_and_clear();
+        let rendered_s = started.elapsed().as_secs_f64();
+        let settings = CompositeSettings {
+            exposure: 1.0,
+            surface: if scene.albedo_mode {
+                SurfaceMode::Albedo
+            } else {
+                SurfaceMode::LitColor
+            },
+            sun_disc: scene.sun_disc,
+            solar_scale,
+            ..CompositeSettings::new(sun)
+        };
+        let planet = PlanetFrame {
+            center: DVec3::ZERO,
+            orientation: DQuat::IDENTITY,
+            metres_per_unit: 1.0,
+        };
+        let image = match &pass {
+            Pass::Cpu => composite(
+                &model,
+                &camera.frame,
+                &planet,
+                &settings,
+                &Inputs {
+                    color: &frame.color,
+                    depth: &frame.depth,
+                    normals: Some(&frame.normals),
+                },
+            )?,
+            Pass::Gpu(g) => gpu_composite(g, &frame, &camera, &planet, &settings)?,
+        };
+        let total_s = started.elapsed().as_secs_f64();
+        let (png, exr) = if frames > 1 {
+            (
+                numbered(&args.output, i),
+                args.exr.as_ref().map(|p| numbered(p, i)),
+            )
+        } else {
+            (args.output.clone(), args.exr.clone())
+        };
+        write_png(&png, w, h, &to_srgb8(&image, scene.exposure as f32, tone))?;
+        if let Some(exr) = &exr {
+            write_exr(exr, &image, Some(&frame.distance_m))?;
+        }
+        if let Some(dir) = &args.export_inputs {
+            export_inputs(dir, &frame, &camera, sun, &atmosphere)?;
+        }
+        eprintln!(
+            "aresky: wrote {} ({w}×{h}; heightfield {heightfield_s:.2} s, terrain {:.2} s, atmosphere {:.2} s)",
+            png.display(),
+            rendered_s - heightfield_s,
+            total_s - rendered_s
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn gpu_composite(
+    g: &GpuPass,
+    frame: &aresky_scene::RenderedFrame,
+    camera: &PlacedCamera,
+    planet: &PlanetFrame,
+    settings: &CompositeSettings,
+) -> Result<LinearImage> {
+    use aresky_gpu::transfer::{output_texture, read_image, upload_depth, upload_rgb};
+    let (device, queue) = (&g.ctx.device, &g.ctx.queue);
+    let (w, h) = (frame.color.width, frame.color.height);
+    let color = upload_rgb(device, queue, w, h, &frame.color.data)?;
+    let depth = upload_depth(device, queue, w, h, &frame.depth)?;
+    let normals = upload_rgb(device, queue, w, h, &frame.normals)?;
+    let out = output_texture(device, w as u32, h as u32);
+    let mut encoder = device.create_command_encoder(&Default::default());
+    g.pass.encode(
+        &mut encoder,
+        &aresky_gpu::PassInputs {
+            color: &color,
+            depth: &depth,
+            normals: Some(&normals),
+            camera: camera.frame,
+            planet: *planet,
+            settings: *settings,
+        },
+        &out.create_view(&Default::default()),
+    )?;
+    queue.submit([encoder.finish()]);
+    Ok(read_image(device, queue, &out)?)
+}

@@ -1,0 +1,215 @@
+//! The terrain sampled once per frame into nested square grids centred
+//! under the camera (a clipmap: each level 4× coarser and 4× wider), plus a
+//! global latitude–longitude grid, so the renderer reads heights by
+//! bilinear interpolation instead of evaluating the fractal per ray step.
+//! Level spacings start at the detail the camera can resolve: 0.5 m for a
+//! camera on the ground, coarser from orbit.
+
+use crate::terrain::ProceduralTerrain;
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// Samples per side of a level.
+const N: usize = 513;
+/// Global grid size (longitude × latitude).
+const GLOBAL_W: usize = 2048;
+const GLOBAL_H: usize = 1024;
+/// Levels are blended over the outer part of their extent, as a fraction.
+const BLEND_START: f64 = 0.7;
+const BLEND_END: f64 = 0.9;
+
+struct Level {
+    spacing_m: f64,
+    half_extent_m: f64,
+    data: Vec<f32>,
+}
+
+/// Heights of a terrain around a centre direction.
+pub struct Heightfield {
+    radius_m: f64,
+    up: DVec3,
+    east: DVec3,
+    north: DVec3,
+    levels: Vec<Level>,
+    global: Vec<f32>,
+    /// Bounds of the heights this field returns, m.
+    pub min_height_m: f64,
+    pub max_height_m: f64,
+}
+
+/// An orthonormal (east, north) basis at a unit direction.
+pub fn tangent_basis(up: DVec3) -> (DVec3, DVec3) {
+    let east = DVec3::Z.cross(up).try_normalize().unwrap_or(DVec3::X);
+    (east, up.cross(east))
+}
+
+impl Heightfield {
+    /// Samples `terrain` around `center` (unit direction) with the finest
+    /// spacing `finest_spacing_m`, levels out to about `reach_m`.
+    pub fn new(
+        terrain: &ProceduralTerrain,
+        center: DVec3,
+        finest_spacing_m: f64,
+        reach_m: f64,
+    ) -> Self {
+        let up = center.normalize();
+        let (east, north) = tangent_basis(up);
+        let radius_m = terrain.radius_m;
+        let mut levels = Vec::new();
+        let mut spacing = finest_spacing_m.max(terrain.finest_m);
+        // The gnomonic projection stays usable to ~60° from the centre.
+        let max_half = radius_m * 1.5;
+        loop {
+            let half = spacing * (N - 1) as f64 / 2.0;
+            if half > max_half {
+                break;
+            }
+            let mut data = vec![0f32; N * N];
+            data.par_chunks_mut(N).enumerate().for_each(|(j, row)| {
+                let y = (j as f64 - (N - 1) as f64 / 2.0) * spacing;
+                for (i, v) in row.iter_mut().enumerate() {
+                    let x = (i as f64 - (N - 1) as f64 / 2.0) * spacing;
+                    let d = (up + east * (x / radius_m) + north * (y / radius_m)).normalize();
+                    *v = terrain.height(d, spacing) as f32;
+                }
+            });
+            levels.push(Level {
+                spacing_m: spacing,
+                half_extent_m: half,
+                data,
+            });
+            if half > reach_m {
+                break;
+            }
+            spacing *= 4.0;
+        }
+        let global_lod = 2.0 * std::f64::consts::PI * radius_m / GLOBAL_W as f64;
+        let mut global = vec![0f32; GLOBAL_W * GLOBAL_H];
+        global
+            .par_chunks_mut(GLOBAL_W)
+            .enumerate()
+            .for_each(|(j, row)| {
+                let lat = 90.0 - 180.0 * j as f64 / (GLOBAL_H - 1) as f64;
+                for (i, v) in row.iter_mut().enumerate() {
+                    let lon = 360.0 * i as f64 / GLOBAL_W as f64;
+                    *v = terrain.height(crate::terrain::direction(lat, lon), global_lod) as f32;
+                }
+            });
+        // Bilinear interpolation and blending never leave the range of the
+        // samples, so their extremes bound every height this field returns.
+        let (mut min_height_m, mut max_height_m) = (f64::INFINITY, f64::NEG_INFINITY);
+        for v in levels
+            .iter()
+            .flat_map(|l| l.data.iter())
+            .chain(global.iter())
+        {
+            min_height_m = min_height_m.min(*v as f64);
+            max_height_m = max_height_m.max(*v as f64);
+        }
+        Heightfield {
+            radius_m,
+            up,
+            east,
+            north,
+            levels,
+            global,
+            min_height_m,
+            max_height_m,
+        }
+    }
+
+    fn sample_level(&self, level: &Level, x: f64, y: f64) -> f64 {
+        let fx = x / level.spacing_m + (N - 1) as f64 / 2.0;
+        let fy = y / level.spacing_m + (N - 1) as f64 / 2.0;
+        let (i, j) = (
+            (fx.floor() as isize).clamp(0, N as isize - 2) as usize,
+            (fy.floor() as isize).clamp(0, N as isize - 2) as usize,
+        );
+        let (u, v) = (
+            (fx - i as f64).clamp(0.0, 1.0),
+            (fy - j as f64).clamp(0.0, 1.0),
+        );
+        let d = &level.data;
+        let at = |a: usize, b: usize| d[b * N + a] as f64;
+        let h0 = at(i, j) + (at(i + 1, j) - at(i, j)) * u;
+        let h1 = at(i, j + 1) + (at(i + 1, j + 1) - at(i, j + 1)) * u;
+        h0 + (h1 - h0) * v
+    }
+
+    fn sample_global(&self, dir: DVec3) -> f64 {
+        let lat = dir.z.clamp(-1.0, 1.0).asin().to_degrees();
+        let lon = dir.y.atan2(dir.x).to_degrees().rem_euclid(360.0);
+        let fx = lon / 360.0 * GLOBAL_W as f64;
+        let fy = (90.0 - lat) / 180.0 * (GLOBAL_H - 1) as f64;
+        let i = fx.floor() as usize % GLOBAL_W;
+        let j = (fy.floor() as usize).min(GLOBAL_H - 2);
+        let (u, v) = (fx - fx.floor(), fy - j as f64);
+        let g = &self.global;
+        let at = |a: usize, b: usize| g[b * GLOBAL_W + a % GLOBAL_W] as f64;
+        let h0 = at(i, j) + (at(i + 1, j) - at(i, j)) * u;
+        let h1 = at(i, j + 1) + (at(i + 1, j + 1) - at(i, j + 1)) * u;
+        h0 + (h1 - h0) * v
+    }
+
+    /// Height above the datum (m) at unit direction `dir`, from the finest
+    /// level that holds it (blended into the next one near its edge).
+    pub fn height(&self, dir: DVec3) -> f64 {
+        let c = dir.dot(self.up);
+        if c > 0.3 {
+            let x = dir.dot(self.east) / c * self.radius_m;
+            let y = dir.dot(self.north) / c * self.radius_m;
+            let m = x.abs().max(y.abs());
+            for (k, level) in self.levels.iter().enumerate() {
+                let f = m / level.half_extent_m;
+                if f >= BLEND_END {
+                    continue;
+                }
+                let h = self.sample_level(level, x, y);
+                if f <= BLEND_START {
+                    return h;
+                }
+                let w = (f - BLEND_START) / (BLEND_END - BLEND_START);
+                let next = match self.levels.get(k + 1) {
+                    Some(l) => self.sample_level(l, x, y),
+                    None => self.sample_global(dir),
+                };
+                return h + (next - h) * w;
+            }
+        }
+        self.sample_global(dir)
+    }
+
+    /// Spacing (m) of the grid that holds `dir` (the detail available there).
+    pub fn spacing_at(&self, dir: DVec3) -> f64 {
+        let c = dir.dot(self.up);
+        if c > 0.3 {
+            let x = dir.dot(self.east) / c * self.radius_m;
+            let y = dir.dot(self.north) / c * self.radius_m;
+            let m = x.abs().max(y.abs());
+            if let Some(l) = self.levels.iter().find(|l| m < BLEND_END * l.half_extent_m) {
+                return l.spacing_m;
+            }
+        }
+        2.0 * std::f64::consts::PI * self.radius_m / GLOBAL_W as f64
+    }
+
+    /// The datum radius, m.
+    pub fn radius(&self) -> f64 {
+        self.radius_m
+    }
+
+    /// Surface point (planet frame, m) at unit direction `dir`.
+    pub fn surface_point(&self, dir: DVec3) -> DVec3 {
+        dir * (self.radius_m + self.height(dir))
+    }
+
+    /// Unit normal at `dir` from the surface points `spacing` metres apart.
+    pub fn normal(&self, dir: DVec3, spacing_m: f64) -> DVec3 {
+        let (e, n) = tangent_basis(dir);
+        let s = spacing_m / self.radius_m;
+        let p = |a: f64, b: f64| self.surface_point((dir + e * a + n * b).normalize());
+        let dx = p(s, 0.0) - p(-s, 0.0);
+        let dy = p(0.0, s) - p(0.0, -s);
+        dx.cross(dy).try_normalize().unwrap_or(dir)
+    }
+}

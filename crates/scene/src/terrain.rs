@@ -1,0 +1,209 @@
+//! Procedural planetary terrain: fractal noise on the sphere plus craters
+//! (bowl, raised rim) and mounds. Heights are metres above the datum sphere;
+//! positions are unit directions from the planet's centre (planet frame:
+//! z north, x toward longitude 0).
+
+use crate::noise::{fbm, fbm_bound, value_noise};
+use glam::DVec3;
+
+/// A crater: a parabolic bowl inside `radius_m` and a rim that decays
+/// outside it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Crater {
+    pub center: DVec3,
+    pub radius_m: f64,
+    /// Depth of the floor below the surroundings, m.
+    pub depth_m: f64,
+    /// Height of the rim crest, m.
+    pub rim_m: f64,
+}
+
+/// A Gaussian mound (e.g. Aeolis Mons in Gale).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mound {
+    pub center: DVec3,
+    /// Standard deviation of the Gaussian, m.
+    pub sigma_m: f64,
+    pub height_m: f64,
+}
+
+/// Surface colours: albedo per channel (R, G, B as the atmosphere's
+/// wavelengths) of the low ground and of the high ground.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Palette {
+    pub low: [f64; 3],
+    pub high: [f64; 3],
+    /// Albedo above the snow line (Earth), if any.
+    pub snow: Option<([f64; 3], f64)>,
+}
+
+/// The terrain of a planet.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProceduralTerrain {
+    pub radius_m: f64,
+    pub seed: u64,
+    /// Wavelength of the coarsest octave, m.
+    pub largest_wavelength_m: f64,
+    /// Amplitude of the coarsest octave, m.
+    pub amplitude_m: f64,
+    /// Amplitude ratio between octaves (2^−H for a Hurst exponent H).
+    pub gain: f64,
+    /// Finest detail generated, m.
+    pub finest_m: f64,
+    pub craters: Vec<Crater>,
+    pub mounds: Vec<Mound>,
+    pub palette: Palette,
+}
+
+/// Unit direction of (planetocentric latitude, east longitude), degrees.
+pub fn direction(latitude_deg: f64, longitude_deg: f64) -> DVec3 {
+    let (la, lo) = (latitude_deg.to_radians(), longitude_deg.to_radians());
+    DVec3::new(la.cos() * lo.cos(), la.cos() * lo.sin(), la.sin())
+}
+
+impl ProceduralTerrain {
+    /// Height above the datum, m, at unit direction `dir`, with detail down
+    /// to `lod_m` (never finer than `finest_m`).
+    pub fn height(&self, dir: DVec3, lod_m: f64) -> f64 {
+        let p = dir * self.radius_m;
+        let mut h = fbm(
+            p.to_array(),
+            self.seed,
+            self.largest_wavelength_m,
+            self.amplitude_m,
+            self.gain,
+            lod_m.max(self.finest_m),
+        );
+        for c in &self.craters {
+            h += crater_profile(c, dir, self.radius_m);
+        }
+        for m in &self.mounds {
+            // Beyond 8σ the Gaussian is below 1e-14 of its height.
+            let reach = 8.0 * m.sigma_m / self.radius_m;
+            if reach < 1.0 && dir.dot(m.center) < 1.0 - 0.5 * reach * reach * 1.01 {
+                continue;
+            }
+            let d = great_circle_m(dir, m.center, self.radius_m);
+            h += m.height_m * (-0.5 * (d / m.sigma_m).powi(2)).exp();
+        }
+        h
+    }
+
+    /// Bounds (m) on the height anywhere.
+    pub fn height_bounds(&self) -> (f64, f64) {
+        let n = fbm_bound(
+            self.largest_wavelength_m,
+            self.amplitude_m,
+            self.gain,
+            self.finest_m,
+        );
+        let down: f64 = self.craters.iter().map(|c| c.depth_m).sum();
+        let up: f64 = self.craters.iter().map(|c| c.rim_m).sum::<f64>()
+            + self.mounds.iter().map(|m| m.height_m.max(0.0)).sum::<f64>();
+        (-n - down, n + up)
+    }
+
+    /// Albedo at a point of height `h_m` and local slope `slope` (tan).
+    pub fn albedo(&self, dir: DVec3, h_m: f64, slope: f64) -> [f64; 3] {
+        let (lo, hi) = self.height_bounds();
+        let f = ((h_m - lo) / (hi - lo).max(1.0)).clamp(0.0, 1.0);
+        let pal = &self.palette;
+        // Patchy variation at ~2 km and steep slopes a little darker.
+        let p = dir * (self.radius_m / 2000.0);
+        let var = 1.0 + 0.12 * value_noise(p.to_array(), self.seed ^ 0xA1B3);
+        let shade = 1.0 - 0.25 * (slope / (1.0 + slope)).clamp(0.0, 1.0);
+        let mut a: [f64; 3] =
+            std::array::from_fn(|c| (pal.low[c] + (pal.high[c] - pal.low[c]) * f) * var * shade);
+        if let Some((snow, line_m)) = pal.snow {
+            let s = ((h_m - line_m) / 200.0).clamp(0.0, 1.0) * (1.0 - slope.min(1.0));
+            for (v, w) in a.iter_mut().zip(snow) {
+                *v += (w - *v) * s;
+            }
+        }
+        a.map(|v| v.clamp(0.0, 1.0))
+    }
+}
+
+/// Distance along the sphere between two unit directions, m.
+pub fn great_circle_m(a: DVec3, b: DVec3, radius_m: f64) -> f64 {
+    a.cross(b).length().atan2(a.dot(b)) * radius_m
+}
+
+/// Crater height offset: a parabolic bowl inside the radius joined to a
+/// rim that falls off as (R/d)³ outside (the simple-crater shape of
+/// Melosh), tapered to 0 at four radii.
+fn crater_profile(c: &Crater, dir: DVec3, planet_radius_m: f64) -> f64 {
+    // Cheap rejection first: most craters are far from any given point.
+    let reach = 4.0 * c.radius_m / planet_radius_m;
+    if reach < 1.0 && dir.dot(c.center) < 1.0 - 0.5 * reach * reach * 1.01 {
+        return 0.0;
+    }
+    let d = great_circle_m(dir, c.center, planet_radius_m);
+    let x = d / c.radius_m;
+    if x > 4.0 {
+        return 0.0;
+    }
+    if x < 1.0 {
+        // Parabolic bowl from −depth at the centre to the rim crest.
+        -c.depth_m + (c.depth_m + c.rim_m) * x * x
+    } else {
+        c.rim_m * x.powi(-3) * (1.0 - ((x - 1.0) / 3.0).powi(2))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn flat(radius_m: f64) -> ProceduralTerrain {
+        ProceduralTerrain {
+            radius_m,
+            seed: 1,
+            largest_wavelength_m: 1000.0,
+            amplitude_m: 0.0,
+            gain: 0.5,
+            finest_m: 1.0,
+            craters: vec![],
+            mounds: vec![],
+            palette: Palette {
+                low: [0.2; 3],
+                high: [0.3; 3],
+                snow: None,
+            },
+        }
+    }
+
+    #[test]
+    fn crater_has_a_floor_a_rim_and_is_continuous() {
+        let r = 3.3895e6;
+        let mut t = flat(r);
+        let center = direction(0.0, 0.0);
+        t.craters.push(Crater {
+            center,
+            radius_m: 10_000.0,
+            depth_m: 2000.0,
+            rim_m: 300.0,
+        });
+        let at = |d_m: f64| t.height(direction(0.0, (d_m / r).to_degrees()), 1.0);
+        assert!((at(0.0) + 2000.0).abs() < 1.0, "floor {}", at(0.0));
+        assert!((at(10_000.0) - 300.0).abs() < 1.0, "rim {}", at(10_000.0));
+        assert!(at(40_001.0).abs() < 1e-9, "far field {}", at(40_001.0));
+        for d in [9_999.0, 39_999.0] {
+            assert!((at(d) - at(d + 2.0)).abs() < 1.0, "jump at {d}");
+        }
+        let (lo, hi) = t.height_bounds();
+        assert!(lo <= -2000.0 && hi >= 300.0);
+    }
+
+    #[test]
+    fn mound_peaks_at_its_height() {
+        let mut t = flat(6.36e6);
+        t.mounds.push(Mound {
+            center: direction(10.0, 20.0),
+            sigma_m: 5000.0,
+            height_m: 1500.0,
+        });
+        assert!((t.height(direction(10.0, 20.0), 1.0) - 1500.0).abs() < 1e-6);
+        assert!(t.height(direction(10.0, 21.0), 1.0) < 1.0);
+    }
+}
