@@ -338,6 +338,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     check_size(w, h)?;
     let frames = match (args.frames, &scene.sequence) {
         (Some(0), _) => bail!("--frames 0: must be at least 1"),
+        (Some(n), _) if n > 100_000 => bail!("--frames {n}: at most 100000"),
         (Some(n), Some(_)) => n,
         (Some(n), None) if n > 1 => bail!(
             "--frames {n}: scene `{}` has no [sequence] table saying what moves",

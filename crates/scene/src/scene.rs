@@ -31,11 +31,10 @@ pub enum Orders {
     Auto,
 }
 
-/// What changes over a sequence, from the scene's values (frame 0) to
-/// these (the last frame), linearly.
+/// What changes over a sequence (`aresky render --frames N`), from the
+/// scene's values (frame 0) to these (the last frame), linearly.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Sequence {
-    pub frames: usize,
     pub sun_azimuth_end_deg: Option<f64>,
     pub sun_elevation_end_deg: Option<f64>,
     /// For dated suns: the UTC time of the last frame.
@@ -143,7 +142,6 @@ struct RenderFile {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SequenceFile {
-    frames: usize,
     sun_azimuth_end_deg: Option<f64>,
     sun_elevation_end_deg: Option<f64>,
     utc_end: Option<String>,
@@ -393,18 +391,11 @@ impl Scene {
         let sequence = match &f.sequence {
             None => None,
             Some(q) => {
-                if q.frames == 0 || q.frames > 100_000 {
-                    return Err(bad(
-                        "sequence.frames",
-                        format!("{} is not in [1, 100000]", q.frames),
-                    ));
-                }
                 if let Some(u) = &q.utc_end {
                     aresky_ephemeris::UtcTime::parse(u)
                         .map_err(|e| bad("sequence.utc_end", e.to_string()))?;
                 }
                 Some(Sequence {
-                    frames: q.frames,
                     sun_azimuth_end_deg: q.sun_azimuth_end_deg,
                     sun_elevation_end_deg: q.sun_elevation_end_deg,
                     utc_end: q.utc_end.clone(),

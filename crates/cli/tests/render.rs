@@ -1,0 +1,322 @@
+//! `aresky render` and `aresky composite` end to end, and their bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn aresky(args: &[&str], cache: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_aresky"))
+        .args(args)
+        .env("ARESKY_CACHE_DIR", cache)
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The mars-noon scene at 64×36 with 2 orders, written to `dir`.
+fn small_scene(dir: &Path, extra: &str) -> PathBuf {
+    let text = include_str!("../../../scenes/mars-noon.toml")
+        .replace("orders = \"auto\"", "orders = 2")
+        .replace("width = 1280", "width = 64")
+        .replace("height = 720", "height = 36");
+    let path = dir.join("scene.toml");
+    std::fs::write(&path, format!("{text}\n{extra}")).unwrap();
+    path
+}
+
+fn exr_rgb(path: &Path) -> (Vec<String>, Vec<Vec<f32>>) {
+    use exr::prelude::*;
+    let img = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .first_valid_layer()
+        .all_attributes()
+        .from_file(path)
+        .unwrap();
+    let names = img
+        .layer_data
+        .channel_data
+        .list
+        .iter()
+        .map(|c| c.name.to_string())
+        .collect();
+    let values = img
+        .layer_data
+        .channel_data
+        .list
+        .iter()
+        .map(|c| c.sample_data.values_as_f32().collect())
+        .collect();
+    (names, values)
+}
+
+#[test]
+fn render_then_composite_reproduces_the_image() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = small_scene(dir.path(), "");
+    let png = dir.path().join("out.png");
+    let exr = dir.path().join("out.exr");
+    let inputs = dir.path().join("inputs");
+    let o = aresky(
+        &[
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+            "--exr",
+            exr.to_str().unwrap(),
+            "--export-inputs",
+            inputs.to_str().unwrap(),
+            "--resolution",
+            "small",
+            "--device",
+            "cpu",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let img = image::open(&png).unwrap();
+    assert_eq!((img.width(), img.height()), (64, 36));
+    let (names, rendered) = exr_rgb(&exr);
+    assert_eq!(names, ["B", "G", "R", "Z"]);
+    // The renderer's own buffers through `aresky composite` give the same image.
+    let cmd = std::fs::read_to_string(inputs.join("composite-command.txt")).unwrap();
+    let composited = dir.path().join("composited.exr");
+    let mut args: Vec<String> = cmd.split_whitespace().skip(1).map(String::from).collect();
+    let n = args.len();
+    args[n - 1] = composited.to_str().unwrap().to_string();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = aresky(&args, dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, again) = exr_rgb(&composited);
+    for c in 0..3 {
+        for (a, b) in again[c].iter().zip(&rendered[c]) {
+            assert!((a - b).abs() <= 1e-6 * b.abs().max(1e-6), "{a} vs {b}");
+        }
+    }
+    // Sky at the top is brighter in red than in blue (butterscotch Mars).
+    let (r, b) = (rendered[2][10], rendered[0][10]);
+    assert!(r > b, "Mars sky: red {r} must exceed blue {b}");
+}
+
+#[test]
+fn sequences_split_into_shards() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = small_scene(dir.path(), "[sequence]\nsun_elevation_end_deg = 5.0\n");
+    let png = dir.path().join("seq.png");
+    let o = aresky(
+        &[
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+            "--resolution",
+            "small",
+            "--device",
+            "cpu",
+            "--frames",
+            "4",
+            "--shard",
+            "1/2",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let exists = |i: usize| dir.path().join(format!("seq-{i:04}.png")).exists();
+    assert!(!exists(0) && exists(1) && !exists(2) && exists(3));
+    // The sun sets over the sequence: the last frame is darker.
+    let mean = |i: usize| {
+        let img = image::open(dir.path().join(format!("seq-{i:04}.png")))
+            .unwrap()
+            .to_rgb8();
+        img.pixels().map(|p| p[0] as f64).sum::<f64>() / (64.0 * 36.0)
+    };
+    assert!(mean(3) < mean(1), "{} vs {}", mean(3), mean(1));
+    for bad in ["2/2", "1", "a/b", "0/0"] {
+        let o = aresky(
+            &[
+                "render",
+                scene.to_str().unwrap(),
+                "-o",
+                png.to_str().unwrap(),
+                "--shard",
+                bad,
+            ],
+            dir.path(),
+        );
+        assert!(
+            !o.status.success() && stderr(&o).contains("--shard"),
+            "{bad}: {}",
+            stderr(&o)
+        );
+    }
+}
+
+#[test]
+fn bad_render_input_is_a_clear_error_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.png");
+    let o_str = out.to_str().unwrap();
+    let check = |args: &[&str], want: &str| {
+        let o = aresky(args, dir.path());
+        assert!(!o.status.success(), "{args:?} must fail");
+        let e = stderr(&o);
+        assert!(e.contains(want), "{args:?}: `{want}` not in: {e}");
+        assert!(!e.contains("panicked"), "{e}");
+        assert!(!out.exists(), "no output on error");
+    };
+    check(&["render", "venus-noon", "-o", o_str], "mars-sunset");
+    check(
+        &["render", "mars-noon", "-o", o_str, "--width", "0"],
+        "--width",
+    );
+    check(
+        &["render", "mars-noon", "-o", o_str, "--width", "100000"],
+        "--width",
+    );
+    check(
+        &["render", "mars-noon", "-o", o_str, "--frames", "3"],
+        "[sequence]",
+    );
+    check(
+        &["render", "/nonexistent/scene.toml", "-o", o_str],
+        "scene file",
+    );
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "atmosphere = \"mars\"\n[camera]\nwidth = \"wide\"\n").unwrap();
+    check(&["render", bad.to_str().unwrap(), "-o", o_str], "bad.toml");
+    let below = small_scene(dir.path(), "").to_str().unwrap().to_string();
+    let text = std::fs::read_to_string(&below)
+        .unwrap()
+        .replace(
+            "altitude_reference = \"terrain\"",
+            "altitude_reference = \"datum\"",
+        )
+        .replace("altitude_m = 2.0", "altitude_m = -3000.0");
+    std::fs::write(&below, text).unwrap();
+    check(
+        &[
+            "render",
+            &below,
+            "-o",
+            o_str,
+            "--resolution",
+            "small",
+            "--device",
+            "cpu",
+        ],
+        "below the terrain",
+    );
+}
+
+#[test]
+fn bad_composite_input_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = small_scene(dir.path(), "");
+    let inputs = dir.path().join("in");
+    let png = dir.path().join("r.png");
+    let o = aresky(
+        &[
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+            "--export-inputs",
+            inputs.to_str().unwrap(),
+            "--resolution",
+            "small",
+            "--device",
+            "cpu",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let p = |n: &str| inputs.join(n).to_str().unwrap().to_string();
+    let out = dir.path().join("c.exr");
+    // A truncated EXR and a small EXR of the wrong size.
+    let bytes = std::fs::read(p("color.exr")).unwrap();
+    std::fs::write(p("truncated.exr"), &bytes[..bytes.len() / 2]).unwrap();
+    let run = |color: &str, depth: &str, camera: &str, want: &str| {
+        let o = aresky(
+            &[
+                "composite",
+                "--color",
+                color,
+                "--depth",
+                depth,
+                "--camera",
+                camera,
+                "--atmosphere",
+                "mars",
+                "--resolution",
+                "small",
+                "--orders",
+                "2",
+                "--sun",
+                "0,0,1",
+                "-o",
+                out.to_str().unwrap(),
+            ],
+            dir.path(),
+        );
+        let e = stderr(&o);
+        assert!(
+            !o.status.success() && e.contains(want),
+            "`{want}` not in: {e}"
+        );
+        assert!(!out.exists());
+    };
+    run(
+        &p("missing.exr"),
+        &p("depth.exr"),
+        &p("camera.toml"),
+        "no such file",
+    );
+    run(
+        &p("truncated.exr"),
+        &p("depth.exr"),
+        &p("camera.toml"),
+        "truncated.exr",
+    );
+    // The colour image as depth: several channels and no Z.
+    run(
+        &p("color.exr"),
+        &p("color.exr"),
+        &p("camera.toml"),
+        "no `Z` channel",
+    );
+    std::fs::write(p("cam.toml"), "view = [1, 0]\nprojection = []\ndepth = \"standard\"\nplanet_center = [0,0,0]\nmetres_per_unit = 1\n").unwrap();
+    run(&p("color.exr"), &p("depth.exr"), &p("cam.toml"), "view");
+    // Sizes that differ.
+    let other = dir.path().join("other");
+    let scene2 = small_scene(dir.path(), "");
+    let t = std::fs::read_to_string(&scene2)
+        .unwrap()
+        .replace("width = 64", "width = 32");
+    std::fs::write(&scene2, t).unwrap();
+    let o = aresky(
+        &[
+            "render",
+            scene2.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+            "--export-inputs",
+            other.to_str().unwrap(),
+            "--resolution",
+            "small",
+            "--device",
+            "cpu",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    run(
+        &p("color.exr"),
+        other.join("depth.exr").to_str().unwrap(),
+        &p("camera.toml"),
+        "32×36",
+    );
+}
