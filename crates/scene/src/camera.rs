@@ -46,6 +46,7 @@ pub struct PlacedCamera {
     pub pixel_angle: f64,
     pub width: usize,
     pub height: usize,
+    pub roll_deg: f64,
 }
 
 impl SceneCamera {
@@ -92,6 +93,7 @@ impl SceneCamera {
             pixel_angle: fov / self.height as f64,
             width: self.width,
             height: self.height,
+            roll_deg: self.roll_deg,
         }
     }
 }

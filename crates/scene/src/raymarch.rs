@@ -35,6 +35,9 @@ pub struct RenderedFrame {
 
 /// Fraction of the clearance a step may take (safe for slopes up to ~60°).
 const STEP_FRACTION: f64 = 0.6;
+/// Step floor of shadow rays per metre travelled: shadows need no pixel
+/// accuracy far from the point (a 3 % position error at the occluder).
+const SHADOW_FOOTPRINT: f64 = 0.03;
 /// Steps before a ray is given up as sky.
 const MAX_STEPS: usize = 4000;
 
@@ -42,6 +45,18 @@ const MAX_STEPS: usize = 4000;
 /// first terrain hit; `footprint` is the allowed step floor per metre of
 /// distance (radians).
 pub fn intersect(hf: &Heightfield, origin: DVec3, dir: DVec3, footprint: f64) -> Option<f64> {
+    intersect_from(hf, origin, dir, footprint, 0.0)
+}
+
+/// [`intersect`] starting at `t_start` (known to be before the hit, e.g.
+/// from a neighbouring ray); from 0 if the point there is under the terrain.
+pub fn intersect_from(
+    hf: &Heightfield,
+    origin: DVec3,
+    dir: DVec3,
+    footprint: f64,
+    t_start: f64,
+) -> Option<f64> {
     let radius = hf.radius();
     let r_top = radius + hf.max_height_m + 1.0;
     let mut t = 0.0;
@@ -59,6 +74,12 @@ pub fn intersect(hf: &Heightfield, origin: DVec3, dir: DVec3, footprint: f64) ->
         let r = p.length();
         (r - radius - hf.height(p / r), p, r)
     };
+    if t_start > t {
+        let (c, _, _) = clearance(t_start);
+        if c > 0.0 {
+            t = t_start;
+        }
+    }
     let (mut c, _, _) = clearance(t);
     if c < 0.0 {
         return Some(t);
@@ -99,14 +120,64 @@ pub struct Lighting {
     pub shading: Shading,
 }
 
-/// Renders the terrain seen by `camera`; `on_row` is called after each row
-/// (progress).
+/// Distance to the first terrain hit of every pixel (∞: sky), row-major.
+///
+/// Columns are marched bottom to top: for a camera without roll whose image
+/// "up" points away from the planet, a pixel's ray passes above the ray of
+/// the pixel below it, so it cannot hit the terrain nearer than that one
+/// did (it starts at 0.99× that distance), and above a sky pixel there is
+/// only sky. Otherwise every ray is marched from the camera.
+fn primary_hits(
+    hf: &Heightfield,
+    camera: &PlacedCamera,
+    un: &Unprojector,
+    on_line: &(dyn Fn() + Sync),
+) -> Vec<f32> {
+    let (width, height) = (camera.width, camera.height);
+    let image_up = camera.frame.view.inverse().y_axis.truncate().normalize();
+    let coherent = camera.roll_deg.abs() < 1e-9 && image_up.dot(camera.up) > 0.5;
+    let columns: Vec<Vec<f32>> = (0..width)
+        .into_par_iter()
+        .map(|x| {
+            let ndc_x = 2.0 * (x as f64 + 0.5) / width as f64 - 1.0;
+            let mut col = vec![f32::INFINITY; height];
+            let mut below: Option<f64> = Some(0.0);
+            for y in (0..height).rev() {
+                let ndc_y = 1.0 - 2.0 * (y as f64 + 0.5) / height as f64;
+                let dir = un.ray_direction(ndc_x, ndc_y);
+                let start = match (coherent, below) {
+                    (true, None) => break, // sky above sky
+                    (true, Some(t)) => 0.99 * t,
+                    (false, _) => 0.0,
+                };
+                let hit = intersect_from(hf, camera.eye, dir, camera.pixel_angle, start);
+                if let Some(t) = hit {
+                    col[y] = t as f32;
+                }
+                below = hit;
+            }
+            on_line();
+            col
+        })
+        .collect();
+    let mut hits = vec![f32::INFINITY; width * height];
+    for (x, col) in columns.iter().enumerate() {
+        for (y, t) in col.iter().enumerate() {
+            hits[y * width + x] = *t;
+        }
+    }
+    hits
+}
+
+/// Renders the terrain seen by `camera`; `on_line` is called after each
+/// column of the visibility pass and each row of the shading pass
+/// (progress: width + height calls).
 pub fn render(
     hf: &Heightfield,
     terrain: &ProceduralTerrain,
     camera: &PlacedCamera,
     lighting: &Lighting,
-    on_row: &(dyn Fn() + Sync),
+    on_line: &(dyn Fn() + Sync),
 ) -> RenderedFrame {
     let (width, height) = (camera.width, camera.height);
     let Lighting {
@@ -116,6 +187,7 @@ pub fn render(
     } = *lighting;
     let un = Unprojector::new(&camera.frame).expect("a placed camera is invertible");
     let n = width * height;
+    let hits = primary_hits(hf, camera, &un, on_line);
     let mut color = LinearImage::new(width, height);
     let mut depth = vec![0f32; n];
     let mut normals = vec![[0f32; 3]; n];
@@ -131,11 +203,12 @@ pub fn render(
         .for_each(|(y, (((c_row, d_row), n_row), t_row))| {
             let ndc_y = 1.0 - 2.0 * (y as f64 + 0.5) / height as f64;
             for x in 0..width {
+                let t = hits[y * width + x] as f64;
+                if !t.is_finite() {
+                    continue;
+                }
                 let ndc_x = 2.0 * (x as f64 + 0.5) / width as f64 - 1.0;
                 let dir = un.ray_direction(ndc_x, ndc_y);
-                let Some(t) = intersect(hf, camera.eye, dir, camera.pixel_angle) else {
-                    continue;
-                };
                 let p = camera.eye + dir * t;
                 let up = p.normalize();
                 let spacing = hf.spacing_at(up).max(t * camera.pixel_angle);
@@ -158,7 +231,7 @@ pub fn render(
                         } else {
                             // Shadow ray from just above the surface.
                             let o = p + normal * (0.05 + 1e-3 * spacing);
-                            let shadowed = intersect(hf, o, sun, 0.01).is_some();
+                            let shadowed = intersect(hf, o, sun, SHADOW_FOOTPRINT).is_some();
                             if shadowed {
                                 0.0
                             } else {
@@ -169,7 +242,7 @@ pub fn render(
                     }
                 };
             }
-            on_row();
+            on_line();
         });
     RenderedFrame {
         color,
