@@ -154,29 +154,61 @@ impl Heightfield {
     /// Height above the datum (m) at unit direction `dir`, from the finest
     /// level that holds it (blended into the next one near its edge).
     pub fn height(&self, dir: DVec3) -> f64 {
+        self.blend_levels(
+            dir,
+            |k, x, y| self.sample_level(&self.levels[k], x, y),
+            |d| self.sample_global(d),
+        )
+    }
+
+    /// Number of clipmap levels and the half extent (m) of level `k`.
+    pub fn level_count(&self) -> usize {
+        self.levels.len()
+    }
+
+    pub fn level_half_extent_m(&self, k: usize) -> f64 {
+        self.levels[k].half_extent_m
+    }
+
+    /// Unit direction of the tangent-plane point (x, y) (m) of the levels.
+    pub fn level_direction(&self, x: f64, y: f64) -> DVec3 {
+        (self.up + self.east * (x / self.radius_m) + self.north * (y / self.radius_m)).normalize()
+    }
+
+    /// A quantity stored per level (same extents as the heights) read at
+    /// `dir`: from the finest level holding it, blended into the next near
+    /// its edge; `level(k, x, y)` reads level k at tangent-plane (x, y),
+    /// `global(dir)` the global grid.
+    pub fn blend_levels(
+        &self,
+        dir: DVec3,
+        level: impl Fn(usize, f64, f64) -> f64,
+        global: impl Fn(DVec3) -> f64,
+    ) -> f64 {
         let c = dir.dot(self.up);
         if c > 0.3 {
             let x = dir.dot(self.east) / c * self.radius_m;
             let y = dir.dot(self.north) / c * self.radius_m;
             let m = x.abs().max(y.abs());
-            for (k, level) in self.levels.iter().enumerate() {
-                let f = m / level.half_extent_m;
+            for (k, l) in self.levels.iter().enumerate() {
+                let f = m / l.half_extent_m;
                 if f >= BLEND_END {
                     continue;
                 }
-                let h = self.sample_level(level, x, y);
+                let h = level(k, x, y);
                 if f <= BLEND_START {
                     return h;
                 }
                 let w = (f - BLEND_START) / (BLEND_END - BLEND_START);
-                let next = match self.levels.get(k + 1) {
-                    Some(l) => self.sample_level(l, x, y),
-                    None => self.sample_global(dir),
+                let next = if k + 1 < self.levels.len() {
+                    level(k + 1, x, y)
+                } else {
+                    global(dir)
                 };
                 return h + (next - h) * w;
             }
         }
-        self.sample_global(dir)
+        global(dir)
     }
 
     /// Spacing (m) of the grid that holds `dir` (the detail available there).

@@ -13,6 +13,7 @@ pub mod noise;
 pub mod presets;
 pub mod raymarch;
 pub mod scene;
+pub mod shadows;
 pub mod terrain;
 
 pub use camera::{AltitudeReference, PlacedCamera, SceneCamera};

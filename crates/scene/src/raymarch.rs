@@ -2,10 +2,12 @@
 //! a fraction of the clearance above the terrain, never less than a
 //! fraction of the pixel footprint, then bisection), exact depth from the
 //! hit distance, Lambert shading with the unattenuated sun and shadows cast
-//! by the terrain itself. It knows nothing of the atmosphere.
+//! by the terrain itself ([`crate::shadows`]). It knows nothing of the
+//! atmosphere.
 
 use crate::camera::PlacedCamera;
 use crate::heightfield::Heightfield;
+use crate::shadows::SunShadows;
 use crate::terrain::ProceduralTerrain;
 use aresky_composite::{LinearImage, Unprojector};
 use glam::DVec3;
@@ -35,9 +37,6 @@ pub struct RenderedFrame {
 
 /// Fraction of the clearance a step may take (safe for slopes up to ~60°).
 const STEP_FRACTION: f64 = 0.6;
-/// Step floor of shadow rays per metre travelled: shadows need no pixel
-/// accuracy far from the point (a 3 % position error at the occluder).
-const SHADOW_FOOTPRINT: f64 = 0.03;
 /// Steps before a ray is given up as sky.
 const MAX_STEPS: usize = 4000;
 
@@ -188,6 +187,7 @@ pub fn render(
     let un = Unprojector::new(&camera.frame).expect("a placed camera is invertible");
     let n = width * height;
     let hits = primary_hits(hf, camera, &un, on_line);
+    let shadows = (shading == Shading::Lit).then(|| SunShadows::new(hf, sun));
     let mut color = LinearImage::new(width, height);
     let mut depth = vec![0f32; n];
     let mut normals = vec![[0f32; 3]; n];
@@ -225,18 +225,10 @@ pub fn render(
                 c_row[x] = match shading {
                     Shading::Albedo => albedo.as_vec3().to_array(),
                     Shading::Lit => {
-                        let cos = normal.dot(sun);
-                        let lit = if cos <= 0.0 || up.dot(sun) < -0.2 {
-                            0.0
-                        } else {
-                            // Shadow ray from just above the surface.
-                            let o = p + normal * (0.05 + 1e-3 * spacing);
-                            let shadowed = intersect(hf, o, sun, SHADOW_FOOTPRINT).is_some();
-                            if shadowed {
-                                0.0
-                            } else {
-                                cos
-                            }
+                        let cos = normal.dot(sun).max(0.0);
+                        let lit = match &shadows {
+                            Some(s) if cos > 0.0 => cos * s.lit(hf, up),
+                            _ => 0.0,
                         };
                         (albedo * sun_irradiance * (lit / PI)).as_vec3().to_array()
                     }
