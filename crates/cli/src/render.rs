@@ -45,7 +45,8 @@ pub struct RenderArgs {
     pub width: Option<usize>,
     #[arg(long)]
     pub height: Option<usize>,
-    /// Where the atmosphere pass runs.
+    /// Where the terrain raster and the atmosphere pass run (`auto`: a GPU
+    /// adapter if there is one that is not a CPU driver, else the CPU).
     #[arg(long, value_enum, default_value = "auto")]
     pub device: Device,
     /// Render a sequence of N frames (the scene's [sequence] says what
@@ -176,14 +177,14 @@ fn check_size(w: usize, h: usize) -> Result<()> {
         }
     }
     let need = w as u64 * h as u64 * BYTES_PER_PIXEL;
-    if let Some(avail) = available_memory_bytes() {
-        if need > avail {
-            bail!(
-                "{w}×{h}: the frame's buffers need {:.1} GiB, only {:.1} GiB of memory is available",
-                need as f64 / (1u64 << 30) as f64,
-                avail as f64 / (1u64 << 30) as f64
-            );
-        }
+    // Without /proc/meminfo, assume a modest 16 GiB.
+    let avail = available_memory_bytes().unwrap_or(16 << 30);
+    if need > avail {
+        bail!(
+            "{w}×{h}: the frame's buffers need {:.1} GiB, only {:.1} GiB of memory is available",
+            need as f64 / (1u64 << 30) as f64,
+            avail as f64 / (1u64 << 30) as f64
+        );
     }
     Ok(())
 }
@@ -408,14 +409,6 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         }
         let camera = scene_camera.place(radius, ground);
         let (sun, solar_scale) = sun_direction(&sun_spec, &camera)?;
-        let bar = ProgressBar::new(h as u64);
-        bar.set_style(
-            ProgressStyle::with_template(
-                "{spinner} render [{bar:30}] {pos}/{len} rows ({elapsed})",
-            )
-            .expect("valid template")
-            .progress_chars("=> "),
-        );
         let shading = if scene.albedo_mode {
             Shading::Albedo
         } else {
@@ -426,9 +419,6 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             sun_irradiance: model.params.solar_irradiance * solar_scale,
             shading,
         };
-        let frame = aresky_scene::render(&hf, &terrain, &camera, &lighting, &|| bar.inc(1));
-        bar.finish_and_clear();
-        let rendered_s = started.elapsed().as_secs_f64();
         let settings = CompositeSettings {
             exposure: 1.0,
             surface: if scene.albedo_mode {
@@ -445,19 +435,47 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             orientation: DQuat::IDENTITY,
             metres_per_unit: 1.0,
         };
-        let image = match &pass {
-            Pass::Cpu => composite(
-                &model,
-                &camera.frame,
-                &planet,
-                &settings,
-                &Inputs {
-                    color: &frame.color,
-                    depth: &frame.depth,
-                    normals: Some(&frame.normals),
-                },
-            )?,
-            Pass::Gpu(g) => gpu_composite(g, &frame, &camera, &planet, &settings)?,
+        let wants_buffers = args.exr.is_some() || args.export_inputs.is_some();
+        let (image, frame, rendered_s) = match &pass {
+            Pass::Cpu => {
+                let bar = ProgressBar::new((w + h) as u64);
+                bar.set_style(
+                    ProgressStyle::with_template(
+                        "{spinner} render [{bar:30}] {percent} % ({elapsed})",
+                    )
+                    .expect("valid template")
+                    .progress_chars("=> "),
+                );
+                let frame = aresky_scene::render(&hf, &terrain, &camera, &lighting, &|| bar.inc(1));
+                bar.finish_and_clear();
+                let rendered_s = started.elapsed().as_secs_f64();
+                let image = composite(
+                    &model,
+                    &camera.frame,
+                    &planet,
+                    &settings,
+                    &Inputs {
+                        color: &frame.color,
+                        depth: &frame.depth,
+                        normals: Some(&frame.normals),
+                    },
+                )?;
+                (image, Some(frame), rendered_s)
+            }
+            Pass::Gpu(g) => {
+                // Terrain rasterised on the GPU, its targets read by the pass.
+                let mesh = aresky_scene::raster::build_mesh(&hf, &terrain, &camera, &lighting);
+                let targets = aresky_scene::raster::render_gpu(&g.ctx, &mesh, &camera);
+                g.ctx.wait()?;
+                let rendered_s = started.elapsed().as_secs_f64();
+                let image = gpu_composite(g, &targets, &camera, &planet, &settings)?;
+                let frame = if wants_buffers {
+                    Some(aresky_scene::raster::read_back(&g.ctx, &targets)?)
+                } else {
+                    None
+                };
+                (image, frame, rendered_s)
+            }
         };
         let total_s = started.elapsed().as_secs_f64();
         let (png, exr) = if frames > 1 {
@@ -469,11 +487,11 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             (args.output.clone(), args.exr.clone())
         };
         write_png(&png, w, h, &to_srgb8(&image, scene.exposure as f32, tone))?;
-        if let Some(exr) = &exr {
+        if let (Some(exr), Some(frame)) = (&exr, &frame) {
             write_exr(exr, &image, Some(&frame.distance_m))?;
         }
-        if let Some(dir) = &args.export_inputs {
-            export_inputs(dir, &frame, &camera, sun, &atmosphere)?;
+        if let (Some(dir), Some(frame)) = (&args.export_inputs, &frame) {
+            export_inputs(dir, frame, &camera, sun, &atmosphere)?;
         }
         eprintln!(
             "aresky: wrote {} ({w}×{h}; heightfield {heightfield_s:.2} s, terrain {:.2} s, atmosphere {:.2} s)",
@@ -487,25 +505,22 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
 
 fn gpu_composite(
     g: &GpuPass,
-    frame: &aresky_scene::RenderedFrame,
+    targets: &aresky_scene::raster::GpuTerrainFrame,
     camera: &PlacedCamera,
     planet: &PlanetFrame,
     settings: &CompositeSettings,
 ) -> Result<LinearImage> {
-    use aresky_gpu::transfer::{output_texture, read_image, upload_depth, upload_rgb};
+    use aresky_gpu::transfer::{output_texture, read_image};
     let (device, queue) = (&g.ctx.device, &g.ctx.queue);
-    let (w, h) = (frame.color.width, frame.color.height);
-    let color = upload_rgb(device, queue, w, h, &frame.color.data)?;
-    let depth = upload_depth(device, queue, w, h, &frame.depth)?;
-    let normals = upload_rgb(device, queue, w, h, &frame.normals)?;
-    let out = output_texture(device, w as u32, h as u32);
+    let size = targets.color.size();
+    let out = output_texture(device, size.width, size.height);
     let mut encoder = device.create_command_encoder(&Default::default());
     g.pass.encode(
         &mut encoder,
         &aresky_gpu::PassInputs {
-            color: &color,
-            depth: &depth,
-            normals: Some(&normals),
+            color: &targets.color,
+            depth: &targets.depth,
+            normals: Some(&targets.normals),
             camera: camera.frame,
             planet: *planet,
             settings: *settings,

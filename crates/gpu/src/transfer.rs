@@ -19,8 +19,30 @@ pub fn read_texture_rgba32f(
     queue: &wgpu::Queue,
     texture: &wgpu::Texture,
 ) -> Result<Vec<[f32; 4]>> {
+    let bytes = read_texture_bytes(device, queue, texture, 16, wgpu::TextureAspect::All)?;
+    Ok(bytemuck::pod_collect_to_vec(&bytes))
+}
+
+/// Reads a Depth32Float texture's depth values, row-major.
+pub fn read_depth(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+) -> Result<Vec<f32>> {
+    let bytes = read_texture_bytes(device, queue, texture, 4, wgpu::TextureAspect::DepthOnly)?;
+    Ok(bytemuck::pod_collect_to_vec(&bytes))
+}
+
+/// The texels of a whole texture, rows without padding.
+fn read_texture_bytes(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    bytes_per_texel: u64,
+    aspect: wgpu::TextureAspect,
+) -> Result<Vec<u8>> {
     let size = texture.size();
-    let row = size.width as u64 * 16;
+    let row = size.width as u64 * bytes_per_texel;
     let padded = row.div_ceil(256) * 256;
     let rows = size.height as u64 * size.depth_or_array_layers as u64;
     let buffer = device.create_buffer(&wgpu::BufferDescriptor {
@@ -31,7 +53,10 @@ pub fn read_texture_rgba32f(
     });
     let mut encoder = device.create_command_encoder(&Default::default());
     encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
+        wgpu::TexelCopyTextureInfo {
+            aspect,
+            ..texture.as_image_copy()
+        },
         wgpu::TexelCopyBufferInfo {
             buffer: &buffer,
             layout: wgpu::TexelCopyBufferLayout {
@@ -52,16 +77,15 @@ pub fn read_texture_rgba32f(
     rx.recv()
         .map_err(|e| Error::Device(e.to_string()))?
         .map_err(|e| Error::Device(e.to_string()))?;
-    let bytes = slice
+    let mapped = slice
         .get_mapped_range()
         .map_err(|e| Error::Device(e.to_string()))?;
-    let mut out = Vec::with_capacity((size.width as u64 * rows) as usize);
+    let mut out = Vec::with_capacity((row * rows) as usize);
     for r in 0..rows {
         let start = (r * padded) as usize;
-        let texels: &[[f32; 4]] = bytemuck::cast_slice(&bytes[start..start + row as usize]);
-        out.extend_from_slice(texels);
+        out.extend_from_slice(&mapped[start..start + row as usize]);
     }
-    drop(bytes);
+    drop(mapped);
     buffer.unmap();
     Ok(out)
 }

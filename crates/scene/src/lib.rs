@@ -11,6 +11,7 @@ pub mod camera;
 pub mod heightfield;
 pub mod noise;
 pub mod presets;
+pub mod raster;
 pub mod raymarch;
 pub mod scene;
 pub mod shadows;

@@ -153,7 +153,7 @@ struct SequenceFile {
 }
 
 /// Largest image side accepted.
-pub const MAX_SIDE: usize = 16384;
+pub const MAX_SIDE: usize = 65536;
 
 /// The built-in scenes (name, TOML).
 pub const BUILTIN: [(&str, &str); 9] = [

@@ -1,0 +1,425 @@
+//! The GPU planet renderer: the same heightfield as the CPU ray marcher,
+//! triangulated (every second sample of each clipmap level, rings of
+//! levels overlapping by one cell, then the global grid) with per-vertex
+//! normals, albedo, Lambert light and terrain shadows from the same
+//! [`SunShadows`], rasterised by wgpu into colour, normal and reversed-Z
+//! depth targets that the atmosphere pass reads directly.
+//! Positions are relative to the camera (f32 keeps centimetres there).
+
+use crate::camera::PlacedCamera;
+use crate::heightfield::Heightfield;
+use crate::raymarch::{Lighting, RenderedFrame, Shading};
+use crate::shadows::SunShadows;
+use crate::terrain::ProceduralTerrain;
+use aresky_gpu::wgpu;
+use aresky_gpu::wgpu::util::DeviceExt;
+use aresky_gpu::GpuContext;
+use glam::{DMat4, DVec3, DVec4};
+use rayon::prelude::*;
+use std::f64::consts::PI;
+
+/// Vertex: camera-relative position (m), normal, colour (radiance or albedo).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct TerrainVertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    pub color: [f32; 3],
+}
+
+/// A triangle mesh of the terrain around a camera.
+pub struct TerrainMesh {
+    pub vertices: Vec<TerrainVertex>,
+    pub indices: Vec<u32>,
+}
+
+/// Samples per side of a level's mesh (every second heightfield sample).
+const MESH_N: usize = 257;
+/// Global mesh size (longitude × latitude).
+const GLOBAL_W: usize = 1024;
+const GLOBAL_H: usize = 512;
+/// Each level draws cells out to this fraction of its extent (inside the
+/// heightfield's blend start); the next level starts one cell inside it.
+const LEVEL_REACH: f64 = 0.7;
+
+fn shade(
+    hf: &Heightfield,
+    terrain: &ProceduralTerrain,
+    shadows: Option<&SunShadows>,
+    lighting: &Lighting,
+    dir: DVec3,
+    spacing_m: f64,
+    eye: DVec3,
+) -> TerrainVertex {
+    let p = hf.surface_point(dir);
+    let normal = hf.normal(dir, spacing_m);
+    let h = p.length() - hf.radius();
+    let c = normal.dot(dir).clamp(1e-3, 1.0);
+    let albedo = DVec3::from_array(terrain.albedo(dir, h, (1.0 - c * c).sqrt() / c));
+    let color = match lighting.shading {
+        Shading::Albedo => albedo,
+        Shading::Lit => {
+            let cos = normal.dot(lighting.sun).max(0.0);
+            let lit = match shadows {
+                Some(s) if cos > 0.0 => cos * s.lit(hf, dir),
+                _ => 0.0,
+            };
+            albedo * lighting.sun_irradiance * (lit / PI)
+        }
+    };
+    TerrainVertex {
+        position: (p - eye).as_vec3().to_array(),
+        normal: normal.as_vec3().to_array(),
+        color: color.as_vec3().to_array(),
+    }
+}
+
+/// Appends an n × m vertex grid's two triangles per kept cell.
+fn grid_indices(
+    base: u32,
+    n: usize,
+    m: usize,
+    keep: impl Fn(usize, usize) -> bool,
+    out: &mut Vec<u32>,
+) {
+    for j in 0..m - 1 {
+        for i in 0..n - 1 {
+            if !keep(i, j) {
+                continue;
+            }
+            let a = base + (j * n + i) as u32;
+            let b = a + n as u32;
+            out.extend_from_slice(&[a, b, a + 1, a + 1, b, b + 1]);
+        }
+    }
+}
+
+/// Triangulates the heightfield around `camera`, lit as `lighting` says.
+pub fn build_mesh(
+    hf: &Heightfield,
+    terrain: &ProceduralTerrain,
+    camera: &PlacedCamera,
+    lighting: &Lighting,
+) -> TerrainMesh {
+    let shadows = (lighting.shading == Shading::Lit).then(|| SunShadows::new(hf, lighting.sun));
+    let lighting = Lighting {
+        sun: lighting.sun.normalize(),
+        ..*lighting
+    };
+    let mut vertices = Vec::new();
+    let mut indices = Vec::new();
+    let mut inner = 0.0; // extent drawn by the finer levels (m, Chebyshev)
+    for k in 0..hf.level_count() {
+        let half = hf.level_half_extent_m(k);
+        let cell = 2.0 * half / (MESH_N - 1) as f64;
+        let coord = |i: usize| -half + i as f64 * cell;
+        let rows: Vec<Vec<TerrainVertex>> = (0..MESH_N)
+            .into_par_iter()
+            .map(|j| {
+                (0..MESH_N)
+                    .map(|i| {
+                        let d = hf.level_direction(coord(i), coord(j));
+                        shade(
+                            hf,
+                            terrain,
+                            shadows.as_ref(),
+                            &lighting,
+                            d,
+                            cell,
+                            camera.eye,
+                        )
+                    })
+                    .collect()
+            })
+            .collect();
+        let base = vertices.len() as u32;
+        vertices.extend(rows.into_iter().flatten());
+        let (lo, hi) = ((inner - cell).max(0.0), LEVEL_REACH * half);
+        grid_indices(
+            base,
+            MESH_N,
+            MESH_N,
+            |i, j| {
+                let m = coord(i)
+                    .abs()
+                    .max(coord(i + 1).abs())
+                    .max(coord(j).abs())
+                    .max(coord(j + 1).abs());
+                m > lo && m - cell <= hi
+            },
+            &mut indices,
+        );
+        inner = hi;
+    }
+    // The rest of the planet (orbit views).
+    let cell = 2.0 * PI * hf.radius() / GLOBAL_W as f64;
+    let rows: Vec<Vec<TerrainVertex>> = (0..GLOBAL_H)
+        .into_par_iter()
+        .map(|j| {
+            let lat = 90.0 - 180.0 * j as f64 / (GLOBAL_H - 1) as f64;
+            (0..=GLOBAL_W)
+                .map(|i| {
+                    let lon = 360.0 * i as f64 / GLOBAL_W as f64;
+                    let d = crate::terrain::direction(lat, lon);
+                    shade(
+                        hf,
+                        terrain,
+                        shadows.as_ref(),
+                        &lighting,
+                        d,
+                        cell,
+                        camera.eye,
+                    )
+                })
+                .collect()
+        })
+        .collect();
+    let base = vertices.len() as u32;
+    let global: Vec<TerrainVertex> = rows.into_iter().flatten().collect();
+    let up = hf.level_direction(0.0, 0.0);
+    let (east, north) = crate::heightfield::tangent_basis(up);
+    let radius = hf.radius();
+    let inside_levels = |v: &TerrainVertex| {
+        let d = (DVec3::from_array(v.position.map(|x| x as f64)) + camera.eye).normalize();
+        let c = d.dot(up);
+        c > 0.3 && {
+            let (x, y) = (d.dot(east) / c * radius, d.dot(north) / c * radius);
+            x.abs().max(y.abs()) < inner - cell
+        }
+    };
+    let n = GLOBAL_W + 1;
+    grid_indices(
+        base,
+        n,
+        GLOBAL_H,
+        |i, j| {
+            let corners = [(i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)];
+            !corners
+                .iter()
+                .all(|&(a, b)| inside_levels(&global[b * n + a]))
+        },
+        &mut indices,
+    );
+    vertices.extend(global);
+    TerrainMesh { vertices, indices }
+}
+
+const RASTER_WGSL: &str = r#"
+struct Camera {
+    // Projection × view rotation: camera-relative positions to clip space.
+    view_projection: mat4x4<f32>,
+}
+@group(0) @binding(0) var<uniform> camera: Camera;
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) color: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) distance: f32,
+}
+
+@vertex
+fn vs_terrain(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>, @location(2) color: vec3<f32>) -> VertexOut {
+    return VertexOut(camera.view_projection * vec4<f32>(position, 1.0), color, normal, length(position));
+}
+
+struct FragmentOut {
+    // rgb: colour, a: distance to the camera (m).
+    @location(0) color: vec4<f32>,
+    // xyz: unit normal.
+    @location(1) normal: vec4<f32>,
+}
+
+@fragment
+fn fs_terrain(in: VertexOut) -> FragmentOut {
+    return FragmentOut(vec4<f32>(in.color, in.distance), vec4<f32>(normalize(in.normal), 0.0));
+}
+"#;
+
+/// The GPU renderer's targets for one frame.
+pub struct GpuTerrainFrame {
+    /// rgba32float: colour (radiance or albedo), alpha = distance (m).
+    pub color: wgpu::Texture,
+    /// rgba32float: world normal.
+    pub normals: wgpu::Texture,
+    /// Depth32Float, reversed-Z (0 where nothing was drawn).
+    pub depth: wgpu::Texture,
+}
+
+fn target(
+    device: &wgpu::Device,
+    w: u32,
+    h: u32,
+    format: wgpu::TextureFormat,
+    label: &str,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
+}
+
+/// Rasterises `mesh` as `camera` sees it.
+pub fn render_gpu(ctx: &GpuContext, mesh: &TerrainMesh, camera: &PlacedCamera) -> GpuTerrainFrame {
+    let device = &ctx.device;
+    let (w, h) = (camera.width as u32, camera.height as u32);
+    let mut rotation = camera.frame.view;
+    rotation.w_axis = DVec4::new(0.0, 0.0, 0.0, 1.0);
+    let vp: DMat4 = camera.frame.projection * rotation;
+    let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("terrain camera"),
+        contents: bytemuck::cast_slice(&vp.as_mat4().to_cols_array()),
+        usage: wgpu::BufferUsages::UNIFORM,
+    });
+    let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("terrain vertices"),
+        contents: bytemuck::cast_slice(&mesh.vertices),
+        usage: wgpu::BufferUsages::VERTEX,
+    });
+    let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("terrain indices"),
+        contents: bytemuck::cast_slice(&mesh.indices),
+        usage: wgpu::BufferUsages::INDEX,
+    });
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("terrain raster"),
+        source: wgpu::ShaderSource::Wgsl(RASTER_WGSL.into()),
+    });
+    let rgba = wgpu::TextureFormat::Rgba32Float;
+    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("terrain raster"),
+        layout: None,
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_terrain"),
+            compilation_options: Default::default(),
+            buffers: &[Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<TerrainVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3],
+            })],
+        },
+        primitive: wgpu::PrimitiveState {
+            cull_mode: None,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: wgpu::TextureFormat::Depth32Float,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Greater),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some("fs_terrain"),
+            compilation_options: Default::default(),
+            targets: &[Some(rgba.into()), Some(rgba.into())],
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: None,
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: uniform.as_entire_binding(),
+        }],
+    });
+    let frame = GpuTerrainFrame {
+        color: target(device, w, h, rgba, "terrain colour"),
+        normals: target(device, w, h, rgba, "terrain normals"),
+        depth: target(
+            device,
+            w,
+            h,
+            wgpu::TextureFormat::Depth32Float,
+            "terrain depth",
+        ),
+    };
+    let views = [
+        frame.color.create_view(&Default::default()),
+        frame.normals.create_view(&Default::default()),
+        frame.depth.create_view(&Default::default()),
+    ];
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let clear = wgpu::Operations {
+            load: wgpu::LoadOp::Clear(wgpu::Color {
+                r: 0.0,
+                g: 0.0,
+                b: 0.0,
+                a: f64::INFINITY,
+            }),
+            store: wgpu::StoreOp::Store,
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("terrain raster"),
+            color_attachments: &[
+                Some(wgpu::RenderPassColorAttachment {
+                    view: &views[0],
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: clear,
+                }),
+                Some(wgpu::RenderPassColorAttachment {
+                    view: &views[1],
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: clear,
+                }),
+            ],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &views[2],
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(0.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        pass.set_vertex_buffer(0, vertices.slice(..));
+        pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..mesh.indices.len() as u32, 0, 0..1);
+    }
+    ctx.queue.submit([encoder.finish()]);
+    frame
+}
+
+/// Reads a GPU frame back as the CPU renderer's [`RenderedFrame`].
+pub fn read_back(ctx: &GpuContext, frame: &GpuTerrainFrame) -> aresky_gpu::Result<RenderedFrame> {
+    use aresky_gpu::transfer::read_texture_rgba32f;
+    let color = read_texture_rgba32f(&ctx.device, &ctx.queue, &frame.color)?;
+    let normals = read_texture_rgba32f(&ctx.device, &ctx.queue, &frame.normals)?;
+    let depth = aresky_gpu::transfer::read_depth(&ctx.device, &ctx.queue, &frame.depth)?;
+    let size = frame.color.size();
+    Ok(RenderedFrame {
+        color: aresky_composite::LinearImage {
+            width: size.width as usize,
+            height: size.height as usize,
+            data: color.iter().map(|c| [c[0], c[1], c[2]]).collect(),
+        },
+        distance_m: color.iter().map(|c| c[3]).collect(),
+        normals: normals.iter().map(|n| [n[0], n[1], n[2]]).collect(),
+        depth,
+    })
+}
