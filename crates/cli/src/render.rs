@@ -139,7 +139,9 @@ fn load_scene(name: &str) -> Result<Scene> {
     if name.ends_with(".toml") || path.exists() {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("scene file `{name}`: cannot read it"))?;
-        Ok(Scene::parse(&text, name)?)
+        let mut scene = Scene::parse(&text, name)?;
+        scene.resolve_paths(path.parent().unwrap_or(Path::new(".")));
+        Ok(scene)
     } else {
         Ok(Scene::builtin(name)?)
     }
@@ -389,8 +391,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         let (scene_camera, sun_spec) = frame_of(&scene, i, frames)?;
         let started = std::time::Instant::now();
         let site = direction(scene_camera.latitude_deg, scene_camera.longitude_deg);
-        let terrain = aresky_scene::presets::terrain(&scene.terrain, radius, scene.seed, site)
-            .expect("validated terrain");
+        let terrain = scene.terrain(radius, site)?;
         let clearance = match scene_camera.altitude_reference {
             aresky_scene::AltitudeReference::Terrain => scene_camera.altitude_m,
             aresky_scene::AltitudeReference::Datum => scene_camera.altitude_m.abs().max(1.0),

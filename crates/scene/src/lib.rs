@@ -9,6 +9,7 @@
 
 pub mod camera;
 pub mod heightfield;
+pub mod maps;
 pub mod noise;
 pub mod presets;
 pub mod raster;

@@ -56,6 +56,8 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
         craters: Vec::new(),
         mounds: Vec::new(),
         palette,
+        elevation: None,
+        colour: None,
     };
     Some(match name {
         // Gale crater (154 km, ~3 km deep here) with Aeolis Mons (Mount

@@ -46,6 +46,16 @@ pub struct Sequence {
     pub camera_longitude_end_deg: Option<f64>,
 }
 
+/// A user's maps for the terrain (paths as given in the file, relative to
+/// it; see [`crate::maps`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TerrainMaps {
+    pub elevation: std::path::PathBuf,
+    pub metres_per_unit: f64,
+    pub offset_m: f64,
+    pub colour: Option<std::path::PathBuf>,
+}
+
 /// A validated scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
@@ -59,6 +69,7 @@ pub struct Scene {
     pub dust_optical_depth: Option<f64>,
     pub terrain: String,
     pub seed: u64,
+    pub maps: Option<TerrainMaps>,
     pub camera: SceneCamera,
     pub sun: SunSpec,
     pub exposure: f64,
@@ -103,6 +114,10 @@ struct SceneFile {
 struct TerrainFile {
     preset: String,
     seed: Option<u64>,
+    elevation_map: Option<String>,
+    metres_per_unit: Option<f64>,
+    offset_m: Option<f64>,
+    colour_map: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -205,6 +220,46 @@ pub const BUILTIN_NAMES: [&str; 9] = [
 ];
 
 impl Scene {
+    /// The scene's terrain on a planet of `radius_m` (the preset, with the
+    /// user's maps if any), generic craters around `center`.
+    pub fn terrain(
+        &self,
+        radius_m: f64,
+        center: glam::DVec3,
+    ) -> Result<crate::terrain::ProceduralTerrain, crate::maps::MapError> {
+        let mut t = crate::presets::terrain(&self.terrain, radius_m, self.seed, center)
+            .expect("validated terrain preset");
+        if let Some(m) = &self.maps {
+            t.elevation = Some(std::sync::Arc::new(crate::maps::load_elevation(
+                &m.elevation,
+                m.metres_per_unit,
+                m.offset_m,
+            )?));
+            // The map carries the relief: no made-up craters or mounds.
+            t.craters.clear();
+            t.mounds.clear();
+            if let Some(c) = &m.colour {
+                t.colour = Some(std::sync::Arc::new(crate::maps::load_colour(c)?));
+            }
+        }
+        Ok(t)
+    }
+
+    /// Resolves the maps' relative paths against `dir` (the scene file's
+    /// folder).
+    pub fn resolve_paths(&mut self, dir: &std::path::Path) {
+        if let Some(m) = &mut self.maps {
+            if m.elevation.is_relative() {
+                m.elevation = dir.join(&m.elevation);
+            }
+            if let Some(c) = &mut m.colour {
+                if c.is_relative() {
+                    *c = dir.join(&*c);
+                }
+            }
+        }
+    }
+
     /// A built-in scene by name.
     pub fn builtin(name: &str) -> Result<Scene, SceneError> {
         let (_, text) = BUILTIN
@@ -261,6 +316,33 @@ impl Scene {
                 ),
             ));
         }
+        let t = &f.terrain;
+        let maps = match &t.elevation_map {
+            None => {
+                if t.colour_map.is_some() || t.metres_per_unit.is_some() || t.offset_m.is_some() {
+                    return Err(bad(
+                        "terrain.elevation_map",
+                        "colour_map, metres_per_unit and offset_m need an elevation_map".into(),
+                    ));
+                }
+                None
+            }
+            Some(e) => {
+                let mpu = t.metres_per_unit.unwrap_or(1.0);
+                if !(mpu.is_finite() && mpu > 0.0) {
+                    return Err(bad(
+                        "terrain.metres_per_unit",
+                        format!("must be finite and > 0, got {mpu}"),
+                    ));
+                }
+                Some(TerrainMaps {
+                    elevation: e.into(),
+                    metres_per_unit: mpu,
+                    offset_m: finite("terrain.offset_m", t.offset_m.unwrap_or(0.0))?,
+                    colour: t.colour_map.as_ref().map(Into::into),
+                })
+            }
+        };
         let c = &f.camera;
         let lat = finite("camera.latitude_deg", c.latitude_deg)?;
         if lat.abs() > 90.0 {
@@ -415,6 +497,7 @@ impl Scene {
             dust_optical_depth: f.dust_optical_depth,
             terrain: f.terrain.preset,
             seed: f.terrain.seed.unwrap_or(7),
+            maps,
             camera,
             sun,
             exposure,

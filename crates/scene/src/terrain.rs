@@ -3,8 +3,10 @@
 //! positions are unit directions from the planet's centre (planet frame:
 //! z north, x toward longitude 0).
 
+use crate::maps::LatLonGrid;
 use crate::noise::{fbm, fbm_bound, value_noise};
 use glam::DVec3;
+use std::sync::Arc;
 
 /// A crater: a parabolic bowl inside `radius_m` and a rim that decays
 /// outside it.
@@ -53,6 +55,11 @@ pub struct ProceduralTerrain {
     pub craters: Vec<Crater>,
     pub mounds: Vec<Mound>,
     pub palette: Palette,
+    /// A user's elevation map (m): replaces the fractal's octaves coarser
+    /// than its cells (the finer ones add detail near the camera).
+    pub elevation: Option<Arc<LatLonGrid<f32>>>,
+    /// A user's albedo map, replacing the palette.
+    pub colour: Option<Arc<LatLonGrid<[f32; 3]>>>,
 }
 
 /// Unit direction of (planetocentric latitude, east longitude), degrees.
@@ -66,14 +73,29 @@ impl ProceduralTerrain {
     /// to `lod_m` (never finer than `finest_m`).
     pub fn height(&self, dir: DVec3, lod_m: f64) -> f64 {
         let p = dir * self.radius_m;
-        let mut h = fbm(
-            p.to_array(),
-            self.seed,
-            self.largest_wavelength_m,
-            self.amplitude_m,
-            self.gain,
-            lod_m.max(self.finest_m),
-        );
+        let finest = lod_m.max(self.finest_m);
+        let mut h = match &self.elevation {
+            None => fbm(
+                p.to_array(),
+                self.seed,
+                self.largest_wavelength_m,
+                self.amplitude_m,
+                self.gain,
+                finest,
+            ),
+            Some(map) => {
+                // The map's relief plus the fractal below its resolution.
+                let cell_m = map.cell_rad() * self.radius_m;
+                let mut amp = self.amplitude_m;
+                let mut lambda = self.largest_wavelength_m;
+                while lambda > cell_m {
+                    lambda *= 0.5;
+                    amp *= self.gain;
+                }
+                map.sample(dir, |a, b, f| a + (b - a) * f as f32) as f64
+                    + fbm(p.to_array(), self.seed, lambda, amp, self.gain, finest)
+            }
+        };
         for c in &self.craters {
             h += crater_profile(c, dir, self.radius_m);
         }
@@ -100,7 +122,14 @@ impl ProceduralTerrain {
         let down: f64 = self.craters.iter().map(|c| c.depth_m).sum();
         let up: f64 = self.craters.iter().map(|c| c.rim_m).sum::<f64>()
             + self.mounds.iter().map(|m| m.height_m.max(0.0)).sum::<f64>();
-        (-n - down, n + up)
+        let (map_lo, map_hi) = self.elevation.as_ref().map_or((0.0, 0.0), |m| {
+            m.data
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                    (a.min(v as f64), b.max(v as f64))
+                })
+        });
+        (-n - down + map_lo.min(0.0), n + up + map_hi.max(0.0))
     }
 
     /// Albedo at a point of height `h_m` and local slope `slope` (tan).
@@ -108,6 +137,13 @@ impl ProceduralTerrain {
         let (lo, hi) = self.height_bounds();
         let f = ((h_m - lo) / (hi - lo).max(1.0)).clamp(0.0, 1.0);
         let pal = &self.palette;
+        if let Some(map) = &self.colour {
+            let c = map.sample(dir, |a, b, t| {
+                std::array::from_fn(|k| a[k] + (b[k] - a[k]) * t as f32)
+            });
+            let shade = 1.0 - 0.25 * (slope / (1.0 + slope)).clamp(0.0, 1.0);
+            return c.map(|v| (v as f64 * shade).clamp(0.0, 1.0));
+        }
         // Patchy variation at ~2 km and steep slopes a little darker.
         let p = dir * (self.radius_m / 2000.0);
         let var = 1.0 + 0.12 * value_noise(p.to_array(), self.seed ^ 0xA1B3);
@@ -170,6 +206,8 @@ mod tests {
                 high: [0.3; 3],
                 snow: None,
             },
+            elevation: None,
+            colour: None,
         }
     }
 

@@ -26,6 +26,8 @@ fn smooth_terrain(amplitude_m: f64) -> ProceduralTerrain {
             high: [0.3, 0.2, 0.1],
             snow: None,
         },
+        elevation: None,
+        colour: None,
     }
 }
 
@@ -252,4 +254,58 @@ fn builtin_scenes_parse_and_bad_scenes_name_the_problem() {
     );
     let e = Scene::parse(&unknown_site, "s").unwrap_err().to_string();
     assert!(e.contains("sun.site") && e.contains("gale"), "{e}");
+}
+
+#[test]
+fn elevation_and_colour_maps_replace_the_procedural_terrain() {
+    let dir = tempfile::tempdir().unwrap();
+    let (w, h) = (73usize, 37usize); // 5° cells
+    let mut grey = image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::new(w as u32, h as u32);
+    for (x, y, p) in grey.enumerate_pixels_mut() {
+        p[0] = (x * 100 + y) as u16;
+    }
+    grey.save(dir.path().join("elev.png")).unwrap();
+    let mut rgb = image::RgbImage::new(4, 2);
+    rgb.pixels_mut()
+        .for_each(|p| *p = image::Rgb([188, 118, 61]));
+    rgb.save(dir.path().join("colour.png")).unwrap();
+    let base = aresky_scene::scene::BUILTIN[0].1.replace(
+        "preset = \"gale\"",
+        "preset = \"mars\"\nelevation_map = \"elev.png\"\nmetres_per_unit = 2.0\noffset_m = -3000.0\ncolour_map = \"colour.png\"",
+    );
+    let mut scene = Scene::parse(&base, "maps.toml").unwrap();
+    scene.resolve_paths(dir.path());
+    let mut t = scene.terrain(R, direction(0.0, 0.0)).unwrap();
+    t.amplitude_m = 0.0; // only the map
+    for (lat, lon) in [(0.0, 0.0), (45.0, 90.0), (-30.0, -120.0), (85.0, 175.0)] {
+        let x = (lon + 180.0) / 5.0;
+        let y = (90.0 - lat) / 5.0;
+        let want = (x * 100.0 + y) * 2.0 - 3000.0;
+        let got = t.height(direction(lat, lon), 1.0);
+        assert!(
+            (got - want).abs() < 1e-3 * want.abs().max(1.0),
+            "({lat}, {lon}): {got} vs {want}"
+        );
+    }
+    // sRGB 188/255 decodes to linear 0.5.
+    let a = t.albedo(direction(10.0, 10.0), 0.0, 0.0);
+    assert!((a[0] - 0.5029).abs() < 2e-3, "{a:?}");
+    // An 8-bit elevation map is refused, naming the file and the reason.
+    rgb.save(dir.path().join("elev8.png")).unwrap();
+    let mut bad = scene.clone();
+    bad.maps.as_mut().unwrap().elevation = dir.path().join("elev8.png");
+    let e = bad.terrain(R, direction(0.0, 0.0)).unwrap_err().to_string();
+    assert!(e.contains("elev8.png") && e.contains("16-bit"), "{e}");
+    bad.maps.as_mut().unwrap().elevation = dir.path().join("missing.png");
+    let e = bad.terrain(R, direction(0.0, 0.0)).unwrap_err().to_string();
+    assert!(e.contains("missing.png"), "{e}");
+    let e = Scene::parse(
+        &aresky_scene::scene::BUILTIN[0]
+            .1
+            .replace("seed = 7", "seed = 7\ncolour_map = \"c.png\""),
+        "s.toml",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("terrain.elevation_map"), "{e}");
 }
