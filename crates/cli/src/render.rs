@@ -387,16 +387,28 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     let radius = model.params.bottom_radius_m;
     let pass = choose_device(args.device, &model)?;
 
+    let mut cached: Option<(
+        ([f64; 3], f64),
+        aresky_scene::terrain::ProceduralTerrain,
+        Heightfield,
+    )> = None;
     for i in (0..frames).filter(|i| i % shards == shard) {
         let (scene_camera, sun_spec) = frame_of(&scene, i, frames)?;
         let started = std::time::Instant::now();
         let site = direction(scene_camera.latitude_deg, scene_camera.longitude_deg);
-        let terrain = scene.terrain(radius, site)?;
         let clearance = match scene_camera.altitude_reference {
             aresky_scene::AltitudeReference::Terrain => scene_camera.altitude_m,
             aresky_scene::AltitudeReference::Datum => scene_camera.altitude_m.abs().max(1.0),
         };
-        let hf = Heightfield::new(&terrain, site, (clearance * 0.25).max(0.25), 3.0e6);
+        let spacing = (clearance * 0.25).max(0.25);
+        // A sequence whose camera stays put reuses its terrain.
+        let key = (site.to_array(), spacing);
+        if cached.as_ref().is_none_or(|(k, _, _)| *k != key) {
+            let terrain = scene.terrain(radius, site)?;
+            let hf = Heightfield::new(&terrain, site, spacing, 3.0e6);
+            cached = Some((key, terrain, hf));
+        }
+        let (_, terrain, hf) = cached.as_ref().expect("just set");
         let heightfield_s = started.elapsed().as_secs_f64();
         let ground = hf.height(site);
         if scene_camera.altitude_reference == aresky_scene::AltitudeReference::Datum
@@ -447,7 +459,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
                     .expect("valid template")
                     .progress_chars("=> "),
                 );
-                let frame = aresky_scene::render(&hf, &terrain, &camera, &lighting, &|| bar.inc(1));
+                let frame = aresky_scene::render(hf, terrain, &camera, &lighting, &|| bar.inc(1));
                 bar.finish_and_clear();
                 let rendered_s = started.elapsed().as_secs_f64();
                 let image = composite(
@@ -465,7 +477,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             }
             Pass::Gpu(g) => {
                 // Terrain rasterised on the GPU, its targets read by the pass.
-                let mesh = aresky_scene::raster::build_mesh(&hf, &terrain, &camera, &lighting);
+                let mesh = aresky_scene::raster::build_mesh(hf, terrain, &camera, &lighting);
                 let targets = aresky_scene::raster::render_gpu(&g.ctx, &mesh, &camera);
                 g.ctx.wait()?;
                 let rendered_s = started.elapsed().as_secs_f64();

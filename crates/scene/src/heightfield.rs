@@ -10,7 +10,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 /// Samples per side of a level.
-const N: usize = 513;
+const N: usize = 385;
 /// Global grid size (longitude × latitude).
 const GLOBAL_W: usize = 2048;
 const GLOBAL_H: usize = 1024;
