@@ -26,6 +26,22 @@ fn small_scene(dir: &Path, extra: &str) -> PathBuf {
     path
 }
 
+/// `aresky render SCENE -o PNG --resolution small --device cpu EXTRA…`
+fn render_small(scene: &Path, png: &Path, extra: &[&str], cache: &Path) -> Output {
+    let mut args = vec![
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+        "--resolution",
+        "small",
+        "--device",
+        "cpu",
+    ];
+    args.extend_from_slice(extra);
+    aresky(&args, cache)
+}
+
 fn exr_rgb(path: &Path) -> (Vec<String>, Vec<Vec<f32>>) {
     use exr::prelude::*;
     let img = read()
@@ -60,20 +76,14 @@ fn render_then_composite_reproduces_the_image() {
     let png = dir.path().join("out.png");
     let exr = dir.path().join("out.exr");
     let inputs = dir.path().join("inputs");
-    let o = aresky(
+    let o = render_small(
+        &scene,
+        &png,
         &[
-            "render",
-            scene.to_str().unwrap(),
-            "-o",
-            png.to_str().unwrap(),
             "--exr",
             exr.to_str().unwrap(),
             "--export-inputs",
             inputs.to_str().unwrap(),
-            "--resolution",
-            "small",
-            "--device",
-            "cpu",
         ],
         dir.path(),
     );
@@ -107,21 +117,10 @@ fn sequences_split_into_shards() {
     let dir = tempfile::tempdir().unwrap();
     let scene = small_scene(dir.path(), "[sequence]\nsun_elevation_end_deg = 5.0\n");
     let png = dir.path().join("seq.png");
-    let o = aresky(
-        &[
-            "render",
-            scene.to_str().unwrap(),
-            "-o",
-            png.to_str().unwrap(),
-            "--resolution",
-            "small",
-            "--device",
-            "cpu",
-            "--frames",
-            "4",
-            "--shard",
-            "1/2",
-        ],
+    let o = render_small(
+        &scene,
+        &png,
+        &["--frames", "4", "--shard", "1/2"],
         dir.path(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
@@ -218,19 +217,10 @@ fn bad_composite_input_is_a_clear_error() {
     let scene = small_scene(dir.path(), "");
     let inputs = dir.path().join("in");
     let png = dir.path().join("r.png");
-    let o = aresky(
-        &[
-            "render",
-            scene.to_str().unwrap(),
-            "-o",
-            png.to_str().unwrap(),
-            "--export-inputs",
-            inputs.to_str().unwrap(),
-            "--resolution",
-            "small",
-            "--device",
-            "cpu",
-        ],
+    let o = render_small(
+        &scene,
+        &png,
+        &["--export-inputs", inputs.to_str().unwrap()],
         dir.path(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
@@ -297,19 +287,10 @@ fn bad_composite_input_is_a_clear_error() {
         .unwrap()
         .replace("width = 64", "width = 32");
     std::fs::write(&scene2, t).unwrap();
-    let o = aresky(
-        &[
-            "render",
-            scene2.to_str().unwrap(),
-            "-o",
-            png.to_str().unwrap(),
-            "--export-inputs",
-            other.to_str().unwrap(),
-            "--resolution",
-            "small",
-            "--device",
-            "cpu",
-        ],
+    let o = render_small(
+        &scene2,
+        &png,
+        &["--export-inputs", other.to_str().unwrap()],
         dir.path(),
     );
     assert!(o.status.success(), "{}", stderr(&o));

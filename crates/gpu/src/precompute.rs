@@ -10,7 +10,7 @@
 //! at most 32 polar cells × 32 azimuths for the density and 4 layers per
 //! density profile.
 
-use crate::tables::GpuAtmosphere;
+use crate::tables::{table_texture, GpuAtmosphere};
 use crate::timing::GpuTimer;
 use crate::{Error, Result};
 use aresky_atmosphere::params::density::DensityProfile;
@@ -218,47 +218,11 @@ pub struct GpuPrecomputer {
 }
 
 fn texture(device: &wgpu::Device, label: &str, size: [u32; 3]) -> wgpu::Texture {
-    device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(label),
-        size: wgpu::Extent3d {
-            width: size[0],
-            height: size[1],
-            depth_or_array_layers: size[2],
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: if size[2] > 1 {
-            wgpu::TextureDimension::D3
-        } else {
-            wgpu::TextureDimension::D2
-        },
-        format: wgpu::TextureFormat::Rgba32Float,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::STORAGE_BINDING
-            | wgpu::TextureUsages::COPY_SRC
-            | wgpu::TextureUsages::COPY_DST,
-        view_formats: &[],
-    })
+    table_texture(device, label, size, wgpu::TextureDimension::D2)
 }
 
 fn texture_3d(device: &wgpu::Device, label: &str, size: [u32; 3]) -> wgpu::Texture {
-    device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(label),
-        size: wgpu::Extent3d {
-            width: size[0],
-            height: size[1],
-            depth_or_array_layers: size[2],
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D3,
-        format: wgpu::TextureFormat::Rgba32Float,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::STORAGE_BINDING
-            | wgpu::TextureUsages::COPY_SRC
-            | wgpu::TextureUsages::COPY_DST,
-        view_formats: &[],
-    })
+    table_texture(device, label, size, wgpu::TextureDimension::D3)
 }
 
 fn step_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {

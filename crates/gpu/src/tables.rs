@@ -102,7 +102,14 @@ pub struct GpuAtmosphere {
 
 const TABLE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
-fn table_texture(device: &wgpu::Device, label: &str, size: [u32; 3]) -> wgpu::Texture {
+/// An rgba32float table texture, sampled and written by shaders and
+/// copied both ways.
+pub(crate) fn table_texture(
+    device: &wgpu::Device,
+    label: &str,
+    size: [u32; 3],
+    dimension: wgpu::TextureDimension,
+) -> wgpu::Texture {
     device.create_texture(&wgpu::TextureDescriptor {
         label: Some(label),
         size: wgpu::Extent3d {
@@ -112,11 +119,7 @@ fn table_texture(device: &wgpu::Device, label: &str, size: [u32; 3]) -> wgpu::Te
         },
         mip_level_count: 1,
         sample_count: 1,
-        dimension: if size[2] > 1 {
-            wgpu::TextureDimension::D3
-        } else {
-            wgpu::TextureDimension::D2
-        },
+        dimension,
         format: TABLE_FORMAT,
         usage: wgpu::TextureUsages::TEXTURE_BINDING
             | wgpu::TextureUsages::STORAGE_BINDING
@@ -182,23 +185,27 @@ impl GpuAtmosphere {
             .validate()
             .map_err(|e| crate::Error::input("table resolution", e.to_string()))?;
         let r = resolution;
+        use wgpu::TextureDimension::{D2, D3};
         let optical_depth = table_texture(
             device,
             "aresky optical depth",
             [r.transmittance_mu as u32, r.transmittance_r as u32, 1],
+            D2,
         );
         let irradiance = table_texture(
             device,
             "aresky irradiance",
             [r.irradiance_mu_s as u32, r.irradiance_r as u32, 1],
+            D2,
         );
         let size4 = [
             (r.scattering_mu_s * r.scattering_nu) as u32,
             r.scattering_mu as u32,
             r.scattering_r as u32,
         ];
-        let scattering = table_texture(device, "aresky scattering", size4);
-        let single_mie_scattering = table_texture(device, "aresky single Mie scattering", size4);
+        let scattering = table_texture(device, "aresky scattering", size4, D3);
+        let single_mie_scattering =
+            table_texture(device, "aresky single Mie scattering", size4, D3);
         let phase_data = phase_table(params);
         let phase = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("aresky phase table"),
