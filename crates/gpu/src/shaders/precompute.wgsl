@@ -311,6 +311,11 @@ fn compute_optical_depth_table(@builtin(global_invocation_id) id: vec3<u32>) {
 }
 
 // ---- single scattering ------------------------------------------------------
+//
+// The ray's pieces are walked inline in each kernel (here and in
+// compute_multiple_scattering) rather than collected into an array first:
+// a 128-piece private array made the precomputation 2.6× slower on
+// lavapipe.
 
 fn distance_to_nearest_boundary(r: f32, mu: f32, ground: bool) -> f32 {
     if ground {
