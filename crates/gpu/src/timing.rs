@@ -1,8 +1,9 @@
 //! GPU time of a piece of work from timestamp queries (benchmarks): the
 //! time the GPU spent, without the CPU's submission and waiting.
 
-use crate::context::{wait, GpuContext};
-use crate::{Error, Result};
+use crate::context::GpuContext;
+use crate::transfer::map_read;
+use crate::Result;
 
 /// Two timestamps, around a render pass or around a whole encoder.
 pub struct GpuTimer {
@@ -70,23 +71,8 @@ impl GpuTimer {
 
     /// Milliseconds between the two timestamps (after the work is submitted).
     pub fn read_ms(&self, device: &wgpu::Device) -> Result<f64> {
-        let slice = self.readback.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        wait(device)?;
-        rx.recv()
-            .map_err(|e| Error::Device(e.to_string()))?
-            .map_err(|e| Error::Device(e.to_string()))?;
-        let ticks: [u64; 2] = {
-            let view = slice
-                .get_mapped_range()
-                .map_err(|e| Error::Device(e.to_string()))?;
-            let v: &[u64] = bytemuck::cast_slice(&view);
-            [v[0], v[1]]
-        };
-        self.readback.unmap();
+        let bytes = map_read(device, &self.readback)?;
+        let ticks: &[u64] = bytemuck::cast_slice(&bytes);
         Ok(ticks[1].wrapping_sub(ticks[0]) as f64 * self.period_ns * 1e-6)
     }
 }

@@ -68,6 +68,17 @@ fn read_texture_bytes(
         size,
     );
     queue.submit([encoder.finish()]);
+    let mapped = map_read(device, &buffer)?;
+    let mut out = Vec::with_capacity((row * rows) as usize);
+    for r in 0..rows {
+        let start = (r * padded) as usize;
+        out.extend_from_slice(&mapped[start..start + row as usize]);
+    }
+    Ok(out)
+}
+
+/// Waits for the submitted work, maps a MAP_READ buffer and copies it out.
+pub(crate) fn map_read(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
     let slice = buffer.slice(..);
     let (tx, rx) = std::sync::mpsc::channel();
     slice.map_async(wgpu::MapMode::Read, move |r| {
@@ -77,17 +88,12 @@ fn read_texture_bytes(
     rx.recv()
         .map_err(|e| Error::Device(e.to_string()))?
         .map_err(|e| Error::Device(e.to_string()))?;
-    let mapped = slice
+    let bytes = slice
         .get_mapped_range()
-        .map_err(|e| Error::Device(e.to_string()))?;
-    let mut out = Vec::with_capacity((row * rows) as usize);
-    for r in 0..rows {
-        let start = (r * padded) as usize;
-        out.extend_from_slice(&mapped[start..start + row as usize]);
-    }
-    drop(mapped);
+        .map_err(|e| Error::Device(e.to_string()))?
+        .to_vec();
     buffer.unmap();
-    Ok(out)
+    Ok(bytes)
 }
 
 fn image_texture(device: &wgpu::Device, w: u32, h: u32, label: &str) -> wgpu::Texture {
