@@ -1,0 +1,144 @@
+//! The constants of the precomputation's shaders: the WGSL `Precompute`
+//! struct (densities, extinction, quadrature levels and rule) from an
+//! atmosphere and its settings.
+
+use crate::{Error, Result};
+use aresky_atmosphere::params::density::DensityProfile;
+use aresky_atmosphere::params::AtmosphereParameters;
+use aresky_atmosphere::precompute::quadrature::RayQuadrature;
+use aresky_atmosphere::precompute::PrecomputeSettings;
+use bytemuck::{Pod, Zeroable};
+
+const MAX_LAYERS: usize = 4;
+const MAX_LEVELS: usize = 32;
+const MAX_RULE: usize = 16;
+pub(super) const MAX_POLAR: usize = 32;
+pub(super) const MAX_MODES: usize = 16;
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct LayerUniform {
+    width_m: f32,
+    exp_term: f32,
+    exp_scale_per_m: f32,
+    linear_term_per_m: f32,
+    constant_term: f32,
+    _pad: [f32; 3],
+}
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct ProfileUniform {
+    layers: [LayerUniform; MAX_LAYERS],
+    layer_count: u32,
+    _pad: [u32; 3],
+}
+
+/// The WGSL `Precompute` struct.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub(super) struct PrecomputeUniform {
+    rayleigh_scattering: [f32; 4],
+    mie_scattering: [f32; 4],
+    mie_extinction: [f32; 4],
+    absorption_extinction: [f32; 4],
+    profiles: [ProfileUniform; 3],
+    levels: [[f32; 4]; MAX_LEVELS / 4],
+    rule: [[f32; 4]; MAX_RULE],
+    level_count: u32,
+    rule_order: u32,
+    max_segment_m: f32,
+    order: u32,
+    density_polar: u32,
+    density_azimuth: u32,
+    irradiance_polar: u32,
+    irradiance_azimuth: u32,
+}
+
+fn v4(v: glam::DVec3) -> [f32; 4] {
+    [v.x as f32, v.y as f32, v.z as f32, 0.0]
+}
+
+fn profile_uniform(p: Option<&DensityProfile>, what: &str) -> Result<ProfileUniform> {
+    let mut u = ProfileUniform::zeroed();
+    let Some(p) = p else { return Ok(u) };
+    if p.layers.len() > MAX_LAYERS {
+        return Err(Error::input(
+            format!("{what} density"),
+            format!(
+                "has {} layers; the GPU takes at most {MAX_LAYERS}",
+                p.layers.len()
+            ),
+        ));
+    }
+    for (o, l) in u.layers.iter_mut().zip(&p.layers) {
+        *o = LayerUniform {
+            width_m: l.width_m as f32,
+            exp_term: l.exp_term as f32,
+            exp_scale_per_m: l.exp_scale_per_m as f32,
+            linear_term_per_m: l.linear_term_per_m as f32,
+            constant_term: l.constant_term as f32,
+            _pad: [0.0; 3],
+        };
+    }
+    u.layer_count = p.layers.len() as u32;
+    Ok(u)
+}
+
+impl PrecomputeUniform {
+    pub(super) fn new(
+        p: &AtmosphereParameters,
+        quad: &RayQuadrature,
+        settings: &PrecomputeSettings,
+        order: u32,
+    ) -> Result<Self> {
+        let levels = quad.levels_m();
+        if levels.len() > MAX_LEVELS {
+            return Err(Error::input(
+                "atmosphere",
+                format!(
+                    "needs {} quadrature levels; the GPU takes at most {MAX_LEVELS}",
+                    levels.len()
+                ),
+            ));
+        }
+        let (x, w) = quad.rule();
+        if x.len() > MAX_RULE {
+            return Err(Error::input(
+                "gauss order",
+                format!("{} points; the GPU takes at most {MAX_RULE}", x.len()),
+            ));
+        }
+        let mut u = PrecomputeUniform::zeroed();
+        u.rayleigh_scattering = v4(p.rayleigh_scattering_per_m());
+        u.mie_scattering = v4(p.mie_scattering_per_m());
+        u.mie_extinction = v4(p
+            .mie
+            .as_ref()
+            .map_or(glam::DVec3::ZERO, |m| m.extinction_per_m));
+        u.absorption_extinction = v4(p
+            .absorption
+            .as_ref()
+            .map_or(glam::DVec3::ZERO, |a| a.extinction_per_m));
+        u.profiles = [
+            profile_uniform(p.rayleigh.as_ref().map(|c| &c.density), "rayleigh")?,
+            profile_uniform(p.mie.as_ref().map(|c| &c.density), "mie")?,
+            profile_uniform(p.absorption.as_ref().map(|c| &c.density), "absorption")?,
+        ];
+        for (i, l) in levels.iter().enumerate() {
+            u.levels[i / 4][i % 4] = *l as f32;
+        }
+        for (i, (x, w)) in x.iter().zip(w).enumerate() {
+            u.rule[i] = [*x as f32, *w as f32, 0.0, 0.0];
+        }
+        u.level_count = levels.len() as u32;
+        u.rule_order = x.len() as u32;
+        u.max_segment_m = quad.max_segment_m() as f32;
+        u.order = order;
+        u.density_polar = settings.density.polar as u32;
+        u.density_azimuth = settings.density.azimuth as u32;
+        u.irradiance_polar = settings.irradiance_polar as u32;
+        u.irradiance_azimuth = settings.irradiance_azimuth as u32;
+        Ok(u)
+    }
+}
