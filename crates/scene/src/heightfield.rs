@@ -11,9 +11,14 @@ use rayon::prelude::*;
 
 /// Samples per side of a level.
 const N: usize = 385;
-/// Global grid size (longitude × latitude).
+/// Global grid size (longitude × latitude) for cameras that see the whole
+/// planet, and for cameras near the ground, whose horizon lies well inside
+/// the levels (the global grid then only feeds shadows and far fallbacks).
 const GLOBAL_W: usize = 2048;
-const GLOBAL_H: usize = 1024;
+const GLOBAL_W_NEAR_GROUND: usize = 512;
+/// Finest spacing below which the camera counts as near the ground, m
+/// (cameras up to ~200 m above the terrain).
+const NEAR_GROUND_SPACING_M: f64 = 50.0;
 /// Levels are blended over the outer part of their extent, as a fraction.
 const BLEND_START: f64 = 0.7;
 const BLEND_END: f64 = 0.9;
@@ -32,6 +37,7 @@ pub struct Heightfield {
     north: DVec3,
     levels: Vec<Level>,
     global: Vec<f32>,
+    global_w: usize,
     /// Bounds of the heights this field returns, m.
     pub min_height_m: f64,
     pub max_height_m: f64,
@@ -83,15 +89,21 @@ impl Heightfield {
             }
             spacing *= 4.0;
         }
-        let global_lod = 2.0 * std::f64::consts::PI * radius_m / GLOBAL_W as f64;
-        let mut global = vec![0f32; GLOBAL_W * GLOBAL_H];
+        let global_w = if finest_spacing_m < NEAR_GROUND_SPACING_M {
+            GLOBAL_W_NEAR_GROUND
+        } else {
+            GLOBAL_W
+        };
+        let global_h = global_w / 2;
+        let global_lod = 2.0 * std::f64::consts::PI * radius_m / global_w as f64;
+        let mut global = vec![0f32; global_w * global_h];
         global
-            .par_chunks_mut(GLOBAL_W)
+            .par_chunks_mut(global_w)
             .enumerate()
             .for_each(|(j, row)| {
-                let lat = 90.0 - 180.0 * j as f64 / (GLOBAL_H - 1) as f64;
+                let lat = 90.0 - 180.0 * j as f64 / (global_h - 1) as f64;
                 for (i, v) in row.iter_mut().enumerate() {
-                    let lon = 360.0 * i as f64 / GLOBAL_W as f64;
+                    let lon = 360.0 * i as f64 / global_w as f64;
                     *v = terrain.height(crate::terrain::direction(lat, lon), global_lod) as f32;
                 }
             });
@@ -113,6 +125,7 @@ impl Heightfield {
             north,
             levels,
             global,
+            global_w,
             min_height_m,
             max_height_m,
         }
@@ -139,13 +152,14 @@ impl Heightfield {
     fn sample_global(&self, dir: DVec3) -> f64 {
         let lat = dir.z.clamp(-1.0, 1.0).asin().to_degrees();
         let lon = dir.y.atan2(dir.x).to_degrees().rem_euclid(360.0);
-        let fx = lon / 360.0 * GLOBAL_W as f64;
-        let fy = (90.0 - lat) / 180.0 * (GLOBAL_H - 1) as f64;
-        let i = fx.floor() as usize % GLOBAL_W;
-        let j = (fy.floor() as usize).min(GLOBAL_H - 2);
+        let (w, h) = (self.global_w, self.global_w / 2);
+        let fx = lon / 360.0 * w as f64;
+        let fy = (90.0 - lat) / 180.0 * (h - 1) as f64;
+        let i = fx.floor() as usize % w;
+        let j = (fy.floor() as usize).min(h - 2);
         let (u, v) = (fx - fx.floor(), fy - j as f64);
         let g = &self.global;
-        let at = |a: usize, b: usize| g[b * GLOBAL_W + a % GLOBAL_W] as f64;
+        let at = |a: usize, b: usize| g[b * w + a % w] as f64;
         let h0 = at(i, j) + (at(i + 1, j) - at(i, j)) * u;
         let h1 = at(i, j + 1) + (at(i + 1, j + 1) - at(i, j + 1)) * u;
         h0 + (h1 - h0) * v
@@ -222,7 +236,7 @@ impl Heightfield {
                 return l.spacing_m;
             }
         }
-        2.0 * std::f64::consts::PI * self.radius_m / GLOBAL_W as f64
+        2.0 * std::f64::consts::PI * self.radius_m / self.global_w as f64
     }
 
     /// The datum radius, m.
