@@ -37,6 +37,9 @@ pub struct RenderedFrame {
 
 /// Fraction of the clearance a step may take (safe for slopes up to ~60°).
 const STEP_FRACTION: f64 = 0.6;
+/// Bisections of the last step: the hit to 1/256 of it (near grazing, where
+/// steps are a pixel's footprint, to 1/256 of a pixel).
+const BISECTIONS: usize = 8;
 /// Steps before a ray is given up as sky.
 const MAX_STEPS: usize = 4000;
 
@@ -91,7 +94,7 @@ pub fn intersect_from(
         if c_new < 0.0 {
             // Bisection between the last point above and this one below.
             let (mut lo, mut hi) = (t_prev, t);
-            for _ in 0..12 {
+            for _ in 0..BISECTIONS {
                 let mid = 0.5 * (lo + hi);
                 if clearance(mid).0 < 0.0 {
                     hi = mid;
