@@ -36,12 +36,18 @@ struct FrameUniform {
 pub struct PassConfig {
     /// Format of the output attachment (rgba16float or rgba32float).
     pub output_format: wgpu::TextureFormat,
+    /// Read the scattering tables with hardware bilinear filtering in
+    /// (μ, ν) where the device has `FLOAT32_FILTERABLE` (4 samples per
+    /// lookup instead of 16 loads; weights at the sampler's precision,
+    /// 8 bits of fraction on many GPUs). Off: exact texel loads.
+    pub hardware_filtering: bool,
 }
 
 impl Default for PassConfig {
     fn default() -> Self {
         PassConfig {
             output_format: wgpu::TextureFormat::Rgba32Float,
+            hardware_filtering: true,
         }
     }
 }
@@ -141,13 +147,25 @@ impl AtmospherePass {
             bind_group_layouts: &[Some(atmosphere.bind_group_layout()), Some(&frame_layout)],
             immediate_size: 0,
         });
+        let filtered = [(
+            "HARDWARE_FILTERING",
+            if config.hardware_filtering && crate::tables::hardware_filtering(device) {
+                1.0
+            } else {
+                0.0
+            },
+        )];
+        let options = wgpu::PipelineCompilationOptions {
+            constants: &filtered,
+            ..Default::default()
+        };
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("aresky atmosphere pass"),
             layout: Some(&layout),
             vertex: wgpu::VertexState {
                 module: &module,
                 entry_point: Some("vs_fullscreen"),
-                compilation_options: Default::default(),
+                compilation_options: options.clone(),
                 buffers: &[],
             },
             primitive: Default::default(),
@@ -156,7 +174,7 @@ impl AtmospherePass {
             fragment: Some(wgpu::FragmentState {
                 module: &module,
                 entry_point: Some("fs_composite"),
-                compilation_options: Default::default(),
+                compilation_options: options,
                 targets: &[Some(wgpu::ColorTargetState {
                     format: config.output_format,
                     blend: None,

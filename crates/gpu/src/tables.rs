@@ -129,19 +129,30 @@ pub(crate) fn table_texture(
     })
 }
 
+/// Whether the device filters rgba32float textures in hardware; the pass
+/// then reads the scattering tables with bilinear samples in (μ, ν)
+/// instead of four texel loads per sample.
+pub fn hardware_filtering(device: &wgpu::Device) -> bool {
+    device
+        .features()
+        .contains(wgpu::Features::FLOAT32_FILTERABLE)
+}
+
 /// Layout of bind group 0 (the atmosphere), as `atmosphere.wgsl` declares it.
 pub(crate) fn atmosphere_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
     let vis = wgpu::ShaderStages::COMPUTE | wgpu::ShaderStages::FRAGMENT;
-    let tex = |binding, dim| wgpu::BindGroupLayoutEntry {
+    let filtering = hardware_filtering(device);
+    let texture = |binding, dim, filterable| wgpu::BindGroupLayoutEntry {
         binding,
         visibility: vis,
         ty: wgpu::BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            sample_type: wgpu::TextureSampleType::Float { filterable },
             view_dimension: dim,
             multisampled: false,
         },
         count: None,
     };
+    let tex = |binding, dim| texture(binding, dim, false);
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("aresky atmosphere"),
         entries: &[
@@ -157,8 +168,8 @@ pub(crate) fn atmosphere_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout 
             },
             tex(1, wgpu::TextureViewDimension::D2),
             tex(2, wgpu::TextureViewDimension::D2),
-            tex(3, wgpu::TextureViewDimension::D3),
-            tex(4, wgpu::TextureViewDimension::D3),
+            texture(3, wgpu::TextureViewDimension::D3, filtering),
+            texture(4, wgpu::TextureViewDimension::D3, filtering),
             wgpu::BindGroupLayoutEntry {
                 binding: 5,
                 visibility: vis,
@@ -169,7 +180,33 @@ pub(crate) fn atmosphere_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout 
                 },
                 count: None,
             },
+            wgpu::BindGroupLayoutEntry {
+                binding: 6,
+                visibility: vis,
+                ty: wgpu::BindingType::Sampler(if filtering {
+                    wgpu::SamplerBindingType::Filtering
+                } else {
+                    wgpu::SamplerBindingType::NonFiltering
+                }),
+                count: None,
+            },
         ],
+    })
+}
+
+/// The sampler of binding 6: bilinear where the device filters rgba32float,
+/// nearest otherwise (then unused: the shaders load texels).
+pub(crate) fn table_sampler(device: &wgpu::Device) -> wgpu::Sampler {
+    let filter = if hardware_filtering(device) {
+        wgpu::FilterMode::Linear
+    } else {
+        wgpu::FilterMode::Nearest
+    };
+    device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("aresky tables"),
+        mag_filter: filter,
+        min_filter: filter,
+        ..Default::default()
     })
 }
 
@@ -247,6 +284,10 @@ impl GpuAtmosphere {
                 wgpu::BindGroupEntry {
                     binding: 5,
                     resource: phase.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 6,
+                    resource: wgpu::BindingResource::Sampler(&table_sampler(device)),
                 },
             ],
         });

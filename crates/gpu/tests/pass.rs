@@ -7,7 +7,8 @@ mod common;
 use aresky_composite::synthetic::{sphere_frame, SphereFrameSpec};
 use aresky_composite::{composite, CompositeSettings, DepthConvention, Inputs, SurfaceMode};
 use aresky_gpu::test_context;
-use common::{gpu_composite, gpu_pass, psnr, small_model};
+use aresky_gpu::PassConfig;
+use common::{gpu_composite, gpu_pass, gpu_pass_with, psnr, small_model};
 use glam::{DVec3, DVec4};
 
 const W: usize = 96;
@@ -108,50 +109,64 @@ fn gpu_pass_matches_the_cpu_twin() {
 fn sky_pixels_equal_the_cpu_probe() {
     let Some(ctx) = test_context() else { return };
     let model = small_model("mars", 2);
-    let pass = gpu_pass(&ctx, model);
-    for (name, spec, sun) in views() {
-        let frame = sphere_frame(&SphereFrameSpec {
-            datum_radius_m: model.params.bottom_radius_m,
-            ..spec
-        });
-        let settings = CompositeSettings {
-            sun_disc: false,
-            ..CompositeSettings::new(sun)
-        };
-        let img = gpu_composite(&ctx, &pass, &frame, &settings);
-        let inv = (frame.camera.projection * frame.camera.view).inverse();
-        let eye = frame.camera.view.inverse().w_axis.truncate();
-        let cam = frame.planet.point_to_planet_m(eye);
-        let (mut n, mut worst) = (0, 0.0f64);
-        for y in (0..H).step_by(7) {
-            for x in (0..W).step_by(11) {
-                let i = y * W + x;
-                if !frame.camera.depth.is_far(frame.depth[i]) {
-                    continue;
+    println!(
+        "hardware filtering: {}",
+        aresky_gpu::tables::hardware_filtering(&ctx.device)
+    );
+    // Both ways of reading the tables: filtered samples and texel loads.
+    for filtering in [true, false] {
+        let pass = gpu_pass_with(
+            &ctx,
+            model,
+            PassConfig {
+                hardware_filtering: filtering,
+                ..PassConfig::default()
+            },
+        );
+        for (name, spec, sun) in views() {
+            let frame = sphere_frame(&SphereFrameSpec {
+                datum_radius_m: model.params.bottom_radius_m,
+                ..spec
+            });
+            let settings = CompositeSettings {
+                sun_disc: false,
+                ..CompositeSettings::new(sun)
+            };
+            let img = gpu_composite(&ctx, &pass, &frame, &settings);
+            let inv = (frame.camera.projection * frame.camera.view).inverse();
+            let eye = frame.camera.view.inverse().w_axis.truncate();
+            let cam = frame.planet.point_to_planet_m(eye);
+            let (mut n, mut worst) = (0, 0.0f64);
+            for y in (0..H).step_by(7) {
+                for x in (0..W).step_by(11) {
+                    let i = y * W + x;
+                    if !frame.camera.depth.is_far(frame.depth[i]) {
+                        continue;
+                    }
+                    let ndc = DVec4::new(
+                        2.0 * (x as f64 + 0.5) / W as f64 - 1.0,
+                        1.0 - 2.0 * (y as f64 + 0.5) / H as f64,
+                        0.5,
+                        1.0,
+                    );
+                    let p = inv * ndc;
+                    let dir = (p.truncate() / p.w - eye).normalize();
+                    let shell = model.params.shell();
+                    let mu = dir.dot(cam.normalize());
+                    if shell.ray_intersects_ground(cam.length(), mu) {
+                        continue; // the fallback ground sphere, not sky
+                    }
+                    let want = model.sky_radiance(cam, dir, sun).radiance;
+                    let got = DVec3::from_array(img.data[i].map(|v| v as f64));
+                    let rel = ((got - want).abs() / want).max_element();
+                    worst = worst.max(rel);
+                    n += 1;
                 }
-                let ndc = DVec4::new(
-                    2.0 * (x as f64 + 0.5) / W as f64 - 1.0,
-                    1.0 - 2.0 * (y as f64 + 0.5) / H as f64,
-                    0.5,
-                    1.0,
-                );
-                let p = inv * ndc;
-                let dir = (p.truncate() / p.w - eye).normalize();
-                let shell = model.params.shell();
-                let mu = dir.dot(cam.normalize());
-                if shell.ray_intersects_ground(cam.length(), mu) {
-                    continue; // the fallback ground sphere, not sky
-                }
-                let want = model.sky_radiance(cam, dir, sun).radiance;
-                let got = DVec3::from_array(img.data[i].map(|v| v as f64));
-                let rel = ((got - want).abs() / want).max_element();
-                worst = worst.max(rel);
-                n += 1;
             }
+            println!("{name} (filtering {filtering}): {n} sky pixels, worst relative difference {worst:.2e}");
+            assert!(n >= 5, "{name}: too few sky pixels ({n})");
+            assert!(worst <= 0.01, "{name}: {worst}");
         }
-        println!("{name}: {n} sky pixels, worst relative difference {worst:.2e}");
-        assert!(n >= 5, "{name}: too few sky pixels ({n})");
-        assert!(worst <= 0.01, "{name}: {worst}");
     }
 }
 

@@ -81,6 +81,7 @@ pub struct GpuPrecomputer {
     atmosphere_layout: wgpu::BindGroupLayout,
     step_layout: wgpu::BindGroupLayout,
     dummies: Dummies,
+    sampler: wgpu::Sampler,
     kernels: Mutex<Option<(KernelKey, Arc<wgpu::Buffer>)>>,
 }
 
@@ -208,6 +209,7 @@ impl GpuPrecomputer {
             atmosphere_layout,
             step_layout,
             dummies,
+            sampler: crate::tables::table_sampler(device),
             kernels: Mutex::new(None),
         }
     }
@@ -249,6 +251,10 @@ impl GpuPrecomputer {
                 wgpu::BindGroupEntry {
                     binding: 5,
                     resource: a.phase.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 6,
+                    resource: wgpu::BindingResource::Sampler(&self.sampler),
                 },
             ],
         })

@@ -40,6 +40,13 @@ struct Atmosphere {
 @group(0) @binding(4) var single_mie_scattering_texture: texture_3d<f32>;
 // ln p of a tabulated phase function at u = sin(θ/2) = i / (n − 1).
 @group(0) @binding(5) var<storage, read> phase_table: array<vec4<f32>>;
+// Bilinear where the device filters rgba32float (HARDWARE_FILTERING).
+@group(0) @binding(6) var table_sampler: sampler;
+
+// Set by the pass: read the scattering tables with one bilinear sample in
+// (μ, ν) per (r, μs) texel pair instead of four loads. The precomputation
+// keeps exact texel loads.
+override HARDWARE_FILTERING: bool = false;
 
 const PI: f32 = 3.14159265358979;
 // evaluate::LOG_FLOOR
@@ -180,13 +187,42 @@ fn sample_table_4d(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights) -> 
     return acc;
 }
 
+// One (r, μs) slice of a 4D table, bilinear in (μ, ν) by the sampler: the
+// same weights as sample_table_4d's (texel centres at i + 0.5; ν stays
+// inside its μs block, μ inside its half of the table).
+fn sample_slice_filtered(table: texture_3d<f32>, ir: u32, imus: u32, rm: RMuWeights, sn: MuSNuWeights) -> vec3<f32> {
+    let size = vec3<f32>(textureDimensions(table));
+    let x = f32(imus * atmosphere.scattering_dims.w + sn.inu) + sn.fnu + 0.5;
+    let y = f32(rm.imu) + rm.fmu + 0.5;
+    let z = f32(ir) + 0.5;
+    return textureSampleLevel(table, table_sampler, vec3<f32>(x, y, z) / size, 0.0).rgb;
+}
+
+// sample_table_4d, with hardware bilinear filtering in (μ, ν) if enabled.
+fn sample_table_4d_fast(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights) -> vec3<f32> {
+    if !HARDWARE_FILTERING {
+        return sample_table_4d(table, rm, sn);
+    }
+    var acc = sample_slice_filtered(table, rm.ir, sn.imus, rm, sn) * ((1.0 - rm.fr) * (1.0 - sn.fmus));
+    if rm.fr != 0.0 {
+        acc += sample_slice_filtered(table, rm.ir + 1u, sn.imus, rm, sn) * (rm.fr * (1.0 - sn.fmus));
+    }
+    if sn.fmus != 0.0 {
+        acc += sample_slice_filtered(table, rm.ir, sn.imus + 1u, rm, sn) * ((1.0 - rm.fr) * sn.fmus);
+        if rm.fr != 0.0 {
+            acc += sample_slice_filtered(table, rm.ir + 1u, sn.imus + 1u, rm, sn) * (rm.fr * sn.fmus);
+        }
+    }
+    return acc;
+}
+
 // Table4D::sample_geometric_in_mu_s: linear in r, μ, ν, geometric in μs.
 fn sample_geometric_in_mu_s(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights) -> vec3<f32> {
     if sn.fmus == 0.0 {
-        return sample_table_4d(table, rm, sn);
+        return sample_table_4d_fast(table, rm, sn);
     }
-    let a = sample_table_4d(table, rm, MuSNuWeights(sn.imus, 0.0, sn.inu, sn.fnu)) + LOG_FLOOR;
-    let b = sample_table_4d(table, rm, MuSNuWeights(sn.imus + 1u, 0.0, sn.inu, sn.fnu)) + LOG_FLOOR;
+    let a = sample_table_4d_fast(table, rm, MuSNuWeights(sn.imus, 0.0, sn.inu, sn.fnu)) + LOG_FLOOR;
+    let b = sample_table_4d_fast(table, rm, MuSNuWeights(sn.imus + 1u, 0.0, sn.inu, sn.fnu)) + LOG_FLOOR;
     return max(exp(mix(log(a), log(b), sn.fmus)) - LOG_FLOOR, vec3<f32>(0.0));
 }
 

@@ -60,9 +60,17 @@ pub fn gpu_composite(
 
 /// The atmosphere uploaded and its pass.
 pub fn gpu_pass(ctx: &GpuContext, model: &AtmosphereModel) -> AtmospherePass {
+    gpu_pass_with(ctx, model, PassConfig::default())
+}
+
+pub fn gpu_pass_with(
+    ctx: &GpuContext,
+    model: &AtmosphereModel,
+    config: PassConfig,
+) -> AtmospherePass {
     let t = std::time::Instant::now();
     let atmosphere = GpuAtmosphere::upload(&ctx.device, &ctx.queue, model).unwrap();
-    let pass = AtmospherePass::new(&ctx.device, &atmosphere, PassConfig::default()).unwrap();
+    let pass = AtmospherePass::new(&ctx.device, &atmosphere, config).unwrap();
     eprintln!("pass built in {:.2} s", t.elapsed().as_secs_f64());
     pass
 }
