@@ -1,6 +1,7 @@
-//! `aresky render`: a scene through the planet renderer (aresky-scene, CPU
-//! ray marching) and the atmosphere post-process (GPU pass or its CPU twin),
-//! to a tone-mapped PNG and optionally a linear EXR; sequences and shards.
+//! `aresky render`: a scene through the planet renderer (aresky-scene: CPU
+//! ray marching, or its GPU raster) and the atmosphere post-process (its
+//! CPU twin, or the GPU pass reading the raster's targets), to a
+//! tone-mapped PNG and optionally a linear EXR; sequences and shards.
 
 use crate::image_io::{write_exr, write_png};
 use crate::options::AtmosphereArgs;
@@ -283,7 +284,7 @@ fn choose_device(device: Device, model: &AtmosphereModel) -> Result<Pass> {
     }
     match aresky_gpu::GpuContext::new() {
         Ok(ctx) => {
-            let is_cpu_driver = ctx.adapter_info.device_type == wgpu_device_type_cpu();
+            let is_cpu_driver = ctx.adapter_info.device_type == aresky_gpu::wgpu::DeviceType::Cpu;
             if device == Device::Auto && is_cpu_driver {
                 eprintln!(
                     "aresky: atmosphere pass on the CPU ({} threads); the only adapter, {}, is a CPU driver (slower than the CPU path)",
@@ -310,10 +311,6 @@ fn choose_device(device: Device, model: &AtmosphereModel) -> Result<Pass> {
         }
         Err(e) => bail!("--device gpu: {e}"),
     }
-}
-
-fn wgpu_device_type_cpu() -> aresky_gpu::wgpu::DeviceType {
-    aresky_gpu::wgpu::DeviceType::Cpu
 }
 
 fn numbered(path: &Path, i: usize) -> PathBuf {
@@ -359,31 +356,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     };
     let tone = ToneMapper::parse(&scene.tone_mapper).expect("validated");
 
-    let atmosphere = AtmosphereArgs {
-        atmosphere: scene.atmosphere.clone(),
-        orders: match scene.orders {
-            Orders::Auto => "auto".into(),
-            Orders::Fixed(n) => n.to_string(),
-        },
-        resolution: args.resolution.clone(),
-        no_cache: args.no_cache,
-    };
-    let mut params = atmosphere
-        .params()
-        .with_context(|| format!("scene `{}`: atmosphere", scene.name))?;
-    if let Some(tau) = scene.dust_optical_depth {
-        if params.dust.is_none() {
-            bail!(
-                "scene `{}`: dust_optical_depth is set but atmosphere `{}` has no [dust]",
-                scene.name,
-                scene.atmosphere
-            );
-        }
-        params = params.with_dust_optical_depth(tau);
-    }
-    let settings = atmosphere.settings()?;
-    let tables = atmosphere.tables(&params, &settings)?;
-    let model = AtmosphereModel::new(params, tables);
+    let (atmosphere, model) = load_model(&scene, &args)?;
     let radius = model.params.bottom_radius_m;
     let pass = choose_device(args.device, &model)?;
 
@@ -443,53 +416,16 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             solar_scale,
             ..CompositeSettings::new(sun)
         };
-        let planet = PlanetFrame {
-            center: DVec3::ZERO,
-            orientation: DQuat::IDENTITY,
-            metres_per_unit: 1.0,
-        };
         let wants_buffers = args.exr.is_some() || args.export_inputs.is_some();
-        let (image, frame, rendered_s) = match &pass {
-            Pass::Cpu => {
-                let bar = ProgressBar::new((w + h) as u64);
-                bar.set_style(
-                    ProgressStyle::with_template(
-                        "{spinner} render [{bar:30}] {percent} % ({elapsed})",
-                    )
-                    .expect("valid template")
-                    .progress_chars("=> "),
-                );
-                let frame = aresky_scene::render(hf, terrain, &camera, &lighting, &|| bar.inc(1));
-                bar.finish_and_clear();
-                let rendered_s = started.elapsed().as_secs_f64();
-                let image = composite(
-                    &model,
-                    &camera.frame,
-                    &planet,
-                    &settings,
-                    &Inputs {
-                        color: &frame.color,
-                        depth: &frame.depth,
-                        normals: Some(&frame.normals),
-                    },
-                )?;
-                (image, Some(frame), rendered_s)
-            }
-            Pass::Gpu(g) => {
-                // Terrain rasterised on the GPU, its targets read by the pass.
-                let mesh = aresky_scene::raster::build_mesh(hf, terrain, &camera, &lighting);
-                let targets = aresky_scene::raster::render_gpu(&g.ctx, &mesh, &camera);
-                g.ctx.wait()?;
-                let rendered_s = started.elapsed().as_secs_f64();
-                let image = gpu_composite(g, &targets, &camera, &planet, &settings)?;
-                let frame = if wants_buffers {
-                    Some(aresky_scene::raster::read_back(&g.ctx, &targets)?)
-                } else {
-                    None
-                };
-                (image, frame, rendered_s)
-            }
-        };
+        let ((image, terrain_s), frame) = draw(
+            &pass,
+            &model,
+            (hf, terrain),
+            &camera,
+            &lighting,
+            &settings,
+            wants_buffers,
+        )?;
         let total_s = started.elapsed().as_secs_f64();
         let (png, exr) = if frames > 1 {
             (
@@ -509,11 +445,101 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         eprintln!(
             "aresky: wrote {} ({w}×{h}; heightfield {heightfield_s:.2} s, terrain {:.2} s, atmosphere {:.2} s)",
             png.display(),
-            rendered_s - heightfield_s,
-            total_s - rendered_s
+            terrain_s,
+            total_s - heightfield_s - terrain_s
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The atmosphere's parameters (with the scene's dust override) and tables.
+fn load_model(scene: &Scene, args: &RenderArgs) -> Result<(AtmosphereArgs, AtmosphereModel)> {
+    let atmosphere = AtmosphereArgs {
+        atmosphere: scene.atmosphere.clone(),
+        orders: match scene.orders {
+            Orders::Auto => "auto".into(),
+            Orders::Fixed(n) => n.to_string(),
+        },
+        resolution: args.resolution.clone(),
+        no_cache: args.no_cache,
+    };
+    let mut params = atmosphere
+        .params()
+        .with_context(|| format!("scene `{}`: atmosphere", scene.name))?;
+    if let Some(tau) = scene.dust_optical_depth {
+        if params.dust.is_none() {
+            bail!(
+                "scene `{}`: dust_optical_depth is set but atmosphere `{}` has no [dust]",
+                scene.name,
+                scene.atmosphere
+            );
+        }
+        params = params.with_dust_optical_depth(tau);
+    }
+    let settings = atmosphere.settings()?;
+    let tables = atmosphere.tables(&params, &settings)?;
+    Ok((atmosphere, AtmosphereModel::new(params, tables)))
+}
+
+/// One frame: the terrain, then the atmosphere over it, on the chosen
+/// device. Returns (the image, seconds spent on the terrain) and, on the
+/// CPU or if `wants_buffers`, the renderer's own buffers.
+#[allow(clippy::type_complexity)]
+fn draw(
+    pass: &Pass,
+    model: &AtmosphereModel,
+    (hf, terrain): (&Heightfield, &aresky_scene::terrain::ProceduralTerrain),
+    camera: &PlacedCamera,
+    lighting: &aresky_scene::Lighting,
+    settings: &CompositeSettings,
+    wants_buffers: bool,
+) -> Result<((LinearImage, f64), Option<aresky_scene::RenderedFrame>)> {
+    let started = std::time::Instant::now();
+    let planet = PlanetFrame {
+        center: DVec3::ZERO,
+        orientation: DQuat::IDENTITY,
+        metres_per_unit: 1.0,
+    };
+    match pass {
+        Pass::Cpu => {
+            let (w, h) = (camera.width, camera.height);
+            let bar = ProgressBar::new((w + h) as u64);
+            bar.set_style(
+                ProgressStyle::with_template("{spinner} render [{bar:30}] {percent} % ({elapsed})")
+                    .expect("valid template")
+                    .progress_chars("=> "),
+            );
+            let frame = aresky_scene::render(hf, terrain, camera, lighting, &|| bar.inc(1));
+            bar.finish_and_clear();
+            let terrain_s = started.elapsed().as_secs_f64();
+            let image = composite(
+                model,
+                &camera.frame,
+                &planet,
+                settings,
+                &Inputs {
+                    color: &frame.color,
+                    depth: &frame.depth,
+                    normals: Some(&frame.normals),
+                },
+            )?;
+            Ok(((image, terrain_s), Some(frame)))
+        }
+        Pass::Gpu(g) => {
+            // Terrain rasterised on the GPU, its targets read by the pass.
+            let mesh = aresky_scene::raster::build_mesh(hf, terrain, camera, lighting);
+            let targets = aresky_scene::raster::render_gpu(&g.ctx, &mesh, camera);
+            g.ctx.wait()?;
+            let terrain_s = started.elapsed().as_secs_f64();
+            let image = gpu_composite(g, &targets, camera, &planet, settings)?;
+            let frame = if wants_buffers {
+                Some(aresky_scene::raster::read_back(&g.ctx, &targets)?)
+            } else {
+                None
+            };
+            Ok(((image, terrain_s), frame))
+        }
+    }
 }
 
 fn gpu_composite(
