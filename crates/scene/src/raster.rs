@@ -106,6 +106,19 @@ pub fn build_mesh(
         sun: lighting.sun.normalize(),
         ..*lighting
     };
+    // Vertices of a rows × cols grid, row-major, at directions dir(i, j).
+    let (shadows, lighting) = (shadows.as_ref(), &lighting);
+    let grid =
+        |rows: usize, cols: usize, cell: f64, dir: &(dyn Fn(usize, usize) -> DVec3 + Sync)| {
+            (0..rows)
+                .into_par_iter()
+                .flat_map_iter(|j| {
+                    (0..cols).map(move |i| {
+                        shade(hf, terrain, shadows, lighting, dir(i, j), cell, camera.eye)
+                    })
+                })
+                .collect::<Vec<TerrainVertex>>()
+        };
     let mut vertices = Vec::new();
     let mut indices = Vec::new();
     let mut inner = 0.0; // extent drawn by the finer levels (m, Chebyshev)
@@ -113,27 +126,10 @@ pub fn build_mesh(
         let half = hf.level_half_extent_m(k);
         let cell = 2.0 * half / (MESH_N - 1) as f64;
         let coord = |i: usize| -half + i as f64 * cell;
-        let rows: Vec<Vec<TerrainVertex>> = (0..MESH_N)
-            .into_par_iter()
-            .map(|j| {
-                (0..MESH_N)
-                    .map(|i| {
-                        let d = hf.level_direction(coord(i), coord(j));
-                        shade(
-                            hf,
-                            terrain,
-                            shadows.as_ref(),
-                            &lighting,
-                            d,
-                            cell,
-                            camera.eye,
-                        )
-                    })
-                    .collect()
-            })
-            .collect();
         let base = vertices.len() as u32;
-        vertices.extend(rows.into_iter().flatten());
+        vertices.extend(grid(MESH_N, MESH_N, cell, &|i, j| {
+            hf.level_direction(coord(i), coord(j))
+        }));
         let (lo, hi) = ((inner - cell).max(0.0), LEVEL_REACH * half);
         grid_indices(
             base,
@@ -153,29 +149,11 @@ pub fn build_mesh(
     }
     // The rest of the planet (orbit views).
     let cell = 2.0 * PI * hf.radius() / GLOBAL_W as f64;
-    let rows: Vec<Vec<TerrainVertex>> = (0..GLOBAL_H)
-        .into_par_iter()
-        .map(|j| {
-            let lat = 90.0 - 180.0 * j as f64 / (GLOBAL_H - 1) as f64;
-            (0..=GLOBAL_W)
-                .map(|i| {
-                    let lon = 360.0 * i as f64 / GLOBAL_W as f64;
-                    let d = crate::terrain::direction(lat, lon);
-                    shade(
-                        hf,
-                        terrain,
-                        shadows.as_ref(),
-                        &lighting,
-                        d,
-                        cell,
-                        camera.eye,
-                    )
-                })
-                .collect()
-        })
-        .collect();
     let base = vertices.len() as u32;
-    let global: Vec<TerrainVertex> = rows.into_iter().flatten().collect();
+    let global = grid(GLOBAL_H, GLOBAL_W + 1, cell, &|i, j| {
+        let lat = 90.0 - 180.0 * j as f64 / (GLOBAL_H - 1) as f64;
+        crate::terrain::direction(lat, 360.0 * i as f64 / GLOBAL_W as f64)
+    });
     let up = hf.level_direction(0.0, 0.0);
     let (east, north) = crate::heightfield::tangent_basis(up);
     let radius = hf.radius();
