@@ -225,14 +225,31 @@ pub fn precompute(
 }
 
 /// What the phase kernels depend on: the grid, the sphere quadrature and the
-/// phase functions — not the amounts of gas and dust.
-#[derive(PartialEq)]
-struct KernelKey {
+/// phase functions — not the amounts of gas and dust. (Also the GPU's cache
+/// key.)
+#[derive(Debug, Clone, PartialEq)]
+pub struct KernelKey {
     dims: [usize; 4],
     radii_m: (f64, f64),
     mu_s_min: f64,
     density: DensityQuadrature,
     mie_phase: Option<crate::physics::phase::PhaseFunction>,
+}
+
+impl KernelKey {
+    pub fn new(
+        params: &AtmosphereParameters,
+        grid: &ScatteringGrid,
+        q: &DensityQuadrature,
+    ) -> Self {
+        KernelKey {
+            dims: grid.dims,
+            radii_m: (params.bottom_radius_m, params.top_radius_m),
+            mu_s_min: grid.mu_s_min,
+            density: *q,
+            mie_phase: params.mie.as_ref().map(|m| m.phase.clone()),
+        }
+    }
 }
 
 /// Runs precomputations one after another, keeping what does not depend on
@@ -251,13 +268,7 @@ impl Precomputer {
         grid: &ScatteringGrid,
         q: &DensityQuadrature,
     ) -> std::sync::Arc<PhaseKernels> {
-        let key = KernelKey {
-            dims: grid.dims,
-            radii_m: (params.bottom_radius_m, params.top_radius_m),
-            mu_s_min: grid.mu_s_min,
-            density: *q,
-            mie_phase: params.mie.as_ref().map(|m| m.phase.clone()),
-        };
+        let key = KernelKey::new(params, grid, q);
         let mut slot = self.kernels.lock().expect("kernel cache lock");
         if let Some((k, kernels)) = slot.as_ref() {
             if *k == key {

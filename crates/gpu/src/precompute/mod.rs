@@ -17,11 +17,10 @@ use crate::timing::GpuTimer;
 use crate::{Error, Result};
 use aresky_atmosphere::params::file::validate_parameters;
 use aresky_atmosphere::params::AtmosphereParameters;
-use aresky_atmosphere::physics::phase::PhaseFunction;
 use aresky_atmosphere::precompute::delta_scaling::delta_scaled;
 use aresky_atmosphere::precompute::quadrature::RayQuadrature;
-use aresky_atmosphere::precompute::scattering_density::{DensityQuadrature, PhaseKernels};
-use aresky_atmosphere::precompute::{scattering_grid, PrecomputeSettings};
+use aresky_atmosphere::precompute::scattering_density::PhaseKernels;
+use aresky_atmosphere::precompute::{scattering_grid, KernelKey, PrecomputeSettings};
 use std::sync::{Arc, Mutex};
 use uniforms::{PrecomputeUniform, MAX_MODES, MAX_POLAR};
 use wgpu::util::DeviceExt;
@@ -34,16 +33,6 @@ struct Pipelines {
     multiple: wgpu::ComputePipeline,
     accumulate_scattering: wgpu::ComputePipeline,
     accumulate_irradiance: wgpu::ComputePipeline,
-}
-
-/// What the phase kernels depend on (as the CPU's cache key).
-#[derive(PartialEq)]
-struct KernelKey {
-    dims: [usize; 4],
-    radii_m: (f64, f64),
-    mu_s_min: f64,
-    density: DensityQuadrature,
-    mie_phase: Option<PhaseFunction>,
 }
 
 /// Placeholders for bindings a step does not use (distinct textures for
@@ -339,13 +328,7 @@ impl GpuPrecomputer {
         settings: &PrecomputeSettings,
     ) -> Arc<wgpu::Buffer> {
         let grid = scattering_grid(chain, &settings.resolution);
-        let key = KernelKey {
-            dims: grid.dims,
-            radii_m: (chain.bottom_radius_m, chain.top_radius_m),
-            mu_s_min: grid.mu_s_min,
-            density: settings.density,
-            mie_phase: chain.mie.as_ref().map(|m| m.phase.clone()),
-        };
+        let key = KernelKey::new(chain, &grid, &settings.density);
         let mut slot = self.kernels.lock().expect("kernel cache lock");
         if let Some((k, b)) = slot.as_ref() {
             if *k == key {
