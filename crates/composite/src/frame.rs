@@ -30,6 +30,19 @@ impl DepthConvention {
     }
 }
 
+/// NDC x of the centre of pixel column `x` of `width` (−1 left, +1 right).
+#[inline]
+pub fn pixel_ndc_x(x: usize, width: usize) -> f64 {
+    2.0 * (x as f64 + 0.5) / width as f64 - 1.0
+}
+
+/// NDC y of the centre of pixel row `y` of `height`, top row first (+1 top),
+/// as wgpu's framebuffer coordinates.
+#[inline]
+pub fn pixel_ndc_y(y: usize, height: usize) -> f64 {
+    1.0 - 2.0 * (y as f64 + 0.5) / height as f64
+}
+
 /// The planet in the renderer's world: centre and orientation (planet frame
 /// → world) in world units, and the world unit in metres.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -17,7 +17,7 @@ pub mod pixel;
 pub mod synthetic;
 pub mod tonemap;
 
-pub use frame::{CameraFrame, DepthConvention, PlanetFrame, Unprojector};
+pub use frame::{pixel_ndc_x, pixel_ndc_y, CameraFrame, DepthConvention, PlanetFrame, Unprojector};
 pub use pixel::{composite, validate_frame, CompositeSettings, Inputs, LinearImage, SurfaceMode};
 
 #[derive(Debug, thiserror::Error, PartialEq)]

@@ -1,6 +1,6 @@
 //! Per-pixel compositing on the CPU (rayon over rows).
 
-use crate::frame::{CameraFrame, PlanetFrame, Unprojector};
+use crate::frame::{pixel_ndc_x, pixel_ndc_y, CameraFrame, PlanetFrame, Unprojector};
 use crate::{Error, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use glam::DVec3;
@@ -221,10 +221,10 @@ pub fn composite(
     let scale = settings.solar_scale;
     let mut out = LinearImage::new(w, h);
     out.data.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
-        let ndc_y = 1.0 - 2.0 * (y as f64 + 0.5) / h as f64;
+        let ndc_y = pixel_ndc_y(y, h);
         for (x, px) in row.iter_mut().enumerate() {
             let i = y * w + x;
-            let ndc_x = 2.0 * (x as f64 + 0.5) / w as f64 - 1.0;
+            let ndc_x = pixel_ndc_x(x, w);
             let view = planet
                 .direction_to_planet(un.ray_direction(ndc_x, ndc_y))
                 .normalize();

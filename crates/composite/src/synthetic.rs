@@ -3,7 +3,7 @@
 //! tests of the CPU and GPU passes (the same inputs for both) and by
 //! examples; the real planet renderer is `aresky-scene`.
 
-use crate::frame::{CameraFrame, DepthConvention, PlanetFrame};
+use crate::frame::{pixel_ndc_x, pixel_ndc_y, CameraFrame, DepthConvention, PlanetFrame};
 use crate::pixel::LinearImage;
 use glam::{DQuat, DVec3, DVec4};
 
@@ -91,12 +91,7 @@ pub fn sphere_frame(spec: &SphereFrameSpec) -> SyntheticFrame {
     let rel = eye - center;
     for y in 0..h {
         for x in 0..w {
-            let ndc = DVec4::new(
-                2.0 * (x as f64 + 0.5) / w as f64 - 1.0,
-                1.0 - 2.0 * (y as f64 + 0.5) / h as f64,
-                0.5,
-                1.0,
-            );
+            let ndc = DVec4::new(pixel_ndc_x(x, w), pixel_ndc_y(y, h), 0.5, 1.0);
             let p = inv * ndc;
             let dir = (p.truncate() / p.w - eye).normalize();
             let b = rel.dot(dir);

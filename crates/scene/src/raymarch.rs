@@ -9,7 +9,7 @@ use crate::camera::PlacedCamera;
 use crate::heightfield::Heightfield;
 use crate::shadows::SunShadows;
 use crate::terrain::ProceduralTerrain;
-use aresky_composite::{LinearImage, Unprojector};
+use aresky_composite::{pixel_ndc_x, pixel_ndc_y, LinearImage, Unprojector};
 use glam::DVec3;
 use rayon::prelude::*;
 use std::f64::consts::PI;
@@ -141,11 +141,11 @@ fn primary_hits(
     let columns: Vec<Vec<f32>> = (0..width)
         .into_par_iter()
         .map(|x| {
-            let ndc_x = 2.0 * (x as f64 + 0.5) / width as f64 - 1.0;
+            let ndc_x = pixel_ndc_x(x, width);
             let mut col = vec![f32::INFINITY; height];
             let mut below: Option<f64> = Some(0.0);
             for y in (0..height).rev() {
-                let ndc_y = 1.0 - 2.0 * (y as f64 + 0.5) / height as f64;
+                let ndc_y = pixel_ndc_y(y, height);
                 let dir = un.ray_direction(ndc_x, ndc_y);
                 let start = match (coherent, below) {
                     (true, None) => break, // sky above sky
@@ -204,13 +204,13 @@ pub fn render(
         .zip(distance.par_chunks_mut(width))
         .enumerate()
         .for_each(|(y, (((c_row, d_row), n_row), t_row))| {
-            let ndc_y = 1.0 - 2.0 * (y as f64 + 0.5) / height as f64;
+            let ndc_y = pixel_ndc_y(y, height);
             for x in 0..width {
                 let t = hits[y * width + x] as f64;
                 if !t.is_finite() {
                     continue;
                 }
-                let ndc_x = 2.0 * (x as f64 + 0.5) / width as f64 - 1.0;
+                let ndc_x = pixel_ndc_x(x, width);
                 let dir = un.ray_direction(ndc_x, ndc_y);
                 let p = camera.eye + dir * t;
                 let up = p.normalize();
