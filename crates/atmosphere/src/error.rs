@@ -13,12 +13,12 @@ pub enum Error {
         source_name: String,
         message: String,
     },
-    /// A file or folder could not be read or written.
-    #[error("{}: {source}", path.display())]
+    /// A file or folder could not be read or written. (The cause is in the
+    /// message, not chained as a source, so it is printed once.)
+    #[error("{}: {cause}", path.display())]
     Io {
         path: PathBuf,
-        #[source]
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// A table file exists but is not what the manifest says it is.
     #[error("table file {}: {reason}", path.display())]
@@ -36,7 +36,7 @@ impl Error {
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io {
             path: path.into(),
-            source,
+            cause: source,
         }
     }
 }

@@ -3,10 +3,11 @@
 //! convention, planet frame, length unit) in, the image with the
 //! atmosphere out (EXR linear, or PNG tone-mapped).
 
-use crate::image_io::{write_exr, write_png, ExrChannels};
+use crate::image_io::{check_output, encode_exr, encode_png, ExrChannels};
 use crate::options::AtmosphereArgs;
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_atmosphere::io::output::write_output;
 use aresky_composite::tonemap::{to_srgb8, ToneMapper};
 use aresky_composite::{
     composite, CameraFrame, CompositeSettings, DepthConvention, Inputs, LinearImage, PlanetFrame,
@@ -133,18 +134,15 @@ fn rgb(path: &Path, img: &ExrChannels) -> Result<LinearImage> {
 }
 
 pub fn run(args: CompositeArgs) -> Result<ExitCode> {
-    let ext = args
+    check_output("--output", &args.output, &["png", "exr"])?;
+    // A device or FIFO without an extension gets linear EXR.
+    let png = args
         .output
         .extension()
-        .map(|e| e.to_string_lossy().to_lowercase());
-    let png = match ext.as_deref() {
-        Some("png") => true,
-        Some("exr") => false,
-        _ => bail!(
-            "--output `{}`: must end in .png or .exr",
-            args.output.display()
-        ),
-    };
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if !(args.exposure.is_finite() && args.exposure > 0.0) {
+        bail!("--exposure {}: must be finite and > 0", args.exposure);
+    }
     let tone = ToneMapper::parse(&args.tone_mapper).with_context(|| {
         format!(
             "--tone-mapper `{}`: known: {}",
@@ -224,16 +222,12 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
             normals: normals.as_deref(),
         },
     )?;
-    if png {
-        write_png(
-            &args.output,
-            out.width,
-            out.height,
-            &to_srgb8(&out, args.exposure, tone),
-        )?;
+    let bytes = if png {
+        encode_png(out.width, out.height, &to_srgb8(&out, args.exposure, tone))?
     } else {
-        write_exr(&args.output, &out, None)?;
-    }
+        encode_exr(&out, None)?
+    };
+    write_output(&args.output, &bytes).context("--output")?;
     eprintln!("aresky: wrote {}", args.output.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -1,72 +1,102 @@
 //! Writing and reading images: 8-bit sRGB PNG, linear OpenEXR (R, G, B in
-//! W m⁻² sr⁻¹ nm⁻¹, Z = distance in metres or a depth buffer). Files are
-//! written to a temporary name and renamed, so a failure leaves no partial
-//! output.
+//! W m⁻² sr⁻¹ nm⁻¹, Z = distance in metres or a depth buffer). Images are
+//! encoded in memory and written by `aresky_atmosphere::io::output`'s rules
+//! (temp + rename for files, write-through for devices and FIFOs).
 
 use anyhow::{bail, Context, Result};
+use aresky_atmosphere::io::output::{classify, same_path, OutputKind};
 use aresky_composite::LinearImage;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-fn temporary_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
-}
-
-/// Runs `write` on a temporary file next to `path`, then renames it.
-fn atomic(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
-    let tmp = temporary_path(path);
-    match write(&tmp) {
-        Ok(()) => std::fs::rename(&tmp, path)
-            .with_context(|| format!("cannot write `{}`", path.display())),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
+/// Checks an output path before any work: a regular file or new path must
+/// end in one of `extensions` (case-insensitive); a device or FIFO (say
+/// `/dev/null`) is written through whatever its name. Returns how it will
+/// be written.
+pub fn check_output(option: &str, path: &Path, extensions: &[&str]) -> Result<OutputKind> {
+    let kind = classify(path).with_context(|| option.to_string())?;
+    if kind.is_file() {
+        let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase());
+        if !ext.as_deref().is_some_and(|e| extensions.contains(&e)) {
+            bail!(
+                "{option} `{}`: must end in {}",
+                path.display(),
+                extensions
+                    .iter()
+                    .map(|e| format!(".{e}"))
+                    .collect::<Vec<_>>()
+                    .join(" or ")
+            );
         }
     }
+    Ok(kind)
 }
 
-pub fn write_png(path: &Path, width: usize, height: usize, rgb8: &[u8]) -> Result<()> {
-    atomic(path, |tmp| {
-        image::save_buffer_with_format(
-            tmp,
+/// Refuses two options that name the same regular file (one would
+/// overwrite the other). Devices such as `/dev/null` may be given twice.
+pub fn check_distinct(outputs: &[(&str, &Path)]) -> Result<()> {
+    for (i, (a, pa)) in outputs.iter().enumerate() {
+        for (b, pb) in &outputs[..i] {
+            if same_path(pa, pb) && classify(pa).is_ok_and(|k| k.is_file()) {
+                bail!(
+                    "{a} `{}` and {b} `{}` are the same file; give two different paths",
+                    pa.display(),
+                    pb.display()
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// An 8-bit sRGB PNG in memory.
+pub fn encode_png(width: usize, height: usize, rgb8: &[u8]) -> Result<Vec<u8>> {
+    use image::ImageEncoder;
+    let mut bytes = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut bytes)
+        .write_image(
             rgb8,
             width as u32,
             height as u32,
-            image::ColorType::Rgb8,
-            image::ImageFormat::Png,
+            image::ExtendedColorType::Rgb8,
         )
-        .with_context(|| format!("cannot write `{}`", path.display()))
-    })
+        .context("cannot encode the PNG")?;
+    Ok(bytes)
 }
 
-/// Writes linear RGB and, if given, a Z channel.
-pub fn write_exr(path: &Path, image: &LinearImage, z: Option<&[f32]>) -> Result<()> {
+/// An OpenEXR file in memory with the given f32 channels.
+pub fn encode_exr_channels(
+    width: usize,
+    height: usize,
+    layer_name: &str,
+    channels: Vec<(&str, Vec<f32>)>,
+) -> Result<Vec<u8>> {
     use exr::prelude::*;
-    let channel = |name: &str, c: usize| {
-        AnyChannel::new(
-            name,
-            FlatSamples::F32(image.data.iter().map(|p| p[c]).collect()),
-        )
-    };
-    let mut channels = vec![channel("R", 0), channel("G", 1), channel("B", 2)];
-    if let Some(z) = z {
-        channels.push(AnyChannel::new("Z", FlatSamples::F32(z.to_vec())));
-    }
+    let channels: Vec<AnyChannel<FlatSamples>> = channels
+        .into_iter()
+        .map(|(name, v)| AnyChannel::new(name, FlatSamples::F32(v)))
+        .collect();
     let layer = Layer::new(
-        (image.width, image.height),
-        LayerAttributes::named("aresky"),
+        (width, height),
+        LayerAttributes::named(layer_name),
         Encoding::FAST_LOSSLESS,
         AnyChannels::sort(channels.into()),
     );
-    atomic(path, |tmp| {
-        Image::from_layer(layer)
-            .write()
-            .to_file(tmp)
-            .with_context(|| format!("cannot write `{}`", path.display()))
-    })
+    let mut cursor = std::io::Cursor::new(Vec::new());
+    Image::from_layer(layer)
+        .write()
+        .to_buffered(&mut cursor)
+        .context("cannot encode the EXR")?;
+    Ok(cursor.into_inner())
+}
+
+/// Linear RGB and, if given, a Z channel, as EXR bytes.
+pub fn encode_exr(image: &LinearImage, z: Option<&[f32]>) -> Result<Vec<u8>> {
+    let channel = |c: usize| image.data.iter().map(|p| p[c]).collect::<Vec<f32>>();
+    let mut channels = vec![("R", channel(0)), ("G", channel(1)), ("B", channel(2))];
+    if let Some(z) = z {
+        channels.push(("Z", z.to_vec()));
+    }
+    encode_exr_channels(image.width, image.height, "aresky", channels)
 }
 
 /// The channels of the first layer of an EXR file, by name.

@@ -3,10 +3,11 @@
 //! CPU twin, or the GPU pass reading the raster's targets), to a
 //! tone-mapped PNG and optionally a linear EXR; sequences and shards.
 
-use crate::image_io::{write_exr, write_png};
+use crate::image_io::{check_distinct, check_output, encode_exr, encode_exr_channels, encode_png};
 use crate::options::AtmosphereArgs;
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_atmosphere::io::output::{OutputKind, OutputSet};
 use aresky_composite::tonemap::{to_srgb8, ToneMapper};
 use aresky_composite::{
     composite, CompositeSettings, Inputs, LinearImage, PlanetFrame, SurfaceMode,
@@ -72,8 +73,10 @@ pub struct RenderArgs {
     pub export_inputs: Option<PathBuf>,
 }
 
-/// Writes the renderer's buffers and camera for `aresky composite`.
+/// Stages the renderer's buffers and camera for `aresky composite` in
+/// `outputs` (the folder is created if missing).
 fn export_inputs(
+    outputs: &mut OutputSet,
     dir: &Path,
     frame: &aresky_scene::RenderedFrame,
     camera: &PlacedCamera,
@@ -82,34 +85,23 @@ fn export_inputs(
 ) -> Result<()> {
     std::fs::create_dir_all(dir)
         .with_context(|| format!("--export-inputs `{}`: cannot create it", dir.display()))?;
-    write_exr(&dir.join("color.exr"), &frame.color, None)?;
-    let depth = LinearImage {
-        width: frame.color.width,
-        height: frame.color.height,
-        data: frame.depth.iter().map(|d| [*d; 3]).collect(),
+    let (w, h) = (frame.color.width, frame.color.height);
+    let mut stage = |name: &str, bytes: Vec<u8>| -> Result<()> {
+        outputs
+            .stage(&dir.join(name), &bytes)
+            .with_context(|| format!("--export-inputs `{}`", dir.display()))
     };
-    let z_only = |path: &Path| -> Result<()> {
-        use exr::prelude::*;
-        let layer = Layer::new(
-            (depth.width, depth.height),
-            LayerAttributes::named("depth"),
-            Encoding::FAST_LOSSLESS,
-            AnyChannels::sort(
-                vec![AnyChannel::new("Z", FlatSamples::F32(frame.depth.clone()))].into(),
-            ),
-        );
-        Image::from_layer(layer)
-            .write()
-            .to_file(path)
-            .with_context(|| format!("cannot write `{}`", path.display()))
-    };
-    z_only(&dir.join("depth.exr"))?;
+    stage("color.exr", encode_exr(&frame.color, None)?)?;
+    stage(
+        "depth.exr",
+        encode_exr_channels(w, h, "depth", vec![("Z", frame.depth.clone())])?,
+    )?;
     let normals = LinearImage {
-        width: frame.color.width,
-        height: frame.color.height,
+        width: w,
+        height: h,
         data: frame.normals.clone(),
     };
-    write_exr(&dir.join("normals.exr"), &normals, None)?;
+    stage("normals.exr", encode_exr(&normals, None)?)?;
     let list = |m: glam::DMat4| {
         m.to_cols_array()
             .iter()
@@ -123,14 +115,15 @@ fn export_inputs(
         list(camera.frame.view),
         list(camera.frame.projection)
     );
-    std::fs::write(dir.join("camera.toml"), toml)?;
+    stage("camera.toml", toml.into_bytes())?;
     let d = dir.display();
-    std::fs::write(
-        dir.join("composite-command.txt"),
+    stage(
+        "composite-command.txt",
         format!(
             "aresky composite --color {d}/color.exr --depth {d}/depth.exr --camera {d}/camera.toml --atmosphere {} --orders {} --resolution {} --sun {:e},{:e},{:e} -o out.exr\n",
             atmosphere.atmosphere, atmosphere.orders, atmosphere.resolution, sun.x, sun.y, sun.z
-        ),
+        )
+        .into_bytes(),
     )?;
     Ok(())
 }
@@ -313,7 +306,12 @@ fn choose_device(device: Device, model: &AtmosphereModel) -> Result<Pass> {
     }
 }
 
-fn numbered(path: &Path, i: usize) -> PathBuf {
+/// Frame `i`'s file name, `OUT-0000.png`, …; a device or FIFO gets every
+/// frame.
+fn numbered(path: &Path, i: usize, kind: &OutputKind) -> PathBuf {
+    if !kind.is_file() {
+        return path.to_path_buf();
+    }
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -336,6 +334,31 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     }
     let (w, h) = (scene.camera.width, scene.camera.height);
     check_size(w, h)?;
+    // Outputs are checked before minutes of rendering.
+    let png_kind = check_output("--output", &args.output, &["png"])?;
+    let exr_kind = match &args.exr {
+        Some(p) => Some(check_output("--exr", p, &["exr"])?),
+        None => None,
+    };
+    let mut named: Vec<(&str, &Path)> = vec![("--output", &args.output)];
+    if let Some(p) = &args.exr {
+        named.push(("--exr", p));
+    }
+    check_distinct(&named)?;
+    if let Some(dir) = &args.export_inputs {
+        if dir.exists() && !dir.is_dir() {
+            bail!("--export-inputs `{}`: is not a folder", dir.display());
+        }
+        if let Some(parent) = dir.parent().filter(|p| !p.as_os_str().is_empty()) {
+            if !parent.is_dir() {
+                bail!(
+                    "--export-inputs `{}`: folder `{}` does not exist",
+                    dir.display(),
+                    parent.display()
+                );
+            }
+        }
+    }
     let frames = match (args.frames, &scene.sequence) {
         (Some(0), _) => bail!("--frames 0: must be at least 1"),
         (Some(n), _) if n > 100_000 => bail!("--frames {n}: at most 100000"),
@@ -429,19 +452,31 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         let total_s = started.elapsed().as_secs_f64();
         let (png, exr) = if frames > 1 {
             (
-                numbered(&args.output, i),
-                args.exr.as_ref().map(|p| numbered(p, i)),
+                numbered(&args.output, i, &png_kind),
+                args.exr
+                    .as_ref()
+                    .zip(exr_kind.as_ref())
+                    .map(|(p, k)| numbered(p, i, k)),
             )
         } else {
             (args.output.clone(), args.exr.clone())
         };
-        write_png(&png, w, h, &to_srgb8(&image, scene.exposure as f32, tone))?;
+        // Every output of the frame goes to a temporary first: none is put
+        // in place unless all of them could be written.
+        let mut outputs = OutputSet::default();
+        let srgb = to_srgb8(&image, scene.exposure as f32, tone);
+        outputs
+            .stage(&png, &encode_png(w, h, &srgb)?)
+            .context("--output")?;
         if let (Some(exr), Some(frame)) = (&exr, &frame) {
-            write_exr(exr, &image, Some(&frame.distance_m))?;
+            outputs
+                .stage(exr, &encode_exr(&image, Some(&frame.distance_m))?)
+                .context("--exr")?;
         }
         if let (Some(dir), Some(frame)) = (&args.export_inputs, &frame) {
-            export_inputs(dir, frame, &camera, sun, &atmosphere)?;
+            export_inputs(&mut outputs, dir, frame, &camera, sun, &atmosphere)?;
         }
+        outputs.commit()?;
         eprintln!(
             "aresky: wrote {} ({w}×{h}; heightfield {heightfield_s:.2} s, terrain {:.2} s, atmosphere {:.2} s)",
             png.display(),

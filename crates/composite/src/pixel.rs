@@ -3,6 +3,7 @@
 use crate::frame::{pixel_ndc_x, pixel_ndc_y, CameraFrame, PlanetFrame, Unprojector};
 use crate::{Error, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_atmosphere::physics::geometry::unit_direction;
 use glam::DVec3;
 use rayon::prelude::*;
 use std::f64::consts::PI;
@@ -72,6 +73,13 @@ impl CompositeSettings {
             solar_scale: 1.0,
             sun_angular_radius_rad: None,
         }
+    }
+
+    /// The unit direction toward the sun in the planet frame (validated
+    /// finite and non-zero; any length, even 1e200, is fine).
+    pub fn sun_in_planet(&self, planet: &PlanetFrame) -> DVec3 {
+        let world = unit_direction(self.sun_direction_world).unwrap_or(DVec3::Z);
+        planet.direction_to_planet(world).normalize()
     }
 
     /// cos of the disc's angular radius and the factor on the atmosphere's
@@ -159,8 +167,7 @@ pub fn validate_frame(
             "the albedo surface mode needs normals",
         ));
     }
-    let sun = settings.sun_direction_world;
-    if !(sun.is_finite() && sun.length() > 0.0) {
+    if unit_direction(settings.sun_direction_world).is_none() {
         return Err(Error::input(
             "sun direction",
             "must be a finite, non-zero vector",
@@ -210,9 +217,7 @@ pub fn composite(
     let un = Unprojector::new(camera)?;
     let (w, h) = (inputs.color.width, inputs.color.height);
     let cam = planet.point_to_planet_m(un.camera_world);
-    let sun = planet
-        .direction_to_planet(settings.sun_direction_world)
-        .normalize();
+    let sun = settings.sun_in_planet(planet);
     let p = &model.params;
     let shell = p.shell();
     let (cam_r, cam_up) = (cam.length(), cam.normalize());

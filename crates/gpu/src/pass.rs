@@ -257,9 +257,7 @@ impl AtmospherePass {
         let to_planet = DMat4::from_quat(planet.orientation.inverse());
         let ndc_to_planet = to_planet * un.inverse_relative();
         let cam = planet.point_to_planet_m(un.camera_world);
-        let sun = planet
-            .direction_to_planet(inputs.settings.sun_direction_world)
-            .normalize();
+        let sun = inputs.settings.sun_in_planet(planet);
         let (cos_radius, disc_scale) = inputs.settings.sun_disc(self.sun_angular_radius_rad);
         let r = cam.length();
         if r.is_nan() || r <= 0.5 * self.bottom_radius_m {

@@ -2,6 +2,7 @@
 //! (default `$XDG_CACHE_HOME/aresky` or `~/.cache/aresky`). An entry that is
 //! missing, stale or corrupt is recomputed and replaced, never trusted.
 
+use super::output::remove_stale_temporaries;
 use super::table_files::{cache_key, read_tables, write_tables};
 use crate::error::{Error, Result};
 use crate::params::AtmosphereParameters;
@@ -9,15 +10,21 @@ use crate::precompute::{precompute, PrecomputeSettings, Stage};
 use crate::tables::TableSet;
 use std::path::{Path, PathBuf};
 
+/// A variable that is set and not empty (an empty `ARESKY_CACHE_DIR=` is
+/// unset, not the current folder).
+fn non_empty_var(name: &str) -> Option<std::ffi::OsString> {
+    std::env::var_os(name).filter(|v| !v.is_empty())
+}
+
 /// The cache folder from the environment.
 pub fn cache_dir() -> PathBuf {
-    if let Some(d) = std::env::var_os("ARESKY_CACHE_DIR") {
+    if let Some(d) = non_empty_var("ARESKY_CACHE_DIR") {
         return PathBuf::from(d);
     }
-    if let Some(d) = std::env::var_os("XDG_CACHE_HOME") {
+    if let Some(d) = non_empty_var("XDG_CACHE_HOME") {
         return PathBuf::from(d).join("aresky");
     }
-    if let Some(h) = std::env::var_os("HOME") {
+    if let Some(h) = non_empty_var("HOME") {
         return PathBuf::from(h).join(".cache").join("aresky");
     }
     std::env::temp_dir().join("aresky-cache")
@@ -81,6 +88,8 @@ fn store(
 ) -> Result<()> {
     let parent = dir.parent().expect("cache entry has a parent");
     std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
+    // Entries half-written by runs that were killed.
+    remove_stale_temporaries(parent);
     let tmp = parent.join(format!(
         ".{}.tmp{}",
         dir.file_name().unwrap().to_string_lossy(),

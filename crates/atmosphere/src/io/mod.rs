@@ -8,6 +8,7 @@
 
 pub mod cache;
 pub mod npy;
+pub mod output;
 pub mod table_files;
 
 /// FNV-1a 64-bit hash: a stable, dependency-free digest for cache keys and

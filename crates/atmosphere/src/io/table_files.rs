@@ -2,6 +2,7 @@
 
 use super::fnv1a64;
 use super::npy::{decode_f32, encode_f32};
+use super::output::write_output;
 use crate::error::{Error, Result};
 use crate::params::file::to_toml_string;
 use crate::params::AtmosphereParameters;
@@ -60,20 +61,6 @@ pub fn cache_key(params: &AtmosphereParameters, settings: &PrecomputeSettings) -
 
 fn checksum(bytes: &[u8]) -> String {
     format!("fnv1a64:{:016x}", fnv1a64(bytes))
-}
-
-/// Writes `bytes` to `path` via a temporary file and a rename.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp = path.with_extension(format!(
-        "{}.tmp{}",
-        path.extension().and_then(|e| e.to_str()).unwrap_or(""),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, bytes).map_err(|e| Error::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::io(path, e)
-    })
 }
 
 struct TableSpec<'a> {
@@ -135,7 +122,7 @@ pub fn write_tables(
     for s in specs(tables) {
         let bytes = encode_f32(&s.shape, s.data);
         let file = format!("{}.npy", s.name);
-        write_atomically(&dir.join(&file), &bytes)?;
+        write_output(&dir.join(&file), &bytes)?;
         entries.insert(
             s.name.to_string(),
             TableEntry {
@@ -164,7 +151,7 @@ pub fn write_tables(
         tables: entries,
     };
     let json = serde_json::to_string_pretty(&manifest).expect("manifest serialises");
-    write_atomically(&dir.join(MANIFEST), json.as_bytes())?;
+    write_output(&dir.join(MANIFEST), json.as_bytes())?;
     Ok(manifest)
 }
 

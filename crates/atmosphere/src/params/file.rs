@@ -5,6 +5,7 @@
 //! [`AtmosphereParameters`], naming the key of any bad value.
 
 use super::dust::{DustComponent, RefractiveIndexTable};
+use super::limits::*;
 use super::{
     AbsorptionComponent, AtmosphereParameters, DensityLayer, DensityProfile, MieComponent,
     RayleighComponent,
@@ -283,6 +284,25 @@ fn non_negative_channels(field: &str, v: &[f64]) -> Result<DVec3> {
     Ok(c)
 }
 
+/// Channels in [0, `max`] (`unit` names the unit in the message).
+fn bounded_channels(field: &str, v: &[f64], max: f64, unit: &str) -> Result<DVec3> {
+    let c = non_negative_channels(field, v)?;
+    for (i, x) in c.to_array().into_iter().enumerate() {
+        if x > max {
+            return Err(Error::invalid(
+                format!("{field}[{i}]"),
+                format!("must be ≤ {max:e} {unit}, got {x:e}"),
+            ));
+        }
+    }
+    Ok(c)
+}
+
+/// Scattering, extinction or absorption coefficients: [0, 1] m⁻¹.
+fn coefficients(field: &str, v: &[f64]) -> Result<DVec3> {
+    bounded_channels(field, v, MAX_COEFFICIENT_PER_M, "m⁻¹")
+}
+
 fn profile(field: &str, layers: &[LayerFile]) -> Result<DensityProfile> {
     if layers.is_empty() {
         return Err(Error::invalid(field, "needs at least one layer"));
@@ -326,10 +346,10 @@ fn asymmetry(field: &str, g: &OneOrMany) -> Result<DVec3> {
 
 fn validate(f: AtmosphereFile) -> Result<AtmosphereParameters> {
     let bottom = finite("bottom_radius", f.bottom_radius)?;
-    if bottom <= 0.0 {
+    if !(MIN_RADIUS_M..=MAX_RADIUS_M).contains(&bottom) {
         return Err(Error::invalid(
             "bottom_radius",
-            format!("must be > 0 metres, got {bottom}"),
+            format!("must lie in [{MIN_RADIUS_M:e}, {MAX_RADIUS_M:e}] metres, got {bottom} m"),
         ));
     }
     let top = finite("top_radius", f.top_radius)?;
@@ -339,11 +359,31 @@ fn validate(f: AtmosphereFile) -> Result<AtmosphereParameters> {
             format!("must be greater than bottom_radius ({bottom} m), got {top} m"),
         ));
     }
+    if top > MAX_RADIUS_M {
+        return Err(Error::invalid(
+            "top_radius",
+            format!("must be at most {MAX_RADIUS_M:e} metres, got {top} m"),
+        ));
+    }
+    let thickness = top - bottom;
+    if !(MIN_THICKNESS_M..=bottom).contains(&thickness) {
+        return Err(Error::invalid(
+            "top_radius",
+            format!(
+                "the atmosphere's thickness (top_radius − bottom_radius = {thickness} m) must lie in [{MIN_THICKNESS_M}, bottom_radius = {bottom}] metres"
+            ),
+        ));
+    }
     let wavelengths = channels("wavelengths", &f.wavelengths)?;
     if wavelengths.min_element() <= 0.0 {
         return Err(Error::invalid("wavelengths", "must be > 0 nm"));
     }
-    let solar = non_negative_channels("solar_irradiance", &f.solar_irradiance)?;
+    let solar = bounded_channels(
+        "solar_irradiance",
+        &f.solar_irradiance,
+        MAX_SOLAR_IRRADIANCE,
+        "W m⁻² nm⁻¹",
+    )?;
     let alpha = finite("sun_angular_radius", f.sun_angular_radius)?;
     if !(alpha > 0.0 && alpha < 0.5) {
         return Err(Error::invalid(
@@ -365,15 +405,15 @@ fn validate(f: AtmosphereFile) -> Result<AtmosphereParameters> {
     let rayleigh = match &f.rayleigh {
         None => None,
         Some(r) => Some(RayleighComponent {
-            scattering_per_m: non_negative_channels("rayleigh.scattering", &r.scattering)?,
+            scattering_per_m: coefficients("rayleigh.scattering", &r.scattering)?,
             density: profile("rayleigh.density", &r.density)?,
         }),
     };
     let mie = match &f.mie {
         None => None,
         Some(m) => {
-            let scattering = non_negative_channels("mie.scattering", &m.scattering)?;
-            let extinction = non_negative_channels("mie.extinction", &m.extinction)?;
+            let scattering = coefficients("mie.scattering", &m.scattering)?;
+            let extinction = coefficients("mie.extinction", &m.extinction)?;
             for i in 0..3 {
                 // Tolerate rounding in files that give both to a few digits.
                 if scattering[i] > extinction[i] * (1.0 + 1e-9) {
@@ -414,13 +454,26 @@ fn validate(f: AtmosphereFile) -> Result<AtmosphereParameters> {
         Some(d) => Some(dust_component(d, wavelengths, top - bottom)?),
     };
     let mie = match &dust {
-        Some(d) => Some(d.mie_component()),
+        Some(d) => {
+            let m = d.mie_component();
+            if m.extinction_per_m.max_element() > MAX_COEFFICIENT_PER_M {
+                return Err(Error::invalid(
+                    "dust.optical_depth",
+                    format!(
+                        "{} gives a dust extinction of {:e} m⁻¹ at density 1, more than {MAX_COEFFICIENT_PER_M} m⁻¹",
+                        d.optical_depth,
+                        m.extinction_per_m.max_element()
+                    ),
+                ));
+            }
+            Some(m)
+        }
         None => mie,
     };
     let absorption = match &f.absorption {
         None => None,
         Some(a) => Some(AbsorptionComponent {
-            extinction_per_m: non_negative_channels("absorption.extinction", &a.extinction)?,
+            extinction_per_m: coefficients("absorption.extinction", &a.extinction)?,
             density: profile("absorption.density", &a.density)?,
         }),
     };

@@ -5,6 +5,7 @@
 pub mod density;
 pub mod dust;
 pub mod file;
+pub mod limits;
 pub mod presets;
 
 pub use density::{DensityLayer, DensityProfile};

@@ -9,6 +9,21 @@ pub struct Shell {
     pub top_radius_m: f64,
 }
 
+/// `v / |v|` without overflow or underflow (scaled by its largest component
+/// first, so `[1e200, 0, 0]` is the x axis); `None` for a zero or
+/// non-finite vector.
+pub fn unit_direction(v: glam::DVec3) -> Option<glam::DVec3> {
+    if !v.is_finite() {
+        return None;
+    }
+    let m = v.abs().max_element();
+    if m == 0.0 {
+        return None;
+    }
+    let u = v / m;
+    Some(u / u.length())
+}
+
 pub fn clamp_cosine(mu: f64) -> f64 {
     mu.clamp(-1.0, 1.0)
 }

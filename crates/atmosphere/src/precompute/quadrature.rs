@@ -8,7 +8,8 @@
 //! (layer boundaries, clamps of linear layers)
 //! and a geometric ladder h₀·2^k anchored at a quarter of the smallest scale
 //! height — and at its lowest point (tangent point), and each piece gets a
-//! Gauss–Legendre rule. Pieces longer than `max_segment_m` are split so that
+//! Gauss–Legendre rule. Pieces longer than `max_segment_m` (twice the
+//! thickness, at least an eighth of the horizon length) are split so that
 //! factors that vary along the ray (sunlight transmittance) are resolved too.
 //! The convergence is tested against brute-force integrals in `tests/`.
 
@@ -97,7 +98,11 @@ impl RayQuadrature {
             levels_m: levels,
             gl_x,
             gl_w,
-            max_segment_m: thickness * 2.0,
+            // Twice the thickness, or an eighth of the horizon length in a
+            // thin shell, so that no ray has more than ~16 pieces: the cost
+            // does not grow as the atmosphere thins (a 1 m shell has 2.6 km
+            // long horizontal rays).
+            max_segment_m: (thickness * 2.0).max(shell.horizon_length_m() / 8.0),
         }
     }
 
