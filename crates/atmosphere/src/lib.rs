@@ -24,6 +24,7 @@
 pub mod error;
 pub mod evaluate;
 pub mod io;
+pub mod memory;
 pub mod params;
 pub mod physics;
 pub mod precompute;

@@ -154,13 +154,6 @@ fn parse_shard(s: &str) -> Result<(usize, usize)> {
     Ok((k, n))
 }
 
-fn available_memory_bytes() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
-}
-
 /// Bytes of the per-pixel buffers of one frame (colour, depth, normals,
 /// distance, composite, PNG and EXR copies).
 const BYTES_PER_PIXEL: u64 = 12 + 4 + 12 + 4 + 12 + 3 + 16;
@@ -172,17 +165,11 @@ fn check_size(w: usize, h: usize) -> Result<()> {
             bail!("--{name} {v}: must be in [1, {max}]");
         }
     }
-    let need = w as u64 * h as u64 * BYTES_PER_PIXEL;
-    // Without /proc/meminfo, assume a modest 16 GiB.
-    let avail = available_memory_bytes().unwrap_or(16 << 30);
-    if need > avail {
-        bail!(
-            "{w}×{h}: the frame's buffers need {:.1} GiB, only {:.1} GiB of memory is available",
-            need as f64 / (1u64 << 30) as f64,
-            avail as f64 / (1u64 << 30) as f64
-        );
-    }
-    Ok(())
+    let need = (w as u64 * h as u64).checked_mul(BYTES_PER_PIXEL);
+    Ok(aresky_atmosphere::memory::check(
+        &format!("{w}×{h}: the frame's buffers"),
+        need,
+    )?)
 }
 
 /// Frame `i` of `n` of the scene (the sequence's values interpolated).

@@ -3,6 +3,7 @@
 //! between points, solar radiance. Positions are in metres with the planet
 //! centre at the origin; directions need not be normalised.
 
+pub mod query;
 mod sky;
 
 pub use sky::SkySample;

@@ -89,13 +89,19 @@ impl AtmosphereModel {
         let mut rmu = camera.dot(view);
         let mut entry_m = 0.0;
         if r > top {
-            let disc = rmu * rmu - r * r + top * top;
-            let d = -rmu - disc.max(0.0).sqrt();
-            if disc < 0.0 || d <= 0.0 {
+            // top² − (distance of closest approach)², the latter from
+            // |camera × view|: r²μ² − r² + top² cancels catastrophically
+            // for far cameras (at 1e22 m r² swamps top²).
+            let disc = top * top - camera.cross(view).length_squared();
+            if disc < 0.0 || rmu >= 0.0 {
+                return None;
+            }
+            let d = -rmu - disc.sqrt();
+            if d <= 0.0 {
                 return None;
             }
             r = top;
-            rmu += d;
+            rmu = -disc.sqrt();
             entry_m = d;
         }
         let cam = camera + view * entry_m;

@@ -238,7 +238,7 @@ pub fn read_tables(
     let s4 = [sd[0], sd[1], sd[2], sd[3], 3];
     let s = load_table(dir, &m, "scattering", &s4)?;
     let mie = load_table(dir, &m, "single_mie_scattering", &s4)?;
-    Ok(TableSet {
+    let tables = TableSet {
         resolution: res,
         optical_depth: Table2D {
             width: res.transmittance_mu,
@@ -257,5 +257,10 @@ pub fn read_tables(
         },
         order_contributions: m.order_contributions,
         extrapolated_tail: m.extrapolated_tail,
-    })
+    };
+    tables.check_finite().map_err(|e| Error::TableFile {
+        path: dir.to_path_buf(),
+        reason: e.to_string(),
+    })?;
+    Ok(tables)
 }

@@ -349,7 +349,7 @@ fn validate(f: AtmosphereFile) -> Result<AtmosphereParameters> {
     if !(MIN_RADIUS_M..=MAX_RADIUS_M).contains(&bottom) {
         return Err(Error::invalid(
             "bottom_radius",
-            format!("must lie in [{MIN_RADIUS_M:e}, {MAX_RADIUS_M:e}] metres, got {bottom} m"),
+            format!("must lie in [{MIN_RADIUS_M:e}, {MAX_RADIUS_M:e}] metres, got {bottom:e} m"),
         ));
     }
     let top = finite("top_radius", f.top_radius)?;
@@ -362,7 +362,7 @@ fn validate(f: AtmosphereFile) -> Result<AtmosphereParameters> {
     if top > MAX_RADIUS_M {
         return Err(Error::invalid(
             "top_radius",
-            format!("must be at most {MAX_RADIUS_M:e} metres, got {top} m"),
+            format!("must be at most {MAX_RADIUS_M:e} metres, got {top:e} m"),
         ));
     }
     let thickness = top - bottom;

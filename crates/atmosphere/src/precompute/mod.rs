@@ -356,6 +356,7 @@ fn precompute_with(
     validate_parameters(params)?;
     settings.validate()?;
     let res = &settings.resolution;
+    crate::memory::check("resolution", res.precompute_bytes())?;
     let grid = scattering_grid(params, res);
     let igrid = IrradianceGrid {
         shell: params.shell(),
@@ -494,7 +495,7 @@ fn precompute_with(
         }
     }
     progress(Stage::Done);
-    Ok(TableSet {
+    let tables = TableSet {
         resolution: *res,
         optical_depth,
         irradiance: irradiance_sum,
@@ -502,5 +503,7 @@ fn precompute_with(
         single_mie_scattering: single.mie,
         order_contributions,
         extrapolated_tail,
-    })
+    };
+    tables.check_finite()?;
+    Ok(tables)
 }

@@ -6,10 +6,12 @@
 use glam::DVec3;
 
 /// Index of the lower neighbour and the interpolation weight of the upper one
-/// for a unit coordinate `x` on `n` samples.
+/// for a unit coordinate `x` on `n` samples. Total: a NaN `x` reads the
+/// first sample, so no input can index outside the table.
 #[inline]
 pub fn lerp_index(x: f64, n: usize) -> (usize, f64) {
-    let f = x.clamp(0.0, 1.0) * (n - 1) as f64;
+    let x = if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) };
+    let f = x * (n - 1) as f64;
     let i = (f as usize).min(n - 2);
     (i, f - i as f64)
 }
@@ -145,7 +147,8 @@ impl Table4D {
             for (dm, wm) in [(0, 1.0 - rm.fmu), (1, rm.fmu)] {
                 for (ds, ws) in [(0, 1.0 - sn.fmus), (1, sn.fmus)] {
                     let w = wr * wm * ws;
-                    if w == 0.0 {
+                    // Also skips NaN weights: never a tap past the edge.
+                    if !(w > 0.0) {
                         continue;
                     }
                     for &(dn, wn) in nu_taps {
@@ -189,7 +192,8 @@ impl<const K: usize> Table4DInterleaved<K> {
                 let base = ((rm.ir + dr) * n_mu + rm.imu + dm) * n_mus;
                 for (ds, ws) in [(0, 1.0 - fmus), (1, fmus)] {
                     let w = wr * wm * ws;
-                    if w == 0.0 {
+                    // Also skips NaN weights: never a tap past the edge.
+                    if !(w > 0.0) {
                         continue;
                     }
                     let t0 = ((base + sn.imus + ds) * n_nu + sn.inu) * K;

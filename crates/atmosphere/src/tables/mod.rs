@@ -64,8 +64,27 @@ impl TableResolution {
         }
     }
 
+    /// Texels of a scattering table (saturating at `usize::MAX`: sizes
+    /// are validated before anything is allocated).
     pub fn scattering_texels(&self) -> usize {
-        self.scattering_r * self.scattering_mu * self.scattering_mu_s * self.scattering_nu
+        self.checked_scattering_texels().unwrap_or(usize::MAX)
+    }
+
+    fn checked_scattering_texels(&self) -> Option<usize> {
+        self.scattering_r
+            .checked_mul(self.scattering_mu)?
+            .checked_mul(self.scattering_mu_s)?
+            .checked_mul(self.scattering_nu)
+    }
+
+    /// Bytes the CPU precomputation holds at its peak: about eight f32 RGB
+    /// scattering tables (sums, single Rayleigh and Mie, the δ-M chain's,
+    /// density and the order in flight) and the 2D tables.
+    pub fn precompute_bytes(&self) -> Option<u64> {
+        let t4 = self.checked_scattering_texels()? as u64;
+        let t2 = (self.transmittance_mu as u64).checked_mul(self.transmittance_r as u64)?
+            + (self.irradiance_mu_s as u64).checked_mul(self.irradiance_r as u64)?;
+        t4.checked_mul(8 * 12)?.checked_add(t2.checked_mul(4 * 12)?)
     }
 
     /// Rejects zero, degenerate and absurd sizes, naming the dimension.
@@ -103,7 +122,15 @@ impl TableResolution {
                 ),
             ));
         }
-        let texels = self.scattering_texels();
+        let Some(texels) = self.checked_scattering_texels() else {
+            return Err(Error::invalid(
+                "resolution.scattering",
+                format!(
+                    "{}×{}×{}×{} texels overflows (the limit is {MAX_SCATTERING_TEXELS} texels)",
+                    self.scattering_r, self.scattering_mu, self.scattering_mu_s, self.scattering_nu
+                ),
+            ));
+        };
         if texels > MAX_SCATTERING_TEXELS {
             return Err(Error::invalid(
                 "resolution.scattering",
@@ -124,6 +151,32 @@ impl TableResolution {
                 return Err(Error::invalid(
                     format!("resolution.{name}"),
                     format!("{n} texels exceeds the limit of {MAX_2D_TEXELS}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl TableSet {
+    /// Fails, naming the table, if any texel is NaN or infinite (f32
+    /// overflow from extreme coefficients, densities or irradiance): such
+    /// tables are never stored or used.
+    pub fn check_finite(&self) -> Result<()> {
+        let tables: [(&str, &[f32]); 4] = [
+            ("optical_depth", &self.optical_depth.data),
+            ("irradiance", &self.irradiance.data),
+            ("scattering", &self.scattering.data),
+            ("single_mie_scattering", &self.single_mie_scattering.data),
+        ];
+        for (name, data) in tables {
+            if let Some(i) = data.iter().position(|v| !v.is_finite()) {
+                return Err(Error::invalid(
+                    format!("tables.{name}"),
+                    format!(
+                        "texel value {} at index {i}: the atmosphere's coefficients × densities, or its solar irradiance, overflow 32-bit floats",
+                        data[i]
+                    ),
                 ));
             }
         }
