@@ -134,7 +134,10 @@ fn load_scene(name: &str) -> Result<Scene> {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("scene file `{name}`: cannot read it"))?;
         let mut scene = Scene::parse(&text, name)?;
-        scene.resolve_paths(path.parent().unwrap_or(Path::new(".")));
+        scene.resolve_paths(
+            path.parent().unwrap_or(Path::new(".")),
+            aresky_atmosphere::params::presets::PRESET_NAMES,
+        );
         Ok(scene)
     } else {
         Ok(Scene::builtin(name)?)
@@ -376,100 +379,108 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         Heightfield,
     )> = None;
     for i in (0..frames).filter(|i| i % shards == shard) {
-        let (scene_camera, sun_spec) = frame_of(&scene, i, frames)?;
-        let started = std::time::Instant::now();
-        let site = direction(scene_camera.latitude_deg, scene_camera.longitude_deg);
-        let clearance = match scene_camera.altitude_reference {
-            aresky_scene::AltitudeReference::Terrain => scene_camera.altitude_m,
-            aresky_scene::AltitudeReference::Datum => scene_camera.altitude_m.abs().max(1.0),
-        };
-        let spacing = (clearance * 0.25).max(0.25);
-        // A sequence whose camera stays put reuses its terrain.
-        let key = (site.to_array(), spacing);
-        if cached.as_ref().is_none_or(|(k, _, _)| *k != key) {
-            let terrain = scene.terrain(radius, site)?;
-            let hf = Heightfield::new(&terrain, site, spacing, 3.0e6);
-            cached = Some((key, terrain, hf));
-        }
-        let (_, terrain, hf) = cached.as_ref().expect("just set");
-        let heightfield_s = started.elapsed().as_secs_f64();
-        let ground = hf.height(site);
-        if scene_camera.altitude_reference == aresky_scene::AltitudeReference::Datum
-            && scene_camera.altitude_m <= ground
-        {
-            bail!(
-                "scene `{}`: camera.altitude_m {} m (above the datum) is below the terrain there ({ground:.1} m)",
-                scene.name,
-                scene_camera.altitude_m
-            );
-        }
-        let camera = scene_camera.place(radius, ground);
-        let (sun, solar_scale) = sun_direction(&sun_spec, &camera)?;
-        let shading = if scene.albedo_mode {
-            Shading::Albedo
-        } else {
-            Shading::Lit
-        };
-        let lighting = aresky_scene::Lighting {
-            sun,
-            sun_irradiance: model.params.solar_irradiance * solar_scale,
-            shading,
-        };
-        let settings = CompositeSettings {
-            exposure: 1.0,
-            surface: if scene.albedo_mode {
-                SurfaceMode::Albedo
+        let mut render_frame = || -> Result<()> {
+            let (scene_camera, sun_spec) = frame_of(&scene, i, frames)?;
+            let started = std::time::Instant::now();
+            let site = direction(scene_camera.latitude_deg, scene_camera.longitude_deg);
+            let clearance = match scene_camera.altitude_reference {
+                aresky_scene::AltitudeReference::Terrain => scene_camera.altitude_m,
+                aresky_scene::AltitudeReference::Datum => scene_camera.altitude_m.abs().max(1.0),
+            };
+            let spacing = (clearance * 0.25).max(0.25);
+            // A sequence whose camera stays put reuses its terrain.
+            let key = (site.to_array(), spacing);
+            if cached.as_ref().is_none_or(|(k, _, _)| *k != key) {
+                let terrain = scene.terrain(radius, site)?;
+                let hf = Heightfield::new(&terrain, site, spacing, 3.0e6);
+                cached = Some((key, terrain, hf));
+            }
+            let (_, terrain, hf) = cached.as_ref().expect("just set");
+            let heightfield_s = started.elapsed().as_secs_f64();
+            let ground = hf.height(site);
+            if scene_camera.altitude_reference == aresky_scene::AltitudeReference::Datum
+                && scene_camera.altitude_m <= ground
+            {
+                bail!(
+                    "scene `{}`: camera.altitude_m {} m (above the datum) is below the terrain there ({ground:.1} m)",
+                    scene.name,
+                    scene_camera.altitude_m
+                );
+            }
+            let camera = scene_camera.place(radius, ground);
+            let (sun, solar_scale) = sun_direction(&sun_spec, &camera)?;
+            let shading = if scene.albedo_mode {
+                Shading::Albedo
             } else {
-                SurfaceMode::LitColor
-            },
-            sun_disc: scene.sun_disc,
-            solar_scale,
-            ..CompositeSettings::new(sun)
-        };
-        let wants_buffers = args.exr.is_some() || args.export_inputs.is_some();
-        let ((image, terrain_s), frame) = draw(
-            &pass,
-            &model,
-            (hf, terrain),
-            &camera,
-            &lighting,
-            &settings,
-            wants_buffers,
-        )?;
-        let total_s = started.elapsed().as_secs_f64();
-        let (png, exr) = if frames > 1 {
-            (
-                numbered(&args.output, i, &png_kind),
-                args.exr
-                    .as_ref()
-                    .zip(exr_kind.as_ref())
-                    .map(|(p, k)| numbered(p, i, k)),
-            )
-        } else {
-            (args.output.clone(), args.exr.clone())
-        };
-        // Every output of the frame goes to a temporary first: none is put
-        // in place unless all of them could be written.
-        let mut outputs = OutputSet::default();
-        let srgb = to_srgb8(&image, scene.exposure as f32, tone);
-        outputs
-            .stage(&png, &encode_png(w, h, &srgb)?)
-            .context("--output")?;
-        if let (Some(exr), Some(frame)) = (&exr, &frame) {
+                Shading::Lit
+            };
+            let lighting = aresky_scene::Lighting {
+                sun,
+                sun_irradiance: model.params.solar_irradiance * solar_scale,
+                shading,
+            };
+            let settings = CompositeSettings {
+                exposure: 1.0,
+                surface: if scene.albedo_mode {
+                    SurfaceMode::Albedo
+                } else {
+                    SurfaceMode::LitColor
+                },
+                sun_disc: scene.sun_disc,
+                solar_scale,
+                ..CompositeSettings::new(sun)
+            };
+            let wants_buffers = args.exr.is_some() || args.export_inputs.is_some();
+            let ((image, terrain_s), frame) = draw(
+                &pass,
+                &model,
+                (hf, terrain),
+                &camera,
+                &lighting,
+                &settings,
+                wants_buffers,
+            )?;
+            let total_s = started.elapsed().as_secs_f64();
+            let (png, exr) = if frames > 1 {
+                (
+                    numbered(&args.output, i, &png_kind),
+                    args.exr
+                        .as_ref()
+                        .zip(exr_kind.as_ref())
+                        .map(|(p, k)| numbered(p, i, k)),
+                )
+            } else {
+                (args.output.clone(), args.exr.clone())
+            };
+            // Every output of the frame goes to a temporary first: none is put
+            // in place unless all of them could be written.
+            let mut outputs = OutputSet::default();
+            let srgb = to_srgb8(&image, scene.exposure as f32, tone);
             outputs
-                .stage(exr, &encode_exr(&image, Some(&frame.distance_m))?)
-                .context("--exr")?;
+                .stage(&png, &encode_png(w, h, &srgb)?)
+                .context("--output")?;
+            if let (Some(exr), Some(frame)) = (&exr, &frame) {
+                outputs
+                    .stage(exr, &encode_exr(&image, Some(&frame.distance_m))?)
+                    .context("--exr")?;
+            }
+            if let (Some(dir), Some(frame)) = (&args.export_inputs, &frame) {
+                export_inputs(&mut outputs, dir, frame, &camera, sun, &atmosphere)?;
+            }
+            outputs.commit()?;
+            eprintln!(
+                "aresky: wrote {} ({w}×{h}; heightfield {heightfield_s:.2} s, terrain {:.2} s, atmosphere {:.2} s)",
+                png.display(),
+                terrain_s,
+                total_s - heightfield_s - terrain_s
+            );
+            Ok(())
+        };
+        if frames > 1 {
+            render_frame().with_context(|| format!("frame {i} of {frames}"))?;
+        } else {
+            render_frame()?;
         }
-        if let (Some(dir), Some(frame)) = (&args.export_inputs, &frame) {
-            export_inputs(&mut outputs, dir, frame, &camera, sun, &atmosphere)?;
-        }
-        outputs.commit()?;
-        eprintln!(
-            "aresky: wrote {} ({w}×{h}; heightfield {heightfield_s:.2} s, terrain {:.2} s, atmosphere {:.2} s)",
-            png.display(),
-            terrain_s,
-            total_s - heightfield_s - terrain_s
-        );
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -533,6 +544,14 @@ fn draw(
             );
             let frame = aresky_scene::render(hf, terrain, camera, lighting, &|| bar.inc(1));
             bar.finish_and_clear();
+            if let Some(i) = frame.depth.iter().position(|d| !d.is_finite()) {
+                bail!(
+                    "the camera ({:.2} m above the datum) is inside the terrain: the view ray of pixel ({}, {}) starts below the surface",
+                    camera.eye.length() - model.params.bottom_radius_m,
+                    i % w,
+                    i / w
+                );
+            }
             let terrain_s = started.elapsed().as_secs_f64();
             let image = composite(
                 model,

@@ -142,6 +142,22 @@ fn validate(planet: &PlanetFrame, settings: &CompositeSettings, inputs: &Inputs)
     if inputs.depth.iter().any(|d| !d.is_finite()) {
         return Err(Error::input("depth", "contains non-finite values"));
     }
+    if let Some(i) = inputs
+        .color
+        .data
+        .iter()
+        .position(|c| !c.iter().all(|v| v.is_finite()))
+    {
+        return Err(Error::input(
+            "color",
+            format!(
+                "pixel ({}, {}) is not finite: {:?}",
+                i % w,
+                i / w,
+                inputs.color.data[i]
+            ),
+        ));
+    }
     match (settings.surface, inputs.normals) {
         (SurfaceMode::Albedo, Some(n)) if n.len() != w * h => {
             return Err(Error::input(
@@ -225,6 +241,10 @@ pub fn composite(
     let disc_radiance = model.solar_radiance() * disc_scale;
     let scale = settings.solar_scale;
     let mut out = LinearImage::new(w, h);
+    // The first pixel whose depth gives no finite point (a wrong depth
+    // convention does that: reversed-Z read as standard puts the sky at
+    // infinity).
+    let unprojectable = std::sync::Mutex::new(None::<(usize, usize, f32)>);
     out.data.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
         let ndc_y = pixel_ndc_y(y, h);
         for (x, px) in row.iter_mut().enumerate() {
@@ -259,6 +279,11 @@ pub fn composite(
             } else {
                 let offset = un.offset(ndc_x, ndc_y, depth as f64);
                 let point = cam + planet.direction_to_planet(offset) * planet.metres_per_unit;
+                if !point.is_finite() {
+                    let mut first = unprojectable.lock().expect("no panics hold it");
+                    first.get_or_insert((x, y, depth));
+                    continue;
+                }
                 let seg = model.sky_radiance_to_point(cam, point, sun);
                 let c = inputs.color.data[i];
                 let colour = DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64);
@@ -284,5 +309,14 @@ pub fn composite(
             *px = (radiance * settings.exposure).as_vec3().to_array();
         }
     });
+    if let Some((x, y, d)) = unprojectable.into_inner().expect("no panics hold it") {
+        return Err(Error::input(
+            "depth",
+            format!(
+                "pixel ({x}, {y}): depth {d} does not unproject to a finite point with this projection (is the depth convention, {:?}, the renderer's?)",
+                camera.depth
+            ),
+        ));
+    }
     Ok(out)
 }

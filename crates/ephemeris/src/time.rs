@@ -208,6 +208,10 @@ impl UtcTime {
     /// The instant `seconds` later (UTC seconds; a leap second inside the
     /// interval is not counted).
     pub fn plus_seconds(&self, seconds: f64) -> UtcTime {
+        if seconds == 0.0 {
+            // Exactly this instant, a leap second included.
+            return *self;
+        }
         let total = self.seconds_of_day.min(86_399.999_999) + seconds;
         let day = self.day + total.div_euclid(86_400.0) as i64;
         let (y, m) = civil_month(day);
@@ -224,10 +228,20 @@ impl UtcTime {
         (self.day - earlier.day) as f64 * 86_400.0 + self.seconds_of_day - earlier.seconds_of_day
     }
 
-    /// ISO 8601 text of the instant (to the millisecond, Z).
+    /// ISO 8601 text of the instant (to the millisecond, Z); a leap second
+    /// is written as 23:59:60, so the text parses back to the instant.
     pub fn to_iso(&self) -> String {
         let (y, m, d) = civil_from_days(self.day);
         let ms = (self.seconds_of_day * 1000.0).round() as i64;
+        if self.seconds_of_day >= 86_400.0 {
+            let milli = (ms - 86_400_000).clamp(0, 999);
+            return format!("{y:04}-{m:02}-{d:02}T23:59:60.{milli:03}Z");
+        }
+        if ms >= 86_400_000 {
+            // Rounds up to the next day's midnight.
+            let (y, m, d) = civil_from_days(self.day + 1);
+            return format!("{y:04}-{m:02}-{d:02}T00:00:00.000Z");
+        }
         let (h, mi, sec, milli) = (ms / 3_600_000, ms / 60_000 % 60, ms / 1000 % 60, ms % 1000);
         format!("{y:04}-{m:02}-{d:02}T{h:02}:{mi:02}:{sec:02}.{milli:03}Z")
     }

@@ -49,6 +49,28 @@ impl<T: Copy> LatLonGrid<T> {
     }
 }
 
+/// An elevation map (metres above the datum) and the range of its values,
+/// found once when it is loaded: the terrain's height bounds need it for
+/// every shaded pixel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElevationMap {
+    pub grid: LatLonGrid<f32>,
+    /// Lowest and highest value, m.
+    pub range_m: (f64, f64),
+}
+
+impl ElevationMap {
+    pub fn new(grid: LatLonGrid<f32>) -> Self {
+        let range_m = grid
+            .data
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v as f64), b.max(v as f64))
+            });
+        ElevationMap { grid, range_m }
+    }
+}
+
 fn err(path: &Path, reason: impl Into<String>) -> MapError {
     MapError {
         path: path.display().to_string(),
@@ -62,7 +84,7 @@ pub fn load_elevation(
     path: &Path,
     metres_per_unit: f64,
     offset_m: f64,
-) -> Result<LatLonGrid<f32>, MapError> {
+) -> Result<ElevationMap, MapError> {
     if !(metres_per_unit.is_finite() && metres_per_unit > 0.0) {
         return Err(err(
             path,
@@ -87,14 +109,14 @@ pub fn load_elevation(
     if w < 2 || h < 2 {
         return Err(err(path, format!("{w}×{h} is too small (at least 2×2)")));
     }
-    Ok(LatLonGrid {
+    Ok(ElevationMap::new(LatLonGrid {
         width: w,
         height: h,
         data: grey
             .pixels()
             .map(|p| (p[0] as f64 * metres_per_unit + offset_m) as f32)
             .collect(),
-    })
+    }))
 }
 
 /// Linear albedo from an 8-bit sRGB PNG.

@@ -170,6 +170,69 @@ struct SequenceFile {
 /// Largest image side accepted.
 pub const MAX_SIDE: usize = 65536;
 
+/// Highest camera accepted, metres above the datum or the terrain (a
+/// million kilometres; past it the camera's f64 matrices lose the planet).
+pub const MAX_CAMERA_ALTITUDE_M: f64 = 1.0e9;
+
+/// The checks that a key of the scene and its `[sequence]` end value share,
+/// so a sequence can reach no value the scene itself could not have.
+struct Ranges<'a> {
+    source_name: &'a str,
+}
+
+impl Ranges<'_> {
+    fn bad(&self, key: &str, reason: String) -> SceneError {
+        SceneError::Invalid {
+            source_name: self.source_name.to_string(),
+            key: key.to_string(),
+            reason,
+        }
+    }
+
+    fn finite(&self, key: &str, v: f64) -> Result<f64, SceneError> {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.bad(key, format!("must be finite, got {v}")))
+        }
+    }
+
+    /// A finite value in [−limit, limit] (latitudes, pitches, elevations).
+    fn within(&self, key: &str, v: f64, limit: f64) -> Result<f64, SceneError> {
+        let v = self.finite(key, v)?;
+        if v.abs() > limit {
+            return Err(self.bad(key, format!("{v} is outside [−{limit}, {limit}]")));
+        }
+        Ok(v)
+    }
+
+    fn altitude(&self, key: &str, v: f64, reference: AltitudeReference) -> Result<f64, SceneError> {
+        let v = self.finite(key, v)?;
+        if reference == AltitudeReference::Terrain && v <= 0.0 {
+            return Err(self.bad(
+                key,
+                format!("{v} m puts the camera in the terrain (must be > 0 above it)"),
+            ));
+        }
+        if v.abs() > MAX_CAMERA_ALTITUDE_M {
+            return Err(self.bad(
+                key,
+                format!("{v:e} m is beyond ±{MAX_CAMERA_ALTITUDE_M:e} m"),
+            ));
+        }
+        Ok(v)
+    }
+
+    fn optional(
+        &self,
+        key: &str,
+        v: Option<f64>,
+        check: impl Fn(&str, f64) -> Result<f64, SceneError>,
+    ) -> Result<Option<f64>, SceneError> {
+        v.map(|v| check(key, v)).transpose()
+    }
+}
+
 /// The built-in scenes (name, TOML).
 pub const BUILTIN: [(&str, &str); 9] = [
     ("mars-noon", include_str!("../../../scenes/mars-noon.toml")),
@@ -245,9 +308,15 @@ impl Scene {
         Ok(t)
     }
 
-    /// Resolves the maps' relative paths against `dir` (the scene file's
-    /// folder).
-    pub fn resolve_paths(&mut self, dir: &std::path::Path) {
+    /// Resolves the relative paths of the atmosphere file and the maps
+    /// against `dir` (the scene file's folder), as the format documents;
+    /// `atmosphere_presets` are names, not paths.
+    pub fn resolve_paths(&mut self, dir: &std::path::Path, atmosphere_presets: &[&str]) {
+        let is_preset = atmosphere_presets.contains(&self.atmosphere.as_str());
+        let atmosphere = std::path::Path::new(&self.atmosphere);
+        if !is_preset && atmosphere.is_relative() {
+            self.atmosphere = dir.join(atmosphere).to_string_lossy().into_owned();
+        }
         if let Some(m) = &mut self.maps {
             if m.elevation.is_relative() {
                 m.elevation = dir.join(&m.elevation);
@@ -280,13 +349,8 @@ impl Scene {
             key: key.to_string(),
             reason,
         };
-        let finite = |key: &str, v: f64| {
-            if v.is_finite() {
-                Ok(v)
-            } else {
-                Err(bad(key, format!("must be finite, got {v}")))
-            }
-        };
+        let ranges = Ranges { source_name };
+        let finite = |key: &str, v: f64| ranges.finite(key, v);
         let orders = match &f.orders {
             None => Orders::Auto,
             Some(toml::Value::String(s)) if s == "auto" => Orders::Auto,
@@ -344,13 +408,7 @@ impl Scene {
             }
         };
         let c = &f.camera;
-        let lat = finite("camera.latitude_deg", c.latitude_deg)?;
-        if lat.abs() > 90.0 {
-            return Err(bad(
-                "camera.latitude_deg",
-                format!("{lat} is outside [−90, 90]"),
-            ));
-        }
+        let lat = ranges.within("camera.latitude_deg", c.latitude_deg, 90.0)?;
         let reference = match c.altitude_reference.as_deref() {
             None | Some("terrain") => AltitudeReference::Terrain,
             Some("datum") => AltitudeReference::Datum,
@@ -361,13 +419,7 @@ impl Scene {
                 ))
             }
         };
-        let altitude = finite("camera.altitude_m", c.altitude_m)?;
-        if reference == AltitudeReference::Terrain && altitude <= 0.0 {
-            return Err(bad(
-                "camera.altitude_m",
-                format!("{altitude} m puts the camera in the terrain (must be > 0 above it)"),
-            ));
-        }
+        let altitude = ranges.altitude("camera.altitude_m", c.altitude_m, reference)?;
         let fov = finite("camera.vertical_fov_deg", c.vertical_fov_deg)?;
         if !(fov > 0.1 && fov < 170.0) {
             return Err(bad(
@@ -386,28 +438,16 @@ impl Scene {
             altitude_m: altitude,
             altitude_reference: reference,
             heading_deg: finite("camera.heading_deg", c.heading_deg)?,
-            pitch_deg: finite("camera.pitch_deg", c.pitch_deg)?,
+            pitch_deg: ranges.within("camera.pitch_deg", c.pitch_deg, 90.0)?,
             roll_deg: finite("camera.roll_deg", c.roll_deg.unwrap_or(0.0))?,
             vertical_fov_deg: fov,
             width: c.width,
             height: c.height,
         };
-        if camera.pitch_deg.abs() > 90.0 {
-            return Err(bad(
-                "camera.pitch_deg",
-                format!("{} is outside [−90, 90]", camera.pitch_deg),
-            ));
-        }
         let s = &f.sun;
         let sun = match (s.azimuth_deg, s.elevation_deg, &s.utc, &s.site) {
             (Some(a), Some(e), None, None) => {
-                let e = finite("sun.elevation_deg", e)?;
-                if e.abs() > 90.0 {
-                    return Err(bad(
-                        "sun.elevation_deg",
-                        format!("{e} is outside [−90, 90]"),
-                    ));
-                }
+                let e = ranges.within("sun.elevation_deg", e, 90.0)?;
                 SunSpec::Local {
                     azimuth_deg: finite("sun.azimuth_deg", a)?,
                     elevation_deg: e,
@@ -477,15 +517,69 @@ impl Scene {
                     aresky_ephemeris::UtcTime::parse(u)
                         .map_err(|e| bad("sequence.utc_end", e.to_string()))?;
                 }
+                // Each end value is checked as the key it ends.
+                let dated = matches!(sun, SunSpec::Dated { .. });
+                for (key, given, fits) in [
+                    ("sequence.utc_end", q.utc_end.is_some(), dated),
+                    (
+                        "sequence.sun_azimuth_end_deg",
+                        q.sun_azimuth_end_deg.is_some(),
+                        !dated,
+                    ),
+                    (
+                        "sequence.sun_elevation_end_deg",
+                        q.sun_elevation_end_deg.is_some(),
+                        !dated,
+                    ),
+                ] {
+                    if given && !fits {
+                        let sun_kind = if dated { "a dated" } else { "a local" };
+                        return Err(bad(
+                            key,
+                            format!("does not apply to {sun_kind} sun (sun.utc/site vs azimuth/elevation)"),
+                        ));
+                    }
+                }
+                let angle = |key: &str, v: f64| ranges.finite(key, v);
+                let within90 = |key: &str, v: f64| ranges.within(key, v, 90.0);
+                let altitude = |key: &str, v: f64| ranges.altitude(key, v, reference);
                 Some(Sequence {
-                    sun_azimuth_end_deg: q.sun_azimuth_end_deg,
-                    sun_elevation_end_deg: q.sun_elevation_end_deg,
+                    sun_azimuth_end_deg: ranges.optional(
+                        "sequence.sun_azimuth_end_deg",
+                        q.sun_azimuth_end_deg,
+                        angle,
+                    )?,
+                    sun_elevation_end_deg: ranges.optional(
+                        "sequence.sun_elevation_end_deg",
+                        q.sun_elevation_end_deg,
+                        within90,
+                    )?,
                     utc_end: q.utc_end.clone(),
-                    camera_altitude_end_m: q.camera_altitude_end_m,
-                    camera_heading_end_deg: q.camera_heading_end_deg,
-                    camera_pitch_end_deg: q.camera_pitch_end_deg,
-                    camera_latitude_end_deg: q.camera_latitude_end_deg,
-                    camera_longitude_end_deg: q.camera_longitude_end_deg,
+                    camera_altitude_end_m: ranges.optional(
+                        "sequence.camera_altitude_end_m",
+                        q.camera_altitude_end_m,
+                        altitude,
+                    )?,
+                    camera_heading_end_deg: ranges.optional(
+                        "sequence.camera_heading_end_deg",
+                        q.camera_heading_end_deg,
+                        angle,
+                    )?,
+                    camera_pitch_end_deg: ranges.optional(
+                        "sequence.camera_pitch_end_deg",
+                        q.camera_pitch_end_deg,
+                        within90,
+                    )?,
+                    camera_latitude_end_deg: ranges.optional(
+                        "sequence.camera_latitude_end_deg",
+                        q.camera_latitude_end_deg,
+                        within90,
+                    )?,
+                    camera_longitude_end_deg: ranges.optional(
+                        "sequence.camera_longitude_end_deg",
+                        q.camera_longitude_end_deg,
+                        angle,
+                    )?,
                 })
             }
         };

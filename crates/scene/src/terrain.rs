@@ -3,7 +3,7 @@
 //! positions are unit directions from the planet's centre (planet frame:
 //! z north, x toward longitude 0).
 
-use crate::maps::LatLonGrid;
+use crate::maps::{ElevationMap, LatLonGrid};
 use crate::noise::{fbm, fbm_bound, value_noise};
 use glam::DVec3;
 use std::sync::Arc;
@@ -57,7 +57,7 @@ pub struct ProceduralTerrain {
     pub palette: Palette,
     /// A user's elevation map (m): replaces the fractal's octaves coarser
     /// than its cells (the finer ones add detail near the camera).
-    pub elevation: Option<Arc<LatLonGrid<f32>>>,
+    pub elevation: Option<Arc<ElevationMap>>,
     /// A user's albedo map, replacing the palette.
     pub colour: Option<Arc<LatLonGrid<[f32; 3]>>>,
 }
@@ -85,14 +85,14 @@ impl ProceduralTerrain {
             ),
             Some(map) => {
                 // The map's relief plus the fractal below its resolution.
-                let cell_m = map.cell_rad() * self.radius_m;
+                let cell_m = map.grid.cell_rad() * self.radius_m;
                 let mut amp = self.amplitude_m;
                 let mut lambda = self.largest_wavelength_m;
                 while lambda > cell_m {
                     lambda *= 0.5;
                     amp *= self.gain;
                 }
-                map.sample(dir, |a, b, f| a + (b - a) * f as f32) as f64
+                map.grid.sample(dir, |a, b, f| a + (b - a) * f as f32) as f64
                     + fbm(p.to_array(), self.seed, lambda, amp, self.gain, finest)
             }
         };
@@ -122,13 +122,7 @@ impl ProceduralTerrain {
         let down: f64 = self.craters.iter().map(|c| c.depth_m).sum();
         let up: f64 = self.craters.iter().map(|c| c.rim_m).sum::<f64>()
             + self.mounds.iter().map(|m| m.height_m.max(0.0)).sum::<f64>();
-        let (map_lo, map_hi) = self.elevation.as_ref().map_or((0.0, 0.0), |m| {
-            m.data
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                    (a.min(v as f64), b.max(v as f64))
-                })
-        });
+        let (map_lo, map_hi) = self.elevation.as_ref().map_or((0.0, 0.0), |m| m.range_m);
         (-n - down + map_lo.min(0.0), n + up + map_hi.max(0.0))
     }
 

@@ -274,7 +274,7 @@ fn elevation_and_colour_maps_replace_the_procedural_terrain() {
         "preset = \"mars\"\nelevation_map = \"elev.png\"\nmetres_per_unit = 2.0\noffset_m = -3000.0\ncolour_map = \"colour.png\"",
     );
     let mut scene = Scene::parse(&base, "maps.toml").unwrap();
-    scene.resolve_paths(dir.path());
+    scene.resolve_paths(dir.path(), &["mars-collienne"]);
     let mut t = scene.terrain(R, direction(0.0, 0.0)).unwrap();
     t.amplitude_m = 0.0; // only the map
     for (lat, lon) in [(0.0, 0.0), (45.0, 90.0), (-30.0, -120.0), (85.0, 175.0)] {

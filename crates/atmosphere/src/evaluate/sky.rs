@@ -287,7 +287,7 @@ impl AtmosphereModel {
     /// Deeper dips are lines through the planet and are left alone (blocked).
     /// Returns the translated start of the segment `camera + [0, dist]·view`.
     fn lift_above_ground(&self, camera: DVec3, view: DVec3, dist: f64) -> DVec3 {
-        let t_min = (-camera.dot(view)).clamp(0.0, dist);
+        let t_min = (-camera.dot(view)).min(dist).max(0.0);
         let lowest = camera + view * t_min;
         let r_min = lowest.length();
         let bottom = self.params.bottom_radius_m;

@@ -225,10 +225,11 @@ impl ScatteringGrid {
 }
 
 /// Clamps ν = cos(view, sun) to [μμs − √((1−μ²)(1−μs²)), μμs + √(…)].
+/// (max/min rather than `clamp`, which panics on NaN bounds.)
 #[inline]
 pub fn clamp_nu(nu: f64, mu: f64, mu_s: f64) -> f64 {
     let s = safe_sqrt((1.0 - mu * mu) * (1.0 - mu_s * mu_s));
-    nu.clamp(mu * mu_s - s, mu * mu_s + s)
+    nu.max(mu * mu_s - s).min(mu * mu_s + s)
 }
 
 /// Irradiance table grid: x = μs ∈ [−0.2, 1] linear, y = r linear in altitude.
