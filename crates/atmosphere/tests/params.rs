@@ -207,7 +207,7 @@ fn bad_files_name_the_field_and_the_reason() {
         ),
         (
             GOOD.replace("bottom_radius = 6360000.0", "bottom_radius = -5.0"),
-            &["bottom_radius", "> 0"],
+            &["bottom_radius", "must lie in [1e3, 1e9] metres"],
         ),
         ("name = ".to_string(), &["test.toml"]),
     ];

@@ -299,3 +299,100 @@ fn solar_scale_scales_the_atmosphere_but_not_a_lit_colour() {
         }
     }
 }
+
+/// docs/composite.md's worked example: a renderer lights the ground itself
+/// (ρ/π · E₀ · n·s, sun 30° up, no attenuation) and composites in lit mode;
+/// the same frame composited as albedo comes out brighter by exactly the
+/// skylight T · ρ/π · E_sky.
+#[test]
+fn surface_modes_follow_the_documented_formulas() {
+    let m = model();
+    let rho = 0.25;
+    let e0 = m.params.solar_irradiance;
+    assert!((e0.x - 0.6461).abs() < 1e-4, "the doc's E₀: {e0}");
+    let s = scene(
+        TERRAIN_ABOVE_DATUM_M + 2.0,
+        8.0,
+        1.0,
+        DepthConvention::Standard,
+    );
+    let sun = DVec3::new(30f64.to_radians().cos(), 0.0, 30f64.to_radians().sin());
+    // The doc's number: flat ground, n·s = 0.5.
+    let c_flat = rho / PI * e0.x * sun.z;
+    assert!((c_flat - 0.02571).abs() < 5e-6, "C = {c_flat}");
+    let lit_colour = LinearImage {
+        width: W,
+        height: H,
+        data: s
+            .normals
+            .iter()
+            .map(|n| {
+                let n = DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64);
+                (rho / PI * e0 * n.dot(sun).max(0.0)).as_vec3().to_array()
+            })
+            .collect(),
+    };
+    let albedo = LinearImage {
+        width: W,
+        height: H,
+        data: vec![[rho as f32; 3]; W * H],
+    };
+    let run_mode = |colour: &LinearImage, surface: SurfaceMode| {
+        let settings = CompositeSettings {
+            surface,
+            sun_disc: false,
+            ..CompositeSettings::new(sun)
+        };
+        let inputs = Inputs {
+            color: colour,
+            depth: &s.depth,
+            normals: Some(&s.normals),
+        };
+        composite(m, &s.camera, &s.planet, &settings, &inputs).unwrap()
+    };
+    let lit = run_mode(&lit_colour, SurfaceMode::LitColor);
+    let lit_by_pass = run_mode(&albedo, SurfaceMode::Albedo);
+    let inv = (s.camera.projection * s.camera.view).inverse();
+    let cam = DVec3::Z * (m.params.bottom_radius_m + TERRAIN_ABOVE_DATUM_M + 2.0);
+    let mut checked = 0;
+    for y in (0..H).step_by(3) {
+        for x in (0..W).step_by(5) {
+            let i = y * W + x;
+            if s.depth[i] >= 1.0 {
+                continue;
+            }
+            let ndc = DVec4::new(pixel_ndc_x(x, W), pixel_ndc_y(y, H), s.depth[i] as f64, 1.0);
+            let p = inv * ndc;
+            let point = p.truncate() / p.w - s.planet.center;
+            let seg = m.sky_radiance_to_point(cam, point, sun);
+            let r = point.length();
+            let t_sun = m.transmittance_to_sun(r, point.dot(sun) / r);
+            let c = lit_colour.data[i];
+            let c = DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64);
+            let want_lit = seg.radiance + seg.transmittance * t_sun * c;
+            let n = s.normals[i];
+            let n = DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64);
+            let (_, e_sky) = m.sun_and_sky_irradiance(point, n, sun);
+            let want_gap = seg.transmittance * rho / PI * e_sky;
+            let px = |img: &LinearImage| {
+                let v = img.data[i];
+                DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64)
+            };
+            let rel = |a: DVec3, b: DVec3| {
+                ((a - b).abs() / b.abs().max(DVec3::splat(1e-9))).max_element()
+            };
+            assert!(
+                rel(px(&lit), want_lit) < 2e-3,
+                "lit ({x},{y}): {} vs {want_lit}",
+                px(&lit)
+            );
+            let gap = px(&lit_by_pass) - px(&lit);
+            assert!(
+                rel(gap, want_gap) < 5e-3,
+                "albedo − lit at ({x},{y}): {gap} vs T·ρ/π·E_sky = {want_gap}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 20, "the view must show ground ({checked} pixels)");
+}

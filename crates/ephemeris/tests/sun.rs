@@ -242,3 +242,24 @@ fn sun_direction_in_the_local_frame() {
     .direction_enu();
     assert!(north[0].abs() < 1e-12 && (north[1] - 60f64.to_radians().sin()).abs() < 1e-12);
 }
+
+/// A sequence starting at a leap second re-parses its frame times: the text
+/// of each instant must parse back to it.
+#[test]
+fn iso_text_round_trips_through_a_leap_second() {
+    let leap = UtcTime::parse("2015-06-30T23:59:60Z").unwrap();
+    assert_eq!(leap.to_iso(), "2015-06-30T23:59:60.000Z");
+    assert_eq!(UtcTime::parse(&leap.to_iso()).unwrap(), leap);
+    let half = UtcTime::parse("2015-06-30T23:59:60.5Z").unwrap();
+    assert_eq!(half.to_iso(), "2015-06-30T23:59:60.500Z");
+    assert_eq!(leap.plus_seconds(0.0), leap);
+    let end = UtcTime::parse("2015-07-01T00:10:00Z").unwrap();
+    for f in [0.0, 0.25, 0.5, 1.0] {
+        let t = leap.plus_seconds(end.seconds_since(&leap) * f);
+        UtcTime::parse(&t.to_iso()).unwrap();
+    }
+    // 23:59:59.9999 rounds to the next midnight, not to 24:00:00.
+    let late = UtcTime::parse("2016-03-01T23:59:59.9999Z").unwrap();
+    assert_eq!(late.to_iso(), "2016-03-02T00:00:00.000Z");
+    UtcTime::parse(&late.to_iso()).unwrap();
+}

@@ -309,3 +309,30 @@ fn elevation_and_colour_maps_replace_the_procedural_terrain() {
     .to_string();
     assert!(e.contains("terrain.elevation_map"), "{e}");
 }
+
+/// An elevation map's range is found once, when it is loaded: shading
+/// asks for the terrain's height bounds at every pixel (a 20000×10000 map
+/// once took minutes for a 64×36 frame).
+#[test]
+fn elevation_map_bounds_are_found_once() {
+    use aresky_scene::maps::{ElevationMap, LatLonGrid};
+    let (w, h) = (4000, 2000);
+    let data: Vec<f32> = (0..w * h).map(|i| (i % 7919) as f32 - 3000.0).collect();
+    let map = ElevationMap::new(LatLonGrid {
+        width: w,
+        height: h,
+        data,
+    });
+    assert_eq!(map.range_m, (-3000.0, 4918.0));
+    let mut t = smooth_terrain(0.0);
+    t.elevation = Some(std::sync::Arc::new(map));
+    let (lo, hi) = t.height_bounds();
+    assert!(lo <= -3000.0 && hi >= 4918.0, "({lo}, {hi})");
+    // 20 000 albedo lookups: with a scan of 8 M heights each, hours.
+    let mut sum = 0.0;
+    for i in 0..20_000 {
+        let d = direction((i % 170) as f64 - 85.0, (i % 360) as f64 - 180.0);
+        sum += t.albedo(d, 100.0, 0.1)[0];
+    }
+    assert!(sum.is_finite() && sum > 0.0);
+}

@@ -148,7 +148,7 @@ impl Table4D {
                 for (ds, ws) in [(0, 1.0 - sn.fmus), (1, sn.fmus)] {
                     let w = wr * wm * ws;
                     // Also skips NaN weights: never a tap past the edge.
-                    if !(w > 0.0) {
+                    if w.is_nan() || w == 0.0 {
                         continue;
                     }
                     for &(dn, wn) in nu_taps {
@@ -193,7 +193,7 @@ impl<const K: usize> Table4DInterleaved<K> {
                 for (ds, ws) in [(0, 1.0 - fmus), (1, fmus)] {
                     let w = wr * wm * ws;
                     // Also skips NaN weights: never a tap past the edge.
-                    if !(w > 0.0) {
+                    if w.is_nan() || w == 0.0 {
                         continue;
                     }
                     let t0 = ((base + sn.imus + ds) * n_nu + sn.inu) * K;
