@@ -3,20 +3,17 @@
 //! convention, planet frame, length unit) in, the image with the
 //! atmosphere out (EXR linear, or PNG tone-mapped).
 
+use crate::camera_file::load_camera;
 use crate::image_io::{check_output, encode_exr, encode_png, ExrChannels};
 use crate::options::AtmosphereArgs;
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::io::output::write_output;
 use aresky_composite::tonemap::{to_srgb8, ToneMapper};
-use aresky_composite::{
-    composite, CameraFrame, CompositeSettings, DepthConvention, Inputs, LinearImage, PlanetFrame,
-    SurfaceMode,
-};
+use aresky_composite::{composite, CompositeSettings, Inputs, SurfaceMode};
 use clap::Args;
-use glam::{DMat4, DQuat, DVec3};
-use serde::Deserialize;
-use std::path::{Path, PathBuf};
+use glam::DVec3;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Args, Debug)]
@@ -53,86 +50,6 @@ pub struct CompositeArgs {
     pub tone_mapper: String,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct CameraFile {
-    /// World → view, 16 numbers, column-major (glam / wgpu convention).
-    view: Vec<f64>,
-    /// View → clip with depth in [0, 1], column-major.
-    projection: Vec<f64>,
-    /// "standard" or "reversed-z".
-    depth: String,
-    /// Planet centre in world units.
-    planet_center: Vec<f64>,
-    /// Planet → world rotation as a quaternion x, y, z, w (default identity).
-    planet_orientation: Option<Vec<f64>>,
-    /// Metres per world unit.
-    metres_per_unit: f64,
-}
-
-fn matrix(path: &Path, key: &str, v: &[f64]) -> Result<DMat4> {
-    if v.len() != 16 {
-        bail!(
-            "`{}`: {key}: expected 16 numbers (column-major), got {}",
-            path.display(),
-            v.len()
-        );
-    }
-    Ok(DMat4::from_cols_slice(v))
-}
-
-fn load_camera(path: &Path) -> Result<(CameraFrame, PlanetFrame)> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("camera file `{}`: cannot read it", path.display()))?;
-    let f: CameraFile = toml::from_str(&text).map_err(|e| {
-        anyhow::anyhow!("camera file `{}`: {}", path.display(), e.to_string().trim())
-    })?;
-    let depth = match f.depth.as_str() {
-        "standard" => DepthConvention::Standard,
-        "reversed-z" => DepthConvention::ReversedZ,
-        o => bail!(
-            "`{}`: depth: expected \"standard\" or \"reversed-z\", got \"{o}\"",
-            path.display()
-        ),
-    };
-    if f.planet_center.len() != 3 {
-        bail!("`{}`: planet_center: expected 3 numbers", path.display());
-    }
-    let orientation = match f.planet_orientation.as_deref() {
-        None => DQuat::IDENTITY,
-        Some([x, y, z, w]) => DQuat::from_xyzw(*x, *y, *z, *w).normalize(),
-        Some(_) => bail!(
-            "`{}`: planet_orientation: expected x, y, z, w",
-            path.display()
-        ),
-    };
-    Ok((
-        CameraFrame {
-            view: matrix(path, "view", &f.view)?,
-            projection: matrix(path, "projection", &f.projection)?,
-            depth,
-        },
-        PlanetFrame {
-            center: DVec3::from_slice(&f.planet_center),
-            orientation,
-            metres_per_unit: f.metres_per_unit,
-        },
-    ))
-}
-
-fn rgb(path: &Path, img: &ExrChannels) -> Result<LinearImage> {
-    let (r, g, b) = (
-        img.channel(path, "R")?,
-        img.channel(path, "G")?,
-        img.channel(path, "B")?,
-    );
-    Ok(LinearImage {
-        width: img.width,
-        height: img.height,
-        data: (0..r.len()).map(|i| [r[i], g[i], b[i]]).collect(),
-    })
-}
-
 pub fn run(args: CompositeArgs) -> Result<ExitCode> {
     check_output("--output", &args.output, &["png", "exr"])?;
     // A device or FIFO without an extension gets linear EXR.
@@ -166,7 +83,7 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
     };
     let (camera, planet) = load_camera(&args.camera)?;
     let color_exr = ExrChannels::read(&args.color)?;
-    let color = rgb(&args.color, &color_exr)?;
+    let color = color_exr.rgb(&args.color)?;
     let depth_exr = ExrChannels::read(&args.depth)?;
     let depth = match depth_exr.channel(&args.depth, "Z") {
         Ok(z) => z.to_vec(),
@@ -201,7 +118,7 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
                     color.height
                 );
             }
-            Some(rgb(p, &n)?.data)
+            Some(n.rgb(p)?.data)
         }
     };
     let params = args.atmosphere.params()?;

@@ -108,18 +108,34 @@ pub struct ExrChannels {
 
 impl ExrChannels {
     pub fn read(path: &Path) -> Result<Self> {
-        use exr::prelude::*;
         if !path.exists() {
             bail!("`{}`: no such file", path.display());
         }
+        let bytes =
+            std::fs::read(path).with_context(|| format!("`{}`: cannot read it", path.display()))?;
+        Self::parse(&bytes, path)
+    }
+
+    /// Decodes EXR bytes; `path` names them in errors. The header's size is
+    /// checked against memory before any pixel is decoded.
+    pub fn parse(bytes: &[u8], path: &Path) -> Result<Self> {
+        use exr::prelude::*;
+        let unreadable = || format!("`{}`: not a readable OpenEXR file", path.display());
+        let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(bytes), false)
+            .with_context(unreadable)?;
+        let need = meta.headers.iter().try_fold(0u64, |acc, h| {
+            let px = (h.layer_size.width() as u64).checked_mul(h.layer_size.height() as u64)?;
+            acc.checked_add(px.checked_mul(4 * h.channels.list.len() as u64)?)
+        });
+        aresky_atmosphere::memory::check(&format!("`{}`", path.display()), need)?;
         let image = read()
             .no_deep_data()
             .largest_resolution_level()
             .all_channels()
             .first_valid_layer()
             .all_attributes()
-            .from_file(path)
-            .with_context(|| format!("`{}`: not a readable OpenEXR file", path.display()))?;
+            .from_buffered(std::io::Cursor::new(bytes))
+            .with_context(unreadable)?;
         let layer = image.layer_data;
         let size = layer.size;
         let channels = layer
@@ -137,6 +153,25 @@ impl ExrChannels {
             width: size.width(),
             height: size.height(),
             channels,
+        })
+    }
+
+    /// The R, G, B channels as an image.
+    pub fn rgb(&self, path: &Path) -> Result<LinearImage> {
+        let (r, g, b) = (
+            self.channel(path, "R")?,
+            self.channel(path, "G")?,
+            self.channel(path, "B")?,
+        );
+        Ok(LinearImage {
+            width: self.width,
+            height: self.height,
+            data: r
+                .iter()
+                .zip(g)
+                .zip(b)
+                .map(|((r, g), b)| [*r, *g, *b])
+                .collect(),
         })
     }
 

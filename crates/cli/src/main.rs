@@ -1,13 +1,6 @@
 //! `aresky`: command line of the aresky atmosphere renderer.
 
-mod composite_cmd;
-mod image_io;
-mod options;
-mod precompute_cmd;
-mod query;
-mod render;
-mod sun;
-
+use aresky_cli::{composite_cmd, precompute_cmd, query, render, sun};
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 

@@ -176,7 +176,7 @@ fn check_size(w: usize, h: usize) -> Result<()> {
 }
 
 /// Frame `i` of `n` of the scene (the sequence's values interpolated).
-fn frame_of(scene: &Scene, i: usize, n: usize) -> Result<(SceneCamera, SunSpec)> {
+pub fn frame_of(scene: &Scene, i: usize, n: usize) -> Result<(SceneCamera, SunSpec)> {
     let f = if n > 1 {
         i as f64 / (n - 1) as f64
     } else {
@@ -217,7 +217,7 @@ fn frame_of(scene: &Scene, i: usize, n: usize) -> Result<(SceneCamera, SunSpec)>
 }
 
 /// Sun direction in the planet frame and the solar irradiance factor.
-fn sun_direction(sun: &SunSpec, camera: &PlacedCamera) -> Result<(DVec3, f64)> {
+pub fn sun_direction(sun: &SunSpec, camera: &PlacedCamera) -> Result<(DVec3, f64)> {
     Ok(match sun {
         SunSpec::Local {
             azimuth_deg,

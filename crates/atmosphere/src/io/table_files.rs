@@ -159,7 +159,14 @@ pub fn write_tables(
 pub fn read_manifest(dir: &Path) -> Result<Manifest> {
     let path = dir.join(MANIFEST);
     let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
-    let m: Manifest = serde_json::from_str(&text).map_err(|e| Error::TableFile {
+    parse_manifest(&text, &path)
+}
+
+/// Parses manifest text (`path` names it in errors) and checks its format
+/// and version.
+pub fn parse_manifest(text: &str, path: &Path) -> Result<Manifest> {
+    let path = path.to_path_buf();
+    let m: Manifest = serde_json::from_str(text).map_err(|e| Error::TableFile {
         path: path.clone(),
         reason: format!("malformed manifest: {e}"),
     })?;
