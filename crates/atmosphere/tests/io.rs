@@ -48,6 +48,18 @@ fn npy_decoder_rejects_damage() {
         .unwrap_err()
         .to_string()
         .contains("float32"));
+    // A shape whose size wraps around to the body's (2^64 + 4 values)
+    // was once accepted (found by fuzzing).
+    let header = "{'descr': '<f4', 'fortran_order': False, 'shape': (4611686018427387905, 4), }";
+    let header = format!("{header:<117}\n");
+    let mut wrapped = b"\x93NUMPY\x01\x00".to_vec();
+    wrapped.extend_from_slice(&(header.len() as u16).to_le_bytes());
+    wrapped.extend_from_slice(header.as_bytes());
+    wrapped.extend_from_slice(&[0u8; 16]);
+    assert!(decode_f32(&wrapped, p)
+        .unwrap_err()
+        .to_string()
+        .contains("overflows"));
 }
 
 #[test]

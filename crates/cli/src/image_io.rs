@@ -128,14 +128,19 @@ impl ExrChannels {
             acc.checked_add(px.checked_mul(4 * h.channels.list.len() as u64)?)
         });
         aresky_atmosphere::memory::check(&format!("`{}`", path.display()), need)?;
-        let image = read()
-            .no_deep_data()
-            .largest_resolution_level()
-            .all_channels()
-            .first_valid_layer()
-            .all_attributes()
-            .from_buffered(std::io::Cursor::new(bytes))
-            .with_context(unreadable)?;
+        // The decoder (exr 1.74) has assertions that malformed files reach
+        // (found by fuzzing): a panic there is this file's error, not ours.
+        let decoded = std::panic::catch_unwind(|| {
+            read()
+                .no_deep_data()
+                .largest_resolution_level()
+                .all_channels()
+                .first_valid_layer()
+                .all_attributes()
+                .from_buffered(std::io::Cursor::new(bytes))
+        })
+        .map_err(|_| anyhow::anyhow!("{}: the EXR decoder failed on it", unreadable()))?;
+        let image = decoded.with_context(unreadable)?;
         let layer = image.layer_data;
         let size = layer.size;
         let channels = layer

@@ -379,6 +379,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         Heightfield,
     )> = None;
     for i in (0..frames).filter(|i| i % shards == shard) {
+        // One frame; in a sequence its errors say which frame failed.
         let mut render_frame = || -> Result<()> {
             let (scene_camera, sun_spec) = frame_of(&scene, i, frames)?;
             let started = std::time::Instant::now();

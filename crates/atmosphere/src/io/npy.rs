@@ -74,7 +74,12 @@ pub fn decode_f32(bytes: &[u8], path: &Path) -> Result<(Vec<usize>, Vec<f32>)> {
         .filter(|s| !s.is_empty())
         .map(|s| s.parse::<usize>().map_err(|_| bad("malformed shape")))
         .collect::<Result<_>>()?;
-    let count: usize = shape.iter().product();
+    // A shape whose size overflows could otherwise wrap to the body's size.
+    let count = shape
+        .iter()
+        .try_fold(1usize, |a, &d| a.checked_mul(d))
+        .and_then(|n| n.checked_mul(4).map(|_| n))
+        .ok_or_else(|| bad(&format!("shape {shape:?} overflows")))?;
     let body = &bytes[10 + hlen..];
     if body.len() != 4 * count {
         return Err(bad(&format!(
