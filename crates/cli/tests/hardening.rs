@@ -333,21 +333,8 @@ fn composite(inputs: &Path, camera: &str, extra: &[&str], out: &Path) -> Output 
 }
 
 fn exr_values(path: &Path) -> Vec<f32> {
-    use exr::prelude::*;
-    let img = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .all_channels()
-        .first_valid_layer()
-        .all_attributes()
-        .from_file(path)
-        .unwrap();
-    img.layer_data
-        .channel_data
-        .list
-        .iter()
-        .flat_map(|c| c.sample_data.values_as_f32().collect::<Vec<_>>())
-        .collect()
+    let img = aresky_cli::image_io::ExrChannels::read(path).unwrap();
+    img.channels.into_iter().flat_map(|(_, v)| v).collect()
 }
 
 #[test]
