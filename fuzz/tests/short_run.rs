@@ -34,7 +34,10 @@ fn run_one(target: &str, what: &str, input: &[u8]) {
     if result.is_err() {
         let file = std::env::temp_dir().join(format!("aresky-fuzz-{target}-crash"));
         let _ = std::fs::write(&file, input);
-        panic!("{target}: {what} panicked (input saved to {})", file.display());
+        panic!(
+            "{target}: {what} panicked (input saved to {})",
+            file.display()
+        );
     }
     assert!(
         started.elapsed() < Duration::from_secs(10),

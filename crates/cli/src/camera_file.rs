@@ -81,4 +81,3 @@ pub fn parse_camera(text: &str, path: &Path) -> Result<(CameraFrame, PlanetFrame
         },
     ))
 }
-
