@@ -10,3 +10,4 @@ pub mod precompute_cmd;
 pub mod query;
 pub mod render;
 pub mod sun;
+pub mod truth;

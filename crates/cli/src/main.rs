@@ -1,6 +1,6 @@
 //! `aresky`: command line of the aresky atmosphere renderer.
 
-use aresky_cli::{composite_cmd, precompute_cmd, query, render, sun};
+use aresky_cli::{composite_cmd, precompute_cmd, query, render, sun, truth};
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
@@ -27,6 +27,8 @@ enum Command {
     Render(render::RenderArgs),
     /// Add the atmosphere to another renderer's EXR colour + depth.
     Composite(composite_cmd::CompositeArgs),
+    /// Monte Carlo ground truth for `query`'s JSON Lines (all orders, with standard errors).
+    Truth(truth::TruthArgs),
 }
 
 fn main() -> ExitCode {
@@ -37,6 +39,7 @@ fn main() -> ExitCode {
         Command::Sun(a) => sun::run(a),
         Command::Render(a) => render::run(a),
         Command::Composite(a) => composite_cmd::run(a),
+        Command::Truth(a) => truth::run(a),
     };
     match result {
         Ok(code) => code,

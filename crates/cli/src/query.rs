@@ -7,6 +7,7 @@ use anyhow::Result;
 use aresky_atmosphere::evaluate::query::answer_line;
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use clap::Args;
+use serde_json::Value;
 use std::io::{BufRead, Write};
 use std::process::ExitCode;
 
@@ -21,6 +22,16 @@ pub fn run(args: QueryArgs) -> Result<ExitCode> {
     let settings = args.atmosphere.settings()?;
     let tables = args.atmosphere.tables(&params, &settings)?;
     let model = AtmosphereModel::new(params, tables);
+    serve_lines("query", |line, n| answer_line(&model, line, n))
+}
+
+/// Reads JSON Lines from stdin and writes `answer(line, number)` for each
+/// (None: a blank line, no answer), flushed at once: a client that waits
+/// for each answer must not deadlock. Exit code 1 if any line failed.
+pub fn serve_lines(
+    command: &str,
+    answer: impl Fn(&[u8], usize) -> Option<(Value, bool)>,
+) -> Result<ExitCode> {
     let stdin = std::io::stdin();
     let mut input = stdin.lock();
     let stdout = std::io::stdout();
@@ -34,17 +45,15 @@ pub fn run(args: QueryArgs) -> Result<ExitCode> {
         }
         let text = line.strip_suffix(b"\n").unwrap_or(&line);
         let text = text.strip_suffix(b"\r").unwrap_or(text);
-        let Some((answer, failed)) = answer_line(&model, text, n) else {
+        let Some((answer, failed)) = answer(text, n) else {
             continue;
         };
         failures += failed as usize;
-        // One line out per line in, flushed at once: a client that waits
-        // for each answer must not deadlock.
         writeln!(out, "{answer}")?;
         out.flush()?;
     }
     if failures > 0 {
-        eprintln!("aresky query: {failures} line(s) failed");
+        eprintln!("aresky {command}: {failures} line(s) failed");
         return Ok(ExitCode::FAILURE);
     }
     Ok(ExitCode::SUCCESS)

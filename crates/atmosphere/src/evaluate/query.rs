@@ -18,13 +18,14 @@ pub const MAX_POSITION_M: f64 = 1.0e12;
 /// (its zenith is undefined there).
 pub const MIN_POSITION_M: f64 = 1.0;
 
-type Fields = Map<String, Value>;
+/// A query or answer object.
+pub type Fields = Map<String, Value>;
 
-fn field<'a>(q: &'a Fields, name: &str) -> Result<&'a Value, String> {
+pub fn field<'a>(q: &'a Fields, name: &str) -> Result<&'a Value, String> {
     q.get(name).ok_or_else(|| format!("missing field `{name}`"))
 }
 
-fn number(q: &Fields, name: &str) -> Result<f64, String> {
+pub fn number(q: &Fields, name: &str) -> Result<f64, String> {
     let v = field(q, name)?
         .as_f64()
         .ok_or_else(|| format!("`{name}` must be a number"))?;
@@ -34,7 +35,7 @@ fn number(q: &Fields, name: &str) -> Result<f64, String> {
     Ok(v)
 }
 
-fn vector(q: &Fields, name: &str) -> Result<DVec3, String> {
+pub fn vector(q: &Fields, name: &str) -> Result<DVec3, String> {
     let a = field(q, name)?
         .as_array()
         .filter(|a| a.len() == 3)
@@ -50,7 +51,7 @@ fn vector(q: &Fields, name: &str) -> Result<DVec3, String> {
 }
 
 /// A position in metres, at most [`MAX_POSITION_M`] from the centre.
-fn position(q: &Fields, name: &str) -> Result<DVec3, String> {
+pub fn position(q: &Fields, name: &str) -> Result<DVec3, String> {
     let v = vector(q, name)?;
     if v.abs().max_element() > MAX_POSITION_M || v.length() > MAX_POSITION_M {
         return Err(format!(
@@ -61,7 +62,7 @@ fn position(q: &Fields, name: &str) -> Result<DVec3, String> {
 }
 
 /// A position that is not (within 1 m) the planet centre.
-fn off_centre_position(q: &Fields, name: &str) -> Result<DVec3, String> {
+pub fn off_centre_position(q: &Fields, name: &str) -> Result<DVec3, String> {
     let v = position(q, name)?;
     if v.length() < MIN_POSITION_M {
         return Err(format!(
@@ -72,7 +73,7 @@ fn off_centre_position(q: &Fields, name: &str) -> Result<DVec3, String> {
 }
 
 /// A direction of any non-zero length (normalised without overflow).
-fn direction(q: &Fields, name: &str) -> Result<DVec3, String> {
+pub fn direction(q: &Fields, name: &str) -> Result<DVec3, String> {
     unit_direction(vector(q, name)?).ok_or_else(|| format!("`{name}` must be a non-zero direction"))
 }
 
@@ -81,7 +82,7 @@ fn arr(v: DVec3) -> Value {
 }
 
 /// Whether every number in `v` is finite (serde_json writes NaN as null).
-fn all_finite(v: &Value) -> bool {
+pub fn all_finite(v: &Value) -> bool {
     match v {
         Value::Number(n) => n.as_f64().is_some_and(f64::is_finite),
         Value::Null => false,
@@ -164,15 +165,6 @@ pub fn answer(model: &AtmosphereModel, q: &Fields) -> Result<Fields, String> {
         }
         other => return Err(format!("unknown kind `{other}` ({KINDS})")),
     }
-    let answer = Value::Object(out);
-    if !all_finite(&answer) {
-        return Err(format!(
-            "the result is not finite for these inputs: {answer}"
-        ));
-    }
-    let Value::Object(out) = answer else {
-        unreachable!("built as an object")
-    };
     Ok(out)
 }
 
@@ -184,12 +176,34 @@ pub fn answer_line(
     line: &[u8],
     line_number: usize,
 ) -> Option<(Value, bool)> {
+    answer_line_with(line, line_number, |q| answer(model, q))
+}
+
+/// [`answer_line`] with another answering function (`aresky truth` uses
+/// the same lines): the line's id is echoed, errors are prefixed with the
+/// line number, and an answer with a non-finite number becomes an error.
+pub fn answer_line_with(
+    line: &[u8],
+    line_number: usize,
+    answer: impl Fn(&Fields) -> Result<Fields, String>,
+) -> Option<(Value, bool)> {
     let err = |e: String| format!("line {line_number}: {e}");
+    let checked = |q: &Fields| {
+        let out = answer(q)?;
+        let v = Value::Object(out);
+        if !all_finite(&v) {
+            return Err(format!("the result is not finite for these inputs: {v}"));
+        }
+        let Value::Object(out) = v else {
+            unreachable!("built as an object")
+        };
+        Ok(out)
+    };
     let (id, result) = match std::str::from_utf8(line) {
         Err(e) => (None, Err(err(format!("not valid UTF-8: {e}")))),
         Ok(text) if text.trim().is_empty() => return None,
         Ok(text) => match serde_json::from_str::<Value>(text) {
-            Ok(Value::Object(q)) => (q.get("id").cloned(), answer(model, &q).map_err(err)),
+            Ok(Value::Object(q)) => (q.get("id").cloned(), checked(&q).map_err(err)),
             Ok(_) => (None, Err(err("a query must be a JSON object".into()))),
             Err(e) => (None, Err(err(format!("invalid JSON: {e}")))),
         },

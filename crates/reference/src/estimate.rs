@@ -1,0 +1,156 @@
+//! Batches of paths until the standard error is small enough: the mean and
+//! its standard error per channel, and the mean per order.
+
+use crate::paths::{PathSample, REPORTED_ORDERS};
+use crate::sampling::Rng;
+use glam::DVec3;
+use rayon::prelude::*;
+use std::time::{Duration, Instant};
+
+/// When to stop adding paths.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StopRule {
+    /// Largest relative standard error accepted, per channel (0.003 = 0.3 %).
+    pub rel_error: f64,
+    /// Wall-clock limit per query.
+    pub max_seconds: f64,
+    /// Fewest paths before the error is trusted.
+    pub min_paths: u64,
+    /// Most paths (a bound for zero-radiance cases).
+    pub max_paths: u64,
+    pub seed: u64,
+}
+
+impl Default for StopRule {
+    fn default() -> Self {
+        StopRule {
+            rel_error: 0.003,
+            max_seconds: 120.0,
+            min_paths: 4096,
+            max_paths: 1 << 32,
+            seed: 1,
+        }
+    }
+}
+
+/// A Monte Carlo estimate per channel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Estimate {
+    pub mean: DVec3,
+    pub standard_error: DVec3,
+    /// Mean of each order 1 … [`REPORTED_ORDERS`].
+    pub orders: [DVec3; REPORTED_ORDERS],
+    pub paths: u64,
+}
+
+impl Estimate {
+    /// The largest relative standard error over channels with light (0
+    /// where the mean and the error are both 0).
+    pub fn rel_error(&self) -> f64 {
+        (0..3)
+            .map(|c| {
+                let (m, s) = (self.mean[c], self.standard_error[c]);
+                if s == 0.0 {
+                    0.0
+                } else if m > 0.0 {
+                    s / m
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
+#[derive(Default)]
+struct Sums {
+    n: u64,
+    sum: DVec3,
+    sum_sq: DVec3,
+    orders: [DVec3; REPORTED_ORDERS],
+}
+
+impl Sums {
+    fn add(&mut self, s: &PathSample) {
+        self.n += 1;
+        self.sum += s.total;
+        self.sum_sq += s.total * s.total;
+        for (a, b) in self.orders.iter_mut().zip(&s.orders) {
+            *a += *b;
+        }
+    }
+
+    fn merge(mut self, o: Sums) -> Sums {
+        self.n += o.n;
+        self.sum += o.sum;
+        self.sum_sq += o.sum_sq;
+        for (a, b) in self.orders.iter_mut().zip(&o.orders) {
+            *a += *b;
+        }
+        self
+    }
+
+    fn estimate(&self) -> Estimate {
+        let n = self.n.max(1) as f64;
+        let mean = self.sum / n;
+        let var = if self.n > 1 {
+            ((self.sum_sq / n - mean * mean) * (n / (n - 1.0))).max(DVec3::ZERO)
+        } else {
+            DVec3::ZERO
+        };
+        Estimate {
+            mean,
+            standard_error: (var / n).map(f64::sqrt),
+            orders: self.orders.map(|o| o / n),
+            paths: self.n,
+        }
+    }
+}
+
+/// Runs `path(rng)` for paths 0, 1, 2, … (path i's generator depends only
+/// on the seed, `stream` and i: the same answer on any number of threads)
+/// in doubling batches until `rule` is met.
+pub fn estimate(
+    rule: &StopRule,
+    stream: u64,
+    path: impl Fn(&mut Rng) -> PathSample + Sync,
+) -> Estimate {
+    let started = Instant::now();
+    let limit = Duration::from_secs_f64(rule.max_seconds.max(0.0));
+    let mut sums = Sums::default();
+    let mut batch = 1024u64;
+    loop {
+        let from = sums.n;
+        let part = (from..from + batch)
+            .into_par_iter()
+            .fold(Sums::default, |mut acc, i| {
+                let mut rng = Rng::new(rule.seed, stream, i);
+                acc.add(&path(&mut rng));
+                acc
+            })
+            .reduce(Sums::default, Sums::merge);
+        sums = sums.merge(part);
+        let e = sums.estimate();
+        let done = (sums.n >= rule.min_paths && e.rel_error() <= rule.rel_error)
+            || sums.n >= rule.max_paths
+            || started.elapsed() >= limit;
+        if done {
+            return e;
+        }
+        // Batches grow toward what the error asks for, at most ×4.
+        let need = if e.rel_error().is_finite() && e.rel_error() > 0.0 {
+            (sums.n as f64 * (e.rel_error() / rule.rel_error).powi(2)) as u64
+        } else {
+            sums.n * 2
+        };
+        // … and no longer than the time left, at the speed so far.
+        let per_path = started.elapsed().as_secs_f64() / sums.n as f64;
+        let left = (limit.as_secs_f64() - started.elapsed().as_secs_f64()).max(0.0);
+        let affordable = ((left / per_path.max(1e-9)) as u64).max(256);
+        batch = need
+            .saturating_sub(sums.n)
+            .clamp(1024, sums.n * 4)
+            .min(affordable)
+            .min(rule.max_paths - sums.n);
+    }
+}

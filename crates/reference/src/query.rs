@@ -1,0 +1,96 @@
+//! `aresky truth`'s protocol: the JSON-Lines queries of `aresky query`
+//! (`sky`, `sky_to_point`, `irradiance`, `transmittance`), answered by
+//! Monte Carlo with, per channel, `radiance` (all orders; paths cut at 60
+//! events), `standard_error`, `orders` (orders 1–10) and `paths`.
+
+use crate::{Estimate, Reference, StopRule};
+use aresky_atmosphere::evaluate::query::{
+    answer_line_with, direction, off_centre_position, position, Fields,
+};
+use glam::DVec3;
+use serde_json::{json, Value};
+
+fn arr(v: DVec3) -> Value {
+    json!(v.to_array())
+}
+
+fn put_estimate(out: &mut Fields, key: &str, e: &Estimate) {
+    out.insert(key.into(), arr(e.mean));
+    out.insert("standard_error".into(), arr(e.standard_error));
+    out.insert(
+        "orders".into(),
+        Value::Array(e.orders.iter().map(|o| arr(*o)).collect()),
+    );
+    out.insert("paths".into(), json!(e.paths));
+}
+
+/// The kinds `aresky truth` answers.
+pub const KINDS: &str = "sky, sky_to_point, irradiance, transmittance";
+
+/// Answers one query; `stream` (the line number) seeds its paths.
+pub fn answer(
+    reference: &Reference,
+    q: &Fields,
+    rule: &StopRule,
+    stream: u64,
+) -> Result<Fields, String> {
+    let kind = q
+        .get("kind")
+        .ok_or("missing field `kind`")?
+        .as_str()
+        .ok_or("`kind` must be a string")?;
+    let mut out = Fields::new();
+    match kind {
+        "sky" => {
+            let (e, t) = reference.sky(
+                off_centre_position(q, "camera")?,
+                direction(q, "view")?,
+                direction(q, "sun")?,
+                rule,
+                stream,
+            );
+            put_estimate(&mut out, "radiance", &e);
+            out.insert("transmittance".into(), arr(t));
+        }
+        "sky_to_point" => {
+            let (e, t) = reference.sky_to_point(
+                off_centre_position(q, "camera")?,
+                position(q, "point")?,
+                direction(q, "sun")?,
+                rule,
+                stream,
+            );
+            put_estimate(&mut out, "radiance", &e);
+            out.insert("transmittance".into(), arr(t));
+        }
+        "irradiance" => {
+            let (sun, sky) = reference.irradiance(
+                off_centre_position(q, "point")?,
+                direction(q, "normal")?,
+                direction(q, "sun")?,
+                rule,
+                stream,
+            );
+            out.insert("sun".into(), arr(sun));
+            put_estimate(&mut out, "sky", &sky);
+        }
+        "transmittance" => {
+            let t = reference.transmittance(position(q, "from")?, position(q, "to")?);
+            out.insert("transmittance".into(), arr(t));
+        }
+        other => return Err(format!("unknown kind `{other}` ({KINDS})")),
+    }
+    Ok(out)
+}
+
+/// Answers one input line (see `aresky_atmosphere::evaluate::query`).
+pub fn answer_line(
+    reference: &Reference,
+    line: &[u8],
+    line_number: usize,
+    rule: &StopRule,
+) -> Option<(Value, bool)> {
+    answer_line_with(line, line_number, |q| {
+        answer(reference, q, rule, line_number as u64)
+    })
+}
