@@ -62,6 +62,9 @@ impl Estimate {
     }
 }
 
+/// Paths per chunk of a batch.
+const CHUNK: u64 = 256;
+
 #[derive(Default)]
 struct Sums {
     n: u64,
@@ -121,15 +124,20 @@ pub fn estimate(
     let mut batch = 1024u64;
     loop {
         let from = sums.n;
-        let part = (from..from + batch)
+        // Fixed chunks summed in order: the same floating-point sums on
+        // any number of threads.
+        let chunks: Vec<Sums> = (0..batch.div_ceil(CHUNK))
             .into_par_iter()
-            .fold(Sums::default, |mut acc, i| {
-                let mut rng = Rng::new(rule.seed, stream, i);
-                acc.add(&path(&mut rng));
+            .map(|k| {
+                let mut acc = Sums::default();
+                for i in from + k * CHUNK..(from + (k + 1) * CHUNK).min(from + batch) {
+                    let mut rng = Rng::new(rule.seed, stream, i);
+                    acc.add(&path(&mut rng));
+                }
                 acc
             })
-            .reduce(Sums::default, Sums::merge);
-        sums = sums.merge(part);
+            .collect();
+        sums = chunks.into_iter().fold(sums, Sums::merge);
         let e = sums.estimate();
         let done = (sums.n >= rule.min_paths && e.rel_error() <= rule.rel_error)
             || sums.n >= rule.max_paths
