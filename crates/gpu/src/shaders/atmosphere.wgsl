@@ -485,13 +485,19 @@ fn enter(camera_in: vec3<f32>, view: vec3<f32>, sun: vec3<f32>) -> RayInAtmosphe
     var rmu = dot(camera, view);
     var entry_m = 0.0;
     if r > top {
-        let disc = rmu * rmu - (r - top) * (r + top);
-        let d = -rmu - safe_sqrt(disc);
-        if disc < 0.0 || d <= 0.0 {
+        // top² − (distance of closest approach)², from |camera × view|
+        // (no cancellation for far cameras), as the CPU twin.
+        let perp = cross(camera, view);
+        let disc = top * top - dot(perp, perp);
+        if disc < 0.0 || rmu >= 0.0 {
+            return RayInAtmosphere(r, 0.0, 0.0, 0.0, 0.0, false);
+        }
+        let d = -rmu - sqrt(disc);
+        if d <= 0.0 {
             return RayInAtmosphere(r, 0.0, 0.0, 0.0, 0.0, false);
         }
         r = top;
-        rmu += d;
+        rmu = -sqrt(disc);
         entry_m = d;
     }
     let cam = camera + view * entry_m;
