@@ -10,24 +10,22 @@ use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::physics::phase::rayleigh_phase;
 use glam::DVec3;
 
-/// Gauss–Legendre nodes and weights on [−1, 1], 6 points (exact for
-/// polynomials of degree 11; < 1e-9 relative on a piece spanning three
-/// e-folds of an exponential).
-const GL_X: [f64; 6] = [
-    -0.932_469_514_203_152,
-    -0.661_209_386_466_264_5,
-    -0.238_619_186_083_196_9,
-    0.238_619_186_083_196_9,
-    0.661_209_386_466_264_5,
-    0.932_469_514_203_152,
+/// Gauss–Legendre nodes and weights on [−1, 1], 4 points (exact for
+/// polynomials of degree 7). A piece spans at most a factor 1.6 in altitude
+/// above the first level, so the density changes by a few e-folds at most
+/// on it: < 1e-7 relative error in optical depth (the validation tests
+/// compare against 4000-interval Simpson integrals).
+const GL_X: [f64; 4] = [
+    -0.861_136_311_594_052_6,
+    -0.339_981_043_584_856_3,
+    0.339_981_043_584_856_3,
+    0.861_136_311_594_052_6,
 ];
-const GL_W: [f64; 6] = [
-    0.171_324_492_379_170_3,
-    0.360_761_573_048_138_6,
-    0.467_913_934_572_691,
-    0.467_913_934_572_691,
-    0.360_761_573_048_138_6,
-    0.171_324_492_379_170_3,
+const GL_W: [f64; 4] = [
+    0.347_854_845_137_453_9,
+    0.652_145_154_862_546_1,
+    0.652_145_154_862_546_1,
+    0.347_854_845_137_453_9,
 ];
 
 /// Scattering and extinction at a point, m⁻¹ per channel.
@@ -97,13 +95,15 @@ impl Medium {
         c.rayleigh_scattering * rayleigh_phase(nu) + c.mie_scattering * self.params.mie_phase(nu)
     }
 
-    /// The ray `origin + t·dir`, t ∈ [0, `t_max`], cut into pieces with their
-    /// optical depths.
-    pub fn segment(&self, origin: DVec3, dir: DVec3, t_max: f64) -> Segment<'_> {
+    /// The cuts of the ray `origin + t·dir` over [0, `t_max`]: its ends, its
+    /// lowest point and where it crosses the cut radii, ascending, into
+    /// `cuts` (cleared first).
+    fn cuts(&self, origin: DVec3, dir: DVec3, t_max: f64, cuts: &mut Vec<f64>) {
+        cuts.clear();
+        cuts.extend([0.0, t_max]);
         let b = origin.dot(dir);
         // Squared distance of closest approach, without cancellation.
         let perp2 = origin.cross(dir).length_squared();
-        let mut cuts = vec![0.0, t_max];
         if -b > 0.0 && -b < t_max {
             cuts.push(-b);
         }
@@ -121,6 +121,13 @@ impl Medium {
         }
         cuts.sort_by(f64::total_cmp);
         cuts.dedup_by(|a, b| *a - *b <= 1e-9 * t_max.max(1.0));
+    }
+
+    /// The ray `origin + t·dir`, t ∈ [0, `t_max`], cut into pieces with their
+    /// optical depths.
+    pub fn segment(&self, origin: DVec3, dir: DVec3, t_max: f64) -> Segment<'_> {
+        let mut cuts = Vec::with_capacity(2 * self.cut_radii_m.len() + 3);
+        self.cuts(origin, dir, t_max, &mut cuts);
         let mut cumulative = vec![DVec3::ZERO; cuts.len()];
         for k in 1..cuts.len() {
             cumulative[k] = cumulative[k - 1] + self.integrate(origin, dir, cuts[k - 1], cuts[k]);
@@ -132,6 +139,21 @@ impl Medium {
             cuts,
             cumulative,
         }
+    }
+
+    /// Optical depth of the ray over [0, `t_max`] (a segment's total,
+    /// without keeping its pieces).
+    pub fn optical_depth(&self, origin: DVec3, dir: DVec3, t_max: f64) -> DVec3 {
+        thread_local! {
+            static CUTS: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+        }
+        CUTS.with(|c| {
+            let mut cuts = c.borrow_mut();
+            self.cuts(origin, dir, t_max, &mut cuts);
+            cuts.windows(2)
+                .map(|w| self.integrate(origin, dir, w[0], w[1]))
+                .sum()
+        })
     }
 
     /// ∫ σ_t dt over [a, b] along the ray (Gauss–Legendre).
@@ -211,7 +233,7 @@ impl Medium {
         if length <= 0.0 {
             return DVec3::ONE;
         }
-        (-self.segment(p, dir, length).total()).exp()
+        (-self.optical_depth(p, dir, length)).exp()
     }
 
     /// Transmittance of sunlight to `point`: 0 where the planet hides the
