@@ -120,13 +120,40 @@ fn first_order_equals_a_direct_single_scattering_integral() {
 /// non-absorbing aerosol of optical depth `tau` with Henyey–Greenstein `g`,
 /// over a black ground; sun irradiance 1.
 fn slab(tau: f64, g: f64) -> AtmosphereParameters {
+    slab_with_phase(
+        tau,
+        &format!("{{ model = \"henyey-greenstein\", g = {g} }}"),
+    )
+}
+
+/// Martian dust's phase function (the `mars` preset's, from Mie theory,
+/// diffraction peak included) as a table of 721 angles.
+fn dust_phase_table() -> String {
+    let p = preset("mars").unwrap();
+    let rows: Vec<String> = (0..=720)
+        .map(|i| {
+            let v = p.mie_phase((i as f64 * 0.25).to_radians().cos());
+            format!("[{:e}, {:e}, {:e}]", v.x, v.y, v.z)
+        })
+        .collect();
+    let angles: Vec<String> = (0..=720)
+        .map(|i| format!("{:.2}", i as f64 * 0.25))
+        .collect();
+    format!(
+        "{{ model = \"tabulated\", angles = [{}], values = [{}] }}",
+        angles.join(", "),
+        rows.join(", ")
+    )
+}
+
+fn slab_with_phase(tau: f64, phase: &str) -> AtmosphereParameters {
     let sigma = tau / 1000.0;
     let text = format!(
         "name = \"slab\"\nbottom_radius = 9.9e8\ntop_radius = 990001000.0\n\
          wavelengths = [680.0, 550.0, 440.0]\nsolar_irradiance = [1.0, 1.0, 1.0]\n\
          sun_angular_radius = 0.004\nmax_sun_zenith_angle = 120.0\nground_albedo = [0.0, 0.0, 0.0]\n\
          [mie]\nscattering = [{sigma}, {sigma}, {sigma}]\nextinction = [{sigma}, {sigma}, {sigma}]\n\
-         phase = {{ model = \"henyey-greenstein\", g = {g} }}\n\
+         phase = {phase}\n\
          density = [{{ constant_term = 1.0 }}]\n"
     );
     parse_atmosphere_toml(&text, "slab").unwrap()
@@ -271,8 +298,13 @@ fn isotropic_slab_matches_successive_orders() {
 
 #[test]
 fn a_non_absorbing_slab_over_a_black_ground_conserves_energy() {
-    for (tau, g) in [(0.5, 0.0), (2.0, 0.7)] {
-        let p = slab(tau, g);
+    let dust = dust_phase_table();
+    for (tau, g) in [(0.5, Some(0.0)), (2.0, Some(0.7)), (1.0, None)] {
+        // None: Martian dust's peaked phase function.
+        let p = match g {
+            Some(g) => slab(tau, g),
+            None => slab_with_phase(tau, &dust),
+        };
         let reference = Reference::new(p.clone());
         let mu0 = 0.7;
         let sun = sun_at(mu0);
@@ -285,7 +317,7 @@ fn a_non_absorbing_slab_over_a_black_ground_conserves_energy() {
         let se = (up.standard_error.x.powi(2) + down.standard_error.x.powi(2)).sqrt();
         assert!(
             agrees(out, se, mu0, 4.0, 5e-4),
-            "τ {tau}, g {g}: out {out} ± {se} vs in {mu0} (up {}, down {}, direct {})",
+            "τ {tau}, g {g:?}: out {out} ± {se} vs in {mu0} (up {}, down {}, direct {})",
             up.mean.x,
             down.mean.x,
             direct.x
