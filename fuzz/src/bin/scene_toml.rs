@@ -1,4 +1,6 @@
 //! AFL++ target: `aresky_fuzz::targets::scene_toml` (see fuzz/README.md).
 fn main() {
-    afl::fuzz!(|data: &[u8]| aresky_fuzz::targets::scene_toml(data));
+    // No abort hook: a panic the target catches (the EXR decoder's) is its
+    // error; one that escapes still aborts, which AFL++ records.
+    afl::fuzz_nohook!(|data: &[u8]| aresky_fuzz::targets::scene_toml(data));
 }
