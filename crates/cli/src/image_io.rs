@@ -99,6 +99,10 @@ pub fn encode_exr(image: &LinearImage, z: Option<&[f32]>) -> Result<Vec<u8>> {
     encode_exr_channels(image.width, image.height, "aresky", channels)
 }
 
+/// Largest EXR tile side accepted beyond the image's own size (tiles of real
+/// files are 16–512 pixels).
+const MAX_TILE_SIDE: usize = 4096;
+
 /// The channels of the first layer of an EXR file, by name.
 pub struct ExrChannels {
     pub width: usize,
@@ -123,6 +127,24 @@ impl ExrChannels {
         let unreadable = || format!("`{}`: not a readable OpenEXR file", path.display());
         let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(bytes), false)
             .with_context(unreadable)?;
+        // Tiles far larger than the image (a malformed header can ask for
+        // 16 M × 318-pixel tiles on an 8 × 6 image, found by fuzzing) make
+        // the decoder allocate and clear gigabytes: refuse them.
+        for h in &meta.headers {
+            if let exr::meta::BlockDescription::Tiles(t) = &h.blocks {
+                let (tw, th) = (t.tile_size.width(), t.tile_size.height());
+                if tw > h.layer_size.width().max(MAX_TILE_SIDE)
+                    || th > h.layer_size.height().max(MAX_TILE_SIDE)
+                {
+                    bail!(
+                        "`{}`: tiles of {tw}×{th} pixels for a {}×{} image",
+                        path.display(),
+                        h.layer_size.width(),
+                        h.layer_size.height()
+                    );
+                }
+            }
+        }
         let need = meta.headers.iter().try_fold(0u64, |acc, h| {
             let px = (h.layer_size.width() as u64).checked_mul(h.layer_size.height() as u64)?;
             acc.checked_add(px.checked_mul(4 * h.channels.list.len() as u64)?)

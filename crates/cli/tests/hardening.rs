@@ -531,3 +531,29 @@ fn scene_paths_are_relative_to_the_scene_file() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(elsewhere.path().join("a.png").exists());
 }
+
+/// EXR inputs that fuzzing found: a decoder assertion (caught as this
+/// file's error) and tiles of 16 M × 318 pixels on an 8 × 6 image (once 4 s
+/// and gigabytes of memory; now refused from the header).
+#[test]
+fn malformed_exr_inputs_are_errors() {
+    let seeds = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/seeds/exr_input");
+    for (file, needle) in [
+        ("crash-exr-line-assertion.exr", "OpenEXR"),
+        ("slow-huge-tiles.exr", "tiles of"),
+    ] {
+        let path = seeds.join(file);
+        let bytes = std::fs::read(&path).unwrap();
+        match aresky_cli::image_io::ExrChannels::parse(&bytes, &path) {
+            Ok(img) => {
+                // In a release build the decoder's assertion is off; what
+                // it returns must still be consistent.
+                assert!(needle == "OpenEXR", "{file} accepted");
+                for (_, c) in &img.channels {
+                    assert_eq!(c.len(), img.width * img.height);
+                }
+            }
+            Err(e) => assert!(format!("{e:#}").contains(needle), "{file}: {e:#}"),
+        }
+    }
+}
