@@ -103,6 +103,10 @@ pub fn encode_exr(image: &LinearImage, z: Option<&[f32]>) -> Result<Vec<u8>> {
 /// files are 16–512 pixels).
 const MAX_TILE_SIDE: usize = 4096;
 
+/// Decoded size accepted whatever the file's size (a 4K RGBA f32 image is
+/// 127 MiB).
+const MAX_UNCHECKED_DECODE_BYTES: u64 = 256 << 20;
+
 /// The channels of the first layer of an EXR file, by name.
 pub struct ExrChannels {
     pub width: usize,
@@ -150,6 +154,19 @@ impl ExrChannels {
             acc.checked_add(px.checked_mul(4 * h.channels.list.len() as u64)?)
         });
         aresky_atmosphere::memory::check(&format!("`{}`", path.display()), need)?;
+        // A header can claim far more pixels than its file holds (218 M × 6
+        // in 460 bytes, found by fuzzing: 9 s to decode). No codec packs
+        // more than ~1000:1 (deflate), so beyond 256 MiB the decoded size
+        // may be at most 4096× the file's.
+        let need = need.unwrap_or(u64::MAX);
+        if need > MAX_UNCHECKED_DECODE_BYTES && need / 4096 > bytes.len() as u64 {
+            bail!(
+                "`{}`: its header claims {} MiB of pixels, implausible for a file of {} bytes",
+                path.display(),
+                need >> 20,
+                bytes.len()
+            );
+        }
         // The decoder (exr 1.74) has assertions that malformed files reach
         // (found by fuzzing): a panic there is this file's error, not ours.
         let decoded = std::panic::catch_unwind(|| {

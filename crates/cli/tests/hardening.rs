@@ -534,13 +534,15 @@ fn scene_paths_are_relative_to_the_scene_file() {
 
 /// EXR inputs that fuzzing found: a decoder assertion (caught as this
 /// file's error) and tiles of 16 M × 318 pixels on an 8 × 6 image (once 4 s
-/// and gigabytes of memory; now refused from the header).
+/// and gigabytes of memory), and a header claiming 218 M × 6 pixels in 460
+/// bytes (9 s): both refused from the header now.
 #[test]
 fn malformed_exr_inputs_are_errors() {
     let seeds = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/seeds/exr_input");
     for (file, needle) in [
         ("crash-exr-line-assertion.exr", "OpenEXR"),
         ("slow-huge-tiles.exr", "tiles of"),
+        ("slow-huge-claimed-size.exr", "implausible"),
     ] {
         let path = seeds.join(file);
         let bytes = std::fs::read(&path).unwrap();
