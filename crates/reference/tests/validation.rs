@@ -25,6 +25,17 @@ fn agrees(got: f64, se: f64, want: f64, k: f64, rel: f64) -> bool {
     (got - want).abs() <= k * se + rel * want.abs()
 }
 
+/// Composite Simpson weight of node i of n (even) intervals, without h/3.
+fn simpson(i: usize, n: usize) -> f64 {
+    if i == 0 || i == n {
+        1.0
+    } else if i % 2 == 1 {
+        4.0
+    } else {
+        2.0
+    }
+}
+
 /// Single scattering by brute force: Simpson along the view ray with
 /// Simpson optical depths to the camera and to the sun (the planet's
 /// shadow included), from the shared physics functions only.
@@ -42,16 +53,7 @@ fn single_scattering(p: &AtmosphereParameters, camera: DVec3, view: DVec3, sun: 
     let tau = |a: DVec3, d: DVec3, len: f64, n: usize| -> DVec3 {
         let h = len / n as f64;
         (0..=n)
-            .map(|i| {
-                let w = if i == 0 || i == n {
-                    1.0
-                } else if i % 2 == 1 {
-                    4.0
-                } else {
-                    2.0
-                };
-                p.extinction_at((a + d * (i as f64 * h)).length() - bottom) * w
-            })
+            .map(|i| p.extinction_at((a + d * (i as f64 * h)).length() - bottom) * simpson(i, n))
             .sum::<DVec3>()
             * (h / 3.0)
     };
@@ -76,14 +78,7 @@ fn single_scattering(p: &AtmosphereParameters, camera: DVec3, view: DVec3, sun: 
         let hgt = x.length() - bottom;
         let f = p.rayleigh_scattering_at(hgt) * rayleigh_phase(nu)
             + p.mie_scattering_at(hgt) * p.mie_phase(nu);
-        let w = if i == 0 || i == n {
-            1.0
-        } else if i % 2 == 1 {
-            4.0
-        } else {
-            2.0
-        };
-        sum += (-tau_cam).exp() * f * t_sun * w;
+        sum += (-tau_cam).exp() * f * t_sun * simpson(i, n);
     }
     sum * (h / 3.0) * p.solar_irradiance
 }
