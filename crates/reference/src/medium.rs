@@ -323,7 +323,16 @@ impl Segment<'_> {
     pub fn sample(&self, u_channel: f64, u_distance: f64, forced: bool) -> Flight {
         let total = self.total();
         let p_collide: [f64; 3] = std::array::from_fn(|j| 1.0 - (-total[j]).exp());
-        let active: Vec<usize> = (0..3).filter(|&j| !forced || p_collide[j] > 0.0).collect();
+        // The channels that can collide, without allocating (a hot path).
+        let mut channels = [0usize; 3];
+        let mut count = 0;
+        for (j, &p) in p_collide.iter().enumerate() {
+            if !forced || p > 0.0 {
+                channels[count] = j;
+                count += 1;
+            }
+        }
+        let active = &channels[..count];
         if active.is_empty() {
             return Flight::Empty;
         }

@@ -540,14 +540,13 @@ impl Scene {
                         ));
                     }
                 }
-                let angle = |key: &str, v: f64| ranges.finite(key, v);
                 let within90 = |key: &str, v: f64| ranges.within(key, v, 90.0);
                 let altitude = |key: &str, v: f64| ranges.altitude(key, v, reference);
                 Some(Sequence {
                     sun_azimuth_end_deg: ranges.optional(
                         "sequence.sun_azimuth_end_deg",
                         q.sun_azimuth_end_deg,
-                        angle,
+                        finite,
                     )?,
                     sun_elevation_end_deg: ranges.optional(
                         "sequence.sun_elevation_end_deg",
@@ -563,7 +562,7 @@ impl Scene {
                     camera_heading_end_deg: ranges.optional(
                         "sequence.camera_heading_end_deg",
                         q.camera_heading_end_deg,
-                        angle,
+                        finite,
                     )?,
                     camera_pitch_end_deg: ranges.optional(
                         "sequence.camera_pitch_end_deg",
@@ -578,7 +577,7 @@ impl Scene {
                     camera_longitude_end_deg: ranges.optional(
                         "sequence.camera_longitude_end_deg",
                         q.camera_longitude_end_deg,
-                        angle,
+                        finite,
                     )?,
                 })
             }
