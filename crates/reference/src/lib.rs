@@ -21,6 +21,7 @@ pub mod medium;
 pub mod paths;
 pub mod query;
 pub mod sampling;
+pub mod validation;
 
 pub use estimate::{Estimate, StopRule};
 

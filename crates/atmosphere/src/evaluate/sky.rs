@@ -125,7 +125,7 @@ impl AtmosphereModel {
         ground: bool,
     ) -> (DVec3, DVec3) {
         let rm = self.sgrid.r_mu_weights(r, mu, ground);
-        let sn = self.sgrid.mu_s_nu_weights(mu_s, nu);
+        let sn = self.sgrid.mu_s_nu_weights(mu, mu_s, nu);
         let sample = |t: &crate::tables::Table4D| {
             if ground || rm.fr == 0.0 {
                 return t.sample_geometric_in_mu_s(&rm, &sn, LOG_FLOOR);

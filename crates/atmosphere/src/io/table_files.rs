@@ -12,8 +12,9 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// Version of the table folder layout; bump when files change meaning.
-pub const FORMAT_VERSION: u32 = 1;
+/// Version of the table folder layout; bump when files change meaning
+/// (2: the scattering tables' 4th axis is the sun's azimuth, not ν).
+pub const FORMAT_VERSION: u32 = 2;
 pub const MANIFEST: &str = "manifest.json";
 
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]

@@ -19,6 +19,7 @@ use rayon::prelude::*;
 struct Node {
     t: f64,
     r: f64,
+    mu: f64,
     rm: RMuWeights,
     /// T(x, y) w β_R ρ_R and T(x, y) w β_M ρ_M at the node.
     coefficients: [f32; 6],
@@ -54,6 +55,7 @@ pub fn compute_multiple_scattering(
                     Node {
                         t: n.t,
                         r: n.r,
+                        mu: n.mu,
                         rm: grid.r_mu_weights(n.r, n.mu, ground),
                         coefficients: {
                             let a = (w * beta_r * n.rayleigh_density).as_vec3();
@@ -69,7 +71,7 @@ pub fn compute_multiple_scattering(
                     let mut l = [0.0f32; 3];
                     for n in &nodes {
                         let mu_s_t = ((r * mu_s + n.t * nu) / n.r).clamp(-1.0, 1.0);
-                        let sn = grid.mu_s_nu_weights(mu_s_t, nu);
+                        let sn = grid.mu_s_nu_weights(n.mu, mu_s_t, nu);
                         let f = density.table.sample(&n.rm, &sn);
                         let c = &n.coefficients;
                         for ch in 0..3 {

@@ -35,7 +35,7 @@ impl PreviousOrder<'_> {
         match self {
             PreviousOrder::Single { rayleigh, mie } => {
                 let rm = grid.r_mu_weights(r, mu, intersects_ground);
-                let sn = grid.mu_s_nu_weights(mu_s, nu);
+                let sn = grid.mu_s_nu_weights(mu, mu_s, nu);
                 rayleigh.sample(&rm, &sn) * rayleigh_phase(nu)
                     + mie.sample(&rm, &sn) * params.mie_phase(nu)
             }

@@ -105,7 +105,7 @@ pub fn scattering(
     intersects_ground: bool,
 ) -> DVec3 {
     let rm = grid.r_mu_weights(r, mu, intersects_ground);
-    let sn = grid.mu_s_nu_weights(mu_s, nu);
+    let sn = grid.mu_s_nu_weights(mu, mu_s, nu);
     table.sample(&rm, &sn)
 }
 

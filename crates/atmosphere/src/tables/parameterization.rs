@@ -13,7 +13,8 @@
 //!   second half (zenith at n/2, horizon at n − 1), so no interpolation
 //!   crosses the horizon,
 //! - μs ↦ Bruneton's distance-based map, densest near the horizon,
-//! - ν ↦ (ν + 1) / 2.
+//! - ν ↦ the sun's azimuth about the view's vertical, 1 − √(φ/π)
+//!   ([`unit_from_azimuth`]).
 
 use super::grid::{lerp_index, MuSNuWeights, RMuWeights};
 use crate::physics::geometry::{clamp_cosine, safe_sqrt, Shell};
@@ -119,9 +120,11 @@ impl ScatteringGrid {
         ((1.0 - a / big_a).max(0.0) / (1.0 + a)).clamp(0.0, 1.0)
     }
 
+    /// Unit coordinate of the sun's azimuth about the view's vertical,
+    /// from ν at (μ, μs) (see [`cos_sun_azimuth`] and [`unit_from_azimuth`]).
     #[inline]
-    pub fn unit_from_nu(nu: f64) -> f64 {
-        0.5 * (nu + 1.0)
+    pub fn unit_from_nu(mu: f64, mu_s: f64, nu: f64) -> f64 {
+        unit_from_azimuth(cos_sun_azimuth(mu, mu_s, nu))
     }
 
     /// Interpolation weights for the (r, μ) part of a lookup.
@@ -142,9 +145,9 @@ impl ScatteringGrid {
 
     /// Interpolation weights for the (μs, ν) part of a lookup.
     #[inline]
-    pub fn mu_s_nu_weights(&self, mu_s: f64, nu: f64) -> MuSNuWeights {
+    pub fn mu_s_nu_weights(&self, mu: f64, mu_s: f64, nu: f64) -> MuSNuWeights {
         let (imus, fmus) = lerp_index(self.unit_from_mu_s(mu_s), self.dims[2]);
-        let (inu, fnu) = lerp_index(Self::unit_from_nu(nu), self.dims[3]);
+        let (inu, fnu) = lerp_index(Self::unit_from_nu(mu, mu_s, nu), self.dims[3]);
         // Texels sit exactly on ν slices; snap rounding noise so the lookup
         // reads one slice.
         let (inu, fnu) = if fnu < 1e-9 {
@@ -217,10 +220,12 @@ impl ScatteringGrid {
         }
     }
 
-    /// ν of the ν index, clamped to the values possible for (μ, μs).
+    /// ν of the ν index at (μ, μs): the sun's azimuth of that index about
+    /// the view's vertical, so every index holds a possible geometry.
     pub fn texel_nu(&self, inu: usize, mu: f64, mu_s: f64) -> f64 {
-        let nu = -1.0 + 2.0 * inu as f64 / (self.dims[3] - 1) as f64;
-        clamp_nu(nu, mu, mu_s)
+        let cos_phi = cos_azimuth_from_unit(inu as f64 / (self.dims[3] - 1) as f64);
+        let s = safe_sqrt((1.0 - mu * mu) * (1.0 - mu_s * mu_s));
+        clamp_nu(mu * mu_s + s * cos_phi, mu, mu_s)
     }
 }
 
@@ -230,6 +235,41 @@ impl ScatteringGrid {
 pub fn clamp_nu(nu: f64, mu: f64, mu_s: f64) -> f64 {
     let s = safe_sqrt((1.0 - mu * mu) * (1.0 - mu_s * mu_s));
     nu.max(mu * mu_s - s).min(mu * mu_s + s)
+}
+
+/// cos φ of the sun's azimuth φ about the view's vertical, from
+/// ν = μ μs + cos φ √((1 − μ²)(1 − μs²)); 1 where the view or the sun is
+/// vertical (then ν = μ μs whatever φ).
+#[inline]
+pub fn cos_sun_azimuth(mu: f64, mu_s: f64, nu: f64) -> f64 {
+    let s = safe_sqrt((1.0 - mu * mu) * (1.0 - mu_s * mu_s));
+    if s > 1e-9 {
+        ((nu - mu * mu_s) / s).clamp(-1.0, 1.0)
+    } else {
+        1.0
+    }
+}
+
+/// The 4th coordinate, u = 1 − √(φ/π): the sun's azimuth φ about the
+/// view's vertical, densest toward the sun (φ = 0, u = 1) where a dusty
+/// sky's multiply scattered aureole is sharp.
+///
+/// Why not Bruneton's u = (ν + 1)/2: most ν of a uniform grid are
+/// impossible at a given (μ, μs) and clamp to the nearest possible one, so
+/// a lookup at the edge of the possible range mixes the edge value with a
+/// value up to a whole texel inside it (10 % low at the horizon toward a
+/// Martian sun, measured against `aresky truth`), and the forward peak gets
+/// one texel 44° wide.
+#[inline]
+pub fn unit_from_azimuth(cos_phi: f64) -> f64 {
+    1.0 - (cos_phi.clamp(-1.0, 1.0).acos() / std::f64::consts::PI).sqrt()
+}
+
+/// cos φ of the unit coordinate u (inverse of [`unit_from_azimuth`]).
+#[inline]
+pub fn cos_azimuth_from_unit(u: f64) -> f64 {
+    let y = (1.0 - u).clamp(0.0, 1.0);
+    (std::f64::consts::PI * y * y).cos()
 }
 
 /// Irradiance table grid: x = μs ∈ [−0.2, 1] linear, y = r linear in altitude.

@@ -491,6 +491,25 @@ impl GpuPrecomputer {
             let delta_multiple = texture_3d(device, "aresky delta multiple", size4);
             let chain_quad = RayQuadrature::new(&chain.params, settings.scattering_gauss_order);
             let exact_quad = RayQuadrature::new(params, settings.scattering_gauss_order);
+            let weights = |p: &AtmosphereParameters| {
+                let igrid = aresky_atmosphere::tables::parameterization::IrradianceGrid {
+                    shell: p.shell(),
+                };
+                let w = aresky_atmosphere::precompute::irradiance::order_one_phase_weights(
+                    p,
+                    &igrid,
+                    res.irradiance_mu_s,
+                    settings.irradiance_polar,
+                    settings.irradiance_azimuth,
+                );
+                device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("aresky irradiance phase weights"),
+                    contents: bytemuck::cast_slice(&w),
+                    usage: wgpu::BufferUsages::STORAGE,
+                })
+            };
+            let exact_weights = weights(params);
+            let chain_weights = scaled.as_ref().map(|c| weights(&c.params));
             let a_group = self.atmosphere_group(&a, true);
             let c_group = self.atmosphere_group(chain, true);
             for n in 2..=settings.scattering_orders as u32 {
@@ -546,6 +565,7 @@ impl GpuPrecomputer {
                         in_3d_a: Some(rayleigh),
                         in_3d_b: Some(mie),
                         out_2d: Some(&delta_irradiance),
+                        kernels: (n == 2).then_some(&exact_weights),
                         ..Default::default()
                     },
                     irr_groups,
@@ -575,6 +595,7 @@ impl GpuPrecomputer {
                             in_3d_a: Some(chain_rayleigh),
                             in_3d_b: Some(chain_mie),
                             out_2d: Some(&delta_irradiance),
+                            kernels: chain_weights.as_ref(),
                             ..Default::default()
                         },
                         irr_groups,

@@ -286,8 +286,23 @@ fn unit_from_mu_s(mu_s: f32) -> f32 {
     return clamp(max(1.0 - a / big_a, 0.0) / (1.0 + a), 0.0, 1.0);
 }
 
-fn unit_from_nu(nu: f32) -> f32 {
-    return 0.5 * (nu + 1.0);
+// parameterization::cos_sun_azimuth
+fn cos_sun_azimuth(mu: f32, mu_s: f32, nu: f32) -> f32 {
+    let s = safe_sqrt((1.0 - mu * mu) * (1.0 - mu_s * mu_s));
+    if s > 1e-6 {
+        return clamp((nu - mu * mu_s) / s, -1.0, 1.0);
+    }
+    return 1.0;
+}
+
+// parameterization::unit_from_azimuth
+fn unit_from_azimuth(cos_phi: f32) -> f32 {
+    return 1.0 - sqrt(acos(clamp(cos_phi, -1.0, 1.0)) / PI);
+}
+
+// ScatteringGrid::unit_from_nu
+fn unit_from_nu(mu: f32, mu_s: f32, nu: f32) -> f32 {
+    return unit_from_azimuth(cos_sun_azimuth(mu, mu_s, nu));
 }
 
 // ScatteringGrid::r_mu_weights
@@ -304,10 +319,10 @@ fn r_mu_weights(r: f32, mu: f32, intersects_ground: bool) -> RMuWeights {
 }
 
 // ScatteringGrid::mu_s_nu_weights
-fn mu_s_nu_weights(mu_s: f32, nu: f32) -> MuSNuWeights {
+fn mu_s_nu_weights(mu: f32, mu_s: f32, nu: f32) -> MuSNuWeights {
     let n_nu = atmosphere.scattering_dims.w;
     let ls = lerp_index(unit_from_mu_s(mu_s), atmosphere.scattering_dims.z);
-    let ln = lerp_index(unit_from_nu(nu), n_nu);
+    let ln = lerp_index(unit_from_nu(mu, mu_s, nu), n_nu);
     var inu = ln.i;
     var fnu = ln.f;
     if fnu < 1e-6 {
@@ -535,7 +550,7 @@ fn sample_scattering_table(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeig
 // AtmosphereModel::combined_scattering
 fn combined_scattering(r: f32, mu: f32, mu_s: f32, nu: f32, ground: bool) -> ScatteringPair {
     let rm = r_mu_weights(r, mu, ground);
-    let sn = mu_s_nu_weights(mu_s, nu);
+    let sn = mu_s_nu_weights(mu, mu_s, nu);
     return ScatteringPair(
         sample_scattering_table(scattering_texture, rm, sn, ground),
         sample_scattering_table(single_mie_scattering_texture, rm, sn, ground)

@@ -51,7 +51,8 @@ struct Precompute {
 @group(1) @binding(4) var in_3d_a: texture_3d<f32>;
 @group(1) @binding(5) var in_3d_b: texture_3d<f32>;
 @group(1) @binding(6) var in_2d: texture_2d<f32>;
-// Phase kernels B_km (PhaseKernels::data).
+// Phase kernels B_km (PhaseKernels::data); for the order-1 irradiance,
+// its phase weights (irradiance::order_one_phase_weights).
 @group(1) @binding(7) var<storage, read> kernels: array<vec4<f32>>;
 // Scattering density F_R, F_M: 6 floats per texel (Table4DInterleaved<6>).
 @group(1) @binding(8) var<storage, read_write> density: array<f32>;
@@ -251,8 +252,17 @@ fn clamp_nu(nu: f32, mu: f32, mu_s: f32) -> f32 {
     return clamp(nu, mu * mu_s - s, mu * mu_s + s);
 }
 
+// parameterization::cos_azimuth_from_unit
+fn cos_azimuth_from_unit(u: f32) -> f32 {
+    let y = clamp(1.0 - u, 0.0, 1.0);
+    return cos(PI * y * y);
+}
+
+// ScatteringGrid::texel_nu
 fn texel_nu(inu: u32, mu: f32, mu_s: f32) -> f32 {
-    return clamp_nu(-1.0 + 2.0 * f32(inu) / f32(atmosphere.scattering_dims.w - 1u), mu, mu_s);
+    let cos_phi = cos_azimuth_from_unit(f32(inu) / f32(atmosphere.scattering_dims.w - 1u));
+    let s = safe_sqrt((1.0 - mu * mu) * (1.0 - mu_s * mu_s));
+    return clamp_nu(mu * mu_s + s * cos_phi, mu, mu_s);
 }
 
 // The texel (r, μ, μs, ν) of a 3D-texture coordinate.
@@ -376,7 +386,7 @@ fn compute_single_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
 // in_3d_b Mie), later orders from in_3d_a.
 fn previous_radiance(r: f32, mu: f32, mu_s: f32, nu: f32, ground: bool) -> vec3<f32> {
     let rm = r_mu_weights(r, mu, ground);
-    let sn = mu_s_nu_weights(mu_s, nu);
+    let sn = mu_s_nu_weights(mu, mu_s, nu);
     if pc.order == 2u {
         return sample_table_4d(in_3d_a, rm, sn) * rayleigh_phase(nu)
             + sample_table_4d(in_3d_b, rm, sn) * mie_phase(nu);
@@ -531,7 +541,17 @@ fn compute_indirect_irradiance(@builtin(global_invocation_id) id: vec3<u32>) {
         for (var l = 0u; l < half_az; l++) {
             let phi = (f32(l) + 0.5) * dphi;
             let nu = sin_t * cos(phi) * sin_s + mu * mu_s;
-            e += previous_radiance(r, mu, mu_s, nu, false) * w;
+            if pc.order == 2u {
+                // Order 1: S at the cell centre times the phase integrated
+                // over the cell (irradiance::order_one_phase_weights, bound
+                // where the density step binds its kernels).
+                let rm = r_mu_weights(r, mu, false);
+                let sn = mu_s_nu_weights(mu, mu_s, nu);
+                let pw = kernels[(id.x * polar + k) * half_az + l];
+                e += sample_table_4d(in_3d_a, rm, sn) * pw.x + sample_table_4d(in_3d_b, rm, sn) * pw.yzw;
+            } else {
+                e += previous_radiance(r, mu, mu_s, nu, false) * w;
+            }
         }
     }
     textureStore(out_2d, id.xy, vec4<f32>(e, 1.0));
@@ -615,7 +635,7 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
                 }
                 let w = exp(-tau) * (half * pc.rule[j].y);
                 let mu_s_t = clamp((x.r * x.mu_s + t * x.nu) / r_c, -1.0, 1.0);
-                let f = sample_density(r_mu_weights(r_c, mu_t, x.ground), mu_s_nu_weights(mu_s_t, x.nu));
+                let f = sample_density(r_mu_weights(r_c, mu_t, x.ground), mu_s_nu_weights(mu_t, mu_s_t, x.nu));
                 l += w * (pc.rayleigh_scattering.xyz * profile_density(0u, h) * f.rayleigh
                     + pc.mie_scattering.xyz * profile_density(1u, h) * f.mie);
             }

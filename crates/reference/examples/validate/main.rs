@@ -1,0 +1,594 @@
+//! Issue 9's validation report: `aresky query`'s tables (CPU; and the GPU's
+//! where `--gpu` is given and an adapter exists) against `aresky truth` on
+//! the grid of [`aresky_reference::validation`], written to
+//! `docs/validation.md` with plots in `docs/images/validation/`.
+//!
+//! The truth does not depend on the tables, so its answers are kept in a
+//! cache (`docs/validation/truth.json`, keyed by atmosphere, parameters,
+//! case and precision): after a change to the tables the report reruns in
+//! minutes.
+//!
+//! ```text
+//! cargo run --release -p aresky-reference --example validate -- \
+//!     [--rel-error 0.01] [--max-seconds 3] [--atmospheres earth,mars] [--gpu]
+//! ```
+
+mod plot;
+
+use anyhow::{bail, Context, Result};
+use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_atmosphere::params::file::to_toml_string;
+use aresky_atmosphere::params::presets::{mars_with_dust, preset};
+use aresky_atmosphere::params::AtmosphereParameters;
+use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
+use aresky_reference::validation::{
+    band_statistics, grid, truth_of, Camera, Case, Compared, SunBand, View,
+};
+use aresky_reference::{Reference, StopRule};
+use glam::DVec3;
+use serde_json::{json, Map, Value};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+const ATMOSPHERES: [&str; 6] = [
+    "earth",
+    "mars-collienne",
+    "mars",
+    "mars-dusty",
+    "mars-tau2",
+    "mars-dust-storm",
+];
+
+fn atmosphere(name: &str) -> Result<AtmosphereParameters> {
+    if name == "mars-tau2" {
+        return Ok(mars_with_dust("mars-tau2", 2.0));
+    }
+    preset(name).with_context(|| format!("unknown atmosphere `{name}`"))
+}
+
+struct Args {
+    atmospheres: Vec<String>,
+    rule: StopRule,
+    cache: PathBuf,
+    report: PathBuf,
+    images: PathBuf,
+    gpu: bool,
+}
+
+fn parse_args() -> Result<Args> {
+    let mut a = Args {
+        atmospheres: ATMOSPHERES.iter().map(|s| s.to_string()).collect(),
+        rule: StopRule {
+            rel_error: 0.01,
+            max_seconds: 3.0,
+            ..StopRule::default()
+        },
+        cache: "docs/validation/truth.json".into(),
+        report: "docs/validation.md".into(),
+        images: "docs/images/validation".into(),
+        gpu: false,
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(k) = it.next() {
+        let mut value = || it.next().with_context(|| format!("{k} needs a value"));
+        match k.as_str() {
+            "--atmospheres" => {
+                a.atmospheres = value()?.split(',').map(str::to_string).collect();
+            }
+            "--rel-error" => a.rule.rel_error = value()?.parse().context("--rel-error")?,
+            "--max-seconds" => a.rule.max_seconds = value()?.parse().context("--max-seconds")?,
+            "--cache" => a.cache = value()?.into(),
+            "--report" => a.report = value()?.into(),
+            "--images" => a.images = value()?.into(),
+            "--gpu" => a.gpu = true,
+            _ => bail!("unknown argument `{k}`"),
+        }
+    }
+    Ok(a)
+}
+
+/// FNV-1a: a stable stream number and fingerprint.
+fn fnv(s: &str) -> u64 {
+    s.bytes().fold(0xcbf29ce484222325, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x100000001b3)
+    })
+}
+
+fn vec3(v: &Value) -> Option<DVec3> {
+    let a = v.as_array()?;
+    Some(DVec3::new(
+        a.first()?.as_f64()?,
+        a.get(1)?.as_f64()?,
+        a.get(2)?.as_f64()?,
+    ))
+}
+
+/// The truth's answers, cached by key.
+struct TruthCache {
+    path: PathBuf,
+    entries: Map<String, Value>,
+}
+
+impl TruthCache {
+    fn load(path: &Path) -> Result<Self> {
+        let entries = match std::fs::read_to_string(path) {
+            Ok(s) => serde_json::from_str::<Map<String, Value>>(&s)
+                .with_context(|| format!("{}: not a truth cache", path.display()))?,
+            Err(_) => Map::new(),
+        };
+        Ok(TruthCache {
+            path: path.into(),
+            entries,
+        })
+    }
+
+    fn get_or(&mut self, key: &str, run: impl FnOnce() -> (DVec3, DVec3, u64)) -> (DVec3, DVec3) {
+        if let Some(e) = self.entries.get(key) {
+            if let (Some(m), Some(s)) = (vec3(&e["mean"]), vec3(&e["standard_error"])) {
+                return (m, s);
+            }
+        }
+        let (m, s, paths) = run();
+        self.entries.insert(
+            key.into(),
+            json!({"mean": m.to_array(), "standard_error": s.to_array(), "paths": paths}),
+        );
+        (m, s)
+    }
+
+    fn save(&self) -> Result<()> {
+        if let Some(dir) = self.path.parent() {
+            std::fs::create_dir_all(dir)?;
+        }
+        let tmp = self.path.with_extension("json.tmp");
+        std::fs::write(&tmp, serde_json::to_string_pretty(&self.entries)?)?;
+        std::fs::rename(&tmp, &self.path)?;
+        Ok(())
+    }
+}
+
+/// The almucantar of the sun from 2 m: azimuths from the sun's (degrees).
+const ALMUCANTAR_AZIMUTHS: [f64; 11] = [
+    2.0, 5.0, 10.0, 20.0, 40.0, 60.0, 90.0, 120.0, 150.0, 170.0, 180.0,
+];
+const ALMUCANTAR_SUNS: [f64; 2] = [75.0, 85.0];
+
+fn almucantar(sun_zenith_deg: f64) -> Vec<Case> {
+    ALMUCANTAR_AZIMUTHS
+        .iter()
+        .map(|&az| Case {
+            camera: Camera::Ground { altitude_m: 2.0 },
+            sun_zenith_deg,
+            view: View::Horizon {
+                elevation_deg: 90.0 - sun_zenith_deg,
+                azimuth_deg: az,
+            },
+        })
+        .collect()
+}
+
+/// Ground irradiance (normal up) cases: sun zenith angles.
+const IRRADIANCE_SUNS: [f64; 5] = [0.0, 45.0, 75.0, 85.0, 89.0];
+
+struct AtmosphereResult {
+    name: String,
+    rows: Vec<Compared>,
+    gpu_rows: Option<Vec<Compared>>,
+    almucantar: Vec<(f64, Vec<Compared>)>,
+    irradiance: Vec<(f64, DVec3, DVec3, DVec3)>,
+    floor: f64,
+    orders: usize,
+    precompute_s: f64,
+}
+
+fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<AtmosphereResult> {
+    let params = atmosphere(name)?;
+    let fingerprint = format!("{:016x}", fnv(&to_toml_string(&params)));
+    let reference = Reference::new(params.clone());
+    let rule = &args.rule;
+    let cases = grid(&params);
+    let started = Instant::now();
+    let truth = |case: &Case, cache: &mut TruthCache| {
+        let key = format!(
+            "{name} | {fingerprint} | {} | {}",
+            case.id(),
+            rule.rel_error
+        );
+        cache.get_or(&key, || {
+            let e = truth_of(&reference, case, rule, fnv(&key));
+            (e.mean, e.standard_error, e.paths)
+        })
+    };
+    let truths: Vec<(DVec3, DVec3)> = cases.iter().map(|c| truth(c, cache)).collect();
+    let alm_truths: Vec<Vec<(DVec3, DVec3)>> = ALMUCANTAR_SUNS
+        .iter()
+        .map(|&s| almucantar(s).iter().map(|c| truth(c, cache)).collect())
+        .collect();
+    let bottom = DVec3::Z * params.bottom_radius_m;
+    let mut irr_truth = Vec::new();
+    for &z in &IRRADIANCE_SUNS {
+        let sun = DVec3::new(z.to_radians().sin(), 0.0, z.to_radians().cos());
+        let key = format!(
+            "{name} | {fingerprint} | irradiance up, sun {z}° | {}",
+            rule.rel_error
+        );
+        let (m, s) = cache.get_or(&key, || {
+            let (_, e) = reference.irradiance(bottom, DVec3::Z, sun, rule, fnv(&key));
+            (e.mean, e.standard_error, e.paths)
+        });
+        irr_truth.push((z, sun, m, s));
+    }
+    cache.save()?;
+    eprintln!("{name}: truth in {:.0} s", started.elapsed().as_secs_f64());
+
+    let settings = PrecomputeSettings::converged_orders();
+    let t0 = Instant::now();
+    let tables = precompute(&params, &settings, &|_| {})?;
+    let precompute_s = t0.elapsed().as_secs_f64();
+    let orders = tables.order_contributions.len();
+    let model = AtmosphereModel::new(params.clone(), tables);
+    let answer = |m: &AtmosphereModel, case: &Case, t: (DVec3, DVec3)| {
+        let g = case.geometry(&params);
+        Compared {
+            case: case.clone(),
+            truth: t.0,
+            truth_standard_error: t.1,
+            tables: m.sky_radiance(g.camera, g.view, g.sun).radiance,
+        }
+    };
+    let rows: Vec<Compared> = cases
+        .iter()
+        .zip(&truths)
+        .map(|(c, t)| answer(&model, c, *t))
+        .collect();
+    let almucantar_rows = ALMUCANTAR_SUNS
+        .iter()
+        .zip(&alm_truths)
+        .map(|(&s, ts)| {
+            let r = almucantar(s)
+                .iter()
+                .zip(ts)
+                .map(|(c, t)| answer(&model, c, *t))
+                .collect();
+            (s, r)
+        })
+        .collect();
+    let irradiance = irr_truth
+        .iter()
+        .map(|&(z, sun, m, s)| {
+            (
+                z,
+                m,
+                s,
+                model.sun_and_sky_irradiance(bottom, DVec3::Z, sun).1,
+            )
+        })
+        .collect();
+    let gpu_rows = if args.gpu {
+        gpu_tables(&params, orders)?.map(|m| {
+            cases
+                .iter()
+                .zip(&truths)
+                .map(|(c, t)| answer(&m, c, *t))
+                .collect()
+        })
+    } else {
+        None
+    };
+    let noon = Case {
+        camera: Camera::Ground { altitude_m: 2.0 },
+        sun_zenith_deg: 0.0,
+        view: View::Zenith,
+    };
+    let floor = 1e-4
+        * rows
+            .iter()
+            .find(|r| r.case == noon)
+            .map(|r| r.truth.min_element())
+            .unwrap_or(0.0);
+    Ok(AtmosphereResult {
+        name: name.into(),
+        rows,
+        gpu_rows,
+        almucantar: almucantar_rows,
+        irradiance,
+        floor,
+        orders,
+        precompute_s,
+    })
+}
+
+/// The GPU's tables with the CPU's number of orders, read back, or None
+/// without an adapter.
+fn gpu_tables(params: &AtmosphereParameters, orders: usize) -> Result<Option<AtmosphereModel>> {
+    let Ok(ctx) = aresky_gpu::GpuContext::new() else {
+        eprintln!("no GPU adapter: the report has no GPU column");
+        return Ok(None);
+    };
+    let settings = PrecomputeSettings::with_orders(orders);
+    let gpu = aresky_gpu::GpuPrecomputer::new(&ctx.device, &ctx.queue);
+    let a = gpu.precompute(params, &settings)?;
+    let tables = a.read_tables(&ctx.device, &ctx.queue)?;
+    Ok(Some(AtmosphereModel::new(params.clone(), tables)))
+}
+
+fn pct(x: f64) -> String {
+    format!("{:.1} %", 100.0 * x)
+}
+
+fn band_rows(
+    rows: &[Compared],
+    band: SunBand,
+    camera: Option<fn(&Camera) -> bool>,
+) -> Vec<&Compared> {
+    rows.iter()
+        .filter(|r| SunBand::of(r.case.sun_zenith_deg) == band)
+        .filter(|r| camera.is_none_or(|f| f(&r.case.camera)))
+        .collect()
+}
+
+fn stats_cell(rows: &[&Compared], floor: f64, band: SunBand) -> String {
+    match band_statistics(rows, floor) {
+        None => "–".into(),
+        Some((p95, max, n)) => {
+            let (tp, tm) = band.targets();
+            let mark = if p95 <= tp && max <= tm { "" } else { " ✗" };
+            format!("{} / {} ({n}){mark}", pct(p95), pct(max))
+        }
+    }
+}
+
+fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
+    let mut md = String::new();
+    let r = &args.rule;
+    writeln!(md, "# Validation: the tables against `aresky truth`\n")?;
+    writeln!(
+        md,
+        "Written by `cargo run --release -p aresky-reference --example validate` \
+         (do not edit by hand). Tables: default size, `--orders auto` \
+         (`PrecomputeSettings::converged_orders`), evaluated as `aresky query` \
+         does. Truth: `aresky truth` at {} relative standard error (or {} s per \
+         query), all orders, cached in `docs/validation/truth.json`.\n",
+        pct(r.rel_error),
+        r.max_seconds
+    )?;
+    writeln!(
+        md,
+        "Grid (`aresky_reference::validation`): cameras 2 m and 10 km (views: \
+         the zenith; 2° above the horizon every 30° of azimuth from the sun's, \
+         0–180°, the sky being mirror-symmetric; 1, 3, 10 and 30° from the sun \
+         above it and beside it; views below 0.5° elevation left out) and orbit \
+         at 400 km (the limb, the ray grazing 10 km, every 30°); sun zenith \
+         0, 45, 75, 85, 89, 91, 95 and 100°. The error of a case is the largest \
+         |tables − truth| / truth over the three channels, the truth's own \
+         noise included. Twilight counts cases where the truth exceeds 1e-4 of \
+         the noon zenith radiance (2 m). ✗ marks a missed target. Cells: p95 / \
+         max (cases).\n"
+    )?;
+    writeln!(md, "## Sky radiance, all cameras\n")?;
+    writeln!(
+        md,
+        "| atmosphere | orders | precompute | {} | {} | {} |",
+        SunBand::Day.label(),
+        SunBand::LowSun.label(),
+        SunBand::Twilight.label()
+    )?;
+    writeln!(md, "|---|---|---|---|---|---|")?;
+    writeln!(
+        md,
+        "| *target* | | | ≤ 1.5 % / ≤ 3 % | ≤ 2 % / ≤ 5 % | ≤ 5 % / ≤ 10 % |"
+    )?;
+    for a in results {
+        let cells: Vec<String> = [SunBand::Day, SunBand::LowSun, SunBand::Twilight]
+            .iter()
+            .map(|&b| stats_cell(&band_rows(&a.rows, b, None), a.floor, b))
+            .collect();
+        writeln!(
+            md,
+            "| {} | {} | {:.1} s | {} |",
+            a.name,
+            a.orders,
+            a.precompute_s,
+            cells.join(" | ")
+        )?;
+    }
+    writeln!(md, "\nPrecompute times: this machine's 2 cores, one run each (the criterion benchmarks are the reference).\n")?;
+    for (title, f) in [
+        (
+            "near the ground (2 m and 10 km)",
+            (|c: &Camera| matches!(c, Camera::Ground { .. })) as fn(&Camera) -> bool,
+        ),
+        ("from orbit (400 km, the limb)", |c: &Camera| {
+            matches!(c, Camera::Orbit { .. })
+        }),
+    ] {
+        writeln!(md, "### Sky radiance {title}\n")?;
+        writeln!(
+            md,
+            "| atmosphere | {} | {} | {} |",
+            SunBand::Day.label(),
+            SunBand::LowSun.label(),
+            SunBand::Twilight.label()
+        )?;
+        writeln!(md, "|---|---|---|---|")?;
+        for a in results {
+            let cells: Vec<String> = [SunBand::Day, SunBand::LowSun, SunBand::Twilight]
+                .iter()
+                .map(|&b| stats_cell(&band_rows(&a.rows, b, Some(f)), a.floor, b))
+                .collect();
+            writeln!(md, "| {} | {} |", a.name, cells.join(" | "))?;
+        }
+        writeln!(md)?;
+    }
+    if results.iter().any(|a| a.gpu_rows.is_some()) {
+        writeln!(
+            md,
+            "## GPU tables (same orders as the CPU's, no extrapolated tail)\n"
+        )?;
+        writeln!(
+            md,
+            "| atmosphere | {} | {} | {} | largest GPU − CPU |",
+            SunBand::Day.label(),
+            SunBand::LowSun.label(),
+            SunBand::Twilight.label()
+        )?;
+        writeln!(md, "|---|---|---|---|---|")?;
+        for a in results {
+            let Some(g) = &a.gpu_rows else { continue };
+            let cells: Vec<String> = [SunBand::Day, SunBand::LowSun, SunBand::Twilight]
+                .iter()
+                .map(|&b| stats_cell(&band_rows(g, b, None), a.floor, b))
+                .collect();
+            let d = g
+                .iter()
+                .zip(&a.rows)
+                .filter(|(x, _)| x.truth.min_element() > a.floor)
+                .map(|(x, y)| ((x.tables - y.tables) / y.tables).abs().max_element())
+                .fold(0.0, f64::max);
+            writeln!(md, "| {} | {} | {} |", a.name, cells.join(" | "), pct(d))?;
+        }
+        writeln!(md)?;
+    } else {
+        writeln!(
+            md,
+            "No GPU column: run with `--gpu` on a machine with an adapter.\n"
+        )?;
+    }
+    writeln!(md, "## Sky irradiance on level ground\n")?;
+    writeln!(
+        md,
+        "Target ≤ 2 %. Per sun zenith angle: tables vs truth (largest channel error).\n"
+    )?;
+    writeln!(
+        md,
+        "| atmosphere | {} |",
+        IRRADIANCE_SUNS.map(|z| format!("{z}°")).join(" | ")
+    )?;
+    writeln!(md, "|---|{}", "---|".repeat(IRRADIANCE_SUNS.len()))?;
+    for a in results {
+        let cells: Vec<String> = a
+            .irradiance
+            .iter()
+            .map(|(_, m, _, t)| {
+                format!(
+                    "{:+.1} %",
+                    100.0
+                        * ((*t - *m) / *m)
+                            .to_array()
+                            .into_iter()
+                            .fold(0.0f64, |w, e| if e.abs() > w.abs() { e } else { w })
+                )
+            })
+            .collect();
+        writeln!(md, "| {} | {} |", a.name, cells.join(" | "))?;
+    }
+    writeln!(md, "\n## The worst cases\n")?;
+    writeln!(md, "| atmosphere | case | tables (R G B) | truth | error |")?;
+    writeln!(md, "|---|---|---|---|---|")?;
+    for a in results {
+        let mut worst: Vec<&Compared> = a
+            .rows
+            .iter()
+            .filter(|r| r.truth.min_element() > a.floor)
+            .collect();
+        worst.sort_by(|x, y| y.worst_error().total_cmp(&x.worst_error()));
+        for w in worst.iter().take(5) {
+            let e = w.relative_error() * 100.0;
+            writeln!(md, "| {} | {} | {:.3e} {:.3e} {:.3e} | {:.3e} {:.3e} {:.3e} ± {:.1} % | {:+.1} {:+.1} {:+.1} % |",
+                a.name, w.case.id(), w.tables.x, w.tables.y, w.tables.z, w.truth.x, w.truth.y, w.truth.z,
+                100.0 * w.truth_rel_error(), e.x, e.y, e.z)?;
+        }
+    }
+    writeln!(md, "\n## Plots\n")?;
+    writeln!(md, "Error against the angle from the sun: x degrees (0–180), y error in % of the green channel (−20 to 20); one colour per sun zenith angle in the order 0, 45, 75, 85, 89, 91, 95, 100° (blue, orange, green, red, purple, brown, pink, cyan). Almucantar: radiance (green channel, log₁₀ W m⁻² sr⁻¹ nm⁻¹) against azimuth from the sun, from 2 m at the sun's elevation; lines aresky, dots the truth; blue sun zenith 75°, orange 85°.\n")?;
+    std::fs::create_dir_all(&args.images)?;
+    for a in results {
+        let f = format!("{}-error.png", a.name);
+        plot_errors(a, &args.images.join(&f))?;
+        let g = format!("{}-almucantar.png", a.name);
+        plot_almucantar(a, &args.images.join(&g))?;
+        let rel = |f: &str| format!("images/validation/{f}");
+        writeln!(
+            md,
+            "**{}**\n\n![{} error]({}) ![{} almucantar]({})\n",
+            a.name,
+            a.name,
+            rel(&f),
+            a.name,
+            rel(&g)
+        )?;
+    }
+    let tmp = args.report.with_extension("md.tmp");
+    std::fs::write(&tmp, md)?;
+    std::fs::rename(&tmp, &args.report)?;
+    Ok(())
+}
+
+fn plot_errors(a: &AtmosphereResult, path: &Path) -> Result<()> {
+    let mut c = plot::Canvas::new((0.0, 180.0), (-20.0, 20.0), false);
+    c.axes(
+        &[0.0, 30.0, 60.0, 90.0, 120.0, 150.0, 180.0],
+        &[-20.0, -10.0, -5.0, 0.0, 5.0, 10.0, 20.0],
+    );
+    let params = atmosphere(&a.name)?;
+    for r in &a.rows {
+        if r.truth.min_element() <= a.floor {
+            continue;
+        }
+        let i = aresky_reference::validation::SUN_ZENITHS_DEG
+            .iter()
+            .position(|&z| z == r.case.sun_zenith_deg)
+            .unwrap_or(0);
+        let x = r.case.geometry(&params).sun_distance_deg();
+        c.dot(x, 100.0 * r.relative_error().y, plot::colour(i));
+    }
+    c.save(path)
+}
+
+fn plot_almucantar(a: &AtmosphereResult, path: &Path) -> Result<()> {
+    let all: Vec<f64> = a
+        .almucantar
+        .iter()
+        .flat_map(|(_, r)| r.iter().flat_map(|x| [x.truth.y, x.tables.y]))
+        .filter(|v| *v > 0.0)
+        .collect();
+    let lo = all
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min)
+        .log10()
+        .floor();
+    let hi = all.iter().copied().fold(0.0, f64::max).log10().ceil();
+    let mut c = plot::Canvas::new(
+        (0.0, 180.0),
+        (10f64.powf(lo), 10f64.powf(hi.max(lo + 1.0))),
+        true,
+    );
+    let ticks: Vec<f64> = (lo as i32..=hi as i32).map(|e| 10f64.powi(e)).collect();
+    c.axes(&[0.0, 30.0, 60.0, 90.0, 120.0, 150.0, 180.0], &ticks);
+    for (i, (_, rows)) in a.almucantar.iter().enumerate() {
+        let az = |r: &Compared| match r.case.view {
+            View::Horizon { azimuth_deg, .. } => azimuth_deg,
+            _ => 0.0,
+        };
+        let line: Vec<(f64, f64)> = rows.iter().map(|r| (az(r), r.tables.y)).collect();
+        c.line(&line, plot::colour(i));
+        for r in rows {
+            c.dot(az(r), r.truth.y, plot::colour(i));
+        }
+    }
+    c.save(path)
+}
+
+fn main() -> Result<()> {
+    let args = parse_args()?;
+    let mut cache = TruthCache::load(&args.cache)?;
+    let mut results = Vec::new();
+    for name in &args.atmospheres {
+        results.push(run_atmosphere(name, &args, &mut cache)?);
+    }
+    write_report(&args, &results)?;
+    eprintln!("wrote {}", args.report.display());
+    Ok(())
+}
