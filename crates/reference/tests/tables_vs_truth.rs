@@ -1,11 +1,8 @@
-//! A sample of issue 9's comparison, so that CI catches a regression of
-//! the tables against the ground truth: a few skies of `earth` and
-//! `mars-collienne` by day, tables (default size, orders until converged)
-//! against `aresky truth`'s estimator at 0.5 %, errors net of 3σ. The
-//! bounds are today's errors with a margin (worst today: Earth 2.5 %, the
-//! paper's Mars 0.8 %, both 6° above the horizon away from the sun); the `mars` preset is not sampled here because its
-//! known error near the sun (+25 %, README "Known limits") is what issue 9
-//! will fix.
+//! A sample of issue 9's comparison (`docs/validation.md`), so that CI
+//! catches a regression of the tables against the ground truth: a few
+//! skies of `earth`, `mars-collienne` and `mars` by day, tables (default
+//! size, orders until converged) against `aresky truth`'s estimator at
+//! 0.5 %, errors net of 3σ. The bounds are today's errors with a margin.
 
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::presets::preset;
@@ -61,7 +58,7 @@ fn worst_error(name: &str) -> (f64, String) {
 fn earth_tables_stay_near_the_truth() {
     let (e, at) = worst_error("earth");
     eprintln!("earth: worst {:.2} % at {at}", 100.0 * e);
-    assert!(e < 0.03, "worst {:.2} % at {at}", 100.0 * e);
+    assert!(e < 0.02, "worst {:.2} % at {at}", 100.0 * e);
 }
 
 #[test]
@@ -69,4 +66,14 @@ fn the_papers_mars_tables_stay_near_the_truth() {
     let (e, at) = worst_error("mars-collienne");
     eprintln!("mars-collienne: worst {:.2} % at {at}", 100.0 * e);
     assert!(e < 0.02, "worst {:.2} % at {at}", 100.0 * e);
+}
+
+#[test]
+fn the_dusty_mars_tables_stay_near_the_truth() {
+    // +25 % before the azimuth parameterization of the 4th table axis;
+    // today 8.3 % low in blue 14° from the sun, where the δ-M chain drops
+    // light scattered once into the peak and then out of it (issue 9).
+    let (e, at) = worst_error("mars");
+    eprintln!("mars: worst {:.2} % at {at}", 100.0 * e);
+    assert!(e < 0.10, "worst {:.2} % at {at}", 100.0 * e);
 }

@@ -24,6 +24,7 @@ use crate::params::AtmosphereParameters;
 use crate::physics::phase::rayleigh_phase;
 use crate::tables::parameterization::{IrradianceGrid, ScatteringGrid};
 use crate::tables::{Table2D, Table4D, TableResolution, TableSet};
+use glam::DVec3;
 use quadrature::RayQuadrature;
 use radiance::PreviousOrder;
 use scattering_density::{DensityQuadrature, GroundIrradiance, PhaseKernels};
@@ -215,6 +216,50 @@ fn accumulate_divided_by_rayleigh_phase(acc: &mut Table4D, delta: &Table4D, grid
     }
 }
 
+/// The single scattering of the δ-M chain's stronger direct beam that the
+/// exact single scattering lacks (radiance, W m⁻² sr⁻¹ nm⁻¹):
+///
+/// ΔL = (S*_R − S_R) p_R + (S*_M − (1 − f) S_M) p*,
+///
+/// with S the tables without phase (exact, and * of the chain) and
+/// (1 − f) = β*_s / β_s. With it the sum is L*_all + L_peak: the chain's
+/// every order plus the exact single scattering of the truncated peak
+/// (light scattered once forward into the peak and then out of it is
+/// otherwise in neither; 8 % of the blue sky 14° from a sun 53° up).
+fn delta_m_single_correction(
+    params: &AtmosphereParameters,
+    chain: &AtmosphereParameters,
+    exact: &single_scattering::SingleScattering,
+    scaled: &single_scattering::SingleScattering,
+    grid: &ScatteringGrid,
+) -> Table4D {
+    let kept = chain.mie_scattering_per_m() / params.mie_scattering_per_m();
+    let kept = DVec3::select(kept.is_finite_mask(), kept, DVec3::ONE);
+    let mut out = Table4D::new(grid.dims);
+    let [n_r, n_mu, n_mus, n_nu] = grid.dims;
+    for ir in 0..n_r {
+        let r = grid.texel_r(ir);
+        for imu in 0..n_mu {
+            let (mu, _) = grid.texel_mu(r, imu);
+            for imus in 0..n_mus {
+                let mu_s = grid.texel_mu_s(imus);
+                for inu in 0..n_nu {
+                    let nu = grid.texel_nu(inu, mu, mu_s);
+                    let (p_r, p_m) = (rayleigh_phase(nu), chain.mie_phase(nu));
+                    let o = 3 * out.texel_index(ir, imu, imus, inu);
+                    for c in 0..3 {
+                        let d_r = scaled.rayleigh.data[o + c] - exact.rayleigh.data[o + c];
+                        let d_m =
+                            scaled.mie.data[o + c] as f64 - kept[c] * exact.mie.data[o + c] as f64;
+                        out.data[o + c] = (d_r as f64 * p_r + d_m * p_m[c]) as f32;
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
 /// Computes the table set. `progress` is told each stage as it starts.
 pub fn precompute(
     params: &AtmosphereParameters,
@@ -393,6 +438,23 @@ fn precompute_with(
                 (Some(depth), Some(single))
             }
         };
+        if let Some(chain_single) = &chain_single {
+            let corr = delta_m_single_correction(params, chain, &single, chain_single, &grid);
+            accumulate_divided_by_rayleigh_phase(&mut scattering, &corr, &grid);
+            let e = irradiance::compute_indirect_irradiance(
+                params,
+                &grid,
+                &igrid,
+                &PreviousOrder::Multiple(&corr),
+                res.irradiance_mu_s,
+                res.irradiance_r,
+                settings.irradiance_polar,
+                settings.irradiance_azimuth,
+            );
+            for (a, b) in irradiance_sum.data.iter_mut().zip(&e.data) {
+                *a += *b;
+            }
+        }
         let chain_depth = chain_depth.as_ref().unwrap_or(&optical_depth);
         let chain_single = chain_single.as_ref().unwrap_or(&single);
         let chain_quad = RayQuadrature::new(chain, settings.scattering_gauss_order);

@@ -33,6 +33,7 @@ struct Pipelines {
     multiple: wgpu::ComputePipeline,
     accumulate_scattering: wgpu::ComputePipeline,
     accumulate_irradiance: wgpu::ComputePipeline,
+    delta_m_correction: wgpu::ComputePipeline,
 }
 
 /// Placeholders for bindings a step does not use (distinct textures for
@@ -173,6 +174,7 @@ impl GpuPrecomputer {
             multiple: pipeline("compute_multiple_scattering"),
             accumulate_scattering: pipeline("accumulate_scattering"),
             accumulate_irradiance: pipeline("accumulate_irradiance"),
+            delta_m_correction: pipeline("delta_m_single_correction"),
         };
         let small = |usage| {
             device.create_buffer(&wgpu::BufferDescriptor {
@@ -206,13 +208,31 @@ impl GpuPrecomputer {
     /// Group 0 for a step: the atmosphere's constants and phase table, and
     /// its optical depth if `with_optical_depth` (not while writing it).
     fn atmosphere_group(&self, a: &GpuAtmosphere, with_optical_depth: bool) -> wgpu::BindGroup {
+        self.atmosphere_group_with(a, with_optical_depth, false)
+    }
+
+    /// With `with_scattering`, the atmosphere's own scattering tables are
+    /// bound too (steps that read them and write others).
+    fn atmosphere_group_with(
+        &self,
+        a: &GpuAtmosphere,
+        with_optical_depth: bool,
+        with_scattering: bool,
+    ) -> wgpu::BindGroup {
         let view = |t: &wgpu::Texture| t.create_view(&Default::default());
         let depth = if with_optical_depth {
             &a.optical_depth
         } else {
             &self.dummies.sampled_2d
         };
-        let d3 = view(&self.dummies.sampled_3d);
+        let (s3, m3) = if with_scattering {
+            (view(&a.scattering), view(&a.single_mie_scattering))
+        } else {
+            (
+                view(&self.dummies.sampled_3d),
+                view(&self.dummies.sampled_3d),
+            )
+        };
         self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("aresky precompute atmosphere"),
             layout: &self.atmosphere_layout,
@@ -231,11 +251,11 @@ impl GpuPrecomputer {
                 },
                 wgpu::BindGroupEntry {
                     binding: 3,
-                    resource: wgpu::BindingResource::TextureView(&d3),
+                    resource: wgpu::BindingResource::TextureView(&s3),
                 },
                 wgpu::BindGroupEntry {
                     binding: 4,
-                    resource: wgpu::BindingResource::TextureView(&d3),
+                    resource: wgpu::BindingResource::TextureView(&m3),
                 },
                 wgpu::BindGroupEntry {
                     binding: 5,
@@ -413,6 +433,123 @@ impl GpuPrecomputer {
         Ok(())
     }
 
+    /// The single scattering of the δ-M chain's stronger direct beam that
+    /// the exact single scattering (`exact_rayleigh`, and the atmosphere's
+    /// single Mie) lacks, and its sky irradiance
+    /// (`precompute::delta_m_single_correction`).
+    fn delta_m_correction(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        (a, a_group): (&GpuAtmosphere, &wgpu::BindGroup),
+        // The chain, its single tables bound.
+        (c, c_group): (&GpuAtmosphere, &wgpu::BindGroup),
+        settings: &PrecomputeSettings,
+        exact_rayleigh: &wgpu::Texture,
+    ) -> Result<(wgpu::Texture, wgpu::Texture)> {
+        let device = &self.device;
+        let res = &settings.resolution;
+        let kept = c.params.mie_scattering_per_m() / a.params.mie_scattering_per_m();
+        let kept = glam::DVec3::select(kept.is_finite_mask(), kept, glam::DVec3::ONE);
+        let kept = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("aresky δ-M kept fraction"),
+            contents: bytemuck::cast_slice(&[kept.x as f32, kept.y as f32, kept.z as f32, 0.0]),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let e = exact_rayleigh.size();
+        let corr = texture_3d(
+            device,
+            "aresky δ-M correction",
+            [e.width, e.height, e.depth_or_array_layers],
+        );
+        let u = self.order_three_uniform(a, settings)?;
+        self.dispatch(
+            encoder,
+            &self.pipelines.delta_m_correction,
+            c_group,
+            &Step {
+                uniform: Some(&u),
+                in_3d_a: Some(exact_rayleigh),
+                in_3d_b: Some(&a.single_mie_scattering),
+                out_3d_a: Some(&corr),
+                kernels: Some(&kept),
+                ..Default::default()
+            },
+            scattering_groups(res),
+        );
+        let irr = texture(
+            device,
+            "aresky δ-M correction irradiance",
+            [res.irradiance_mu_s as u32, res.irradiance_r as u32, 1],
+        );
+        self.dispatch(
+            encoder,
+            &self.pipelines.irradiance,
+            a_group,
+            &Step {
+                uniform: Some(&u),
+                in_3d_a: Some(&corr),
+                out_2d: Some(&irr),
+                ..Default::default()
+            },
+            irradiance_groups(res),
+        );
+        Ok((corr, irr))
+    }
+
+    /// A uniform of order 3 for `a`: its irradiance step reads in_3d_a as
+    /// radiance.
+    fn order_three_uniform(
+        &self,
+        a: &GpuAtmosphere,
+        settings: &PrecomputeSettings,
+    ) -> Result<wgpu::Buffer> {
+        let quad = RayQuadrature::new(&a.params, settings.scattering_gauss_order);
+        Ok(self.uniform(&PrecomputeUniform::new(&a.params, &quad, settings, 3)?))
+    }
+
+    /// Adds a radiance table (÷ p_R) and an irradiance table to the sums.
+    fn accumulate(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        (a, a_group): (&GpuAtmosphere, &wgpu::BindGroup),
+        settings: &PrecomputeSettings,
+        (radiance, irradiance): (&wgpu::Texture, &wgpu::Texture),
+        sums: &mut [wgpu::Texture; 2],
+        irradiance_sums: &mut [wgpu::Texture; 2],
+    ) -> Result<()> {
+        let res = &settings.resolution;
+        let u = self.order_three_uniform(a, settings)?;
+        self.dispatch(
+            encoder,
+            &self.pipelines.accumulate_scattering,
+            a_group,
+            &Step {
+                uniform: Some(&u),
+                in_3d_a: Some(&sums[0]),
+                in_3d_b: Some(radiance),
+                out_3d_a: Some(&sums[1]),
+                ..Default::default()
+            },
+            scattering_groups(res),
+        );
+        sums.swap(0, 1);
+        self.dispatch(
+            encoder,
+            &self.pipelines.accumulate_irradiance,
+            a_group,
+            &Step {
+                uniform: Some(&u),
+                in_2d: Some(&irradiance_sums[0]),
+                in_2d_b: Some(irradiance),
+                out_2d: Some(&irradiance_sums[1]),
+                ..Default::default()
+            },
+            irradiance_groups(res),
+        );
+        irradiance_sums.swap(0, 1);
+        Ok(())
+    }
+
     /// Computes the table set of `params` on the GPU with
     /// `settings.scattering_orders` orders (`order_tolerance` is ignored).
     /// The work is submitted, not waited for.
@@ -512,6 +649,18 @@ impl GpuPrecomputer {
             let chain_weights = scaled.as_ref().map(|c| weights(&c.params));
             let a_group = self.atmosphere_group(&a, true);
             let c_group = self.atmosphere_group(chain, true);
+            // Computed from the exact single Rayleigh before the orders
+            // accumulate onto it, added after them.
+            let correction = match &scaled {
+                Some(c) => Some(self.delta_m_correction(
+                    &mut encoder,
+                    (&a, &a_group),
+                    (c, &self.atmosphere_group_with(c, true, true)),
+                    settings,
+                    &sums[0],
+                )?),
+                None => None,
+            };
             for n in 2..=settings.scattering_orders as u32 {
                 // Single Rayleigh of the chain (read at order 2 only, while
                 // the unscaled sum still holds nothing else).
@@ -628,6 +777,16 @@ impl GpuPrecomputer {
                 );
                 sums.swap(0, 1);
             }
+            if let Some((corr, irr)) = &correction {
+                self.accumulate(
+                    &mut encoder,
+                    (&a, &a_group),
+                    settings,
+                    (corr, irr),
+                    &mut sums,
+                    &mut irradiance_sums,
+                )?;
+            }
         }
         encoder.copy_texture_to_texture(
             sums[0].as_image_copy(),
@@ -646,6 +805,14 @@ impl GpuPrecomputer {
         self.queue.submit([encoder.finish()]);
         Ok(a)
     }
+}
+
+fn irradiance_groups(res: &aresky_atmosphere::tables::TableResolution) -> [u32; 3] {
+    [
+        workgroups(res.irradiance_mu_s as u32, 8),
+        workgroups(res.irradiance_r as u32, 8),
+        1,
+    ]
 }
 
 fn scattering_groups(res: &aresky_atmosphere::tables::TableResolution) -> [u32; 3] {

@@ -647,6 +647,22 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
 
 // ---- accumulation -----------------------------------------------------------
 
+// precompute::delta_m_single_correction, bound to the δ-M chain's group
+// (its single tables S* and its phase p*): out_3d_a =
+// (S*_R − S_R) p_R + (S*_M − (1 − f) S_M) p*, with the exact S_R in
+// in_3d_a, S_M in in_3d_b and 1 − f in kernels[0].
+@compute @workgroup_size(8, 8, 1)
+fn delta_m_single_correction(@builtin(global_invocation_id) id: vec3<u32>) {
+    if !in_scattering_table(id) {
+        return;
+    }
+    let x = texel_of(id);
+    let d_r = textureLoad(scattering_texture, id, 0).rgb - textureLoad(in_3d_a, id, 0).rgb;
+    let d_m = textureLoad(single_mie_scattering_texture, id, 0).rgb
+        - kernels[0].xyz * textureLoad(in_3d_b, id, 0).rgb;
+    textureStore(out_3d_a, id, vec4<f32>(d_r * rayleigh_phase(x.nu) + d_m * mie_phase(x.nu), 1.0));
+}
+
 // accumulate_divided_by_rayleigh_phase: out_3d_a = in_3d_a + in_3d_b / p_R(ν).
 @compute @workgroup_size(8, 8, 1)
 fn accumulate_scattering(@builtin(global_invocation_id) id: vec3<u32>) {

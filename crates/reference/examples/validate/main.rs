@@ -519,6 +519,29 @@ fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
             rel(&g)
         )?;
     }
+    // Every case, for whoever wants to look further.
+    let mut csv = String::from("atmosphere,case,tables_r,tables_g,tables_b,truth_r,truth_g,truth_b,truth_rel_se,error_max\n");
+    for a in results {
+        for r in &a.rows {
+            writeln!(
+                csv,
+                "{},\"{}\",{:.5e},{:.5e},{:.5e},{:.5e},{:.5e},{:.5e},{:.4},{:.4}",
+                a.name,
+                r.case.id(),
+                r.tables.x,
+                r.tables.y,
+                r.tables.z,
+                r.truth.x,
+                r.truth.y,
+                r.truth.z,
+                r.truth_rel_error(),
+                r.worst_error()
+            )?;
+        }
+    }
+    let cases = args.cache.with_file_name("cases.csv");
+    std::fs::write(&cases, csv)?;
+    writeln!(md, "Every case: `docs/validation/cases.csv`.")?;
     let tmp = args.report.with_extension("md.tmp");
     std::fs::write(&tmp, md)?;
     std::fs::rename(&tmp, &args.report)?;
