@@ -70,10 +70,10 @@ fn the_papers_mars_tables_stay_near_the_truth() {
 
 #[test]
 fn the_dusty_mars_tables_stay_near_the_truth() {
-    // +25 % before the azimuth parameterization of the 4th table axis;
-    // today 8.3 % low in blue 14° from the sun, where the δ-M chain drops
-    // light scattered once into the peak and then out of it (issue 9).
+    // +25 % before the azimuth parameterization of the 4th table axis, and
+    // 8.3 % low in blue 14° from the sun before the δ-M chain's single
+    // scattering correction; 0.5 % with both.
     let (e, at) = worst_error("mars");
     eprintln!("mars: worst {:.2} % at {at}", 100.0 * e);
-    assert!(e < 0.10, "worst {:.2} % at {at}", 100.0 * e);
+    assert!(e < 0.02, "worst {:.2} % at {at}", 100.0 * e);
 }
