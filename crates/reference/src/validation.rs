@@ -285,6 +285,13 @@ impl Compared {
         self.relative_error().abs().max_element()
     }
 
+    /// [`Self::worst_error`] less twice the truth's relative standard
+    /// error, at least 0: the part of the error the truth's noise cannot
+    /// explain (at 95 % confidence).
+    pub fn excess_error(&self) -> f64 {
+        (self.worst_error() - 2.0 * self.truth_rel_error()).max(0.0)
+    }
+
     /// The truth's largest relative standard error over channels.
     pub fn truth_rel_error(&self) -> f64 {
         (self.truth_standard_error / self.truth).max_element()
@@ -297,13 +304,17 @@ pub fn truth_of(reference: &Reference, case: &Case, rule: &StopRule, stream: u64
     reference.sky(g.camera, g.view, g.sun, rule, stream).0
 }
 
-/// p95 and max of |error| over cases whose truth is above `floor`
+/// p95 and max of `error` over cases whose truth is above `floor`
 /// (W m⁻² sr⁻¹ nm⁻¹, every channel), and how many counted.
-pub fn band_statistics(rows: &[&Compared], floor: f64) -> Option<(f64, f64, usize)> {
+pub fn band_statistics(
+    rows: &[&Compared],
+    floor: f64,
+    error: fn(&Compared) -> f64,
+) -> Option<(f64, f64, usize)> {
     let mut e: Vec<f64> = rows
         .iter()
         .filter(|c| c.truth.min_element() > floor)
-        .map(|c| c.worst_error())
+        .map(|c| error(c))
         .collect();
     if e.is_empty() {
         return None;

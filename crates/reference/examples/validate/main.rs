@@ -329,7 +329,7 @@ fn band_rows(
 }
 
 fn stats_cell(rows: &[&Compared], floor: f64, band: SunBand) -> String {
-    match band_statistics(rows, floor) {
+    match band_statistics(rows, floor, Compared::excess_error) {
         None => "–".into(),
         Some((p95, max, n)) => {
             let (tp, tm) = band.targets();
@@ -361,8 +361,10 @@ fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
          above it and beside it; views below 0.5° elevation left out) and orbit \
          at 400 km (the limb, the ray grazing 10 km, every 30°); sun zenith \
          0, 45, 75, 85, 89, 91, 95 and 100°. The error of a case is the largest \
-         |tables − truth| / truth over the three channels, the truth's own \
-         noise included. Twilight counts cases where the truth exceeds 1e-4 of \
+         |tables − truth| / truth over the three channels less twice the \
+         truth's relative standard error (at least 0): only what the truth's \
+         noise cannot explain (at 95 %) counts against a target. The worst \
+         cases below show the raw error and the truth's σ. Twilight counts cases where the truth exceeds 1e-4 of \
          the noon zenith radiance (2 m). ✗ marks a missed target. Cells: p95 / \
          max (cases).\n"
     )?;
