@@ -193,11 +193,11 @@ pub fn scattering_grid(params: &AtmosphereParameters, res: &TableResolution) -> 
     }
 }
 
-/// Adds `delta / p_R(ν)` to `acc` texel by texel (Bruneton stores multiple
-/// scattering divided by the Rayleigh phase so that one phase multiply at
-/// lookup serves both).
-fn accumulate_divided_by_rayleigh_phase(acc: &mut Table4D, delta: &Table4D, grid: &ScatteringGrid) {
+/// Calls `f(texel, ν)` for every texel of the scattering grid, in table
+/// order, with the ν the texel stands for.
+fn for_each_texel_nu(grid: &ScatteringGrid, mut f: impl FnMut(usize, f64)) {
     let [n_r, n_mu, n_mus, n_nu] = grid.dims;
+    let mut texel = 0;
     for ir in 0..n_r {
         let r = grid.texel_r(ir);
         for imu in 0..n_mu {
@@ -205,15 +205,25 @@ fn accumulate_divided_by_rayleigh_phase(acc: &mut Table4D, delta: &Table4D, grid
             for imus in 0..n_mus {
                 let mu_s = grid.texel_mu_s(imus);
                 for inu in 0..n_nu {
-                    let inv_p = 1.0 / rayleigh_phase(grid.texel_nu(inu, mu, mu_s)) as f32;
-                    let o = 3 * acc.texel_index(ir, imu, imus, inu);
-                    for c in 0..3 {
-                        acc.data[o + c] += delta.data[o + c] * inv_p;
-                    }
+                    f(texel, grid.texel_nu(inu, mu, mu_s));
+                    texel += 1;
                 }
             }
         }
     }
+}
+
+/// Adds `delta / p_R(ν)` to `acc` texel by texel (Bruneton stores multiple
+/// scattering divided by the Rayleigh phase so that one phase multiply at
+/// lookup serves both).
+fn accumulate_divided_by_rayleigh_phase(acc: &mut Table4D, delta: &Table4D, grid: &ScatteringGrid) {
+    for_each_texel_nu(grid, |texel, nu| {
+        let inv_p = 1.0 / rayleigh_phase(nu) as f32;
+        let o = 3 * texel;
+        for c in 0..3 {
+            acc.data[o + c] += delta.data[o + c] * inv_p;
+        }
+    });
 }
 
 /// The single scattering of the δ-M chain's stronger direct beam that the
@@ -236,27 +246,15 @@ fn delta_m_single_correction(
     let kept = chain.mie_scattering_per_m() / params.mie_scattering_per_m();
     let kept = DVec3::select(kept.is_finite_mask(), kept, DVec3::ONE);
     let mut out = Table4D::new(grid.dims);
-    let [n_r, n_mu, n_mus, n_nu] = grid.dims;
-    for ir in 0..n_r {
-        let r = grid.texel_r(ir);
-        for imu in 0..n_mu {
-            let (mu, _) = grid.texel_mu(r, imu);
-            for imus in 0..n_mus {
-                let mu_s = grid.texel_mu_s(imus);
-                for inu in 0..n_nu {
-                    let nu = grid.texel_nu(inu, mu, mu_s);
-                    let (p_r, p_m) = (rayleigh_phase(nu), chain.mie_phase(nu));
-                    let o = 3 * out.texel_index(ir, imu, imus, inu);
-                    for c in 0..3 {
-                        let d_r = scaled.rayleigh.data[o + c] - exact.rayleigh.data[o + c];
-                        let d_m =
-                            scaled.mie.data[o + c] as f64 - kept[c] * exact.mie.data[o + c] as f64;
-                        out.data[o + c] = (d_r as f64 * p_r + d_m * p_m[c]) as f32;
-                    }
-                }
-            }
+    for_each_texel_nu(grid, |texel, nu| {
+        let (p_r, p_m) = (rayleigh_phase(nu), chain.mie_phase(nu));
+        let o = 3 * texel;
+        for c in 0..3 {
+            let d_r = (scaled.rayleigh.data[o + c] - exact.rayleigh.data[o + c]) as f64;
+            let d_m = scaled.mie.data[o + c] as f64 - kept[c] * exact.mie.data[o + c] as f64;
+            out.data[o + c] = (d_r * p_r + d_m * p_m[c]) as f32;
         }
-    }
+    });
     out
 }
 
