@@ -174,7 +174,8 @@ const IRRADIANCE_SUNS: [f64; 5] = [0.0, 45.0, 75.0, 85.0, 89.0];
 struct AtmosphereResult {
     name: String,
     rows: Vec<Compared>,
-    gpu_rows: Option<Vec<Compared>>,
+    /// GPU tables, and CPU tables of the same orders.
+    gpu_rows: Option<(Vec<Compared>, Vec<Compared>)>,
     almucantar: Vec<(f64, Vec<Compared>)>,
     irradiance: Vec<(f64, DVec3, DVec3, DVec3)>,
     floor: f64,
@@ -265,16 +266,22 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
             )
         })
         .collect();
-    let gpu_rows = if args.gpu {
-        gpu_tables(&params, orders)?.map(|m| {
-            cases
-                .iter()
-                .zip(&truths)
-                .map(|(c, t)| answer(&m, c, *t))
-                .collect()
-        })
-    } else {
-        None
+    // The GPU's tables, and the CPU's with the same fixed orders (the GPU
+    // has no extrapolated tail) for the GPU − CPU column.
+    let gpu_rows = match args.gpu.then(|| gpu_tables(&params, orders)).transpose()? {
+        Some(Some(m)) => {
+            let cpu = precompute(&params, &PrecomputeSettings::with_orders(orders), &|_| {})?;
+            let cpu = AtmosphereModel::new(params.clone(), cpu);
+            let on = |m: &AtmosphereModel| -> Vec<Compared> {
+                cases
+                    .iter()
+                    .zip(&truths)
+                    .map(|(c, t)| answer(m, c, *t))
+                    .collect()
+            };
+            Some((on(&m), on(&cpu)))
+        }
+        _ => None,
     };
     let noon = Case {
         camera: Camera::Ground { altitude_m: 2.0 },
@@ -426,7 +433,7 @@ fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
     if results.iter().any(|a| a.gpu_rows.is_some()) {
         writeln!(
             md,
-            "## GPU tables (same orders as the CPU's, no extrapolated tail)\n"
+            "## GPU tables (the CPU's number of orders, no extrapolated tail; GPU − CPU against CPU tables of those orders)\n"
         )?;
         writeln!(
             md,
@@ -437,18 +444,26 @@ fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
         )?;
         writeln!(md, "|---|---|---|---|---|")?;
         for a in results {
-            let Some(g) = &a.gpu_rows else { continue };
+            let Some((g, cpu)) = &a.gpu_rows else {
+                continue;
+            };
             let cells: Vec<String> = [SunBand::Day, SunBand::LowSun, SunBand::Twilight]
                 .iter()
                 .map(|&b| stats_cell(&band_rows(g, b, None), a.floor, b))
                 .collect();
             let d = g
                 .iter()
-                .zip(&a.rows)
+                .zip(cpu)
                 .filter(|(x, _)| x.truth.min_element() > a.floor)
                 .map(|(x, y)| ((x.tables - y.tables) / y.tables).abs().max_element())
                 .fold(0.0, f64::max);
-            writeln!(md, "| {} | {} | {} |", a.name, cells.join(" | "), pct(d))?;
+            writeln!(
+                md,
+                "| {} | {} | {:.2} % |",
+                a.name,
+                cells.join(" | "),
+                100.0 * d
+            )?;
         }
         writeln!(md)?;
     } else {
