@@ -35,6 +35,14 @@ pub fn compute_direct_irradiance(
         * average_cosine
 }
 
+/// Zenith angles (radians) bounding polar cell k of `polar` over the
+/// upper hemisphere.
+fn polar_cell(k: usize, polar: usize) -> (f64, f64) {
+    let th0 = 0.5 * PI * k as f64 / polar as f64;
+    let th1 = 0.5 * PI * (k + 1) as f64 / polar as f64;
+    (th0, th1)
+}
+
 /// Sub-cells per side when a cell's phase weight is integrated.
 const PHASE_WEIGHT_SUBCELLS: usize = 8;
 
@@ -62,22 +70,12 @@ pub fn compute_indirect_irradiance(
     let mut table = Table2D::new(width, height);
     let half_az = azimuth / 2;
     let dphi = 2.0 * PI / azimuth as f64;
-    let cell = |k: usize| {
-        let th0 = 0.5 * PI * k as f64 / polar as f64;
-        let th1 = 0.5 * PI * (k + 1) as f64 / polar as f64;
-        (th0, th1)
-    };
-    // Phase weights of order 1 per μs column: (Rayleigh, Mie) per cell.
-    let weights: Option<Vec<Vec<(f64, DVec3)>>> = match previous {
-        PreviousOrder::Single { .. } => Some(
-            (0..width)
-                .into_par_iter()
-                .map(|x| {
-                    let (_, mu_s) = igrid.r_mu_s_from_unit(x as f64 / (width - 1) as f64, 0.0);
-                    cell_phase_weights(params, mu_s, polar, half_az, &cell, dphi)
-                })
-                .collect(),
-        ),
+    // Order 1: the phase weights of every (μs column, cell), as the GPU
+    // reads them.
+    let weights = match previous {
+        PreviousOrder::Single { .. } => Some(order_one_phase_weights(
+            params, igrid, width, polar, azimuth,
+        )),
         PreviousOrder::Multiple(_) => None,
     };
     table
@@ -93,7 +91,7 @@ pub fn compute_indirect_irradiance(
                 let sin_s = (1.0 - mu_s * mu_s).max(0.0).sqrt();
                 let mut e = DVec3::ZERO;
                 for k in 0..polar {
-                    let (th0, th1) = cell(k);
+                    let (th0, th1) = polar_cell(k, polar);
                     let th = 0.5 * (th0 + th1);
                     let (mu, sin_t) = (th.cos(), th.sin());
                     // ∫ μ dμ over the cell, times the azimuth width, both halves.
@@ -105,8 +103,9 @@ pub fn compute_indirect_irradiance(
                             (PreviousOrder::Single { rayleigh, mie }, Some(wt)) => {
                                 let rm = grid.r_mu_weights(r, mu, false);
                                 let sn = grid.mu_s_nu_weights(mu, mu_s, nu);
-                                let (w_r, w_m) = wt[x][k * half_az + l];
-                                rayleigh.sample(&rm, &sn) * w_r + mie.sample(&rm, &sn) * w_m
+                                let w = wt[(x * polar + k) * half_az + l].map(f64::from);
+                                rayleigh.sample(&rm, &sn) * w[0]
+                                    + mie.sample(&rm, &sn) * DVec3::new(w[1], w[2], w[3])
                             }
                             _ => previous.radiance(params, grid, r, mu, mu_s, nu, false) * w,
                         };
@@ -129,16 +128,11 @@ pub fn order_one_phase_weights(
     azimuth: usize,
 ) -> Vec<[f32; 4]> {
     let dphi = 2.0 * PI / azimuth as f64;
-    let cell = |k: usize| {
-        let th0 = 0.5 * PI * k as f64 / polar as f64;
-        let th1 = 0.5 * PI * (k + 1) as f64 / polar as f64;
-        (th0, th1)
-    };
     (0..width)
         .into_par_iter()
         .flat_map_iter(|x| {
             let (_, mu_s) = igrid.r_mu_s_from_unit(x as f64 / (width - 1) as f64, 0.0);
-            cell_phase_weights(params, mu_s, polar, azimuth / 2, &cell, dphi)
+            cell_phase_weights(params, mu_s, polar, azimuth / 2, dphi)
                 .into_iter()
                 .map(|(r, m)| [r as f32, m.x as f32, m.y as f32, m.z as f32])
         })
@@ -152,14 +146,13 @@ fn cell_phase_weights(
     mu_s: f64,
     polar: usize,
     half_az: usize,
-    cell: &dyn Fn(usize) -> (f64, f64),
     dphi: f64,
 ) -> Vec<(f64, DVec3)> {
     let n = PHASE_WEIGHT_SUBCELLS;
     let sin_s = (1.0 - mu_s * mu_s).max(0.0).sqrt();
     let mut out = Vec::with_capacity(polar * half_az);
     for k in 0..polar {
-        let (th0, th1) = cell(k);
+        let (th0, th1) = polar_cell(k, polar);
         for l in 0..half_az {
             let (mut w_r, mut w_m) = (0.0, DVec3::ZERO);
             for i in 0..n {
