@@ -69,3 +69,10 @@ pub fn delta_scaled(params: &AtmosphereParameters, theta_c: f64) -> Option<Atmos
     });
     Some(scaled)
 }
+
+/// 1 − f per channel: the share of the aerosol scattering coefficient the
+/// scaled atmosphere `chain` keeps (1 where `params` has none).
+pub fn kept_fraction(params: &AtmosphereParameters, chain: &AtmosphereParameters) -> DVec3 {
+    let kept = chain.mie_scattering_per_m() / params.mie_scattering_per_m();
+    DVec3::select(kept.is_finite_mask(), kept, DVec3::ONE)
+}

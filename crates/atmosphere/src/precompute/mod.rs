@@ -24,7 +24,6 @@ use crate::params::AtmosphereParameters;
 use crate::physics::phase::rayleigh_phase;
 use crate::tables::parameterization::{IrradianceGrid, ScatteringGrid};
 use crate::tables::{Table2D, Table4D, TableResolution, TableSet};
-use glam::DVec3;
 use quadrature::RayQuadrature;
 use radiance::PreviousOrder;
 use scattering_density::{DensityQuadrature, GroundIrradiance, PhaseKernels};
@@ -243,8 +242,7 @@ fn delta_m_single_correction(
     scaled: &single_scattering::SingleScattering,
     grid: &ScatteringGrid,
 ) -> Table4D {
-    let kept = chain.mie_scattering_per_m() / params.mie_scattering_per_m();
-    let kept = DVec3::select(kept.is_finite_mask(), kept, DVec3::ONE);
+    let kept = delta_scaling::kept_fraction(params, chain);
     let mut out = Table4D::new(grid.dims);
     for_each_texel_nu(grid, |texel, nu| {
         let (p_r, p_m) = (rayleigh_phase(nu), chain.mie_phase(nu));

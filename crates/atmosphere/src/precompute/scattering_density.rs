@@ -31,7 +31,9 @@ use super::radiance::PreviousOrder;
 use crate::params::AtmosphereParameters;
 use crate::physics::phase::rayleigh_phase;
 use crate::tables::lookup::{irradiance, transmittance_along_ray};
-use crate::tables::parameterization::{IrradianceGrid, ScatteringGrid, TransmittanceGrid};
+use crate::tables::parameterization::{
+    cos_sun_azimuth, IrradianceGrid, ScatteringGrid, TransmittanceGrid,
+};
 use crate::tables::{Table2D, Table4DInterleaved};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -279,7 +281,6 @@ pub fn compute_scattering_density(
                 }
                 for imu in 0..n_mu {
                     let (mu_v, _) = grid.texel_mu(r, imu);
-                    let sin_v = (1.0 - mu_v * mu_v).max(0.0).sqrt();
                     let kern = kernels.view(ir, imu);
                     g_r.iter_mut().for_each(|x| *x = DVec3::ZERO);
                     g_m.iter_mut().for_each(|x| *x = DVec3::ZERO);
@@ -293,12 +294,7 @@ pub fn compute_scattering_density(
                     }
                     for inu in 0..n_nu {
                         let nu = grid.texel_nu(inu, mu_v, mu_s);
-                        let denom = sin_v * sin_s;
-                        let cos_phi = if denom > 1e-12 {
-                            ((nu - mu_v * mu_s) / denom).clamp(-1.0, 1.0)
-                        } else {
-                            1.0
-                        };
+                        let cos_phi = cos_sun_azimuth(mu_v, mu_s, nu);
                         // cos(mφ) by the Chebyshev recurrence.
                         cos_m[0] = 1.0;
                         if modes > 1 {

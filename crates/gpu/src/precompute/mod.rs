@@ -63,6 +63,14 @@ struct Step<'a> {
     density: Option<&'a wgpu::Buffer>,
 }
 
+/// The δ-M single-scattering correction of a precomputation: its
+/// radiance, its sky irradiance, and the order-3 uniform that reads them.
+struct Correction {
+    radiance: wgpu::Texture,
+    irradiance: wgpu::Texture,
+    uniform: wgpu::Buffer,
+}
+
 /// Compiled pipelines and cached phase kernels; one per device.
 pub struct GpuPrecomputer {
     device: wgpu::Device,
@@ -445,11 +453,11 @@ impl GpuPrecomputer {
         (c, c_group): (&GpuAtmosphere, &wgpu::BindGroup),
         settings: &PrecomputeSettings,
         exact_rayleigh: &wgpu::Texture,
-    ) -> Result<(wgpu::Texture, wgpu::Texture)> {
+    ) -> Result<Correction> {
         let device = &self.device;
         let res = &settings.resolution;
-        let kept = c.params.mie_scattering_per_m() / a.params.mie_scattering_per_m();
-        let kept = glam::DVec3::select(kept.is_finite_mask(), kept, glam::DVec3::ONE);
+        let kept =
+            aresky_atmosphere::precompute::delta_scaling::kept_fraction(&a.params, &c.params);
         let kept = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("aresky δ-M kept fraction"),
             contents: bytemuck::cast_slice(&[kept.x as f32, kept.y as f32, kept.z as f32, 0.0]),
@@ -461,7 +469,9 @@ impl GpuPrecomputer {
             "aresky δ-M correction",
             [e.width, e.height, e.depth_or_array_layers],
         );
-        let u = self.order_three_uniform(a, settings)?;
+        // Order 3: the irradiance step reads in_3d_a as radiance.
+        let quad = RayQuadrature::new(&a.params, settings.scattering_gauss_order);
+        let u = self.uniform(&PrecomputeUniform::new(&a.params, &quad, settings, 3)?);
         self.dispatch(
             encoder,
             &self.pipelines.delta_m_correction,
@@ -493,40 +503,32 @@ impl GpuPrecomputer {
             },
             irradiance_groups(res),
         );
-        Ok((corr, irr))
+        Ok(Correction {
+            radiance: corr,
+            irradiance: irr,
+            uniform: u,
+        })
     }
 
-    /// A uniform of order 3 for `a`: its irradiance step reads in_3d_a as
-    /// radiance.
-    fn order_three_uniform(
-        &self,
-        a: &GpuAtmosphere,
-        settings: &PrecomputeSettings,
-    ) -> Result<wgpu::Buffer> {
-        let quad = RayQuadrature::new(&a.params, settings.scattering_gauss_order);
-        Ok(self.uniform(&PrecomputeUniform::new(&a.params, &quad, settings, 3)?))
-    }
-
-    /// Adds a radiance table (÷ p_R) and an irradiance table to the sums.
+    /// Adds the correction (radiance ÷ p_R, and its irradiance) to the sums.
     fn accumulate(
         &self,
         encoder: &mut wgpu::CommandEncoder,
-        (a, a_group): (&GpuAtmosphere, &wgpu::BindGroup),
-        settings: &PrecomputeSettings,
-        (radiance, irradiance): (&wgpu::Texture, &wgpu::Texture),
+        a_group: &wgpu::BindGroup,
+        res: &aresky_atmosphere::tables::TableResolution,
+        c: &Correction,
         sums: &mut [wgpu::Texture; 2],
         irradiance_sums: &mut [wgpu::Texture; 2],
-    ) -> Result<()> {
-        let res = &settings.resolution;
-        let u = self.order_three_uniform(a, settings)?;
+    ) {
+        let u = &c.uniform;
         self.dispatch(
             encoder,
             &self.pipelines.accumulate_scattering,
             a_group,
             &Step {
-                uniform: Some(&u),
+                uniform: Some(u),
                 in_3d_a: Some(&sums[0]),
-                in_3d_b: Some(radiance),
+                in_3d_b: Some(&c.radiance),
                 out_3d_a: Some(&sums[1]),
                 ..Default::default()
             },
@@ -538,16 +540,15 @@ impl GpuPrecomputer {
             &self.pipelines.accumulate_irradiance,
             a_group,
             &Step {
-                uniform: Some(&u),
+                uniform: Some(u),
                 in_2d: Some(&irradiance_sums[0]),
-                in_2d_b: Some(irradiance),
+                in_2d_b: Some(&c.irradiance),
                 out_2d: Some(&irradiance_sums[1]),
                 ..Default::default()
             },
             irradiance_groups(res),
         );
         irradiance_sums.swap(0, 1);
-        Ok(())
     }
 
     /// Computes the table set of `params` on the GPU with
@@ -691,11 +692,7 @@ impl GpuPrecomputer {
                     },
                     [res.scattering_mu_s as u32, res.scattering_r as u32, 1],
                 );
-                let irr_groups = [
-                    workgroups(res.irradiance_mu_s as u32, 8),
-                    workgroups(res.irradiance_r as u32, 8),
-                    1,
-                ];
+                let irr_groups = irradiance_groups(res);
                 // Sky irradiance of order 1 from the exact single scattering.
                 let exact_uniform;
                 let (group, uniform, rayleigh, mie) = if n == 2 {
@@ -777,15 +774,15 @@ impl GpuPrecomputer {
                 );
                 sums.swap(0, 1);
             }
-            if let Some((corr, irr)) = &correction {
+            if let Some(c) = &correction {
                 self.accumulate(
                     &mut encoder,
-                    (&a, &a_group),
-                    settings,
-                    (corr, irr),
+                    &a_group,
+                    res,
+                    c,
                     &mut sums,
                     &mut irradiance_sums,
-                )?;
+                );
             }
         }
         encoder.copy_texture_to_texture(

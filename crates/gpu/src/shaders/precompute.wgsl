@@ -469,7 +469,6 @@ fn compute_scattering_density(
     let n_nu = dims.w;
     for (var imu = lid; imu < n_mu; imu += 64u) {
         let mu_v = texel_mu(r, imu).mu;
-        let sin_v = safe_sqrt(1.0 - mu_v * mu_v);
         let kbase = (ir * n_mu + imu) * polar * modes;
         var g_r: array<vec3<f32>, MAX_MODES>;
         var g_m: array<vec3<f32>, MAX_MODES>;
@@ -482,12 +481,7 @@ fn compute_scattering_density(
             }
         }
         for (var inu = 0u; inu < n_nu; inu++) {
-            let nu = texel_nu(inu, mu_v, mu_s);
-            let denom = sin_v * sin_s;
-            var cos_phi = 1.0;
-            if denom > 1e-6 {
-                cos_phi = clamp((nu - mu_v * mu_s) / denom, -1.0, 1.0);
-            }
+            let cos_phi = cos_sun_azimuth(mu_v, mu_s, texel_nu(inu, mu_v, mu_s));
             // cos(mφ) by the Chebyshev recurrence.
             var c_prev = 1.0;
             var c = cos_phi;
