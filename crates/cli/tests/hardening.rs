@@ -1,10 +1,12 @@
 //! Issue 12's cases end to end: outputs that must not be replaced or left
 //! half-written, bad input that once panicked, hung or gave NaN with exit 0.
 
-use std::io::{BufRead, BufReader, Write};
+mod common;
+
+use common::answer_one_at_a_time;
 use std::os::unix::fs::FileTypeExt;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Output};
 use std::sync::OnceLock;
 
 fn aresky_in(args: &[&str], cache: &Path, cwd: &Path) -> Output {
@@ -376,23 +378,6 @@ fn composite_refuses_what_would_panic_or_give_nan() {
 
 #[test]
 fn query_answers_each_line_as_it_comes() {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_aresky"))
-        .args([
-            "query",
-            "--atmosphere",
-            "mars-collienne",
-            "--resolution",
-            "small",
-        ])
-        .args(["--orders", "2"])
-        .env("ARESKY_CACHE_DIR", cache())
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut stdin = child.stdin.take().unwrap();
-    let mut stdout = BufReader::new(child.stdout.take().unwrap());
     let r = 3389502.0;
     let lines: Vec<Vec<u8>> = vec![
         // Once an index out of bounds that ended the stream.
@@ -402,20 +387,22 @@ fn query_answers_each_line_as_it_comes() {
         br#"{"id":3,"kind":"sky","camera":[0,0,1e25],"view":[0,0,-1],"sun":[1,0,0]}"#.to_vec(),
         format!(r#"{{"id":4,"kind":"sky","camera":[0,0,{r}],"view":[1,0,0],"sun":[0,0,1]}}"#).into_bytes(),
     ];
-    let mut answers = Vec::new();
-    for line in &lines {
-        // One line written, one answer read, before the next: a client that
-        // waits for each answer must not deadlock.
-        stdin.write_all(line).unwrap();
-        stdin.write_all(b"\n").unwrap();
-        stdin.flush().unwrap();
-        let mut answer = String::new();
-        stdout.read_line(&mut answer).unwrap();
-        answers.push(serde_json::from_str::<serde_json::Value>(&answer).unwrap());
-    }
-    drop(stdin);
-    let status = child.wait().unwrap();
-    assert_eq!(status.code(), Some(1), "three lines failed");
+    // One line written, one answer read, before the next: a client that
+    // waits for each answer must not deadlock.
+    let (answers, code) = answer_one_at_a_time(
+        Command::new(env!("CARGO_BIN_EXE_aresky"))
+            .args([
+                "query",
+                "--atmosphere",
+                "mars-collienne",
+                "--resolution",
+                "small",
+            ])
+            .args(["--orders", "2"])
+            .env("ARESKY_CACHE_DIR", cache()),
+        &lines,
+    );
+    assert_eq!(code, Some(1), "three lines failed");
     assert!(answers[0]["error"].as_str().unwrap().contains("too large"));
     assert!(answers[1]["error"].as_str().unwrap().contains("UTF-8"));
     assert!(answers[2]["error"].as_str().unwrap().contains("too large"));

@@ -1,28 +1,13 @@
 //! `aresky truth` end to end: the query lines, answered one at a time, with
 //! standard errors and orders; bad lines get errors and the stream goes on.
 
-use serde_json::Value;
-use std::io::{BufRead, BufReader, Write};
+mod common;
+
+use common::answer_one_at_a_time;
 use std::process::{Command, Stdio};
 
 #[test]
 fn truth_answers_query_lines_with_errors_and_orders() {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_aresky"))
-        .args([
-            "truth",
-            "--atmosphere",
-            "mars-collienne",
-            "--rel-error",
-            "0.02",
-        ])
-        .args(["--seed", "3"])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut stdin = child.stdin.take().unwrap();
-    let mut stdout = BufReader::new(child.stdout.take().unwrap());
     let r = 3389502.0;
     let lines = [
         format!(r#"{{"id":"a","kind":"sky","camera":[0,0,{r}],"view":[1,0,1],"sun":[0,0.5,1]}}"#),
@@ -31,17 +16,21 @@ fn truth_answers_query_lines_with_errors_and_orders() {
             r#"{{"id":"c","kind":"irradiance","point":[0,0,{r}],"normal":[0,0,1],"sun":[0,0.5,1]}}"#
         ),
         format!(r#"{{"id":"d","kind":"transmittance","from":[0,0,{r}],"to":[0,0,9e6]}}"#),
-    ];
-    let mut answers = Vec::new();
-    for l in &lines {
-        writeln!(stdin, "{l}").unwrap();
-        stdin.flush().unwrap();
-        let mut a = String::new();
-        stdout.read_line(&mut a).unwrap();
-        answers.push(serde_json::from_str::<Value>(&a).unwrap());
-    }
-    drop(stdin);
-    assert_eq!(child.wait().unwrap().code(), Some(1), "one line failed");
+    ]
+    .map(String::into_bytes);
+    let (answers, code) = answer_one_at_a_time(
+        Command::new(env!("CARGO_BIN_EXE_aresky"))
+            .args([
+                "truth",
+                "--atmosphere",
+                "mars-collienne",
+                "--rel-error",
+                "0.02",
+            ])
+            .args(["--seed", "3"]),
+        &lines,
+    );
+    assert_eq!(code, Some(1), "one line failed");
     let sky = &answers[0];
     assert_eq!(sky["id"], "a");
     let radiance = sky["radiance"].as_array().unwrap();
