@@ -237,6 +237,9 @@ pub enum SunBand {
 }
 
 impl SunBand {
+    /// Every band, in the report's column order.
+    pub const ALL: [SunBand; 3] = [SunBand::Day, SunBand::LowSun, SunBand::Twilight];
+
     pub fn of(sun_zenith_deg: f64) -> SunBand {
         if sun_zenith_deg <= 85.0 {
             SunBand::Day

@@ -324,6 +324,11 @@ fn pct(x: f64) -> String {
     format!("{:.1} %", 100.0 * x)
 }
 
+/// A target as the issue writes it (1.5 %, 3 %).
+fn pct_target(x: f64) -> String {
+    format!("{} %", (1000.0 * x).round() / 10.0)
+}
+
 fn band_rows(
     rows: &[Compared],
     band: SunBand,
@@ -344,6 +349,19 @@ fn stats_cell(rows: &[&Compared], floor: f64, band: SunBand) -> String {
             format!("{} / {} ({n}){mark}", pct(p95), pct(max))
         }
     }
+}
+
+/// The band columns' header cells.
+fn band_labels() -> String {
+    SunBand::ALL.map(|b| b.label()).join(" | ")
+}
+
+/// One row's band cells: `rows` of each band (of the cameras `camera`
+/// keeps, or all).
+fn band_cells(rows: &[Compared], floor: f64, camera: Option<fn(&Camera) -> bool>) -> String {
+    SunBand::ALL
+        .map(|b| stats_cell(&band_rows(rows, b, camera), floor, b))
+        .join(" | ")
 }
 
 fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
@@ -378,28 +396,23 @@ fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
     writeln!(md, "## Sky radiance, all cameras\n")?;
     writeln!(
         md,
-        "| atmosphere | orders | precompute | {} | {} | {} |",
-        SunBand::Day.label(),
-        SunBand::LowSun.label(),
-        SunBand::Twilight.label()
+        "| atmosphere | orders | precompute | {} |",
+        band_labels()
     )?;
     writeln!(md, "|---|---|---|---|---|---|")?;
-    writeln!(
-        md,
-        "| *target* | | | ≤ 1.5 % / ≤ 3 % | ≤ 2 % / ≤ 5 % | ≤ 5 % / ≤ 10 % |"
-    )?;
+    let targets = SunBand::ALL.map(|b| {
+        let (p95, max) = b.targets();
+        format!("≤ {} / ≤ {}", pct_target(p95), pct_target(max))
+    });
+    writeln!(md, "| *target* | | | {} |", targets.join(" | "))?;
     for a in results {
-        let cells: Vec<String> = [SunBand::Day, SunBand::LowSun, SunBand::Twilight]
-            .iter()
-            .map(|&b| stats_cell(&band_rows(&a.rows, b, None), a.floor, b))
-            .collect();
         writeln!(
             md,
             "| {} | {} | {:.1} s | {} |",
             a.name,
             a.orders,
             a.precompute_s,
-            cells.join(" | ")
+            band_cells(&a.rows, a.floor, None)
         )?;
     }
     writeln!(md, "\nPrecompute times: this machine's 2 cores, one run each (the criterion benchmarks are the reference).\n")?;
@@ -413,20 +426,15 @@ fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
         }),
     ] {
         writeln!(md, "### Sky radiance {title}\n")?;
-        writeln!(
-            md,
-            "| atmosphere | {} | {} | {} |",
-            SunBand::Day.label(),
-            SunBand::LowSun.label(),
-            SunBand::Twilight.label()
-        )?;
+        writeln!(md, "| atmosphere | {} |", band_labels())?;
         writeln!(md, "|---|---|---|---|")?;
         for a in results {
-            let cells: Vec<String> = [SunBand::Day, SunBand::LowSun, SunBand::Twilight]
-                .iter()
-                .map(|&b| stats_cell(&band_rows(&a.rows, b, Some(f)), a.floor, b))
-                .collect();
-            writeln!(md, "| {} | {} |", a.name, cells.join(" | "))?;
+            writeln!(
+                md,
+                "| {} | {} |",
+                a.name,
+                band_cells(&a.rows, a.floor, Some(f))
+            )?;
         }
         writeln!(md)?;
     }
@@ -435,22 +443,12 @@ fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
             md,
             "## GPU tables (the CPU's number of orders, no extrapolated tail; GPU − CPU against CPU tables of those orders)\n"
         )?;
-        writeln!(
-            md,
-            "| atmosphere | {} | {} | {} | largest GPU − CPU |",
-            SunBand::Day.label(),
-            SunBand::LowSun.label(),
-            SunBand::Twilight.label()
-        )?;
+        writeln!(md, "| atmosphere | {} | largest GPU − CPU |", band_labels())?;
         writeln!(md, "|---|---|---|---|---|")?;
         for a in results {
             let Some((g, cpu)) = &a.gpu_rows else {
                 continue;
             };
-            let cells: Vec<String> = [SunBand::Day, SunBand::LowSun, SunBand::Twilight]
-                .iter()
-                .map(|&b| stats_cell(&band_rows(g, b, None), a.floor, b))
-                .collect();
             let d = g
                 .iter()
                 .zip(cpu)
@@ -461,7 +459,7 @@ fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
                 md,
                 "| {} | {} | {:.2} % |",
                 a.name,
-                cells.join(" | "),
+                band_cells(g, a.floor, None),
                 100.0 * d
             )?;
         }
