@@ -35,6 +35,8 @@ pub enum Error {
     Input { what: String, reason: String },
     #[error(transparent)]
     Composite(#[from] aresky_composite::Error),
+    #[error(transparent)]
+    Atmosphere(#[from] aresky_atmosphere::Error),
 }
 
 impl Error {

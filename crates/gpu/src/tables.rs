@@ -92,6 +92,11 @@ pub struct GpuAtmosphere {
     pub irradiance: wgpu::Texture,
     pub scattering: wgpu::Texture,
     pub single_mie_scattering: wgpu::Texture,
+    /// How the orders converged (`TableSet::order_contributions`); empty
+    /// where the GPU ran a fixed number of orders.
+    pub order_contributions: Vec<f64>,
+    /// `TableSet::extrapolated_tail`.
+    pub extrapolated_tail: f64,
     /// The constants (WGSL `Atmosphere`) and the phase table; bound in
     /// `bind_group`.
     pub(crate) uniform: wgpu::Buffer,
@@ -298,6 +303,8 @@ impl GpuAtmosphere {
             irradiance,
             scattering,
             single_mie_scattering,
+            order_contributions: Vec::new(),
+            extrapolated_tail: 0.0,
             uniform,
             phase,
             layout,
@@ -311,8 +318,10 @@ impl GpuAtmosphere {
         queue: &wgpu::Queue,
         model: &AtmosphereModel,
     ) -> Result<Self> {
-        let a = Self::new(device, &model.params, &model.tables.resolution)?;
+        let mut a = Self::new(device, &model.params, &model.tables.resolution)?;
         a.write_tables(queue, &model.tables);
+        a.order_contributions = model.tables.order_contributions.clone();
+        a.extrapolated_tail = model.tables.extrapolated_tail;
         Ok(a)
     }
 
@@ -340,7 +349,7 @@ impl GpuAtmosphere {
         );
     }
 
-    /// Reads the four tables back (order statistics are not on the GPU).
+    /// Reads the four tables back, with the order statistics.
     pub fn read_tables(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<TableSet> {
         let rgb = |t: &wgpu::Texture| -> Result<Vec<f32>> {
             Ok(read_texture_rgba32f(device, queue, t)?
@@ -375,8 +384,8 @@ impl GpuAtmosphere {
                 dims: dims4,
                 data: rgb(&self.single_mie_scattering)?,
             },
-            order_contributions: Vec::new(),
-            extrapolated_tail: 0.0,
+            order_contributions: self.order_contributions.clone(),
+            extrapolated_tail: self.extrapolated_tail,
         })
     }
 

@@ -77,3 +77,62 @@ fn gpu_tables_match_cpu_tables_per_order() {
     }
     assert!(failures.is_empty(), "GPU vs CPU above 0.5 %: {failures:#?}");
 }
+
+/// With a tolerance (`--orders auto`) the GPU runs the CPU's convergence
+/// test on its own tables: it stops after the same number of orders, adds
+/// the same tail, and its tables stay within 0.5 % of the CPU's.
+#[test]
+fn gpu_converged_orders_match_the_cpu() {
+    let Some(ctx) = test_context() else { return };
+    let gpu = GpuPrecomputer::new(&ctx.device, &ctx.queue);
+    let mut failures = Vec::new();
+    for name in ["earth", "mars"] {
+        let params = preset(name).unwrap();
+        let settings = PrecomputeSettings {
+            resolution: TableResolution::small(),
+            ..PrecomputeSettings::converged_orders()
+        };
+        let cpu = precompute(&params, &settings, &|_| {}).unwrap();
+        let atmosphere = gpu.precompute(&params, &settings).unwrap();
+        let tables = atmosphere.read_tables(&ctx.device, &ctx.queue).unwrap();
+        let orders = cpu.order_contributions.len();
+        println!(
+            "{name}: CPU {orders} orders, tail {:.3e}; GPU {} orders, tail {:.3e}",
+            cpu.extrapolated_tail,
+            tables.order_contributions.len(),
+            tables.extrapolated_tail
+        );
+        assert!(
+            cpu.extrapolated_tail > 0.0,
+            "{name}: the CPU stopped without a tail after {orders} orders"
+        );
+        assert!(
+            (tables.extrapolated_tail - cpu.extrapolated_tail).abs()
+                <= 0.01 * cpu.extrapolated_tail,
+            "{name}: tails differ"
+        );
+        assert_eq!(
+            tables.order_contributions.len(),
+            orders,
+            "{name}: GPU and CPU stop after different orders"
+        );
+        for (c, g) in cpu
+            .order_contributions
+            .iter()
+            .zip(&tables.order_contributions)
+        {
+            assert!(
+                (c - g).abs() <= 5e-3 * c.abs(),
+                "{name}: order shares differ: CPU {:?}, GPU {:?}",
+                cpu.order_contributions,
+                tables.order_contributions
+            );
+        }
+        for (what, w) in compare(name, orders, &tables, &cpu) {
+            if w > 5e-3 {
+                failures.push(format!("{what}: {w:.2e}"));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "GPU vs CPU above 0.5 %: {failures:#?}");
+}

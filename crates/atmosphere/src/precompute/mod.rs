@@ -1,16 +1,16 @@
-//! Precomputation of the table set on the CPU (rayon, all cores), in the
-//! order of Bruneton 2017's `Model::Init`:
-//!
-//! 1. transmittance to the top boundary,
-//! 2. direct irradiance (used for ground reflection; not stored),
-//! 3. single scattering (Rayleigh and Mie, per channel),
-//! 4. for each order n = 2 … N: scattering density from order n − 1 (and
-//!    ground light of order n − 2), indirect irradiance from order n − 1,
-//!    multiple scattering of order n; accumulated into the tables.
+//! Precomputation of the table set on the CPU (rayon, all cores). The
+//! chain of orders (transmittance, single scattering, then for each order
+//! n ≥ 2 its scattering density, sky irradiance and radiance, after
+//! Bruneton 2017's `Model::Init`) is `order_chain`, written once for the
+//! CPU backend here (`cpu_chain`) and the GPU's in `aresky-gpu`; this
+//! module holds the settings, the CPU kernels' shared helpers and the
+//! phase-kernel cache.
 
+mod cpu_chain;
 pub mod delta_scaling;
 pub mod irradiance;
 pub mod multiple_scattering;
+pub mod order_chain;
 pub mod path;
 pub mod quadrature;
 pub mod radiance;
@@ -23,10 +23,8 @@ use crate::params::file::validate_parameters;
 use crate::params::AtmosphereParameters;
 use crate::physics::phase::rayleigh_phase;
 use crate::tables::parameterization::{IrradianceGrid, ScatteringGrid};
-use crate::tables::{Table2D, Table4D, TableResolution, TableSet};
-use quadrature::RayQuadrature;
-use radiance::PreviousOrder;
-use scattering_density::{DensityQuadrature, GroundIrradiance, PhaseKernels};
+use crate::tables::{Table4D, TableResolution, TableSet};
+use scattering_density::{DensityQuadrature, PhaseKernels};
 use serde::{Deserialize, Serialize};
 
 /// Quality settings of the precomputation. Changing any of them changes the
@@ -212,19 +210,6 @@ fn for_each_texel_nu(grid: &ScatteringGrid, mut f: impl FnMut(usize, f64)) {
     }
 }
 
-/// Adds `delta / p_R(ν)` to `acc` texel by texel (Bruneton stores multiple
-/// scattering divided by the Rayleigh phase so that one phase multiply at
-/// lookup serves both).
-fn accumulate_divided_by_rayleigh_phase(acc: &mut Table4D, delta: &Table4D, grid: &ScatteringGrid) {
-    for_each_texel_nu(grid, |texel, nu| {
-        let inv_p = 1.0 / rayleigh_phase(nu) as f32;
-        let o = 3 * texel;
-        for c in 0..3 {
-            acc.data[o + c] += delta.data[o + c] * inv_p;
-        }
-    });
-}
-
 /// The single scattering of the δ-M chain's stronger direct beam that the
 /// exact single scattering lacks (radiance, W m⁻² sr⁻¹ nm⁻¹):
 ///
@@ -332,62 +317,6 @@ impl Precomputer {
     }
 }
 
-/// Tracks the series of scattering orders to decide when it has converged:
-/// with r the ratio of the last two orders' radiance (summed over the
-/// table), the orders still missing are ≈ Δ_N r / (1 − r).
-struct Convergence {
-    accumulated: f64,
-    previous_added: f64,
-    previous_ratio: f64,
-}
-
-struct OrderStep {
-    /// This order's share of the radiance accumulated so far.
-    fraction: f64,
-    /// r / (1 − r): the remaining orders in units of this one (∞ if r ≥ 1).
-    tail: f64,
-    /// The ratio has settled (to 0.5 %, from order 8, r < 0.99): the tail
-    /// estimate can be trusted.
-    steady: bool,
-}
-
-impl Convergence {
-    fn new(single_scattering_total: f64) -> Self {
-        Convergence {
-            accumulated: single_scattering_total,
-            previous_added: 0.0,
-            previous_ratio: f64::INFINITY,
-        }
-    }
-
-    fn add(&mut self, order: usize, added: f64) -> OrderStep {
-        self.accumulated += added;
-        let fraction = if self.accumulated > 0.0 {
-            added / self.accumulated
-        } else {
-            0.0
-        };
-        let ratio = if self.previous_added > 0.0 {
-            added / self.previous_added
-        } else {
-            f64::INFINITY
-        };
-        let steady =
-            (ratio - self.previous_ratio).abs() < 0.005 * ratio && order >= 8 && ratio < 0.99;
-        self.previous_ratio = ratio;
-        self.previous_added = added;
-        OrderStep {
-            fraction,
-            tail: if ratio < 1.0 {
-                ratio / (1.0 - ratio)
-            } else {
-                f64::INFINITY
-            },
-            steady,
-        }
-    }
-}
-
 fn precompute_with(
     cache: &Precomputer,
     params: &AtmosphereParameters,
@@ -398,169 +327,23 @@ fn precompute_with(
     settings.validate()?;
     let res = &settings.resolution;
     crate::memory::check("resolution", res.precompute_bytes())?;
-    let grid = scattering_grid(params, res);
-    let igrid = IrradianceGrid {
-        shell: params.shell(),
+    let mut backend = cpu_chain::CpuChain {
+        cache,
+        settings,
+        grid: scattering_grid(params, res),
+        igrid: IrradianceGrid {
+            shell: params.shell(),
+        },
     };
-
-    progress(Stage::Transmittance);
-    let t_quad = RayQuadrature::new(params, settings.transmittance_gauss_order);
-    let optical_depth = transmittance::compute_optical_depth_table(params, &t_quad, res);
-
-    progress(Stage::SingleScattering);
-    let s_quad = RayQuadrature::new(params, settings.scattering_gauss_order);
-    let single =
-        single_scattering::compute_single_scattering(params, &s_quad, &grid, &optical_depth);
-
-    let mut scattering = single.rayleigh.clone();
-    let total_of = |t: &Table4D| t.data.iter().map(|&v| v as f64).sum::<f64>();
-    let mut convergence = Convergence::new(total_of(&single.rayleigh) + total_of(&single.mie));
-    let mut order_contributions = vec![1.0];
-    let mut extrapolated_tail = 0.0;
-    let mut irradiance_sum = Table2D::new(res.irradiance_mu_s, res.irradiance_r);
-    if settings.scattering_orders >= 2 {
-        // Orders ≥ 2 in the δ-M scaled atmosphere if the aerosol peak is
-        // narrower than the density's polar cells (see `delta_scaling`).
-        let theta_c = std::f64::consts::PI / settings.density.polar as f64;
-        let scaled = delta_scaling::delta_scaled(params, theta_c);
-        let chain = scaled.as_ref().unwrap_or(params);
-        let (chain_depth, chain_single) = match &scaled {
-            None => (None, None),
-            Some(sp) => {
-                let q = RayQuadrature::new(sp, settings.transmittance_gauss_order);
-                let depth = transmittance::compute_optical_depth_table(sp, &q, res);
-                let q = RayQuadrature::new(sp, settings.scattering_gauss_order);
-                let single = single_scattering::compute_single_scattering(sp, &q, &grid, &depth);
-                (Some(depth), Some(single))
-            }
-        };
-        if let Some(chain_single) = &chain_single {
-            let corr = delta_m_single_correction(params, chain, &single, chain_single, &grid);
-            accumulate_divided_by_rayleigh_phase(&mut scattering, &corr, &grid);
-            let e = irradiance::compute_indirect_irradiance(
-                params,
-                &grid,
-                &igrid,
-                &PreviousOrder::Multiple(&corr),
-                res.irradiance_mu_s,
-                res.irradiance_r,
-                settings.irradiance_polar,
-                settings.irradiance_azimuth,
-            );
-            for (a, b) in irradiance_sum.data.iter_mut().zip(&e.data) {
-                *a += *b;
-            }
-        }
-        let chain_depth = chain_depth.as_ref().unwrap_or(&optical_depth);
-        let chain_single = chain_single.as_ref().unwrap_or(&single);
-        let chain_quad = RayQuadrature::new(chain, settings.scattering_gauss_order);
-        progress(Stage::PhaseKernels);
-        let kernels = cache.kernels(chain, &grid, &settings.density);
-        let mut delta_irradiance: Option<Table2D> = None;
-        let mut delta_multiple: Option<Table4D> = None;
-        for n in 2..=settings.scattering_orders {
-            progress(Stage::Order {
-                n,
-                total: settings.scattering_orders,
-            });
-            let previous = match &delta_multiple {
-                None => PreviousOrder::Single {
-                    rayleigh: &chain_single.rayleigh,
-                    mie: &chain_single.mie,
-                },
-                Some(t) => PreviousOrder::Multiple(t),
-            };
-            let ground = match &delta_irradiance {
-                None => GroundIrradiance::Direct,
-                Some(t) => GroundIrradiance::Table(t),
-            };
-            let density = scattering_density::compute_scattering_density(
-                chain,
-                &grid,
-                &settings.density,
-                &kernels,
-                chain_depth,
-                &previous,
-                &ground,
-            );
-            // Sky irradiance of order 1 from the exact single scattering
-            // (it holds the aureole the scaled atmosphere counts as direct).
-            let exact_single = PreviousOrder::Single {
-                rayleigh: &single.rayleigh,
-                mie: &single.mie,
-            };
-            let (irr_params, irr_source) = if n == 2 {
-                (params, &exact_single)
-            } else {
-                (chain, &previous)
-            };
-            let e = irradiance::compute_indirect_irradiance(
-                irr_params,
-                &grid,
-                &igrid,
-                irr_source,
-                res.irradiance_mu_s,
-                res.irradiance_r,
-                settings.irradiance_polar,
-                settings.irradiance_azimuth,
-            );
-            for (a, b) in irradiance_sum.data.iter_mut().zip(&e.data) {
-                *a += *b;
-            }
-            let delta = multiple_scattering::compute_multiple_scattering(
-                chain,
-                &chain_quad,
-                &grid,
-                &density,
-            );
-            accumulate_divided_by_rayleigh_phase(&mut scattering, &delta, &grid);
-            let step = convergence.add(n, total_of(&delta));
-            order_contributions.push(step.fraction);
-            // The ground of the scaled chain is lit by its own sun.
-            delta_irradiance = Some(if n == 2 && scaled.is_some() {
-                irradiance::compute_indirect_irradiance(
-                    chain,
-                    &grid,
-                    &igrid,
-                    &previous,
-                    res.irradiance_mu_s,
-                    res.irradiance_r,
-                    settings.irradiance_polar,
-                    settings.irradiance_azimuth,
-                )
-            } else {
-                e
-            });
-            if let Some(tol) = settings.order_tolerance {
-                if step.fraction == 0.0 {
-                    break; // nothing scatters: no further orders either
-                }
-                if step.fraction * step.tail < tol || step.steady {
-                    // The remaining orders as a geometric series of this one.
-                    let scale = step.tail as f32;
-                    let mut rest = delta;
-                    rest.data.iter_mut().for_each(|v| *v *= scale);
-                    accumulate_divided_by_rayleigh_phase(&mut scattering, &rest, &grid);
-                    let e_last = delta_irradiance.as_ref().expect("set above");
-                    for (a, b) in irradiance_sum.data.iter_mut().zip(&e_last.data) {
-                        *a += *b * scale;
-                    }
-                    extrapolated_tail = step.fraction * step.tail;
-                    break;
-                }
-            }
-            delta_multiple = Some(delta);
-        }
-    }
-    progress(Stage::Done);
+    let c = order_chain::compute_orders(&mut backend, params, settings, progress)?;
     let tables = TableSet {
         resolution: *res,
-        optical_depth,
-        irradiance: irradiance_sum,
-        scattering,
-        single_mie_scattering: single.mie,
-        order_contributions,
-        extrapolated_tail,
+        optical_depth: c.medium.optical_depth,
+        irradiance: c.irradiance,
+        scattering: c.scattering,
+        single_mie_scattering: c.single.mie,
+        order_contributions: c.order_contributions,
+        extrapolated_tail: c.extrapolated_tail,
     };
     tables.check_finite()?;
     Ok(tables)

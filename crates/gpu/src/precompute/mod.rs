@@ -5,11 +5,13 @@
 //! kernels (computed once on the CPU, cached: they do not depend on the
 //! amount of gas or dust), the same δ-M scaled chain for orders ≥ 2.
 //!
-//! Differences: a fixed number of orders (no convergence test and tail
-//! extrapolation: they need reductions over the table), f32 geometry, and
-//! at most 32 polar cells × 32 azimuths for the density and 4 layers per
-//! density profile.
+//! The chain of orders is the CPU's own (`order_chain::compute_orders`,
+//! with `chain::GpuChain` as its backend): the same δ-M branch, the same
+//! convergence test and tail. Differences: f32 geometry, and at most 32
+//! polar cells × 32 azimuths for the density and 4 layers per density
+//! profile.
 
+mod chain;
 mod uniforms;
 
 use crate::tables::{table_texture, GpuAtmosphere};
@@ -17,8 +19,7 @@ use crate::timing::GpuTimer;
 use crate::{Error, Result};
 use aresky_atmosphere::params::file::validate_parameters;
 use aresky_atmosphere::params::AtmosphereParameters;
-use aresky_atmosphere::precompute::delta_scaling::delta_scaled;
-use aresky_atmosphere::precompute::quadrature::RayQuadrature;
+use aresky_atmosphere::precompute::order_chain::compute_orders;
 use aresky_atmosphere::precompute::scattering_density::PhaseKernels;
 use aresky_atmosphere::precompute::{scattering_grid, KernelKey, PrecomputeSettings};
 use std::sync::{Arc, Mutex};
@@ -34,6 +35,7 @@ struct Pipelines {
     accumulate_scattering: wgpu::ComputePipeline,
     accumulate_irradiance: wgpu::ComputePipeline,
     delta_m_correction: wgpu::ComputePipeline,
+    table_total: wgpu::ComputePipeline,
 }
 
 /// Placeholders for bindings a step does not use (distinct textures for
@@ -61,14 +63,6 @@ struct Step<'a> {
     in_2d_b: Option<&'a wgpu::Texture>,
     kernels: Option<&'a wgpu::Buffer>,
     density: Option<&'a wgpu::Buffer>,
-}
-
-/// The δ-M single-scattering correction of a precomputation: its
-/// radiance, its sky irradiance, and the order-3 uniform that reads them.
-struct Correction {
-    radiance: wgpu::Texture,
-    irradiance: wgpu::Texture,
-    uniform: wgpu::Buffer,
 }
 
 /// Compiled pipelines and cached phase kernels; one per device.
@@ -183,6 +177,7 @@ impl GpuPrecomputer {
             accumulate_scattering: pipeline("accumulate_scattering"),
             accumulate_irradiance: pipeline("accumulate_irradiance"),
             delta_m_correction: pipeline("delta_m_single_correction"),
+            table_total: pipeline("table_total"),
         };
         let small = |usage| {
             device.create_buffer(&wgpu::BufferDescriptor {
@@ -396,164 +391,10 @@ impl GpuPrecomputer {
         Ok(())
     }
 
-    /// Transmittance and single scattering of `a` into its optical depth,
-    /// `rayleigh` and `mie`.
-    fn first_order(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        a: &GpuAtmosphere,
-        settings: &PrecomputeSettings,
-        rayleigh: &wgpu::Texture,
-        mie: &wgpu::Texture,
-    ) -> Result<()> {
-        let res = &settings.resolution;
-        let t_quad = RayQuadrature::new(&a.params, settings.transmittance_gauss_order);
-        let t_uniform = self.uniform(&PrecomputeUniform::new(&a.params, &t_quad, settings, 1)?);
-        self.dispatch(
-            encoder,
-            &self.pipelines.optical_depth,
-            &self.atmosphere_group(a, false),
-            &Step {
-                uniform: Some(&t_uniform),
-                out_2d: Some(&a.optical_depth),
-                ..Default::default()
-            },
-            [
-                workgroups(res.transmittance_mu as u32, 8),
-                workgroups(res.transmittance_r as u32, 8),
-                1,
-            ],
-        );
-        let s_quad = RayQuadrature::new(&a.params, settings.scattering_gauss_order);
-        let s_uniform = self.uniform(&PrecomputeUniform::new(&a.params, &s_quad, settings, 1)?);
-        self.dispatch(
-            encoder,
-            &self.pipelines.single,
-            &self.atmosphere_group(a, true),
-            &Step {
-                uniform: Some(&s_uniform),
-                out_3d_a: Some(rayleigh),
-                out_3d_b: Some(mie),
-                ..Default::default()
-            },
-            scattering_groups(res),
-        );
-        Ok(())
-    }
-
-    /// The single scattering of the δ-M chain's stronger direct beam that
-    /// the exact single scattering (`exact_rayleigh`, and the atmosphere's
-    /// single Mie) lacks, and its sky irradiance
-    /// (`precompute::delta_m_single_correction`).
-    fn delta_m_correction(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        (a, a_group): (&GpuAtmosphere, &wgpu::BindGroup),
-        // The chain, its single tables bound.
-        (c, c_group): (&GpuAtmosphere, &wgpu::BindGroup),
-        settings: &PrecomputeSettings,
-        exact_rayleigh: &wgpu::Texture,
-    ) -> Result<Correction> {
-        let device = &self.device;
-        let res = &settings.resolution;
-        let kept =
-            aresky_atmosphere::precompute::delta_scaling::kept_fraction(&a.params, &c.params);
-        let kept = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("aresky δ-M kept fraction"),
-            contents: bytemuck::cast_slice(&[kept.x as f32, kept.y as f32, kept.z as f32, 0.0]),
-            usage: wgpu::BufferUsages::STORAGE,
-        });
-        let e = exact_rayleigh.size();
-        let corr = texture_3d(
-            device,
-            "aresky δ-M correction",
-            [e.width, e.height, e.depth_or_array_layers],
-        );
-        // Order 3: the irradiance step reads in_3d_a as radiance.
-        let quad = RayQuadrature::new(&a.params, settings.scattering_gauss_order);
-        let u = self.uniform(&PrecomputeUniform::new(&a.params, &quad, settings, 3)?);
-        self.dispatch(
-            encoder,
-            &self.pipelines.delta_m_correction,
-            c_group,
-            &Step {
-                uniform: Some(&u),
-                in_3d_a: Some(exact_rayleigh),
-                in_3d_b: Some(&a.single_mie_scattering),
-                out_3d_a: Some(&corr),
-                kernels: Some(&kept),
-                ..Default::default()
-            },
-            scattering_groups(res),
-        );
-        let irr = texture(
-            device,
-            "aresky δ-M correction irradiance",
-            [res.irradiance_mu_s as u32, res.irradiance_r as u32, 1],
-        );
-        self.dispatch(
-            encoder,
-            &self.pipelines.irradiance,
-            a_group,
-            &Step {
-                uniform: Some(&u),
-                in_3d_a: Some(&corr),
-                out_2d: Some(&irr),
-                ..Default::default()
-            },
-            irradiance_groups(res),
-        );
-        Ok(Correction {
-            radiance: corr,
-            irradiance: irr,
-            uniform: u,
-        })
-    }
-
-    /// Adds the correction (radiance ÷ p_R, and its irradiance) to the sums.
-    fn accumulate(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        a_group: &wgpu::BindGroup,
-        res: &aresky_atmosphere::tables::TableResolution,
-        c: &Correction,
-        sums: &mut [wgpu::Texture; 2],
-        irradiance_sums: &mut [wgpu::Texture; 2],
-    ) {
-        let u = &c.uniform;
-        self.dispatch(
-            encoder,
-            &self.pipelines.accumulate_scattering,
-            a_group,
-            &Step {
-                uniform: Some(u),
-                in_3d_a: Some(&sums[0]),
-                in_3d_b: Some(&c.radiance),
-                out_3d_a: Some(&sums[1]),
-                ..Default::default()
-            },
-            scattering_groups(res),
-        );
-        sums.swap(0, 1);
-        self.dispatch(
-            encoder,
-            &self.pipelines.accumulate_irradiance,
-            a_group,
-            &Step {
-                uniform: Some(u),
-                in_2d: Some(&irradiance_sums[0]),
-                in_2d_b: Some(&c.irradiance),
-                out_2d: Some(&irradiance_sums[1]),
-                ..Default::default()
-            },
-            irradiance_groups(res),
-        );
-        irradiance_sums.swap(0, 1);
-    }
-
-    /// Computes the table set of `params` on the GPU with
-    /// `settings.scattering_orders` orders (`order_tolerance` is ignored).
-    /// The work is submitted, not waited for.
+    /// Computes the table set of `params` on the GPU: the order chain of
+    /// the CPU (`order_chain::compute_orders`) on the GPU backend. With
+    /// `settings.order_tolerance`, each order's total is read back for the
+    /// convergence test; otherwise the work is submitted, not waited for.
     pub fn precompute(
         &self,
         params: &AtmosphereParameters,
@@ -571,235 +412,31 @@ impl GpuPrecomputer {
         timer: Option<&GpuTimer>,
     ) -> Result<GpuAtmosphere> {
         self.check(params, settings)?;
-        let device = &self.device;
-        let res = &settings.resolution;
-        let a = GpuAtmosphere::new(device, params, res)?;
-        let size4 = [
-            (res.scattering_mu_s * res.scattering_nu) as u32,
-            res.scattering_mu as u32,
-            res.scattering_r as u32,
-        ];
-        let size_irr = [res.irradiance_mu_s as u32, res.irradiance_r as u32, 1];
-        let mut sums = [
-            texture_3d(device, "aresky scattering sum", size4),
-            texture_3d(device, "aresky scattering sum", size4),
-        ];
-        let mut encoder = device.create_command_encoder(&Default::default());
-        if let Some(t) = timer {
-            t.write(&mut encoder, 0);
-        }
-        // Single Rayleigh starts the sum; single Mie is final.
-        self.first_order(
-            &mut encoder,
-            &a,
-            settings,
-            &sums[0],
-            &a.single_mie_scattering,
-        )?;
-        let mut irradiance_sums = [
-            texture(device, "aresky irradiance sum", size_irr),
-            texture(device, "aresky irradiance sum", size_irr),
-        ];
-        if settings.scattering_orders >= 2 {
-            let theta_c = std::f64::consts::PI / settings.density.polar as f64;
-            let scaled = delta_scaled(params, theta_c)
-                .map(|sp| GpuAtmosphere::new(device, &sp, res))
-                .transpose()?;
-            if let Some(c) = &scaled {
-                self.first_order(
-                    &mut encoder,
-                    c,
-                    settings,
-                    &c.scattering,
-                    &c.single_mie_scattering,
-                )?;
-            }
-            let chain = scaled.as_ref().unwrap_or(&a);
-            let chain_mie = scaled
-                .as_ref()
-                .map_or(&a.single_mie_scattering, |c| &c.single_mie_scattering);
-            let kernels = self.kernels(&chain.params, settings);
-            let density = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("aresky scattering density"),
-                size: (24 * res.scattering_texels()) as u64,
-                usage: wgpu::BufferUsages::STORAGE,
-                mapped_at_creation: false,
-            });
-            let delta_irradiance = texture(device, "aresky delta irradiance", size_irr);
-            let delta_multiple = texture_3d(device, "aresky delta multiple", size4);
-            let chain_quad = RayQuadrature::new(&chain.params, settings.scattering_gauss_order);
-            let exact_quad = RayQuadrature::new(params, settings.scattering_gauss_order);
-            let weights = |p: &AtmosphereParameters| {
-                let igrid = aresky_atmosphere::tables::parameterization::IrradianceGrid {
-                    shell: p.shell(),
-                };
-                let w = aresky_atmosphere::precompute::irradiance::order_one_phase_weights(
-                    p,
-                    &igrid,
-                    res.irradiance_mu_s,
-                    settings.irradiance_polar,
-                    settings.irradiance_azimuth,
-                );
-                device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some("aresky irradiance phase weights"),
-                    contents: bytemuck::cast_slice(&w),
-                    usage: wgpu::BufferUsages::STORAGE,
-                })
-            };
-            let exact_weights = weights(params);
-            let chain_weights = scaled.as_ref().map(|c| weights(&c.params));
-            let a_group = self.atmosphere_group(&a, true);
-            let c_group = self.atmosphere_group(chain, true);
-            // Computed from the exact single Rayleigh before the orders
-            // accumulate onto it, added after them.
-            let correction = match &scaled {
-                Some(c) => Some(self.delta_m_correction(
-                    &mut encoder,
-                    (&a, &a_group),
-                    (c, &self.atmosphere_group_with(c, true, true)),
-                    settings,
-                    &sums[0],
-                )?),
-                None => None,
-            };
-            for n in 2..=settings.scattering_orders as u32 {
-                // Single Rayleigh of the chain (read at order 2 only, while
-                // the unscaled sum still holds nothing else).
-                let chain_rayleigh = scaled.as_ref().map_or(&sums[0], |c| &c.scattering);
-                let cu = self.uniform(&PrecomputeUniform::new(
-                    &chain.params,
-                    &chain_quad,
-                    settings,
-                    n,
-                )?);
-                let previous = if n == 2 {
-                    chain_rayleigh
-                } else {
-                    &delta_multiple
-                };
-                self.dispatch(
-                    &mut encoder,
-                    &self.pipelines.density,
-                    &c_group,
-                    &Step {
-                        uniform: Some(&cu),
-                        in_3d_a: Some(previous),
-                        in_3d_b: Some(chain_mie),
-                        in_2d: Some(&delta_irradiance),
-                        kernels: Some(&kernels),
-                        density: Some(&density),
-                        ..Default::default()
-                    },
-                    [res.scattering_mu_s as u32, res.scattering_r as u32, 1],
-                );
-                let irr_groups = irradiance_groups(res);
-                // Sky irradiance of order 1 from the exact single scattering.
-                let exact_uniform;
-                let (group, uniform, rayleigh, mie) = if n == 2 {
-                    exact_uniform =
-                        self.uniform(&PrecomputeUniform::new(params, &exact_quad, settings, 2)?);
-                    (&a_group, &exact_uniform, &sums[0], &a.single_mie_scattering)
-                } else {
-                    (&c_group, &cu, &delta_multiple, &self.dummies.sampled_3d)
-                };
-                self.dispatch(
-                    &mut encoder,
-                    &self.pipelines.irradiance,
-                    group,
-                    &Step {
-                        uniform: Some(uniform),
-                        in_3d_a: Some(rayleigh),
-                        in_3d_b: Some(mie),
-                        out_2d: Some(&delta_irradiance),
-                        kernels: (n == 2).then_some(&exact_weights),
-                        ..Default::default()
-                    },
-                    irr_groups,
-                );
-                self.dispatch(
-                    &mut encoder,
-                    &self.pipelines.accumulate_irradiance,
-                    &a_group,
-                    &Step {
-                        uniform: Some(&cu),
-                        in_2d: Some(&irradiance_sums[0]),
-                        in_2d_b: Some(&delta_irradiance),
-                        out_2d: Some(&irradiance_sums[1]),
-                        ..Default::default()
-                    },
-                    irr_groups,
-                );
-                irradiance_sums.swap(0, 1);
-                if n == 2 && scaled.is_some() {
-                    // The ground of the scaled chain is lit by its own sun.
-                    self.dispatch(
-                        &mut encoder,
-                        &self.pipelines.irradiance,
-                        &c_group,
-                        &Step {
-                            uniform: Some(&cu),
-                            in_3d_a: Some(chain_rayleigh),
-                            in_3d_b: Some(chain_mie),
-                            out_2d: Some(&delta_irradiance),
-                            kernels: chain_weights.as_ref(),
-                            ..Default::default()
-                        },
-                        irr_groups,
-                    );
-                }
-                self.dispatch(
-                    &mut encoder,
-                    &self.pipelines.multiple,
-                    &c_group,
-                    &Step {
-                        uniform: Some(&cu),
-                        density: Some(&density),
-                        out_3d_a: Some(&delta_multiple),
-                        ..Default::default()
-                    },
-                    scattering_groups(res),
-                );
-                self.dispatch(
-                    &mut encoder,
-                    &self.pipelines.accumulate_scattering,
-                    &a_group,
-                    &Step {
-                        uniform: Some(&cu),
-                        in_3d_a: Some(&sums[0]),
-                        in_3d_b: Some(&delta_multiple),
-                        out_3d_a: Some(&sums[1]),
-                        ..Default::default()
-                    },
-                    scattering_groups(res),
-                );
-                sums.swap(0, 1);
-            }
-            if let Some(c) = &correction {
-                self.accumulate(
-                    &mut encoder,
-                    &a_group,
-                    res,
-                    c,
-                    &mut sums,
-                    &mut irradiance_sums,
-                );
-            }
-        }
+        let mut backend = chain::GpuChain::new(self, settings, timer);
+        let c = compute_orders(&mut backend, params, settings, &|_| {})?;
+        let mut a = c.medium.atmosphere;
+        let encoder = &mut backend.encoder;
         encoder.copy_texture_to_texture(
-            sums[0].as_image_copy(),
+            c.scattering.as_image_copy(),
             a.scattering.as_image_copy(),
             a.scattering.size(),
         );
         encoder.copy_texture_to_texture(
-            irradiance_sums[0].as_image_copy(),
+            c.irradiance.as_image_copy(),
             a.irradiance.as_image_copy(),
             a.irradiance.size(),
         );
         if let Some(t) = timer {
-            t.write(&mut encoder, 1);
-            t.resolve(&mut encoder);
+            t.write(encoder, 1);
+            t.resolve(encoder);
         }
+        let encoder = std::mem::replace(
+            &mut backend.encoder,
+            self.device.create_command_encoder(&Default::default()),
+        );
         self.queue.submit([encoder.finish()]);
+        a.order_contributions = c.order_contributions;
+        a.extrapolated_tail = c.extrapolated_tail;
         Ok(a)
     }
 }

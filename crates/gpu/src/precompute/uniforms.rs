@@ -53,6 +53,9 @@ pub(super) struct PrecomputeUniform {
     density_azimuth: u32,
     irradiance_polar: u32,
     irradiance_azimuth: u32,
+    /// The factor of an accumulation (1, or a geometric tail's).
+    scale: f32,
+    _pad: [u32; 3],
 }
 
 fn v4(v: glam::DVec3) -> [f32; 4] {
@@ -86,6 +89,19 @@ fn profile_uniform(p: Option<&DensityProfile>, what: &str) -> Result<ProfileUnif
 }
 
 impl PrecomputeUniform {
+    /// The same constants for another order (1: single, 2: reading single
+    /// scattering, 3: reading a radiance).
+    pub(super) fn with_order(mut self, order: u32) -> Self {
+        self.order = order;
+        self
+    }
+
+    /// The same constants with another accumulation factor.
+    pub(super) fn with_scale(mut self, scale: f32) -> Self {
+        self.scale = scale;
+        self
+    }
+
     pub(super) fn new(
         p: &AtmosphereParameters,
         quad: &RayQuadrature,
@@ -139,6 +155,7 @@ impl PrecomputeUniform {
         u.density_azimuth = settings.density.azimuth as u32;
         u.irradiance_polar = settings.irradiance_polar as u32;
         u.irradiance_azimuth = settings.irradiance_azimuth as u32;
+        u.scale = 1.0;
         Ok(u)
     }
 }

@@ -42,6 +42,8 @@ struct Precompute {
     density_azimuth: u32,
     irradiance_polar: u32,
     irradiance_azimuth: u32,
+    // The factor of an accumulation (1, or a geometric tail's).
+    scale: f32,
 }
 
 @group(1) @binding(0) var<uniform> pc: Precompute;
@@ -657,24 +659,44 @@ fn delta_m_single_correction(@builtin(global_invocation_id) id: vec3<u32>) {
     textureStore(out_3d_a, id, vec4<f32>(d_r * rayleigh_phase(x.nu) + d_m * mie_phase(x.nu), 1.0));
 }
 
-// accumulate_divided_by_rayleigh_phase: out_3d_a = in_3d_a + in_3d_b / p_R(ν).
+// OrderBackend::accumulate_scattering: out_3d_a = in_3d_a + scale in_3d_b / p_R(ν).
 @compute @workgroup_size(8, 8, 1)
 fn accumulate_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
     if !in_scattering_table(id) {
         return;
     }
     let x = texel_of(id);
-    let sum = textureLoad(in_3d_a, id, 0).rgb + textureLoad(in_3d_b, id, 0).rgb / rayleigh_phase(x.nu);
+    let sum = textureLoad(in_3d_a, id, 0).rgb + textureLoad(in_3d_b, id, 0).rgb * (pc.scale / rayleigh_phase(x.nu));
     textureStore(out_3d_a, id, vec4<f32>(sum, 1.0));
 }
 
-// out_2d = in_2d + in_2d_b (the irradiance sum).
+// OrderBackend::accumulate_irradiance: out_2d = in_2d + scale in_2d_b.
 @compute @workgroup_size(8, 8, 1)
 fn accumulate_irradiance(@builtin(global_invocation_id) id: vec3<u32>) {
     let dims = atmosphere.table_dims.zw;
     if id.x >= dims.x || id.y >= dims.y {
         return;
     }
-    let sum = textureLoad(in_2d, id.xy, 0).rgb + textureLoad(in_2d_b, id.xy, 0).rgb;
+    let sum = textureLoad(in_2d, id.xy, 0).rgb + textureLoad(in_2d_b, id.xy, 0).rgb * pc.scale;
     textureStore(out_2d, id.xy, vec4<f32>(sum, 1.0));
+}
+
+// OrderBackend::total, per (μ, r) row of the scattering table: the sum of
+// in_3d_a's texels and channels (plus in_3d_b's, order 2: the single
+// tables) into density[ir · n_μ + iμ]; the CPU adds the rows up.
+@compute @workgroup_size(8, 8, 1)
+fn table_total(@builtin(global_invocation_id) id: vec3<u32>) {
+    let d = atmosphere.scattering_dims;
+    if id.x >= d.y || id.y >= d.x {
+        return;
+    }
+    var s = vec3<f32>(0.0);
+    for (var x = 0u; x < d.z * d.w; x++) {
+        let p = vec3<u32>(x, id.x, id.y);
+        s += textureLoad(in_3d_a, p, 0).rgb;
+        if pc.order == 2u {
+            s += textureLoad(in_3d_b, p, 0).rgb;
+        }
+    }
+    density[id.y * d.y + id.x] = s.x + s.y + s.z;
 }

@@ -174,8 +174,8 @@ const IRRADIANCE_SUNS: [f64; 5] = [0.0, 45.0, 75.0, 85.0, 89.0];
 struct AtmosphereResult {
     name: String,
     rows: Vec<Compared>,
-    /// GPU tables, and CPU tables of the same orders.
-    gpu_rows: Option<(Vec<Compared>, Vec<Compared>)>,
+    /// The GPU's tables, of the CPU's settings (`--orders auto`).
+    gpu_rows: Option<Vec<Compared>>,
     almucantar: Vec<(f64, Vec<Compared>)>,
     irradiance: Vec<(f64, DVec3, DVec3, DVec3)>,
     floor: f64,
@@ -266,21 +266,16 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
             )
         })
         .collect();
-    // The GPU's tables, and the CPU's with the same fixed orders (the GPU
-    // has no extrapolated tail) for the GPU − CPU column.
-    let gpu_rows = match args.gpu.then(|| gpu_tables(&params, orders)).transpose()? {
-        Some(Some(m)) => {
-            let cpu = precompute(&params, &PrecomputeSettings::with_orders(orders), &|_| {})?;
-            let cpu = AtmosphereModel::new(params.clone(), cpu);
-            let on = |m: &AtmosphereModel| -> Vec<Compared> {
-                cases
-                    .iter()
-                    .zip(&truths)
-                    .map(|(c, t)| answer(m, c, *t))
-                    .collect()
-            };
-            Some((on(&m), on(&cpu)))
-        }
+    // The GPU's tables of the same settings: the same order chain, its
+    // convergence test included.
+    let gpu_rows = match args.gpu.then(|| gpu_tables(&params, &settings)).transpose()? {
+        Some(Some(m)) => Some(
+            cases
+                .iter()
+                .zip(&truths)
+                .map(|(c, t)| answer(&m, c, *t))
+                .collect(),
+        ),
         _ => None,
     };
     let noon = Case {
@@ -306,16 +301,17 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
     })
 }
 
-/// The GPU's tables with the CPU's number of orders, read back, or None
-/// without an adapter.
-fn gpu_tables(params: &AtmosphereParameters, orders: usize) -> Result<Option<AtmosphereModel>> {
+/// The GPU's tables of `settings`, read back, or None without an adapter.
+fn gpu_tables(
+    params: &AtmosphereParameters,
+    settings: &PrecomputeSettings,
+) -> Result<Option<AtmosphereModel>> {
     let Ok(ctx) = aresky_gpu::GpuContext::new() else {
         eprintln!("no GPU adapter: the report has no GPU column");
         return Ok(None);
     };
-    let settings = PrecomputeSettings::with_orders(orders);
     let gpu = aresky_gpu::GpuPrecomputer::new(&ctx.device, &ctx.queue);
-    let a = gpu.precompute(params, &settings)?;
+    let a = gpu.precompute(params, settings)?;
     let tables = a.read_tables(&ctx.device, &ctx.queue)?;
     Ok(Some(AtmosphereModel::new(params.clone(), tables)))
 }
@@ -441,17 +437,17 @@ fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
     if results.iter().any(|a| a.gpu_rows.is_some()) {
         writeln!(
             md,
-            "## GPU tables (the CPU's number of orders, no extrapolated tail; GPU − CPU against CPU tables of those orders)\n"
+            "## GPU tables (`--orders auto`, the CPU's order chain and convergence test; GPU − CPU against the CPU tables above)\n"
         )?;
         writeln!(md, "| atmosphere | {} | largest GPU − CPU |", band_labels())?;
         writeln!(md, "|---|---|---|---|---|")?;
         for a in results {
-            let Some((g, cpu)) = &a.gpu_rows else {
+            let Some(g) = &a.gpu_rows else {
                 continue;
             };
             let d = g
                 .iter()
-                .zip(cpu)
+                .zip(&a.rows)
                 .filter(|(x, _)| x.truth.min_element() > a.floor)
                 .map(|(x, y)| ((x.tables - y.tables) / y.tables).abs().max_element())
                 .fold(0.0, f64::max);

@@ -1,0 +1,293 @@
+//! The chain of scattering orders, written once for every backend: which
+//! table each order reads, when the δ-M scaled atmosphere takes over, how
+//! the sums grow, and when the series has converged. The CPU kernels
+//! (`cpu_chain`) and the GPU pipelines (`aresky-gpu`) are its two
+//! backends, so the two precomputations cannot drift apart.
+//!
+//! The chain (Bruneton 2017 `Model::Init`, with our additions):
+//! 1. transmittance and single scattering of the atmosphere;
+//! 2. if the aerosol peak is narrower than the density's polar cells, the
+//!    δ-M scaled atmosphere (`delta_scaling`) carries orders ≥ 2, and the
+//!    sums get the single scattering of its stronger direct beam
+//!    (`delta_m_single_correction`);
+//! 3. for each order n ≥ 2: scattering density from order n − 1 and ground
+//!    light of order n − 2; sky irradiance of order n − 1 (order 1 from the
+//!    exact single scattering: it holds the aureole); radiance of order n;
+//! 4. with a tolerance, the orders still missing as a geometric tail.
+
+use super::{delta_scaling, PrecomputeSettings, Stage};
+use crate::params::AtmosphereParameters;
+
+/// The radiance an order's scattering density and irradiance are computed
+/// from.
+pub enum Source<'a, B: OrderBackend + ?Sized> {
+    /// Order 1: the single-scattering tables (without their phase).
+    Single(&'a B::Single),
+    /// Order ≥ 2: that order's radiance.
+    Multiple(&'a B::Radiance),
+}
+
+impl<B: OrderBackend + ?Sized> Clone for Source<'_, B> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<B: OrderBackend + ?Sized> Copy for Source<'_, B> {}
+
+/// The light on the ground that an order's scattering density reflects.
+pub enum Ground<'a, B: OrderBackend + ?Sized> {
+    /// Order 2: direct sunlight (from the medium's transmittance).
+    Direct,
+    /// Order > 2: the sky irradiance of order n − 2.
+    Table(&'a B::Irradiance),
+}
+
+/// The steps of the precomputation on one kind of hardware. Every step
+/// computes the function of the same name in `aresky_atmosphere`'s CPU
+/// kernels (the GPU's WGSL twins carry the same names).
+pub trait OrderBackend {
+    type Error: From<crate::error::Error>;
+    /// An atmosphere ready for the steps: its parameters and its
+    /// optical-depth table (`compute_optical_depth_table`).
+    type Medium;
+    /// Single Rayleigh and Mie scattering, without phase.
+    type Single;
+    /// A radiance table on the scattering grid (phase included).
+    type Radiance;
+    /// An irradiance table on the irradiance grid.
+    type Irradiance;
+    /// The scattering density of one order.
+    type Density;
+    /// The phase kernels of the density's sphere quadrature.
+    type Kernels;
+    /// Whether [`OrderBackend::total`] costs nothing worth avoiding (no
+    /// read-back): the order contributions are then tracked even without a
+    /// tolerance.
+    const CHEAP_TOTALS: bool;
+
+    fn medium(&mut self, params: &AtmosphereParameters) -> Result<Self::Medium, Self::Error>;
+    fn single_scattering(&mut self, m: &Self::Medium) -> Result<Self::Single, Self::Error>;
+    fn phase_kernels(&mut self, chain: &Self::Medium) -> Result<Self::Kernels, Self::Error>;
+    /// `precompute::delta_m_single_correction`: ΔL of the chain's stronger
+    /// direct beam, radiance.
+    fn delta_m_single_correction(
+        &mut self,
+        exact: (&Self::Medium, &Self::Single),
+        chain: (&Self::Medium, &Self::Single),
+    ) -> Result<Self::Radiance, Self::Error>;
+    fn scattering_density(
+        &mut self,
+        m: &Self::Medium,
+        kernels: &Self::Kernels,
+        previous: Source<'_, Self>,
+        ground: Ground<'_, Self>,
+    ) -> Result<Self::Density, Self::Error>;
+    fn indirect_irradiance(
+        &mut self,
+        m: &Self::Medium,
+        previous: Source<'_, Self>,
+    ) -> Result<Self::Irradiance, Self::Error>;
+    fn multiple_scattering(
+        &mut self,
+        m: &Self::Medium,
+        density: &Self::Density,
+    ) -> Result<Self::Radiance, Self::Error>;
+    /// The sum over a table's texels and channels (single: Rayleigh plus
+    /// Mie, without phase), the convergence test's measure of an order.
+    fn total(&mut self, t: Source<'_, Self>) -> Result<f64, Self::Error>;
+    /// The scattering sum's start: the single Rayleigh scattering.
+    fn scattering_sum(&mut self, single: &Self::Single) -> Result<Self::Radiance, Self::Error>;
+    /// An irradiance sum's start: zero.
+    fn irradiance_sum(&mut self) -> Result<Self::Irradiance, Self::Error>;
+    /// sum += scale · delta / p_R(ν) (`accumulate_scattering`: the sum is
+    /// stored divided by the Rayleigh phase, Bruneton's convention).
+    fn accumulate_scattering(
+        &mut self,
+        sum: &mut Self::Radiance,
+        delta: &Self::Radiance,
+        scale: f32,
+    ) -> Result<(), Self::Error>;
+    /// sum += scale · e (`accumulate_irradiance`).
+    fn accumulate_irradiance(
+        &mut self,
+        sum: &mut Self::Irradiance,
+        e: &Self::Irradiance,
+        scale: f32,
+    ) -> Result<(), Self::Error>;
+}
+
+/// What the chain leaves: the tables and how the orders converged.
+pub struct ChainTables<B: OrderBackend> {
+    /// The atmosphere itself (its optical depth is the final one).
+    pub medium: B::Medium,
+    /// Its exact single scattering (the single Mie table is final).
+    pub single: B::Single,
+    /// All orders of scattering ÷ p_R, the single Rayleigh included.
+    pub scattering: B::Radiance,
+    /// Sky irradiance of all orders.
+    pub irradiance: B::Irradiance,
+    /// Each order's share of the radiance accumulated up to it (order 1
+    /// first, as 1); empty where the backend's totals are not cheap and no
+    /// tolerance asked for them.
+    pub order_contributions: Vec<f64>,
+    /// The share of the extrapolated geometric tail (0 if none).
+    pub extrapolated_tail: f64,
+}
+
+/// Tracks the series of scattering orders to decide when it has converged:
+/// with r the ratio of the last two orders' radiance (summed over the
+/// table), the orders still missing are ≈ Δ_N r / (1 − r).
+struct Convergence {
+    accumulated: f64,
+    previous_added: f64,
+    previous_ratio: f64,
+}
+
+struct OrderStep {
+    /// This order's share of the radiance accumulated so far.
+    fraction: f64,
+    /// r / (1 − r): the remaining orders in units of this one (∞ if r ≥ 1).
+    tail: f64,
+    /// The ratio has settled (to 0.5 %, from order 8, r < 0.99): the tail
+    /// estimate can be trusted.
+    steady: bool,
+}
+
+impl Convergence {
+    fn new(single_scattering_total: f64) -> Self {
+        Convergence {
+            accumulated: single_scattering_total,
+            previous_added: 0.0,
+            previous_ratio: f64::INFINITY,
+        }
+    }
+
+    fn add(&mut self, order: usize, added: f64) -> OrderStep {
+        self.accumulated += added;
+        let fraction = if self.accumulated > 0.0 {
+            added / self.accumulated
+        } else {
+            0.0
+        };
+        let ratio = if self.previous_added > 0.0 {
+            added / self.previous_added
+        } else {
+            f64::INFINITY
+        };
+        let steady =
+            (ratio - self.previous_ratio).abs() < 0.005 * ratio && order >= 8 && ratio < 0.99;
+        self.previous_ratio = ratio;
+        self.previous_added = added;
+        OrderStep {
+            fraction,
+            tail: if ratio < 1.0 {
+                ratio / (1.0 - ratio)
+            } else {
+                f64::INFINITY
+            },
+            steady,
+        }
+    }
+}
+
+/// Runs the chain of orders on backend `b`. `progress` is told each stage
+/// as it starts. The parameters and settings must have been validated.
+pub fn compute_orders<B: OrderBackend>(
+    b: &mut B,
+    params: &AtmosphereParameters,
+    settings: &PrecomputeSettings,
+    progress: &(dyn Fn(Stage) + Sync),
+) -> Result<ChainTables<B>, B::Error> {
+    progress(Stage::Transmittance);
+    let medium = b.medium(params)?;
+    progress(Stage::SingleScattering);
+    let single = b.single_scattering(&medium)?;
+    let mut scattering = b.scattering_sum(&single)?;
+    let mut irradiance = b.irradiance_sum()?;
+    let track = B::CHEAP_TOTALS || settings.order_tolerance.is_some();
+    let mut convergence = match track {
+        true => Some(Convergence::new(b.total(Source::Single(&single))?)),
+        false => None,
+    };
+    let mut order_contributions = if track { vec![1.0] } else { Vec::new() };
+    let mut extrapolated_tail = 0.0;
+    if settings.scattering_orders >= 2 {
+        // Orders ≥ 2 in the δ-M scaled atmosphere if the aerosol peak is
+        // narrower than the density's polar cells.
+        let theta_c = std::f64::consts::PI / settings.density.polar as f64;
+        let scaled = match delta_scaling::delta_scaled(params, theta_c) {
+            Some(sp) => {
+                let m = b.medium(&sp)?;
+                let s = b.single_scattering(&m)?;
+                let corr = b.delta_m_single_correction((&medium, &single), (&m, &s))?;
+                let e = b.indirect_irradiance(&medium, Source::Multiple(&corr))?;
+                b.accumulate_scattering(&mut scattering, &corr, 1.0)?;
+                b.accumulate_irradiance(&mut irradiance, &e, 1.0)?;
+                Some((m, s))
+            }
+            None => None,
+        };
+        let (chain, chain_single) = match &scaled {
+            Some((m, s)) => (m, s),
+            None => (&medium, &single),
+        };
+        progress(Stage::PhaseKernels);
+        let kernels = b.phase_kernels(chain)?;
+        // The previous order's radiance and the ground light of the one
+        // before it.
+        let mut previous: Option<(B::Radiance, B::Irradiance)> = None;
+        for n in 2..=settings.scattering_orders {
+            progress(Stage::Order {
+                n,
+                total: settings.scattering_orders,
+            });
+            let (source, ground) = match &previous {
+                None => (Source::Single(chain_single), Ground::Direct),
+                Some((l, e)) => (Source::Multiple(l), Ground::Table(e)),
+            };
+            let density = b.scattering_density(chain, &kernels, source, ground)?;
+            // Sky irradiance of order n − 1; order 1 from the exact single
+            // scattering (it holds the aureole the chain counts as direct).
+            let e = match n {
+                2 => b.indirect_irradiance(&medium, Source::Single(&single))?,
+                _ => b.indirect_irradiance(chain, source)?,
+            };
+            b.accumulate_irradiance(&mut irradiance, &e, 1.0)?;
+            let delta = b.multiple_scattering(chain, &density)?;
+            drop(density);
+            b.accumulate_scattering(&mut scattering, &delta, 1.0)?;
+            // The ground of the scaled chain is lit by its own sun.
+            let e = match (n, &scaled) {
+                (2, Some(_)) => b.indirect_irradiance(chain, Source::Single(chain_single))?,
+                _ => e,
+            };
+            if let Some(c) = convergence.as_mut() {
+                let step = c.add(n, b.total(Source::Multiple(&delta))?);
+                order_contributions.push(step.fraction);
+                if let Some(tol) = settings.order_tolerance {
+                    if step.fraction == 0.0 {
+                        break; // nothing scatters: no further orders either
+                    }
+                    if step.fraction * step.tail < tol || step.steady {
+                        // The remaining orders as a geometric series of this one.
+                        let scale = step.tail as f32;
+                        b.accumulate_scattering(&mut scattering, &delta, scale)?;
+                        b.accumulate_irradiance(&mut irradiance, &e, scale)?;
+                        extrapolated_tail = step.fraction * step.tail;
+                        break;
+                    }
+                }
+            }
+            previous = Some((delta, e));
+        }
+    }
+    progress(Stage::Done);
+    Ok(ChainTables {
+        medium,
+        single,
+        scattering,
+        irradiance,
+        order_contributions,
+        extrapolated_tail,
+    })
+}

@@ -1,0 +1,482 @@
+//! The GPU backend of the order chain
+//! (`aresky_atmosphere::precompute::order_chain`): each step records its
+//! dispatch into one command encoder; only [`OrderBackend::total`] (the
+//! convergence test, with a tolerance) submits and waits, to read one sum
+//! per table row back.
+
+use super::uniforms::PrecomputeUniform;
+use super::{irradiance_groups, scattering_groups, texture, texture_3d, workgroups};
+use super::{GpuPrecomputer, Step};
+use crate::tables::GpuAtmosphere;
+use crate::timing::GpuTimer;
+use crate::{Error, Result};
+use aresky_atmosphere::params::AtmosphereParameters;
+use aresky_atmosphere::precompute::delta_scaling::kept_fraction;
+use aresky_atmosphere::precompute::irradiance::order_one_phase_weights;
+use aresky_atmosphere::precompute::order_chain::{Ground, OrderBackend, Source};
+use aresky_atmosphere::precompute::quadrature::RayQuadrature;
+use aresky_atmosphere::precompute::PrecomputeSettings;
+use aresky_atmosphere::tables::parameterization::IrradianceGrid;
+use std::sync::Arc;
+use wgpu::util::DeviceExt;
+
+/// An atmosphere's tables on the GPU, its scattering quadrature and its
+/// group 0 (constants, optical depth, phase).
+pub(super) struct GpuMedium {
+    pub(super) atmosphere: GpuAtmosphere,
+    quad: RayQuadrature,
+    group: wgpu::BindGroup,
+}
+
+/// Single scattering: the medium's own `scattering` (Rayleigh) and
+/// `single_mie_scattering` textures, which the δ-M correction also reads
+/// through the chain's group 0.
+pub(super) struct GpuSingle {
+    rayleigh: wgpu::Texture,
+    mie: wgpu::Texture,
+}
+
+pub(super) struct GpuChain<'a> {
+    gpu: &'a GpuPrecomputer,
+    settings: &'a PrecomputeSettings,
+    pub(super) encoder: wgpu::CommandEncoder,
+    /// Group 0 and constants of the first medium (the atmosphere), for the
+    /// steps that need only the table sizes.
+    first: Option<(wgpu::BindGroup, PrecomputeUniform)>,
+    /// Targets the accumulations swap with their sums.
+    spare_scattering: Option<wgpu::Texture>,
+    spare_irradiance: Option<wgpu::Texture>,
+}
+
+impl<'a> GpuChain<'a> {
+    pub(super) fn new(
+        gpu: &'a GpuPrecomputer,
+        settings: &'a PrecomputeSettings,
+        timer: Option<&GpuTimer>,
+    ) -> Self {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        if let Some(t) = timer {
+            t.write(&mut encoder, 0);
+        }
+        GpuChain {
+            gpu,
+            settings,
+            encoder,
+            first: None,
+            spare_scattering: None,
+            spare_irradiance: None,
+        }
+    }
+
+    fn constants(&self, m: &GpuMedium, order: u32) -> Result<PrecomputeUniform> {
+        PrecomputeUniform::new(&m.atmosphere.params, &m.quad, self.settings, order)
+    }
+
+    fn uniform(&self, m: &GpuMedium, order: u32) -> Result<wgpu::Buffer> {
+        Ok(self.gpu.uniform(&self.constants(m, order)?))
+    }
+
+    /// Order 2 reads single-scattering tables, order 3 a radiance.
+    fn order_of(source: Source<'_, Self>) -> u32 {
+        match source {
+            Source::Single(_) => 2,
+            Source::Multiple(_) => 3,
+        }
+    }
+
+    /// The textures a step reads `source` from (in_3d_a, in_3d_b).
+    fn inputs<'t>(
+        gpu: &'t GpuPrecomputer,
+        source: Source<'t, Self>,
+    ) -> (&'t wgpu::Texture, &'t wgpu::Texture) {
+        match source {
+            Source::Single(s) => (&s.rayleigh, &s.mie),
+            Source::Multiple(t) => (t, &gpu.dummies.sampled_3d),
+        }
+    }
+
+    fn dispatch(
+        &mut self,
+        pipeline: &wgpu::ComputePipeline,
+        group: &wgpu::BindGroup,
+        step: &Step,
+        groups: [u32; 3],
+    ) {
+        self.gpu
+            .dispatch(&mut self.encoder, pipeline, group, step, groups);
+    }
+
+    /// The first medium's group and constants of `order` with factor
+    /// `scale`: for the steps that need only the table sizes.
+    fn sizes_step(&self, order: u32, scale: f32) -> Result<(wgpu::BindGroup, wgpu::Buffer)> {
+        let (group, u) = self
+            .first
+            .as_ref()
+            .ok_or_else(|| Error::Device("the order chain has no medium yet".into()))?;
+        let u = u.with_order(order).with_scale(scale);
+        Ok((group.clone(), self.gpu.uniform(&u)))
+    }
+
+    fn scattering_size(&self) -> [u32; 3] {
+        let r = &self.settings.resolution;
+        [
+            (r.scattering_mu_s * r.scattering_nu) as u32,
+            r.scattering_mu as u32,
+            r.scattering_r as u32,
+        ]
+    }
+
+    fn irradiance_size(&self) -> [u32; 3] {
+        let r = &self.settings.resolution;
+        [r.irradiance_mu_s as u32, r.irradiance_r as u32, 1]
+    }
+
+    /// Submits what is recorded and starts a new encoder.
+    fn submit(&mut self) {
+        let next = self.gpu.device.create_command_encoder(&Default::default());
+        let done = std::mem::replace(&mut self.encoder, next);
+        self.gpu.queue.submit([done.finish()]);
+    }
+}
+
+impl OrderBackend for GpuChain<'_> {
+    type Error = Error;
+    type Medium = GpuMedium;
+    type Single = GpuSingle;
+    type Radiance = wgpu::Texture;
+    type Irradiance = wgpu::Texture;
+    type Density = wgpu::Buffer;
+    type Kernels = Arc<wgpu::Buffer>;
+    const CHEAP_TOTALS: bool = false;
+
+    fn medium(&mut self, params: &AtmosphereParameters) -> Result<GpuMedium> {
+        let gpu = self.gpu;
+        let res = &self.settings.resolution;
+        let atmosphere = GpuAtmosphere::new(&gpu.device, params, res)?;
+        let t_quad = RayQuadrature::new(params, self.settings.transmittance_gauss_order);
+        let t_uniform = gpu.uniform(&PrecomputeUniform::new(params, &t_quad, self.settings, 1)?);
+        self.dispatch(
+            &gpu.pipelines.optical_depth,
+            &gpu.atmosphere_group(&atmosphere, false),
+            &Step {
+                uniform: Some(&t_uniform),
+                out_2d: Some(&atmosphere.optical_depth),
+                ..Default::default()
+            },
+            [
+                workgroups(res.transmittance_mu as u32, 8),
+                workgroups(res.transmittance_r as u32, 8),
+                1,
+            ],
+        );
+        let m = GpuMedium {
+            group: gpu.atmosphere_group(&atmosphere, true),
+            quad: RayQuadrature::new(params, self.settings.scattering_gauss_order),
+            atmosphere,
+        };
+        if self.first.is_none() {
+            self.first = Some((m.group.clone(), self.constants(&m, 3)?));
+        }
+        Ok(m)
+    }
+
+    fn single_scattering(&mut self, m: &GpuMedium) -> Result<GpuSingle> {
+        let u = self.uniform(m, 1)?;
+        let a = &m.atmosphere;
+        self.dispatch(
+            &self.gpu.pipelines.single,
+            &m.group,
+            &Step {
+                uniform: Some(&u),
+                out_3d_a: Some(&a.scattering),
+                out_3d_b: Some(&a.single_mie_scattering),
+                ..Default::default()
+            },
+            scattering_groups(&self.settings.resolution),
+        );
+        Ok(GpuSingle {
+            rayleigh: a.scattering.clone(),
+            mie: a.single_mie_scattering.clone(),
+        })
+    }
+
+    fn phase_kernels(&mut self, chain: &GpuMedium) -> Result<Arc<wgpu::Buffer>> {
+        Ok(self.gpu.kernels(&chain.atmosphere.params, self.settings))
+    }
+
+    fn delta_m_single_correction(
+        &mut self,
+        (exact, exact_single): (&GpuMedium, &GpuSingle),
+        (chain, _): (&GpuMedium, &GpuSingle),
+    ) -> Result<wgpu::Texture> {
+        let gpu = self.gpu;
+        let kept = kept_fraction(&exact.atmosphere.params, &chain.atmosphere.params);
+        let kept = gpu
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("aresky δ-M kept fraction"),
+                contents: bytemuck::cast_slice(&[kept.x as f32, kept.y as f32, kept.z as f32, 0.0]),
+                usage: wgpu::BufferUsages::STORAGE,
+            });
+        let corr = texture_3d(&gpu.device, "aresky δ-M correction", self.scattering_size());
+        let u = self.uniform(exact, 3)?;
+        // The chain's group with its own single tables bound (S*, p*).
+        let chain_group = gpu.atmosphere_group_with(&chain.atmosphere, true, true);
+        self.dispatch(
+            &gpu.pipelines.delta_m_correction,
+            &chain_group,
+            &Step {
+                uniform: Some(&u),
+                in_3d_a: Some(&exact_single.rayleigh),
+                in_3d_b: Some(&exact_single.mie),
+                out_3d_a: Some(&corr),
+                kernels: Some(&kept),
+                ..Default::default()
+            },
+            scattering_groups(&self.settings.resolution),
+        );
+        Ok(corr)
+    }
+
+    fn scattering_density(
+        &mut self,
+        m: &GpuMedium,
+        kernels: &Arc<wgpu::Buffer>,
+        source: Source<'_, Self>,
+        ground: Ground<'_, Self>,
+    ) -> Result<wgpu::Buffer> {
+        let gpu = self.gpu;
+        let order = Self::order_of(source);
+        // The shader takes direct sunlight on the ground exactly at order 2.
+        let ground = match (ground, order) {
+            (Ground::Direct, 2) => None,
+            (Ground::Table(t), 3) => Some(t),
+            _ => {
+                return Err(Error::Device(
+                    "the GPU's density reads single scattering with direct ground light only"
+                        .into(),
+                ))
+            }
+        };
+        let res = &self.settings.resolution;
+        let density = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("aresky scattering density"),
+            size: (24 * res.scattering_texels()) as u64,
+            usage: wgpu::BufferUsages::STORAGE,
+            mapped_at_creation: false,
+        });
+        let u = self.uniform(m, order)?;
+        let (a, b) = Self::inputs(gpu, source);
+        self.dispatch(
+            &gpu.pipelines.density,
+            &m.group,
+            &Step {
+                uniform: Some(&u),
+                in_3d_a: Some(a),
+                in_3d_b: Some(b),
+                in_2d: ground,
+                kernels: Some(kernels),
+                density: Some(&density),
+                ..Default::default()
+            },
+            [res.scattering_mu_s as u32, res.scattering_r as u32, 1],
+        );
+        Ok(density)
+    }
+
+    fn indirect_irradiance(
+        &mut self,
+        m: &GpuMedium,
+        source: Source<'_, Self>,
+    ) -> Result<wgpu::Texture> {
+        let gpu = self.gpu;
+        let res = &self.settings.resolution;
+        let order = Self::order_of(source);
+        // Order 1 integrates the phase over each cell with weights
+        // computed once on the CPU (the CPU kernel's own).
+        let weights = (order == 2).then(|| {
+            let p = &m.atmosphere.params;
+            let w = order_one_phase_weights(
+                p,
+                &IrradianceGrid { shell: p.shell() },
+                res.irradiance_mu_s,
+                self.settings.irradiance_polar,
+                self.settings.irradiance_azimuth,
+            );
+            gpu.device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("aresky irradiance phase weights"),
+                    contents: bytemuck::cast_slice(&w),
+                    usage: wgpu::BufferUsages::STORAGE,
+                })
+        });
+        let out = texture(
+            &gpu.device,
+            "aresky delta irradiance",
+            self.irradiance_size(),
+        );
+        let u = self.uniform(m, order)?;
+        let (a, b) = Self::inputs(gpu, source);
+        self.dispatch(
+            &gpu.pipelines.irradiance,
+            &m.group,
+            &Step {
+                uniform: Some(&u),
+                in_3d_a: Some(a),
+                in_3d_b: Some(b),
+                out_2d: Some(&out),
+                kernels: weights.as_ref(),
+                ..Default::default()
+            },
+            irradiance_groups(res),
+        );
+        Ok(out)
+    }
+
+    fn multiple_scattering(
+        &mut self,
+        m: &GpuMedium,
+        density: &wgpu::Buffer,
+    ) -> Result<wgpu::Texture> {
+        let gpu = self.gpu;
+        let out = texture_3d(&gpu.device, "aresky delta multiple", self.scattering_size());
+        let u = self.uniform(m, 3)?;
+        self.dispatch(
+            &gpu.pipelines.multiple,
+            &m.group,
+            &Step {
+                uniform: Some(&u),
+                density: Some(density),
+                out_3d_a: Some(&out),
+                ..Default::default()
+            },
+            scattering_groups(&self.settings.resolution),
+        );
+        Ok(out)
+    }
+
+    fn total(&mut self, t: Source<'_, Self>) -> Result<f64> {
+        let gpu = self.gpu;
+        let res = &self.settings.resolution;
+        let rows = (res.scattering_mu * res.scattering_r) as u64;
+        let storage = |usage| {
+            gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("aresky table total"),
+                size: 4 * rows,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        let sums = storage(wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC);
+        let read = storage(wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST);
+        let (group, u) = self.sizes_step(Self::order_of(t), 1.0)?;
+        let (a, b) = Self::inputs(gpu, t);
+        self.dispatch(
+            &gpu.pipelines.table_total,
+            &group,
+            &Step {
+                uniform: Some(&u),
+                in_3d_a: Some(a),
+                in_3d_b: Some(b),
+                density: Some(&sums),
+                ..Default::default()
+            },
+            [
+                workgroups(res.scattering_mu as u32, 8),
+                workgroups(res.scattering_r as u32, 8),
+                1,
+            ],
+        );
+        self.encoder
+            .copy_buffer_to_buffer(&sums, 0, &read, 0, 4 * rows);
+        self.submit();
+        let bytes = crate::transfer::map_read(&gpu.device, &read)?;
+        let values: &[f32] = bytemuck::cast_slice(&bytes);
+        Ok(values.iter().map(|&v| v as f64).sum())
+    }
+
+    fn scattering_sum(&mut self, single: &GpuSingle) -> Result<wgpu::Texture> {
+        let sum = texture_3d(
+            &self.gpu.device,
+            "aresky scattering sum",
+            self.scattering_size(),
+        );
+        self.encoder.copy_texture_to_texture(
+            single.rayleigh.as_image_copy(),
+            sum.as_image_copy(),
+            sum.size(),
+        );
+        Ok(sum)
+    }
+
+    fn irradiance_sum(&mut self) -> Result<wgpu::Texture> {
+        // wgpu zero-initialises textures.
+        Ok(texture(
+            &self.gpu.device,
+            "aresky irradiance sum",
+            self.irradiance_size(),
+        ))
+    }
+
+    fn accumulate_scattering(
+        &mut self,
+        sum: &mut wgpu::Texture,
+        delta: &wgpu::Texture,
+        scale: f32,
+    ) -> Result<()> {
+        let (group, u) = self.sizes_step(3, scale)?;
+        let out = match self.spare_scattering.take() {
+            Some(t) => t,
+            None => texture_3d(
+                &self.gpu.device,
+                "aresky scattering sum",
+                self.scattering_size(),
+            ),
+        };
+        self.dispatch(
+            &self.gpu.pipelines.accumulate_scattering,
+            &group,
+            &Step {
+                uniform: Some(&u),
+                in_3d_a: Some(sum),
+                in_3d_b: Some(delta),
+                out_3d_a: Some(&out),
+                ..Default::default()
+            },
+            scattering_groups(&self.settings.resolution),
+        );
+        self.spare_scattering = Some(std::mem::replace(sum, out));
+        Ok(())
+    }
+
+    fn accumulate_irradiance(
+        &mut self,
+        sum: &mut wgpu::Texture,
+        e: &wgpu::Texture,
+        scale: f32,
+    ) -> Result<()> {
+        let (group, u) = self.sizes_step(3, scale)?;
+        let out = match self.spare_irradiance.take() {
+            Some(t) => t,
+            None => texture(
+                &self.gpu.device,
+                "aresky irradiance sum",
+                self.irradiance_size(),
+            ),
+        };
+        self.dispatch(
+            &self.gpu.pipelines.accumulate_irradiance,
+            &group,
+            &Step {
+                uniform: Some(&u),
+                in_2d: Some(sum),
+                in_2d_b: Some(e),
+                out_2d: Some(&out),
+                ..Default::default()
+            },
+            irradiance_groups(&self.settings.resolution),
+        );
+        self.spare_irradiance = Some(std::mem::replace(sum, out));
+        Ok(())
+    }
+}
