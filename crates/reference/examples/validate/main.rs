@@ -268,7 +268,11 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
         .collect();
     // The GPU's tables of the same settings: the same order chain, its
     // convergence test included.
-    let gpu_rows = match args.gpu.then(|| gpu_tables(&params, &settings)).transpose()? {
+    let gpu_rows = match args
+        .gpu
+        .then(|| gpu_tables(&params, &settings))
+        .transpose()?
+    {
         Some(Some(m)) => Some(
             cases
                 .iter()
