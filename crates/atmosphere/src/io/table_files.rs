@@ -13,8 +13,9 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Version of the table folder layout; bump when files change meaning
-/// (2: the scattering tables' 4th axis is the sun's azimuth, not ν).
-pub const FORMAT_VERSION: u32 = 2;
+/// (2: the scattering tables' 4th axis is the sun's azimuth, not ν; 3: the
+/// sky half of μ is remapped by `unit_from_sky_distance`).
+pub const FORMAT_VERSION: u32 = 3;
 pub const MANIFEST: &str = "manifest.json";
 
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]

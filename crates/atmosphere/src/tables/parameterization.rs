@@ -10,14 +10,33 @@
 //! - μ ↦ the distance to the boundary the ray ends on, normalised between its
 //!   extremes; the scattering table keeps rays that meet the ground in its
 //!   first half (horizon at index 0, nadir at n/2 − 1) and the others in the
-//!   second half (zenith at n/2, horizon at n − 1), so no interpolation
-//!   crosses the horizon,
+//!   second half (zenith at n/2, horizon at n − 1, with the distance
+//!   remapped by [`unit_from_sky_distance`] to resolve the zenith), so no
+//!   interpolation crosses the horizon,
 //! - μs ↦ Bruneton's distance-based map, densest near the horizon,
 //! - ν ↦ the sun's azimuth about the view's vertical, 1 − √(φ/π)
 //!   ([`unit_from_azimuth`]).
 
 use super::grid::{lerp_index, MuSNuWeights, RMuWeights};
 use crate::physics::geometry::{clamp_cosine, safe_sqrt, Shell};
+
+/// The sky half's unit coordinate x of y, the distance to the top
+/// boundary normalised between its extremes (zenith 0, horizon 1):
+/// y = 3x² / (1 + 2x), inverted. Bruneton's x = y puts the first texel
+/// off the zenith at 27° on Mars (y grows as θ² there), where a high sun's
+/// multiply scattered aureole lies; this map is uniform in angle near the
+/// zenith (first texel at 6° on Mars with 128 μ texels) and keeps 3/4 of
+/// the texel density at the horizon (dy/dx = 4/3 there).
+#[inline]
+pub fn unit_from_sky_distance(y: f64) -> f64 {
+    (y + (y * y + 3.0 * y).sqrt()) / 3.0
+}
+
+/// Inverse of [`unit_from_sky_distance`].
+#[inline]
+pub fn sky_distance_from_unit(x: f64) -> f64 {
+    3.0 * x * x / (1.0 + 2.0 * x)
+}
 
 /// Transmittance table grid: x = μ, y = r.
 #[derive(Debug, Clone, Copy)]
@@ -103,7 +122,7 @@ impl ScatteringGrid {
             let d = -r_mu + safe_sqrt(disc + h * h);
             let d_min = self.shell.top_radius_m - r;
             let d_max = rho + h;
-            ((d - d_min) / (d_max - d_min)).clamp(0.0, 1.0)
+            unit_from_sky_distance(((d - d_min) / (d_max - d_min)).clamp(0.0, 1.0))
         }
     }
 
@@ -193,7 +212,7 @@ impl ScatteringGrid {
             let x = (imu - half) as f64 / (half - 1) as f64;
             let d_min = self.shell.top_radius_m - r;
             let d_max = rho + h;
-            let d = d_min + (d_max - d_min) * x;
+            let d = d_min + (d_max - d_min) * sky_distance_from_unit(x);
             let mu = if d == 0.0 {
                 1.0
             } else {

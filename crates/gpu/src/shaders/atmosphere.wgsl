@@ -252,6 +252,16 @@ fn unit_from_r(r: f32) -> f32 {
     return safe_sqrt(rho_squared(r)) / horizon_length_m();
 }
 
+// parameterization::unit_from_sky_distance: x of y = 3x² / (1 + 2x).
+fn unit_from_sky_distance(y: f32) -> f32 {
+    return (y + sqrt(y * y + 3.0 * y)) / 3.0;
+}
+
+// parameterization::sky_distance_from_unit
+fn sky_distance_from_unit(x: f32) -> f32 {
+    return 3.0 * x * x / (1.0 + 2.0 * x);
+}
+
 // ScatteringGrid::unit_from_mu
 fn unit_from_mu(r: f32, mu: f32, intersects_ground: bool) -> f32 {
     let h = horizon_length_m();
@@ -271,7 +281,7 @@ fn unit_from_mu(r: f32, mu: f32, intersects_ground: bool) -> f32 {
     let d = -r_mu + safe_sqrt(disc + h * h);
     let d_min = atmosphere.top_radius - r;
     let d_max = rho + h;
-    return clamp((d - d_min) / (d_max - d_min), 0.0, 1.0);
+    return unit_from_sky_distance(clamp((d - d_min) / (d_max - d_min), 0.0, 1.0));
 }
 
 // ScatteringGrid::unit_from_mu_s (Bruneton 2017's map)

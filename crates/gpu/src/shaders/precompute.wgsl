@@ -226,7 +226,7 @@ fn texel_mu(r: f32, imu: u32) -> TexelMu {
     }
     let x = f32(imu - half) / f32(half - 1u);
     let d_min = atmosphere.top_radius - r;
-    let d = d_min + (rho + h - d_min) * x;
+    let d = d_min + (rho + h - d_min) * sky_distance_from_unit(x);
     if d == 0.0 {
         return TexelMu(1.0, false);
     }
