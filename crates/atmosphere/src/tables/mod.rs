@@ -12,10 +12,10 @@ use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 
 /// Table sizes. Defaults are Bruneton 2017's — irradiance 64 (μs) × 16 (r),
-/// scattering 32 (r) × 128 (μ) × 32 (μs) × 8 (ν) — except transmittance,
-/// 512 (μ) × 128 (r) instead of 256 × 64: near the horizon at low altitude
-/// the 1.2 km aerosol layer needs it for 0.1 % (0.39 % at 256 × 64); it is
-/// still under 1 MB.
+/// scattering 32 (r) × 128 (μ) × 32 (μs) — except transmittance, 512 (μ) × 128 (r)
+/// instead of 256 × 64 (near the horizon at low altitude the 1.2 km aerosol
+/// layer needs it for 0.1 %; 0.39 % at 256 × 64; still under 1 MB), and the
+/// scattering table's 10 sun azimuths instead of 8 (see `Default`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TableResolution {
     pub transmittance_mu: usize,
@@ -38,7 +38,12 @@ impl Default for TableResolution {
             scattering_r: 32,
             scattering_mu: 128,
             scattering_mu_s: 32,
-            scattering_nu: 8,
+            // 10 sun azimuths, not 8 (+25 % memory): the multiply
+            // scattered light's azimuth dependence decides horizon views
+            // at a low sun (mars, 2° up and 150° from a sun 5° up: +25 % →
+            // +14 % against the truth; 16 azimuths give +13 %, but only
+            // with 20 radii, which cost single scattering 2.3 % at 1 km).
+            scattering_nu: 10,
         }
     }
 }

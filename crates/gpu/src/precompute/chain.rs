@@ -132,7 +132,7 @@ impl<'a> GpuChain<'a> {
     }
 
     /// Submits what is recorded and starts a new encoder.
-    fn submit(&mut self) {
+    pub(super) fn submit(&mut self) {
         let next = self.gpu.device.create_command_encoder(&Default::default());
         let done = std::mem::replace(&mut self.encoder, next);
         self.gpu.queue.submit([done.finish()]);

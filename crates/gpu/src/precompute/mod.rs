@@ -430,11 +430,7 @@ impl GpuPrecomputer {
             t.write(encoder, 1);
             t.resolve(encoder);
         }
-        let encoder = std::mem::replace(
-            &mut backend.encoder,
-            self.device.create_command_encoder(&Default::default()),
-        );
-        self.queue.submit([encoder.finish()]);
+        backend.submit();
         a.order_contributions = c.order_contributions;
         a.extrapolated_tail = c.extrapolated_tail;
         Ok(a)
