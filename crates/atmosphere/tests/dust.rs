@@ -264,10 +264,10 @@ fn delta_m_truncation_keeps_smooth_phase_functions_and_cuts_the_dust_peak() {
     }
 }
 
-#[test]
-fn non_absorbing_dust_conserves_energy_at_typical_optical_depth() {
-    // k = 0 dust, τ = 0.5, black ground: power in = out through the top +
-    // direct beam through the limb + absorbed by the ground.
+/// Out / in of non-absorbing (k = 0) dust of optical depth `tau` over a
+/// black ground: power out through the top + direct beam through the limb
+/// + absorbed by the ground, over the power in.
+fn non_absorbing_dust_balance(tau: f64) -> DVec3 {
     use aresky_atmosphere::params::dust::{DustComponent, RefractiveIndexTable};
     use aresky_atmosphere::params::{DensityLayer, DensityProfile};
     let mut p = preset("mars").unwrap();
@@ -275,7 +275,7 @@ fn non_absorbing_dust_conserves_energy_at_typical_optical_depth() {
     index.k.iter_mut().for_each(|k| *k = 0.0);
     index.name = None;
     let d = DustComponent::new(
-        0.5,
+        tau,
         550.0,
         SizeDistribution::ModifiedGamma {
             r_eff_m: 1.5e-6,
@@ -295,10 +295,30 @@ fn non_absorbing_dust_conserves_energy_at_typical_optical_depth() {
         ..PrecomputeSettings::converged_orders()
     };
     let m = AtmosphereModel::new(p.clone(), precompute(&p, &settings, &|_| {}).unwrap());
-    let balance = global_energy_balance(&m);
+    global_energy_balance(&m)
+}
+
+#[test]
+fn non_absorbing_dust_conserves_energy_at_typical_optical_depth() {
+    // Issue 9's target: 0.995–1.005 (1.000–1.003 with small tables).
+    let balance = non_absorbing_dust_balance(0.5);
     println!("non-absorbing dust τ=0.5: out / in = {balance:?}");
     for c in balance.to_array() {
-        assert!((c - 1.0).abs() < 0.05, "{balance:?}");
+        assert!((c - 1.0).abs() < 0.005, "{balance:?}");
+    }
+}
+
+#[test]
+fn non_absorbing_dust_energy_at_storm_optical_depths() {
+    // Issue 9's target is 0.995–1.005; measured 1.009–1.013 at τ = 2 and
+    // 0.943–0.995 at τ = 5 (1.16–1.22 before issue 9's changes): these
+    // bounds hold what is reached.
+    for (tau, bound) in [(2.0, 0.02), (5.0, 0.07)] {
+        let balance = non_absorbing_dust_balance(tau);
+        println!("non-absorbing dust τ={tau}: out / in = {balance:?}");
+        for c in balance.to_array() {
+            assert!((c - 1.0).abs() < bound, "τ = {tau}: {balance:?}");
+        }
     }
 }
 
