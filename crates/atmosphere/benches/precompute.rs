@@ -47,5 +47,18 @@ fn bench_tau(c: &mut Criterion) {
     g.bench_function("mars/cold/4-orders", |b| {
         b.iter(|| precompute(&mars.with_dust_optical_depth(0.7), &s, &|_| {}).unwrap())
     });
+    // `--orders auto` (issue 9's targets: ≤ 15 s cold, ≤ 8 s for a τ change).
+    let auto = PrecomputeSettings::converged_orders();
+    warm.precompute(&mars, &auto, &|_| {}).unwrap();
+    g.bench_function("mars/change-tau/auto-orders", |b| {
+        b.iter(|| {
+            tau = if tau == 0.5 { 0.9 } else { 0.5 };
+            warm.precompute(&mars.with_dust_optical_depth(tau), &auto, &|_| {})
+                .unwrap()
+        })
+    });
+    g.bench_function("mars/cold/auto-orders", |b| {
+        b.iter(|| precompute(&mars, &auto, &|_| {}).unwrap())
+    });
     g.finish();
 }
