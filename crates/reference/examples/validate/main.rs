@@ -168,6 +168,14 @@ fn almucantar(sun_zenith_deg: f64) -> Vec<Case> {
         .collect()
 }
 
+/// `sky_to_point` cases: sun zenith angles, lengths of level segments from
+/// a camera 50 m up to a point 50 m up (metres, along the ground; 50 m
+/// keeps a 20 km chord above the ground sphere, where the truth would end
+/// it), and their azimuths from the sun's.
+const SEGMENT_SUNS: [f64; 2] = [45.0, 85.0];
+const SEGMENT_LENGTHS_M: [f64; 3] = [1_000.0, 5_000.0, 20_000.0];
+const SEGMENT_AZIMUTHS: [f64; 2] = [0.0, 180.0];
+
 /// Ground irradiance (normal up) cases: sun zenith angles.
 const IRRADIANCE_SUNS: [f64; 5] = [0.0, 45.0, 75.0, 85.0, 89.0];
 
@@ -178,6 +186,8 @@ struct AtmosphereResult {
     gpu_rows: Option<Vec<Compared>>,
     almucantar: Vec<(f64, Vec<Compared>)>,
     irradiance: Vec<(f64, DVec3, DVec3, DVec3)>,
+    /// `sky_to_point`: (case label, truth, its σ, tables).
+    segments: Vec<(String, DVec3, DVec3, DVec3)>,
     floor: f64,
     orders: usize,
     precompute_s: f64,
@@ -219,6 +229,24 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
             (e.mean, e.standard_error, e.paths)
         });
         irr_truth.push((z, sun, m, s));
+    }
+    let mut segment_truth = Vec::new();
+    for &z in &SEGMENT_SUNS {
+        for &len in &SEGMENT_LENGTHS_M {
+            for &az in &SEGMENT_AZIMUTHS {
+                let (camera, point, sun) = segment_case(&params, z, len, az);
+                let label = format!("sun {z}°, {} km, {az}° az", len / 1000.0);
+                let key = format!(
+                    "{name} | {fingerprint} | sky_to_point {label} | {}",
+                    rule.rel_error
+                );
+                let (m, s) = cache.get_or(&key, || {
+                    let (e, _) = reference.sky_to_point(camera, point, sun, rule, fnv(&key));
+                    (e.mean, e.standard_error, e.paths)
+                });
+                segment_truth.push((label, (camera, point, sun), m, s));
+            }
+        }
     }
     cache.save()?;
     eprintln!("{name}: truth in {:.0} s", started.elapsed().as_secs_f64());
@@ -266,6 +294,13 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
             )
         })
         .collect();
+    let segments = segment_truth
+        .into_iter()
+        .map(|(label, (camera, point, sun), m, s)| {
+            let t = model.sky_radiance_to_point(camera, point, sun).radiance;
+            (label, m, s, t)
+        })
+        .collect();
     // The GPU's tables of the same settings: the same order chain, its
     // convergence test included.
     let gpu_rows = match args
@@ -299,6 +334,7 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
         gpu_rows,
         almucantar: almucantar_rows,
         irradiance,
+        segments,
         floor,
         orders,
         precompute_s,
@@ -318,6 +354,22 @@ fn gpu_tables(
     let a = gpu.precompute(params, settings)?;
     let tables = a.read_tables(&ctx.device, &ctx.queue)?;
     Ok(Some(AtmosphereModel::new(params.clone(), tables)))
+}
+
+/// Camera 50 m up at the north pole, a point 50 m up `length_m` along the
+/// ground at azimuth `az_deg` from the sun's, and the sun at `zenith_deg`.
+fn segment_case(
+    params: &AtmosphereParameters,
+    zenith_deg: f64,
+    length_m: f64,
+    az_deg: f64,
+) -> (DVec3, DVec3, DVec3) {
+    let r = params.bottom_radius_m + 50.0;
+    let (z, az) = (zenith_deg.to_radians(), az_deg.to_radians());
+    let sun = DVec3::new(z.sin(), 0.0, z.cos());
+    let arc = length_m / params.bottom_radius_m;
+    let point = r * DVec3::new(arc.sin() * az.cos(), arc.sin() * az.sin(), arc.cos());
+    (DVec3::Z * r, point, sun)
 }
 
 fn pct(x: f64) -> String {
@@ -497,6 +549,54 @@ fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
             })
             .collect();
         writeln!(md, "| {} | {} |", a.name, cells.join(" | "))?;
+    }
+    writeln!(md, "\n## Aerial perspective (`sky_to_point`)\n")?;
+    writeln!(
+        md,
+        "Target ≤ 2 % for segments longer than 1 km. Level segments from a camera 50 m up to a point 50 m up, toward the sun's azimuth (0°) or away (180°): tables vs truth, the largest channel error less twice the truth's relative σ (at least 0); worst case in brackets.\n"
+    )?;
+    writeln!(md, "| atmosphere | sun 45° | sun 85° | worst |")?;
+    writeln!(md, "|---|---|---|---|")?;
+    for a in results {
+        let net = |(_, m, s, t): &(String, DVec3, DVec3, DVec3)| {
+            ((*t - *m) / *m)
+                .abs()
+                .to_array()
+                .into_iter()
+                .zip((*s / *m).to_array())
+                .map(|(e, r)| (e - 2.0 * r).max(0.0))
+                .fold(0.0, f64::max)
+        };
+        let band = |z: f64| {
+            a.segments
+                .iter()
+                .filter(|c| c.0.starts_with(&format!("sun {z}°")))
+                .map(net)
+                .fold(0.0, f64::max)
+        };
+        let worst = a
+            .segments
+            .iter()
+            .max_by(|x, y| net(x).total_cmp(&net(y)))
+            .map_or(String::new(), |c| {
+                let e = (c.3 - c.1) / c.1;
+                format!(
+                    "{}: {:+.1} {:+.1} {:+.1} % (± {:.1} %)",
+                    c.0,
+                    100.0 * e.x,
+                    100.0 * e.y,
+                    100.0 * e.z,
+                    100.0 * (c.2 / c.1).max_element()
+                )
+            });
+        writeln!(
+            md,
+            "| {} | {} | {} | {} |",
+            a.name,
+            pct(band(45.0)),
+            pct(band(85.0)),
+            worst
+        )?;
     }
     writeln!(md, "\n## The worst cases\n")?;
     writeln!(md, "| atmosphere | case | tables (R G B) | truth | error |")?;
