@@ -107,6 +107,20 @@ pub struct GpuAtmosphere {
 
 const TABLE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
+/// The 4D scattering table's 3D texture: (μs · ν, μ, r), ν fastest.
+pub(crate) fn scattering_texture_size(r: &TableResolution) -> [u32; 3] {
+    [
+        (r.scattering_mu_s * r.scattering_nu) as u32,
+        r.scattering_mu as u32,
+        r.scattering_r as u32,
+    ]
+}
+
+/// The irradiance table's texture: (μs, r).
+pub(crate) fn irradiance_texture_size(r: &TableResolution) -> [u32; 3] {
+    [r.irradiance_mu_s as u32, r.irradiance_r as u32, 1]
+}
+
 /// An rgba32float table texture, sampled and written by shaders and
 /// copied both ways.
 pub(crate) fn table_texture(
@@ -234,17 +248,8 @@ impl GpuAtmosphere {
             [r.transmittance_mu as u32, r.transmittance_r as u32, 1],
             D2,
         );
-        let irradiance = table_texture(
-            device,
-            "aresky irradiance",
-            [r.irradiance_mu_s as u32, r.irradiance_r as u32, 1],
-            D2,
-        );
-        let size4 = [
-            (r.scattering_mu_s * r.scattering_nu) as u32,
-            r.scattering_mu as u32,
-            r.scattering_r as u32,
-        ];
+        let irradiance = table_texture(device, "aresky irradiance", irradiance_texture_size(r), D2);
+        let size4 = scattering_texture_size(r);
         let scattering = table_texture(device, "aresky scattering", size4, D3);
         let single_mie_scattering =
             table_texture(device, "aresky single Mie scattering", size4, D3);

@@ -7,7 +7,7 @@
 use super::uniforms::PrecomputeUniform;
 use super::{irradiance_groups, scattering_groups, texture, texture_3d, workgroups};
 use super::{GpuPrecomputer, Step};
-use crate::tables::GpuAtmosphere;
+use crate::tables::{irradiance_texture_size, scattering_texture_size, GpuAtmosphere};
 use crate::timing::GpuTimer;
 use crate::{Error, Result};
 use aresky_atmosphere::params::AtmosphereParameters;
@@ -118,17 +118,11 @@ impl<'a> GpuChain<'a> {
     }
 
     fn scattering_size(&self) -> [u32; 3] {
-        let r = &self.settings.resolution;
-        [
-            (r.scattering_mu_s * r.scattering_nu) as u32,
-            r.scattering_mu as u32,
-            r.scattering_r as u32,
-        ]
+        scattering_texture_size(&self.settings.resolution)
     }
 
     fn irradiance_size(&self) -> [u32; 3] {
-        let r = &self.settings.resolution;
-        [r.irradiance_mu_s as u32, r.irradiance_r as u32, 1]
+        irradiance_texture_size(&self.settings.resolution)
     }
 
     /// Submits what is recorded and starts a new encoder.

@@ -14,7 +14,9 @@
 mod chain;
 mod uniforms;
 
-use crate::tables::{table_texture, GpuAtmosphere};
+use crate::tables::{
+    irradiance_texture_size, scattering_texture_size, table_texture, GpuAtmosphere,
+};
 use crate::timing::GpuTimer;
 use crate::{Error, Result};
 use aresky_atmosphere::params::file::validate_parameters;
@@ -437,18 +439,14 @@ impl GpuPrecomputer {
     }
 }
 
+/// 8 × 8 workgroups over the irradiance texture.
 fn irradiance_groups(res: &aresky_atmosphere::tables::TableResolution) -> [u32; 3] {
-    [
-        workgroups(res.irradiance_mu_s as u32, 8),
-        workgroups(res.irradiance_r as u32, 8),
-        1,
-    ]
+    let [x, y, _] = irradiance_texture_size(res);
+    [workgroups(x, 8), workgroups(y, 8), 1]
 }
 
+/// 8 × 8 × 1 workgroups over the scattering texture.
 fn scattering_groups(res: &aresky_atmosphere::tables::TableResolution) -> [u32; 3] {
-    [
-        workgroups((res.scattering_mu_s * res.scattering_nu) as u32, 8),
-        workgroups(res.scattering_mu as u32, 8),
-        res.scattering_r as u32,
-    ]
+    let [x, y, z] = scattering_texture_size(res);
+    [workgroups(x, 8), workgroups(y, 8), z]
 }
