@@ -615,6 +615,9 @@ fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
                 100.0 * w.truth_rel_error(), e.x, e.y, e.z)?;
         }
     }
+    // Why the misses happen: measured diagnostics, kept beside the generator.
+    writeln!(md)?;
+    md.push_str(include_str!("missed.md"));
     writeln!(md, "\n## Plots\n")?;
     writeln!(md, "Error against the angle from the sun: x degrees (0–180), y error in % of the green channel (−20 to 20); one colour per sun zenith angle in the order 0, 45, 75, 85, 89, 91, 95, 100° (blue, orange, green, red, purple, brown, pink, cyan). Almucantar: radiance (green channel, log₁₀ W m⁻² sr⁻¹ nm⁻¹) against azimuth from the sun, from 2 m at the sun's elevation; lines aresky, dots the truth; blue sun zenith 75°, orange 85°.\n")?;
     std::fs::create_dir_all(&args.images)?;
