@@ -155,13 +155,13 @@ pub fn scene_toml(data: &[u8]) {
     };
     let n = if scene.sequence.is_some() { 3 } else { 1 };
     for i in 0..n {
-        let Ok((camera, sun)) = aresky_cli::render::frame_of(&scene, i, n) else {
+        let Ok((camera, sun)) = scene.at_frame(i, n) else {
             continue;
         };
         for radius in [3389500.0, 6360000.0] {
             let placed = camera.place(radius, 0.0);
             Unprojector::new(&placed.frame).expect("a placed camera is invertible");
-            if let Ok((s, factor)) = aresky_cli::render::sun_direction(&sun, &placed) {
+            if let Ok((s, factor)) = sun.direction(&placed) {
                 assert!(s.is_finite() && factor.is_finite(), "sun {s} × {factor}");
             }
         }

@@ -12,18 +12,22 @@
 //!    from the camera minus transmittance × in-scattering from the point
 //!    (the rough-terrain correction), plus the attenuated surface light.
 
-pub mod frame;
 pub mod pixel;
 pub mod synthetic;
-pub mod tonemap;
 
-pub use frame::{pixel_ndc_x, pixel_ndc_y, CameraFrame, DepthConvention, PlanetFrame, Unprojector};
-pub use pixel::{composite, validate_frame, CompositeSettings, Inputs, LinearImage, SurfaceMode};
+// The frame types are the pass's inputs: re-exported so that a renderer
+// needs one import (they live in `aresky-frame`, below the atmosphere).
+pub use aresky_frame::{
+    pixel_ndc_x, pixel_ndc_y, CameraFrame, DepthConvention, LinearImage, PlanetFrame, Unprojector,
+};
+pub use pixel::{composite, validate_frame, CompositeSettings, Inputs, SurfaceMode};
 
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum Error {
     #[error("{what}: {reason}")]
     Input { what: String, reason: String },
+    #[error(transparent)]
+    Frame(#[from] aresky_frame::Error),
 }
 
 impl Error {

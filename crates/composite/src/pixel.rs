@@ -1,32 +1,12 @@
 //! Per-pixel compositing on the CPU (rayon over rows).
 
-use crate::frame::{pixel_ndc_x, pixel_ndc_y, CameraFrame, PlanetFrame, Unprojector};
 use crate::{Error, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::physics::geometry::unit_direction;
+use aresky_frame::{pixel_ndc_x, pixel_ndc_y, CameraFrame, LinearImage, PlanetFrame, Unprojector};
 use glam::DVec3;
 use rayon::prelude::*;
 use std::f64::consts::PI;
-
-/// A linear RGB image, row-major, top row first. Channels follow the
-/// atmosphere's wavelengths; values are radiance (W m⁻² sr⁻¹ nm⁻¹) or, for
-/// [`SurfaceMode::Albedo`], reflectance.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LinearImage {
-    pub width: usize,
-    pub height: usize,
-    pub data: Vec<[f32; 3]>,
-}
-
-impl LinearImage {
-    pub fn new(width: usize, height: usize) -> Self {
-        LinearImage {
-            width,
-            height,
-            data: vec![[0.0; 3]; width * height],
-        }
-    }
-}
 
 /// What the renderer's colour means on surface pixels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -3,8 +3,8 @@
 //! tests of the CPU and GPU passes (the same inputs for both) and by
 //! examples; the real planet renderer is `aresky-scene`.
 
-use crate::frame::{pixel_ndc_x, pixel_ndc_y, CameraFrame, DepthConvention, PlanetFrame};
-use crate::pixel::LinearImage;
+use aresky_frame::LinearImage;
+use aresky_frame::{pixel_ndc_x, pixel_ndc_y, CameraFrame, DepthConvention, PlanetFrame};
 use glam::{DQuat, DVec3, DVec4};
 
 /// What to draw.

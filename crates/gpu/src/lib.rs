@@ -12,27 +12,27 @@
 //! The WGSL in `src/shaders/` mirrors the Rust functions of the same names
 //! (see the comments there); the tests compare the two.
 
-pub mod context;
 pub mod pass;
 pub mod precompute;
 pub mod tables;
-pub mod timing;
-pub mod transfer;
 
-pub use context::{test_context, GpuContext};
+// The device, transfers and timestamps live below the atmosphere, in
+// `aresky-frame`; re-exported for users of the pass.
+pub use aresky_frame::gpu::{timing, transfer};
+pub use aresky_frame::wgpu;
+pub use aresky_frame::{test_context, GpuContext};
 pub use pass::{AtmospherePass, PassConfig, PassInputs};
 pub use precompute::GpuPrecomputer;
 pub use tables::GpuAtmosphere;
-pub use wgpu;
 
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    #[error("no GPU adapter: {0}")]
-    NoAdapter(String),
     #[error("GPU device: {0}")]
     Device(String),
     #[error("{what}: {reason}")]
     Input { what: String, reason: String },
+    #[error(transparent)]
+    Frame(#[from] aresky_frame::Error),
     #[error(transparent)]
     Composite(#[from] aresky_composite::Error),
     #[error(transparent)]

@@ -4,7 +4,7 @@
 
 use crate::heightfield::tangent_basis;
 use crate::terrain::direction;
-use aresky_composite::{CameraFrame, DepthConvention};
+use aresky_frame::{CameraFrame, DepthConvention};
 use glam::{DMat4, DVec3};
 
 /// What the altitude is measured from.

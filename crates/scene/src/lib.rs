@@ -9,6 +9,7 @@
 
 pub mod camera;
 pub mod heightfield;
+pub mod intersect;
 pub mod maps;
 pub mod noise;
 pub mod presets;
@@ -17,6 +18,7 @@ pub mod raymarch;
 pub mod scene;
 pub mod shadows;
 pub mod terrain;
+pub mod timeline;
 
 pub use camera::{AltitudeReference, PlacedCamera, SceneCamera};
 pub use heightfield::Heightfield;

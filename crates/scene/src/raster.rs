@@ -11,9 +11,9 @@ use crate::heightfield::Heightfield;
 use crate::raymarch::{Lighting, RenderedFrame, Shading};
 use crate::shadows::SunShadows;
 use crate::terrain::ProceduralTerrain;
-use aresky_gpu::wgpu;
-use aresky_gpu::wgpu::util::DeviceExt;
-use aresky_gpu::GpuContext;
+use aresky_frame::wgpu;
+use aresky_frame::wgpu::util::DeviceExt;
+use aresky_frame::GpuContext;
 use glam::{DMat4, DVec3, DVec4};
 use rayon::prelude::*;
 use std::f64::consts::PI;
@@ -384,14 +384,14 @@ pub fn render_gpu(ctx: &GpuContext, mesh: &TerrainMesh, camera: &PlacedCamera) -
 }
 
 /// Reads a GPU frame back as the CPU renderer's [`RenderedFrame`].
-pub fn read_back(ctx: &GpuContext, frame: &GpuTerrainFrame) -> aresky_gpu::Result<RenderedFrame> {
-    use aresky_gpu::transfer::read_texture_rgba32f;
+pub fn read_back(ctx: &GpuContext, frame: &GpuTerrainFrame) -> aresky_frame::Result<RenderedFrame> {
+    use aresky_frame::gpu::transfer::read_texture_rgba32f;
     let color = read_texture_rgba32f(&ctx.device, &ctx.queue, &frame.color)?;
     let normals = read_texture_rgba32f(&ctx.device, &ctx.queue, &frame.normals)?;
-    let depth = aresky_gpu::transfer::read_depth(&ctx.device, &ctx.queue, &frame.depth)?;
+    let depth = aresky_frame::gpu::transfer::read_depth(&ctx.device, &ctx.queue, &frame.depth)?;
     let size = frame.color.size();
     Ok(RenderedFrame {
-        color: aresky_composite::LinearImage {
+        color: aresky_frame::LinearImage {
             width: size.width as usize,
             height: size.height as usize,
             data: color.iter().map(|c| [c[0], c[1], c[2]]).collect(),

@@ -491,12 +491,12 @@ impl Scene {
         let tone_mapper = r
             .and_then(|r| r.tone_mapper.clone())
             .unwrap_or_else(|| "exponential".into());
-        if aresky_composite::tonemap::ToneMapper::parse(&tone_mapper).is_none() {
+        if aresky_frame::tonemap::ToneMapper::parse(&tone_mapper).is_none() {
             return Err(bad(
                 "render.tone_mapper",
                 format!(
                     "unknown `{tone_mapper}`; known: {}",
-                    aresky_composite::tonemap::ToneMapper::NAMES.join(", ")
+                    aresky_frame::tonemap::ToneMapper::NAMES.join(", ")
                 ),
             ));
         }

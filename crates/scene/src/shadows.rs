@@ -7,7 +7,7 @@
 //! fraction in [0, 1] with slightly soft edges.
 
 use crate::heightfield::Heightfield;
-use crate::raymarch::intersect;
+use crate::intersect::intersect;
 use glam::DVec3;
 use rayon::prelude::*;
 

@@ -3,7 +3,7 @@
 
 use aresky_scene::camera::{AltitudeReference, SceneCamera};
 use aresky_scene::heightfield::Heightfield;
-use aresky_scene::raymarch::intersect;
+use aresky_scene::intersect::intersect;
 use aresky_scene::scene::BUILTIN_NAMES;
 use aresky_scene::terrain::{direction, Palette, ProceduralTerrain};
 use aresky_scene::{render, Lighting, Scene, SceneError, Shading};

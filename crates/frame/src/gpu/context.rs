@@ -60,7 +60,7 @@ impl GpuContext {
     }
 }
 
-pub(crate) fn wait(device: &wgpu::Device) -> Result<()> {
+pub fn wait(device: &wgpu::Device) -> Result<()> {
     device
         .poll(wgpu::PollType::wait_indefinitely())
         .map(|_| ())

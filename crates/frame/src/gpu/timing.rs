@@ -1,8 +1,8 @@
 //! GPU time of a piece of work from timestamp queries (benchmarks): the
 //! time the GPU spent, without the CPU's submission and waiting.
 
-use crate::context::GpuContext;
-use crate::transfer::map_read;
+use crate::gpu::context::GpuContext;
+use crate::gpu::transfer::map_read;
 use crate::Result;
 
 /// Two timestamps, around a render pass or around a whole encoder.

@@ -1,7 +1,7 @@
 //! From linear radiance to display: exposure, a tone curve, the sRGB
 //! transfer function, 8-bit quantisation.
 
-use crate::pixel::LinearImage;
+use crate::image::LinearImage;
 
 /// The curve that compresses exposed radiance into [0, 1].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -3,11 +3,12 @@
 //! (depth formats cannot be written by copies, so a tiny render pass writes
 //! it).
 
-use crate::{context::wait, Error, Result};
-use aresky_composite::LinearImage;
+use crate::gpu::context::wait;
+use crate::image::LinearImage;
+use crate::{Error, Result};
 
 /// RGB triples → RGBA (alpha 1).
-pub(crate) fn to_rgba(rgb: &[f32]) -> Vec<[f32; 4]> {
+pub fn to_rgba(rgb: &[f32]) -> Vec<[f32; 4]> {
     rgb.chunks_exact(3)
         .map(|c| [c[0], c[1], c[2], 1.0])
         .collect()
@@ -78,7 +79,7 @@ fn read_texture_bytes(
 }
 
 /// Waits for the submitted work, maps a MAP_READ buffer and copies it out.
-pub(crate) fn map_read(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
+pub fn map_read(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
     let slice = buffer.slice(..);
     let (tx, rx) = std::sync::mpsc::channel();
     slice.map_async(wgpu::MapMode::Read, move |r| {

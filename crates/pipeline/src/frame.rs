@@ -1,0 +1,216 @@
+//! One frame: the scene's terrain around the camera, the renderer's
+//! buffers, then the atmosphere over them.
+
+use crate::backend::{Backend, GpuBackend};
+use crate::{Error, Result};
+use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_composite::{composite, CompositeSettings, Inputs, SurfaceMode};
+use aresky_frame::gpu::transfer::{output_texture, read_image};
+use aresky_frame::{LinearImage, PlanetFrame};
+use aresky_scene::raster::GpuTerrainFrame;
+use aresky_scene::terrain::{direction, ProceduralTerrain};
+use aresky_scene::{
+    AltitudeReference, Heightfield, Lighting, PlacedCamera, RenderedFrame, Scene, SceneCamera,
+    Shading, SunSpec,
+};
+use glam::{DQuat, DVec3};
+use std::time::Instant;
+
+/// Where the time of a frame went (CPU clock, seconds).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct FrameTimings {
+    /// The heightfield around the camera (0 when it was reused).
+    pub heightfield_s: f64,
+    /// The terrain: ray marched, or rasterised on the GPU (waited for).
+    pub terrain_s: f64,
+    /// The atmosphere over it, with the read-back of the image.
+    pub atmosphere_s: f64,
+}
+
+/// A rendered frame, linear radiance (W m⁻² sr⁻¹ nm⁻¹) per channel.
+pub struct Frame {
+    pub image: LinearImage,
+    /// The renderer's own buffers (colour without the atmosphere, depth,
+    /// normals, distance): on the CPU always, on the GPU when asked for.
+    pub buffers: Option<RenderedFrame>,
+    pub camera: PlacedCamera,
+    /// Unit direction to the sun, planet frame.
+    pub sun: DVec3,
+    /// The solar irradiance factor of the date (1 for a local sun).
+    pub solar_scale: f64,
+    pub timings: FrameTimings,
+}
+
+/// The planet frame of the scenes: the planet at the world origin, metres.
+pub const PLANET: PlanetFrame = PlanetFrame {
+    center: DVec3::ZERO,
+    orientation: DQuat::IDENTITY,
+    metres_per_unit: 1.0,
+};
+
+/// Renders frames of scenes over one atmosphere on one backend, keeping the
+/// terrain around the camera while the camera stays put.
+pub struct FramePipeline {
+    pub model: AtmosphereModel,
+    pub backend: Backend,
+    /// (site, spacing) → the terrain and its heightfield.
+    terrain: Option<(([f64; 3], f64), ProceduralTerrain, Heightfield)>,
+}
+
+impl FramePipeline {
+    pub fn new(model: AtmosphereModel, backend: Backend) -> Self {
+        FramePipeline {
+            model,
+            backend,
+            terrain: None,
+        }
+    }
+
+    /// The heightfield and terrain around `camera` (reused when the site and
+    /// the resolution are the same as the last frame's), and whether they
+    /// were built now.
+    fn terrain_for(&mut self, scene: &Scene, camera: &SceneCamera) -> Result<bool> {
+        let site = direction(camera.latitude_deg, camera.longitude_deg);
+        let clearance = match camera.altitude_reference {
+            AltitudeReference::Terrain => camera.altitude_m,
+            AltitudeReference::Datum => camera.altitude_m.abs().max(1.0),
+        };
+        // Heightfield texels of a quarter of the clearance: finer is
+        // invisible, coarser shows facets at grazing angles.
+        let spacing = (clearance * 0.25).max(0.25);
+        let key = (site.to_array(), spacing);
+        if self.terrain.as_ref().is_some_and(|(k, _, _)| *k == key) {
+            return Ok(false);
+        }
+        let terrain = scene.terrain(self.model.params.bottom_radius_m, site)?;
+        let hf = Heightfield::new(&terrain, site, spacing, 3.0e6);
+        self.terrain = Some((key, terrain, hf));
+        Ok(true)
+    }
+
+    /// Frame of `scene` seen from `camera` under `sun`. `wants_buffers`: also
+    /// read the renderer's buffers back from the GPU. `on_line` is called
+    /// per image line and column marched on the CPU (a progress bar).
+    pub fn render(
+        &mut self,
+        scene: &Scene,
+        camera: &SceneCamera,
+        sun: &SunSpec,
+        wants_buffers: bool,
+        on_line: &(dyn Fn() + Sync),
+    ) -> Result<Frame> {
+        let started = Instant::now();
+        self.terrain_for(scene, camera)?;
+        let (_, terrain, hf) = self.terrain.as_ref().expect("just built");
+        let heightfield_s = started.elapsed().as_secs_f64();
+        let ground = hf.height(direction(camera.latitude_deg, camera.longitude_deg));
+        if camera.altitude_reference == AltitudeReference::Datum && camera.altitude_m <= ground {
+            return Err(Error::Input(format!(
+                "scene `{}`: camera.altitude_m {} m (above the datum) is below the terrain there ({ground:.1} m)",
+                scene.name, camera.altitude_m
+            )));
+        }
+        let placed = camera.place(self.model.params.bottom_radius_m, ground);
+        let (sun, solar_scale) = sun.direction(&placed)?;
+        let lighting = Lighting {
+            sun,
+            sun_irradiance: self.model.params.solar_irradiance * solar_scale,
+            shading: if scene.albedo_mode {
+                Shading::Albedo
+            } else {
+                Shading::Lit
+            },
+        };
+        let settings = CompositeSettings {
+            exposure: 1.0,
+            surface: if scene.albedo_mode {
+                SurfaceMode::Albedo
+            } else {
+                SurfaceMode::LitColor
+            },
+            sun_disc: scene.sun_disc,
+            solar_scale,
+            ..CompositeSettings::new(sun)
+        };
+        let terrain_started = Instant::now();
+        let (image, buffers, terrain_s) = match &self.backend {
+            Backend::Cpu => {
+                let frame = aresky_scene::render(hf, terrain, &placed, &lighting, on_line);
+                if let Some(i) = frame.depth.iter().position(|d| !d.is_finite()) {
+                    return Err(Error::Input(format!(
+                        "the camera ({:.2} m above the datum) is inside the terrain: the view ray of pixel ({}, {}) starts below the surface",
+                        placed.eye.length() - self.model.params.bottom_radius_m,
+                        i % placed.width,
+                        i / placed.width
+                    )));
+                }
+                let terrain_s = terrain_started.elapsed().as_secs_f64();
+                let image = composite(
+                    &self.model,
+                    &placed.frame,
+                    &PLANET,
+                    &settings,
+                    &Inputs {
+                        color: &frame.color,
+                        depth: &frame.depth,
+                        normals: Some(&frame.normals),
+                    },
+                )?;
+                (image, Some(frame), terrain_s)
+            }
+            Backend::Gpu(g) => {
+                let mesh = aresky_scene::raster::build_mesh(hf, terrain, &placed, &lighting);
+                let targets = aresky_scene::raster::render_gpu(&g.ctx, &mesh, &placed);
+                g.ctx.wait()?;
+                let terrain_s = terrain_started.elapsed().as_secs_f64();
+                let image = gpu_atmosphere(g, &targets, &placed, &settings)?;
+                let buffers = if wants_buffers {
+                    Some(aresky_scene::raster::read_back(&g.ctx, &targets)?)
+                } else {
+                    None
+                };
+                (image, buffers, terrain_s)
+            }
+        };
+        let total_s = started.elapsed().as_secs_f64();
+        Ok(Frame {
+            image,
+            buffers,
+            camera: placed,
+            sun,
+            solar_scale,
+            timings: FrameTimings {
+                heightfield_s,
+                terrain_s,
+                atmosphere_s: total_s - heightfield_s - terrain_s,
+            },
+        })
+    }
+}
+
+/// The GPU pass over the raster's targets, read back as an image.
+fn gpu_atmosphere(
+    g: &GpuBackend,
+    targets: &GpuTerrainFrame,
+    camera: &PlacedCamera,
+    settings: &CompositeSettings,
+) -> Result<LinearImage> {
+    let (device, queue) = (&g.ctx.device, &g.ctx.queue);
+    let size = targets.color.size();
+    let out = output_texture(device, size.width, size.height);
+    let mut encoder = device.create_command_encoder(&Default::default());
+    g.pass.encode(
+        &mut encoder,
+        &aresky_gpu::PassInputs {
+            color: &targets.color,
+            depth: &targets.depth,
+            normals: Some(&targets.normals),
+            camera: camera.frame,
+            planet: PLANET,
+            settings: *settings,
+        },
+        &out.create_view(&Default::default()),
+    )?;
+    queue.submit([encoder.finish()]);
+    Ok(read_image(device, queue, &out)?)
+}

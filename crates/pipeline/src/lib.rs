@@ -1,0 +1,35 @@
+//! # aresky-pipeline
+//!
+//! One frame of a scene, the way `aresky render` and `aresky view` both make
+//! it: the scene's camera and sun at a time ([`aresky_scene::timeline`]),
+//! the terrain (the CPU ray marcher or the GPU raster, [`aresky_scene`]),
+//! then the atmosphere over the renderer's colour and depth (the CPU twin
+//! [`aresky_composite::composite`] or the GPU [`aresky_gpu::AtmospherePass`]).
+//! Tone mapping ([`aresky_frame::tonemap`]) and files are the caller's.
+//!
+//! The arrows: `frame` ← `atmosphere` ← `composite` ← `gpu`, `frame` ←
+//! `scene`, and this crate on top of them all.
+
+pub mod backend;
+pub mod frame;
+
+pub use backend::{Backend, DeviceChoice, GpuBackend};
+pub use frame::{Frame, FramePipeline, FrameTimings};
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error("{0}")]
+    Input(String),
+    #[error(transparent)]
+    Time(#[from] aresky_ephemeris::Error),
+    #[error(transparent)]
+    Map(#[from] aresky_scene::maps::MapError),
+    #[error(transparent)]
+    Composite(#[from] aresky_composite::Error),
+    #[error(transparent)]
+    Gpu(#[from] aresky_gpu::Error),
+    #[error(transparent)]
+    Frame(#[from] aresky_frame::Error),
+}
+
+pub type Result<T> = std::result::Result<T, Error>;
