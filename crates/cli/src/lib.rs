@@ -11,3 +11,4 @@ pub mod query;
 pub mod render;
 pub mod sun;
 pub mod truth;
+pub mod view;

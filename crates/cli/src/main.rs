@@ -1,6 +1,6 @@
 //! `aresky`: command line of the aresky atmosphere renderer.
 
-use aresky_cli::{composite_cmd, precompute_cmd, query, render, sun, truth};
+use aresky_cli::{composite_cmd, precompute_cmd, query, render, sun, truth, view};
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
@@ -27,6 +27,8 @@ enum Command {
     Render(render::RenderArgs),
     /// Add the atmosphere to another renderer's EXR colour + depth.
     Composite(composite_cmd::CompositeArgs),
+    /// Fly over a scene in a window, with the sun, the dust and the exposure live.
+    View(view::ViewArgs),
     /// Monte Carlo ground truth for `query`'s JSON Lines (all orders, with standard errors).
     Truth(truth::TruthArgs),
 }
@@ -40,6 +42,7 @@ fn main() -> ExitCode {
         Command::Render(a) => render::run(a),
         Command::Composite(a) => composite_cmd::run(a),
         Command::Truth(a) => truth::run(a),
+        Command::View(a) => view::run(a),
     };
     match result {
         Ok(code) => code,

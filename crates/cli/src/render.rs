@@ -124,7 +124,8 @@ fn export_inputs(
     Ok(())
 }
 
-fn load_scene(name: &str) -> Result<Scene> {
+/// A built-in scene or a scene file.
+pub(crate) fn load_scene(name: &str) -> Result<Scene> {
     let path = Path::new(name);
     if name.ends_with(".toml") || path.exists() {
         let text = std::fs::read_to_string(path)
@@ -244,7 +245,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     };
     let tone = ToneMapper::parse(&scene.tone_mapper).expect("validated");
 
-    let (atmosphere, model) = load_model(&scene, &args)?;
+    let (atmosphere, model) = load_model(&scene, &args.resolution, args.no_cache)?;
     let choice = match args.device {
         Device::Auto => DeviceChoice::Auto,
         Device::Gpu => DeviceChoice::Gpu,
@@ -324,15 +325,19 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
 }
 
 /// The atmosphere's parameters (with the scene's dust override) and tables.
-fn load_model(scene: &Scene, args: &RenderArgs) -> Result<(AtmosphereArgs, AtmosphereModel)> {
+pub(crate) fn load_model(
+    scene: &Scene,
+    resolution: &str,
+    no_cache: bool,
+) -> Result<(AtmosphereArgs, AtmosphereModel)> {
     let atmosphere = AtmosphereArgs {
         atmosphere: scene.atmosphere.clone(),
         orders: match scene.orders {
             Orders::Auto => "auto".into(),
             Orders::Fixed(n) => n.to_string(),
         },
-        resolution: args.resolution.clone(),
-        no_cache: args.no_cache,
+        resolution: resolution.to_string(),
+        no_cache,
     };
     let mut params = atmosphere
         .params()

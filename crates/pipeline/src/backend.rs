@@ -3,8 +3,13 @@
 
 use crate::Result;
 use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_composite::CompositeSettings;
+use aresky_frame::gpu::timing::GpuTimer;
+use aresky_frame::wgpu;
 use aresky_frame::GpuContext;
-use aresky_gpu::{AtmospherePass, GpuAtmosphere, PassConfig};
+use aresky_gpu::{AtmospherePass, GpuAtmosphere, PassConfig, PassInputs};
+use aresky_scene::raster::{GpuTerrainFrame, GpuTerrainMesh, TerrainRaster};
+use aresky_scene::PlacedCamera;
 
 /// What the user asked for.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -16,10 +21,11 @@ pub enum DeviceChoice {
     Cpu,
 }
 
-/// The GPU side: the device, the atmosphere's tables in textures and the
-/// pass built for them.
+/// The GPU side: the device, the terrain raster, the atmosphere's tables in
+/// textures and the pass built for them.
 pub struct GpuBackend {
     pub ctx: GpuContext,
+    pub raster: TerrainRaster,
     pub atmosphere: GpuAtmosphere,
     pub pass: AtmospherePass,
 }
@@ -30,10 +36,68 @@ impl GpuBackend {
         let atmosphere = GpuAtmosphere::upload(&ctx.device, &ctx.queue, model)?;
         let pass = AtmospherePass::new(&ctx.device, &atmosphere, PassConfig::default())?;
         Ok(GpuBackend {
+            raster: TerrainRaster::new(&ctx.device),
             ctx,
             atmosphere,
             pass,
         })
+    }
+
+    /// Records one frame: the terrain `mesh` rasterised into `targets` as
+    /// `camera` sees it, then the atmosphere over them into `output` (a view
+    /// of an rgba32float texture of the targets' size), linear radiance.
+    pub fn encode_frame(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        mesh: &GpuTerrainMesh,
+        camera: &PlacedCamera,
+        settings: &CompositeSettings,
+        targets: &GpuTerrainFrame,
+        output: &wgpu::TextureView,
+    ) -> Result<()> {
+        self.encode_frame_timed(encoder, mesh, camera, settings, targets, output, None)
+    }
+
+    /// [`Self::encode_frame`] with GPU timestamps around the terrain and
+    /// around the atmosphere pass (timers that write inside encoders).
+    #[allow(clippy::too_many_arguments)]
+    pub fn encode_frame_timed(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        mesh: &GpuTerrainMesh,
+        camera: &PlacedCamera,
+        settings: &CompositeSettings,
+        targets: &GpuTerrainFrame,
+        output: &wgpu::TextureView,
+        timers: Option<(&GpuTimer, &GpuTimer)>,
+    ) -> Result<()> {
+        if let Some((t, _)) = timers {
+            t.write(encoder, 0);
+        }
+        self.raster
+            .encode(&self.ctx.queue, encoder, mesh, camera, targets);
+        if let Some((t, p)) = timers {
+            t.write(encoder, 1);
+            p.write(encoder, 0);
+        }
+        self.pass.encode(
+            encoder,
+            &PassInputs {
+                color: &targets.color,
+                depth: &targets.depth,
+                normals: Some(&targets.normals),
+                camera: camera.frame,
+                planet: crate::frame::PLANET,
+                settings: *settings,
+            },
+            output,
+        )?;
+        if let Some((t, p)) = timers {
+            p.write(encoder, 1);
+            t.resolve(encoder);
+            p.resolve(encoder);
+        }
+        Ok(())
     }
 
     /// Replaces the tables (a new atmosphere or dust load), keeping the

@@ -1,7 +1,7 @@
 //! One frame: the scene's terrain around the camera, the renderer's
 //! buffers, then the atmosphere over them.
 
-use crate::backend::{Backend, GpuBackend};
+use crate::backend::Backend;
 use crate::{Error, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_composite::{composite, CompositeSettings, Inputs, SurfaceMode};
@@ -21,9 +21,11 @@ use std::time::Instant;
 pub struct FrameTimings {
     /// The heightfield around the camera (0 when it was reused).
     pub heightfield_s: f64,
-    /// The terrain: ray marched, or rasterised on the GPU (waited for).
+    /// The terrain: ray marched on the CPU; on the GPU, its mesh built and
+    /// uploaded (the raster runs in the atmosphere's submission).
     pub terrain_s: f64,
-    /// The atmosphere over it, with the read-back of the image.
+    /// The atmosphere over it (on the GPU with the raster), with the
+    /// read-back of the image.
     pub atmosphere_s: f64,
 }
 
@@ -48,6 +50,23 @@ pub const PLANET: PlanetFrame = PlanetFrame {
     metres_per_unit: 1.0,
 };
 
+/// The heightfield's finest spacing for `camera`, m: a quarter of its
+/// clearance (finer is invisible, coarser shows facets at grazing angles).
+pub fn terrain_spacing_m(camera: &SceneCamera) -> f64 {
+    let clearance = match camera.altitude_reference {
+        AltitudeReference::Terrain => camera.altitude_m,
+        AltitudeReference::Datum => camera.altitude_m.abs().max(1.0),
+    };
+    (clearance * 0.25).max(0.25)
+}
+
+/// The heightfield of `terrain` centred under `camera`, levels out to
+/// 3,000 km.
+pub fn heightfield_around(terrain: &ProceduralTerrain, camera: &SceneCamera) -> Heightfield {
+    let site = direction(camera.latitude_deg, camera.longitude_deg);
+    Heightfield::new(terrain, site, terrain_spacing_m(camera), 3.0e6)
+}
+
 /// Renders frames of scenes over one atmosphere on one backend, keeping the
 /// terrain around the camera while the camera stays put.
 pub struct FramePipeline {
@@ -71,19 +90,13 @@ impl FramePipeline {
     /// were built now.
     fn terrain_for(&mut self, scene: &Scene, camera: &SceneCamera) -> Result<bool> {
         let site = direction(camera.latitude_deg, camera.longitude_deg);
-        let clearance = match camera.altitude_reference {
-            AltitudeReference::Terrain => camera.altitude_m,
-            AltitudeReference::Datum => camera.altitude_m.abs().max(1.0),
-        };
-        // Heightfield texels of a quarter of the clearance: finer is
-        // invisible, coarser shows facets at grazing angles.
-        let spacing = (clearance * 0.25).max(0.25);
+        let spacing = terrain_spacing_m(camera);
         let key = (site.to_array(), spacing);
         if self.terrain.as_ref().is_some_and(|(k, _, _)| *k == key) {
             return Ok(false);
         }
         let terrain = scene.terrain(self.model.params.bottom_radius_m, site)?;
-        let hf = Heightfield::new(&terrain, site, spacing, 3.0e6);
+        let hf = heightfield_around(&terrain, camera);
         self.terrain = Some((key, terrain, hf));
         Ok(true)
     }
@@ -159,11 +172,24 @@ impl FramePipeline {
                 (image, Some(frame), terrain_s)
             }
             Backend::Gpu(g) => {
-                let mesh = aresky_scene::raster::build_mesh(hf, terrain, &placed, &lighting);
-                let targets = aresky_scene::raster::render_gpu(&g.ctx, &mesh, &placed);
-                g.ctx.wait()?;
+                let mesh = aresky_scene::raster::build_mesh(hf, terrain, placed.eye, &lighting);
+                let mesh = g.raster.upload(&g.ctx.device, &mesh);
                 let terrain_s = terrain_started.elapsed().as_secs_f64();
-                let image = gpu_atmosphere(g, &targets, &placed, &settings)?;
+                let (device, queue) = (&g.ctx.device, &g.ctx.queue);
+                let targets =
+                    GpuTerrainFrame::new(device, placed.width as u32, placed.height as u32);
+                let out = output_texture(device, placed.width as u32, placed.height as u32);
+                let mut encoder = device.create_command_encoder(&Default::default());
+                g.encode_frame(
+                    &mut encoder,
+                    &mesh,
+                    &placed,
+                    &settings,
+                    &targets,
+                    &out.create_view(&Default::default()),
+                )?;
+                queue.submit([encoder.finish()]);
+                let image = read_image(device, queue, &out)?;
                 let buffers = if wants_buffers {
                     Some(aresky_scene::raster::read_back(&g.ctx, &targets)?)
                 } else {
@@ -186,31 +212,4 @@ impl FramePipeline {
             },
         })
     }
-}
-
-/// The GPU pass over the raster's targets, read back as an image.
-fn gpu_atmosphere(
-    g: &GpuBackend,
-    targets: &GpuTerrainFrame,
-    camera: &PlacedCamera,
-    settings: &CompositeSettings,
-) -> Result<LinearImage> {
-    let (device, queue) = (&g.ctx.device, &g.ctx.queue);
-    let size = targets.color.size();
-    let out = output_texture(device, size.width, size.height);
-    let mut encoder = device.create_command_encoder(&Default::default());
-    g.pass.encode(
-        &mut encoder,
-        &aresky_gpu::PassInputs {
-            color: &targets.color,
-            depth: &targets.depth,
-            normals: Some(&targets.normals),
-            camera: camera.frame,
-            planet: PLANET,
-            settings: *settings,
-        },
-        &out.create_view(&Default::default()),
-    )?;
-    queue.submit([encoder.finish()]);
-    Ok(read_image(device, queue, &out)?)
 }

@@ -14,7 +14,9 @@ pub mod backend;
 pub mod frame;
 
 pub use backend::{Backend, DeviceChoice, GpuBackend};
-pub use frame::{Frame, FramePipeline, FrameTimings};
+pub use frame::{
+    heightfield_around, terrain_spacing_m, Frame, FramePipeline, FrameTimings, PLANET,
+};
 
 #[derive(Debug, thiserror::Error)]
 pub enum Error {

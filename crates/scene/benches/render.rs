@@ -38,9 +38,9 @@ fn frame(c: &mut Criterion) {
         Ok(ctx) => {
             eprintln!("adapter: {}", ctx.describe());
             group.bench_function("terrain gpu mesh (cpu)", |b| {
-                b.iter(|| build_mesh(&hf, &terrain, &camera, &lighting))
+                b.iter(|| build_mesh(&hf, &terrain, camera.eye, &lighting))
             });
-            let mesh = build_mesh(&hf, &terrain, &camera, &lighting);
+            let mesh = build_mesh(&hf, &terrain, camera.eye, &lighting);
             group.bench_function("terrain gpu raster", |b| {
                 b.iter(|| {
                     let f = render_gpu(&ctx, &mesh, &camera);

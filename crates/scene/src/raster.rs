@@ -4,7 +4,10 @@
 //! normals, albedo, Lambert light and terrain shadows from the same
 //! [`SunShadows`], rasterised by wgpu into colour, normal and reversed-Z
 //! depth targets that the atmosphere pass reads directly.
-//! Positions are relative to the camera (f32 keeps centimetres there).
+//! Positions are relative to the mesh's origin, a point near the camera
+//! when the mesh is built; each frame adds origin − eye (computed in f64) in
+//! the vertex shader, so f32 keeps centimetres near the camera and the mesh
+//! is not rebuilt while the camera moves (`aresky view`).
 
 use crate::camera::PlacedCamera;
 use crate::heightfield::Heightfield;
@@ -18,7 +21,8 @@ use glam::{DMat4, DVec3, DVec4};
 use rayon::prelude::*;
 use std::f64::consts::PI;
 
-/// Vertex: camera-relative position (m), normal, colour (radiance or albedo).
+/// Vertex: position relative to the mesh origin (m), normal, colour
+/// (radiance or albedo).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct TerrainVertex {
@@ -29,6 +33,8 @@ pub struct TerrainVertex {
 
 /// A triangle mesh of the terrain around a camera.
 pub struct TerrainMesh {
+    /// Positions are relative to this point (planet frame, m).
+    pub origin: DVec3,
     pub vertices: Vec<TerrainVertex>,
     pub indices: Vec<u32>,
 }
@@ -49,7 +55,7 @@ fn shade(
     lighting: &Lighting,
     dir: DVec3,
     spacing_m: f64,
-    eye: DVec3,
+    origin: DVec3,
 ) -> TerrainVertex {
     let p = hf.surface_point(dir);
     let normal = hf.normal(dir, spacing_m);
@@ -68,7 +74,7 @@ fn shade(
         }
     };
     TerrainVertex {
-        position: (p - eye).as_vec3().to_array(),
+        position: (p - origin).as_vec3().to_array(),
         normal: normal.as_vec3().to_array(),
         color: color.as_vec3().to_array(),
     }
@@ -94,11 +100,13 @@ fn grid_indices(
     }
 }
 
-/// Triangulates the heightfield around `camera`, lit as `lighting` says.
+/// Triangulates the heightfield, lit as `lighting` says, with positions
+/// relative to `origin` (planet frame, m; the camera's eye or a point near
+/// it).
 pub fn build_mesh(
     hf: &Heightfield,
     terrain: &ProceduralTerrain,
-    camera: &PlacedCamera,
+    origin: DVec3,
     lighting: &Lighting,
 ) -> TerrainMesh {
     let shadows = (lighting.shading == Shading::Lit).then(|| SunShadows::new(hf, lighting.sun));
@@ -114,7 +122,7 @@ pub fn build_mesh(
                 .into_par_iter()
                 .flat_map_iter(|j| {
                     (0..cols).map(move |i| {
-                        shade(hf, terrain, shadows, lighting, dir(i, j), cell, camera.eye)
+                        shade(hf, terrain, shadows, lighting, dir(i, j), cell, origin)
                     })
                 })
                 .collect::<Vec<TerrainVertex>>()
@@ -158,7 +166,7 @@ pub fn build_mesh(
     let (east, north) = crate::heightfield::tangent_basis(up);
     let radius = hf.radius();
     let inside_levels = |v: &TerrainVertex| {
-        let d = (DVec3::from_array(v.position.map(|x| x as f64)) + camera.eye).normalize();
+        let d = (DVec3::from_array(v.position.map(|x| x as f64)) + origin).normalize();
         let c = d.dot(up);
         c > 0.3 && {
             let (x, y) = (d.dot(east) / c * radius, d.dot(north) / c * radius);
@@ -179,13 +187,19 @@ pub fn build_mesh(
         &mut indices,
     );
     vertices.extend(global);
-    TerrainMesh { vertices, indices }
+    TerrainMesh {
+        origin,
+        vertices,
+        indices,
+    }
 }
 
 const RASTER_WGSL: &str = r#"
 struct Camera {
     // Projection × view rotation: camera-relative positions to clip space.
     view_projection: mat4x4<f32>,
+    // Mesh origin − eye (m), computed in f64 on the CPU.
+    origin_from_eye: vec4<f32>,
 }
 @group(0) @binding(0) var<uniform> camera: Camera;
 
@@ -198,7 +212,8 @@ struct VertexOut {
 
 @vertex
 fn vs_terrain(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>, @location(2) color: vec3<f32>) -> VertexOut {
-    return VertexOut(camera.view_projection * vec4<f32>(position, 1.0), color, normal, length(position));
+    let relative = position + camera.origin_from_eye.xyz;
+    return VertexOut(camera.view_projection * vec4<f32>(relative, 1.0), color, normal, length(relative));
 }
 
 struct FragmentOut {
@@ -222,6 +237,30 @@ pub struct GpuTerrainFrame {
     pub normals: wgpu::Texture,
     /// Depth32Float, reversed-Z (0 where nothing was drawn).
     pub depth: wgpu::Texture,
+}
+
+impl GpuTerrainFrame {
+    /// Targets of `width` × `height` pixels.
+    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
+        let rgba = wgpu::TextureFormat::Rgba32Float;
+        GpuTerrainFrame {
+            color: target(device, width, height, rgba, "terrain colour"),
+            normals: target(device, width, height, rgba, "terrain normals"),
+            depth: target(
+                device,
+                width,
+                height,
+                wgpu::TextureFormat::Depth32Float,
+                "terrain depth",
+            ),
+        }
+    }
+
+    /// (width, height) in pixels.
+    pub fn size(&self) -> (u32, u32) {
+        let s = self.color.size();
+        (s.width, s.height)
+    }
 }
 
 fn target(
@@ -249,93 +288,132 @@ fn target(
     })
 }
 
-/// Rasterises `mesh` as `camera` sees it.
-pub fn render_gpu(ctx: &GpuContext, mesh: &TerrainMesh, camera: &PlacedCamera) -> GpuTerrainFrame {
-    let device = &ctx.device;
-    let (w, h) = (camera.width as u32, camera.height as u32);
-    let mut rotation = camera.frame.view;
-    rotation.w_axis = DVec4::new(0.0, 0.0, 0.0, 1.0);
-    let vp: DMat4 = camera.frame.projection * rotation;
-    let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("terrain camera"),
-        contents: bytemuck::cast_slice(&vp.as_mat4().to_cols_array()),
-        usage: wgpu::BufferUsages::UNIFORM,
-    });
-    let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("terrain vertices"),
-        contents: bytemuck::cast_slice(&mesh.vertices),
-        usage: wgpu::BufferUsages::VERTEX,
-    });
-    let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("terrain indices"),
-        contents: bytemuck::cast_slice(&mesh.indices),
-        usage: wgpu::BufferUsages::INDEX,
-    });
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("terrain raster"),
-        source: wgpu::ShaderSource::Wgsl(RASTER_WGSL.into()),
-    });
-    let rgba = wgpu::TextureFormat::Rgba32Float;
-    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("terrain raster"),
-        layout: None,
-        vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some("vs_terrain"),
-            compilation_options: Default::default(),
-            buffers: &[Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<TerrainVertex>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3],
-            })],
-        },
-        primitive: wgpu::PrimitiveState {
-            cull_mode: None,
-            ..Default::default()
-        },
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: wgpu::TextureFormat::Depth32Float,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Greater),
-            stencil: Default::default(),
-            bias: Default::default(),
-        }),
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some("fs_terrain"),
-            compilation_options: Default::default(),
-            targets: &[Some(rgba.into()), Some(rgba.into())],
-        }),
-        multiview_mask: None,
-        cache: None,
-    });
-    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: None,
-        layout: &pipeline.get_bind_group_layout(0),
-        entries: &[wgpu::BindGroupEntry {
-            binding: 0,
-            resource: uniform.as_entire_binding(),
-        }],
-    });
-    let frame = GpuTerrainFrame {
-        color: target(device, w, h, rgba, "terrain colour"),
-        normals: target(device, w, h, rgba, "terrain normals"),
-        depth: target(
-            device,
-            w,
-            h,
-            wgpu::TextureFormat::Depth32Float,
-            "terrain depth",
-        ),
-    };
-    let views = [
-        frame.color.create_view(&Default::default()),
-        frame.normals.create_view(&Default::default()),
-        frame.depth.create_view(&Default::default()),
-    ];
-    let mut encoder = device.create_command_encoder(&Default::default());
-    {
+/// A terrain mesh in GPU buffers (uploaded once, drawn every frame).
+pub struct GpuTerrainMesh {
+    pub origin: DVec3,
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+}
+
+/// The raster pipeline, built once per device.
+pub struct TerrainRaster {
+    pipeline: wgpu::RenderPipeline,
+    uniform: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+}
+
+impl TerrainRaster {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("terrain raster"),
+            source: wgpu::ShaderSource::Wgsl(RASTER_WGSL.into()),
+        });
+        let rgba = wgpu::TextureFormat::Rgba32Float;
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("terrain raster"),
+            layout: None,
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_terrain"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<TerrainVertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3],
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: wgpu::TextureFormat::Depth32Float,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Greater),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_terrain"),
+                compilation_options: Default::default(),
+                targets: &[Some(rgba.into()), Some(rgba.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("terrain camera"),
+            size: 80,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniform.as_entire_binding(),
+            }],
+        });
+        TerrainRaster {
+            pipeline,
+            uniform,
+            bind_group,
+        }
+    }
+
+    /// Uploads `mesh`.
+    pub fn upload(&self, device: &wgpu::Device, mesh: &TerrainMesh) -> GpuTerrainMesh {
+        let buffer = |label, contents: &[u8], usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            })
+        };
+        GpuTerrainMesh {
+            origin: mesh.origin,
+            vertices: buffer(
+                "terrain vertices",
+                bytemuck::cast_slice(&mesh.vertices),
+                wgpu::BufferUsages::VERTEX,
+            ),
+            indices: buffer(
+                "terrain indices",
+                bytemuck::cast_slice(&mesh.indices),
+                wgpu::BufferUsages::INDEX,
+            ),
+            index_count: mesh.indices.len() as u32,
+        }
+    }
+
+    /// Records the raster of `mesh` as `camera` sees it into `targets`
+    /// (cleared first). One frame at a time: the camera is written to the
+    /// raster's uniform through `queue`.
+    pub fn encode(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        mesh: &GpuTerrainMesh,
+        camera: &PlacedCamera,
+        targets: &GpuTerrainFrame,
+    ) {
+        let mut rotation = camera.frame.view;
+        rotation.w_axis = DVec4::new(0.0, 0.0, 0.0, 1.0);
+        let vp: DMat4 = camera.frame.projection * rotation;
+        let offset = (mesh.origin - camera.eye).as_vec3();
+        let mut uniform = [0f32; 20];
+        uniform[..16].copy_from_slice(&vp.as_mat4().to_cols_array());
+        uniform[16..19].copy_from_slice(&offset.to_array());
+        queue.write_buffer(&self.uniform, 0, bytemuck::cast_slice(&uniform));
+        let views = [
+            targets.color.create_view(&Default::default()),
+            targets.normals.create_view(&Default::default()),
+            targets.depth.create_view(&Default::default()),
+        ];
         let clear = wgpu::Operations {
             load: wgpu::LoadOp::Clear(wgpu::Color {
                 r: 0.0,
@@ -345,22 +423,17 @@ pub fn render_gpu(ctx: &GpuContext, mesh: &TerrainMesh, camera: &PlacedCamera) -
             }),
             store: wgpu::StoreOp::Store,
         };
+        let attachment = |view| {
+            Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: clear,
+            })
+        };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("terrain raster"),
-            color_attachments: &[
-                Some(wgpu::RenderPassColorAttachment {
-                    view: &views[0],
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: clear,
-                }),
-                Some(wgpu::RenderPassColorAttachment {
-                    view: &views[1],
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: clear,
-                }),
-            ],
+            color_attachments: &[attachment(&views[0]), attachment(&views[1])],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &views[2],
                 depth_ops: Some(wgpu::Operations {
@@ -373,14 +446,24 @@ pub fn render_gpu(ctx: &GpuContext, mesh: &TerrainMesh, camera: &PlacedCamera) -
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&pipeline);
-        pass.set_bind_group(0, &bind_group, &[]);
-        pass.set_vertex_buffer(0, vertices.slice(..));
-        pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed(0..mesh.indices.len() as u32, 0, 0..1);
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+        pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..mesh.index_count, 0, 0..1);
     }
+}
+
+/// Rasterises `mesh` as `camera` sees it (one-off: builds the pipeline,
+/// uploads the mesh, submits).
+pub fn render_gpu(ctx: &GpuContext, mesh: &TerrainMesh, camera: &PlacedCamera) -> GpuTerrainFrame {
+    let raster = TerrainRaster::new(&ctx.device);
+    let gpu_mesh = raster.upload(&ctx.device, mesh);
+    let targets = GpuTerrainFrame::new(&ctx.device, camera.width as u32, camera.height as u32);
+    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+    raster.encode(&ctx.queue, &mut encoder, &gpu_mesh, camera, &targets);
     ctx.queue.submit([encoder.finish()]);
-    frame
+    targets
 }
 
 /// Reads a GPU frame back as the CPU renderer's [`RenderedFrame`].

@@ -32,7 +32,7 @@ fn compare(scene_name: &str, width: usize, height: usize) {
         shading: Shading::Lit,
     };
     let cpu = render(&hf, &terrain, &cam, &lighting, &|| {});
-    let mesh = build_mesh(&hf, &terrain, &cam, &lighting);
+    let mesh = build_mesh(&hf, &terrain, cam.eye, &lighting);
     let gpu = read_back(&ctx, &render_gpu(&ctx, &mesh, &cam)).unwrap();
     let n = width * height;
     let (mut both, mut mask_differs, mut near) = (0, 0, 0);

@@ -6,6 +6,7 @@ use crate::{Error, Result};
 
 /// A device and queue, with what the atmosphere learned about the adapter.
 pub struct GpuContext {
+    pub adapter: wgpu::Adapter,
     pub device: wgpu::Device,
     pub queue: wgpu::Queue,
     pub adapter_info: wgpu::AdapterInfo,
@@ -17,12 +18,23 @@ impl GpuContext {
     /// The first Vulkan adapter (a discrete GPU if there is one), with
     /// timestamp queries when the adapter has them.
     pub fn new() -> Result<Self> {
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
-            backends: wgpu::Backends::VULKAN,
-            ..wgpu::InstanceDescriptor::new_without_display_handle()
-        });
+        let instance = vulkan_instance(wgpu::InstanceDescriptor::new_without_display_handle());
+        Self::from_instance(&instance, None)
+    }
+
+    /// A context whose adapter can present to `surface` (a window's),
+    /// created from `instance`.
+    pub fn for_surface(instance: &wgpu::Instance, surface: &wgpu::Surface<'_>) -> Result<Self> {
+        Self::from_instance(instance, Some(surface))
+    }
+
+    fn from_instance(
+        instance: &wgpu::Instance,
+        surface: Option<&wgpu::Surface<'_>>,
+    ) -> Result<Self> {
         let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::HighPerformance,
+            compatible_surface: surface,
             ..Default::default()
         }))
         .map_err(|e| Error::NoAdapter(e.to_string()))?;
@@ -38,6 +50,7 @@ impl GpuContext {
         }))
         .map_err(|e| Error::Device(e.to_string()))?;
         Ok(GpuContext {
+            adapter: adapter.clone(),
             device,
             queue,
             adapter_info: adapter.get_info(),
@@ -60,6 +73,16 @@ impl GpuContext {
     }
 }
 
+/// A Vulkan-only instance (`desc`'s other settings kept): wgpu's GL
+/// backend on llvmpipe drops 3D storage-texture writes.
+pub fn vulkan_instance(desc: wgpu::InstanceDescriptor) -> wgpu::Instance {
+    wgpu::Instance::new(wgpu::InstanceDescriptor {
+        backends: wgpu::Backends::VULKAN,
+        ..desc
+    })
+}
+
+/// Waits until `device` is idle.
 pub fn wait(device: &wgpu::Device) -> Result<()> {
     device
         .poll(wgpu::PollType::wait_indefinitely())

@@ -1,6 +1,7 @@
 //! The wgpu side of the frame: the device, transfers and timestamps.
 
 pub mod context;
+pub mod display;
 pub mod timing;
 pub mod transfer;
 

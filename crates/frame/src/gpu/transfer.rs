@@ -24,6 +24,15 @@ pub fn read_texture_rgba32f(
     Ok(bytemuck::pod_collect_to_vec(&bytes))
 }
 
+/// Reads a whole rgba8 texture (a display image): RGBA bytes, row-major.
+pub fn read_texture_rgba8(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+) -> Result<Vec<u8>> {
+    read_texture_bytes(device, queue, texture, 4, wgpu::TextureAspect::All)
+}
+
 /// Reads a Depth32Float texture's depth values, row-major.
 pub fn read_depth(
     device: &wgpu::Device,

@@ -1,0 +1,938 @@
+//! The view's window and frame loop (winit 0.30): a swapchain on the
+//! window, the terrain mesh and the atmosphere pass of `aresky-pipeline`,
+//! the GPU tone map into an 8-bit display image, egui over it, and a blit
+//! to the swapchain. Nothing is rebuilt on the CPU per frame: the terrain
+//! is rebuilt on a worker when the camera moves far or the lit sun moves,
+//! tables on a worker (GPU) when the atmosphere or τ changes.
+
+use super::flight::{Flight, Stick};
+use super::jobs::{self, Job, TablesKey, TablesUpdate, TerrainUpdate};
+use super::script::{Script, Step};
+use super::ui::{self, Action, Controls, Hud, SunMode};
+use super::Session;
+use crate::image_io::{encode_exr, encode_png};
+use anyhow::{anyhow, bail, Context, Result};
+use aresky_atmosphere::io::output::OutputSet;
+use aresky_composite::{CompositeSettings, SurfaceMode};
+use aresky_frame::gpu::display::{display_texture, DisplayOp, DisplayPass};
+use aresky_frame::gpu::timing::GpuTimer;
+use aresky_frame::gpu::transfer::{
+    output_texture, read_image, read_texture_rgba32f, read_texture_rgba8,
+};
+use aresky_frame::wgpu;
+use aresky_gpu::GpuPrecomputer;
+use aresky_pipeline::GpuBackend;
+use aresky_scene::raster::{GpuTerrainFrame, GpuTerrainMesh};
+use aresky_scene::terrain::direction;
+use aresky_scene::{Heightfield, Lighting, PlacedCamera, SceneCamera, Shading, SunSpec};
+use glam::DVec3;
+use std::collections::HashSet;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+use winit::application::ApplicationHandler;
+use winit::event::{DeviceEvent, ElementState, MouseButton, WindowEvent};
+use winit::event_loop::ActiveEventLoop;
+use winit::keyboard::{KeyCode, PhysicalKey};
+use winit::window::{Window, WindowId};
+
+/// The frame time the dynamic resolution aims at on a CPU driver, s.
+const TARGET_FRAME_S: f64 = 0.2;
+/// The camera may move this fraction of the finest level's half extent, or
+/// change its height by this factor, before the terrain is rebuilt.
+const RECENTRE_FRACTION: f64 = 0.2;
+const RESCALE_FACTOR: f64 = 2.0;
+/// A lit terrain is relit when the sun has moved this far, radians.
+const RELIGHT_RAD: f64 = 0.004;
+
+/// The textures of one frame at the internal resolution, and the display
+/// image at the window's.
+struct Targets {
+    terrain: GpuTerrainFrame,
+    hdr: wgpu::Texture,
+    display: wgpu::Texture,
+    internal: (u32, u32),
+    window: (u32, u32),
+}
+
+struct Terrain {
+    heightfield: Arc<Heightfield>,
+    mesh: GpuTerrainMesh,
+    /// The camera the heightfield is centred under.
+    camera: SceneCamera,
+    lighting: Lighting,
+}
+
+/// Everything that exists once the window does.
+struct Viewer {
+    window: Arc<Window>,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    surface_view_format: wgpu::TextureFormat,
+    gpu: GpuBackend,
+    precomputer: Arc<GpuPrecomputer>,
+    to_display: DisplayPass,
+    to_surface: DisplayPass,
+    egui_state: egui_winit::State,
+    egui_renderer: egui_wgpu::Renderer,
+    timers: Option<(GpuTimer, GpuTimer)>,
+    targets: Option<Targets>,
+    terrain: Terrain,
+    terrain_job: Option<Job<TerrainUpdate>>,
+    tables_job: Option<Job<TablesUpdate>>,
+    /// What the tables on screen are of.
+    tables_key: TablesKey,
+    controls: Controls,
+    utc_text: String,
+    flight: Flight,
+    keys: HashSet<KeyCode>,
+    looking: bool,
+    render_scale: f64,
+    is_cpu_driver: bool,
+    hud: Hud,
+    last_frame: Instant,
+    last_precompute_s: Option<f64>,
+    last_terrain_s: Option<f64>,
+    script: Option<ScriptRun>,
+    /// The last frame's camera and sun, for screenshots.
+    drawn: Option<(PlacedCamera, DVec3)>,
+}
+
+struct ScriptRun {
+    script: Script,
+    step: usize,
+    /// Frames left in the current step; None before the step's changes.
+    left: Option<u32>,
+}
+
+pub struct App {
+    session: Session,
+    viewer: Option<Viewer>,
+    pub error: Option<anyhow::Error>,
+}
+
+impl App {
+    pub fn new(session: Session) -> Self {
+        App {
+            session,
+            viewer: None,
+            error: None,
+        }
+    }
+
+    fn fail(&mut self, event_loop: &ActiveEventLoop, e: anyhow::Error) {
+        if self.error.is_none() {
+            self.error = Some(e);
+        }
+        event_loop.exit();
+    }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.viewer.is_some() {
+            return;
+        }
+        match Viewer::new(event_loop, &mut self.session) {
+            Ok(v) => {
+                v.window.request_redraw();
+                self.viewer = Some(v);
+            }
+            Err(e) => self.fail(event_loop, e),
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _: WindowId, event: WindowEvent) {
+        let Some(v) = self.viewer.as_mut() else {
+            return;
+        };
+        let consumed = v.egui_state.on_window_event(&v.window, &event).consumed;
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => v.resize(size.width, size.height),
+            WindowEvent::KeyboardInput { event, .. }
+                if !consumed || event.state == ElementState::Released =>
+            {
+                if let PhysicalKey::Code(code) = event.physical_key {
+                    if event.state == ElementState::Pressed {
+                        if code == KeyCode::Escape {
+                            event_loop.exit();
+                        }
+                        v.keys.insert(code);
+                    } else {
+                        v.keys.remove(&code);
+                    }
+                }
+            }
+            WindowEvent::MouseInput {
+                state,
+                button: MouseButton::Right,
+                ..
+            } => v.looking = state == ElementState::Pressed && !consumed,
+            WindowEvent::RedrawRequested => {
+                let result = v.redraw(&self.session);
+                match result {
+                    Ok(true) => v.window.request_redraw(),
+                    Ok(false) => event_loop.exit(),
+                    Err(e) => self.fail(event_loop, e),
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn device_event(&mut self, _: &ActiveEventLoop, _: winit::event::DeviceId, event: DeviceEvent) {
+        let Some(v) = self.viewer.as_mut() else {
+            return;
+        };
+        if let DeviceEvent::MouseMotion { delta } = event {
+            if v.looking {
+                v.flight.look(delta.0, delta.1);
+            }
+        }
+    }
+}
+
+/// The sun direction (planet frame) of `mode` as seen by `camera`, and the
+/// solar irradiance factor.
+fn sun_of(mode: &SunMode, camera: &PlacedCamera, site: &str) -> Result<(DVec3, f64)> {
+    let spec = match mode {
+        SunMode::Local {
+            azimuth_deg,
+            elevation_deg,
+        } => SunSpec::Local {
+            azimuth_deg: *azimuth_deg,
+            elevation_deg: *elevation_deg,
+        },
+        SunMode::Dated { utc, earth } => SunSpec::Dated {
+            utc: utc.to_iso(),
+            site: site.to_string(),
+            earth: *earth,
+        },
+    };
+    Ok(spec.direction(camera)?)
+}
+
+impl Viewer {
+    fn new(event_loop: &ActiveEventLoop, session: &mut Session) -> Result<Self> {
+        let (w, h) = session.window_size;
+        let attributes = Window::default_attributes()
+            .with_title(format!("aresky view — {}", session.scene.name))
+            .with_inner_size(winit::dpi::PhysicalSize::new(w, h))
+            .with_resizable(session.script.is_none());
+        let window = Arc::new(
+            event_loop
+                .create_window(attributes)
+                .context("cannot open a window")?,
+        );
+        let instance = aresky_frame::gpu::context::vulkan_instance(
+            wgpu::InstanceDescriptor::new_with_display_handle(Box::new(
+                event_loop.owned_display_handle(),
+            )),
+        );
+        let surface = instance
+            .create_surface(window.clone())
+            .context("cannot make a Vulkan surface of the window")?;
+        let ctx = aresky_frame::GpuContext::for_surface(&instance, &surface)?;
+        eprintln!("aresky: view on {}", ctx.describe());
+        let caps = surface.get_capabilities(&ctx.adapter);
+        let format = *caps
+            .formats
+            .iter()
+            .find(|f| !f.is_srgb())
+            .or(caps.formats.first())
+            .ok_or_else(|| anyhow!("the window's surface offers no format"))?;
+        // The shaders encode sRGB themselves: view the swapchain without the
+        // format's own encoding.
+        let surface_view_format = format.remove_srgb_suffix();
+        let size = window.inner_size();
+        let present_mode = if session.script.is_some()
+            && caps.present_modes.contains(&wgpu::PresentMode::Immediate)
+        {
+            wgpu::PresentMode::Immediate
+        } else {
+            wgpu::PresentMode::Fifo
+        };
+        let config = wgpu::SurfaceConfiguration {
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            format,
+            width: size.width.max(1),
+            height: size.height.max(1),
+            present_mode,
+            desired_maximum_frame_latency: 2,
+            alpha_mode: caps.alpha_modes[0],
+            color_space: wgpu::SurfaceColorSpace::Auto,
+            view_formats: if surface_view_format == format {
+                vec![]
+            } else {
+                vec![surface_view_format]
+            },
+        };
+        surface.configure(&ctx.device, &config);
+        let is_cpu_driver = ctx.adapter_info.device_type == wgpu::DeviceType::Cpu;
+        let timers = GpuTimer::new(&ctx)
+            .zip(GpuTimer::new(&ctx))
+            .filter(|(t, _)| t.inside_encoders);
+        let precomputer = Arc::new(GpuPrecomputer::new(&ctx.device, &ctx.queue));
+        let to_display = DisplayPass::new(&ctx.device, wgpu::TextureFormat::Rgba8Unorm);
+        let to_surface = DisplayPass::new(&ctx.device, surface_view_format);
+        let egui_ctx = egui::Context::default();
+        let egui_state = egui_winit::State::new(
+            egui_ctx,
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            None,
+            None,
+        );
+        let egui_renderer = egui_wgpu::Renderer::new(
+            &ctx.device,
+            wgpu::TextureFormat::Rgba8Unorm,
+            egui_wgpu::RendererOptions::default(),
+        );
+        let gpu = GpuBackend::new(ctx, &session.model)?;
+
+        // The first terrain, synchronously, exactly as `render` builds it.
+        let camera = session.flight.camera(w as usize, h as usize);
+        let heightfield = Arc::new(aresky_pipeline::heightfield_around(
+            &session.terrain,
+            &camera,
+        ));
+        let radius = session.model.params.bottom_radius_m;
+        let placed = camera.place(
+            radius,
+            heightfield.height(direction(camera.latitude_deg, camera.longitude_deg)),
+        );
+        let (sun, scale) = sun_of(&session.controls.sun, &placed, &session.site)?;
+        let lighting = session.lighting(sun, scale);
+        let update = jobs::terrain(
+            &session.terrain,
+            Some(heightfield),
+            camera,
+            placed.eye,
+            lighting,
+        );
+        let terrain = Terrain {
+            mesh: gpu.raster.upload(&gpu.ctx.device, &update.mesh),
+            heightfield: update.heightfield,
+            camera,
+            lighting,
+        };
+        let script = session.script.take().map(|script| ScriptRun {
+            script,
+            step: 0,
+            left: None,
+        });
+        Ok(Viewer {
+            window,
+            surface,
+            config,
+            surface_view_format,
+            tables_key: (
+                session.controls.atmosphere.clone(),
+                session.controls.dust_optical_depth,
+            ),
+            gpu,
+            precomputer,
+            to_display,
+            to_surface,
+            egui_state,
+            egui_renderer,
+            timers,
+            targets: None,
+            terrain,
+            terrain_job: None,
+            tables_job: None,
+            controls: session.controls.clone(),
+            utc_text: String::new(),
+            flight: session.flight,
+            keys: HashSet::new(),
+            looking: false,
+            render_scale: 1.0,
+            is_cpu_driver,
+            hud: Hud::default(),
+            last_frame: Instant::now(),
+            last_precompute_s: None,
+            last_terrain_s: Some(update.seconds),
+            script,
+            drawn: None,
+        })
+    }
+
+    fn resize(&mut self, width: u32, height: u32) {
+        if width == 0 || height == 0 {
+            return;
+        }
+        self.config.width = width;
+        self.config.height = height;
+        self.surface.configure(&self.gpu.ctx.device, &self.config);
+        self.targets = None;
+    }
+
+    /// The frame's targets, rebuilt when a size changed.
+    fn targets(&mut self) -> &Targets {
+        let window = (self.config.width, self.config.height);
+        let internal = (
+            ((window.0 as f64 * self.render_scale).round() as u32).max(16),
+            ((window.1 as f64 * self.render_scale).round() as u32).max(16),
+        );
+        if self
+            .targets
+            .as_ref()
+            .is_none_or(|t| t.window != window || t.internal != internal)
+        {
+            let device = &self.gpu.ctx.device;
+            self.targets = Some(Targets {
+                terrain: GpuTerrainFrame::new(device, internal.0, internal.1),
+                hdr: output_texture(device, internal.0, internal.1),
+                display: display_texture(device, window.0, window.1),
+                internal,
+                window,
+            });
+        }
+        self.targets.as_ref().expect("just made")
+    }
+
+    /// Takes the results of finished jobs; `wait`: waits for running ones.
+    /// Returns whether anything changed.
+    fn collect_jobs(&mut self, wait: bool) -> Result<bool> {
+        let mut changed = false;
+        if let Some(job) = self.tables_job.take() {
+            let done = if wait {
+                Some(
+                    job.wait()
+                        .map_err(|_| anyhow!("the precompute worker stopped"))?,
+                )
+            } else {
+                match job.poll() {
+                    Ok(Some(u)) => Some(u),
+                    Ok(None) => {
+                        self.tables_job = Some(job);
+                        None
+                    }
+                    Err(()) => bail!("the precompute worker stopped"),
+                }
+            };
+            if let Some(u) = done {
+                let (params, atmosphere) = u
+                    .result
+                    .with_context(|| format!("tables of `{}`", u.key.0))?;
+                self.gpu.set_atmosphere(atmosphere)?;
+                let tau = params.dust.as_ref().map(|d| d.optical_depth);
+                if self.controls.atmosphere == u.key.0
+                    && (tau.is_none() || self.controls.dust_optical_depth.is_none())
+                {
+                    // An atmosphere without dust has no τ; one asked for
+                    // with its own τ shows it on the slider.
+                    self.controls.dust_optical_depth = tau;
+                }
+                self.tables_key = (u.key.0, tau);
+                self.last_precompute_s = Some(u.seconds);
+                changed = true;
+            }
+        }
+        if let Some(job) = self.terrain_job.take() {
+            let done = if wait {
+                Some(
+                    job.wait()
+                        .map_err(|_| anyhow!("the terrain worker stopped"))?,
+                )
+            } else {
+                match job.poll() {
+                    Ok(Some(u)) => Some(u),
+                    Ok(None) => {
+                        self.terrain_job = Some(job);
+                        None
+                    }
+                    Err(()) => bail!("the terrain worker stopped"),
+                }
+            };
+            if let Some(u) = done {
+                self.last_terrain_s = Some(u.seconds);
+                self.terrain = Terrain {
+                    mesh: self.gpu.raster.upload(&self.gpu.ctx.device, &u.mesh),
+                    heightfield: u.heightfield,
+                    camera: u.camera,
+                    lighting: u.lighting,
+                };
+                changed = true;
+            }
+        }
+        Ok(changed)
+    }
+
+    /// Starts the jobs the controls and the camera call for.
+    fn start_jobs(&mut self, session: &Session, sun: DVec3, solar_scale: f64, exact: bool) {
+        let key = (
+            self.controls.atmosphere.clone(),
+            self.controls.dust_optical_depth,
+        );
+        if self.tables_job.is_none() && key != self.tables_key {
+            let (pre, device, settings) = (
+                self.precomputer.clone(),
+                self.gpu.ctx.device.clone(),
+                session.settings,
+            );
+            let make = session.params_maker(&key);
+            self.tables_job = Some(Job::spawn(move || {
+                jobs::tables(pre, device, key, make, settings)
+            }));
+        }
+        if self.terrain_job.is_some() {
+            return;
+        }
+        let camera = self.flight.camera(1, 1);
+        let lighting = session.lighting(sun, solar_scale);
+        let here = direction(camera.latitude_deg, camera.longitude_deg);
+        let centre = direction(
+            self.terrain.camera.latitude_deg,
+            self.terrain.camera.longitude_deg,
+        );
+        let hf = &self.terrain.heightfield;
+        let moved_m = here.angle_between(centre) * hf.radius();
+        let reach = if hf.level_count() > 0 {
+            hf.level_half_extent_m(0)
+        } else {
+            hf.radius()
+        };
+        let scale = self.flight.altitude_m / self.terrain.camera.altitude_m;
+        let recentre = if exact {
+            camera.latitude_deg != self.terrain.camera.latitude_deg
+                || camera.longitude_deg != self.terrain.camera.longitude_deg
+                || camera.altitude_m != self.terrain.camera.altitude_m
+        } else {
+            moved_m > RECENTRE_FRACTION * reach
+                || !(1.0 / RESCALE_FACTOR..=RESCALE_FACTOR).contains(&scale)
+        };
+        let relight = lighting.shading == Shading::Lit
+            && (lighting.sun.angle_between(self.terrain.lighting.sun) > RELIGHT_RAD
+                || lighting.sun_irradiance != self.terrain.lighting.sun_irradiance);
+        if !(recentre || relight) {
+            return;
+        }
+        let terrain = session.terrain.clone();
+        let keep = (!recentre).then(|| self.terrain.heightfield.clone());
+        let radius = session.model.params.bottom_radius_m;
+        let target = if recentre {
+            camera
+        } else {
+            self.terrain.camera
+        };
+        let hf_for_origin = keep.clone();
+        self.terrain_job = Some(Job::spawn(move || {
+            let hf = hf_for_origin.unwrap_or_else(|| {
+                Arc::new(aresky_pipeline::heightfield_around(&terrain, &target))
+            });
+            let ground = hf.height(direction(camera.latitude_deg, camera.longitude_deg));
+            let origin = camera.place(radius, ground).eye;
+            jobs::terrain(&terrain, Some(hf), target, origin, lighting)
+        }));
+    }
+
+    /// One frame; false when a script has finished.
+    fn redraw(&mut self, session: &Session) -> Result<bool> {
+        let now = Instant::now();
+        let dt = (now - self.last_frame).as_secs_f64().min(0.5);
+        self.last_frame = now;
+        let radius = session.model.params.bottom_radius_m;
+
+        // Input: the script's step, or the keyboard.
+        let mut stick = Stick::default();
+        let mut fly_dt = dt;
+        let mut screenshot: Option<(PathBuf, bool)> = None;
+        let mut exact = false;
+        if let Some(run) = &mut self.script {
+            let Some(step) = run.script.steps.get(run.step).cloned() else {
+                return Ok(false);
+            };
+            if run.left.is_none() {
+                run.left = Some(step.frames);
+                apply_step(&step, &mut self.controls, &mut self.flight)?;
+                exact = step.camera.is_some();
+                if exact {
+                    // A scripted camera gets exactly `render`'s terrain.
+                    self.terrain_job = None;
+                }
+            }
+            if let Some(f) = step.fly {
+                stick = Stick {
+                    forward: f.forward,
+                    right: f.right,
+                    up: f.up,
+                };
+                fly_dt = f.seconds_per_frame;
+            }
+            let left = run.left.as_mut().expect("set");
+            *left -= 1;
+            if *left == 0 {
+                screenshot = step.screenshot.clone().map(|p| (p, step.exr));
+            }
+            if let Some(t) = step.time_lapse_s_per_frame {
+                self.advance_clock(t);
+            }
+        } else {
+            let axis = |plus: KeyCode, minus: KeyCode| {
+                f64::from(u8::from(self.keys.contains(&plus)))
+                    - f64::from(u8::from(self.keys.contains(&minus)))
+            };
+            stick = Stick {
+                forward: axis(KeyCode::KeyW, KeyCode::KeyS),
+                right: axis(KeyCode::KeyD, KeyCode::KeyA),
+                up: axis(KeyCode::KeyE, KeyCode::KeyQ),
+            };
+            if self.controls.playing {
+                self.advance_clock(dt * self.controls.time_lapse);
+            }
+        }
+        self.flight.fly(stick, fly_dt, radius);
+
+        let changed = self.collect_jobs(false)?;
+        let _ = changed;
+        let (w, h) = {
+            let t = self.targets();
+            t.internal
+        };
+        let camera = self.flight.camera(w as usize, h as usize);
+        let ground = self
+            .terrain
+            .heightfield
+            .height(direction(camera.latitude_deg, camera.longitude_deg));
+        let placed = camera.place(radius, ground);
+        let (sun, solar_scale) = sun_of(&self.controls.sun, &placed, &session.site)?;
+        self.start_jobs(session, sun, solar_scale, exact);
+        if exact || screenshot.is_some() {
+            // Scripts are deterministic: what a step changed is on screen
+            // before its screenshot.
+            self.collect_jobs(true)?;
+        }
+        let (placed, sun, solar_scale) = if exact || screenshot.is_some() {
+            let ground = self
+                .terrain
+                .heightfield
+                .height(direction(camera.latitude_deg, camera.longitude_deg));
+            let placed = camera.place(radius, ground);
+            let (sun, s) = sun_of(&self.controls.sun, &placed, &session.site)?;
+            (placed, sun, s)
+        } else {
+            (placed, sun, solar_scale)
+        };
+        self.draw(session, &placed, sun, solar_scale)?;
+        self.drawn = Some((placed, sun));
+        if let Some((path, exr)) = screenshot {
+            self.screenshot(&path, exr)?;
+        }
+        if let Some(run) = &mut self.script {
+            if run.left == Some(0) {
+                run.step += 1;
+                run.left = None;
+                if run.step == run.script.steps.len() {
+                    return Ok(false);
+                }
+            }
+        }
+        // Dynamic resolution, on a CPU driver, outside scripts unless asked.
+        let dynamic = match &self.script {
+            Some(r) => r.script.dynamic_resolution,
+            None => self.is_cpu_driver,
+        };
+        let frame_s = now.elapsed().as_secs_f64().max(dt);
+        if dynamic {
+            if frame_s > 1.1 * TARGET_FRAME_S {
+                self.render_scale = (self.render_scale * 0.85).max(0.2);
+            } else if frame_s < 0.7 * TARGET_FRAME_S {
+                self.render_scale = (self.render_scale * 1.1).min(1.0);
+            }
+        }
+        let fps = 1.0 / frame_s.max(1e-6);
+        self.hud.fps = if self.hud.fps == 0.0 {
+            fps
+        } else {
+            0.8 * self.hud.fps + 0.2 * fps
+        };
+        Ok(true)
+    }
+
+    fn advance_clock(&mut self, seconds: f64) {
+        if let SunMode::Dated { utc, .. } = &mut self.controls.sun {
+            *utc = utc.plus_seconds(seconds);
+        }
+    }
+
+    /// Draws one frame with `placed` and `sun` and presents it.
+    fn draw(
+        &mut self,
+        session: &Session,
+        placed: &PlacedCamera,
+        sun: DVec3,
+        solar_scale: f64,
+    ) -> Result<()> {
+        let frame = match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(f)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                self.surface.configure(&self.gpu.ctx.device, &self.config);
+                return Ok(());
+            }
+            other => bail!("the window's swapchain: {other:?}"),
+        };
+        let settings = CompositeSettings {
+            exposure: 1.0,
+            surface: if session.scene.albedo_mode {
+                SurfaceMode::Albedo
+            } else {
+                SurfaceMode::LitColor
+            },
+            sun_disc: session.scene.sun_disc,
+            solar_scale,
+            ..CompositeSettings::new(sun)
+        };
+        let hide_ui = self.script.as_ref().is_some_and(|r| r.script.hide_ui);
+        if !hide_ui {
+            self.hud_update(placed, sun);
+        }
+        self.targets();
+        let t = self.targets.as_ref().expect("made");
+        let device = &self.gpu.ctx.device;
+        let mut encoder = device.create_command_encoder(&Default::default());
+        let started = Instant::now();
+        self.gpu.encode_frame_timed(
+            &mut encoder,
+            &self.terrain.mesh,
+            placed,
+            &settings,
+            &t.terrain,
+            &t.hdr.create_view(&Default::default()),
+            self.timers.as_ref().map(|(a, b)| (a, b)),
+        )?;
+        let display_view = t.display.create_view(&Default::default());
+        self.to_display.encode(
+            device,
+            &mut encoder,
+            DisplayOp::ToneMap {
+                exposure: self.controls.exposure as f32,
+                mapper: self.controls.mapper,
+            },
+            &t.hdr,
+            &display_view,
+            t.window,
+        );
+        let window_size = t.window;
+        let mut actions = Vec::new();
+        if !hide_ui {
+            let raw = self.egui_state.take_egui_input(&self.window);
+            let (controls, hud, text) = (&mut self.controls, &self.hud, &mut self.utc_text);
+            let output = self.egui_state.egui_ctx().run_ui(raw, |ui| {
+                actions = ui::draw(ui, controls, hud, text);
+            });
+            self.egui_state
+                .handle_platform_output(&self.window, output.platform_output);
+            let ppp = output.pixels_per_point;
+            let jobs = self.egui_state.egui_ctx().tessellate(output.shapes, ppp);
+            let screen = egui_wgpu::ScreenDescriptor {
+                size_in_pixels: [window_size.0, window_size.1],
+                pixels_per_point: ppp,
+            };
+            for (id, deltas) in &output.textures_delta.set {
+                for delta in deltas {
+                    self.egui_renderer
+                        .update_texture(device, &self.gpu.ctx.queue, *id, delta);
+                }
+            }
+            let extra = self.egui_renderer.update_buffers(
+                device,
+                &self.gpu.ctx.queue,
+                &mut encoder,
+                &jobs,
+                &screen,
+            );
+            {
+                let mut pass = encoder
+                    .begin_render_pass(&wgpu::RenderPassDescriptor {
+                        label: Some("egui"),
+                        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                            view: &display_view,
+                            depth_slice: None,
+                            resolve_target: None,
+                            ops: wgpu::Operations {
+                                load: wgpu::LoadOp::Load,
+                                store: wgpu::StoreOp::Store,
+                            },
+                        })],
+                        depth_stencil_attachment: None,
+                        timestamp_writes: None,
+                        occlusion_query_set: None,
+                        multiview_mask: None,
+                    })
+                    .forget_lifetime();
+                self.egui_renderer.render(&mut pass, &jobs, &screen);
+            }
+            for id in &output.textures_delta.free {
+                self.egui_renderer.free_texture(id);
+            }
+            self.gpu.ctx.queue.submit(extra);
+        }
+        let t = self.targets.as_ref().expect("made");
+        let surface_view = frame.texture.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(self.surface_view_format),
+            ..Default::default()
+        });
+        self.to_surface.encode(
+            &self.gpu.ctx.device,
+            &mut encoder,
+            DisplayOp::Blit,
+            &t.display,
+            &surface_view,
+            (self.config.width, self.config.height),
+        );
+        self.gpu.ctx.queue.submit([encoder.finish()]);
+        self.window.pre_present_notify();
+        self.gpu.ctx.queue.present(frame);
+        self.hud.times = match &self.timers {
+            Some((terrain, pass)) => vec![
+                (
+                    "terrain (GPU)".into(),
+                    terrain.read_ms(&self.gpu.ctx.device)?,
+                ),
+                (
+                    "atmosphere pass (GPU)".into(),
+                    pass.read_ms(&self.gpu.ctx.device)?,
+                ),
+            ],
+            None => {
+                self.gpu.ctx.wait()?;
+                vec![(
+                    "frame (CPU clock)".into(),
+                    1e3 * started.elapsed().as_secs_f64(),
+                )]
+            }
+        };
+        if let Some(s) = self.last_precompute_s {
+            self.hud
+                .times
+                .push(("last precompute (wall clock)".into(), 1e3 * s));
+        }
+        if let Some(s) = self.last_terrain_s {
+            self.hud
+                .times
+                .push(("last terrain rebuild (CPU worker)".into(), 1e3 * s));
+        }
+        for a in actions {
+            self.act(a)?;
+        }
+        Ok(())
+    }
+
+    fn hud_update(&mut self, placed: &PlacedCamera, sun: DVec3) {
+        self.hud.altitude_m = self.flight.altitude_m;
+        self.hud.sun_elevation_deg = sun.dot(placed.up).clamp(-1.0, 1.0).asin().to_degrees();
+        self.hud.sun_azimuth_deg = sun
+            .dot(placed.east)
+            .atan2(sun.dot(placed.north))
+            .to_degrees()
+            .rem_euclid(360.0);
+        (self.hud.ltst_h, self.hud.ls_deg) = match &self.controls.sun {
+            SunMode::Dated { utc, earth: false } => {
+                let o = aresky_ephemeris::mars24::MarsOrbit::at(utc);
+                (Some(o.ltst(self.flight.longitude_deg)), Some(o.ls))
+            }
+            _ => (None, None),
+        };
+        self.hud.render_scale = self.render_scale;
+        self.hud.status.clear();
+        if self.tables_job.is_some() {
+            self.hud.status.push("computing tables…".into());
+        }
+        if self.terrain_job.is_some() {
+            self.hud.status.push("rebuilding terrain…".into());
+        }
+    }
+
+    fn act(&mut self, action: Action) -> Result<()> {
+        match action {
+            Action::GoTo {
+                latitude_deg,
+                longitude_deg,
+            } => {
+                self.flight.latitude_deg = latitude_deg;
+                self.flight.longitude_deg = longitude_deg;
+                self.flight.altitude_m = 2.0e3;
+            }
+            Action::Screenshot => {
+                let name = format!(
+                    "aresky-view-{}.png",
+                    super::clock::now().to_iso().replace(':', "-")
+                );
+                self.screenshot(std::path::Path::new(&name), true)?;
+                eprintln!("aresky: wrote {name}");
+            }
+        }
+        Ok(())
+    }
+
+    /// The last frame as `render` writes it: the PNG (as on screen) and, with
+    /// `exr`, the linear radiance and distance beside it.
+    fn screenshot(&self, png: &std::path::Path, exr: bool) -> Result<()> {
+        let t = self.targets.as_ref().context("no frame drawn yet")?;
+        let (device, queue) = (&self.gpu.ctx.device, &self.gpu.ctx.queue);
+        let rgba = read_texture_rgba8(device, queue, &t.display)?;
+        let rgb: Vec<u8> = rgba
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect();
+        let mut outputs = OutputSet::default();
+        outputs
+            .stage(
+                png,
+                &encode_png(t.window.0 as usize, t.window.1 as usize, &rgb)?,
+            )
+            .with_context(|| format!("screenshot `{}`", png.display()))?;
+        if exr {
+            let image = read_image(device, queue, &t.hdr)?;
+            let distance: Vec<f32> = read_texture_rgba32f(device, queue, &t.terrain.color)?
+                .iter()
+                .map(|c| c[3])
+                .collect();
+            let path = png.with_extension("exr");
+            outputs
+                .stage(&path, &encode_exr(&image, Some(&distance))?)
+                .with_context(|| format!("screenshot `{}`", path.display()))?;
+        }
+        outputs.commit()?;
+        Ok(())
+    }
+}
+
+/// A script step's changes to the controls and the camera.
+fn apply_step(step: &Step, controls: &mut Controls, flight: &mut Flight) -> Result<()> {
+    if let Some(t) = step.dust_optical_depth {
+        if controls.dust_optical_depth.is_none() {
+            bail!(
+                "dust_optical_depth: atmosphere `{}` has no [dust]",
+                controls.atmosphere
+            );
+        }
+        controls.dust_optical_depth = Some(t);
+    }
+    if let Some(u) = &step.utc {
+        let utc = aresky_ephemeris::UtcTime::parse(u)?;
+        let earth = match &controls.sun {
+            SunMode::Dated { earth, .. } => *earth,
+            SunMode::Local { .. } => controls.atmosphere.starts_with("earth"),
+        };
+        controls.sun = SunMode::Dated { utc, earth };
+    }
+    if let Some(e) = step.exposure {
+        controls.exposure = e;
+    }
+    if let Some(m) = &step.tone_mapper {
+        controls.mapper = aresky_frame::tonemap::ToneMapper::parse(m).expect("validated");
+    }
+    if let Some(c) = &step.camera {
+        flight.latitude_deg = c.latitude_deg;
+        flight.longitude_deg = c.longitude_deg.rem_euclid(360.0);
+        flight.altitude_m = c.altitude_m;
+        flight.heading_deg = c.heading_deg;
+        flight.pitch_deg = c.pitch_deg;
+    }
+    Ok(())
+}

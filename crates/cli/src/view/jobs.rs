@@ -1,0 +1,112 @@
+//! Work the view does off the frame loop, one job of each kind at a time:
+//! the terrain around a new camera position (heightfield + mesh, CPU), and
+//! new tables after a change of atmosphere or dust (the GPU order chain on
+//! a worker thread, sharing the device). What is on screen stays until a
+//! job's result is ready.
+
+use aresky_atmosphere::params::AtmosphereParameters;
+use aresky_atmosphere::precompute::PrecomputeSettings;
+use aresky_gpu::{GpuAtmosphere, GpuPrecomputer};
+use aresky_scene::raster::{build_mesh, TerrainMesh};
+use aresky_scene::terrain::ProceduralTerrain;
+use aresky_scene::{Heightfield, Lighting, SceneCamera};
+use glam::DVec3;
+use std::sync::mpsc::{channel, Receiver, TryRecvError};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// A result on its way from a worker thread.
+pub struct Job<T> {
+    rx: Receiver<T>,
+}
+
+impl<T: Send + 'static> Job<T> {
+    pub fn spawn(work: impl FnOnce() -> T + Send + 'static) -> Self {
+        let (tx, rx) = channel();
+        std::thread::spawn(move || {
+            let _ = tx.send(work());
+        });
+        Job { rx }
+    }
+
+    /// The result if it is ready; `Err(())` if the worker died (panicked).
+    pub fn poll(&self) -> Result<Option<T>, ()> {
+        match self.rx.try_recv() {
+            Ok(v) => Ok(Some(v)),
+            Err(TryRecvError::Empty) => Ok(None),
+            Err(TryRecvError::Disconnected) => Err(()),
+        }
+    }
+
+    /// Waits for the result (scripts wait before a screenshot).
+    pub fn wait(self) -> Result<T, ()> {
+        self.rx.recv().map_err(|_| ())
+    }
+}
+
+/// New terrain: the heightfield (when the camera moved or changed scale)
+/// and the mesh lit as `lighting` says, positions relative to `origin`.
+pub struct TerrainUpdate {
+    pub heightfield: Arc<Heightfield>,
+    pub mesh: TerrainMesh,
+    /// The camera the heightfield is centred under.
+    pub camera: SceneCamera,
+    pub lighting: Lighting,
+    pub seconds: f64,
+}
+
+/// Builds the terrain for `camera`; `heightfield` is reused when given.
+pub fn terrain(
+    terrain: &ProceduralTerrain,
+    heightfield: Option<Arc<Heightfield>>,
+    camera: SceneCamera,
+    origin: DVec3,
+    lighting: Lighting,
+) -> TerrainUpdate {
+    let started = Instant::now();
+    let heightfield = heightfield
+        .unwrap_or_else(|| Arc::new(aresky_pipeline::heightfield_around(terrain, &camera)));
+    let mesh = build_mesh(&heightfield, terrain, origin, &lighting);
+    TerrainUpdate {
+        heightfield,
+        mesh,
+        camera,
+        lighting,
+        seconds: started.elapsed().as_secs_f64(),
+    }
+}
+
+/// Which tables: an atmosphere (preset or file) and the dust optical depth
+/// (None: the atmosphere's own).
+pub type TablesKey = (String, Option<f64>);
+
+/// New tables, computed on the GPU.
+pub struct TablesUpdate {
+    pub key: TablesKey,
+    pub result: anyhow::Result<(AtmosphereParameters, GpuAtmosphere)>,
+    /// Wall-clock seconds from the start of the job to the tables being on
+    /// the GPU (waited for).
+    pub seconds: f64,
+}
+
+/// The parameters `make` gives (Mie theory may run there), then the GPU
+/// order chain for them on `precomputer`'s device.
+pub fn tables(
+    precomputer: Arc<GpuPrecomputer>,
+    device: aresky_frame::wgpu::Device,
+    key: TablesKey,
+    make: impl FnOnce() -> anyhow::Result<AtmosphereParameters>,
+    settings: PrecomputeSettings,
+) -> TablesUpdate {
+    let started = Instant::now();
+    let result = make().and_then(|params| {
+        let atmosphere = precomputer.precompute(&params, &settings)?;
+        aresky_frame::gpu::context::wait(&device)?;
+        Ok((params, atmosphere))
+    });
+    TablesUpdate {
+        key,
+        result,
+        seconds: started.elapsed().as_secs_f64(),
+    }
+}

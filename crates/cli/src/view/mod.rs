@@ -1,0 +1,225 @@
+//! `aresky view [scene | atmosphere]`: the real-time explorer. A window
+//! (winit 0.30, wgpu 30) showing a scene through `aresky-pipeline`'s GPU
+//! path, flown with WASD/QE and the mouse, with an egui panel for the sun
+//! (date, time-lapse), the atmosphere and its dust, exposure, go-to sites and
+//! screenshots. `--script FILE` runs it without a person (CI, timings).
+
+mod app;
+pub mod clock;
+pub mod flight;
+mod jobs;
+pub mod script;
+mod ui;
+
+use crate::options::AtmosphereArgs;
+use anyhow::{bail, Context, Result};
+use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_atmosphere::params::presets::preset_or_file;
+use aresky_atmosphere::params::AtmosphereParameters;
+use aresky_atmosphere::precompute::PrecomputeSettings;
+use aresky_frame::tonemap::ToneMapper;
+use aresky_scene::terrain::{direction, ProceduralTerrain};
+use aresky_scene::{Lighting, Scene, Shading, SunSpec};
+use clap::Args;
+use flight::Flight;
+use glam::DVec3;
+use script::Script;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+use ui::{Controls, SunMode};
+
+#[derive(Args, Debug)]
+pub struct ViewArgs {
+    /// A built-in scene, a scene TOML file, or an atmosphere (a preset or an
+    /// atmosphere file), shown over its planet's noon scene.
+    #[arg(default_value = "mars-noon")]
+    pub target: String,
+    /// Run the TOML script FILE without a person, then exit.
+    #[arg(long)]
+    pub script: Option<PathBuf>,
+    /// Window size (a script gives its own).
+    #[arg(long, default_value_t = 1280)]
+    pub width: u32,
+    #[arg(long, default_value_t = 720)]
+    pub height: u32,
+    /// Table sizes (default, small, or R,MU,MUS,NU).
+    #[arg(long, default_value = "default")]
+    pub resolution: String,
+    /// Recompute the first tables even if the cache has them.
+    #[arg(long)]
+    pub no_cache: bool,
+}
+
+/// What the view starts from, resolved before the window opens.
+pub struct Session {
+    scene: Scene,
+    model: AtmosphereModel,
+    /// The atmosphere as its file or preset gives it (before the scene's τ).
+    base: AtmosphereArgs,
+    base_params: AtmosphereParameters,
+    settings: PrecomputeSettings,
+    terrain: Arc<ProceduralTerrain>,
+    /// The site the dated sun is computed for.
+    site: String,
+    flight: Flight,
+    controls: Controls,
+    script: Option<Script>,
+    window_size: (u32, u32),
+}
+
+impl Session {
+    /// The light the terrain is drawn with.
+    fn lighting(&self, sun: DVec3, solar_scale: f64) -> Lighting {
+        Lighting {
+            sun,
+            sun_irradiance: self.model.params.solar_irradiance * solar_scale,
+            shading: if self.scene.albedo_mode {
+                Shading::Albedo
+            } else {
+                Shading::Lit
+            },
+        }
+    }
+
+    /// How to make the parameters of `key` on a worker: the starting
+    /// atmosphere with another τ (no Mie run), or another atmosphere.
+    fn params_maker(
+        &self,
+        key: &jobs::TablesKey,
+    ) -> impl FnOnce() -> Result<AtmosphereParameters> + Send + 'static {
+        let (name, tau) = key.clone();
+        let base = (name == self.base.atmosphere).then(|| self.base_params.clone());
+        move || {
+            let p = match base {
+                Some(p) => p,
+                None => preset_or_file(&name).with_context(|| format!("atmosphere `{name}`"))?,
+            };
+            Ok(match tau {
+                Some(t) => p.with_dust_optical_depth(t),
+                None => p,
+            })
+        }
+    }
+}
+
+/// A scene, or an atmosphere over its planet's noon scene.
+fn resolve_target(target: &str) -> Result<Scene> {
+    let scene_error = match crate::render::load_scene(target) {
+        Ok(s) => return Ok(s),
+        Err(e) => e,
+    };
+    match preset_or_file(target) {
+        Ok(p) => {
+            // Earth-sized planets get the Earth scene.
+            let mut scene = Scene::builtin(if p.bottom_radius_m > 5.0e6 {
+                "earth-noon"
+            } else {
+                "mars-noon"
+            })?;
+            scene.atmosphere = target.to_string();
+            scene.dust_optical_depth = None;
+            Ok(scene)
+        }
+        Err(atmosphere_error) => bail!(
+            "`{target}` is neither a scene ({scene_error:#}) nor an atmosphere ({atmosphere_error})"
+        ),
+    }
+}
+
+/// Neither X11 nor Wayland: say so before winit does, and what works
+/// without a display.
+fn check_display() -> Result<()> {
+    if cfg!(target_os = "linux") {
+        let set = |v: &str| std::env::var_os(v).is_some_and(|s| !s.is_empty());
+        if !set("DISPLAY") && !set("WAYLAND_DISPLAY") {
+            bail!(
+                "aresky view needs a display: neither DISPLAY (X11) nor WAYLAND_DISPLAY (Wayland) is set. \
+                 `aresky render` works without one (headless)."
+            );
+        }
+    }
+    Ok(())
+}
+
+pub fn run(args: ViewArgs) -> Result<ExitCode> {
+    // Everything that can be checked without a window is checked first.
+    let script = args.script.as_deref().map(Script::load).transpose()?;
+    let window_size = match &script {
+        Some(s) => (s.width, s.height),
+        None => (args.width, args.height),
+    };
+    for (name, v) in [("--width", window_size.0), ("--height", window_size.1)] {
+        if v == 0 || v > 8192 {
+            bail!("{name} {v}: must be in [1, 8192]");
+        }
+    }
+    let scene = resolve_target(&args.target)?;
+    check_display()?;
+
+    let (base, model) = crate::render::load_model(&scene, &args.resolution, args.no_cache)?;
+    let base_params = base.params()?;
+    let settings = base.settings()?;
+    let radius = model.params.bottom_radius_m;
+    let site_dir = direction(scene.camera.latitude_deg, scene.camera.longitude_deg);
+    let terrain = Arc::new(scene.terrain(radius, site_dir)?);
+    let ground = aresky_pipeline::heightfield_around(&terrain, &scene.camera).height(site_dir);
+    let (sun, site) = match &scene.sun {
+        SunSpec::Local {
+            azimuth_deg,
+            elevation_deg,
+        } => (
+            SunMode::Local {
+                azimuth_deg: *azimuth_deg,
+                elevation_deg: *elevation_deg,
+            },
+            format!(
+                "{},{}",
+                scene.camera.latitude_deg, scene.camera.longitude_deg
+            ),
+        ),
+        SunSpec::Dated { utc, site, earth } => (
+            SunMode::Dated {
+                utc: aresky_ephemeris::UtcTime::parse(utc)?,
+                earth: *earth,
+            },
+            site.clone(),
+        ),
+    };
+    let controls = Controls {
+        sun,
+        playing: false,
+        time_lapse: 600.0,
+        atmosphere: scene.atmosphere.clone(),
+        dust_optical_depth: model.params.dust.as_ref().map(|d| d.optical_depth),
+        exposure: scene.exposure,
+        mapper: ToneMapper::parse(&scene.tone_mapper).expect("validated"),
+    };
+    let session = Session {
+        flight: Flight::from_scene(&scene.camera, ground),
+        scene,
+        model,
+        base,
+        base_params,
+        settings,
+        terrain,
+        site,
+        controls,
+        script,
+        window_size,
+    };
+    let event_loop = winit::event_loop::EventLoop::new().map_err(|e| {
+        anyhow::anyhow!(
+            "aresky view cannot reach the display ({e}); `aresky render` works without one (headless)"
+        )
+    })?;
+    event_loop.set_control_flow(winit::event_loop::ControlFlow::Poll);
+    let mut app = app::App::new(session);
+    event_loop
+        .run_app(&mut app)
+        .context("the window's event loop")?;
+    if let Some(e) = app.error {
+        return Err(e);
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,321 @@
+//! `aresky view --script`: the whole real path (window, swapchain, egui,
+//! the GPU terrain and pass, the GPU tone map) without a person, under an
+//! X server. Without DISPLAY the tests start their own Xvfb; without one
+//! they skip, except under `ARESKY_REQUIRE_GPU=1` (CI), where they fail.
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+
+/// An X server for the test: the session's, or an Xvfb of our own (killed
+/// on drop).
+struct Display {
+    name: String,
+    server: Option<Child>,
+}
+
+impl Drop for Display {
+    fn drop(&mut self) {
+        if let Some(s) = &mut self.server {
+            let _ = s.kill();
+            let _ = s.wait();
+        }
+    }
+}
+
+fn display() -> Option<Display> {
+    if let Ok(d) = std::env::var("DISPLAY") {
+        if !d.is_empty() {
+            return Some(Display {
+                name: d,
+                server: None,
+            });
+        }
+    }
+    let required = std::env::var("ARESKY_REQUIRE_GPU").as_deref() == Ok("1");
+    // A display number of our own, clear of other test binaries' servers.
+    for n in (0..20).map(|i| 50 + (std::process::id() as usize + i * 7) % 400) {
+        if Path::new(&format!("/tmp/.X11-unix/X{n}")).exists()
+            || Path::new(&format!("/tmp/.X{n}-lock")).exists()
+        {
+            continue;
+        }
+        let spawned = Command::new("Xvfb")
+            .args([
+                format!(":{n}").as_str(),
+                "-screen",
+                "0",
+                "1280x1024x24",
+                "-nolisten",
+                "tcp",
+            ])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn();
+        let mut child = match spawned {
+            Ok(c) => c,
+            Err(e) => {
+                assert!(!required, "ARESKY_REQUIRE_GPU=1 but no X server: DISPLAY is unset and Xvfb cannot start ({e})");
+                eprintln!("skipping view test: DISPLAY is unset and Xvfb cannot start ({e})");
+                return None;
+            }
+        };
+        for _ in 0..100 {
+            if Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() {
+                return Some(Display {
+                    name: format!(":{n}"),
+                    server: Some(child),
+                });
+            }
+            if child.try_wait().ok().flatten().is_some() {
+                break; // Lost a race for the number: try the next.
+            }
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+        let _ = child.kill();
+    }
+    assert!(
+        !required,
+        "ARESKY_REQUIRE_GPU=1 but no Xvfb display came up"
+    );
+    eprintln!("skipping view test: no Xvfb display came up");
+    None
+}
+
+fn aresky(args: &[&str], dir: &Path, display: Option<&str>) -> Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_aresky"));
+    c.args(args)
+        .current_dir(dir)
+        .env("ARESKY_CACHE_DIR", dir.join("cache"))
+        .env_remove("WAYLAND_DISPLAY");
+    match display {
+        Some(d) => c.env("DISPLAY", d),
+        None => c.env_remove("DISPLAY"),
+    };
+    c.output().unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// mars-noon with 2 orders (and `extra` top-level keys), as a file.
+fn scene(dir: &Path, name: &str, extra: &str) -> PathBuf {
+    let text = include_str!("../../../scenes/mars-noon.toml")
+        .replace("orders = \"auto\"", &format!("orders = 2\n{extra}"));
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn png(path: &Path) -> (u32, u32, Vec<u8>) {
+    let img = image::open(path).unwrap().to_rgb8();
+    (img.width(), img.height(), img.into_raw())
+}
+
+fn psnr(a: &Path, b: &Path) -> f64 {
+    let ((wa, ha, a), (wb, hb, b)) = (png(a), png(b));
+    assert_eq!((wa, ha), (wb, hb), "sizes differ");
+    let mse = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (*x as f64 - *y as f64).powi(2))
+        .sum::<f64>()
+        / a.len() as f64;
+    10.0 * (255.0f64.powi(2) / mse.max(1e-12)).log10()
+}
+
+fn render_gpu(scene: &Path, out: &str, dir: &Path) {
+    let o = aresky(
+        &[
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            out,
+            "--device",
+            "gpu",
+            "--resolution",
+            "small",
+            "--width",
+            "160",
+            "--height",
+            "90",
+        ],
+        dir,
+        None,
+    );
+    assert!(o.status.success(), "render: {}", stderr(&o));
+}
+
+#[test]
+fn scripted_view_matches_render_and_follows_a_dust_change() {
+    let Some(x) = display() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let scene_file = scene(d, "scene.toml", "");
+    std::fs::write(
+        d.join("script.toml"),
+        "width = 160\nheight = 90\nhide_ui = true\n\
+         [[step]]\nframes = 2\nscreenshot = \"view.png\"\nexr = true\n\
+         [[step]]\nframes = 2\ndust_optical_depth = 2.0\nscreenshot = \"view-tau2.png\"\n",
+    )
+    .unwrap();
+    let o = aresky(
+        &[
+            "view",
+            scene_file.to_str().unwrap(),
+            "--script",
+            "script.toml",
+            "--resolution",
+            "small",
+        ],
+        d,
+        Some(&x.name),
+    );
+    assert!(o.status.success(), "view: {}", stderr(&o));
+    assert!(
+        d.join("view.exr").is_file(),
+        "the EXR beside the screenshot"
+    );
+
+    render_gpu(&scene_file, "render.png", d);
+    let same = psnr(&d.join("view.png"), &d.join("render.png"));
+    println!("view vs render --device gpu: {same:.1} dB");
+    assert!(same >= 40.0, "view vs render: {same:.1} dB");
+
+    // τ 2: the sky changed, and matches a fresh run at τ 2 (the view's
+    // tables come from the GPU order chain, render's from the CPU's).
+    let changed = psnr(&d.join("view-tau2.png"), &d.join("view.png"));
+    println!("τ 0.5 vs τ 2: {changed:.1} dB");
+    assert!(changed < 30.0, "τ 2 looks like τ 0.5 ({changed:.1} dB)");
+    let tau2 = scene(d, "scene-tau2.toml", "dust_optical_depth = 2.0");
+    render_gpu(&tau2, "render-tau2.png", d);
+    let fresh = psnr(&d.join("view-tau2.png"), &d.join("render-tau2.png"));
+    println!("view after τ → 2 vs render at τ 2: {fresh:.1} dB");
+    assert!(fresh >= 40.0, "after the τ change: {fresh:.1} dB");
+}
+
+/// The Z (distance, m) channel of an EXR.
+fn exr_z(path: &Path) -> (usize, Vec<f32>) {
+    use exr::prelude::*;
+    let img = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .first_valid_layer()
+        .all_attributes()
+        .from_file(path)
+        .unwrap();
+    let width = img.layer_data.size.width();
+    let z = img
+        .layer_data
+        .channel_data
+        .list
+        .iter()
+        .find(|c| c.name.to_string() == "Z")
+        .expect("a Z channel");
+    (width, z.sample_data.values_as_f32().collect())
+}
+
+#[test]
+fn the_panel_draws_and_the_camera_flies() {
+    let Some(x) = display() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let scene_file = scene(d, "scene.toml", "");
+    // Looking 45° down from 2 m, then 4 s of full climb (altitude × e⁴).
+    std::fs::write(
+        d.join("script.toml"),
+        "width = 480\nheight = 270\n\
+         [[step]]\nframes = 1\nscreenshot = \"low.png\"\nexr = true\n\
+         camera = { latitude_deg = -4.5895, longitude_deg = 137.4417, altitude_m = 2.0, heading_deg = 140.0, pitch_deg = -45.0 }\n\
+         [[step]]\nframes = 2\nfly = { up = 1.0, seconds_per_frame = 2.0 }\nscreenshot = \"high.png\"\nexr = true\n",
+    )
+    .unwrap();
+    let o = aresky(
+        &[
+            "view",
+            scene_file.to_str().unwrap(),
+            "--script",
+            "script.toml",
+            "--resolution",
+            "small",
+        ],
+        d,
+        Some(&x.name),
+    );
+    assert!(o.status.success(), "view: {}", stderr(&o));
+    // The panel is drawn on the left: egui's dark grey there.
+    let (w, h, low) = png(&d.join("low.png"));
+    assert_eq!((w, h), (480, 270));
+    let panel = &low[3 * (200 * w as usize + 100)..][..3];
+    assert!(panel.iter().all(|&c| c < 60), "no panel: {panel:?}");
+    // The ground at the centre of the picture: 2 m / sin 45° away, then e⁴
+    // times as far (the terrain's relief aside).
+    let centre = |name: &str| {
+        let (width, z) = exr_z(&d.join(name));
+        let height = z.len() / width;
+        z[height / 2 * width + width / 2] as f64
+    };
+    let (near, far) = (centre("low.exr"), centre("high.exr"));
+    let ratio = far / near;
+    println!(
+        "distance to the ground: {near:.2} m, then {far:.1} m (× {ratio:.1}, climb × {:.1})",
+        4f64.exp()
+    );
+    assert!((near - 2.0 * 2f64.sqrt()).abs() < 0.5, "from 2 m: {near} m");
+    assert!((ratio / 4f64.exp() - 1.0).abs() < 0.2, "× {ratio}");
+}
+
+#[test]
+fn bad_scripts_and_no_display_get_clear_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let cases = [
+        ("width = 0\nheight = 9\n[[step]]\nframes = 1\n", "width = 0"),
+        (
+            "width = 9\nheight = 9\n[[step]]\nframes = 1\nzoom = 2\n",
+            "unknown field `zoom`",
+        ),
+        (
+            "width = 9\nheight = 9\n[[step]]\nframes = 1\ndust_optical_depth = nan\n",
+            "dust_optical_depth",
+        ),
+        (
+            "width = 9\nheight = 9\n[[step]]\nframes = 1\nscreenshot = \"a.bmp\"\n",
+            "must end in .png",
+        ),
+        ("width = 9 height = 9", "script"),
+    ];
+    for (text, want) in cases {
+        std::fs::write(d.join("bad.toml"), text).unwrap();
+        let o = aresky(&["view", "mars-noon", "--script", "bad.toml"], d, None);
+        let e = stderr(&o);
+        assert!(
+            !o.status.success() && e.contains(want) && e.contains("bad.toml"),
+            "{text:?}: {e}"
+        );
+        assert!(!e.contains("panicked"), "{e}");
+    }
+    let o = aresky(&["view", "mars-noon", "--script", "missing.toml"], d, None);
+    assert!(
+        !o.status.success() && stderr(&o).contains("missing.toml"),
+        "{}",
+        stderr(&o)
+    );
+    let o = aresky(&["view", "no-such-scene"], d, None);
+    assert!(
+        !o.status.success() && stderr(&o).contains("no-such-scene"),
+        "{}",
+        stderr(&o)
+    );
+    // No display: the message names the variables and the headless command.
+    let o = aresky(&["view", "mars-noon"], d, None);
+    let e = stderr(&o);
+    assert!(
+        !o.status.success()
+            && e.contains("DISPLAY")
+            && e.contains("WAYLAND_DISPLAY")
+            && e.contains("aresky render"),
+        "{e}"
+    );
+}
