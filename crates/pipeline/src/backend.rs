@@ -100,6 +100,18 @@ impl GpuBackend {
         Ok(())
     }
 
+    /// The backend over tables already on `ctx`'s device (computed there by
+    /// `GpuPrecomputer`).
+    pub fn from_atmosphere(ctx: GpuContext, atmosphere: GpuAtmosphere) -> Result<Self> {
+        let pass = AtmospherePass::new(&ctx.device, &atmosphere, PassConfig::default())?;
+        Ok(GpuBackend {
+            raster: TerrainRaster::new(&ctx.device),
+            ctx,
+            atmosphere,
+            pass,
+        })
+    }
+
     /// Replaces the tables (a new atmosphere or dust load), keeping the
     /// device.
     pub fn set_atmosphere(&mut self, atmosphere: GpuAtmosphere) -> Result<()> {

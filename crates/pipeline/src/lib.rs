@@ -12,6 +12,7 @@
 
 pub mod backend;
 pub mod frame;
+pub mod timing;
 
 pub use backend::{Backend, DeviceChoice, GpuBackend};
 pub use frame::{

@@ -96,6 +96,9 @@ struct Viewer {
     script: Option<ScriptRun>,
     /// The last frame's camera and sun, for screenshots.
     drawn: Option<(PlacedCamera, DVec3)>,
+    /// Per frame: wall-clock ms (CPU, submitted and presented) and the GPU
+    /// terrain and pass ms where timestamps exist; printed after a script.
+    frame_log: Vec<(f64, Option<(f64, f64)>)>,
 }
 
 struct ScriptRun {
@@ -356,6 +359,7 @@ impl Viewer {
             last_terrain_s: Some(update.seconds),
             script,
             drawn: None,
+            frame_log: Vec::new(),
         })
     }
 
@@ -626,6 +630,7 @@ impl Viewer {
                 run.step += 1;
                 run.left = None;
                 if run.step == run.script.steps.len() {
+                    self.report_timings();
                     return Ok(false);
                 }
             }
@@ -650,6 +655,31 @@ impl Viewer {
             0.8 * self.hud.fps + 0.2 * fps
         };
         Ok(true)
+    }
+
+    /// The script's frame timings, on stderr.
+    fn report_timings(&self) {
+        let median = |mut v: Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+        };
+        let wall = median(self.frame_log.iter().map(|f| f.0).collect());
+        let (w, h) = (self.config.width, self.config.height);
+        let gpu: Vec<(f64, f64)> = self.frame_log.iter().filter_map(|f| f.1).collect();
+        let parts = if gpu.is_empty() {
+            "no GPU timestamps on this adapter".to_string()
+        } else {
+            format!(
+                "GPU terrain {:.2} ms, atmosphere pass {:.2} ms",
+                median(gpu.iter().map(|g| g.0).collect()),
+                median(gpu.iter().map(|g| g.1).collect())
+            )
+        };
+        eprintln!(
+            "aresky view: {} frames at {w}×{h} (internal {:.0} %): median frame {wall:.1} ms; {parts}",
+            self.frame_log.len(),
+            100.0 * self.render_scale
+        );
     }
 
     fn advance_clock(&mut self, seconds: f64) {

@@ -1,0 +1,182 @@
+//! Where a GPU frame's time goes, for the benchmark, the timings example
+//! and `scripts/gpu-timings.sh`: a scene's terrain mesh drawn and the
+//! atmosphere put over it at a given size, then the tone map, with GPU
+//! timestamps around each part where the adapter has them.
+
+use crate::backend::GpuBackend;
+use crate::{Error, Result};
+use aresky_composite::{CompositeSettings, SurfaceMode};
+use aresky_frame::gpu::display::{display_texture, DisplayOp, DisplayPass};
+use aresky_frame::gpu::timing::GpuTimer;
+use aresky_frame::gpu::transfer::output_texture;
+use aresky_frame::tonemap::ToneMapper;
+use aresky_frame::wgpu;
+use aresky_scene::raster::{build_mesh, GpuTerrainFrame, GpuTerrainMesh};
+use aresky_scene::terrain::direction;
+use aresky_scene::{Lighting, Scene, SceneCamera, Shading};
+use std::time::Instant;
+
+/// Milliseconds of one frame's parts (GPU timestamps; `None` where the
+/// adapter has none) and of the whole frame, submitted and waited for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameTimes {
+    pub terrain_ms: Option<f64>,
+    pub pass_ms: Option<f64>,
+    pub tone_map_ms: Option<f64>,
+    pub wall_ms: f64,
+}
+
+/// A scene ready to draw on the GPU: its terrain mesh (built once) and the
+/// camera and light of its first frame.
+pub struct GpuScene {
+    pub backend: GpuBackend,
+    mesh: GpuTerrainMesh,
+    camera: SceneCamera,
+    ground_m: f64,
+    settings: CompositeSettings,
+    display: DisplayPass,
+    timers: Option<[GpuTimer; 3]>,
+    exposure: f32,
+    mapper: ToneMapper,
+}
+
+impl GpuScene {
+    pub fn new(
+        backend: GpuBackend,
+        scene: &Scene,
+        radius_m: f64,
+        solar_irradiance: glam::DVec3,
+    ) -> Result<Self> {
+        let camera = scene.camera;
+        let site = direction(camera.latitude_deg, camera.longitude_deg);
+        let terrain = scene.terrain(radius_m, site)?;
+        let hf = crate::heightfield_around(&terrain, &camera);
+        let ground_m = hf.height(site);
+        let placed = camera.place(radius_m, ground_m);
+        let (sun, solar_scale) = scene.sun.direction(&placed)?;
+        let lighting = Lighting {
+            sun,
+            sun_irradiance: solar_irradiance * solar_scale,
+            shading: if scene.albedo_mode {
+                Shading::Albedo
+            } else {
+                Shading::Lit
+            },
+        };
+        let mesh = backend.raster.upload(
+            &backend.ctx.device,
+            &build_mesh(&hf, &terrain, placed.eye, &lighting),
+        );
+        let settings = CompositeSettings {
+            surface: if scene.albedo_mode {
+                SurfaceMode::Albedo
+            } else {
+                SurfaceMode::LitColor
+            },
+            sun_disc: scene.sun_disc,
+            solar_scale,
+            ..CompositeSettings::new(sun)
+        };
+        let ctx = &backend.ctx;
+        let timers = [GpuTimer::new(ctx), GpuTimer::new(ctx), GpuTimer::new(ctx)];
+        let timers = match timers {
+            [Some(a), Some(b), Some(c)] if a.inside_encoders => Some([a, b, c]),
+            _ => None,
+        };
+        Ok(GpuScene {
+            display: DisplayPass::new(&ctx.device, wgpu::TextureFormat::Rgba8Unorm),
+            mapper: ToneMapper::parse(&scene.tone_mapper).unwrap_or(ToneMapper::Exponential),
+            exposure: scene.exposure as f32,
+            backend,
+            mesh,
+            camera,
+            ground_m,
+            settings,
+            timers,
+        })
+    }
+
+    /// Draws `frames` frames of `width` × `height` (after one to warm up)
+    /// and returns each one's times.
+    pub fn time_frames(&self, width: u32, height: u32, frames: usize) -> Result<Vec<FrameTimes>> {
+        let ctx = &self.backend.ctx;
+        let radius = self.backend.atmosphere.params.bottom_radius_m;
+        let camera = SceneCamera {
+            width: width as usize,
+            height: height as usize,
+            ..self.camera
+        };
+        let placed = camera.place(radius, self.ground_m);
+        let targets = GpuTerrainFrame::new(&ctx.device, width, height);
+        let hdr = output_texture(&ctx.device, width, height);
+        let display = display_texture(&ctx.device, width, height);
+        let (hdr_view, display_view) = (
+            hdr.create_view(&Default::default()),
+            display.create_view(&Default::default()),
+        );
+        let mut out = Vec::with_capacity(frames);
+        for i in 0..=frames {
+            let started = Instant::now();
+            let mut encoder = ctx.device.create_command_encoder(&Default::default());
+            let timers = self.timers.as_ref();
+            self.backend.encode_frame_timed(
+                &mut encoder,
+                &self.mesh,
+                &placed,
+                &self.settings,
+                &targets,
+                &hdr_view,
+                timers.map(|[a, b, _]| (a, b)),
+            )?;
+            if let Some([_, _, t]) = timers {
+                t.write(&mut encoder, 0);
+            }
+            self.display.encode(
+                &ctx.device,
+                &mut encoder,
+                DisplayOp::ToneMap {
+                    exposure: self.exposure,
+                    mapper: self.mapper,
+                },
+                &hdr,
+                &display_view,
+                (width, height),
+            );
+            if let Some([_, _, t]) = timers {
+                t.write(&mut encoder, 1);
+                t.resolve(&mut encoder);
+            }
+            ctx.queue.submit([encoder.finish()]);
+            ctx.wait()?;
+            let wall_ms = 1e3 * started.elapsed().as_secs_f64();
+            let read = |t: &GpuTimer| t.read_ms(&ctx.device).map_err(Error::from);
+            let times = match timers {
+                Some([a, b, c]) => FrameTimes {
+                    terrain_ms: Some(read(a)?),
+                    pass_ms: Some(read(b)?),
+                    tone_map_ms: Some(read(c)?),
+                    wall_ms,
+                },
+                None => FrameTimes {
+                    terrain_ms: None,
+                    pass_ms: None,
+                    tone_map_ms: None,
+                    wall_ms,
+                },
+            };
+            if i > 0 {
+                out.push(times);
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// The median of `values` (NaN for none).
+pub fn median(mut values: Vec<f64>) -> f64 {
+    if values.is_empty() {
+        return f64::NAN;
+    }
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
