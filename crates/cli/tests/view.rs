@@ -156,7 +156,8 @@ fn scripted_view_matches_render_and_follows_a_dust_change() {
         d.join("script.toml"),
         "width = 160\nheight = 90\nhide_ui = true\n\
          [[step]]\nframes = 2\nscreenshot = \"view.png\"\nexr = true\n\
-         [[step]]\nframes = 2\ndust_optical_depth = 2.0\nscreenshot = \"view-tau2.png\"\n",
+         [[step]]\nframes = 2\ndust_optical_depth = 2.0\nscreenshot = \"view-tau2.png\"\n\
+         [[step]]\nframes = 2\nexposure = 0.01\nauto_exposure = true\nscreenshot = \"auto.png\"\n",
     )
     .unwrap();
     let o = aresky(
@@ -182,8 +183,9 @@ fn scripted_view_matches_render_and_follows_a_dust_change() {
     println!("view vs render --device gpu: {same:.1} dB");
     assert!(same >= 40.0, "view vs render: {same:.1} dB");
 
-    // τ 2: the sky changed, and matches a fresh run at τ 2 (the view's
-    // tables come from the GPU order chain, render's from the CPU's).
+    // τ 2: the sky changed, and matches a fresh run at τ 2 (on a real GPU
+    // the view's new tables come from the GPU order chain, on lavapipe from
+    // the CPU's; render's from the CPU's).
     let changed = psnr(&d.join("view-tau2.png"), &d.join("view.png"));
     println!("τ 0.5 vs τ 2: {changed:.1} dB");
     assert!(changed < 30.0, "τ 2 looks like τ 0.5 ({changed:.1} dB)");
@@ -192,6 +194,16 @@ fn scripted_view_matches_render_and_follows_a_dust_change() {
     let fresh = psnr(&d.join("view-tau2.png"), &d.join("render-tau2.png"));
     println!("view after τ → 2 vs render at τ 2: {fresh:.1} dB");
     assert!(fresh >= 40.0, "after the τ change: {fresh:.1} dB");
+
+    // Auto exposure from a picture exposed 900× too dark: the log-average
+    // goes to middle grey (0.18 → sRGB ~113 through the exponential curve).
+    let (_, _, auto) = png(&d.join("auto.png"));
+    let mean = auto.iter().map(|&v| v as f64).sum::<f64>() / auto.len() as f64;
+    println!("auto exposure: mean {mean:.0}/255");
+    assert!(
+        (60.0..=170.0).contains(&mean),
+        "auto exposure: mean {mean:.0}/255"
+    );
 }
 
 /// The Z (distance, m) channel of an EXR.
@@ -264,6 +276,42 @@ fn the_panel_draws_and_the_camera_flies() {
     );
     assert!((near - 2.0 * 2f64.sqrt()).abs() < 0.5, "from 2 m: {near} m");
     assert!((ratio / 4f64.exp() - 1.0).abs() < 0.2, "× {ratio}");
+}
+
+#[test]
+fn dynamic_resolution_lowers_the_internal_size_on_a_cpu_driver() {
+    let Some(x) = display() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let scene_file = scene(d, "scene.toml", "");
+    std::fs::write(
+        d.join("script.toml"),
+        "width = 640\nheight = 360\nhide_ui = true\ndynamic_resolution = true\n\
+         [[step]]\nframes = 6\nscreenshot = \"dyn.png\"\nexr = true\n",
+    )
+    .unwrap();
+    let o = aresky(
+        &[
+            "view",
+            scene_file.to_str().unwrap(),
+            "--script",
+            "script.toml",
+            "--resolution",
+            "small",
+        ],
+        d,
+        Some(&x.name),
+    );
+    let e = stderr(&o);
+    assert!(o.status.success(), "view: {e}");
+    let (w, h, _) = png(&d.join("dyn.png"));
+    assert_eq!((w, h), (640, 360), "the screenshot keeps the window's size");
+    let (internal, _) = exr_z(&d.join("dyn.exr"));
+    println!("internal width after 6 frames: {internal} of 640");
+    // A 640×360 frame takes ~0.6 s on lavapipe, over the 0.2 s aimed at.
+    if e.contains(", Cpu,") {
+        assert!(internal < 400, "internal width {internal}: not lowered");
+    }
 }
 
 #[test]

@@ -42,6 +42,11 @@ const TARGET_FRAME_S: f64 = 0.2;
 /// change its height by this factor, before the terrain is rebuilt.
 const RECENTRE_FRACTION: f64 = 0.2;
 const RESCALE_FACTOR: f64 = 2.0;
+/// Auto exposure: the texels metered, the grey the log-average radiance is
+/// exposed to, and how fast the exposure follows (e-folding time, s).
+const METER_SIZE: (u32, u32) = (32, 18);
+const MIDDLE_GREY: f64 = 0.18;
+const ADAPTATION_S: f64 = 0.5;
 /// A lit terrain is relit when the sun has moved this far, radians.
 const RELIGHT_RAD: f64 = 0.004;
 
@@ -70,9 +75,13 @@ struct Viewer {
     config: wgpu::SurfaceConfiguration,
     surface_view_format: wgpu::TextureFormat,
     gpu: GpuBackend,
-    precomputer: Arc<GpuPrecomputer>,
+    /// The GPU order chain (none on a CPU driver, where the CPU's is used).
+    precomputer: Option<Arc<GpuPrecomputer>>,
     to_display: DisplayPass,
     to_surface: DisplayPass,
+    /// Auto exposure: the frame resampled to a few texels, read back.
+    meter: DisplayPass,
+    meter_texture: wgpu::Texture,
     egui_state: egui_winit::State,
     egui_renderer: egui_wgpu::Renderer,
     timers: Option<(GpuTimer, GpuTimer)>,
@@ -276,9 +285,12 @@ impl Viewer {
         let timers = GpuTimer::new(&ctx)
             .zip(GpuTimer::new(&ctx))
             .filter(|(t, _)| t.inside_encoders);
-        let precomputer = Arc::new(GpuPrecomputer::new(&ctx.device, &ctx.queue));
+        let precomputer =
+            (!is_cpu_driver).then(|| Arc::new(GpuPrecomputer::new(&ctx.device, &ctx.queue)));
         let to_display = DisplayPass::new(&ctx.device, wgpu::TextureFormat::Rgba8Unorm);
         let to_surface = DisplayPass::new(&ctx.device, surface_view_format);
+        let meter = DisplayPass::new(&ctx.device, wgpu::TextureFormat::Rgba32Float);
+        let meter_texture = output_texture(&ctx.device, METER_SIZE.0, METER_SIZE.1);
         let egui_ctx = egui::Context::default();
         let egui_state = egui_winit::State::new(
             egui_ctx,
@@ -339,6 +351,8 @@ impl Viewer {
             precomputer,
             to_display,
             to_surface,
+            meter,
+            meter_texture,
             egui_state,
             egui_renderer,
             timers,
@@ -472,14 +486,18 @@ impl Viewer {
             self.controls.dust_optical_depth,
         );
         if self.tables_job.is_none() && key != self.tables_key {
-            let (pre, device, settings) = (
-                self.precomputer.clone(),
+            let on = match &self.precomputer {
+                Some(p) => jobs::TableDevice::Gpu(p.clone()),
+                None => jobs::TableDevice::Cpu,
+            };
+            let (device, queue, settings) = (
                 self.gpu.ctx.device.clone(),
+                self.gpu.ctx.queue.clone(),
                 session.settings,
             );
             let make = session.params_maker(&key);
             self.tables_job = Some(Job::spawn(move || {
-                jobs::tables(pre, device, key, make, settings)
+                jobs::tables(on, device, queue, key, make, settings)
             }));
         }
         if self.terrain_job.is_some() {
@@ -620,7 +638,13 @@ impl Viewer {
         } else {
             (placed, sun, solar_scale)
         };
-        self.draw(session, &placed, sun, solar_scale)?;
+        // Scripts adapt the exposure at once (their frames are not real time).
+        let adapt_dt = if self.script.is_some() {
+            ADAPTATION_S
+        } else {
+            dt
+        };
+        self.draw(session, &placed, sun, solar_scale, adapt_dt)?;
         self.drawn = Some((placed, sun));
         if let Some((path, exr)) = screenshot {
             self.screenshot(&path, exr)?;
@@ -695,6 +719,7 @@ impl Viewer {
         placed: &PlacedCamera,
         sun: DVec3,
         solar_scale: f64,
+        dt_s: f64,
     ) -> Result<()> {
         let frame = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f)
@@ -747,6 +772,16 @@ impl Viewer {
             t.window,
         );
         let window_size = t.window;
+        if self.controls.auto_exposure {
+            self.meter.encode(
+                device,
+                &mut encoder,
+                DisplayOp::Blit,
+                &t.hdr,
+                &self.meter_texture.create_view(&Default::default()),
+                METER_SIZE,
+            );
+        }
         let mut actions = Vec::new();
         if !hide_ui {
             let raw = self.egui_state.take_egui_input(&self.window);
@@ -817,24 +852,27 @@ impl Viewer {
         self.gpu.ctx.queue.submit([encoder.finish()]);
         self.window.pre_present_notify();
         self.gpu.ctx.queue.present(frame);
-        self.hud.times = match &self.timers {
-            Some((terrain, pass)) => vec![
-                (
-                    "terrain (GPU)".into(),
-                    terrain.read_ms(&self.gpu.ctx.device)?,
-                ),
-                (
-                    "atmosphere pass (GPU)".into(),
-                    pass.read_ms(&self.gpu.ctx.device)?,
-                ),
-            ],
+        let gpu = match &self.timers {
+            Some((terrain, pass)) => Some((
+                terrain.read_ms(&self.gpu.ctx.device)?,
+                pass.read_ms(&self.gpu.ctx.device)?,
+            )),
             None => {
                 self.gpu.ctx.wait()?;
-                vec![(
-                    "frame (CPU clock)".into(),
-                    1e3 * started.elapsed().as_secs_f64(),
-                )]
+                None
             }
+        };
+        let wall_ms = 1e3 * started.elapsed().as_secs_f64();
+        self.frame_log.push((wall_ms, gpu));
+        if self.controls.auto_exposure {
+            self.adapt_exposure(dt_s)?;
+        }
+        self.hud.times = match gpu {
+            Some((terrain, pass)) => vec![
+                ("terrain (GPU)".into(), terrain),
+                ("atmosphere pass (GPU)".into(), pass),
+            ],
+            None => vec![("frame (CPU clock)".into(), wall_ms)],
         };
         if let Some(s) = self.last_precompute_s {
             self.hud
@@ -849,6 +887,30 @@ impl Viewer {
         for a in actions {
             self.act(a)?;
         }
+        Ok(())
+    }
+
+    /// Moves the exposure toward middle grey for the metered frame.
+    fn adapt_exposure(&mut self, dt_s: f64) -> Result<()> {
+        let (device, queue) = (&self.gpu.ctx.device, &self.gpu.ctx.queue);
+        let m = read_image(device, queue, &self.meter_texture)?;
+        let logs: Vec<f64> = m
+            .data
+            .iter()
+            .map(|p| {
+                (p.iter().map(|&v| f64::from(v.max(0.0))).sum::<f64>() / 3.0)
+                    .max(1e-9)
+                    .ln()
+            })
+            .filter(|l| l.is_finite())
+            .collect();
+        if logs.is_empty() {
+            return Ok(());
+        }
+        let average = (logs.iter().sum::<f64>() / logs.len() as f64).exp();
+        let target = (MIDDLE_GREY / average).clamp(1e-3, 1e6);
+        let k = (dt_s / ADAPTATION_S).min(1.0);
+        self.controls.exposure *= (target / self.controls.exposure).powf(k);
         Ok(())
     }
 
@@ -950,6 +1012,9 @@ fn apply_step(step: &Step, controls: &mut Controls, flight: &mut Flight) -> Resu
             SunMode::Local { .. } => controls.atmosphere.starts_with("earth"),
         };
         controls.sun = SunMode::Dated { utc, earth };
+    }
+    if let Some(a) = step.auto_exposure {
+        controls.auto_exposure = a;
     }
     if let Some(e) = step.exposure {
         controls.exposure = e;

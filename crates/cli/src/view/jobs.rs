@@ -89,18 +89,37 @@ pub struct TablesUpdate {
     pub seconds: f64,
 }
 
-/// The parameters `make` gives (Mie theory may run there), then the GPU
-/// order chain for them on `precomputer`'s device.
+/// Where new tables are computed.
+pub enum TableDevice {
+    /// The GPU order chain on the view's device.
+    Gpu(Arc<GpuPrecomputer>),
+    /// The CPU order chain (rayon), then an upload: on a CPU driver, where
+    /// it is faster (mars, `--orders auto`: ~15 s against ~84 s on 2 cores).
+    Cpu,
+}
+
+/// The parameters `make` gives (Mie theory may run there), then the order
+/// chain for them on `on`, the tables ending on `ctx`'s device.
 pub fn tables(
-    precomputer: Arc<GpuPrecomputer>,
+    on: TableDevice,
     device: aresky_frame::wgpu::Device,
+    queue: aresky_frame::wgpu::Queue,
     key: TablesKey,
     make: impl FnOnce() -> anyhow::Result<AtmosphereParameters>,
     settings: PrecomputeSettings,
 ) -> TablesUpdate {
     let started = Instant::now();
     let result = make().and_then(|params| {
-        let atmosphere = precomputer.precompute(&params, &settings)?;
+        let atmosphere = match on {
+            TableDevice::Gpu(precomputer) => precomputer.precompute(&params, &settings)?,
+            TableDevice::Cpu => {
+                let tables =
+                    aresky_atmosphere::precompute::precompute(&params, &settings, &|_| {})?;
+                let model =
+                    aresky_atmosphere::evaluate::AtmosphereModel::new(params.clone(), tables);
+                GpuAtmosphere::upload(&device, &queue, &model)?
+            }
+        };
         aresky_frame::gpu::context::wait(&device)?;
         Ok((params, atmosphere))
     });

@@ -193,6 +193,7 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
         atmosphere: scene.atmosphere.clone(),
         dust_optical_depth: model.params.dust.as_ref().map(|d| d.optical_depth),
         exposure: scene.exposure,
+        auto_exposure: false,
         mapper: ToneMapper::parse(&scene.tone_mapper).expect("validated"),
     };
     let session = Session {

@@ -48,6 +48,8 @@ pub struct Step {
     pub dust_optical_depth: Option<f64>,
     pub utc: Option<String>,
     pub exposure: Option<f64>,
+    /// Exposure from the picture (log-average radiance to middle grey).
+    pub auto_exposure: Option<bool>,
     pub tone_mapper: Option<String>,
     pub camera: Option<ScriptCamera>,
     /// Seconds the clock advances per frame (time-lapse); 0 stops it.

@@ -31,6 +31,8 @@ pub struct Controls {
     /// defines it; None without dust.
     pub dust_optical_depth: Option<f64>,
     pub exposure: f64,
+    /// Exposure follows the picture (log-average radiance to middle grey).
+    pub auto_exposure: bool,
     pub mapper: ToneMapper,
 }
 
