@@ -94,6 +94,22 @@ fn aresky(args: &[&str], dir: &Path, display: Option<&str>) -> Output {
     c.output().unwrap()
 }
 
+/// `aresky view SCENE --script script.toml --resolution small` in `dir`.
+fn view_script(scene: &Path, dir: &Path, x: &Display) -> Output {
+    aresky(
+        &[
+            "view",
+            scene.to_str().unwrap(),
+            "--script",
+            "script.toml",
+            "--resolution",
+            "small",
+        ],
+        dir,
+        Some(&x.name),
+    )
+}
+
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
@@ -160,18 +176,7 @@ fn scripted_view_matches_render_and_follows_a_dust_change() {
          [[step]]\nframes = 2\nexposure = 0.01\nauto_exposure = true\nscreenshot = \"auto.png\"\n",
     )
     .unwrap();
-    let o = aresky(
-        &[
-            "view",
-            scene_file.to_str().unwrap(),
-            "--script",
-            "script.toml",
-            "--resolution",
-            "small",
-        ],
-        d,
-        Some(&x.name),
-    );
+    let o = view_script(&scene_file, d, &x);
     assert!(o.status.success(), "view: {}", stderr(&o));
     assert!(
         d.join("view.exr").is_file(),
@@ -243,18 +248,7 @@ fn the_panel_draws_and_the_camera_flies() {
          [[step]]\nframes = 2\nfly = { up = 1.0, seconds_per_frame = 2.0 }\nscreenshot = \"high.png\"\nexr = true\n",
     )
     .unwrap();
-    let o = aresky(
-        &[
-            "view",
-            scene_file.to_str().unwrap(),
-            "--script",
-            "script.toml",
-            "--resolution",
-            "small",
-        ],
-        d,
-        Some(&x.name),
-    );
+    let o = view_script(&scene_file, d, &x);
     assert!(o.status.success(), "view: {}", stderr(&o));
     // The panel is drawn on the left: egui's dark grey there.
     let (w, h, low) = png(&d.join("low.png"));
@@ -290,18 +284,7 @@ fn dynamic_resolution_lowers_the_internal_size_on_a_cpu_driver() {
          [[step]]\nframes = 6\nscreenshot = \"dyn.png\"\nexr = true\n",
     )
     .unwrap();
-    let o = aresky(
-        &[
-            "view",
-            scene_file.to_str().unwrap(),
-            "--script",
-            "script.toml",
-            "--resolution",
-            "small",
-        ],
-        d,
-        Some(&x.name),
-    );
+    let o = view_script(&scene_file, d, &x);
     let e = stderr(&o);
     assert!(o.status.success(), "view: {e}");
     let (w, h, _) = png(&d.join("dyn.png"));

@@ -34,13 +34,7 @@ impl GpuBackend {
     /// Uploads `model`'s tables to `ctx` and builds the pass for them.
     pub fn new(ctx: GpuContext, model: &AtmosphereModel) -> Result<Self> {
         let atmosphere = GpuAtmosphere::upload(&ctx.device, &ctx.queue, model)?;
-        let pass = AtmospherePass::new(&ctx.device, &atmosphere, PassConfig::default())?;
-        Ok(GpuBackend {
-            raster: TerrainRaster::new(&ctx.device),
-            ctx,
-            atmosphere,
-            pass,
-        })
+        Self::from_atmosphere(ctx, atmosphere)
     }
 
     /// Records one frame: the terrain `mesh` rasterised into `targets` as

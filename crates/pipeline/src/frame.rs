@@ -67,6 +67,37 @@ pub fn heightfield_around(terrain: &ProceduralTerrain, camera: &SceneCamera) -> 
     Heightfield::new(terrain, site, terrain_spacing_m(camera), 3.0e6)
 }
 
+/// The terrain's light and the pass's settings for a frame of `scene`: the
+/// sun (unit, planet frame), the solar irradiance factor of the date and
+/// the atmosphere's solar irradiance (W m⁻² nm⁻¹). The scene's surface mode
+/// decides both: lit colour (the unattenuated sun, terrain shadows) or
+/// albedo + normals for the pass to light.
+pub fn scene_light(
+    scene: &Scene,
+    sun: DVec3,
+    solar_scale: f64,
+    solar_irradiance: DVec3,
+) -> (Lighting, CompositeSettings) {
+    let (shading, surface) = if scene.albedo_mode {
+        (Shading::Albedo, SurfaceMode::Albedo)
+    } else {
+        (Shading::Lit, SurfaceMode::LitColor)
+    };
+    let lighting = Lighting {
+        sun,
+        sun_irradiance: solar_irradiance * solar_scale,
+        shading,
+    };
+    let settings = CompositeSettings {
+        exposure: 1.0,
+        surface,
+        sun_disc: scene.sun_disc,
+        solar_scale,
+        ..CompositeSettings::new(sun)
+    };
+    (lighting, settings)
+}
+
 /// Renders frames of scenes over one atmosphere on one backend, keeping the
 /// terrain around the camera while the camera stays put.
 pub struct FramePipeline {
@@ -125,26 +156,8 @@ impl FramePipeline {
         }
         let placed = camera.place(self.model.params.bottom_radius_m, ground);
         let (sun, solar_scale) = sun.direction(&placed)?;
-        let lighting = Lighting {
-            sun,
-            sun_irradiance: self.model.params.solar_irradiance * solar_scale,
-            shading: if scene.albedo_mode {
-                Shading::Albedo
-            } else {
-                Shading::Lit
-            },
-        };
-        let settings = CompositeSettings {
-            exposure: 1.0,
-            surface: if scene.albedo_mode {
-                SurfaceMode::Albedo
-            } else {
-                SurfaceMode::LitColor
-            },
-            sun_disc: scene.sun_disc,
-            solar_scale,
-            ..CompositeSettings::new(sun)
-        };
+        let (lighting, settings) =
+            scene_light(scene, sun, solar_scale, self.model.params.solar_irradiance);
         let terrain_started = Instant::now();
         let (image, buffers, terrain_s) = match &self.backend {
             Backend::Cpu => {

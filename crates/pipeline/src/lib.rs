@@ -16,7 +16,7 @@ pub mod timing;
 
 pub use backend::{Backend, DeviceChoice, GpuBackend};
 pub use frame::{
-    heightfield_around, terrain_spacing_m, Frame, FramePipeline, FrameTimings, PLANET,
+    heightfield_around, scene_light, terrain_spacing_m, Frame, FramePipeline, FrameTimings, PLANET,
 };
 
 #[derive(Debug, thiserror::Error)]

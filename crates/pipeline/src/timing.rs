@@ -5,7 +5,7 @@
 
 use crate::backend::GpuBackend;
 use crate::{Error, Result};
-use aresky_composite::{CompositeSettings, SurfaceMode};
+use aresky_composite::CompositeSettings;
 use aresky_frame::gpu::display::{display_texture, DisplayOp, DisplayPass};
 use aresky_frame::gpu::timing::GpuTimer;
 use aresky_frame::gpu::transfer::output_texture;
@@ -13,7 +13,7 @@ use aresky_frame::tonemap::ToneMapper;
 use aresky_frame::wgpu;
 use aresky_scene::raster::{build_mesh, GpuTerrainFrame, GpuTerrainMesh};
 use aresky_scene::terrain::direction;
-use aresky_scene::{Lighting, Scene, SceneCamera, Shading};
+use aresky_scene::{Scene, SceneCamera};
 use std::time::Instant;
 
 /// Milliseconds of one frame's parts (GPU timestamps; `None` where the
@@ -54,29 +54,11 @@ impl GpuScene {
         let ground_m = hf.height(site);
         let placed = camera.place(radius_m, ground_m);
         let (sun, solar_scale) = scene.sun.direction(&placed)?;
-        let lighting = Lighting {
-            sun,
-            sun_irradiance: solar_irradiance * solar_scale,
-            shading: if scene.albedo_mode {
-                Shading::Albedo
-            } else {
-                Shading::Lit
-            },
-        };
+        let (lighting, settings) = crate::scene_light(scene, sun, solar_scale, solar_irradiance);
         let mesh = backend.raster.upload(
             &backend.ctx.device,
             &build_mesh(&hf, &terrain, placed.eye, &lighting),
         );
-        let settings = CompositeSettings {
-            surface: if scene.albedo_mode {
-                SurfaceMode::Albedo
-            } else {
-                SurfaceMode::LitColor
-            },
-            sun_disc: scene.sun_disc,
-            solar_scale,
-            ..CompositeSettings::new(sun)
-        };
         let ctx = &backend.ctx;
         let timers = [GpuTimer::new(ctx), GpuTimer::new(ctx), GpuTimer::new(ctx)];
         let timers = match timers {

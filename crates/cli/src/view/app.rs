@@ -13,7 +13,6 @@ use super::Session;
 use crate::image_io::{encode_exr, encode_png};
 use anyhow::{anyhow, bail, Context, Result};
 use aresky_atmosphere::io::output::OutputSet;
-use aresky_composite::{CompositeSettings, SurfaceMode};
 use aresky_frame::gpu::display::{display_texture, DisplayOp, DisplayPass};
 use aresky_frame::gpu::timing::GpuTimer;
 use aresky_frame::gpu::transfer::{
@@ -319,7 +318,7 @@ impl Viewer {
             heightfield.height(direction(camera.latitude_deg, camera.longitude_deg)),
         );
         let (sun, scale) = sun_of(&session.controls.sun, &placed, &session.site)?;
-        let lighting = session.lighting(sun, scale);
+        let lighting = session.light(sun, scale).0;
         let update = jobs::terrain(
             &session.terrain,
             Some(heightfield),
@@ -412,71 +411,33 @@ impl Viewer {
     }
 
     /// Takes the results of finished jobs; `wait`: waits for running ones.
-    /// Returns whether anything changed.
-    fn collect_jobs(&mut self, wait: bool) -> Result<bool> {
-        let mut changed = false;
-        if let Some(job) = self.tables_job.take() {
-            let done = if wait {
-                Some(
-                    job.wait()
-                        .map_err(|_| anyhow!("the precompute worker stopped"))?,
-                )
-            } else {
-                match job.poll() {
-                    Ok(Some(u)) => Some(u),
-                    Ok(None) => {
-                        self.tables_job = Some(job);
-                        None
-                    }
-                    Err(()) => bail!("the precompute worker stopped"),
-                }
-            };
-            if let Some(u) = done {
-                let (params, atmosphere) = u
-                    .result
-                    .with_context(|| format!("tables of `{}`", u.key.0))?;
-                self.gpu.set_atmosphere(atmosphere)?;
-                let tau = params.dust.as_ref().map(|d| d.optical_depth);
-                if self.controls.atmosphere == u.key.0
-                    && (tau.is_none() || self.controls.dust_optical_depth.is_none())
-                {
-                    // An atmosphere without dust has no τ; one asked for
-                    // with its own τ shows it on the slider.
-                    self.controls.dust_optical_depth = tau;
-                }
-                self.tables_key = (u.key.0, tau);
-                self.last_precompute_s = Some(u.seconds);
-                changed = true;
+    fn collect_jobs(&mut self, wait: bool) -> Result<()> {
+        if let Some(u) = jobs::take(&mut self.tables_job, wait, "precompute")? {
+            let (params, atmosphere) = u
+                .result
+                .with_context(|| format!("tables of `{}`", u.key.0))?;
+            self.gpu.set_atmosphere(atmosphere)?;
+            let tau = params.dust.as_ref().map(|d| d.optical_depth);
+            if self.controls.atmosphere == u.key.0
+                && (tau.is_none() || self.controls.dust_optical_depth.is_none())
+            {
+                // An atmosphere without dust has no τ; one asked for
+                // with its own τ shows it on the slider.
+                self.controls.dust_optical_depth = tau;
             }
+            self.tables_key = (u.key.0, tau);
+            self.last_precompute_s = Some(u.seconds);
         }
-        if let Some(job) = self.terrain_job.take() {
-            let done = if wait {
-                Some(
-                    job.wait()
-                        .map_err(|_| anyhow!("the terrain worker stopped"))?,
-                )
-            } else {
-                match job.poll() {
-                    Ok(Some(u)) => Some(u),
-                    Ok(None) => {
-                        self.terrain_job = Some(job);
-                        None
-                    }
-                    Err(()) => bail!("the terrain worker stopped"),
-                }
+        if let Some(u) = jobs::take(&mut self.terrain_job, wait, "terrain")? {
+            self.last_terrain_s = Some(u.seconds);
+            self.terrain = Terrain {
+                mesh: self.gpu.raster.upload(&self.gpu.ctx.device, &u.mesh),
+                heightfield: u.heightfield,
+                camera: u.camera,
+                lighting: u.lighting,
             };
-            if let Some(u) = done {
-                self.last_terrain_s = Some(u.seconds);
-                self.terrain = Terrain {
-                    mesh: self.gpu.raster.upload(&self.gpu.ctx.device, &u.mesh),
-                    heightfield: u.heightfield,
-                    camera: u.camera,
-                    lighting: u.lighting,
-                };
-                changed = true;
-            }
         }
-        Ok(changed)
+        Ok(())
     }
 
     /// Starts the jobs the controls and the camera call for.
@@ -504,7 +465,7 @@ impl Viewer {
             return;
         }
         let camera = self.flight.camera(1, 1);
-        let lighting = session.lighting(sun, solar_scale);
+        let lighting = session.light(sun, solar_scale).0;
         let here = direction(camera.latitude_deg, camera.longitude_deg);
         let centre = direction(
             self.terrain.camera.latitude_deg,
@@ -608,8 +569,7 @@ impl Viewer {
         }
         self.flight.fly(stick, fly_dt, radius);
 
-        let changed = self.collect_jobs(false)?;
-        let _ = changed;
+        self.collect_jobs(false)?;
         let (w, h) = {
             let t = self.targets();
             t.internal
@@ -730,17 +690,7 @@ impl Viewer {
             }
             other => bail!("the window's swapchain: {other:?}"),
         };
-        let settings = CompositeSettings {
-            exposure: 1.0,
-            surface: if session.scene.albedo_mode {
-                SurfaceMode::Albedo
-            } else {
-                SurfaceMode::LitColor
-            },
-            sun_disc: session.scene.sun_disc,
-            solar_scale,
-            ..CompositeSettings::new(sun)
-        };
+        let (_, settings) = session.light(sun, solar_scale);
         let hide_ui = self.script.as_ref().is_some_and(|r| r.script.hide_ui);
         if !hide_ui {
             self.hud_update(placed, sun);

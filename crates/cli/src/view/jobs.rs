@@ -44,6 +44,30 @@ impl<T: Send + 'static> Job<T> {
     }
 }
 
+/// The result of the job in `slot` if it is done (or, with `wait`, once it
+/// is), leaving a running job in place; `what` names the worker in errors.
+pub fn take<T: Send + 'static>(
+    slot: &mut Option<Job<T>>,
+    wait: bool,
+    what: &str,
+) -> anyhow::Result<Option<T>> {
+    let Some(job) = slot.take() else {
+        return Ok(None);
+    };
+    let stopped = || anyhow::anyhow!("the {what} worker stopped");
+    if wait {
+        return job.wait().map(Some).map_err(|_| stopped());
+    }
+    match job.poll() {
+        Ok(Some(v)) => Ok(Some(v)),
+        Ok(None) => {
+            *slot = Some(job);
+            Ok(None)
+        }
+        Err(()) => Err(stopped()),
+    }
+}
+
 /// New terrain: the heightfield (when the camera moved or changed scale)
 /// and the mesh lit as `lighting` says, positions relative to `origin`.
 pub struct TerrainUpdate {

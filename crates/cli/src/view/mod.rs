@@ -19,7 +19,7 @@ use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::PrecomputeSettings;
 use aresky_frame::tonemap::ToneMapper;
 use aresky_scene::terrain::{direction, ProceduralTerrain};
-use aresky_scene::{Lighting, Scene, Shading, SunSpec};
+use aresky_scene::{Lighting, Scene, SunSpec};
 use clap::Args;
 use flight::Flight;
 use glam::DVec3;
@@ -69,17 +69,18 @@ pub struct Session {
 }
 
 impl Session {
-    /// The light the terrain is drawn with.
-    fn lighting(&self, sun: DVec3, solar_scale: f64) -> Lighting {
-        Lighting {
+    /// The terrain's light and the pass's settings (`render`'s).
+    fn light(
+        &self,
+        sun: DVec3,
+        solar_scale: f64,
+    ) -> (Lighting, aresky_composite::CompositeSettings) {
+        aresky_pipeline::scene_light(
+            &self.scene,
             sun,
-            sun_irradiance: self.model.params.solar_irradiance * solar_scale,
-            shading: if self.scene.albedo_mode {
-                Shading::Albedo
-            } else {
-                Shading::Lit
-            },
-        }
+            solar_scale,
+            self.model.params.solar_irradiance,
+        )
     }
 
     /// How to make the parameters of `key` on a worker: the starting
