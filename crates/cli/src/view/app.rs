@@ -92,6 +92,7 @@ struct Viewer {
     tables_key: TablesKey,
     controls: Controls,
     utc_text: String,
+    file_text: String,
     flight: Flight,
     keys: HashSet<KeyCode>,
     looking: bool,
@@ -101,6 +102,8 @@ struct Viewer {
     last_frame: Instant,
     last_precompute_s: Option<f64>,
     last_terrain_s: Option<f64>,
+    /// The last thing that went wrong that the view survived (HUD).
+    problem: Option<String>,
     script: Option<ScriptRun>,
     /// The last frame's camera and sun, for screenshots.
     drawn: Option<(PlacedCamera, DVec3)>,
@@ -361,6 +364,7 @@ impl Viewer {
             tables_job: None,
             controls: session.controls.clone(),
             utc_text: String::new(),
+            file_text: String::new(),
             flight: session.flight,
             keys: HashSet::new(),
             looking: false,
@@ -370,6 +374,7 @@ impl Viewer {
             last_frame: Instant::now(),
             last_precompute_s: None,
             last_terrain_s: Some(update.seconds),
+            problem: None,
             script,
             drawn: None,
             frame_log: Vec::new(),
@@ -413,9 +418,18 @@ impl Viewer {
     /// Takes the results of finished jobs; `wait`: waits for running ones.
     fn collect_jobs(&mut self, wait: bool) -> Result<()> {
         if let Some(u) = jobs::take(&mut self.tables_job, wait, "precompute")? {
-            let (params, atmosphere) = u
-                .result
-                .with_context(|| format!("tables of `{}`", u.key.0))?;
+            let (params, atmosphere) = match u.result {
+                Ok(r) => r,
+                Err(e) if self.script.is_none() => {
+                    // A bad atmosphere from the panel: say so, keep the old.
+                    self.problem = Some(format!("atmosphere `{}`: {e:#}", u.key.0));
+                    (self.controls.atmosphere, self.controls.dust_optical_depth) =
+                        self.tables_key.clone();
+                    return Ok(());
+                }
+                Err(e) => return Err(e.context(format!("tables of `{}`", u.key.0))),
+            };
+            self.problem = None;
             self.gpu.set_atmosphere(atmosphere)?;
             let tau = params.dust.as_ref().map(|d| d.optical_depth);
             if self.controls.atmosphere == u.key.0
@@ -735,9 +749,14 @@ impl Viewer {
         let mut actions = Vec::new();
         if !hide_ui {
             let raw = self.egui_state.take_egui_input(&self.window);
-            let (controls, hud, text) = (&mut self.controls, &self.hud, &mut self.utc_text);
+            let (controls, hud, text, file) = (
+                &mut self.controls,
+                &self.hud,
+                &mut self.utc_text,
+                &mut self.file_text,
+            );
             let output = self.egui_state.egui_ctx().run_ui(raw, |ui| {
-                actions = ui::draw(ui, controls, hud, text);
+                actions = ui::draw(ui, controls, hud, text, file);
             });
             self.egui_state
                 .handle_platform_output(&self.window, output.platform_output);
@@ -886,6 +905,9 @@ impl Viewer {
         }
         if self.terrain_job.is_some() {
             self.hud.status.push("rebuilding terrain…".into());
+        }
+        if let Some(p) = &self.problem {
+            self.hud.status.push(p.clone());
         }
     }
 

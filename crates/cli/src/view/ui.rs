@@ -66,7 +66,13 @@ pub enum Action {
 }
 
 /// The panel and the HUD; returns the actions asked for.
-pub fn draw(ui: &mut egui::Ui, c: &mut Controls, hud: &Hud, utc_text: &mut String) -> Vec<Action> {
+pub fn draw(
+    ui: &mut egui::Ui,
+    c: &mut Controls,
+    hud: &Hud,
+    utc_text: &mut String,
+    file_text: &mut String,
+) -> Vec<Action> {
     let mut actions = Vec::new();
     egui::Panel::left("aresky panel")
         .resizable(false)
@@ -134,6 +140,15 @@ pub fn draw(ui: &mut egui::Ui, c: &mut Controls, hud: &Hud, utc_text: &mut Strin
                         ui.selectable_value(&mut c.atmosphere, p.to_string(), *p);
                     }
                 });
+            ui.horizontal(|ui| {
+                ui.label("file");
+                let edit =
+                    ui.add(egui::TextEdit::singleline(file_text).hint_text("atmosphere.toml"));
+                if edit.lost_focus() && !file_text.trim().is_empty() {
+                    c.atmosphere = file_text.trim().to_string();
+                    c.dust_optical_depth = None;
+                }
+            });
             if let Some(tau) = &mut c.dust_optical_depth {
                 ui.add(egui::Slider::new(tau, 0.0..=5.0).text("dust τ"));
             }
