@@ -8,16 +8,14 @@
 use super::flight::{Flight, Stick};
 use super::jobs::{self, Job, TablesKey, TablesUpdate, TerrainUpdate};
 use super::script::{Script, Step};
-use super::ui::{self, Action, Controls, Hud, SunMode};
+use super::ui::{Controls, Hud, SunMode};
 use super::Session;
-use crate::image_io::{encode_exr, encode_png};
+
+mod draw;
 use anyhow::{anyhow, bail, Context, Result};
-use aresky_atmosphere::io::output::OutputSet;
-use aresky_frame::gpu::display::{display_texture, DisplayOp, DisplayPass};
+use aresky_frame::gpu::display::{display_texture, DisplayPass};
 use aresky_frame::gpu::timing::GpuTimer;
-use aresky_frame::gpu::transfer::{
-    output_texture, read_image, read_texture_rgba32f, read_texture_rgba8,
-};
+use aresky_frame::gpu::transfer::output_texture;
 use aresky_frame::wgpu;
 use aresky_gpu::GpuPrecomputer;
 use aresky_pipeline::GpuBackend;
@@ -105,8 +103,6 @@ struct Viewer {
     /// The last thing that went wrong that the view survived (HUD).
     problem: Option<String>,
     script: Option<ScriptRun>,
-    /// The last frame's camera and sun, for screenshots.
-    drawn: Option<(PlacedCamera, DVec3)>,
     /// Per frame: wall-clock ms (CPU, submitted and presented) and the GPU
     /// terrain and pass ms where timestamps exist; printed after a script.
     frame_log: Vec<(f64, Option<(f64, f64)>)>,
@@ -376,7 +372,6 @@ impl Viewer {
             last_terrain_s: Some(update.seconds),
             problem: None,
             script,
-            drawn: None,
             frame_log: Vec::new(),
         })
     }
@@ -508,6 +503,7 @@ impl Viewer {
             return;
         }
         let terrain = session.terrain.clone();
+        // Relighting keeps the heightfield; recentring builds a new one.
         let keep = (!recentre).then(|| self.terrain.heightfield.clone());
         let radius = session.model.params.bottom_radius_m;
         let target = if recentre {
@@ -515,9 +511,8 @@ impl Viewer {
         } else {
             self.terrain.camera
         };
-        let hf_for_origin = keep.clone();
         self.terrain_job = Some(Job::spawn(move || {
-            let hf = hf_for_origin.unwrap_or_else(|| {
+            let hf = keep.unwrap_or_else(|| {
                 Arc::new(aresky_pipeline::heightfield_around(&terrain, &target))
             });
             let ground = hf.height(direction(camera.latitude_deg, camera.longitude_deg));
@@ -619,7 +614,6 @@ impl Viewer {
             dt
         };
         self.draw(session, &placed, sun, solar_scale, adapt_dt)?;
-        self.drawn = Some((placed, sun));
         if let Some((path, exr)) = screenshot {
             self.screenshot(&path, exr)?;
         }
@@ -655,314 +649,10 @@ impl Viewer {
         Ok(true)
     }
 
-    /// The script's frame timings, on stderr.
-    fn report_timings(&self) {
-        let median = |mut v: Vec<f64>| {
-            v.sort_by(f64::total_cmp);
-            v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
-        };
-        let wall = median(self.frame_log.iter().map(|f| f.0).collect());
-        let (w, h) = (self.config.width, self.config.height);
-        let gpu: Vec<(f64, f64)> = self.frame_log.iter().filter_map(|f| f.1).collect();
-        let parts = if gpu.is_empty() {
-            "no GPU timestamps on this adapter".to_string()
-        } else {
-            format!(
-                "GPU terrain {:.2} ms, atmosphere pass {:.2} ms",
-                median(gpu.iter().map(|g| g.0).collect()),
-                median(gpu.iter().map(|g| g.1).collect())
-            )
-        };
-        eprintln!(
-            "aresky view: {} frames at {w}×{h} (internal {:.0} %): median frame {wall:.1} ms; {parts}",
-            self.frame_log.len(),
-            100.0 * self.render_scale
-        );
-    }
-
     fn advance_clock(&mut self, seconds: f64) {
         if let SunMode::Dated { utc, .. } = &mut self.controls.sun {
             *utc = utc.plus_seconds(seconds);
         }
-    }
-
-    /// Draws one frame with `placed` and `sun` and presents it.
-    fn draw(
-        &mut self,
-        session: &Session,
-        placed: &PlacedCamera,
-        sun: DVec3,
-        solar_scale: f64,
-        dt_s: f64,
-    ) -> Result<()> {
-        let frame = match self.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(f)
-            | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                self.surface.configure(&self.gpu.ctx.device, &self.config);
-                return Ok(());
-            }
-            other => bail!("the window's swapchain: {other:?}"),
-        };
-        let (_, settings) = session.light(sun, solar_scale);
-        let hide_ui = self.script.as_ref().is_some_and(|r| r.script.hide_ui);
-        if !hide_ui {
-            self.hud_update(placed, sun);
-        }
-        self.targets();
-        let t = self.targets.as_ref().expect("made");
-        let device = &self.gpu.ctx.device;
-        let mut encoder = device.create_command_encoder(&Default::default());
-        let started = Instant::now();
-        self.gpu.encode_frame_timed(
-            &mut encoder,
-            &self.terrain.mesh,
-            placed,
-            &settings,
-            &t.terrain,
-            &t.hdr.create_view(&Default::default()),
-            self.timers.as_ref().map(|(a, b)| (a, b)),
-        )?;
-        let display_view = t.display.create_view(&Default::default());
-        self.to_display.encode(
-            device,
-            &mut encoder,
-            DisplayOp::ToneMap {
-                exposure: self.controls.exposure as f32,
-                mapper: self.controls.mapper,
-            },
-            &t.hdr,
-            &display_view,
-            t.window,
-        );
-        let window_size = t.window;
-        if self.controls.auto_exposure {
-            self.meter.encode(
-                device,
-                &mut encoder,
-                DisplayOp::Blit,
-                &t.hdr,
-                &self.meter_texture.create_view(&Default::default()),
-                METER_SIZE,
-            );
-        }
-        let mut actions = Vec::new();
-        if !hide_ui {
-            let raw = self.egui_state.take_egui_input(&self.window);
-            let (controls, hud, text, file) = (
-                &mut self.controls,
-                &self.hud,
-                &mut self.utc_text,
-                &mut self.file_text,
-            );
-            let output = self.egui_state.egui_ctx().run_ui(raw, |ui| {
-                actions = ui::draw(ui, controls, hud, text, file);
-            });
-            self.egui_state
-                .handle_platform_output(&self.window, output.platform_output);
-            let ppp = output.pixels_per_point;
-            let jobs = self.egui_state.egui_ctx().tessellate(output.shapes, ppp);
-            let screen = egui_wgpu::ScreenDescriptor {
-                size_in_pixels: [window_size.0, window_size.1],
-                pixels_per_point: ppp,
-            };
-            for (id, deltas) in &output.textures_delta.set {
-                for delta in deltas {
-                    self.egui_renderer
-                        .update_texture(device, &self.gpu.ctx.queue, *id, delta);
-                }
-            }
-            let extra = self.egui_renderer.update_buffers(
-                device,
-                &self.gpu.ctx.queue,
-                &mut encoder,
-                &jobs,
-                &screen,
-            );
-            {
-                let mut pass = encoder
-                    .begin_render_pass(&wgpu::RenderPassDescriptor {
-                        label: Some("egui"),
-                        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                            view: &display_view,
-                            depth_slice: None,
-                            resolve_target: None,
-                            ops: wgpu::Operations {
-                                load: wgpu::LoadOp::Load,
-                                store: wgpu::StoreOp::Store,
-                            },
-                        })],
-                        depth_stencil_attachment: None,
-                        timestamp_writes: None,
-                        occlusion_query_set: None,
-                        multiview_mask: None,
-                    })
-                    .forget_lifetime();
-                self.egui_renderer.render(&mut pass, &jobs, &screen);
-            }
-            for id in &output.textures_delta.free {
-                self.egui_renderer.free_texture(id);
-            }
-            self.gpu.ctx.queue.submit(extra);
-        }
-        let t = self.targets.as_ref().expect("made");
-        let surface_view = frame.texture.create_view(&wgpu::TextureViewDescriptor {
-            format: Some(self.surface_view_format),
-            ..Default::default()
-        });
-        self.to_surface.encode(
-            &self.gpu.ctx.device,
-            &mut encoder,
-            DisplayOp::Blit,
-            &t.display,
-            &surface_view,
-            (self.config.width, self.config.height),
-        );
-        self.gpu.ctx.queue.submit([encoder.finish()]);
-        self.window.pre_present_notify();
-        self.gpu.ctx.queue.present(frame);
-        let gpu = match &self.timers {
-            Some((terrain, pass)) => Some((
-                terrain.read_ms(&self.gpu.ctx.device)?,
-                pass.read_ms(&self.gpu.ctx.device)?,
-            )),
-            None => {
-                self.gpu.ctx.wait()?;
-                None
-            }
-        };
-        let wall_ms = 1e3 * started.elapsed().as_secs_f64();
-        self.frame_log.push((wall_ms, gpu));
-        if self.controls.auto_exposure {
-            self.adapt_exposure(dt_s)?;
-        }
-        self.hud.times = match gpu {
-            Some((terrain, pass)) => vec![
-                ("terrain (GPU)".into(), terrain),
-                ("atmosphere pass (GPU)".into(), pass),
-            ],
-            None => vec![("frame (CPU clock)".into(), wall_ms)],
-        };
-        if let Some(s) = self.last_precompute_s {
-            self.hud
-                .times
-                .push(("last precompute (wall clock)".into(), 1e3 * s));
-        }
-        if let Some(s) = self.last_terrain_s {
-            self.hud
-                .times
-                .push(("last terrain rebuild (CPU worker)".into(), 1e3 * s));
-        }
-        for a in actions {
-            self.act(a)?;
-        }
-        Ok(())
-    }
-
-    /// Moves the exposure toward middle grey for the metered frame.
-    fn adapt_exposure(&mut self, dt_s: f64) -> Result<()> {
-        let (device, queue) = (&self.gpu.ctx.device, &self.gpu.ctx.queue);
-        let m = read_image(device, queue, &self.meter_texture)?;
-        let logs: Vec<f64> = m
-            .data
-            .iter()
-            .map(|p| {
-                (p.iter().map(|&v| f64::from(v.max(0.0))).sum::<f64>() / 3.0)
-                    .max(1e-9)
-                    .ln()
-            })
-            .filter(|l| l.is_finite())
-            .collect();
-        if logs.is_empty() {
-            return Ok(());
-        }
-        let average = (logs.iter().sum::<f64>() / logs.len() as f64).exp();
-        let target = (MIDDLE_GREY / average).clamp(1e-3, 1e6);
-        let k = (dt_s / ADAPTATION_S).min(1.0);
-        self.controls.exposure *= (target / self.controls.exposure).powf(k);
-        Ok(())
-    }
-
-    fn hud_update(&mut self, placed: &PlacedCamera, sun: DVec3) {
-        self.hud.altitude_m = self.flight.altitude_m;
-        self.hud.sun_elevation_deg = sun.dot(placed.up).clamp(-1.0, 1.0).asin().to_degrees();
-        self.hud.sun_azimuth_deg = sun
-            .dot(placed.east)
-            .atan2(sun.dot(placed.north))
-            .to_degrees()
-            .rem_euclid(360.0);
-        (self.hud.ltst_h, self.hud.ls_deg) = match &self.controls.sun {
-            SunMode::Dated { utc, earth: false } => {
-                let o = aresky_ephemeris::mars24::MarsOrbit::at(utc);
-                (Some(o.ltst(self.flight.longitude_deg)), Some(o.ls))
-            }
-            _ => (None, None),
-        };
-        self.hud.render_scale = self.render_scale;
-        self.hud.status.clear();
-        if self.tables_job.is_some() {
-            self.hud.status.push("computing tables…".into());
-        }
-        if self.terrain_job.is_some() {
-            self.hud.status.push("rebuilding terrain…".into());
-        }
-        if let Some(p) = &self.problem {
-            self.hud.status.push(p.clone());
-        }
-    }
-
-    fn act(&mut self, action: Action) -> Result<()> {
-        match action {
-            Action::GoTo {
-                latitude_deg,
-                longitude_deg,
-            } => {
-                self.flight.latitude_deg = latitude_deg;
-                self.flight.longitude_deg = longitude_deg;
-                self.flight.altitude_m = 2.0e3;
-            }
-            Action::Screenshot => {
-                let name = format!(
-                    "aresky-view-{}.png",
-                    super::clock::now().to_iso().replace(':', "-")
-                );
-                self.screenshot(std::path::Path::new(&name), true)?;
-                eprintln!("aresky: wrote {name}");
-            }
-        }
-        Ok(())
-    }
-
-    /// The last frame as `render` writes it: the PNG (as on screen) and, with
-    /// `exr`, the linear radiance and distance beside it.
-    fn screenshot(&self, png: &std::path::Path, exr: bool) -> Result<()> {
-        let t = self.targets.as_ref().context("no frame drawn yet")?;
-        let (device, queue) = (&self.gpu.ctx.device, &self.gpu.ctx.queue);
-        let rgba = read_texture_rgba8(device, queue, &t.display)?;
-        let rgb: Vec<u8> = rgba
-            .chunks_exact(4)
-            .flat_map(|p| [p[0], p[1], p[2]])
-            .collect();
-        let mut outputs = OutputSet::default();
-        outputs
-            .stage(
-                png,
-                &encode_png(t.window.0 as usize, t.window.1 as usize, &rgb)?,
-            )
-            .with_context(|| format!("screenshot `{}`", png.display()))?;
-        if exr {
-            let image = read_image(device, queue, &t.hdr)?;
-            let distance: Vec<f32> = read_texture_rgba32f(device, queue, &t.terrain.color)?
-                .iter()
-                .map(|c| c[3])
-                .collect();
-            let path = png.with_extension("exr");
-            outputs
-                .stage(&path, &encode_exr(&image, Some(&distance))?)
-                .with_context(|| format!("screenshot `{}`", path.display()))?;
-        }
-        outputs.commit()?;
-        Ok(())
     }
 }
 
