@@ -94,6 +94,8 @@ struct Viewer {
     flight: Flight,
     keys: HashSet<KeyCode>,
     looking: bool,
+    /// The panel toggled off (Tab).
+    ui_hidden: bool,
     render_scale: f64,
     is_cpu_driver: bool,
     hud: Hud,
@@ -165,8 +167,10 @@ impl ApplicationHandler for App {
             {
                 if let PhysicalKey::Code(code) = event.physical_key {
                     if event.state == ElementState::Pressed {
-                        if code == KeyCode::Escape {
-                            event_loop.exit();
+                        match code {
+                            KeyCode::Escape => event_loop.exit(),
+                            KeyCode::Tab => v.ui_hidden = !v.ui_hidden,
+                            _ => {}
                         }
                         v.keys.insert(code);
                     } else {
@@ -364,6 +368,7 @@ impl Viewer {
             flight: session.flight,
             keys: HashSet::new(),
             looking: false,
+            ui_hidden: false,
             render_scale: 1.0,
             is_cpu_driver,
             hud: Hud::default(),

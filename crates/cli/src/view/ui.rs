@@ -207,7 +207,9 @@ pub fn draw(
             for s in &hud.status {
                 ui.label(s);
             }
-            ui.small("WASD move, Q/E down/up, right mouse button: look");
+            ui.small(
+                "WASD move, Q/E down/up, right mouse button: look, Tab: hide this panel, Esc: quit",
+            );
         });
     actions
 }

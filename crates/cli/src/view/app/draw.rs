@@ -60,7 +60,10 @@ impl Viewer {
             other => bail!("the window's swapchain: {other:?}"),
         };
         let (_, settings) = session.light(sun, solar_scale);
-        let hide_ui = self.script.as_ref().is_some_and(|r| r.script.hide_ui);
+        let hide_ui = match &self.script {
+            Some(r) => r.script.hide_ui,
+            None => self.ui_hidden,
+        };
         if !hide_ui {
             self.hud_update(placed, sun);
         }
