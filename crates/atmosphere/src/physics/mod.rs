@@ -5,3 +5,4 @@ pub mod geometry;
 pub mod mie;
 pub mod phase;
 pub mod rayleigh;
+pub mod spectra;
