@@ -111,3 +111,56 @@ fn gauss_legendre_is_exact_for_degree_2n_minus_1() {
         }
     }
 }
+
+#[test]
+fn co2_cross_sections_from_the_refractive_index_match_the_published_values() {
+    // Reference facts (Vardavas & Carver 1984 / Sneep & Ubachs 2005).
+    for (nm, want) in [(440.0, 2.89e-30), (550.0, 1.15e-30), (680.0, 4.84e-31)] {
+        let l = nm * 1e-9;
+        let s = rayleigh_cross_section(
+            co2_refractive_index(l),
+            REFERENCE_NUMBER_DENSITY_PER_M3,
+            l,
+            co2_king_factor(l),
+        );
+        assert!(
+            (s / want - 1.0).abs() < 0.02,
+            "{nm} nm: {s:e} m², published {want:e}"
+        );
+    }
+}
+
+#[test]
+fn air_refractive_index_and_optical_depth_match_the_published_values() {
+    // Reference facts: dry air at 15 °C has n = 1.000276 at 680 nm.
+    assert!((air_refractive_index(680e-9) - 1.000276).abs() < 2e-7);
+    // Bodhaine et al. 1999: the Rayleigh optical depth of the standard
+    // atmosphere (1013.25 hPa) at 550 nm is 0.097; the column is p / (m g)
+    // with the mean molecular mass of dry air (28.965 g/mol).
+    let l = 550e-9;
+    let s = rayleigh_cross_section(
+        air_refractive_index(l),
+        REFERENCE_NUMBER_DENSITY_PER_M3,
+        l,
+        air_king_factor(l),
+    );
+    let column = 101_325.0 / (28.965e-3 / 6.022_140_76e23 * 9.806_65);
+    let tau = s * column;
+    assert!(
+        (tau - 0.097).abs() < 0.002,
+        "τ(550 nm) = {tau}, σ = {s:e} m²"
+    );
+    // The λ⁻⁴ law, steepened by the dispersion: between 440 and 680 nm the
+    // exponent is a little above 4 (about 4.08).
+    let sigma = |nm: f64| {
+        let l = nm * 1e-9;
+        rayleigh_cross_section(
+            air_refractive_index(l),
+            REFERENCE_NUMBER_DENSITY_PER_M3,
+            l,
+            air_king_factor(l),
+        )
+    };
+    let exponent = (sigma(440.0) / sigma(680.0)).ln() / (680.0f64 / 440.0).ln();
+    assert!((4.0..4.2).contains(&exponent), "exponent {exponent}");
+}
