@@ -52,3 +52,38 @@ fn bin_means_are_exact_for_piecewise_linear_spectra() {
     assert_eq!(s.at(431.0), 0.0);
     assert!((s.integral(390.0, 440.0) - (20.0 + 30.0)).abs() < 1e-12);
 }
+
+#[test]
+fn fifteen_wavelength_weights_integrate_the_sun_like_the_full_table() {
+    use aresky_atmosphere::physics::spectra::{bin_edges_nm, xyz_weights};
+    // Bruneton's 15 wavelengths, 360–830 nm: the sun's XYZ from bin-averaged
+    // samples against the 1 nm integral of the tables themselves.
+    let wavelengths: Vec<f64> = (0..15).map(|i| 360.0 + 470.0 * i as f64 / 14.0).collect();
+    let edges = bin_edges_nm(&wavelengths);
+    assert_eq!(edges.len(), 16);
+    assert!((edges[0] - (360.0 - 470.0 / 28.0)).abs() < 1e-9);
+    let sun = solar_irradiance_astm_g173();
+    let w = xyz_weights(&wavelengths);
+    let sampled: [f64; 3] = std::array::from_fn(|c| {
+        (0..15)
+            .map(|i| sun.bin_mean(edges[i], edges[i + 1]) * w[i][c])
+            .sum()
+    });
+    let cmf = cie_1931_2deg();
+    let full: [f64; 3] = std::array::from_fn(|c| {
+        (360..830)
+            .map(|l| {
+                let (a, b) = (l as f64, l as f64 + 1.0);
+                0.5 * (sun.at(a) * cmf[c].at(a) + sun.at(b) * cmf[c].at(b))
+            })
+            .sum()
+    });
+    for c in 0..3 {
+        let e = sampled[c] / full[c] - 1.0;
+        // Measured: −0.14, −0.12, −0.26 %.
+        assert!(e.abs() < 0.01, "channel {c}: {e:+.4}");
+    }
+    // A flat spectrum of 1 W m⁻² nm⁻¹: Y = ∫ȳ = 106.857.
+    let y: f64 = w.iter().map(|v| v[1]).sum();
+    assert!((y - 106.857).abs() < 0.01, "{y}");
+}

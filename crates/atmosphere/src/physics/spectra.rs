@@ -99,3 +99,36 @@ pub fn cie_1931_2deg() -> [SampledSpectrum; 3] {
 /// The maximum luminous efficacy of radiation (555 nm), lm W⁻¹ (SI
 /// definition of the candela: 683 lm W⁻¹ at 540 THz).
 pub const MAX_LUMINOUS_EFFICACY_LM_PER_W: f64 = 683.0;
+
+/// The boundaries of the bins around ascending sample wavelengths: the
+/// midpoints between neighbours, and the outer samples' distances mirrored
+/// (a bin per wavelength, together covering them without gaps).
+pub fn bin_edges_nm(wavelengths_nm: &[f64]) -> Vec<f64> {
+    let n = wavelengths_nm.len();
+    let mut edges = Vec::with_capacity(n + 1);
+    match n {
+        0 => {}
+        1 => edges.extend([wavelengths_nm[0] - 0.5, wavelengths_nm[0] + 0.5]),
+        _ => {
+            edges.push(wavelengths_nm[0] - 0.5 * (wavelengths_nm[1] - wavelengths_nm[0]));
+            edges.extend(wavelengths_nm.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+            edges.push(
+                wavelengths_nm[n - 1] + 0.5 * (wavelengths_nm[n - 1] - wavelengths_nm[n - 2]),
+            );
+        }
+    }
+    edges
+}
+
+/// CIE 1931 XYZ weights of sampled wavelengths: W_i = ∫_{bin i} (x̄, ȳ, z̄) dλ
+/// (nm), so that X = Σ L_i W_i,x is the tristimulus value of a spectrum
+/// taken constant over each bin (radiance in W m⁻² sr⁻¹ nm⁻¹ gives
+/// W m⁻² sr⁻¹; × 683 lm W⁻¹ for Y in cd m⁻²). Bruneton 2017's precomputed
+/// luminance converts tables with such weights.
+pub fn xyz_weights(wavelengths_nm: &[f64]) -> Vec<[f64; 3]> {
+    let cmf = cie_1931_2deg();
+    bin_edges_nm(wavelengths_nm)
+        .windows(2)
+        .map(|e| std::array::from_fn(|c| cmf[c].integral(e[0], e[1])))
+        .collect()
+}
