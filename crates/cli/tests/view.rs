@@ -32,53 +32,53 @@ fn display() -> Option<Display> {
         }
     }
     let required = std::env::var("ARESKY_REQUIRE_GPU").as_deref() == Ok("1");
-    // A display number of our own, clear of other test binaries' servers.
-    for n in (0..20).map(|i| 50 + (std::process::id() as usize + i * 7) % 400) {
-        if Path::new(&format!("/tmp/.X11-unix/X{n}")).exists()
-            || Path::new(&format!("/tmp/.X{n}-lock")).exists()
-        {
-            continue;
+    // Xvfb picks a free display itself and writes its number once it
+    // listens (-displayfd), so tests running side by side never share one.
+    let spawned = Command::new("Xvfb")
+        .args([
+            "-displayfd",
+            "1",
+            "-screen",
+            "0",
+            "1280x1024x24",
+            "-nolisten",
+            "tcp",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn();
+    let mut child = match spawned {
+        Ok(c) => c,
+        Err(e) => {
+            assert!(
+                !required,
+                "ARESKY_REQUIRE_GPU=1 but no X server: DISPLAY is unset and Xvfb cannot start ({e})"
+            );
+            eprintln!("skipping view test: DISPLAY is unset and Xvfb cannot start ({e})");
+            return None;
         }
-        let spawned = Command::new("Xvfb")
-            .args([
-                format!(":{n}").as_str(),
-                "-screen",
-                "0",
-                "1280x1024x24",
-                "-nolisten",
-                "tcp",
-            ])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn();
-        let mut child = match spawned {
-            Ok(c) => c,
-            Err(e) => {
-                assert!(!required, "ARESKY_REQUIRE_GPU=1 but no X server: DISPLAY is unset and Xvfb cannot start ({e})");
-                eprintln!("skipping view test: DISPLAY is unset and Xvfb cannot start ({e})");
-                return None;
-            }
-        };
-        for _ in 0..100 {
-            if Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() {
-                return Some(Display {
-                    name: format!(":{n}"),
-                    server: Some(child),
-                });
-            }
-            if child.try_wait().ok().flatten().is_some() {
-                break; // Lost a race for the number: try the next.
-            }
-            std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    let mut line = String::new();
+    let read = child
+        .stdout
+        .take()
+        .map(|out| std::io::BufRead::read_line(&mut std::io::BufReader::new(out), &mut line));
+    match (read, line.trim().parse::<u32>()) {
+        (Some(Ok(_)), Ok(n)) => Some(Display {
+            name: format!(":{n}"),
+            server: Some(child),
+        }),
+        _ => {
+            let _ = child.kill();
+            let _ = child.wait();
+            assert!(
+                !required,
+                "ARESKY_REQUIRE_GPU=1 but Xvfb did not report a display"
+            );
+            eprintln!("skipping view test: Xvfb did not report a display");
+            None
         }
-        let _ = child.kill();
     }
-    assert!(
-        !required,
-        "ARESKY_REQUIRE_GPU=1 but no Xvfb display came up"
-    );
-    eprintln!("skipping view test: no Xvfb display came up");
-    None
 }
 
 fn aresky(args: &[&str], dir: &Path, display: Option<&str>) -> Output {
