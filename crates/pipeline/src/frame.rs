@@ -116,20 +116,19 @@ impl FramePipeline {
         }
     }
 
-    /// The heightfield and terrain around `camera` (reused when the site and
-    /// the resolution are the same as the last frame's), and whether they
-    /// were built now.
-    fn terrain_for(&mut self, scene: &Scene, camera: &SceneCamera) -> Result<bool> {
+    /// The heightfield and terrain around `camera`, reused when the site and
+    /// the resolution are the same as the last frame's.
+    fn terrain_for(&mut self, scene: &Scene, camera: &SceneCamera) -> Result<()> {
         let site = direction(camera.latitude_deg, camera.longitude_deg);
         let spacing = terrain_spacing_m(camera);
         let key = (site.to_array(), spacing);
         if self.terrain.as_ref().is_some_and(|(k, _, _)| *k == key) {
-            return Ok(false);
+            return Ok(());
         }
         let terrain = scene.terrain(self.model.params.bottom_radius_m, site)?;
         let hf = heightfield_around(&terrain, camera);
         self.terrain = Some((key, terrain, hf));
-        Ok(true)
+        Ok(())
     }
 
     /// Frame of `scene` seen from `camera` under `sun`. `wants_buffers`: also

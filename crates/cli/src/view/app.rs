@@ -44,6 +44,9 @@ const RESCALE_FACTOR: f64 = 2.0;
 const METER_SIZE: (u32, u32) = (32, 18);
 const MIDDLE_GREY: f64 = 0.18;
 const ADAPTATION_S: f64 = 0.5;
+/// The interactive view reads GPU times and the exposure meter back every
+/// this many frames (each read waits for the GPU).
+const MEASURE_EVERY: u64 = 8;
 /// A lit terrain is relit when the sun has moved this far, radians.
 const RELIGHT_RAD: f64 = 0.004;
 
@@ -108,6 +111,7 @@ struct Viewer {
     /// Per frame: wall-clock ms (CPU, submitted and presented) and the GPU
     /// terrain and pass ms where timestamps exist; printed after a script.
     frame_log: Vec<(f64, Option<(f64, f64)>)>,
+    frames_drawn: u64,
 }
 
 struct ScriptRun {
@@ -378,6 +382,7 @@ impl Viewer {
             problem: None,
             script,
             frame_log: Vec::new(),
+            frames_drawn: 0,
         })
     }
 

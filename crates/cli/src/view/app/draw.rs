@@ -2,7 +2,7 @@
 //! pipeline's GPU path), the tone map, egui, the blit to the swapchain; the
 //! HUD, auto exposure, screenshots and the script's timing report.
 
-use super::{Viewer, ADAPTATION_S, METER_SIZE, MIDDLE_GREY};
+use super::{Viewer, ADAPTATION_S, MEASURE_EVERY, METER_SIZE, MIDDLE_GREY};
 use crate::image_io::{encode_exr, encode_png};
 use crate::view::ui::{self, Action, SunMode};
 use crate::view::Session;
@@ -60,6 +60,10 @@ impl Viewer {
             other => bail!("the window's swapchain: {other:?}"),
         };
         let (_, settings) = session.light(sun, solar_scale);
+        // Reading GPU times (and the exposure meter) back waits for the GPU:
+        // a script does it every frame, the interactive view every few.
+        self.frames_drawn += 1;
+        let measure = self.script.is_some() || self.frames_drawn.is_multiple_of(MEASURE_EVERY);
         let hide_ui = match &self.script {
             Some(r) => r.script.hide_ui,
             None => self.ui_hidden,
@@ -79,7 +83,10 @@ impl Viewer {
             &settings,
             &t.terrain,
             &t.hdr.create_view(&Default::default()),
-            self.timers.as_ref().map(|(a, b)| (a, b)),
+            self.timers
+                .as_ref()
+                .filter(|_| measure)
+                .map(|(a, b)| (a, b)),
         )?;
         let display_view = t.display.create_view(&Default::default());
         self.to_display.encode(
@@ -94,7 +101,7 @@ impl Viewer {
             t.window,
         );
         let window_size = t.window;
-        if self.controls.auto_exposure {
+        if self.controls.auto_exposure && measure {
             self.meter.encode(
                 device,
                 &mut encoder,
@@ -179,6 +186,18 @@ impl Viewer {
         self.gpu.ctx.queue.submit([encoder.finish()]);
         self.window.pre_present_notify();
         self.gpu.ctx.queue.present(frame);
+        if measure {
+            self.measure(started, dt_s)?;
+        }
+        for a in actions {
+            self.act(a)?;
+        }
+        Ok(())
+    }
+
+    /// The GPU times (or the CPU clock) and the exposure meter of the frame
+    /// just submitted, waited for: into the HUD and the frame log.
+    fn measure(&mut self, started: Instant, dt_s: f64) -> Result<()> {
         let gpu = match &self.timers {
             Some((terrain, pass)) => Some((
                 terrain.read_ms(&self.gpu.ctx.device)?,
@@ -192,7 +211,12 @@ impl Viewer {
         let wall_ms = 1e3 * started.elapsed().as_secs_f64();
         self.frame_log.push((wall_ms, gpu));
         if self.controls.auto_exposure {
-            self.adapt_exposure(dt_s)?;
+            let between = if self.script.is_some() {
+                1
+            } else {
+                MEASURE_EVERY
+            };
+            self.adapt_exposure(dt_s * between as f64)?;
         }
         self.hud.times = match gpu {
             Some((terrain, pass)) => vec![
@@ -210,9 +234,6 @@ impl Viewer {
             self.hud
                 .times
                 .push(("last terrain rebuild (CPU worker)".into(), 1e3 * s));
-        }
-        for a in actions {
-            self.act(a)?;
         }
         Ok(())
     }
