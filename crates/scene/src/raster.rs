@@ -270,22 +270,14 @@ fn target(
     format: wgpu::TextureFormat,
     label: &str,
 ) -> wgpu::Texture {
-    device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(label),
-        size: wgpu::Extent3d {
-            width: w,
-            height: h,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
+    aresky_frame::gpu::transfer::frame_texture(
+        device,
+        w,
+        h,
         format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-            | wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    })
+        wgpu::TextureUsages::empty(),
+        label,
+    )
 }
 
 /// A terrain mesh in GPU buffers (uploaded once, drawn every frame).

@@ -106,24 +106,44 @@ pub fn map_read(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>>
     Ok(bytes)
 }
 
-fn image_texture(device: &wgpu::Device, w: u32, h: u32, label: &str) -> wgpu::Texture {
+/// A 2D texture that shaders draw into and read, and that copies read
+/// (`extra` adds usages): the render targets, outputs and images of a frame.
+pub fn frame_texture(
+    device: &wgpu::Device,
+    width: u32,
+    height: u32,
+    format: wgpu::TextureFormat,
+    extra: wgpu::TextureUsages,
+    label: &str,
+) -> wgpu::Texture {
     device.create_texture(&wgpu::TextureDescriptor {
         label: Some(label),
         size: wgpu::Extent3d {
-            width: w,
-            height: h,
+            width,
+            height,
             depth_or_array_layers: 1,
         },
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Rgba32Float,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING
-            | wgpu::TextureUsages::RENDER_ATTACHMENT
-            | wgpu::TextureUsages::COPY_DST
-            | wgpu::TextureUsages::COPY_SRC,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC
+            | extra,
         view_formats: &[],
     })
+}
+
+fn image_texture(device: &wgpu::Device, w: u32, h: u32, label: &str) -> wgpu::Texture {
+    frame_texture(
+        device,
+        w,
+        h,
+        wgpu::TextureFormat::Rgba32Float,
+        wgpu::TextureUsages::COPY_DST,
+        label,
+    )
 }
 
 /// An rgba32float texture usable as the pass's output (render attachment,
