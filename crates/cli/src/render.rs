@@ -8,6 +8,7 @@ use crate::options::AtmosphereArgs;
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::io::output::{OutputKind, OutputSet};
+use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_frame::tonemap::{to_srgb8, ToneMapper};
 use aresky_frame::LinearImage;
 use aresky_pipeline::{Backend, DeviceChoice, FramePipeline};
@@ -245,7 +246,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     };
     let tone = ToneMapper::parse(&scene.tone_mapper).expect("validated");
 
-    let (atmosphere, model) = load_model(&scene, &args.resolution, args.no_cache)?;
+    let (atmosphere, _, model) = load_model(&scene, &args.resolution, args.no_cache)?;
     let choice = match args.device {
         Device::Auto => DeviceChoice::Auto,
         Device::Gpu => DeviceChoice::Gpu,
@@ -324,12 +325,13 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The atmosphere's parameters (with the scene's dust override) and tables.
+/// The atmosphere's options, its parameters as the file or preset gives
+/// them, and its model (the scene's dust override applied, the tables).
 pub(crate) fn load_model(
     scene: &Scene,
     resolution: &str,
     no_cache: bool,
-) -> Result<(AtmosphereArgs, AtmosphereModel)> {
+) -> Result<(AtmosphereArgs, AtmosphereParameters, AtmosphereModel)> {
     let atmosphere = AtmosphereArgs {
         atmosphere: scene.atmosphere.clone(),
         orders: match scene.orders {
@@ -339,9 +341,10 @@ pub(crate) fn load_model(
         resolution: resolution.to_string(),
         no_cache,
     };
-    let mut params = atmosphere
+    let base = atmosphere
         .params()
         .with_context(|| format!("scene `{}`: atmosphere", scene.name))?;
+    let mut params = base.clone();
     if let Some(tau) = scene.dust_optical_depth {
         if params.dust.is_none() {
             bail!(
@@ -354,5 +357,5 @@ pub(crate) fn load_model(
     }
     let settings = atmosphere.settings()?;
     let tables = atmosphere.tables(&params, &settings)?;
-    Ok((atmosphere, AtmosphereModel::new(params, tables)))
+    Ok((atmosphere, base, AtmosphereModel::new(params, tables)))
 }

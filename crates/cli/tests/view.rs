@@ -211,26 +211,10 @@ fn scripted_view_matches_render_and_follows_a_dust_change() {
     );
 }
 
-/// The Z (distance, m) channel of an EXR.
+/// The Z (distance, m) channel of an EXR and the image's width.
 fn exr_z(path: &Path) -> (usize, Vec<f32>) {
-    use exr::prelude::*;
-    let img = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .all_channels()
-        .first_valid_layer()
-        .all_attributes()
-        .from_file(path)
-        .unwrap();
-    let width = img.layer_data.size.width();
-    let z = img
-        .layer_data
-        .channel_data
-        .list
-        .iter()
-        .find(|c| c.name.to_string() == "Z")
-        .expect("a Z channel");
-    (width, z.sample_data.values_as_f32().collect())
+    let exr = aresky_cli::image_io::ExrChannels::read(path).unwrap();
+    (exr.width, exr.channel(path, "Z").unwrap().to_vec())
 }
 
 #[test]

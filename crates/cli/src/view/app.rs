@@ -313,12 +313,10 @@ impl Viewer {
         );
         let gpu = GpuBackend::new(ctx, &session.model)?;
 
-        // The first terrain, synchronously, exactly as `render` builds it.
+        // The first terrain, synchronously, on the heightfield `render`
+        // builds for the scene's camera.
         let camera = session.flight.camera(w as usize, h as usize);
-        let heightfield = Arc::new(aresky_pipeline::heightfield_around(
-            &session.terrain,
-            &camera,
-        ));
+        let heightfield = session.heightfield.clone();
         let radius = session.model.params.bottom_radius_m;
         let placed = camera.place(
             radius,
@@ -326,13 +324,7 @@ impl Viewer {
         );
         let (sun, scale) = sun_of(&session.controls.sun, &placed, &session.site)?;
         let lighting = session.light(sun, scale).0;
-        let update = jobs::terrain(
-            &session.terrain,
-            Some(heightfield),
-            camera,
-            placed.eye,
-            lighting,
-        );
+        let update = jobs::terrain(&session.terrain, heightfield, camera, placed.eye, lighting);
         let terrain = Terrain {
             mesh: gpu.raster.upload(&gpu.ctx.device, &update.mesh),
             heightfield: update.heightfield,
@@ -527,7 +519,7 @@ impl Viewer {
             });
             let ground = hf.height(direction(camera.latitude_deg, camera.longitude_deg));
             let origin = camera.place(radius, ground).eye;
-            jobs::terrain(&terrain, Some(hf), target, origin, lighting)
+            jobs::terrain(&terrain, hf, target, origin, lighting)
         }));
     }
 

@@ -79,17 +79,15 @@ pub struct TerrainUpdate {
     pub seconds: f64,
 }
 
-/// Builds the terrain for `camera`; `heightfield` is reused when given.
+/// The terrain mesh over `heightfield` (centred under `camera`).
 pub fn terrain(
     terrain: &ProceduralTerrain,
-    heightfield: Option<Arc<Heightfield>>,
+    heightfield: Arc<Heightfield>,
     camera: SceneCamera,
     origin: DVec3,
     lighting: Lighting,
 ) -> TerrainUpdate {
     let started = Instant::now();
-    let heightfield = heightfield
-        .unwrap_or_else(|| Arc::new(aresky_pipeline::heightfield_around(terrain, &camera)));
     let mesh = build_mesh(&heightfield, terrain, origin, &lighting);
     TerrainUpdate {
         heightfield,

@@ -19,7 +19,7 @@ use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::PrecomputeSettings;
 use aresky_frame::tonemap::ToneMapper;
 use aresky_scene::terrain::{direction, ProceduralTerrain};
-use aresky_scene::{Lighting, Scene, SunSpec};
+use aresky_scene::{Heightfield, Lighting, Scene, SunSpec};
 use clap::Args;
 use flight::Flight;
 use glam::DVec3;
@@ -60,6 +60,8 @@ pub struct Session {
     base_params: AtmosphereParameters,
     settings: PrecomputeSettings,
     terrain: Arc<ProceduralTerrain>,
+    /// The heightfield under the scene's camera (the first frame's).
+    heightfield: Arc<Heightfield>,
     /// The site the dated sun is computed for.
     site: String,
     flight: Flight,
@@ -158,13 +160,14 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
     let scene = resolve_target(&args.target)?;
     check_display()?;
 
-    let (base, model) = crate::render::load_model(&scene, &args.resolution, args.no_cache)?;
-    let base_params = base.params()?;
+    let (base, base_params, model) =
+        crate::render::load_model(&scene, &args.resolution, args.no_cache)?;
     let settings = base.settings()?;
     let radius = model.params.bottom_radius_m;
     let site_dir = direction(scene.camera.latitude_deg, scene.camera.longitude_deg);
     let terrain = Arc::new(scene.terrain(radius, site_dir)?);
-    let ground = aresky_pipeline::heightfield_around(&terrain, &scene.camera).height(site_dir);
+    let heightfield = Arc::new(aresky_pipeline::heightfield_around(&terrain, &scene.camera));
+    let ground = heightfield.height(site_dir);
     let (sun, site) = match &scene.sun {
         SunSpec::Local {
             azimuth_deg,
@@ -205,6 +208,7 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
         base_params,
         settings,
         terrain,
+        heightfield,
         site,
         controls,
         script,
