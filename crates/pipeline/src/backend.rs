@@ -8,7 +8,8 @@ use aresky_frame::gpu::timing::GpuTimer;
 use aresky_frame::wgpu;
 use aresky_frame::GpuContext;
 use aresky_gpu::{AtmospherePass, GpuAtmosphere, PassConfig, PassInputs};
-use aresky_scene::raster::{GpuTerrainFrame, GpuTerrainMesh, TerrainRaster};
+use aresky_scene::clipmap::gpu::TerrainDraw;
+use aresky_scene::raster::GpuTerrainFrame;
 use aresky_scene::PlacedCamera;
 
 /// What the user asked for.
@@ -21,11 +22,10 @@ pub enum DeviceChoice {
     Cpu,
 }
 
-/// The GPU side: the device, the terrain raster, the atmosphere's tables in
-/// textures and the pass built for them.
+/// The GPU side: the device, the atmosphere's tables in textures and the
+/// pass built for them.
 pub struct GpuBackend {
     pub ctx: GpuContext,
-    pub raster: TerrainRaster,
     pub atmosphere: GpuAtmosphere,
     pub pass: AtmospherePass,
 }
@@ -37,19 +37,19 @@ impl GpuBackend {
         Self::from_atmosphere(ctx, atmosphere)
     }
 
-    /// Records one frame: the terrain `mesh` rasterised into `targets` as
-    /// `camera` sees it, then the atmosphere over them into `output` (a view
+    /// Records one frame: the `terrain` drawn into `targets` as `camera`
+    /// sees it, then the atmosphere over them into `output` (a view
     /// of an rgba32float texture of the targets' size), linear radiance.
     pub fn encode_frame(
         &self,
         encoder: &mut wgpu::CommandEncoder,
-        mesh: &GpuTerrainMesh,
+        terrain: &TerrainDraw,
         camera: &PlacedCamera,
         settings: &CompositeSettings,
         targets: &GpuTerrainFrame,
         output: &wgpu::TextureView,
     ) -> Result<()> {
-        self.encode_frame_timed(encoder, mesh, camera, settings, targets, output, None)
+        self.encode_frame_timed(encoder, terrain, camera, settings, targets, output, None)
     }
 
     /// [`Self::encode_frame`] with GPU timestamps around the terrain and
@@ -58,7 +58,7 @@ impl GpuBackend {
     pub fn encode_frame_timed(
         &self,
         encoder: &mut wgpu::CommandEncoder,
-        mesh: &GpuTerrainMesh,
+        terrain: &TerrainDraw,
         camera: &PlacedCamera,
         settings: &CompositeSettings,
         targets: &GpuTerrainFrame,
@@ -68,8 +68,7 @@ impl GpuBackend {
         if let Some((t, _)) = timers {
             t.write(encoder, 0);
         }
-        self.raster
-            .encode(&self.ctx.queue, encoder, mesh, camera, targets);
+        terrain.encode(&self.ctx.queue, encoder, camera, targets);
         if let Some((t, p)) = timers {
             t.write(encoder, 1);
             p.write(encoder, 0);
@@ -99,7 +98,6 @@ impl GpuBackend {
     pub fn from_atmosphere(ctx: GpuContext, atmosphere: GpuAtmosphere) -> Result<Self> {
         let pass = AtmospherePass::new(&ctx.device, &atmosphere, PassConfig::default())?;
         Ok(GpuBackend {
-            raster: TerrainRaster::new(&ctx.device),
             ctx,
             atmosphere,
             pass,

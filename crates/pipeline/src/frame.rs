@@ -7,7 +7,10 @@ use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_composite::{composite, CompositeSettings, Inputs, SurfaceMode};
 use aresky_frame::gpu::transfer::{output_texture, read_image};
 use aresky_frame::{LinearImage, PlanetFrame};
+use aresky_scene::clipmap::gpu::{GpuClipmap, TerrainDraw};
+use aresky_scene::clipmap::{Clipmap, Sources};
 use aresky_scene::raster::GpuTerrainFrame;
+use aresky_scene::shadows::SunShadows;
 use aresky_scene::terrain::{direction, ProceduralTerrain};
 use aresky_scene::{
     AltitudeReference, Heightfield, Lighting, PlacedCamera, RenderedFrame, Scene, SceneCamera,
@@ -21,8 +24,8 @@ use std::time::Instant;
 pub struct FrameTimings {
     /// The heightfield around the camera (0 when it was reused).
     pub heightfield_s: f64,
-    /// The terrain: ray marched on the CPU; on the GPU, its mesh built and
-    /// uploaded (the raster runs in the atmosphere's submission).
+    /// The terrain: ray marched on the CPU; on the GPU, its clipmap
+    /// computed and uploaded (it is drawn in the atmosphere's submission).
     pub terrain_s: f64,
     /// The atmosphere over it (on the GPU with the raster), with the
     /// read-back of the image.
@@ -65,6 +68,25 @@ pub fn terrain_spacing_m(camera: &SceneCamera) -> f64 {
 pub fn heightfield_around(terrain: &ProceduralTerrain, camera: &SceneCamera) -> Heightfield {
     let site = direction(camera.latitude_deg, camera.longitude_deg);
     Heightfield::new(terrain, site, terrain_spacing_m(camera), 3.0e6)
+}
+
+/// The clipmap `render` draws for `camera` (placed over ground `ground_m`
+/// high) under `lighting`: heights and albedo from `terrain`, shadows (lit
+/// shading only) from `render`'s [`SunShadows`] on `hf`.
+pub fn clipmap_for(
+    hf: &Heightfield,
+    terrain: &ProceduralTerrain,
+    camera: &PlacedCamera,
+    lighting: &Lighting,
+    ground_m: f64,
+) -> Clipmap {
+    let shadows = (lighting.shading == Shading::Lit).then(|| SunShadows::new(hf, lighting.sun));
+    let src = Sources {
+        terrain,
+        shadows: shadows.as_ref().map(|s| (hf, s)),
+    };
+    let clearance = camera.eye.length() - hf.radius() - ground_m;
+    Clipmap::for_camera(camera, clearance, src)
 }
 
 /// The terrain's light and the pass's settings for a frame of `scene`: the
@@ -184,17 +206,21 @@ impl FramePipeline {
                 (image, Some(frame), terrain_s)
             }
             Backend::Gpu(g) => {
-                let mesh = aresky_scene::raster::build_mesh(hf, terrain, placed.eye, &lighting);
-                let mesh = g.raster.upload(&g.ctx.device, &mesh);
-                let terrain_s = terrain_started.elapsed().as_secs_f64();
                 let (device, queue) = (&g.ctx.device, &g.ctx.queue);
+                let map = clipmap_for(hf, terrain, &placed, &lighting, ground);
+                let gpu_map = GpuClipmap::new(device, queue, &map);
+                let terrain_s = terrain_started.elapsed().as_secs_f64();
                 let targets =
                     GpuTerrainFrame::new(device, placed.width as u32, placed.height as u32);
                 let out = output_texture(device, placed.width as u32, placed.height as u32);
                 let mut encoder = device.create_command_encoder(&Default::default());
                 g.encode_frame(
                     &mut encoder,
-                    &mesh,
+                    &TerrainDraw {
+                        gpu: &gpu_map,
+                        map: &map,
+                        lighting: &lighting,
+                    },
                     &placed,
                     &settings,
                     &targets,

@@ -1,5 +1,5 @@
 //! Where a GPU frame's time goes, for the benchmark, the timings example
-//! and `scripts/gpu-timings.sh`: a scene's terrain mesh drawn and the
+//! and `scripts/gpu-timings.sh`: a scene's terrain drawn and the
 //! atmosphere put over it at a given size, then the tone map, with GPU
 //! timestamps around each part where the adapter has them.
 
@@ -11,7 +11,9 @@ use aresky_frame::gpu::timing::GpuTimer;
 use aresky_frame::gpu::transfer::output_texture;
 use aresky_frame::tonemap::ToneMapper;
 use aresky_frame::wgpu;
-use aresky_scene::raster::{build_mesh, GpuTerrainFrame, GpuTerrainMesh};
+use aresky_scene::clipmap::gpu::{GpuClipmap, TerrainDraw};
+use aresky_scene::clipmap::Clipmap;
+use aresky_scene::raster::GpuTerrainFrame;
 use aresky_scene::terrain::direction;
 use aresky_scene::{Scene, SceneCamera};
 use std::time::Instant;
@@ -26,11 +28,13 @@ pub struct FrameTimes {
     pub wall_ms: f64,
 }
 
-/// A scene ready to draw on the GPU: its terrain mesh (built once) and the
-/// camera and light of its first frame.
+/// A scene ready to draw on the GPU: its terrain clipmap (computed once)
+/// and the camera and light of its first frame.
 pub struct GpuScene {
     pub backend: GpuBackend,
-    mesh: GpuTerrainMesh,
+    map: Clipmap,
+    gpu_map: GpuClipmap,
+    lighting: aresky_scene::Lighting,
     camera: SceneCamera,
     ground_m: f64,
     settings: CompositeSettings,
@@ -55,11 +59,9 @@ impl GpuScene {
         let placed = camera.place(radius_m, ground_m);
         let (sun, solar_scale) = scene.sun.direction(&placed)?;
         let (lighting, settings) = crate::scene_light(scene, sun, solar_scale, solar_irradiance);
-        let mesh = backend.raster.upload(
-            &backend.ctx.device,
-            &build_mesh(&hf, &terrain, placed.eye, &lighting),
-        );
+        let map = crate::frame::clipmap_for(&hf, &terrain, &placed, &lighting, ground_m);
         let ctx = &backend.ctx;
+        let gpu_map = GpuClipmap::new(&ctx.device, &ctx.queue, &map);
         let timers = [GpuTimer::new(ctx), GpuTimer::new(ctx), GpuTimer::new(ctx)];
         let timers = match timers {
             [Some(a), Some(b), Some(c)] if a.inside_encoders => Some([a, b, c]),
@@ -70,7 +72,9 @@ impl GpuScene {
             mapper: ToneMapper::parse(&scene.tone_mapper).unwrap_or(ToneMapper::Exponential),
             exposure: scene.exposure as f32,
             backend,
-            mesh,
+            map,
+            gpu_map,
+            lighting,
             camera,
             ground_m,
             settings,
@@ -103,7 +107,11 @@ impl GpuScene {
             let timers = self.timers.as_ref();
             self.backend.encode_frame_timed(
                 &mut encoder,
-                &self.mesh,
+                &TerrainDraw {
+                    gpu: &self.gpu_map,
+                    map: &self.map,
+                    lighting: &self.lighting,
+                },
                 &placed,
                 &self.settings,
                 &targets,

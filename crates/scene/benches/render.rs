@@ -1,12 +1,16 @@
 //! One 1920×1080 Mars frame (mars-noon, Gale): the heightfield, the CPU ray
-//! marcher, the GPU raster (lavapipe here; skipped without an adapter), and
-//! the CPU atmosphere composite with cached small tables.
+//! marcher, the GPU clipmap (its samples computed whole, the samples a
+//! 10 m move brings in, and its draw: lavapipe here, skipped without an
+//! adapter), and the CPU atmosphere composite with cached small tables.
 
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::presets::preset;
 use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
 use aresky_composite::{composite, CompositeSettings, Inputs, PlanetFrame};
-use aresky_scene::raster::{build_mesh, render_gpu};
+use aresky_scene::clipmap::gpu::GpuClipmap;
+use aresky_scene::clipmap::{patch, Clipmap, Sources};
+use aresky_scene::raster::GpuTerrainFrame;
+use aresky_scene::shadows::SunShadows;
 use aresky_scene::{render, Heightfield, Lighting, Scene, Shading};
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::{DQuat, DVec3};
@@ -34,22 +38,39 @@ fn frame(c: &mut Criterion) {
     group.bench_function("terrain cpu", |b| {
         b.iter(|| render(&hf, &terrain, &camera, &lighting, &|| {}))
     });
+    let shadows = SunShadows::new(&hf, lighting.sun);
+    let src = Sources {
+        terrain: &terrain,
+        shadows: Some((&hf, &shadows)),
+    };
+    let clearance = cam.altitude_m;
+    group.bench_function("terrain clipmap whole (cpu)", |b| {
+        b.iter(|| Clipmap::for_camera(&camera, clearance, src))
+    });
+    let map = Clipmap::for_camera(&camera, clearance, src);
+    // 10 m east: the finest levels take in new columns.
+    let moved = (camera.eye + camera.east * 10.0).normalize();
+    let layout = map
+        .plan(moved, clearance)
+        .expect("a 10 m move shifts level 0");
+    group.bench_function("terrain clipmap 10 m move (cpu)", |b| {
+        b.iter(|| patch(&map.layout, layout.clone(), src))
+    });
     match aresky_gpu::GpuContext::new() {
         Ok(ctx) => {
             eprintln!("adapter: {}", ctx.describe());
-            group.bench_function("terrain gpu mesh (cpu)", |b| {
-                b.iter(|| build_mesh(&hf, &terrain, camera.eye, &lighting))
-            });
-            let mesh = build_mesh(&hf, &terrain, camera.eye, &lighting);
-            group.bench_function("terrain gpu raster", |b| {
+            let gpu = GpuClipmap::new(&ctx.device, &ctx.queue, &map);
+            let targets = GpuTerrainFrame::new(&ctx.device, cam.width as u32, cam.height as u32);
+            group.bench_function("terrain clipmap draw (gpu)", |b| {
                 b.iter(|| {
-                    let f = render_gpu(&ctx, &mesh, &camera);
+                    let mut encoder = ctx.device.create_command_encoder(&Default::default());
+                    gpu.encode(&ctx.queue, &mut encoder, &map, &camera, &lighting, &targets);
+                    ctx.queue.submit([encoder.finish()]);
                     ctx.wait().unwrap();
-                    f
                 })
             });
         }
-        Err(e) => eprintln!("skipping GPU raster: {e}"),
+        Err(e) => eprintln!("skipping the GPU clipmap: {e}"),
     }
     let settings = PrecomputeSettings::with_orders(4);
     let model = AtmosphereModel::new(p.clone(), precompute(&p, &settings, &|_| {}).unwrap());

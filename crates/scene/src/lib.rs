@@ -8,6 +8,7 @@
 //! together.
 
 pub mod camera;
+pub mod clipmap;
 pub mod heightfield;
 pub mod intersect;
 pub mod maps;

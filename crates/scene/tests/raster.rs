@@ -1,9 +1,12 @@
-//! The GPU rasteriser against the CPU ray marcher on the same heightfield:
-//! same silhouettes, depths and colours (triangles vs bilinear patches and
-//! per-vertex vs per-pixel shading differ a little). Runs on lavapipe in CI.
+//! The GPU clipmap terrain against the CPU ray marcher on the same terrain:
+//! same silhouettes, depths and colours (triangles over the clipmap's
+//! samples vs bilinear patches of the heightfield's differ a little). Runs
+//! on lavapipe in CI.
 
 use aresky_gpu::test_context;
-use aresky_scene::raster::{build_mesh, read_back, render_gpu};
+use aresky_scene::clipmap::{gpu::render_gpu, Clipmap, Sources};
+use aresky_scene::raster::read_back;
+use aresky_scene::shadows::SunShadows;
 use aresky_scene::{render, Heightfield, Lighting, Scene, Shading};
 
 fn compare(scene_name: &str, width: usize, height: usize) {
@@ -32,8 +35,14 @@ fn compare(scene_name: &str, width: usize, height: usize) {
         shading: Shading::Lit,
     };
     let cpu = render(&hf, &terrain, &cam, &lighting, &|| {});
-    let mesh = build_mesh(&hf, &terrain, cam.eye, &lighting);
-    let gpu = read_back(&ctx, &render_gpu(&ctx, &mesh, &cam)).unwrap();
+    let shadows = SunShadows::new(&hf, sun);
+    let src = Sources {
+        terrain: &terrain,
+        shadows: Some((&hf, &shadows)),
+    };
+    let clearance = cam.eye.length() - radius - hf.height(site);
+    let map = Clipmap::for_camera(&cam, clearance, src);
+    let gpu = read_back(&ctx, &render_gpu(&ctx, &map, &cam, &lighting)).unwrap();
     let n = width * height;
     let (mut both, mut mask_differs, mut near) = (0, 0, 0);
     let (mut colour_err, mut colour_sum) = (0.0f64, 0.0f64);
@@ -58,8 +67,8 @@ fn compare(scene_name: &str, width: usize, height: usize) {
     let depth_ok = near as f64 / both.max(1) as f64;
     let colour = colour_err / colour_sum.max(1e-30);
     println!(
-        "{scene_name}: {} triangles; silhouette differs at {:.2} % of pixels, distance within 2 % at {:.1} % of ground pixels, colour differs by {:.2} % on average",
-        mesh.indices.len() / 3,
+        "{scene_name}: {} levels; silhouette differs at {:.2} % of pixels, distance within 2 % at {:.1} % of ground pixels, colour differs by {:.2} % on average",
+        map.layout.centres.iter().flatten().count(),
         100.0 * mask,
         100.0 * depth_ok,
         100.0 * colour

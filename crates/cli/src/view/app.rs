@@ -1,12 +1,13 @@
 //! The view's window and frame loop (winit 0.30): a swapchain on the
-//! window, the terrain mesh and the atmosphere pass of `aresky-pipeline`,
-//! the GPU tone map into an 8-bit display image, egui over it, and a blit
-//! to the swapchain. Nothing is rebuilt on the CPU per frame: the terrain
-//! is rebuilt on a worker when the camera moves far or the lit sun moves,
-//! tables on a worker (GPU) when the atmosphere or τ changes.
+//! window, the clipmap terrain and the atmosphere pass of
+//! `aresky-pipeline`, the GPU tone map into an 8-bit display image, egui
+//! over it, and a blit to the swapchain. Nothing is rebuilt on the CPU per
+//! frame: a worker computes the samples that enter the clipmap's levels as
+//! the camera moves (uploaded where they go), new lit fractions when the
+//! sun moves, and tables (GPU) when the atmosphere or τ changes.
 
 use super::flight::{Flight, Stick};
-use super::jobs::{self, Job, TablesKey, TablesUpdate, TerrainUpdate};
+use super::jobs::{self, Job, TablesKey, TablesUpdate, TerrainSources, TerrainUpdate};
 use super::script::{Script, Step};
 use super::ui::{Controls, Hud, SunMode};
 use super::Session;
@@ -19,9 +20,11 @@ use aresky_frame::gpu::transfer::output_texture;
 use aresky_frame::wgpu;
 use aresky_gpu::GpuPrecomputer;
 use aresky_pipeline::GpuBackend;
-use aresky_scene::raster::{GpuTerrainFrame, GpuTerrainMesh};
+use aresky_scene::clipmap::gpu::GpuClipmap;
+use aresky_scene::clipmap::Clipmap;
+use aresky_scene::raster::GpuTerrainFrame;
 use aresky_scene::terrain::direction;
-use aresky_scene::{Heightfield, Lighting, PlacedCamera, SceneCamera, Shading, SunSpec};
+use aresky_scene::{PlacedCamera, Shading, SunSpec};
 use glam::DVec3;
 use std::collections::HashSet;
 use std::path::PathBuf;
@@ -35,8 +38,9 @@ use winit::window::{Window, WindowId};
 
 /// The frame time the dynamic resolution aims at on a CPU driver, s.
 const TARGET_FRAME_S: f64 = 0.2;
-/// The camera may move this fraction of the finest level's half extent, or
-/// change its height by this factor, before the terrain is rebuilt.
+/// The camera may move this fraction of the heightfield's finest level's
+/// half extent, or change its height by this factor, before the
+/// heightfield (shadows, ground height) is re-centred under it.
 const RECENTRE_FRACTION: f64 = 0.2;
 const RESCALE_FACTOR: f64 = 2.0;
 /// Auto exposure: the texels metered, the grey the log-average radiance is
@@ -60,12 +64,12 @@ struct Targets {
     window: (u32, u32),
 }
 
+/// The terrain on screen: what its samples come from, the CPU copy of the
+/// clipmap and the clipmap on the GPU.
 struct Terrain {
-    heightfield: Arc<Heightfield>,
-    mesh: GpuTerrainMesh,
-    /// The camera the heightfield is centred under.
-    camera: SceneCamera,
-    lighting: Lighting,
+    src: TerrainSources,
+    map: Clipmap,
+    gpu: GpuClipmap,
 }
 
 /// Everything that exists once the window does.
@@ -87,7 +91,7 @@ struct Viewer {
     timers: Option<(GpuTimer, GpuTimer)>,
     targets: Option<Targets>,
     terrain: Terrain,
-    terrain_job: Option<Job<TerrainUpdate>>,
+    terrain_job: Option<Job<(TerrainUpdate, f64)>>,
     tables_job: Option<Job<TablesUpdate>>,
     /// What the tables on screen are of.
     tables_key: TablesKey,
@@ -313,24 +317,28 @@ impl Viewer {
         );
         let gpu = GpuBackend::new(ctx, &session.model)?;
 
-        // The first terrain, synchronously, on the heightfield `render`
-        // builds for the scene's camera.
+        // The first terrain, synchronously, as `render` draws it for the
+        // scene's camera (on the heightfield it builds there).
+        let started = Instant::now();
         let camera = session.flight.camera(w as usize, h as usize);
         let heightfield = session.heightfield.clone();
         let radius = session.model.params.bottom_radius_m;
-        let placed = camera.place(
-            radius,
-            heightfield.height(direction(camera.latitude_deg, camera.longitude_deg)),
-        );
+        let ground = heightfield.height(direction(camera.latitude_deg, camera.longitude_deg));
+        let placed = camera.place(radius, ground);
         let (sun, scale) = sun_of(&session.controls.sun, &placed, &session.site)?;
         let lighting = session.light(sun, scale).0;
-        let update = jobs::terrain(&session.terrain, heightfield, camera, placed.eye, lighting);
+        let src = TerrainSources::new(session.terrain.clone(), heightfield, camera, lighting);
+        let map = Clipmap::for_camera(
+            &placed,
+            placed.eye.length() - radius - ground,
+            src.sources(),
+        );
         let terrain = Terrain {
-            mesh: gpu.raster.upload(&gpu.ctx.device, &update.mesh),
-            heightfield: update.heightfield,
-            camera,
-            lighting,
+            gpu: GpuClipmap::new(&gpu.ctx.device, &gpu.ctx.queue, &map),
+            map,
+            src,
         };
+        let first_terrain_s = started.elapsed().as_secs_f64();
         let script = session.script.take().map(|script| ScriptRun {
             script,
             step: 0,
@@ -370,7 +378,7 @@ impl Viewer {
             hud: Hud::default(),
             last_frame: Instant::now(),
             last_precompute_s: None,
-            last_terrain_s: Some(update.seconds),
+            last_terrain_s: Some(first_terrain_s),
             problem: None,
             script,
             frame_log: Vec::new(),
@@ -439,14 +447,29 @@ impl Viewer {
             self.tables_key = (u.key.0, tau);
             self.last_precompute_s = Some(u.seconds);
         }
-        if let Some(u) = jobs::take(&mut self.terrain_job, wait, "terrain")? {
-            self.last_terrain_s = Some(u.seconds);
-            self.terrain = Terrain {
-                mesh: self.gpu.raster.upload(&self.gpu.ctx.device, &u.mesh),
-                heightfield: u.heightfield,
-                camera: u.camera,
-                lighting: u.lighting,
-            };
+        if let Some((update, seconds)) = jobs::take(&mut self.terrain_job, wait, "terrain")? {
+            self.last_terrain_s = Some(seconds);
+            let queue = &self.gpu.ctx.queue;
+            let t = &mut self.terrain;
+            match update {
+                TerrainUpdate::Patch(patch) => {
+                    let changed = t.map.apply(patch);
+                    t.gpu.upload_changes(queue, &t.map, &changed);
+                }
+                TerrainUpdate::Light(src, lit) => {
+                    // Computed for the layout on screen (one terrain job
+                    // at a time): its lit fractions go where they belong.
+                    if t.map.apply_relight(lit) {
+                        t.gpu.upload_lit(queue, &t.map);
+                        t.src = *src;
+                    }
+                }
+                TerrainUpdate::Whole(src, map) => {
+                    t.gpu.upload_all(queue, &map);
+                    t.map = *map;
+                    t.src = *src;
+                }
+            }
         }
         Ok(())
     }
@@ -477,50 +500,57 @@ impl Viewer {
         }
         let camera = self.flight.camera(1, 1);
         let lighting = session.light(sun, solar_scale).0;
+        let radius = session.model.params.bottom_radius_m;
+        let t = &self.terrain;
+        let spawn = |work: Box<dyn FnOnce() -> TerrainUpdate + Send>| {
+            Some(Job::spawn(move || {
+                let started = Instant::now();
+                let update = work();
+                (update, started.elapsed().as_secs_f64())
+            }))
+        };
+        let same_camera = camera.latitude_deg == t.src.camera.latitude_deg
+            && camera.longitude_deg == t.src.camera.longitude_deg
+            && camera.altitude_m == t.src.camera.altitude_m;
+        if exact && !same_camera {
+            // A scripted camera gets exactly `render`'s terrain.
+            let terrain = session.terrain.clone();
+            self.terrain_job = spawn(Box::new(move || {
+                jobs::whole(terrain, camera, radius, lighting)
+            }));
+            return;
+        }
+        // The levels follow the camera: the samples that enter them.
         let here = direction(camera.latitude_deg, camera.longitude_deg);
-        let centre = direction(
-            self.terrain.camera.latitude_deg,
-            self.terrain.camera.longitude_deg,
-        );
-        let hf = &self.terrain.heightfield;
+        let hf = &t.src.heightfield;
+        let ground = hf.height(here);
+        let eye = camera.place(radius, ground).eye;
+        if let Some(layout) = t.map.plan(eye.normalize(), eye.length() - radius - ground) {
+            let (src, old) = (t.src.clone(), t.map.layout.clone());
+            self.terrain_job = spawn(Box::new(move || jobs::patch(&src, &old, layout)));
+            return;
+        }
+        // The shadows follow the sun, and the heightfield they are cast on
+        // the camera.
+        let centre = direction(t.src.camera.latitude_deg, t.src.camera.longitude_deg);
         let moved_m = here.angle_between(centre) * hf.radius();
         let reach = if hf.level_count() > 0 {
             hf.level_half_extent_m(0)
         } else {
             hf.radius()
         };
-        let scale = self.flight.altitude_m / self.terrain.camera.altitude_m;
-        let recentre = if exact {
-            camera.latitude_deg != self.terrain.camera.latitude_deg
-                || camera.longitude_deg != self.terrain.camera.longitude_deg
-                || camera.altitude_m != self.terrain.camera.altitude_m
-        } else {
-            moved_m > RECENTRE_FRACTION * reach
-                || !(1.0 / RESCALE_FACTOR..=RESCALE_FACTOR).contains(&scale)
-        };
+        let scale = self.flight.altitude_m / t.src.camera.altitude_m;
+        let recentre = !exact
+            && (moved_m > RECENTRE_FRACTION * reach
+                || !(1.0 / RESCALE_FACTOR..=RESCALE_FACTOR).contains(&scale));
         let relight = lighting.shading == Shading::Lit
-            && (lighting.sun.angle_between(self.terrain.lighting.sun) > RELIGHT_RAD
-                || lighting.sun_irradiance != self.terrain.lighting.sun_irradiance);
-        if !(recentre || relight) {
-            return;
+            && lighting.sun.angle_between(t.src.lighting.sun) > RELIGHT_RAD;
+        if recentre || relight {
+            let (src, layout) = (t.src.clone(), t.map.layout.clone());
+            self.terrain_job = spawn(Box::new(move || {
+                jobs::relight(&src, &layout, recentre, camera, lighting)
+            }));
         }
-        let terrain = session.terrain.clone();
-        // Relighting keeps the heightfield; recentring builds a new one.
-        let keep = (!recentre).then(|| self.terrain.heightfield.clone());
-        let radius = session.model.params.bottom_radius_m;
-        let target = if recentre {
-            camera
-        } else {
-            self.terrain.camera
-        };
-        self.terrain_job = Some(Job::spawn(move || {
-            let hf = keep.unwrap_or_else(|| {
-                Arc::new(aresky_pipeline::heightfield_around(&terrain, &target))
-            });
-            let ground = hf.height(direction(camera.latitude_deg, camera.longitude_deg));
-            let origin = camera.place(radius, ground).eye;
-            jobs::terrain(&terrain, hf, target, origin, lighting)
-        }));
     }
 
     /// One frame; false when a script has finished.
@@ -544,7 +574,8 @@ impl Viewer {
                 apply_step(&step, &mut self.controls, &mut self.flight)?;
                 exact = step.camera.is_some();
                 if exact {
-                    // A scripted camera gets exactly `render`'s terrain.
+                    // A scripted camera gets exactly `render`'s terrain
+                    // (started below), whatever was under way.
                     self.terrain_job = None;
                 }
             }
@@ -588,6 +619,7 @@ impl Viewer {
         let camera = self.flight.camera(w as usize, h as usize);
         let ground = self
             .terrain
+            .src
             .heightfield
             .height(direction(camera.latitude_deg, camera.longitude_deg));
         let placed = camera.place(radius, ground);
@@ -601,6 +633,7 @@ impl Viewer {
         let (placed, sun, solar_scale) = if exact || screenshot.is_some() {
             let ground = self
                 .terrain
+                .src
                 .heightfield
                 .height(direction(camera.latitude_deg, camera.longitude_deg));
             let placed = camera.place(radius, ground);

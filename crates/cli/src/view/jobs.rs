@@ -1,5 +1,6 @@
 //! Work the view does off the frame loop, one job of each kind at a time:
-//! the terrain around a new camera position (heightfield + mesh, CPU), and
+//! the terrain's samples (CPU: those a move brings into the clipmap's
+//! levels, or new lit fractions when the sun moves), and
 //! new tables after a change of atmosphere or dust (the GPU order chain on
 //! a worker thread, sharing the device). What is on screen stays until a
 //! job's result is ready.
@@ -7,10 +8,10 @@
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::PrecomputeSettings;
 use aresky_gpu::{GpuAtmosphere, GpuPrecomputer};
-use aresky_scene::raster::{build_mesh, TerrainMesh};
-use aresky_scene::terrain::ProceduralTerrain;
-use aresky_scene::{Heightfield, Lighting, SceneCamera};
-use glam::DVec3;
+use aresky_scene::clipmap::{self, Clipmap, Layout, Patch, Relight, Sources};
+use aresky_scene::shadows::SunShadows;
+use aresky_scene::terrain::{direction, ProceduralTerrain};
+use aresky_scene::{Heightfield, Lighting, SceneCamera, Shading};
 use std::sync::mpsc::{channel, Receiver, TryRecvError};
 use std::sync::Arc;
 use std::time::Instant;
@@ -68,34 +69,98 @@ pub fn take<T: Send + 'static>(
     }
 }
 
-/// New terrain: the heightfield (when the camera moved or changed scale)
-/// and the mesh lit as `lighting` says, positions relative to `origin`.
-pub struct TerrainUpdate {
+/// What the terrain's samples are taken from: the terrain, `render`'s
+/// heightfield under `camera` (ground heights, shadow rays) and its sun
+/// shadows for `lighting` (lit shading only).
+#[derive(Clone)]
+pub struct TerrainSources {
+    pub terrain: Arc<ProceduralTerrain>,
     pub heightfield: Arc<Heightfield>,
-    pub mesh: TerrainMesh,
+    pub shadows: Option<Arc<SunShadows>>,
     /// The camera the heightfield is centred under.
     pub camera: SceneCamera,
+    /// The light the lit fractions on the GPU are for.
     pub lighting: Lighting,
-    pub seconds: f64,
 }
 
-/// The terrain mesh over `heightfield` (centred under `camera`).
-pub fn terrain(
-    terrain: &ProceduralTerrain,
-    heightfield: Arc<Heightfield>,
+impl TerrainSources {
+    /// Sources over `heightfield`, with shadows for `lighting` computed now.
+    pub fn new(
+        terrain: Arc<ProceduralTerrain>,
+        heightfield: Arc<Heightfield>,
+        camera: SceneCamera,
+        lighting: Lighting,
+    ) -> Self {
+        let shadows = (lighting.shading == Shading::Lit)
+            .then(|| Arc::new(SunShadows::new(&heightfield, lighting.sun)));
+        TerrainSources {
+            terrain,
+            heightfield,
+            shadows,
+            camera,
+            lighting,
+        }
+    }
+
+    pub fn sources(&self) -> Sources<'_> {
+        Sources {
+            terrain: &self.terrain,
+            shadows: self.shadows.as_deref().map(|s| (&*self.heightfield, s)),
+        }
+    }
+}
+
+/// Work on the terrain, one at a time.
+pub enum TerrainUpdate {
+    /// The samples a move of the camera brings into the levels.
+    Patch(Patch),
+    /// New lit fractions: a new sun, or shadows over a heightfield
+    /// re-centred under the camera.
+    Light(Box<TerrainSources>, Relight),
+    /// A clipmap exactly as `render` makes it for a (scripted) camera.
+    Whole(Box<TerrainSources>, Box<Clipmap>),
+}
+
+/// The samples `layout` needs that the GPU (holding `old`) lacks.
+pub fn patch(src: &TerrainSources, old: &Layout, layout: Layout) -> TerrainUpdate {
+    TerrainUpdate::Patch(clipmap::patch(old, layout, src.sources()))
+}
+
+/// New shadows for `lighting` (over a heightfield re-centred under `camera`
+/// when `recentre`), and the lit fractions of `layout` under them.
+pub fn relight(
+    src: &TerrainSources,
+    layout: &Layout,
+    recentre: bool,
     camera: SceneCamera,
-    origin: DVec3,
     lighting: Lighting,
 ) -> TerrainUpdate {
-    let started = Instant::now();
-    let mesh = build_mesh(&heightfield, terrain, origin, &lighting);
-    TerrainUpdate {
-        heightfield,
-        mesh,
-        camera,
-        lighting,
-        seconds: started.elapsed().as_secs_f64(),
-    }
+    let (heightfield, camera) = if recentre {
+        let hf = aresky_pipeline::heightfield_around(&src.terrain, &camera);
+        (Arc::new(hf), camera)
+    } else {
+        (src.heightfield.clone(), src.camera)
+    };
+    let new = TerrainSources::new(src.terrain.clone(), heightfield, camera, lighting);
+    let lit = clipmap::relight(layout, new.sources());
+    TerrainUpdate::Light(Box::new(new), lit)
+}
+
+/// The clipmap `render` draws for `camera`, with its heightfield.
+pub fn whole(
+    terrain: Arc<ProceduralTerrain>,
+    camera: SceneCamera,
+    radius_m: f64,
+    lighting: Lighting,
+) -> TerrainUpdate {
+    let hf = Arc::new(aresky_pipeline::heightfield_around(&terrain, &camera));
+    let ground = hf.height(direction(camera.latitude_deg, camera.longitude_deg));
+    let placed = camera.place(radius_m, ground);
+    let src = TerrainSources::new(terrain, hf, camera, lighting);
+    // As `aresky_pipeline::clipmap_for` makes it for `render`.
+    let clearance = placed.eye.length() - radius_m - ground;
+    let map = Clipmap::for_camera(&placed, clearance, src.sources());
+    TerrainUpdate::Whole(Box::new(src), Box::new(map))
 }
 
 /// Which tables: an atmosphere (preset or file) and the dust optical depth

@@ -11,6 +11,7 @@ use aresky_atmosphere::io::output::OutputSet;
 use aresky_frame::gpu::display::DisplayOp;
 use aresky_frame::gpu::transfer::{read_image, read_texture_rgba32f, read_texture_rgba8};
 use aresky_frame::wgpu;
+use aresky_scene::clipmap::gpu::TerrainDraw;
 use aresky_scene::PlacedCamera;
 use glam::DVec3;
 use std::time::Instant;
@@ -59,7 +60,7 @@ impl Viewer {
             }
             other => bail!("the window's swapchain: {other:?}"),
         };
-        let (_, settings) = session.light(sun, solar_scale);
+        let (lighting, settings) = session.light(sun, solar_scale);
         // Reading GPU times (and the exposure meter) back waits for the GPU:
         // a script does it every frame, the interactive view every few.
         self.frames_drawn += 1;
@@ -78,7 +79,11 @@ impl Viewer {
         let started = Instant::now();
         self.gpu.encode_frame_timed(
             &mut encoder,
-            &self.terrain.mesh,
+            &TerrainDraw {
+                gpu: &self.terrain.gpu,
+                map: &self.terrain.map,
+                lighting: &lighting,
+            },
             placed,
             &settings,
             &t.terrain,
@@ -283,7 +288,7 @@ impl Viewer {
             self.hud.status.push("computing tables…".into());
         }
         if self.terrain_job.is_some() {
-            self.hud.status.push("rebuilding terrain…".into());
+            self.hud.status.push("updating terrain…".into());
         }
         if let Some(p) = &self.problem {
             self.hud.status.push(p.clone());
