@@ -78,7 +78,7 @@ fn main() -> Result<()> {
     let setup = Instant::now();
     let gpu_scene = GpuScene::new(backend, &scene, mars.bottom_radius_m, mars.solar_irradiance)?;
     println!(
-        "terrain mesh (CPU, once): {:.0} ms",
+        "terrain clipmap (CPU, once): {:.0} ms",
         1e3 * setup.elapsed().as_secs_f64()
     );
     for (w, h) in sizes {

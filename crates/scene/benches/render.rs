@@ -60,15 +60,24 @@ fn frame(c: &mut Criterion) {
         Ok(ctx) => {
             eprintln!("adapter: {}", ctx.describe());
             let gpu = GpuClipmap::new(&ctx.device, &ctx.queue, &map);
-            let targets = GpuTerrainFrame::new(&ctx.device, cam.width as u32, cam.height as u32);
-            group.bench_function("terrain clipmap draw (gpu)", |b| {
-                b.iter(|| {
-                    let mut encoder = ctx.device.create_command_encoder(&Default::default());
-                    gpu.encode(&ctx.queue, &mut encoder, &map, &camera, &lighting, &targets);
-                    ctx.queue.submit([encoder.finish()]);
-                    ctx.wait().unwrap();
-                })
-            });
+            // At full size, and at 320 × 180 (where vertices dominate).
+            for (w, h) in [(cam.width, cam.height), (320, 180)] {
+                let targets = GpuTerrainFrame::new(&ctx.device, w as u32, h as u32);
+                let camera = aresky_scene::SceneCamera {
+                    width: w,
+                    height: h,
+                    ..cam
+                }
+                .place(p.bottom_radius_m, hf.height(site));
+                group.bench_function(format!("terrain clipmap draw {w}x{h} (gpu)"), |b| {
+                    b.iter(|| {
+                        let mut encoder = ctx.device.create_command_encoder(&Default::default());
+                        gpu.encode(&ctx.queue, &mut encoder, &map, &camera, &lighting, &targets);
+                        ctx.queue.submit([encoder.finish()]);
+                        ctx.wait().unwrap();
+                    })
+                });
+            }
         }
         Err(e) => eprintln!("skipping the GPU clipmap: {e}"),
     }

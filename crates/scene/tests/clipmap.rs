@@ -1,7 +1,8 @@
 //! The clipmap: a level's window is covered exactly by what it kept and
 //! what entered; samples updated incrementally as the camera moves equal
 //! the samples computed whole for the new layout (on the CPU and, after the
-//! toroidal uploads, on the GPU); the drawn terrain has no cracks; and the
+//! toroidal uploads, on the GPU); the drawn terrain has no cracks and
+//! culling removes nothing visible; and the
 //! shader's f32 position formula keeps centimetres a thousand kilometres
 //! from the plane's centre.
 
@@ -244,6 +245,8 @@ fn f32_positions_keep_centimetres_far_from_the_plane_centre() {
         layout,
         levels: vec![Default::default()],
         global: Default::default(),
+        spheres: vec![Vec::new()],
+        global_spheres: Vec::new(),
     };
     let centre = frame.direction(c[0] as f64 * s, c[1] as f64 * s) * MARS_RADIUS_M;
     let camera = Scene::builtin("mars-noon")

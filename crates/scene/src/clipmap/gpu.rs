@@ -2,8 +2,10 @@
 //! rgba32float texture arrays (written only where [`Clipmap::apply`] says
 //! something changed), the global grid in two textures, one static grid of
 //! 257² vertices (indices only: the shader finds its sample from the vertex
-//! index) drawn once per kept level, and a latitude–longitude sphere.
+//! index) drawn once per kept level, and a latitude–longitude sphere; both
+//! in blocks, of which only those that may be in the view are drawn.
 
+use super::blocks::{Frustum, Sphere, BLOCK, BLOCKS, GLOBAL_BLOCK, GLOBAL_BLOCKS};
 use super::{Clipmap, PlaneFrame, Rect, Samples, GLOBAL_H, GLOBAL_W, HALF, SIZE};
 use crate::camera::PlacedCamera;
 use crate::raster::GpuTerrainFrame;
@@ -11,6 +13,7 @@ use crate::raymarch::{Lighting, Shading};
 use aresky_frame::wgpu;
 use aresky_frame::wgpu::util::DeviceExt;
 use glam::{DMat4, DVec3, DVec4, Vec2, Vec3};
+use std::ops::Range;
 
 const WGSL: &str = include_str!("clipmap.wgsl");
 /// Levels' ring meshes leave out the cells this close to their centre,
@@ -29,11 +32,14 @@ pub struct GpuClipmap {
     global_a: wgpu::Texture,
     global_b: wgpu::Texture,
     level_indices: wgpu::Buffer,
-    /// Index ranges of the ring (all but the hole) and of the hole.
-    ring: std::ops::Range<u32>,
-    hole: std::ops::Range<u32>,
+    /// Index ranges of each block of the ring (all but the hole; row-major
+    /// by block) and of the hole.
+    blocks: Vec<Range<u32>>,
+    hole: Range<u32>,
     global_indices: wgpu::Buffer,
-    global_count: u32,
+    global_blocks: Vec<Range<u32>>,
+    /// Draw only the blocks the camera may see (on by default).
+    pub cull: bool,
 }
 
 fn texture(
@@ -105,16 +111,37 @@ fn spans(r: [i64; 2]) -> Vec<(usize, usize)> {
     }
 }
 
-/// Grid indices of the `n × m`-vertex grid's cells that `keep` says.
-fn grid_indices(n: usize, m: usize, keep: impl Fn(usize, usize) -> bool) -> Vec<u32> {
-    let mut out = Vec::new();
-    for j in 0..m - 1 {
-        for i in 0..n - 1 {
+/// Appends the indices of the cells (i, j) in `cells` of a grid `n`
+/// vertices wide that `keep` says; returns their range.
+fn grid_indices(
+    out: &mut Vec<u32>,
+    n: usize,
+    (ci, cj): (Range<usize>, Range<usize>),
+    keep: impl Fn(usize, usize) -> bool,
+) -> Range<u32> {
+    let start = out.len() as u32;
+    for j in cj {
+        for i in ci.clone() {
             if keep(i, j) {
                 let a = (j * n + i) as u32;
                 let b = a + n as u32;
                 out.extend_from_slice(&[a, b, a + 1, a + 1, b, b + 1]);
             }
+        }
+    }
+    start..out.len() as u32
+}
+
+/// The ranges of `blocks` that `visible` says, adjacent ones merged.
+fn visible_ranges(blocks: &[Range<u32>], visible: impl Fn(usize) -> bool) -> Vec<Range<u32>> {
+    let mut out: Vec<Range<u32>> = Vec::new();
+    for (b, r) in blocks.iter().enumerate() {
+        if r.is_empty() || !visible(b) {
+            continue;
+        }
+        match out.last_mut() {
+            Some(last) if last.end == r.start => last.end = r.end,
+            _ => out.push(r.clone()),
         }
     }
     out
@@ -237,10 +264,17 @@ impl GpuClipmap {
             let (a, b) = (i as i64 - HALF, i as i64 + 1 - HALF);
             a >= -HOLE && b <= HOLE
         };
-        let mut indices = grid_indices(n, n, |i, j| !(in_hole(i) && in_hole(j)));
-        let ring = 0..indices.len() as u32;
-        indices.extend(grid_indices(n, n, |i, j| in_hole(i) && in_hole(j)));
-        let hole = ring.end..indices.len() as u32;
+        let mut indices = Vec::new();
+        let blocks = (0..BLOCKS * BLOCKS)
+            .map(|b| {
+                let (bi, bj) = (b % BLOCKS * BLOCK, b / BLOCKS * BLOCK);
+                let cells = (bi..bi + BLOCK, bj..bj + BLOCK);
+                grid_indices(&mut indices, n, cells, |i, j| !(in_hole(i) && in_hole(j)))
+            })
+            .collect();
+        let hole = grid_indices(&mut indices, n, (0..n - 1, 0..n - 1), |i, j| {
+            in_hole(i) && in_hole(j)
+        });
         let index_buffer = |label, data: &[u32]| {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(label),
@@ -248,7 +282,15 @@ impl GpuClipmap {
                 usage: wgpu::BufferUsages::INDEX,
             })
         };
-        let global = grid_indices(GLOBAL_W + 1, GLOBAL_H, |_, _| true);
+        let mut global = Vec::new();
+        let (bw, bh) = GLOBAL_BLOCK;
+        let global_blocks = (0..GLOBAL_BLOCKS * GLOBAL_BLOCKS)
+            .map(|b| {
+                let (i0, j0) = (b % GLOBAL_BLOCKS * bw, b / GLOBAL_BLOCKS * bh);
+                let cells = (i0..i0 + bw, j0..(j0 + bh).min(GLOBAL_H - 1));
+                grid_indices(&mut global, GLOBAL_W + 1, cells, |_, _| true)
+            })
+            .collect();
         let gpu = GpuClipmap {
             level_pipeline: pipeline("vs_level", "fs_level"),
             global_pipeline: pipeline("vs_global", "fs_global"),
@@ -259,10 +301,11 @@ impl GpuClipmap {
             global_a,
             global_b,
             level_indices: index_buffer("clipmap level indices", &indices),
-            ring,
+            blocks,
             hole,
             global_indices: index_buffer("clipmap global indices", &global),
-            global_count: global.len() as u32,
+            global_blocks,
+            cull: true,
         };
         gpu.upload_all(queue, map);
         gpu
@@ -398,19 +441,31 @@ impl GpuClipmap {
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_pipeline(&self.level_pipeline);
         pass.set_index_buffer(self.level_indices.slice(..), wgpu::IndexFormat::Uint32);
+        let frustum = Frustum::new(camera);
+        let sees = |s: &[Sphere], b: usize| !self.cull || s.get(b).is_none_or(|s| frustum.sees(s));
         let kept: Vec<usize> = (0..map.layout.centres.len())
             .filter(|&k| map.layout.centres[k].is_some())
             .collect();
         for (n, &k) in kept.iter().enumerate() {
+            let spheres = &map.spheres[k];
             let k = k as u32;
-            pass.draw_indexed(self.ring.clone(), 0, k..k + 1);
+            for r in visible_ranges(&self.blocks, |b| sees(spheres, b)) {
+                pass.draw_indexed(r, 0, k..k + 1);
+            }
             if n == 0 {
-                pass.draw_indexed(self.hole.clone(), 0, k..k + 1);
+                // The hole lies inside the four central blocks.
+                let c = BLOCKS / 2;
+                let central = [(c - 1, c - 1), (c, c - 1), (c - 1, c), (c, c)];
+                if central.iter().any(|&(i, j)| sees(spheres, j * BLOCKS + i)) {
+                    pass.draw_indexed(self.hole.clone(), 0, k..k + 1);
+                }
             }
         }
         pass.set_pipeline(&self.global_pipeline);
         pass.set_index_buffer(self.global_indices.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed(0..self.global_count, 0, 0..1);
+        for r in visible_ranges(&self.global_blocks, |b| sees(&map.global_spheres, b)) {
+            pass.draw_indexed(r, 0, 0..1);
+        }
     }
 }
 

@@ -15,6 +15,7 @@
 //! `aresky view`), and the copy of the GPU's textures they are written
 //! into ([`Clipmap::apply`]); `gpu` draws them.
 
+pub mod blocks;
 pub mod gpu;
 
 use crate::heightfield::{tangent_basis, Heightfield};
@@ -264,8 +265,13 @@ pub fn compute(frame: &PlaneFrame, k: usize, rect: Rect, src: Sources) -> Vec<Te
 /// Unit direction of global sample (i, j): longitude 360° i / W, latitude
 /// from +90° (j = 0) to −90°.
 pub fn global_direction(i: usize, j: usize) -> DVec3 {
-    let lat = 90.0 - 180.0 * j as f64 / (GLOBAL_H - 1) as f64;
-    crate::terrain::direction(lat, 360.0 * i as f64 / GLOBAL_W as f64)
+    global_direction_at(i as f64, j as f64)
+}
+
+/// Unit direction at fractional global indices (i, j).
+pub fn global_direction_at(i: f64, j: f64) -> DVec3 {
+    let lat = 90.0 - 180.0 * j / (GLOBAL_H - 1) as f64;
+    crate::terrain::direction(lat, 360.0 * i / GLOBAL_W as f64)
 }
 
 /// The global grid's samples, row-major (as [`compute`], at its spacing).
@@ -358,6 +364,9 @@ pub struct Clipmap {
     pub layout: Layout,
     pub levels: Vec<Samples>,
     pub global: Samples,
+    /// Per kept level, its blocks' bounding spheres (frustum culling).
+    pub spheres: Vec<Vec<blocks::Sphere>>,
+    pub global_spheres: Vec<blocks::Sphere>,
 }
 
 impl Clipmap {
@@ -370,7 +379,10 @@ impl Clipmap {
             },
             levels: vec![Samples::default(); layout.centres.len()],
             global: Samples::from_texels(compute_global(src)),
+            spheres: vec![Vec::new(); layout.centres.len()],
+            global_spheres: Vec::new(),
         };
+        map.global_spheres = blocks::global_spheres(src.terrain.radius_m, &map.global);
         let patch = patch(&map.layout, layout, src);
         map.apply(patch);
         map
@@ -418,6 +430,15 @@ impl Clipmap {
             }
         }
         self.layout = patch.layout;
+        for (k, c) in self.layout.centres.iter().enumerate() {
+            self.spheres[k] = match c {
+                Some(c) if !changed[k].is_empty() => {
+                    blocks::level_spheres(&self.layout.frame, k, *c, &self.levels[k])
+                }
+                Some(_) => std::mem::take(&mut self.spheres[k]),
+                None => Vec::new(),
+            };
+        }
         changed
     }
 
