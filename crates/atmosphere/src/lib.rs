@@ -8,6 +8,8 @@
 //! - [`physics`]: scattering coefficients, phase functions, ray geometry,
 //! - [`tables`]: table layouts, their parameterisation and lookups,
 //! - [`precompute`]: the tables on the CPU, all scattering orders,
+//! - [`spectral`]: N wavelengths as groups of three, CIE colour and
+//!   precomputed luminance,
 //! - [`evaluate`]: sky radiance, aerial perspective, irradiance,
 //! - [`io`]: table files (`.npy` + manifest) and the cache.
 //!
@@ -28,6 +30,7 @@ pub mod memory;
 pub mod params;
 pub mod physics;
 pub mod precompute;
+pub mod spectral;
 pub mod tables;
 
 pub use error::{Error, Result};

@@ -265,7 +265,8 @@ fn dynamic_resolution_lowers_the_internal_size_on_a_cpu_driver() {
     std::fs::write(
         d.join("script.toml"),
         "width = 640\nheight = 360\nhide_ui = true\ndynamic_resolution = true\n\
-         [[step]]\nframes = 6\nscreenshot = \"dyn.png\"\nexr = true\n",
+         wait_for_reads = false\n\
+         [[step]]\nframes = 6\nauto_exposure = true\nscreenshot = \"dyn.png\"\nexr = true\n",
     )
     .unwrap();
     let o = view_script(&scene_file, d, &x);
@@ -278,6 +279,8 @@ fn dynamic_resolution_lowers_the_internal_size_on_a_cpu_driver() {
     // A 640×360 frame takes ~0.6 s on lavapipe, over the 0.2 s aimed at.
     if e.contains(", Cpu,") {
         assert!(internal < 400, "internal width {internal}: not lowered");
+        // Lavapipe has timestamps: read back without waiting, they arrive.
+        assert!(e.contains("GPU terrain"), "no GPU times came back: {e}");
     }
 }
 

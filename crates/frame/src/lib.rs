@@ -12,7 +12,6 @@
 //!   between the CPU and the GPU, and GPU timestamps.
 
 pub mod camera;
-pub mod color;
 pub mod gpu;
 pub mod image;
 pub mod tonemap;

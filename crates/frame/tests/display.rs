@@ -103,22 +103,3 @@ fn blit_copies_and_resamples() {
     assert!(row[0] <= 1 && row[2 * w - 1] >= 254, "ends {row:?}");
     assert!((0..4 * w * h).all(|i| (big[4 * i + 1] as i32 - 64).abs() <= 1));
 }
-
-#[test]
-fn srgb_matrices_are_inverse_and_map_d65_to_white() {
-    use aresky_frame::color::{apply, chromaticity, LINEAR_SRGB_TO_XYZ, XYZ_TO_LINEAR_SRGB};
-    // D65 (Y = 1): x = 0.3127, y = 0.3290.
-    let white = apply(&LINEAR_SRGB_TO_XYZ, [1.0, 1.0, 1.0]);
-    let [x, y] = chromaticity(white);
-    assert!(
-        (x - 0.3127).abs() < 2e-4 && (y - 0.3290).abs() < 2e-4,
-        "{x} {y}"
-    );
-    assert!((white[1] - 1.0).abs() < 1e-3);
-    for v in [[1.0, 0.0, 0.0], [0.2, 0.5, 0.9]] {
-        let back = apply(&XYZ_TO_LINEAR_SRGB, apply(&LINEAR_SRGB_TO_XYZ, v));
-        for c in 0..3 {
-            assert!((back[c] - v[c]).abs() < 2e-3, "{v:?} → {back:?}");
-        }
-    }
-}

@@ -129,9 +129,29 @@ pub fn mars_collienne() -> AtmosphereParameters {
 /// approx. (0.30, 0.20, 0.10).
 pub fn mars_with_dust(name: &str, optical_depth: f64) -> AtmosphereParameters {
     let d2 = MARS_MEAN_DISTANCE_AU * MARS_MEAN_DISTANCE_AU;
-    let wavelengths = DVec3::new(680.0, 550.0, 440.0);
+    mars_at(
+        name,
+        optical_depth,
+        DVec3::new(680.0, 550.0, 440.0),
+        DVec3::new(4.84e-31, 1.15e-30, 2.89e-30),
+        DVec3::new(1.51, 1.87, 1.80) / d2,
+        DVec3::new(0.30, 0.20, 0.10),
+    )
+}
+
+/// [`mars_with_dust`]'s atmosphere at three wavelengths `wavelengths_nm`,
+/// with the CO₂ Rayleigh cross-sections (m²), the solar irradiance at Mars
+/// (W m⁻² nm⁻¹) and the ground albedo there; Mie theory for the dust runs
+/// at those wavelengths.
+pub fn mars_at(
+    name: &str,
+    optical_depth: f64,
+    wavelengths_nm: DVec3,
+    co2_cross_section_m2: DVec3,
+    solar_irradiance: DVec3,
+    ground_albedo: DVec3,
+) -> AtmosphereParameters {
     let number_density = 610.0 / (BOLTZMANN_J_PER_K * 210.0);
-    let co2_cross_section_m2 = DVec3::new(4.84e-31, 1.15e-30, 2.89e-30);
     let bottom = 3_389_500.0;
     let top = bottom + 100_000.0;
     let dust = DustComponent::new(
@@ -143,18 +163,18 @@ pub fn mars_with_dust(name: &str, optical_depth: f64) -> AtmosphereParameters {
         },
         RefractiveIndexTable::wolff_2009(),
         DensityProfile::new(vec![DensityLayer::exponential(11_560.0)]),
-        wavelengths,
+        wavelengths_nm,
         top - bottom,
     );
     AtmosphereParameters {
         name: name.into(),
         bottom_radius_m: bottom,
         top_radius_m: top,
-        wavelengths_nm: wavelengths,
-        solar_irradiance: DVec3::new(1.51, 1.87, 1.80) / d2,
+        wavelengths_nm,
+        solar_irradiance,
         sun_angular_radius_rad: 0.00935 / 2.0 / MARS_MEAN_DISTANCE_AU,
         max_sun_zenith_angle_deg: 120.0,
-        ground_albedo: DVec3::new(0.30, 0.20, 0.10),
+        ground_albedo,
         rayleigh: Some(RayleighComponent {
             scattering_per_m: co2_cross_section_m2 * number_density,
             density: DensityProfile::new(vec![DensityLayer::exponential(11_100.0)]),

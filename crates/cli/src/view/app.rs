@@ -13,6 +13,7 @@ use super::ui::{Controls, Hud, SunMode};
 use super::Session;
 
 mod draw;
+mod meter;
 use anyhow::{anyhow, bail, Context, Result};
 use aresky_frame::gpu::display::{display_texture, DisplayPass};
 use aresky_frame::gpu::timing::GpuTimer;
@@ -26,6 +27,7 @@ use aresky_scene::raster::GpuTerrainFrame;
 use aresky_scene::terrain::direction;
 use aresky_scene::{PlacedCamera, Shading, SunSpec};
 use glam::DVec3;
+use meter::Meter;
 use std::collections::HashSet;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -43,14 +45,10 @@ const TARGET_FRAME_S: f64 = 0.2;
 /// heightfield (shadows, ground height) is re-centred under it.
 const RECENTRE_FRACTION: f64 = 0.2;
 const RESCALE_FACTOR: f64 = 2.0;
-/// Auto exposure: the texels metered, the grey the log-average radiance is
-/// exposed to, and how fast the exposure follows (e-folding time, s).
-const METER_SIZE: (u32, u32) = (32, 18);
+/// Auto exposure: the grey the log-average radiance is exposed to, and how
+/// fast the exposure follows (e-folding time, s).
 const MIDDLE_GREY: f64 = 0.18;
 const ADAPTATION_S: f64 = 0.5;
-/// The interactive view reads GPU times and the exposure meter back every
-/// this many frames (each read waits for the GPU).
-const MEASURE_EVERY: u64 = 8;
 /// A lit terrain is relit when the sun has moved this far, radians.
 const RELIGHT_RAD: f64 = 0.004;
 
@@ -83,9 +81,7 @@ struct Viewer {
     precomputer: Option<Arc<GpuPrecomputer>>,
     to_display: DisplayPass,
     to_surface: DisplayPass,
-    /// Auto exposure: the frame resampled to a few texels, read back.
-    meter: DisplayPass,
-    meter_texture: wgpu::Texture,
+    meter: Meter,
     egui_state: egui_winit::State,
     egui_renderer: egui_wgpu::Renderer,
     timers: Option<(GpuTimer, GpuTimer)>,
@@ -299,8 +295,7 @@ impl Viewer {
             (!is_cpu_driver).then(|| Arc::new(GpuPrecomputer::new(&ctx.device, &ctx.queue)));
         let to_display = DisplayPass::new(&ctx.device, wgpu::TextureFormat::Rgba8Unorm);
         let to_surface = DisplayPass::new(&ctx.device, surface_view_format);
-        let meter = DisplayPass::new(&ctx.device, wgpu::TextureFormat::Rgba32Float);
-        let meter_texture = output_texture(&ctx.device, METER_SIZE.0, METER_SIZE.1);
+        let meter = Meter::new(&ctx.device);
         let egui_ctx = egui::Context::default();
         let egui_state = egui_winit::State::new(
             egui_ctx,
@@ -358,7 +353,6 @@ impl Viewer {
             to_display,
             to_surface,
             meter,
-            meter_texture,
             egui_state,
             egui_renderer,
             timers,

@@ -20,6 +20,10 @@ pub struct Script {
     /// Render below the window's resolution to hold the frame rate (off
     /// unless asked: scripted frames are full resolution).
     pub dynamic_resolution: bool,
+    /// Read GPU times and the exposure meter back each frame, waited for
+    /// (the default: deterministic); false: as the interactive view does,
+    /// when they come back, never waiting.
+    pub wait_for_reads: bool,
     pub steps: Vec<Step>,
 }
 
@@ -81,7 +85,13 @@ struct ScriptFile {
     hide_ui: bool,
     #[serde(default)]
     dynamic_resolution: bool,
+    #[serde(default = "yes")]
+    wait_for_reads: bool,
     step: Vec<Step>,
+}
+
+fn yes() -> bool {
+    true
 }
 
 fn finite(name: &str, v: f64) -> Result<f64> {
@@ -218,6 +228,7 @@ impl Script {
             height: f.height,
             hide_ui: f.hide_ui,
             dynamic_resolution: f.dynamic_resolution,
+            wait_for_reads: f.wait_for_reads,
             steps: f
                 .step
                 .into_iter()

@@ -1,7 +1,9 @@
-//! The wgpu side of the frame: the device, transfers and timestamps.
+//! The wgpu side of the frame: the device, transfers, read-backs that do not
+//! wait, and timestamps.
 
 pub mod context;
 pub mod display;
+pub mod readback;
 pub mod timing;
 pub mod transfer;
 

@@ -2,7 +2,7 @@
 //! pipeline's GPU path), the tone map, egui, the blit to the swapchain; the
 //! HUD, auto exposure, screenshots and the script's timing report.
 
-use super::{Viewer, ADAPTATION_S, MEASURE_EVERY, METER_SIZE, MIDDLE_GREY};
+use super::{Viewer, ADAPTATION_S, MIDDLE_GREY};
 use crate::image_io::{encode_exr, encode_png};
 use crate::view::ui::{self, Action, SunMode};
 use crate::view::Session;
@@ -61,10 +61,19 @@ impl Viewer {
             other => bail!("the window's swapchain: {other:?}"),
         };
         let (lighting, settings) = session.light(sun, solar_scale);
-        // Reading GPU times (and the exposure meter) back waits for the GPU:
-        // a script does it every frame, the interactive view every few.
+        // A script reads GPU times and the exposure meter back every frame,
+        // waited for; the interactive view times and meters a frame whenever
+        // the last read has come back, and never waits.
         self.frames_drawn += 1;
-        let measure = self.script.is_some() || self.frames_drawn.is_multiple_of(MEASURE_EVERY);
+        let scripted = self
+            .script
+            .as_ref()
+            .is_some_and(|r| r.script.wait_for_reads);
+        let time_this = self
+            .timers
+            .as_ref()
+            .is_some_and(|(a, b)| a.is_free() && b.is_free());
+        let meter_this = self.controls.auto_exposure && self.meter.readback.is_free();
         let hide_ui = match &self.script {
             Some(r) => r.script.hide_ui,
             None => self.ui_hidden,
@@ -90,7 +99,7 @@ impl Viewer {
             &t.hdr.create_view(&Default::default()),
             self.timers
                 .as_ref()
-                .filter(|_| measure)
+                .filter(|_| time_this)
                 .map(|(a, b)| (a, b)),
         )?;
         let display_view = t.display.create_view(&Default::default());
@@ -106,15 +115,8 @@ impl Viewer {
             t.window,
         );
         let window_size = t.window;
-        if self.controls.auto_exposure && measure {
-            self.meter.encode(
-                device,
-                &mut encoder,
-                DisplayOp::Blit,
-                &t.hdr,
-                &self.meter_texture.create_view(&Default::default()),
-                METER_SIZE,
-            );
+        if meter_this {
+            self.meter.encode(device, &mut encoder, &t.hdr);
         }
         let mut actions = Vec::new();
         if !hide_ui {
@@ -191,8 +193,19 @@ impl Viewer {
         self.gpu.ctx.queue.submit([encoder.finish()]);
         self.window.pre_present_notify();
         self.gpu.ctx.queue.present(frame);
-        if measure {
-            self.measure(started, dt_s)?;
+        if scripted {
+            self.measure_now(started)?;
+        } else {
+            if time_this {
+                if let Some((a, b)) = &self.timers {
+                    a.request();
+                    b.request();
+                }
+            }
+            if meter_this {
+                self.meter.readback.request();
+            }
+            self.poll_measurements(dt_s)?;
         }
         for a in actions {
             self.act(a)?;
@@ -201,13 +214,11 @@ impl Viewer {
     }
 
     /// The GPU times (or the CPU clock) and the exposure meter of the frame
-    /// just submitted, waited for: into the HUD and the frame log.
-    fn measure(&mut self, started: Instant, dt_s: f64) -> Result<()> {
+    /// just submitted, waited for (scripts): into the HUD and the frame log.
+    fn measure_now(&mut self, started: Instant) -> Result<()> {
+        let device = &self.gpu.ctx.device;
         let gpu = match &self.timers {
-            Some((terrain, pass)) => Some((
-                terrain.read_ms(&self.gpu.ctx.device)?,
-                pass.read_ms(&self.gpu.ctx.device)?,
-            )),
+            Some((terrain, pass)) => Some((terrain.read_ms(device)?, pass.read_ms(device)?)),
             None => {
                 self.gpu.ctx.wait()?;
                 None
@@ -216,19 +227,44 @@ impl Viewer {
         let wall_ms = 1e3 * started.elapsed().as_secs_f64();
         self.frame_log.push((wall_ms, gpu));
         if self.controls.auto_exposure {
-            let between = if self.script.is_some() {
-                1
-            } else {
-                MEASURE_EVERY
-            };
-            self.adapt_exposure(dt_s * between as f64)?;
+            // Scripts adapt at once (their frames are not real time).
+            let meter = self.meter.readback.take_now(device)?;
+            self.adapt_exposure(&meter, ADAPTATION_S);
         }
+        self.show_times(gpu, wall_ms);
+        Ok(())
+    }
+
+    /// The reads that have come back (none waited for): GPU times into the
+    /// HUD, the meter into the exposure. `dt_s`: this frame's interval.
+    fn poll_measurements(&mut self, dt_s: f64) -> Result<()> {
+        let device = self.gpu.ctx.device.clone();
+        let device = &device;
+        self.meter.since_s += dt_s;
+        if let Some(m) = self.meter.readback.try_take(device)? {
+            let since = std::mem::take(&mut self.meter.since_s);
+            self.adapt_exposure(&m, since);
+        }
+        match &self.timers {
+            Some((terrain, pass)) => {
+                let (t, p) = (terrain.try_read_ms(device)?, pass.try_read_ms(device)?);
+                if let (Some(t), Some(p)) = (t, p) {
+                    self.frame_log.push((1e3 * dt_s, Some((t, p))));
+                    self.show_times(Some((t, p)), 1e3 * dt_s);
+                }
+            }
+            None => self.show_times(None, 1e3 * dt_s),
+        }
+        Ok(())
+    }
+
+    fn show_times(&mut self, gpu: Option<(f64, f64)>, frame_ms: f64) {
         self.hud.times = match gpu {
             Some((terrain, pass)) => vec![
                 ("terrain (GPU)".into(), terrain),
                 ("atmosphere pass (GPU)".into(), pass),
             ],
-            None => vec![("frame (CPU clock)".into(), wall_ms)],
+            None => vec![("frame (CPU clock)".into(), frame_ms)],
         };
         if let Some(s) = self.last_precompute_s {
             self.hud
@@ -238,33 +274,30 @@ impl Viewer {
         if let Some(s) = self.last_terrain_s {
             self.hud
                 .times
-                .push(("last terrain rebuild (CPU worker)".into(), 1e3 * s));
+                .push(("last terrain update (CPU worker)".into(), 1e3 * s));
         }
-        Ok(())
     }
 
-    /// Moves the exposure toward middle grey for the metered frame.
-    pub(super) fn adapt_exposure(&mut self, dt_s: f64) -> Result<()> {
-        let (device, queue) = (&self.gpu.ctx.device, &self.gpu.ctx.queue);
-        let m = read_image(device, queue, &self.meter_texture)?;
-        let logs: Vec<f64> = m
-            .data
+    /// Moves the exposure toward middle grey for a metered frame (`meter`:
+    /// the meter's rgba32float texels), over `dt_s` of adaptation.
+    pub(super) fn adapt_exposure(&mut self, meter: &[u8], dt_s: f64) {
+        let texels: &[[f32; 4]] = bytemuck::cast_slice(meter);
+        let logs: Vec<f64> = texels
             .iter()
             .map(|p| {
-                (p.iter().map(|&v| f64::from(v.max(0.0))).sum::<f64>() / 3.0)
+                (p[..3].iter().map(|&v| f64::from(v.max(0.0))).sum::<f64>() / 3.0)
                     .max(1e-9)
                     .ln()
             })
             .filter(|l| l.is_finite())
             .collect();
         if logs.is_empty() {
-            return Ok(());
+            return;
         }
         let average = (logs.iter().sum::<f64>() / logs.len() as f64).exp();
         let target = (MIDDLE_GREY / average).clamp(1e-3, 1e6);
         let k = (dt_s / ADAPTATION_S).min(1.0);
         self.controls.exposure *= (target / self.controls.exposure).powf(k);
-        Ok(())
     }
 
     pub(super) fn hud_update(&mut self, placed: &PlacedCamera, sun: DVec3) {

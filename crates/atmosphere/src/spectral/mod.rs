@@ -1,0 +1,181 @@
+//! Atmospheres at N wavelengths. The tables have three channels, so an
+//! N-wavelength atmosphere is N/3 ordinary three-wavelength ones (groups,
+//! the last padded by repeating its last wavelength), each precomputed by
+//! the one order chain; the spectrum of a quantity is the groups' values
+//! side by side. Colour is the CIE 1931 2° integral of that spectrum
+//! ([`crate::physics::spectra::xyz_weights`]), and Bruneton 2017's
+//! precomputed luminance ([`luminance`]) folds the groups' tables into one
+//! linear-sRGB table set that the renderers read as they read any other.
+
+pub mod luminance;
+pub mod model;
+
+pub use model::SpectralModel;
+
+use crate::error::{Error, Result};
+use crate::params::presets::{mars_at, MARS_MEAN_DISTANCE_AU};
+use crate::params::AtmosphereParameters;
+use crate::physics::rayleigh::{
+    co2_king_factor, co2_refractive_index, rayleigh_cross_section, REFERENCE_NUMBER_DENSITY_PER_M3,
+};
+use crate::physics::spectra::{bin_edges_nm, solar_irradiance_astm_g173};
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// The wavelengths of the spectral presets: 15 from 360 to 830 nm, as
+/// Bruneton 2017 and CosmoScout VR sample the visible.
+pub const SPECTRAL_WAVELENGTHS: usize = 15;
+
+/// `n` wavelengths evenly spaced from 360 to 830 nm (ascending).
+pub fn visible_wavelengths_nm(n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| 360.0 + 470.0 * i as f64 / (n.max(2) - 1) as f64)
+        .collect()
+}
+
+/// An atmosphere at `wavelengths_nm` (ascending), as three-wavelength
+/// groups.
+#[derive(Debug, Clone)]
+pub struct SpectralAtmosphere {
+    pub name: String,
+    pub wavelengths_nm: Vec<f64>,
+    /// Group g holds wavelengths 3g, 3g + 1, 3g + 2 (channel order: longest
+    /// first, as every atmosphere); the last group repeats its last
+    /// wavelength where N is not a multiple of 3.
+    pub groups: Vec<AtmosphereParameters>,
+    /// The atmosphere at 680, 550 and 440 nm: the transmittance, sun and
+    /// phase functions of the precomputed-luminance tables.
+    pub representative: AtmosphereParameters,
+}
+
+/// Which wavelength (index into the spectrum) each group's channels are.
+pub fn group_channels(n: usize) -> Vec<[usize; 3]> {
+    (0..n.div_ceil(3))
+        .map(|g| {
+            let last = (3 * g + 2).min(n - 1);
+            // Longest first.
+            [last, (3 * g + 1).min(n - 1), 3 * g]
+        })
+        .collect()
+}
+
+impl SpectralAtmosphere {
+    /// The atmosphere `make` builds for each triple of wavelengths (nm, in
+    /// channel order) with each wavelength's bin-mean solar irradiance
+    /// (W m⁻² nm⁻¹, from `solar(lo, hi)` over the bin around it).
+    pub fn new(
+        name: &str,
+        wavelengths_nm: Vec<f64>,
+        solar: impl Fn(f64, f64) -> f64 + Sync,
+        make: impl Fn(DVec3, DVec3) -> AtmosphereParameters + Sync,
+    ) -> Result<Self> {
+        let n = wavelengths_nm.len();
+        if n < 3
+            || wavelengths_nm
+                .windows(2)
+                .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+        {
+            return Err(Error::invalid(
+                "wavelengths_nm",
+                format!("need at least 3 ascending wavelengths, got {wavelengths_nm:?}"),
+            ));
+        }
+        let edges = bin_edges_nm(&wavelengths_nm);
+        let irradiance: Vec<f64> = (0..n).map(|i| solar(edges[i], edges[i + 1])).collect();
+        let triple = |c: [usize; 3], v: &[f64]| DVec3::new(v[c[0]], v[c[1]], v[c[2]]);
+        let groups = group_channels(n)
+            .par_iter()
+            .map(|&c| make(triple(c, &wavelengths_nm), triple(c, &irradiance)))
+            .collect();
+        // The representative wavelengths' sun, from their own 20 nm bins.
+        let rep = DVec3::new(680.0, 550.0, 440.0);
+        let rep_solar = rep.to_array().map(|w| solar(w - 10.0, w + 10.0));
+        Ok(SpectralAtmosphere {
+            name: name.into(),
+            wavelengths_nm,
+            groups,
+            representative: make(rep, DVec3::from_array(rep_solar)),
+        })
+    }
+
+    /// The physically based Mars of [`crate::params::presets::mars_with_dust`]
+    /// at `wavelengths_nm`: CO₂ Rayleigh cross-sections from its refractive
+    /// index and King factor (Sneep & Ubachs 2005), dust from Mie theory
+    /// at each wavelength, the ASTM G173 extraterrestrial spectrum over each
+    /// bin at the mean Sun–Mars distance, and the albedo of bright dusty
+    /// ground interpolated in wavelength.
+    pub fn mars(name: &str, optical_depth: f64, wavelengths_nm: Vec<f64>) -> Result<Self> {
+        let sun = solar_irradiance_astm_g173();
+        let d2 = MARS_MEAN_DISTANCE_AU * MARS_MEAN_DISTANCE_AU;
+        Self::new(
+            name,
+            wavelengths_nm,
+            |lo, hi| sun.bin_mean(lo, hi) / d2,
+            |w, solar| {
+                let co2 = w.to_array().map(|nm| {
+                    let m = nm * 1e-9;
+                    rayleigh_cross_section(
+                        co2_refractive_index(m),
+                        REFERENCE_NUMBER_DENSITY_PER_M3,
+                        m,
+                        co2_king_factor(m),
+                    )
+                });
+                let albedo = w.to_array().map(mars_ground_albedo);
+                mars_at(
+                    name,
+                    optical_depth,
+                    w,
+                    DVec3::from_array(co2),
+                    solar,
+                    DVec3::from_array(albedo),
+                )
+            },
+        )
+    }
+
+    /// The same atmosphere with another dust optical depth (Mie theory is
+    /// not rerun).
+    pub fn with_dust_optical_depth(&self, optical_depth: f64) -> Self {
+        SpectralAtmosphere {
+            groups: self
+                .groups
+                .iter()
+                .map(|g| g.with_dust_optical_depth(optical_depth))
+                .collect(),
+            representative: self.representative.with_dust_optical_depth(optical_depth),
+            ..self.clone()
+        }
+    }
+
+    /// A per-channel quantity of each group, as a spectrum (one value per
+    /// wavelength).
+    pub fn spectrum(&self, per_group: impl Fn(usize) -> DVec3) -> Vec<f64> {
+        let mut out = vec![0.0; self.wavelengths_nm.len()];
+        for (g, c) in group_channels(out.len()).iter().enumerate() {
+            let v = per_group(g);
+            for (k, &i) in c.iter().enumerate() {
+                out[i] = v[k];
+            }
+        }
+        out
+    }
+}
+
+/// Albedo of bright dusty Martian ground at `wavelength_nm`: linear between
+/// 0.06 at 360 nm, 0.10 at 440, 0.20 at 550, 0.30 at 680 and 0.33 at 830
+/// nm (the three-wavelength presets' 0.10/0.20/0.30, with the flattening of
+/// bright-region spectra in the near infrared); approximate.
+pub fn mars_ground_albedo(wavelength_nm: f64) -> f64 {
+    const POINTS: [(f64, f64); 5] = [
+        (360.0, 0.06),
+        (440.0, 0.10),
+        (550.0, 0.20),
+        (680.0, 0.30),
+        (830.0, 0.33),
+    ];
+    let w = wavelength_nm.clamp(POINTS[0].0, POINTS[4].0);
+    let j = POINTS.partition_point(|p| p.0 < w).clamp(1, 4);
+    let ((x0, y0), (x1, y1)) = (POINTS[j - 1], POINTS[j]);
+    y0 + (y1 - y0) * (w - x0) / (x1 - x0)
+}

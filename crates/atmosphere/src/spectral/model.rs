@@ -1,0 +1,113 @@
+//! An N-wavelength atmosphere with its tables: the groups' models side by
+//! side, the spectrum of sky radiance along a ray and to a point, and its
+//! CIE XYZ.
+
+use super::{group_channels, SpectralAtmosphere};
+use crate::error::Result;
+use crate::evaluate::AtmosphereModel;
+use crate::physics::spectra::xyz_weights;
+use crate::precompute::{precompute, PrecomputeSettings};
+use glam::DVec3;
+
+/// A spectrum of radiance (W m⁻² sr⁻¹ nm⁻¹, one value per wavelength) and
+/// of the transmittance of its path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpectralSample {
+    pub radiance: Vec<f64>,
+    pub transmittance: Vec<f64>,
+}
+
+/// The groups' models of a [`SpectralAtmosphere`].
+#[derive(Debug, Clone)]
+pub struct SpectralModel {
+    pub atmosphere: SpectralAtmosphere,
+    pub groups: Vec<AtmosphereModel>,
+    /// CIE 1931 XYZ weights of each wavelength's bin, nm.
+    pub weights: Vec<[f64; 3]>,
+}
+
+impl SpectralModel {
+    /// Precomputes every group with `settings` (the CPU order chain, one
+    /// group after the other, each in parallel).
+    pub fn precompute(
+        atmosphere: SpectralAtmosphere,
+        settings: &PrecomputeSettings,
+    ) -> Result<Self> {
+        let groups = atmosphere
+            .groups
+            .iter()
+            .map(|p| {
+                Ok(AtmosphereModel::new(
+                    p.clone(),
+                    precompute(p, settings, &|_| {})?,
+                ))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let weights = xyz_weights(&atmosphere.wavelengths_nm);
+        Ok(SpectralModel {
+            atmosphere,
+            groups,
+            weights,
+        })
+    }
+
+    fn gather(&self, per_group: impl Fn(&AtmosphereModel) -> (DVec3, DVec3)) -> SpectralSample {
+        let n = self.atmosphere.wavelengths_nm.len();
+        let (mut radiance, mut transmittance) = (vec![0.0; n], vec![0.0; n]);
+        for (model, c) in self.groups.iter().zip(group_channels(n)) {
+            let (l, t) = per_group(model);
+            for (k, &i) in c.iter().enumerate() {
+                radiance[i] = l[k];
+                transmittance[i] = t[k];
+            }
+        }
+        SpectralSample {
+            radiance,
+            transmittance,
+        }
+    }
+
+    /// [`AtmosphereModel::sky_radiance`] at every wavelength.
+    pub fn sky_radiance(&self, camera: DVec3, view: DVec3, sun: DVec3) -> SpectralSample {
+        self.gather(|m| {
+            let s = m.sky_radiance(camera, view, sun);
+            (s.radiance, s.transmittance)
+        })
+    }
+
+    /// [`AtmosphereModel::sky_radiance_to_point`] at every wavelength.
+    pub fn sky_radiance_to_point(&self, camera: DVec3, point: DVec3, sun: DVec3) -> SpectralSample {
+        self.gather(|m| {
+            let s = m.sky_radiance_to_point(camera, point, sun);
+            (s.radiance, s.transmittance)
+        })
+    }
+
+    /// The sun's irradiance at the top of the atmosphere per wavelength,
+    /// W m⁻² nm⁻¹.
+    pub fn solar_irradiance(&self) -> Vec<f64> {
+        self.atmosphere
+            .spectrum(|g| self.atmosphere.groups[g].solar_irradiance)
+    }
+
+    /// CIE 1931 XYZ of a radiance spectrum, scaled so that a spectrum of 1
+    /// W m⁻² sr⁻¹ nm⁻¹ at every wavelength has Y = 1 (the renderers'
+    /// radiance scale); × [`SpectralModel::candela_per_unit`] gives cd m⁻².
+    pub fn xyz(&self, spectrum: &[f64]) -> [f64; 3] {
+        let norm: f64 = self.weights.iter().map(|w| w[1]).sum();
+        let mut xyz = [0.0; 3];
+        for (l, w) in spectrum.iter().zip(&self.weights) {
+            for c in 0..3 {
+                xyz[c] += l * w[c] / norm;
+            }
+        }
+        xyz
+    }
+
+    /// Luminance (cd m⁻²) of Y = 1 in [`SpectralModel::xyz`]'s scale:
+    /// 683 lm W⁻¹ × ∫ȳ dλ over the wavelengths' bins.
+    pub fn candela_per_unit(&self) -> f64 {
+        crate::physics::spectra::MAX_LUMINOUS_EFFICACY_LM_PER_W
+            * self.weights.iter().map(|w| w[1]).sum::<f64>()
+    }
+}
