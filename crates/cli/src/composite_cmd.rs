@@ -7,7 +7,6 @@ use crate::camera_file::load_camera;
 use crate::image_io::{check_output, encode_exr, encode_png, ExrChannels};
 use crate::options::AtmosphereArgs;
 use anyhow::{bail, Context, Result};
-use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::io::output::write_output;
 use aresky_composite::{composite, CompositeSettings, Inputs, SurfaceMode};
 use aresky_frame::tonemap::{to_srgb8, ToneMapper};
@@ -121,10 +120,7 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
             Some(n.rgb(p)?.data)
         }
     };
-    let params = args.atmosphere.params()?;
-    let settings = args.atmosphere.settings()?;
-    let tables = args.atmosphere.tables(&params, &settings)?;
-    let model = AtmosphereModel::new(params, tables);
+    let model = args.atmosphere.model(args.atmosphere.params()?)?;
     let out = composite(
         &model,
         &camera,

@@ -2,13 +2,19 @@
 //! the cache, and the progress bar.
 
 use anyhow::{bail, Context, Result};
+use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::io::cache::{load_or_compute, CacheOutcome};
 use aresky_atmosphere::params::presets::preset_or_file;
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::{PrecomputeSettings, Stage};
+use aresky_atmosphere::spectral::luminance::luminance_model;
+use aresky_atmosphere::spectral::{visible_wavelengths_nm, SpectralAtmosphere, SpectralModel};
 use aresky_atmosphere::tables::{TableResolution, TableSet};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
+
+/// The most wavelengths `--wavelengths` takes (each 3 cost one table set).
+pub const MAX_WAVELENGTHS: usize = 96;
 
 #[derive(Args, Debug, Clone)]
 pub struct AtmosphereArgs {
@@ -26,6 +32,11 @@ pub struct AtmosphereArgs {
     /// Recompute even if the cache has the tables.
     #[arg(long)]
     pub no_cache: bool,
+    /// Render spectrally from N wavelengths (360–830 nm) in CIE colour,
+    /// linear sRGB out (Bruneton's precomputed luminance); the Mars
+    /// presets only. Without it, the atmosphere's own three.
+    #[arg(long)]
+    pub wavelengths: Option<usize>,
 }
 
 fn parse_resolution(s: &str) -> Result<TableResolution> {
@@ -77,6 +88,28 @@ impl AtmosphereArgs {
         };
         s.validate()?;
         Ok(s)
+    }
+
+    /// The model of `params`: its tables, or with `--wavelengths N` the
+    /// precomputed-luminance model of its spectral form (each group's
+    /// tables from the cache or computed).
+    pub fn model(&self, params: AtmosphereParameters) -> Result<AtmosphereModel> {
+        let settings = self.settings()?;
+        let Some(n) = self.wavelengths else {
+            let tables = self.tables(&params, &settings)?;
+            return Ok(AtmosphereModel::new(params, tables));
+        };
+        if !(3..=MAX_WAVELENGTHS).contains(&n) {
+            bail!("--wavelengths {n}: expected 3 to {MAX_WAVELENGTHS}");
+        }
+        let atm = SpectralAtmosphere::of(&params, visible_wavelengths_nm(n))
+            .with_context(|| format!("--wavelengths {n}"))?;
+        let groups = atm
+            .groups
+            .iter()
+            .map(|p| Ok(AtmosphereModel::new(p.clone(), self.tables(p, &settings)?)))
+            .collect::<Result<Vec<_>>>()?;
+        Ok(luminance_model(&SpectralModel::from_groups(atm, groups)))
     }
 
     /// The tables, from the cache or computed, with a progress bar on a terminal.

@@ -5,7 +5,6 @@
 use crate::options::AtmosphereArgs;
 use anyhow::Result;
 use aresky_atmosphere::evaluate::query::answer_line;
-use aresky_atmosphere::evaluate::AtmosphereModel;
 use clap::Args;
 use serde_json::Value;
 use std::io::{BufRead, Write};
@@ -18,10 +17,7 @@ pub struct QueryArgs {
 }
 
 pub fn run(args: QueryArgs) -> Result<ExitCode> {
-    let params = args.atmosphere.params()?;
-    let settings = args.atmosphere.settings()?;
-    let tables = args.atmosphere.tables(&params, &settings)?;
-    let model = AtmosphereModel::new(params, tables);
+    let model = args.atmosphere.model(args.atmosphere.params()?)?;
     serve_lines("query", |line, n| answer_line(&model, line, n))
 }
 

@@ -62,6 +62,11 @@ pub struct RenderArgs {
     /// Recompute the tables even if the cache has them.
     #[arg(long)]
     pub no_cache: bool,
+    /// Render spectrally from N wavelengths (360–830 nm) in CIE colour:
+    /// linear sRGB out, from Bruneton's precomputed luminance (the Mars
+    /// presets; each 3 wavelengths cost one table set).
+    #[arg(long)]
+    pub wavelengths: Option<usize>,
     /// Also write the planet renderer's own output to this folder —
     /// color.exr (no atmosphere), depth.exr (reversed-Z buffer),
     /// normals.exr, camera.toml and the `aresky composite` command that
@@ -117,8 +122,16 @@ fn export_inputs(
     stage(
         "composite-command.txt",
         format!(
-            "aresky composite --color {d}/color.exr --depth {d}/depth.exr --camera {d}/camera.toml --atmosphere {} --orders {} --resolution {} --sun {:e},{:e},{:e} -o out.exr\n",
-            atmosphere.atmosphere, atmosphere.orders, atmosphere.resolution, sun.x, sun.y, sun.z
+            "aresky composite --color {d}/color.exr --depth {d}/depth.exr --camera {d}/camera.toml --atmosphere {} --orders {} --resolution {}{} --sun {:e},{:e},{:e} -o out.exr\n",
+            atmosphere.atmosphere,
+            atmosphere.orders,
+            atmosphere.resolution,
+            atmosphere
+                .wavelengths
+                .map_or(String::new(), |n| format!(" --wavelengths {n}")),
+            sun.x,
+            sun.y,
+            sun.z
         )
         .into_bytes(),
     )?;
@@ -246,7 +259,8 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     };
     let tone = ToneMapper::parse(&scene.tone_mapper).expect("validated");
 
-    let (atmosphere, _, model) = load_model(&scene, &args.resolution, args.no_cache)?;
+    let (atmosphere, _, model) =
+        load_model(&scene, &args.resolution, args.no_cache, args.wavelengths)?;
     let choice = match args.device {
         Device::Auto => DeviceChoice::Auto,
         Device::Gpu => DeviceChoice::Gpu,
@@ -331,8 +345,10 @@ pub(crate) fn load_model(
     scene: &Scene,
     resolution: &str,
     no_cache: bool,
+    wavelengths: Option<usize>,
 ) -> Result<(AtmosphereArgs, AtmosphereParameters, AtmosphereModel)> {
     let atmosphere = AtmosphereArgs {
+        wavelengths,
         atmosphere: scene.atmosphere.clone(),
         orders: match scene.orders {
             Orders::Auto => "auto".into(),
@@ -355,7 +371,6 @@ pub(crate) fn load_model(
         }
         params = params.with_dust_optical_depth(tau);
     }
-    let settings = atmosphere.settings()?;
-    let tables = atmosphere.tables(&params, &settings)?;
-    Ok((atmosphere, base, AtmosphereModel::new(params, tables)))
+    let model = atmosphere.model(params)?;
+    Ok((atmosphere, base, model))
 }

@@ -112,6 +112,84 @@ fn render_then_composite_reproduces_the_image() {
     assert!(r > b, "Mars sky: red {r} must exceed blue {b}");
 }
 
+/// Linear sRGB → CIE xy (IEC 61966-2-1).
+fn xy(rgb: [f64; 3]) -> [f64; 2] {
+    let m = [
+        [0.4124, 0.3576, 0.1805],
+        [0.2126, 0.7152, 0.0722],
+        [0.0193, 0.1192, 0.9505],
+    ];
+    let xyz: Vec<f64> = m
+        .iter()
+        .map(|r| r[0] * rgb[0] + r[1] * rgb[1] + r[2] * rgb[2])
+        .collect();
+    let s: f64 = xyz.iter().sum();
+    [xyz[0] / s, xyz[1] / s]
+}
+
+#[test]
+fn a_spectral_render_is_reproduced_by_composite_and_its_sky_is_butterscotch() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = small_scene(dir.path(), "");
+    let (png, exr) = (dir.path().join("s.png"), dir.path().join("s.exr"));
+    let inputs = dir.path().join("inputs");
+    let o = render_small(
+        &scene,
+        &png,
+        &[
+            "--wavelengths",
+            "15",
+            "--exr",
+            exr.to_str().unwrap(),
+            "--export-inputs",
+            inputs.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, rendered) = exr_rgb(&exr);
+    let cmd = std::fs::read_to_string(inputs.join("composite-command.txt")).unwrap();
+    assert!(cmd.contains("--wavelengths 15"), "{cmd}");
+    let composited = dir.path().join("c.exr");
+    let mut args: Vec<String> = cmd.split_whitespace().skip(1).map(String::from).collect();
+    let n = args.len();
+    args[n - 1] = composited.to_str().unwrap().to_string();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = aresky(&args, dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, again) = exr_rgb(&composited);
+    for c in 0..3 {
+        for (a, b) in again[c].iter().zip(&rendered[c]) {
+            assert!((a - b).abs() <= 1e-6 * b.abs().max(1e-6), "{a} vs {b}");
+        }
+    }
+    // The sky near the top of the frame (τ 0.5, sun high): yellowish-brown,
+    // x and y above the D65 white's (0.3127, 0.3290).
+    let sky = [rendered[2][10], rendered[1][10], rendered[0][10]].map(f64::from);
+    let [x, y] = xy(sky);
+    println!("spectral sky xy {x:.4} {y:.4}");
+    assert!(x > 0.33 && y > 0.33 && x < 0.45, "xy {x} {y}");
+    // Three-wavelength atmospheres have no spectral form; N < 3 is refused.
+    let collienne = small_scene(dir.path(), "");
+    let text = std::fs::read_to_string(&collienne)
+        .unwrap()
+        .replace("atmosphere = \"mars\"", "atmosphere = \"mars-collienne\"");
+    std::fs::write(&collienne, text).unwrap();
+    for (extra, want) in [
+        (vec!["--wavelengths", "15"], "three wavelengths only"),
+        (vec!["--wavelengths", "2"], "--wavelengths 2"),
+    ] {
+        let bad = dir.path().join("bad.png");
+        let o = render_small(&collienne, &bad, &extra, dir.path());
+        assert!(
+            !o.status.success() && stderr(&o).contains(want),
+            "{}",
+            stderr(&o)
+        );
+        assert!(!bad.exists());
+    }
+}
+
 #[test]
 fn sequences_split_into_shards() {
     let dir = tempfile::tempdir().unwrap();

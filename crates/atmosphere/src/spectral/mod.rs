@@ -134,6 +134,26 @@ impl SpectralAtmosphere {
         )
     }
 
+    /// The spectral form of `params` at `wavelengths_nm`, for the
+    /// atmospheres that have one: the physically based Mars presets (any
+    /// dust optical depth). Others are known at three wavelengths only.
+    pub fn of(params: &AtmosphereParameters, wavelengths_nm: Vec<f64>) -> Result<Self> {
+        let tau = params.dust.as_ref().map(|d| d.optical_depth);
+        let is_preset = crate::params::presets::preset(&params.name)
+            .zip(tau)
+            .is_some_and(|(p, t)| p.dust.is_some() && p.with_dust_optical_depth(t) == *params);
+        match tau {
+            Some(tau) if is_preset => Self::mars(&params.name, tau, wavelengths_nm),
+            _ => Err(Error::invalid(
+                "wavelengths",
+                format!(
+                    "atmosphere `{}` is defined at three wavelengths only; the spectral ones are mars, mars-clear, mars-dusty and mars-dust-storm",
+                    params.name
+                ),
+            )),
+        }
+    }
+
     /// The same atmosphere with another dust optical depth (Mie theory is
     /// not rerun).
     pub fn with_dust_optical_depth(&self, optical_depth: f64) -> Self {

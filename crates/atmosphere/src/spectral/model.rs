@@ -43,12 +43,18 @@ impl SpectralModel {
                 ))
             })
             .collect::<Result<Vec<_>>>()?;
+        Ok(Self::from_groups(atmosphere, groups))
+    }
+
+    /// The model of `atmosphere` from its groups' models (tables computed
+    /// or loaded elsewhere, e.g. from a cache), in group order.
+    pub fn from_groups(atmosphere: SpectralAtmosphere, groups: Vec<AtmosphereModel>) -> Self {
         let weights = xyz_weights(&atmosphere.wavelengths_nm);
-        Ok(SpectralModel {
+        SpectralModel {
             atmosphere,
             groups,
             weights,
-        })
+        }
     }
 
     fn gather(&self, per_group: impl Fn(&AtmosphereModel) -> (DVec3, DVec3)) -> SpectralSample {
