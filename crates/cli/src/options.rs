@@ -94,22 +94,33 @@ impl AtmosphereArgs {
     /// precomputed-luminance model of its spectral form (each group's
     /// tables from the cache or computed).
     pub fn model(&self, params: AtmosphereParameters) -> Result<AtmosphereModel> {
+        match self.spectral_model(&params)? {
+            Some(m) => Ok(luminance_model(&m)),
+            None => {
+                let tables = self.tables(&params, &self.settings()?)?;
+                Ok(AtmosphereModel::new(params, tables))
+            }
+        }
+    }
+
+    /// With `--wavelengths N`, the spectral form of `params` with its
+    /// groups' tables (from the cache or computed); None without it.
+    pub fn spectral_model(&self, params: &AtmosphereParameters) -> Result<Option<SpectralModel>> {
         let settings = self.settings()?;
         let Some(n) = self.wavelengths else {
-            let tables = self.tables(&params, &settings)?;
-            return Ok(AtmosphereModel::new(params, tables));
+            return Ok(None);
         };
         if !(3..=MAX_WAVELENGTHS).contains(&n) {
             bail!("--wavelengths {n}: expected 3 to {MAX_WAVELENGTHS}");
         }
-        let atm = SpectralAtmosphere::of(&params, visible_wavelengths_nm(n))
+        let atm = SpectralAtmosphere::of(params, visible_wavelengths_nm(n))
             .with_context(|| format!("--wavelengths {n}"))?;
         let groups = atm
             .groups
             .iter()
             .map(|p| Ok(AtmosphereModel::new(p.clone(), self.tables(p, &settings)?)))
             .collect::<Result<Vec<_>>>()?;
-        Ok(luminance_model(&SpectralModel::from_groups(atm, groups)))
+        Ok(Some(SpectralModel::from_groups(atm, groups)))
     }
 
     /// The tables, from the cache or computed, with a progress bar on a terminal.

@@ -4,7 +4,8 @@
 
 use crate::options::AtmosphereArgs;
 use anyhow::Result;
-use aresky_atmosphere::evaluate::query::answer_line;
+use aresky_atmosphere::evaluate::query::{answer_line, answer_line_with};
+use aresky_atmosphere::spectral::query::answer as spectral_answer;
 use clap::Args;
 use serde_json::Value;
 use std::io::{BufRead, Write};
@@ -17,7 +18,14 @@ pub struct QueryArgs {
 }
 
 pub fn run(args: QueryArgs) -> Result<ExitCode> {
-    let model = args.atmosphere.model(args.atmosphere.params()?)?;
+    let params = args.atmosphere.params()?;
+    // Spectral: one value per wavelength, with luminance, XYZ and lux.
+    if let Some(model) = args.atmosphere.spectral_model(&params)? {
+        return serve_lines("query", |line, n| {
+            answer_line_with(line, n, |q| spectral_answer(&model, q))
+        });
+    }
+    let model = args.atmosphere.model(params)?;
     serve_lines("query", |line, n| answer_line(&model, line, n))
 }
 

@@ -318,3 +318,59 @@ fn sun_prints_json_and_refuses_bad_input() {
         );
     }
 }
+
+#[test]
+fn spectral_query_answers_per_wavelength_with_photometric_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let lines = concat!(
+        r#"{"id":1,"kind":"sky","camera":[0,0,3389502],"view":[0,0.3,1],"sun":[0.5,0,0.866]}"#,
+        "\n",
+        r#"{"id":2,"kind":"irradiance","point":[0,0,3389502],"normal":[0,0,1],"sun":[0.5,0,0.866]}"#,
+        "\n",
+        r#"{"id":3,"kind":"solar_radiance"}"#,
+        "\n",
+        r#"{"id":4,"kind":"atmosphere"}"#,
+        "\n"
+    );
+    let mut args = vec!["query", "--atmosphere", "mars", "--wavelengths", "15"];
+    args.extend_from_slice(SMALL);
+    let out = aresky(&args, lines, dir.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Vec<Value> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let numbers = |v: &Value| -> Vec<f64> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let wavelengths = numbers(&v[3]["wavelengths"]);
+    assert_eq!(wavelengths.len(), 15);
+    assert!(wavelengths.windows(2).all(|w| w[1] > w[0]) && wavelengths[0] == 360.0);
+    // Luminance = 683 lm/W × Σ L(λ) ∫_bin ȳ, from the CIE tables directly.
+    let weights = aresky_atmosphere::physics::spectra::xyz_weights(&wavelengths);
+    let photometric =
+        |l: &[f64]| 683.0 * l.iter().zip(&weights).map(|(l, w)| l * w[1]).sum::<f64>();
+    let sky = numbers(&v[0]["radiance"]);
+    assert_eq!(sky.len(), 15);
+    let lum = v[0]["luminance"].as_f64().unwrap();
+    assert!((lum / photometric(&sky) - 1.0).abs() < 1e-9, "{lum}");
+    assert!((numbers(&v[0]["xyz"])[1] - lum).abs() < 1e-9 * lum);
+    let sky_lux = v[1]["sky_illuminance"].as_f64().unwrap();
+    assert!((sky_lux / photometric(&numbers(&v[1]["sky"])) - 1.0).abs() < 1e-9);
+    // The sun: luminance × its solid angle is the extraterrestrial
+    // illuminance, 133.8 klx at 1 AU (Darula et al. 2005) over 1.5237².
+    let alpha = 0.00935 / 2.0 / 1.523_679;
+    let e_top = v[2]["luminance"].as_f64().unwrap() * std::f64::consts::PI * alpha * alpha;
+    let expected = 133_800.0 / (1.523_679f64 * 1.523_679);
+    println!("sun at Mars: {e_top:.0} lx (expected {expected:.0}); sky {sky_lux:.0} lx; zenith {lum:.0} cd/m²");
+    assert!((e_top / expected - 1.0).abs() < 0.02, "{e_top} lx");
+}

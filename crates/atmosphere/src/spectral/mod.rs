@@ -9,6 +9,7 @@
 
 pub mod luminance;
 pub mod model;
+pub mod query;
 
 pub use model::SpectralModel;
 
