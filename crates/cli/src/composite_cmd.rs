@@ -4,8 +4,9 @@
 //! atmosphere out (EXR linear, or PNG tone-mapped).
 
 use crate::camera_file::load_camera;
-use crate::image_io::{check_output, encode_exr, encode_png, ExrChannels};
+use crate::image_io::{check_output, encode_exr_as, encode_png, ExrChannels};
 use crate::options::AtmosphereArgs;
+use crate::options::OutputColorArgs;
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::io::output::write_output;
 use aresky_composite::{composite, CompositeSettings, Inputs, SurfaceMode};
@@ -47,10 +48,13 @@ pub struct CompositeArgs {
     pub exposure: f32,
     #[arg(long, default_value = "exponential")]
     pub tone_mapper: String,
+    #[command(flatten)]
+    pub output_color: OutputColorArgs,
 }
 
 pub fn run(args: CompositeArgs) -> Result<ExitCode> {
     check_output("--output", &args.output, &["png", "exr"])?;
+    let exr_color = args.output_color.exr_color(args.atmosphere.wavelengths)?;
     // A device or FIFO without an extension gets linear EXR.
     let png = args
         .output
@@ -138,7 +142,7 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
     let bytes = if png {
         encode_png(out.width, out.height, &to_srgb8(&out, args.exposure, tone))?
     } else {
-        encode_exr(&out, None)?
+        encode_exr_as(&out, None, exr_color)?
     };
     write_output(&args.output, &bytes).context("--output")?;
     eprintln!("aresky: wrote {}", args.output.display());

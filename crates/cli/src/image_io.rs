@@ -91,10 +91,54 @@ pub fn encode_exr_channels(
 
 /// Linear RGB and, if given, a Z channel, as EXR bytes.
 pub fn encode_exr(image: &LinearImage, z: Option<&[f32]>) -> Result<Vec<u8>> {
-    let channel = |c: usize| image.data.iter().map(|p| p[c]).collect::<Vec<f32>>();
-    let mut channels = vec![("R", channel(0)), ("G", channel(1)), ("B", channel(2))];
+    encode_exr_as(image, z, ExrColor::default())
+}
+
+/// How colour is written to EXR: linear sRGB (R G B) or CIE 1931 XYZ
+/// (X Y Z), scaled by `scale` (1: the radiance scale; the luminance of
+/// Y = 1 for cd m⁻²).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExrColor {
+    pub xyz: bool,
+    pub scale: f32,
+}
+
+impl Default for ExrColor {
+    fn default() -> Self {
+        ExrColor {
+            xyz: false,
+            scale: 1.0,
+        }
+    }
+}
+
+/// [`encode_exr`] in the colour space and units `color` says.
+pub fn encode_exr_as(image: &LinearImage, z: Option<&[f32]>, color: ExrColor) -> Result<Vec<u8>> {
+    use aresky_atmosphere::physics::color::{apply, LINEAR_SRGB_TO_XYZ};
+    let pixel = |p: &[f32; 3]| -> [f32; 3] {
+        let v = p.map(|c| f64::from(c) * f64::from(color.scale));
+        let v = if color.xyz {
+            apply(&LINEAR_SRGB_TO_XYZ, v)
+        } else {
+            v
+        };
+        v.map(|c| c as f32)
+    };
+    let pixels: Vec<[f32; 3]> = image.data.iter().map(pixel).collect();
+    let channel = |c: usize| pixels.iter().map(|p| p[c]).collect::<Vec<f32>>();
+    let names = if color.xyz {
+        ["X", "Y", "Z"]
+    } else {
+        ["R", "G", "B"]
+    };
+    let mut channels = vec![
+        (names[0], channel(0)),
+        (names[1], channel(1)),
+        (names[2], channel(2)),
+    ];
     if let Some(z) = z {
-        channels.push(("Z", z.to_vec()));
+        // Z is taken by the colour in XYZ.
+        channels.push((if color.xyz { "distance" } else { "Z" }, z.to_vec()));
     }
     encode_exr_channels(image.width, image.height, "aresky", channels)
 }

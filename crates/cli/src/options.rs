@@ -13,6 +13,52 @@ use aresky_atmosphere::tables::{TableResolution, TableSet};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
+/// The colour space of EXR outputs.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColorSpace {
+    /// Linear sRGB (D65), channels R G B.
+    Srgb,
+    /// CIE 1931 XYZ (2°), channels X Y Z (the distance, if written, as
+    /// `distance`).
+    Xyz,
+}
+
+/// How EXR outputs hold colour (PNG is always tone-mapped sRGB).
+#[derive(Args, Debug, Clone)]
+pub struct OutputColorArgs {
+    /// EXR colour space: `srgb` (linear, D65) or `xyz` (CIE 1931); `xyz`
+    /// needs CIE colour (`--wavelengths N`).
+    #[arg(long, value_enum, default_value = "srgb")]
+    pub color_space: ColorSpace,
+    /// EXR values in photometric units, cd m⁻² (Y is the luminance),
+    /// instead of the radiance scale; needs `--wavelengths N`.
+    #[arg(long)]
+    pub photometric: bool,
+}
+
+impl OutputColorArgs {
+    /// The EXR colour for a model of `wavelengths` (None: the atmosphere's
+    /// own three, which have no CIE colour).
+    pub fn exr_color(&self, wavelengths: Option<usize>) -> Result<crate::image_io::ExrColor> {
+        let xyz = self.color_space == ColorSpace::Xyz;
+        let Some(n) = wavelengths else {
+            if xyz || self.photometric {
+                bail!(
+                    "{}: needs CIE colour, which three-wavelength radiances do not have; add --wavelengths N (e.g. 15)",
+                    if xyz { "--color-space xyz" } else { "--photometric" }
+                );
+            }
+            return Ok(Default::default());
+        };
+        let scale = if self.photometric {
+            aresky_atmosphere::spectral::candela_per_unit(&visible_wavelengths_nm(n)) as f32
+        } else {
+            1.0
+        };
+        Ok(crate::image_io::ExrColor { xyz, scale })
+    }
+}
+
 /// The most wavelengths `--wavelengths` takes (each 3 cost one table set).
 pub const MAX_WAVELENGTHS: usize = 96;
 

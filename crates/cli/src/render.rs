@@ -3,7 +3,9 @@
 //! CPU twin or the GPU pass reading the raster's targets), to a
 //! tone-mapped PNG and optionally a linear EXR; sequences and shards.
 
-use crate::image_io::{check_distinct, check_output, encode_exr, encode_exr_channels, encode_png};
+use crate::image_io::{
+    check_distinct, check_output, encode_exr, encode_exr_as, encode_exr_channels, encode_png,
+};
 use crate::options::AtmosphereArgs;
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
@@ -37,7 +39,10 @@ pub struct RenderArgs {
     /// Output PNG (tone-mapped sRGB).
     #[arg(short, long)]
     pub output: PathBuf,
-    /// Also write linear radiance (W m⁻² sr⁻¹ nm⁻¹) and distance (Z, m) as EXR.
+    /// Also write the linear image and the distance (Z, m) as EXR: the
+    /// atmosphere's radiances (W m⁻² sr⁻¹ nm⁻¹), or with `--wavelengths`
+    /// linear sRGB or XYZ (`--color-space`) on that scale or in cd m⁻²
+    /// (`--photometric`).
     #[arg(long)]
     pub exr: Option<PathBuf>,
     #[arg(long)]
@@ -67,6 +72,8 @@ pub struct RenderArgs {
     /// presets; each 3 wavelengths cost one table set).
     #[arg(long)]
     pub wavelengths: Option<usize>,
+    #[command(flatten)]
+    pub output_color: crate::options::OutputColorArgs,
     /// Also write the planet renderer's own output to this folder —
     /// color.exr (no atmosphere), depth.exr (reversed-Z buffer),
     /// normals.exr, camera.toml and the `aresky composite` command that
@@ -216,6 +223,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     check_size(w, h)?;
     // Outputs are checked before minutes of rendering.
     let png_kind = check_output("--output", &args.output, &["png"])?;
+    let exr_color = args.output_color.exr_color(args.wavelengths)?;
     let exr_kind = match &args.exr {
         Some(p) => Some(check_output("--exr", p, &["exr"])?),
         None => None,
@@ -306,7 +314,10 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
                 .context("--output")?;
             if let (Some(exr), Some(buffers)) = (&exr, &frame.buffers) {
                 outputs
-                    .stage(exr, &encode_exr(&frame.image, Some(&buffers.distance_m))?)
+                    .stage(
+                        exr,
+                        &encode_exr_as(&frame.image, Some(&buffers.distance_m), exr_color)?,
+                    )
                     .context("--exr")?;
             }
             if let (Some(dir), Some(buffers)) = (&args.export_inputs, &frame.buffers) {

@@ -169,7 +169,46 @@ fn a_spectral_render_is_reproduced_by_composite_and_its_sky_is_butterscotch() {
     let [x, y] = xy(sky);
     println!("spectral sky xy {x:.4} {y:.4}");
     assert!(x > 0.33 && y > 0.33 && x < 0.45, "xy {x} {y}");
-    // Three-wavelength atmospheres have no spectral form; N < 3 is refused.
+    // The same frame as photometric CIE XYZ: Y = the sRGB image's Y ×
+    // 683 lm/W × ∫ȳ over the 15 bins.
+    let xyz_exr = dir.path().join("xyz.exr");
+    let o = render_small(
+        &scene,
+        &dir.path().join("xyz.png"),
+        &[
+            "--wavelengths",
+            "15",
+            "--color-space",
+            "xyz",
+            "--photometric",
+            "--exr",
+            xyz_exr.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (names, xyz) = exr_rgb(&xyz_exr);
+    let mut sorted = names.clone();
+    sorted.sort();
+    assert_eq!(sorted, ["X", "Y", "Z", "distance"], "{names:?}");
+    let col = |n: &str| names.iter().position(|c| c == n).unwrap();
+    let weights = aresky_atmosphere::physics::spectra::xyz_weights(
+        &aresky_atmosphere::spectral::visible_wavelengths_nm(15),
+    );
+    let cd = 683.0 * weights.iter().map(|w| w[1]).sum::<f64>();
+    for i in [10, 500, 2000] {
+        let y = 0.2126 * rendered[2][i] as f64
+            + 0.7152 * rendered[1][i] as f64
+            + 0.0722 * rendered[0][i] as f64;
+        let got = xyz[col("Y")][i] as f64;
+        assert!(
+            (got / (y * cd) - 1.0).abs() < 1e-3,
+            "pixel {i}: Y {got} vs {}",
+            y * cd
+        );
+    }
+    // Three-wavelength atmospheres have no spectral form; N < 3 is refused;
+    // CIE outputs need CIE colour.
     let collienne = small_scene(dir.path(), "");
     let text = std::fs::read_to_string(&collienne)
         .unwrap()
@@ -178,6 +217,8 @@ fn a_spectral_render_is_reproduced_by_composite_and_its_sky_is_butterscotch() {
     for (extra, want) in [
         (vec!["--wavelengths", "15"], "three wavelengths only"),
         (vec!["--wavelengths", "2"], "--wavelengths 2"),
+        (vec!["--color-space", "xyz"], "needs CIE colour"),
+        (vec!["--photometric"], "needs CIE colour"),
     ] {
         let bad = dir.path().join("bad.png");
         let o = render_small(&collienne, &bad, &extra, dir.path());

@@ -34,6 +34,17 @@ pub fn visible_wavelengths_nm(n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// Luminance (cd m⁻²) of Y = 1 in the spectral renderers' scale (a
+/// spectrum of 1 W m⁻² sr⁻¹ nm⁻¹ at every wavelength has Y = 1): 683 lm W⁻¹
+/// × ∫ȳ dλ over the bins of `wavelengths_nm`.
+pub fn candela_per_unit(wavelengths_nm: &[f64]) -> f64 {
+    crate::physics::spectra::MAX_LUMINOUS_EFFICACY_LM_PER_W
+        * crate::physics::spectra::xyz_weights(wavelengths_nm)
+            .iter()
+            .map(|w| w[1])
+            .sum::<f64>()
+}
+
 /// An atmosphere at `wavelengths_nm` (ascending), as three-wavelength
 /// groups.
 #[derive(Debug, Clone)]
