@@ -114,6 +114,16 @@ impl Default for ExrColor {
 
 /// [`encode_exr`] in the colour space and units `color` says.
 pub fn encode_exr_as(image: &LinearImage, z: Option<&[f32]>, color: ExrColor) -> Result<Vec<u8>> {
+    encode_exr_with(image, z, color, Vec::new())
+}
+
+/// [`encode_exr_as`] with `extra` channels after the colour and distance.
+pub fn encode_exr_with(
+    image: &LinearImage,
+    z: Option<&[f32]>,
+    color: ExrColor,
+    extra: Vec<(String, Vec<f32>)>,
+) -> Result<Vec<u8>> {
     use aresky_atmosphere::physics::color::{apply, LINEAR_SRGB_TO_XYZ};
     let pixel = |p: &[f32; 3]| -> [f32; 3] {
         let v = p.map(|c| f64::from(c) * f64::from(color.scale));
@@ -139,6 +149,9 @@ pub fn encode_exr_as(image: &LinearImage, z: Option<&[f32]>, color: ExrColor) ->
     if let Some(z) = z {
         // Z is taken by the colour in XYZ.
         channels.push((if color.xyz { "distance" } else { "Z" }, z.to_vec()));
+    }
+    for (name, values) in &extra {
+        channels.push((name.as_str(), values.clone()));
     }
     encode_exr_channels(image.width, image.height, "aresky", channels)
 }

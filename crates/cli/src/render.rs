@@ -4,13 +4,16 @@
 //! tone-mapped PNG and optionally a linear EXR; sequences and shards.
 
 use crate::image_io::{
-    check_distinct, check_output, encode_exr, encode_exr_as, encode_exr_channels, encode_png,
+    check_distinct, check_output, encode_exr, encode_exr_channels, encode_exr_with, encode_png,
 };
 use crate::options::AtmosphereArgs;
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::io::output::{OutputKind, OutputSet};
 use aresky_atmosphere::params::AtmosphereParameters;
+use aresky_atmosphere::spectral::luminance::luminance_model;
+use aresky_atmosphere::spectral::SpectralModel;
+use aresky_composite::spectral::composite_spectral;
 use aresky_frame::tonemap::{to_srgb8, ToneMapper};
 use aresky_frame::LinearImage;
 use aresky_pipeline::{Backend, DeviceChoice, FramePipeline};
@@ -74,6 +77,11 @@ pub struct RenderArgs {
     pub wavelengths: Option<usize>,
     #[command(flatten)]
     pub output_color: crate::options::OutputColorArgs,
+    /// Also write one EXR channel per wavelength (`spectral.<nm>`, W m⁻²
+    /// sr⁻¹ nm⁻¹), the atmosphere composited at every wavelength on the CPU
+    /// over the renderer's buffers; needs `--wavelengths` and `--exr`.
+    #[arg(long)]
+    pub spectral: bool,
     /// Also write the planet renderer's own output to this folder —
     /// color.exr (no atmosphere), depth.exr (reversed-Z buffer),
     /// normals.exr, camera.toml and the `aresky composite` command that
@@ -224,6 +232,9 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     // Outputs are checked before minutes of rendering.
     let png_kind = check_output("--output", &args.output, &["png"])?;
     let exr_color = args.output_color.exr_color(args.wavelengths)?;
+    if args.spectral && (args.wavelengths.is_none() || args.exr.is_none()) {
+        bail!("--spectral: needs --wavelengths N (the spectrum) and --exr (where its channels go)");
+    }
     let exr_kind = match &args.exr {
         Some(p) => Some(check_output("--exr", p, &["exr"])?),
         None => None,
@@ -267,8 +278,9 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     };
     let tone = ToneMapper::parse(&scene.tone_mapper).expect("validated");
 
-    let (atmosphere, _, model) =
+    let (atmosphere, _, model, spectral) =
         load_model(&scene, &args.resolution, args.no_cache, args.wavelengths)?;
+    let spectral = spectral.filter(|_| args.spectral);
     let choice = match args.device {
         Device::Auto => DeviceChoice::Auto,
         Device::Gpu => DeviceChoice::Gpu,
@@ -276,6 +288,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     };
     let (backend, chosen) = Backend::choose(choice, &model, rayon::current_num_threads())?;
     eprintln!("aresky: {chosen}");
+    let luminance_sun = model.params.solar_irradiance;
     let mut pipeline = FramePipeline::new(model, backend);
     let wants_buffers = args.exr.is_some() || args.export_inputs.is_some();
 
@@ -313,10 +326,19 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
                 .stage(&png, &encode_png(w, h, &srgb)?)
                 .context("--output")?;
             if let (Some(exr), Some(buffers)) = (&exr, &frame.buffers) {
+                let extra = match &spectral {
+                    Some(sm) => spectral_channels(sm, luminance_sun, &scene, &frame, buffers)?,
+                    None => Vec::new(),
+                };
                 outputs
                     .stage(
                         exr,
-                        &encode_exr_as(&frame.image, Some(&buffers.distance_m), exr_color)?,
+                        &encode_exr_with(
+                            &frame.image,
+                            Some(&buffers.distance_m),
+                            exr_color,
+                            extra,
+                        )?,
                     )
                     .context("--exr")?;
             }
@@ -350,6 +372,39 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// The `spectral.<nm>` EXR channels of `frame`: the atmosphere over the
+/// renderer's buffers at every wavelength of `model` (`luminance_sun`: the
+/// precomputed-luminance sun the terrain was lit with).
+fn spectral_channels(
+    model: &SpectralModel,
+    luminance_sun: glam::DVec3,
+    scene: &Scene,
+    frame: &aresky_pipeline::Frame,
+    buffers: &aresky_scene::RenderedFrame,
+) -> Result<Vec<(String, Vec<f32>)>> {
+    let (lighting, settings) =
+        aresky_pipeline::scene_light(scene, frame.sun, frame.solar_scale, luminance_sun);
+    let images = composite_spectral(
+        model,
+        lighting.sun_irradiance.to_array(),
+        &frame.camera.frame,
+        &aresky_pipeline::PLANET,
+        &settings,
+        &aresky_composite::Inputs {
+            color: &buffers.color,
+            depth: &buffers.depth,
+            normals: Some(&buffers.normals),
+        },
+    )?;
+    Ok(model
+        .atmosphere
+        .wavelengths_nm
+        .iter()
+        .zip(images)
+        .map(|(nm, v)| (format!("spectral.{nm:.1}"), v))
+        .collect())
+}
+
 /// The atmosphere's options, its parameters as the file or preset gives
 /// them, and its model (the scene's dust override applied, the tables).
 pub(crate) fn load_model(
@@ -357,7 +412,12 @@ pub(crate) fn load_model(
     resolution: &str,
     no_cache: bool,
     wavelengths: Option<usize>,
-) -> Result<(AtmosphereArgs, AtmosphereParameters, AtmosphereModel)> {
+) -> Result<(
+    AtmosphereArgs,
+    AtmosphereParameters,
+    AtmosphereModel,
+    Option<SpectralModel>,
+)> {
     let atmosphere = AtmosphereArgs {
         wavelengths,
         atmosphere: scene.atmosphere.clone(),
@@ -382,6 +442,10 @@ pub(crate) fn load_model(
         }
         params = params.with_dust_optical_depth(tau);
     }
-    let model = atmosphere.model(params)?;
-    Ok((atmosphere, base, model))
+    let spectral = atmosphere.spectral_model(&params)?;
+    let model = match &spectral {
+        Some(m) => luminance_model(m),
+        None => atmosphere.model(params)?,
+    };
+    Ok((atmosphere, base, model, spectral))
 }

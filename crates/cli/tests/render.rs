@@ -207,6 +207,66 @@ fn a_spectral_render_is_reproduced_by_composite_and_its_sky_is_butterscotch() {
             y * cd
         );
     }
+    // One channel per wavelength, integrated with the CIE tables, gives the
+    // colour of the precomputed-luminance image (two independent paths: 15
+    // composites against one of the folded tables).
+    let spec_exr = dir.path().join("spec.exr");
+    let o = render_small(
+        &scene,
+        &dir.path().join("spec.png"),
+        &[
+            "--wavelengths",
+            "15",
+            "--spectral",
+            "--exr",
+            spec_exr.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (names, values) = exr_rgb(&spec_exr);
+    let wavelengths = aresky_atmosphere::spectral::visible_wavelengths_nm(15);
+    let channel = |n: &str| {
+        &values[names
+            .iter()
+            .position(|c| c == n)
+            .unwrap_or_else(|| panic!("{n} in {names:?}"))]
+    };
+    let spectra: Vec<&Vec<f32>> = wavelengths
+        .iter()
+        .map(|nm| channel(&format!("spectral.{nm:.1}")))
+        .collect();
+    let norm: f64 = weights.iter().map(|w| w[1]).sum();
+    use aresky_atmosphere::physics::color::{apply, delta_e_2000, xyz_to_lab, LINEAR_SRGB_TO_XYZ};
+    // [sky, ground]: (ΔE00, luminance error).
+    let mut worst = [(0.0f64, 0.0f64); 2];
+    for i in (0..64 * 36).step_by(7) {
+        let mut xyz = [0.0; 3];
+        for (s, w) in spectra.iter().zip(&weights) {
+            for c in 0..3 {
+                xyz[c] += s[i] as f64 * w[c] / norm;
+            }
+        }
+        let rgb = [channel("R")[i], channel("G")[i], channel("B")[i]].map(f64::from);
+        let folded = apply(&LINEAR_SRGB_TO_XYZ, rgb);
+        let white = apply(&LINEAR_SRGB_TO_XYZ, [xyz[1]; 3]);
+        let de = delta_e_2000(xyz_to_lab(xyz, white), xyz_to_lab(folded, white));
+        let dy = (folded[1] / xyz[1] - 1.0).abs();
+        let w = &mut worst[usize::from(channel("Z")[i].is_finite())];
+        *w = (w.0.max(de), w.1.max(dy));
+    }
+    println!(
+        "spectral channels vs precomputed luminance: sky ΔE00 ≤ {:.2}, luminance ≤ {:.2} %; ground ΔE00 ≤ {:.2}, luminance ≤ {:.2} %",
+        worst[0].0,
+        100.0 * worst[0].1,
+        worst[1].0,
+        100.0 * worst[1].1
+    );
+    assert!(worst[0].0 < 2.0 && worst[0].1 < 0.02, "sky: {:?}", worst[0]);
+    // The ground differs more: its palette is three samples of reflectance
+    // at 680/550/440 nm, which the spectral path interpolates in
+    // wavelength and the folded path reads as linear sRGB.
+    assert!(worst[1].0 < 6.0 && worst[1].1 < 0.10, "ground: {:?}", worst[1]);
     // Three-wavelength atmospheres have no spectral form; N < 3 is refused;
     // CIE outputs need CIE colour.
     let collienne = small_scene(dir.path(), "");
@@ -219,6 +279,7 @@ fn a_spectral_render_is_reproduced_by_composite_and_its_sky_is_butterscotch() {
         (vec!["--wavelengths", "2"], "--wavelengths 2"),
         (vec!["--color-space", "xyz"], "needs CIE colour"),
         (vec!["--photometric"], "needs CIE colour"),
+        (vec!["--spectral"], "--spectral: needs"),
     ] {
         let bad = dir.path().join("bad.png");
         let o = render_small(&collienne, &bad, &extra, dir.path());

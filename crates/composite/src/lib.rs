@@ -13,6 +13,7 @@
 //!    (the rough-terrain correction), plus the attenuated surface light.
 
 pub mod pixel;
+pub mod spectral;
 pub mod synthetic;
 
 // The frame types are the pass's inputs: re-exported so that a renderer

@@ -161,7 +161,8 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
     check_display()?;
 
     let (base, base_params, model) =
-        crate::render::load_model(&scene, &args.resolution, args.no_cache, None)?;
+        crate::render::load_model(&scene, &args.resolution, args.no_cache, None)
+            .map(|(a, b, c, _)| (a, b, c))?;
     let settings = base.settings()?;
     let radius = model.params.bottom_radius_m;
     let site_dir = direction(scene.camera.latitude_deg, scene.camera.longitude_deg);
