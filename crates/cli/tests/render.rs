@@ -266,7 +266,11 @@ fn a_spectral_render_is_reproduced_by_composite_and_its_sky_is_butterscotch() {
     // The ground differs more: its palette is three samples of reflectance
     // at 680/550/440 nm, which the spectral path interpolates in
     // wavelength and the folded path reads as linear sRGB.
-    assert!(worst[1].0 < 6.0 && worst[1].1 < 0.10, "ground: {:?}", worst[1]);
+    assert!(
+        worst[1].0 < 6.0 && worst[1].1 < 0.10,
+        "ground: {:?}",
+        worst[1]
+    );
     // Three-wavelength atmospheres have no spectral form; N < 3 is refused;
     // CIE outputs need CIE colour.
     let collienne = small_scene(dir.path(), "");

@@ -96,18 +96,21 @@ fn aresky(args: &[&str], dir: &Path, display: Option<&str>) -> Output {
 
 /// `aresky view SCENE --script script.toml --resolution small` in `dir`.
 fn view_script(scene: &Path, dir: &Path, x: &Display) -> Output {
-    aresky(
-        &[
-            "view",
-            scene.to_str().unwrap(),
-            "--script",
-            "script.toml",
-            "--resolution",
-            "small",
-        ],
-        dir,
-        Some(&x.name),
-    )
+    view_script_with(scene, dir, x, &[])
+}
+
+/// [`view_script`] with `extra` arguments.
+fn view_script_with(scene: &Path, dir: &Path, x: &Display, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "view",
+        scene.to_str().unwrap(),
+        "--script",
+        "script.toml",
+        "--resolution",
+        "small",
+    ];
+    args.extend_from_slice(extra);
+    aresky(&args, dir, Some(&x.name))
 }
 
 fn stderr(o: &Output) -> String {
@@ -141,25 +144,58 @@ fn psnr(a: &Path, b: &Path) -> f64 {
 }
 
 fn render_gpu(scene: &Path, out: &str, dir: &Path) {
-    let o = aresky(
-        &[
-            "render",
-            scene.to_str().unwrap(),
-            "-o",
-            out,
-            "--device",
-            "gpu",
-            "--resolution",
-            "small",
-            "--width",
-            "160",
-            "--height",
-            "90",
-        ],
-        dir,
-        None,
-    );
+    render_gpu_with(scene, out, dir, &[]);
+}
+
+/// [`render_gpu`] with `extra` arguments.
+fn render_gpu_with(scene: &Path, out: &str, dir: &Path, extra: &[&str]) {
+    let mut args = vec![
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        out,
+        "--device",
+        "gpu",
+        "--resolution",
+        "small",
+        "--width",
+        "160",
+        "--height",
+        "90",
+    ];
+    args.extend_from_slice(extra);
+    let o = aresky(&args, dir, None);
     assert!(o.status.success(), "render: {}", stderr(&o));
+}
+
+#[test]
+fn a_spectral_view_matches_spectral_render_before_and_after_a_dust_change() {
+    let Some(x) = display() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let scene_file = scene(d, "scene.toml", "");
+    std::fs::write(
+        d.join("script.toml"),
+        "width = 160\nheight = 90\nhide_ui = true\n\
+         [[step]]\nframes = 1\nscreenshot = \"spectral.png\"\n\
+         [[step]]\nframes = 1\ndust_optical_depth = 2.0\nscreenshot = \"spectral-tau2.png\"\n",
+    )
+    .unwrap();
+    let spectral = ["--wavelengths", "15"];
+    let o = view_script_with(&scene_file, d, &x, &spectral);
+    assert!(o.status.success(), "view: {}", stderr(&o));
+    render_gpu_with(&scene_file, "render-spectral.png", d, &spectral);
+    let same = psnr(&d.join("spectral.png"), &d.join("render-spectral.png"));
+    let tau2 = scene(d, "scene-tau2.toml", "dust_optical_depth = 2.0");
+    render_gpu_with(&tau2, "render-spectral-tau2.png", d, &spectral);
+    let after = psnr(
+        &d.join("spectral-tau2.png"),
+        &d.join("render-spectral-tau2.png"),
+    );
+    let changed = psnr(&d.join("spectral-tau2.png"), &d.join("spectral.png"));
+    println!("spectral view vs render: {same:.1} dB; after τ → 2: {after:.1} dB (τ 0.5 vs 2: {changed:.1} dB)");
+    assert!(same >= 40.0 && after >= 40.0, "{same:.1} / {after:.1} dB");
+    assert!(changed < 30.0, "τ 2 looks like τ 0.5 ({changed:.1} dB)");
 }
 
 #[test]

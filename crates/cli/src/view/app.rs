@@ -485,8 +485,9 @@ impl Viewer {
                 session.settings,
             );
             let make = session.params_maker(&key);
+            let wavelengths = session.wavelengths();
             self.tables_job = Some(Job::spawn(move || {
-                jobs::tables(on, device, queue, key, make, settings)
+                jobs::tables(on, device, queue, key, make, settings, wavelengths)
             }));
         }
         if self.terrain_job.is_some() {

@@ -186,7 +186,9 @@ pub enum TableDevice {
 }
 
 /// The parameters `make` gives (Mie theory may run there), then the order
-/// chain for them on `on`, the tables ending on `ctx`'s device.
+/// chain for them on `on`, the tables ending on `ctx`'s device. With
+/// `wavelengths`, the parameters' spectral form instead: every group on the
+/// CPU, folded into precomputed luminance.
 pub fn tables(
     on: TableDevice,
     device: aresky_frame::wgpu::Device,
@@ -194,17 +196,34 @@ pub fn tables(
     key: TablesKey,
     make: impl FnOnce() -> anyhow::Result<AtmosphereParameters>,
     settings: PrecomputeSettings,
+    wavelengths: Option<usize>,
 ) -> TablesUpdate {
     let started = Instant::now();
     let result = make().and_then(|params| {
-        let atmosphere = match on {
-            TableDevice::Gpu(precomputer) => precomputer.precompute(&params, &settings)?,
-            TableDevice::Cpu => {
+        let upload = |model: &aresky_atmosphere::evaluate::AtmosphereModel| {
+            GpuAtmosphere::upload(&device, &queue, model)
+        };
+        let (params, atmosphere) = match (wavelengths, on) {
+            (Some(n), _) => {
+                let spectral = aresky_atmosphere::spectral::SpectralAtmosphere::of(
+                    &params,
+                    aresky_atmosphere::spectral::visible_wavelengths_nm(n),
+                )?;
+                let model =
+                    aresky_atmosphere::spectral::SpectralModel::precompute(spectral, &settings)?;
+                let lum = aresky_atmosphere::spectral::luminance::luminance_model(&model);
+                (lum.params.clone(), upload(&lum)?)
+            }
+            (None, TableDevice::Gpu(precomputer)) => {
+                let a = precomputer.precompute(&params, &settings)?;
+                (params, a)
+            }
+            (None, TableDevice::Cpu) => {
                 let tables =
                     aresky_atmosphere::precompute::precompute(&params, &settings, &|_| {})?;
                 let model =
                     aresky_atmosphere::evaluate::AtmosphereModel::new(params.clone(), tables);
-                GpuAtmosphere::upload(&device, &queue, &model)?
+                (params, upload(&model)?)
             }
         };
         aresky_frame::gpu::context::wait(&device)?;

@@ -49,6 +49,10 @@ pub struct ViewArgs {
     /// Recompute the first tables even if the cache has them.
     #[arg(long)]
     pub no_cache: bool,
+    /// Render spectrally from N wavelengths in CIE colour (the Mars
+    /// presets; a τ change recomputes every group on the CPU).
+    #[arg(long)]
+    pub wavelengths: Option<usize>,
 }
 
 /// What the view starts from, resolved before the window opens.
@@ -83,6 +87,11 @@ impl Session {
             solar_scale,
             self.model.params.solar_irradiance,
         )
+    }
+
+    /// The spectral wavelength count asked for (None: three wavelengths).
+    fn wavelengths(&self) -> Option<usize> {
+        self.base.wavelengths
     }
 
     /// How to make the parameters of `key` on a worker: the starting
@@ -161,7 +170,7 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
     check_display()?;
 
     let (base, base_params, model) =
-        crate::render::load_model(&scene, &args.resolution, args.no_cache, None)
+        crate::render::load_model(&scene, &args.resolution, args.no_cache, args.wavelengths)
             .map(|(a, b, c, _)| (a, b, c))?;
     let settings = base.settings()?;
     let radius = model.params.bottom_radius_m;
