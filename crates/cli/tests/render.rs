@@ -69,6 +69,23 @@ fn exr_rgb(path: &Path) -> (Vec<String>, Vec<Vec<f32>>) {
     (names, values)
 }
 
+/// Runs the exported `aresky composite` command `cmd` into `out` and checks
+/// that it gives the rendered colour channels (EXR order B G R).
+fn assert_composite_reproduces(cmd: &str, out: &Path, rendered: &[Vec<f32>], cache: &Path) {
+    let mut args: Vec<String> = cmd.split_whitespace().skip(1).map(String::from).collect();
+    let n = args.len();
+    args[n - 1] = out.to_str().unwrap().to_string();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let o = aresky(&args, cache);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, again) = exr_rgb(out);
+    for c in 0..3 {
+        for (a, b) in again[c].iter().zip(&rendered[c]) {
+            assert!((a - b).abs() <= 1e-6 * b.abs().max(1e-6), "{a} vs {b}");
+        }
+    }
+}
+
 #[test]
 fn render_then_composite_reproduces_the_image() {
     let dir = tempfile::tempdir().unwrap();
@@ -94,19 +111,12 @@ fn render_then_composite_reproduces_the_image() {
     assert_eq!(names, ["B", "G", "R", "Z"]);
     // The renderer's own buffers through `aresky composite` give the same image.
     let cmd = std::fs::read_to_string(inputs.join("composite-command.txt")).unwrap();
-    let composited = dir.path().join("composited.exr");
-    let mut args: Vec<String> = cmd.split_whitespace().skip(1).map(String::from).collect();
-    let n = args.len();
-    args[n - 1] = composited.to_str().unwrap().to_string();
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let o = aresky(&args, dir.path());
-    assert!(o.status.success(), "{}", stderr(&o));
-    let (_, again) = exr_rgb(&composited);
-    for c in 0..3 {
-        for (a, b) in again[c].iter().zip(&rendered[c]) {
-            assert!((a - b).abs() <= 1e-6 * b.abs().max(1e-6), "{a} vs {b}");
-        }
-    }
+    assert_composite_reproduces(
+        &cmd,
+        &dir.path().join("composited.exr"),
+        &rendered,
+        dir.path(),
+    );
     // Sky at the top is brighter in red than in blue (butterscotch Mars).
     let (r, b) = (rendered[2][10], rendered[0][10]);
     assert!(r > b, "Mars sky: red {r} must exceed blue {b}");
@@ -150,19 +160,7 @@ fn a_spectral_render_is_reproduced_by_composite_and_its_sky_is_butterscotch() {
     let (_, rendered) = exr_rgb(&exr);
     let cmd = std::fs::read_to_string(inputs.join("composite-command.txt")).unwrap();
     assert!(cmd.contains("--wavelengths 15"), "{cmd}");
-    let composited = dir.path().join("c.exr");
-    let mut args: Vec<String> = cmd.split_whitespace().skip(1).map(String::from).collect();
-    let n = args.len();
-    args[n - 1] = composited.to_str().unwrap().to_string();
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let o = aresky(&args, dir.path());
-    assert!(o.status.success(), "{}", stderr(&o));
-    let (_, again) = exr_rgb(&composited);
-    for c in 0..3 {
-        for (a, b) in again[c].iter().zip(&rendered[c]) {
-            assert!((a - b).abs() <= 1e-6 * b.abs().max(1e-6), "{a} vs {b}");
-        }
-    }
+    assert_composite_reproduces(&cmd, &dir.path().join("c.exr"), &rendered, dir.path());
     // The sky near the top of the frame (τ 0.5, sun high): yellowish-brown,
     // x and y above the D65 white's (0.3127, 0.3290).
     let sky = [rendered[2][10], rendered[1][10], rendered[0][10]].map(f64::from);

@@ -211,6 +211,26 @@ impl Sources<'_> {
     fn lit(&self, dir: DVec3) -> f32 {
         self.shadows.map_or(1.0, |(hf, s)| s.lit(hf, dir) as f32)
     }
+
+    /// The sample at unit direction `dir` of a surface `height_m` high
+    /// with unit `normal`: the palette's albedo at that slope, as `render`
+    /// shades, and the lit fraction.
+    fn texel(&self, dir: DVec3, height_m: f64, normal: DVec3) -> Texel {
+        let c = normal.dot(dir).clamp(1e-3, 1.0);
+        let albedo = self
+            .terrain
+            .albedo(dir, height_m, (1.0 - c * c).sqrt() / c)
+            .map(|a| a as f32);
+        (
+            [height_m as f32, albedo[0], albedo[1], albedo[2]],
+            [
+                normal.x as f32,
+                normal.y as f32,
+                normal.z as f32,
+                self.lit(dir),
+            ],
+        )
+    }
 }
 
 /// The samples of `rect` of level `k` on `frame`, row-major. Heights are
@@ -242,22 +262,7 @@ pub fn compute(frame: &PlaneFrame, k: usize, rect: Rect, src: Sources) -> Vec<Te
             let dx = surface(i + 1, j) - surface(i - 1, j);
             let dy = surface(i, j + 1) - surface(i, j - 1);
             let normal = dx.cross(dy).try_normalize().unwrap_or(dir);
-            let c = normal.dot(dir).clamp(1e-3, 1.0);
-            let albedo = src.terrain.albedo(dir, height, (1.0 - c * c).sqrt() / c);
-            (
-                [
-                    height as f32,
-                    albedo[0] as f32,
-                    albedo[1] as f32,
-                    albedo[2] as f32,
-                ],
-                [
-                    normal.x as f32,
-                    normal.y as f32,
-                    normal.z as f32,
-                    src.lit(dir),
-                ],
-            )
+            src.texel(dir, height, normal)
         })
         .collect()
 }
@@ -302,22 +307,7 @@ pub fn compute_global(src: Sources) -> Vec<Texel> {
             let normal = (dir - e * (dh_e / step_e) - nn * (dh_n / step_n))
                 .try_normalize()
                 .unwrap_or(dir);
-            let c = normal.dot(dir).clamp(1e-3, 1.0);
-            let albedo = src.terrain.albedo(dir, height, (1.0 - c * c).sqrt() / c);
-            (
-                [
-                    height as f32,
-                    albedo[0] as f32,
-                    albedo[1] as f32,
-                    albedo[2] as f32,
-                ],
-                [
-                    normal.x as f32,
-                    normal.y as f32,
-                    normal.z as f32,
-                    src.lit(dir),
-                ],
-            )
+            src.texel(dir, height, normal)
         })
         .collect()
 }
