@@ -85,8 +85,7 @@ pub fn clipmap_for(
         terrain,
         shadows: shadows.as_ref().map(|s| (hf, s)),
     };
-    let clearance = camera.eye.length() - hf.radius() - ground_m;
-    Clipmap::for_camera(camera, clearance, src)
+    Clipmap::for_camera(camera, ground_m, src)
 }
 
 /// The terrain's light and the pass's settings for a frame of `scene`: the

@@ -43,11 +43,12 @@ fn frame(c: &mut Criterion) {
         terrain: &terrain,
         shadows: Some((&hf, &shadows)),
     };
-    let clearance = cam.altitude_m;
+    let ground = hf.height(site);
+    let clearance = camera.eye.length() - p.bottom_radius_m - ground;
     group.bench_function("terrain clipmap whole (cpu)", |b| {
-        b.iter(|| Clipmap::for_camera(&camera, clearance, src))
+        b.iter(|| Clipmap::for_camera(&camera, ground, src))
     });
-    let map = Clipmap::for_camera(&camera, clearance, src);
+    let map = Clipmap::for_camera(&camera, ground, src);
     // 10 m east: the finest levels take in new columns.
     let moved = (camera.eye + camera.east * 10.0).normalize();
     let layout = map

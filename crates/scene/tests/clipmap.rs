@@ -211,8 +211,7 @@ fn the_drawn_terrain_has_no_cracks() {
             }
             let ground = terrain.height(site, 1.0);
             let camera = scene.camera.place(MARS_RADIUS_M, ground);
-            let clearance = camera.eye.length() - MARS_RADIUS_M - ground;
-            let map = Clipmap::for_camera(&camera, clearance, src(&terrain));
+            let map = Clipmap::for_camera(&camera, ground, src(&terrain));
             let frame =
                 read_back(&ctx, &render_gpu(&ctx, &map, &camera, &lighting(&camera))).unwrap();
             let n = holes(&frame.depth, 640, 360);

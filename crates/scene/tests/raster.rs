@@ -40,8 +40,7 @@ fn compare(scene_name: &str, width: usize, height: usize) {
         terrain: &terrain,
         shadows: Some((&hf, &shadows)),
     };
-    let clearance = cam.eye.length() - radius - hf.height(site);
-    let map = Clipmap::for_camera(&cam, clearance, src);
+    let map = Clipmap::for_camera(&cam, hf.height(site), src);
     let gpu = read_back(&ctx, &render_gpu(&ctx, &map, &cam, &lighting)).unwrap();
     let n = width * height;
     let (mut both, mut mask_differs, mut near) = (0, 0, 0);

@@ -113,7 +113,6 @@ impl SpectralModel {
     /// Luminance (cd m⁻²) of Y = 1 in [`SpectralModel::xyz`]'s scale:
     /// 683 lm W⁻¹ × ∫ȳ dλ over the wavelengths' bins.
     pub fn candela_per_unit(&self) -> f64 {
-        crate::physics::spectra::MAX_LUMINOUS_EFFICACY_LM_PER_W
-            * self.weights.iter().map(|w| w[1]).sum::<f64>()
+        super::candela_per_unit(&self.atmosphere.wavelengths_nm)
     }
 }

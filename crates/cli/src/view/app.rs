@@ -322,11 +322,12 @@ impl Viewer {
         let placed = camera.place(radius, ground);
         let (sun, scale) = sun_of(&session.controls.sun, &placed, &session.site)?;
         let lighting = session.light(sun, scale).0;
-        let src = TerrainSources::new(session.terrain.clone(), heightfield, camera, lighting);
-        let map = Clipmap::for_camera(
-            &placed,
-            placed.eye.length() - radius - ground,
-            src.sources(),
+        let (src, map) = jobs::whole_over(
+            session.terrain.clone(),
+            heightfield,
+            camera,
+            radius,
+            lighting,
         );
         let terrain = Terrain {
             gpu: GpuClipmap::new(&gpu.ctx.device, &gpu.ctx.queue, &map),

@@ -154,13 +154,25 @@ pub fn whole(
     lighting: Lighting,
 ) -> TerrainUpdate {
     let hf = Arc::new(aresky_pipeline::heightfield_around(&terrain, &camera));
-    let ground = hf.height(direction(camera.latitude_deg, camera.longitude_deg));
-    let placed = camera.place(radius_m, ground);
-    let src = TerrainSources::new(terrain, hf, camera, lighting);
-    // As `aresky_pipeline::clipmap_for` makes it for `render`.
-    let clearance = placed.eye.length() - radius_m - ground;
-    let map = Clipmap::for_camera(&placed, clearance, src.sources());
+    let (src, map) = whole_over(terrain, hf, camera, radius_m, lighting);
     TerrainUpdate::Whole(Box::new(src), Box::new(map))
+}
+
+/// The clipmap `render` draws for `camera` over `heightfield` (built for
+/// that camera), with its sources.
+pub fn whole_over(
+    terrain: Arc<ProceduralTerrain>,
+    heightfield: Arc<Heightfield>,
+    camera: SceneCamera,
+    radius_m: f64,
+    lighting: Lighting,
+) -> (TerrainSources, Clipmap) {
+    let ground = heightfield.height(direction(camera.latitude_deg, camera.longitude_deg));
+    let placed = camera.place(radius_m, ground);
+    let src = TerrainSources::new(terrain, heightfield, camera, lighting);
+    // As `aresky_pipeline::clipmap_for` makes it for `render`.
+    let map = Clipmap::for_camera(&placed, ground, src.sources());
+    (src, map)
 }
 
 /// Which tables: an atmosphere (preset or file) and the dust optical depth

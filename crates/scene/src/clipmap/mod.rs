@@ -538,10 +538,11 @@ pub fn patch(old: &Layout, layout: Layout, src: Sources) -> Patch {
 }
 
 impl Clipmap {
-    /// The clipmap `render` draws for `camera` (`clearance_m` above the
-    /// ground): the plane under the camera, every level the camera can
-    /// resolve, computed now.
-    pub fn for_camera(camera: &crate::PlacedCamera, clearance_m: f64, src: Sources) -> Self {
+    /// The clipmap `render` draws for `camera`, placed over ground
+    /// `ground_m` above the datum: the plane under the camera, every level
+    /// the camera can resolve from its clearance, computed now.
+    pub fn for_camera(camera: &crate::PlacedCamera, ground_m: f64, src: Sources) -> Self {
+        let clearance_m = camera.eye.length() - src.terrain.radius_m - ground_m;
         let nadir = camera.eye.normalize();
         let frame = PlaneFrame::new(src.terrain.radius_m, nadir);
         let layout = Layout::around(frame, nadir, clearance_m).expect("the nadir is the centre");
