@@ -3,7 +3,7 @@
 
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
-use aresky_atmosphere::io::cache::{load_or_compute, CacheOutcome};
+use aresky_atmosphere::io::cache::{load_or_compute_groups, CacheOutcome};
 use aresky_atmosphere::params::presets::preset_or_file;
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::{PrecomputeSettings, Stage};
@@ -161,11 +161,12 @@ impl AtmosphereArgs {
         }
         let atm = SpectralAtmosphere::of(params, visible_wavelengths_nm(n))
             .with_context(|| format!("--wavelengths {n}"))?;
-        let groups = atm
-            .groups
-            .iter()
-            .map(|p| Ok(AtmosphereModel::new(p.clone(), self.tables(p, &settings)?)))
-            .collect::<Result<Vec<_>>>()?;
+        let groups = self
+            .group_tables(&atm.groups, &settings)?
+            .into_iter()
+            .zip(&atm.groups)
+            .map(|(t, p)| AtmosphereModel::new(p.clone(), t))
+            .collect();
         Ok(Some(SpectralModel::from_groups(atm, groups)))
     }
 
@@ -175,6 +176,17 @@ impl AtmosphereArgs {
         params: &AtmosphereParameters,
         settings: &PrecomputeSettings,
     ) -> Result<TableSet> {
+        let mut sets = self.group_tables(std::slice::from_ref(params), settings)?;
+        Ok(sets.pop().expect("one group"))
+    }
+
+    /// The tables of wavelength groups of one atmosphere, from the cache or
+    /// computed together, with a progress bar on a terminal.
+    pub fn group_tables(
+        &self,
+        groups: &[AtmosphereParameters],
+        settings: &PrecomputeSettings,
+    ) -> Result<Vec<TableSet>> {
         let bar = ProgressBar::new(Stage::total_steps(settings.scattering_orders) as u64);
         bar.set_style(
             ProgressStyle::with_template(
@@ -191,18 +203,29 @@ impl AtmosphereArgs {
                 bar.set_message(format!("{s:?}"));
             }
         };
-        let (tables, outcome) = load_or_compute(params, settings, !self.no_cache, &progress)?;
+        let sets = load_or_compute_groups(groups, settings, !self.no_cache, &progress)?;
         bar.finish_and_clear();
-        if let CacheOutcome::Computed { reason } = outcome {
+        let computed: Vec<(&TableSet, &String)> = sets
+            .iter()
+            .filter_map(|(t, o)| match o {
+                CacheOutcome::Computed { reason } => Some((t, reason)),
+                CacheOutcome::Loaded => None,
+            })
+            .collect();
+        if let Some((tables, reason)) = computed.first() {
             let c = &tables.order_contributions;
+            let what = match groups.len() {
+                1 => String::new(),
+                n => format!(", {} of {n} wavelength groups", computed.len()),
+            };
             eprintln!(
-                "aresky: computed tables for `{}` ({reason}); {} orders, the last added {:.3} %, extrapolated tail {:.3} %",
-                params.name,
+                "aresky: computed tables for `{}` ({reason}{what}); {} orders, the last added {:.3} %, extrapolated tail {:.3} %",
+                groups[0].name,
                 c.len(),
                 100.0 * c.last().copied().unwrap_or(0.0),
                 100.0 * tables.extrapolated_tail
             );
         }
-        Ok(tables)
+        Ok(sets.into_iter().map(|(t, _)| t).collect())
     }
 }

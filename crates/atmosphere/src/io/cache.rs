@@ -6,7 +6,7 @@ use super::output::remove_stale_temporaries;
 use super::table_files::{cache_key, read_tables, write_tables};
 use crate::error::{Error, Result};
 use crate::params::AtmosphereParameters;
-use crate::precompute::{precompute, PrecomputeSettings, Stage};
+use crate::precompute::{precompute_groups, PrecomputeSettings, Stage};
 use crate::tables::TableSet;
 use std::path::{Path, PathBuf};
 
@@ -60,23 +60,78 @@ pub fn load_or_compute_in(
     use_cache: bool,
     progress: &(dyn Fn(Stage) + Sync),
 ) -> Result<(TableSet, CacheOutcome)> {
-    let dir = cache_root.join(cache_key(params, settings));
-    let reason = if !use_cache {
-        "cache disabled".to_string()
-    } else if !dir.exists() {
-        "not in cache".to_string()
+    let mut sets = load_or_compute_groups_in(
+        cache_root,
+        std::slice::from_ref(params),
+        settings,
+        use_cache,
+        progress,
+    )?;
+    Ok(sets.pop().expect("one group"))
+}
+
+/// [`load_or_compute`] for the wavelength groups of one atmosphere (an
+/// entry per group): the groups the cache lacks are computed together
+/// (`precompute_groups`), in group order.
+pub fn load_or_compute_groups(
+    groups: &[AtmosphereParameters],
+    settings: &PrecomputeSettings,
+    use_cache: bool,
+    progress: &(dyn Fn(Stage) + Sync),
+) -> Result<Vec<(TableSet, CacheOutcome)>> {
+    load_or_compute_groups_in(&cache_dir(), groups, settings, use_cache, progress)
+}
+
+/// [`load_or_compute_groups`] with an explicit cache folder.
+pub fn load_or_compute_groups_in(
+    cache_root: &Path,
+    groups: &[AtmosphereParameters],
+    settings: &PrecomputeSettings,
+    use_cache: bool,
+    progress: &(dyn Fn(Stage) + Sync),
+) -> Result<Vec<(TableSet, CacheOutcome)>> {
+    let dirs: Vec<_> = groups
+        .iter()
+        .map(|p| cache_root.join(cache_key(p, settings)))
+        .collect();
+    // Each group's cached tables, or why they must be computed.
+    let found: Vec<std::result::Result<TableSet, String>> = groups
+        .iter()
+        .zip(&dirs)
+        .map(|(p, dir)| {
+            if !use_cache {
+                Err("cache disabled".to_string())
+            } else if !dir.exists() {
+                Err("not in cache".to_string())
+            } else {
+                read_tables(dir, p, settings).map_err(|e| format!("cache entry rejected: {e}"))
+            }
+        })
+        .collect();
+    let missing: Vec<usize> = (0..groups.len()).filter(|&g| found[g].is_err()).collect();
+    let to_compute: Vec<AtmosphereParameters> =
+        missing.iter().map(|&g| groups[g].clone()).collect();
+    let mut computed = if to_compute.is_empty() {
+        Vec::new()
     } else {
-        match read_tables(&dir, params, settings) {
-            Ok(t) => return Ok((t, CacheOutcome::Loaded)),
-            Err(e) => format!("cache entry rejected: {e}"),
-        }
-    };
-    let tables = precompute(params, settings, progress)?;
-    let reason = match store(&dir, params, settings, &tables) {
-        Ok(()) => reason,
-        Err(e) => format!("{reason}; could not write cache: {e}"),
-    };
-    Ok((tables, CacheOutcome::Computed { reason }))
+        precompute_groups(&to_compute, settings, progress)?
+    }
+    .into_iter();
+    let mut out = Vec::with_capacity(groups.len());
+    for (g, f) in found.into_iter().enumerate() {
+        out.push(match f {
+            Ok(t) => (t, CacheOutcome::Loaded),
+            Err(reason) => {
+                let tables = computed.next().expect("computed every missing group");
+                let reason = match store(&dirs[g], &groups[g], settings, &tables) {
+                    Ok(()) => reason,
+                    Err(e) => format!("{reason}; could not write cache: {e}"),
+                };
+                (tables, CacheOutcome::Computed { reason })
+            }
+        });
+    }
+    Ok(out)
 }
 
 /// Writes an entry into a temporary folder, then renames it into place.

@@ -4,7 +4,7 @@
 //! at the reference wavelength sets the column amount.
 
 use super::{DensityProfile, MieComponent};
-use crate::physics::mie::{mie_ensemble, phase_grid_u, SizeDistribution};
+use crate::physics::mie::{mie_ensemble_cached, phase_grid_u, SizeDistribution};
 use crate::physics::phase::{PhaseFunction, TabulatedPhase};
 use glam::DVec3;
 use num_complex::Complex64;
@@ -125,7 +125,7 @@ impl DustOptics {
         let ens: Vec<_> = waves
             .par_iter()
             .map(|&w| {
-                mie_ensemble(
+                mie_ensemble_cached(
                     dist,
                     w * 1e-9,
                     index.at(w).expect("index covers wavelength"),

@@ -153,6 +153,23 @@ impl AtmosphereParameters {
             .map_or(DVec3::ZERO, |m| m.phase.evaluate(nu))
     }
 
+    /// [`Self::mie_phase`] at a precomputed argument.
+    #[inline]
+    pub fn mie_phase_at(&self, arg: &crate::physics::phase::PhaseArgument) -> DVec3 {
+        self.mie
+            .as_ref()
+            .map_or(DVec3::ZERO, |m| m.phase.evaluate_at(arg))
+    }
+
+    /// [`Self::mie_phase_at`] with tables interpolated linearly
+    /// (`PhaseFunction::evaluate_linear_at`).
+    #[inline]
+    pub fn mie_phase_linear_at(&self, arg: &crate::physics::phase::PhaseArgument) -> DVec3 {
+        self.mie
+            .as_ref()
+            .map_or(DVec3::ZERO, |m| m.phase.evaluate_linear_at(arg))
+    }
+
     /// All density profiles of the atmosphere.
     pub fn profiles(&self) -> impl Iterator<Item = &DensityProfile> {
         self.rayleigh

@@ -174,6 +174,42 @@ pub fn phase_grid_u(n: usize) -> Vec<f64> {
     (0..n).map(|i| i as f64 / (n - 1) as f64).collect()
 }
 
+/// [`mie_ensemble`], remembered for the process: the spectral presets ask
+/// for the same wavelengths again (each group's reference wavelength, the
+/// representative triple, a changed dust optical depth's rebuild).
+pub fn mie_ensemble_cached(
+    dist: &SizeDistribution,
+    wavelength_m: f64,
+    m: Complex64,
+    radii: usize,
+    phase_points: usize,
+) -> std::sync::Arc<MieEnsemble> {
+    use std::collections::HashMap;
+    use std::sync::{Arc, Mutex, OnceLock};
+    type Key = (String, u64, u64, u64, usize, usize);
+    static CACHE: OnceLock<Mutex<HashMap<Key, Arc<MieEnsemble>>>> = OnceLock::new();
+    let key = (
+        format!("{dist:?}"),
+        wavelength_m.to_bits(),
+        m.re.to_bits(),
+        m.im.to_bits(),
+        radii,
+        phase_points,
+    );
+    let cache = CACHE.get_or_init(Default::default);
+    if let Some(e) = cache.lock().expect("Mie cache lock").get(&key) {
+        return e.clone();
+    }
+    // Computed outside the lock: two threads may both compute a key once.
+    let e = Arc::new(mie_ensemble(dist, wavelength_m, m, radii, phase_points));
+    let mut map = cache.lock().expect("Mie cache lock");
+    if map.len() > 256 {
+        map.clear();
+    }
+    map.insert(key, e.clone());
+    e
+}
+
 /// Averages Mie theory over `dist` at wavelength `wavelength_m` for index
 /// `m`, with `radii` quadrature points in ln r and the phase function on
 /// `phase_points` values of u = sin(θ/2).

@@ -38,6 +38,8 @@ pub struct TabulatedPhase {
     /// Source values per angle (one per channel), any positive scale.
     pub values: Vec<[f64; 3]>,
     ln_p: Vec<[f64; 3]>,
+    /// exp(ln_p): the node values, for [`Self::evaluate_linear_at`].
+    p: Vec<[f64; 3]>,
 }
 
 impl TabulatedPhase {
@@ -70,10 +72,12 @@ impl TabulatedPhase {
             let shift = integral.ln();
             ln_p.iter_mut().for_each(|v| v[c] -= shift);
         }
+        let p = ln_p.iter().map(|v| v.map(f64::exp)).collect();
         TabulatedPhase {
             angles_deg,
             values,
             ln_p,
+            p,
         }
     }
 
@@ -86,17 +90,58 @@ impl TabulatedPhase {
     /// Phase function per channel at scattering cosine ν, sr⁻¹.
     #[inline]
     pub fn evaluate(&self, nu: f64) -> DVec3 {
-        let n = self.ln_p.len();
-        let u = (0.5 * (1.0 - nu)).max(0.0).sqrt();
-        let x = u.min(1.0) * (n - 1) as f64;
-        let i = (x as usize).min(n - 2);
-        let f = x - i as f64;
+        self.evaluate_at(&PhaseArgument::new(nu))
+    }
+
+    /// The table interpolated linearly in p rather than in ln p: equal to
+    /// [`Self::evaluate_at`] to second order in the node spacing (≤ 1e-5
+    /// relative across Martian dust's diffraction peak), and consistent
+    /// with the trapezoidal normalisation; no exponential, for the phase
+    /// kernels' ~10⁸ evaluations.
+    #[inline]
+    pub fn evaluate_linear_at(&self, arg: &PhaseArgument) -> DVec3 {
+        let (i, f) = (arg.index, arg.fraction);
+        let a = DVec3::from_array(self.p[i]);
+        a + (DVec3::from_array(self.p[i + 1]) - a) * f
+    }
+
+    /// [`Self::evaluate`] at a scattering angle whose table position is
+    /// already known (shared by every table, which all have
+    /// [`TABULATED_PHASE_POINTS`] points).
+    #[inline]
+    pub fn evaluate_at(&self, arg: &PhaseArgument) -> DVec3 {
+        let (i, f) = (arg.index, arg.fraction);
         let (a, b) = (self.ln_p[i], self.ln_p[i + 1]);
         DVec3::new(
             (a[0] + (b[0] - a[0]) * f).exp(),
             (a[1] + (b[1] - a[1]) * f).exp(),
             (a[2] + (b[2] - a[2]) * f).exp(),
         )
+    }
+}
+
+/// A scattering cosine ν with its position in the tabulated phase
+/// functions' grid (uniform in u = sin(θ/2) = √((1 − ν)/2)), computed once
+/// where several phase functions are evaluated at the same angle.
+#[derive(Debug, Clone, Copy)]
+pub struct PhaseArgument {
+    pub nu: f64,
+    index: usize,
+    fraction: f64,
+}
+
+impl PhaseArgument {
+    #[inline]
+    pub fn new(nu: f64) -> Self {
+        let n = TABULATED_PHASE_POINTS;
+        let u = (0.5 * (1.0 - nu)).max(0.0).sqrt();
+        let x = u.min(1.0) * (n - 1) as f64;
+        let index = (x as usize).min(n - 2);
+        PhaseArgument {
+            nu,
+            index,
+            fraction: x - index as f64,
+        }
     }
 }
 
@@ -115,6 +160,16 @@ impl PhaseFunction {
     /// Phase function value per channel, sr⁻¹, at scattering cosine `nu`.
     pub fn evaluate(&self, nu: f64) -> DVec3 {
         match self {
+            PhaseFunction::Tabulated(t) => t.evaluate(nu),
+            _ => self.evaluate_at(&PhaseArgument::new(nu)),
+        }
+    }
+
+    /// [`Self::evaluate`] at a precomputed argument.
+    #[inline]
+    pub fn evaluate_at(&self, arg: &PhaseArgument) -> DVec3 {
+        let nu = arg.nu;
+        match self {
             PhaseFunction::CornetteShanks { g } => DVec3::new(
                 cornette_shanks_phase(g.x, nu),
                 cornette_shanks_phase(g.y, nu),
@@ -125,7 +180,17 @@ impl PhaseFunction {
                 henyey_greenstein_phase(g.y, nu),
                 henyey_greenstein_phase(g.z, nu),
             ),
-            PhaseFunction::Tabulated(t) => t.evaluate(nu),
+            PhaseFunction::Tabulated(t) => t.evaluate_at(arg),
+        }
+    }
+
+    /// [`Self::evaluate_at`], tables interpolated linearly
+    /// ([`TabulatedPhase::evaluate_linear_at`]).
+    #[inline]
+    pub fn evaluate_linear_at(&self, arg: &PhaseArgument) -> DVec3 {
+        match self {
+            PhaseFunction::Tabulated(t) => t.evaluate_linear_at(arg),
+            _ => self.evaluate_at(arg),
         }
     }
 

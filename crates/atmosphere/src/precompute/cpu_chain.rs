@@ -1,14 +1,15 @@
 //! The CPU backend of the order chain (`order_chain`): the rayon kernels of
-//! this module's siblings, in f64 with f32 tables.
+//! this module's siblings, in f64 with f32 tables, run on all wavelength
+//! groups of an atmosphere at once (one group for a plain precomputation).
 
+use super::medium::CpuMedium;
 use super::order_chain::{Ground, OrderBackend, Source};
-use super::quadrature::RayQuadrature;
 use super::radiance::PreviousOrder;
-use super::scattering_density::{GroundIrradiance, PhaseKernels, ScatteringDensity};
+use super::scattering_density::{DensityGroup, GroundIrradiance, PhaseKernels, ScatteringDensity};
 use super::single_scattering::SingleScattering;
 use super::{
     delta_m_single_correction, for_each_texel_nu, irradiance, multiple_scattering,
-    scattering_density, single_scattering, transmittance, PrecomputeSettings, Precomputer,
+    scattering_density, single_scattering, PrecomputeSettings, Precomputer,
 };
 use crate::error::Error;
 use crate::params::AtmosphereParameters;
@@ -17,27 +18,23 @@ use crate::tables::parameterization::{IrradianceGrid, ScatteringGrid};
 use crate::tables::{Table2D, Table4D};
 use std::sync::Arc;
 
-/// An atmosphere with its optical depth and scattering quadrature.
-pub struct CpuMedium {
-    pub params: AtmosphereParameters,
-    pub optical_depth: Table2D,
-    quad: RayQuadrature,
-}
-
 pub(super) struct CpuChain<'a> {
     pub cache: &'a Precomputer,
     pub settings: &'a PrecomputeSettings,
     pub grid: ScatteringGrid,
     pub igrid: IrradianceGrid,
+    /// Number of wavelength groups.
+    pub groups: usize,
 }
 
-fn previous<'t>(s: Source<'t, CpuChain<'_>>) -> PreviousOrder<'t> {
+/// Group g's radiance of an order.
+fn previous<'t>(s: Source<'t, CpuChain<'_>>, g: usize) -> PreviousOrder<'t> {
     match s {
         Source::Single(s) => PreviousOrder::Single {
-            rayleigh: &s.rayleigh,
-            mie: &s.mie,
+            rayleigh: &s[g].rayleigh,
+            mie: &s[g].mie,
         },
-        Source::Multiple(t) => PreviousOrder::Multiple(t),
+        Source::Multiple(t) => PreviousOrder::Multiple(&t[g]),
     }
 }
 
@@ -47,147 +44,162 @@ fn total_of(t: &Table4D) -> f64 {
 
 impl OrderBackend for CpuChain<'_> {
     type Error = Error;
-    type Medium = CpuMedium;
-    type Single = SingleScattering;
-    type Radiance = Table4D;
-    type Irradiance = Table2D;
+    type Params = Vec<AtmosphereParameters>;
+    type Medium = Vec<CpuMedium>;
+    type Single = Vec<SingleScattering>;
+    type Radiance = Vec<Table4D>;
+    type Irradiance = Vec<Table2D>;
     type Density = ScatteringDensity;
-    type Kernels = Arc<PhaseKernels>;
+    type Kernels = Vec<Arc<PhaseKernels>>;
     const CHEAP_TOTALS: bool = true;
 
-    fn medium(&mut self, params: &AtmosphereParameters) -> Result<CpuMedium, Error> {
-        let s = self.settings;
-        let t_quad = RayQuadrature::new(params, s.transmittance_gauss_order);
-        Ok(CpuMedium {
-            params: params.clone(),
-            optical_depth: transmittance::compute_optical_depth_table(
-                params,
-                &t_quad,
-                &s.resolution,
-            ),
-            quad: RayQuadrature::new(params, s.scattering_gauss_order),
-        })
+    fn medium(&mut self, groups: &Vec<AtmosphereParameters>) -> Result<Vec<CpuMedium>, Error> {
+        Ok(groups
+            .iter()
+            .map(|p| CpuMedium::new(p, self.settings))
+            .collect())
     }
 
-    fn single_scattering(&mut self, m: &CpuMedium) -> Result<SingleScattering, Error> {
-        Ok(single_scattering::compute_single_scattering(
-            &m.params,
-            &m.quad,
-            &self.grid,
-            &m.optical_depth,
-        ))
+    fn single_scattering(&mut self, m: &Vec<CpuMedium>) -> Result<Vec<SingleScattering>, Error> {
+        Ok(single_scattering::compute_single_scattering(m, &self.grid))
     }
 
-    fn phase_kernels(&mut self, chain: &CpuMedium) -> Result<Arc<PhaseKernels>, Error> {
+    fn phase_kernels(&mut self, chain: &Vec<CpuMedium>) -> Result<Vec<Arc<PhaseKernels>>, Error> {
+        let params: Vec<&AtmosphereParameters> = chain.iter().map(|m| &m.params).collect();
         Ok(self
             .cache
-            .kernels(&chain.params, &self.grid, &self.settings.density))
+            .kernels(&params, &self.grid, &self.settings.density))
     }
 
     fn delta_m_single_correction(
         &mut self,
-        exact: (&CpuMedium, &SingleScattering),
-        chain: (&CpuMedium, &SingleScattering),
-    ) -> Result<Table4D, Error> {
-        Ok(delta_m_single_correction(
-            &exact.0.params,
-            &chain.0.params,
-            exact.1,
-            chain.1,
-            &self.grid,
-        ))
+        exact: (&Vec<CpuMedium>, &Vec<SingleScattering>),
+        chain: (&Vec<CpuMedium>, &Vec<SingleScattering>),
+    ) -> Result<Vec<Table4D>, Error> {
+        Ok((0..exact.0.len())
+            .map(|g| {
+                delta_m_single_correction(
+                    &exact.0[g].params,
+                    &chain.0[g].params,
+                    &exact.1[g],
+                    &chain.1[g],
+                    &self.grid,
+                )
+            })
+            .collect())
     }
 
     fn scattering_density(
         &mut self,
-        m: &CpuMedium,
-        kernels: &Arc<PhaseKernels>,
+        m: &Vec<CpuMedium>,
+        kernels: &Vec<Arc<PhaseKernels>>,
         source: Source<'_, Self>,
         ground: Ground<'_, Self>,
     ) -> Result<ScatteringDensity, Error> {
-        let ground = match ground {
-            Ground::Direct => GroundIrradiance::Direct,
-            Ground::Table(t) => GroundIrradiance::Table(t),
-        };
+        let groups: Vec<DensityGroup> = m
+            .iter()
+            .enumerate()
+            .map(|(g, m)| DensityGroup {
+                params: &m.params,
+                kernels: &kernels[g],
+                optical_depth: &m.optical_depth,
+                previous: previous(source, g),
+                ground: match ground {
+                    Ground::Direct => GroundIrradiance::Direct,
+                    Ground::Table(t) => GroundIrradiance::Table(&t[g]),
+                },
+            })
+            .collect();
         Ok(scattering_density::compute_scattering_density(
-            &m.params,
+            &groups,
             &self.grid,
             &self.settings.density,
-            kernels,
-            &m.optical_depth,
-            &previous(source),
-            &ground,
         ))
     }
 
     fn indirect_irradiance(
         &mut self,
-        m: &CpuMedium,
+        m: &Vec<CpuMedium>,
         source: Source<'_, Self>,
-    ) -> Result<Table2D, Error> {
+    ) -> Result<Vec<Table2D>, Error> {
         let s = self.settings;
-        Ok(irradiance::compute_indirect_irradiance(
-            &m.params,
-            &self.grid,
-            &self.igrid,
-            &previous(source),
-            s.resolution.irradiance_mu_s,
-            s.resolution.irradiance_r,
-            s.irradiance_polar,
-            s.irradiance_azimuth,
-        ))
+        Ok(m.iter()
+            .enumerate()
+            .map(|(g, m)| {
+                irradiance::compute_indirect_irradiance(
+                    &m.params,
+                    &self.grid,
+                    &self.igrid,
+                    &previous(source, g),
+                    s.resolution.irradiance_mu_s,
+                    s.resolution.irradiance_r,
+                    s.irradiance_polar,
+                    s.irradiance_azimuth,
+                )
+            })
+            .collect())
     }
 
     fn multiple_scattering(
         &mut self,
-        m: &CpuMedium,
+        m: &Vec<CpuMedium>,
         density: &ScatteringDensity,
-    ) -> Result<Table4D, Error> {
+    ) -> Result<Vec<Table4D>, Error> {
         Ok(multiple_scattering::compute_multiple_scattering(
-            &m.params, &m.quad, &self.grid, density,
+            m, &self.grid, density,
         ))
     }
 
     fn total(&mut self, t: Source<'_, Self>) -> Result<f64, Error> {
         Ok(match t {
-            Source::Single(s) => total_of(&s.rayleigh) + total_of(&s.mie),
-            Source::Multiple(t) => total_of(t),
+            Source::Single(s) => s
+                .iter()
+                .map(|s| total_of(&s.rayleigh) + total_of(&s.mie))
+                .sum(),
+            Source::Multiple(t) => t.iter().map(total_of).sum(),
         })
     }
 
-    fn scattering_sum(&mut self, single: &SingleScattering) -> Result<Table4D, Error> {
-        Ok(single.rayleigh.clone())
+    fn scattering_sum(&mut self, single: &Vec<SingleScattering>) -> Result<Vec<Table4D>, Error> {
+        Ok(single.iter().map(|s| s.rayleigh.clone()).collect())
     }
 
-    fn irradiance_sum(&mut self) -> Result<Table2D, Error> {
+    fn irradiance_sum(&mut self) -> Result<Vec<Table2D>, Error> {
         let r = &self.settings.resolution;
-        Ok(Table2D::new(r.irradiance_mu_s, r.irradiance_r))
+        Ok(vec![
+            Table2D::new(r.irradiance_mu_s, r.irradiance_r);
+            self.groups
+        ])
     }
 
     fn accumulate_scattering(
         &mut self,
-        sum: &mut Table4D,
-        delta: &Table4D,
+        sum: &mut Vec<Table4D>,
+        delta: &Vec<Table4D>,
         scale: f32,
     ) -> Result<(), Error> {
-        for_each_texel_nu(&self.grid, |texel, nu| {
-            let f = scale / rayleigh_phase(nu) as f32;
-            let o = 3 * texel;
-            for c in 0..3 {
-                sum.data[o + c] += delta.data[o + c] * f;
-            }
-        });
+        for (sum, delta) in sum.iter_mut().zip(delta) {
+            for_each_texel_nu(&self.grid, |texel, nu| {
+                let f = scale / rayleigh_phase(nu) as f32;
+                let o = 3 * texel;
+                for c in 0..3 {
+                    sum.data[o + c] += delta.data[o + c] * f;
+                }
+            });
+        }
         Ok(())
     }
 
     fn accumulate_irradiance(
         &mut self,
-        sum: &mut Table2D,
-        e: &Table2D,
+        sum: &mut Vec<Table2D>,
+        e: &Vec<Table2D>,
         scale: f32,
     ) -> Result<(), Error> {
-        for (a, b) in sum.data.iter_mut().zip(&e.data) {
-            *a += *b * scale;
+        for (sum, e) in sum.iter_mut().zip(e) {
+            for (a, b) in sum.data.iter_mut().zip(&e.data) {
+                *a += *b * scale;
+            }
         }
         Ok(())
     }

@@ -9,6 +9,7 @@
 mod cpu_chain;
 pub mod delta_scaling;
 pub mod irradiance;
+pub mod medium;
 pub mod multiple_scattering;
 pub mod order_chain;
 pub mod path;
@@ -250,6 +251,18 @@ pub fn precompute(
     Precomputer::default().precompute(params, settings, progress)
 }
 
+/// Computes the table sets of an atmosphere's wavelength groups together
+/// (same geometry and density profiles; `spectral::SpectralAtmosphere`'s
+/// groups), in group order: each equals its group's [`precompute`], bit for
+/// bit, at a fraction of the cost of computing them one by one.
+pub fn precompute_groups(
+    groups: &[AtmosphereParameters],
+    settings: &PrecomputeSettings,
+    progress: &(dyn Fn(Stage) + Sync),
+) -> Result<Vec<TableSet>> {
+    Precomputer::default().precompute_groups(groups, settings, progress)
+}
+
 /// What the phase kernels depend on: the grid, the sphere quadrature and the
 /// phase functions — not the amounts of gas and dust. (Also the GPU's cache
 /// key.)
@@ -284,25 +297,34 @@ impl KernelKey {
 /// only what depends on it.
 #[derive(Default)]
 pub struct Precomputer {
-    kernels: std::sync::Mutex<Option<(KernelKey, std::sync::Arc<PhaseKernels>)>>,
+    /// The last run's kernels, one per wavelength group.
+    kernels: std::sync::Mutex<Vec<(KernelKey, std::sync::Arc<PhaseKernels>)>>,
 }
 
 impl Precomputer {
+    /// The kernels of each group, from the last run where the key matches,
+    /// the others computed together.
     fn kernels(
         &self,
-        params: &AtmosphereParameters,
+        groups: &[&AtmosphereParameters],
         grid: &ScatteringGrid,
         q: &DensityQuadrature,
-    ) -> std::sync::Arc<PhaseKernels> {
-        let key = KernelKey::new(params, grid, q);
+    ) -> Vec<std::sync::Arc<PhaseKernels>> {
+        let keys: Vec<KernelKey> = groups.iter().map(|p| KernelKey::new(p, grid, q)).collect();
         let mut slot = self.kernels.lock().expect("kernel cache lock");
-        if let Some((k, kernels)) = slot.as_ref() {
-            if *k == key {
-                return kernels.clone();
-            }
+        let cached = |k: &KernelKey| slot.iter().find(|(c, _)| c == k).map(|(_, v)| v.clone());
+        let mut found: Vec<Option<std::sync::Arc<PhaseKernels>>> =
+            keys.iter().map(cached).collect();
+        let missing: Vec<usize> = (0..groups.len()).filter(|&g| found[g].is_none()).collect();
+        let params: Vec<&AtmosphereParameters> = missing.iter().map(|&g| groups[g]).collect();
+        for (g, k) in missing
+            .iter()
+            .zip(PhaseKernels::compute_groups(&params, grid, q))
+        {
+            found[*g] = Some(std::sync::Arc::new(k));
         }
-        let kernels = std::sync::Arc::new(PhaseKernels::compute(params, grid, q));
-        *slot = Some((key, kernels.clone()));
+        let kernels: Vec<_> = found.into_iter().map(|k| k.expect("computed")).collect();
+        *slot = keys.into_iter().zip(kernels.iter().cloned()).collect();
         kernels
     }
 
@@ -313,38 +335,58 @@ impl Precomputer {
         settings: &PrecomputeSettings,
         progress: &(dyn Fn(Stage) + Sync),
     ) -> Result<TableSet> {
-        precompute_with(self, params, settings, progress)
+        let mut sets = self.precompute_groups(std::slice::from_ref(params), settings, progress)?;
+        Ok(sets.pop().expect("one group"))
     }
-}
 
-fn precompute_with(
-    cache: &Precomputer,
-    params: &AtmosphereParameters,
-    settings: &PrecomputeSettings,
-    progress: &(dyn Fn(Stage) + Sync),
-) -> Result<TableSet> {
-    validate_parameters(params)?;
-    settings.validate()?;
-    let res = &settings.resolution;
-    crate::memory::check("resolution", res.precompute_bytes())?;
-    let mut backend = cpu_chain::CpuChain {
-        cache,
-        settings,
-        grid: scattering_grid(params, res),
-        igrid: IrradianceGrid {
-            shell: params.shell(),
-        },
-    };
-    let c = order_chain::compute_orders(&mut backend, params, settings, progress)?;
-    let tables = TableSet {
-        resolution: *res,
-        optical_depth: c.medium.optical_depth,
-        irradiance: c.irradiance,
-        scattering: c.scattering,
-        single_mie_scattering: c.single.mie,
-        order_contributions: c.order_contributions,
-        extrapolated_tail: c.extrapolated_tail,
-    };
-    tables.check_finite()?;
-    Ok(tables)
+    /// As [`precompute_groups`], reusing the kernels of the previous run
+    /// where they apply.
+    pub fn precompute_groups(
+        &self,
+        groups: &[AtmosphereParameters],
+        settings: &PrecomputeSettings,
+        progress: &(dyn Fn(Stage) + Sync),
+    ) -> Result<Vec<TableSet>> {
+        for p in groups {
+            validate_parameters(p)?;
+        }
+        medium::check_same_geometry(groups)?;
+        settings.validate()?;
+        let res = &settings.resolution;
+        let bytes = res
+            .precompute_bytes()
+            .and_then(|b| b.checked_mul(groups.len() as u64));
+        crate::memory::check("resolution", bytes)?;
+        let mut backend = cpu_chain::CpuChain {
+            cache: self,
+            settings,
+            grid: scattering_grid(&groups[0], res),
+            igrid: IrradianceGrid {
+                shell: groups[0].shell(),
+            },
+            groups: groups.len(),
+        };
+        let c = order_chain::compute_orders(&mut backend, &groups.to_vec(), settings, progress)?;
+        let mut sets = Vec::with_capacity(groups.len());
+        for (((medium, irradiance), scattering), single) in c
+            .medium
+            .into_iter()
+            .zip(c.irradiance)
+            .zip(c.scattering)
+            .zip(c.single)
+        {
+            let tables = TableSet {
+                resolution: *res,
+                optical_depth: medium.optical_depth,
+                irradiance,
+                scattering,
+                single_mie_scattering: single.mie,
+                order_contributions: c.order_contributions.clone(),
+                extrapolated_tail: c.extrapolated_tail,
+            };
+            tables.check_finite()?;
+            sets.push(tables);
+        }
+        Ok(sets)
+    }
 }

@@ -5,12 +5,12 @@
 //!
 //! with ν constant along the ray and μs varying. Nodes, transmittance,
 //! densities and the (r, μ) interpolation weights are per ray; only the
-//! (μs, ν) weights are per texel.
+//! (μs, ν) weights are per texel, and one lookup reads every wavelength
+//! group's density (they lie side by side in the table).
 
-use super::path::trace_path;
-use super::quadrature::RayQuadrature;
+use super::medium::{split_rows, CpuMedium};
+use super::path::{trace_path, PathNode};
 use super::scattering_density::ScatteringDensity;
-use crate::params::AtmosphereParameters;
 use crate::tables::grid::RMuWeights;
 use crate::tables::parameterization::ScatteringGrid;
 use crate::tables::Table4D;
@@ -21,67 +21,76 @@ struct Node {
     r: f64,
     mu: f64,
     rm: RMuWeights,
-    /// T(x, y) w β_R ρ_R and T(x, y) w β_M ρ_M at the node.
-    coefficients: [f32; 6],
 }
 
-/// Radiance of order n on the scattering grid, W m⁻² sr⁻¹ nm⁻¹.
+/// Radiance of order n on the scattering grid for each wavelength group,
+/// W m⁻² sr⁻¹ nm⁻¹.
 pub fn compute_multiple_scattering(
-    params: &AtmosphereParameters,
-    quad: &RayQuadrature,
+    media: &[CpuMedium],
     grid: &ScatteringGrid,
     density: &ScatteringDensity,
-) -> Table4D {
-    let [_, _, n_mus, n_nu] = grid.dims;
-    let beta_r = params.rayleigh_scattering_per_m();
-    let beta_m = params.mie_scattering_per_m();
-    let mut out = Table4D::new(grid.dims);
+) -> Vec<Table4D> {
+    let groups = media.len();
+    let [n_r, n_mu, n_mus, n_nu] = grid.dims;
+    let row = 3 * n_mus * n_nu;
     let mu_s_values: Vec<f64> = (0..n_mus).map(|i| grid.texel_mu_s(i)).collect();
-    let n_mu = grid.dims[1];
-    out.data
-        .par_chunks_mut(3 * n_mus * n_nu)
+    let mut out = vec![0.0f32; n_r * n_mu * groups * row];
+    out.par_chunks_mut(groups * row)
         .enumerate()
-        .for_each(|(i, row)| {
-            let (ir, imu) = (i / n_mu, i % n_mu);
-            let r = grid.texel_r(ir);
-            let (mu, ground) = grid.texel_mu(r, imu);
+        .for_each(|(i, rows)| {
+            let r = grid.texel_r(i / n_mu);
+            let (mu, ground) = grid.texel_mu(r, i % n_mu);
             let d = grid.shell.distance_to_nearest_boundary(r, mu, ground);
-            let mut path = Vec::new();
-            trace_path(params, quad, r, mu, d, &mut path);
-            let nodes: Vec<Node> = path
-                .iter()
-                .map(|n| {
+            let mut path: Vec<PathNode> = Vec::new();
+            // Per node and group: T(x, y) w β_R ρ_R and T(x, y) w β_M ρ_M.
+            let mut coefficients: Vec<[f32; 6]> = Vec::new();
+            let mut nodes: Vec<Node> = Vec::new();
+            for (g, m) in media.iter().enumerate() {
+                trace_path(&m.params, &m.quad, r, mu, d, &mut path);
+                if g == 0 {
+                    nodes = path
+                        .iter()
+                        .map(|n| Node {
+                            t: n.t,
+                            r: n.r,
+                            mu: n.mu,
+                            rm: grid.r_mu_weights(n.r, n.mu, ground),
+                        })
+                        .collect();
+                    coefficients = vec![[0.0; 6]; nodes.len() * groups];
+                }
+                let beta_r = m.params.rayleigh_scattering_per_m();
+                let beta_m = m.params.mie_scattering_per_m();
+                for (j, n) in path.iter().enumerate() {
                     let w = n.transmittance * n.weight;
-                    Node {
-                        t: n.t,
-                        r: n.r,
-                        mu: n.mu,
-                        rm: grid.r_mu_weights(n.r, n.mu, ground),
-                        coefficients: {
-                            let a = (w * beta_r * n.rayleigh_density).as_vec3();
-                            let b = (w * beta_m * n.mie_density).as_vec3();
-                            [a.x, a.y, a.z, b.x, b.y, b.z]
-                        },
-                    }
-                })
-                .collect();
+                    let a = (w * beta_r * n.rayleigh_density).as_vec3();
+                    let b = (w * beta_m * n.mie_density).as_vec3();
+                    coefficients[j * groups + g] = [a.x, a.y, a.z, b.x, b.y, b.z];
+                }
+            }
+            let mut f = vec![0.0f32; 6 * groups];
+            let mut l = vec![0.0f32; 3 * groups];
             for (imus, &mu_s) in mu_s_values.iter().enumerate() {
                 for inu in 0..n_nu {
                     let nu = grid.texel_nu(inu, mu, mu_s);
-                    let mut l = [0.0f32; 3];
-                    for n in &nodes {
+                    l.fill(0.0);
+                    for (j, n) in nodes.iter().enumerate() {
                         let mu_s_t = ((r * mu_s + n.t * nu) / n.r).clamp(-1.0, 1.0);
                         let sn = grid.mu_s_nu_weights(n.mu, mu_s_t, nu);
-                        let f = density.table.sample(&n.rm, &sn);
-                        let c = &n.coefficients;
-                        for ch in 0..3 {
-                            l[ch] += c[ch] * f[ch] + c[ch + 3] * f[ch + 3];
+                        density.table.sample_into(&n.rm, &sn, &mut f);
+                        let c = &coefficients[j * groups..(j + 1) * groups];
+                        for ((l, f), c) in l.chunks_exact_mut(3).zip(f.chunks_exact(6)).zip(c) {
+                            for ch in 0..3 {
+                                l[ch] += c[ch] * f[ch] + c[ch + 3] * f[ch + 3];
+                            }
                         }
                     }
                     let o = 3 * (imus * n_nu + inu);
-                    row[o..o + 3].copy_from_slice(&l);
+                    for (g, l) in l.chunks_exact(3).enumerate() {
+                        rows[g * row + o..g * row + o + 3].copy_from_slice(l);
+                    }
                 }
             }
         });
-    out
+    split_rows(&out, groups, grid.dims)
 }

@@ -47,6 +47,8 @@ pub enum Ground<'a, B: OrderBackend + ?Sized> {
 /// kernels (the GPU's WGSL twins carry the same names).
 pub trait OrderBackend {
     type Error: From<crate::error::Error>;
+    /// The atmosphere, or the wavelength groups of one, computed together.
+    type Params: ChainParams;
     /// An atmosphere ready for the steps: its parameters and its
     /// optical-depth table (`compute_optical_depth_table`).
     type Medium;
@@ -65,7 +67,7 @@ pub trait OrderBackend {
     /// tolerance.
     const CHEAP_TOTALS: bool;
 
-    fn medium(&mut self, params: &AtmosphereParameters) -> Result<Self::Medium, Self::Error>;
+    fn medium(&mut self, params: &Self::Params) -> Result<Self::Medium, Self::Error>;
     fn single_scattering(&mut self, m: &Self::Medium) -> Result<Self::Single, Self::Error>;
     fn phase_kernels(&mut self, chain: &Self::Medium) -> Result<Self::Kernels, Self::Error>;
     /// `precompute::delta_m_single_correction`: ΔL of the chain's stronger
@@ -114,6 +116,38 @@ pub trait OrderBackend {
         e: &Self::Irradiance,
         scale: f32,
     ) -> Result<(), Self::Error>;
+}
+
+/// The atmospheres a chain runs on: one, or the wavelength groups of one.
+pub trait ChainParams: Sized {
+    /// The atmosphere orders ≥ 2 are computed in (`delta_scaling::delta_scaled`),
+    /// or None if no aerosol peak is narrower than `theta_c`.
+    fn delta_scaled(&self, theta_c: f64) -> Option<Self>;
+}
+
+impl ChainParams for AtmosphereParameters {
+    fn delta_scaled(&self, theta_c: f64) -> Option<Self> {
+        delta_scaling::delta_scaled(self, theta_c)
+    }
+}
+
+/// Wavelength groups: scaled together if any group needs it, the others
+/// as they are (their correction is then zero).
+impl ChainParams for Vec<AtmosphereParameters> {
+    fn delta_scaled(&self, theta_c: f64) -> Option<Self> {
+        let scaled: Vec<Option<AtmosphereParameters>> =
+            self.iter().map(|p| p.delta_scaled(theta_c)).collect();
+        if scaled.iter().all(Option::is_none) {
+            return None;
+        }
+        Some(
+            scaled
+                .into_iter()
+                .zip(self)
+                .map(|(s, p)| s.unwrap_or_else(|| p.clone()))
+                .collect(),
+        )
+    }
 }
 
 /// What the chain leaves: the tables and how the orders converged.
@@ -194,7 +228,7 @@ impl Convergence {
 /// as it starts. The parameters and settings must have been validated.
 pub fn compute_orders<B: OrderBackend>(
     b: &mut B,
-    params: &AtmosphereParameters,
+    params: &B::Params,
     settings: &PrecomputeSettings,
     progress: &(dyn Fn(Stage) + Sync),
 ) -> Result<ChainTables<B>, B::Error> {
@@ -215,7 +249,7 @@ pub fn compute_orders<B: OrderBackend>(
         // Orders ≥ 2 in the δ-M scaled atmosphere if the aerosol peak is
         // narrower than the density's polar cells.
         let theta_c = std::f64::consts::PI / settings.density.polar as f64;
-        let scaled = match delta_scaling::delta_scaled(params, theta_c) {
+        let scaled = match params.delta_scaled(theta_c) {
             Some(sp) => {
                 let m = b.medium(&sp)?;
                 let s = b.single_scattering(&m)?;

@@ -3,7 +3,7 @@
 
 use crate::params::AtmosphereParameters;
 use crate::physics::phase::rayleigh_phase;
-use crate::tables::lookup::scattering;
+use crate::tables::grid::{MuSNuWeights, RMuWeights};
 use crate::tables::parameterization::ScatteringGrid;
 use crate::tables::Table4D;
 use glam::DVec3;
@@ -32,14 +32,27 @@ impl PreviousOrder<'_> {
         nu: f64,
         intersects_ground: bool,
     ) -> DVec3 {
+        let rm = grid.r_mu_weights(r, mu, intersects_ground);
+        let sn = grid.mu_s_nu_weights(mu, mu_s, nu);
+        self.radiance_at(params, &rm, &sn, nu)
+    }
+
+    /// [`Self::radiance`] with the lookup's weights already computed (they
+    /// serve every wavelength group).
+    #[inline]
+    pub fn radiance_at(
+        &self,
+        params: &AtmosphereParameters,
+        rm: &RMuWeights,
+        sn: &MuSNuWeights,
+        nu: f64,
+    ) -> DVec3 {
         match self {
             PreviousOrder::Single { rayleigh, mie } => {
-                let rm = grid.r_mu_weights(r, mu, intersects_ground);
-                let sn = grid.mu_s_nu_weights(mu, mu_s, nu);
-                rayleigh.sample(&rm, &sn) * rayleigh_phase(nu)
-                    + mie.sample(&rm, &sn) * params.mie_phase(nu)
+                rayleigh.sample(rm, sn) * rayleigh_phase(nu)
+                    + mie.sample(rm, sn) * params.mie_phase(nu)
             }
-            PreviousOrder::Multiple(t) => scattering(t, grid, r, mu, mu_s, nu, intersects_ground),
+            PreviousOrder::Multiple(t) => t.sample(rm, sn),
         }
     }
 }

@@ -29,12 +29,12 @@
 use super::irradiance::compute_direct_irradiance;
 use super::radiance::PreviousOrder;
 use crate::params::AtmosphereParameters;
-use crate::physics::phase::rayleigh_phase;
+use crate::physics::phase::{rayleigh_phase, PhaseArgument};
 use crate::tables::lookup::{irradiance, transmittance_along_ray};
 use crate::tables::parameterization::{
     cos_sun_azimuth, IrradianceGrid, ScatteringGrid, TransmittanceGrid,
 };
-use crate::tables::{Table2D, Table4DInterleaved};
+use crate::tables::{Table2D, Table4DChannels};
 use glam::DVec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -80,80 +80,131 @@ impl PhaseKernels {
         grid: &ScatteringGrid,
         q: &DensityQuadrature,
     ) -> Self {
+        Self::compute_groups(&[params], grid, q)
+            .pop()
+            .expect("one group")
+    }
+
+    /// The kernels of each wavelength group (same grid; only the aerosol
+    /// phase functions differ), sharing the quadrature's angles and the
+    /// phase-table positions between groups.
+    pub fn compute_groups(
+        groups: &[&AtmosphereParameters],
+        grid: &ScatteringGrid,
+        q: &DensityQuadrature,
+    ) -> Vec<Self> {
         let polar = q.polar;
         let modes = q.azimuth / 2;
         let n_psi = q.kernel_azimuth_samples;
         let sub = q.kernel_polar_subsamples;
+        // (cos ψ, weight): ×2, the integral over [π, 2π] mirrors [0, π].
         let psi: Vec<(f64, f64)> = (0..=n_psi)
             .map(|j| {
                 let w = if j == 0 || j == n_psi { 0.5 } else { 1.0 };
-                // ×2: the integral over [π, 2π] mirrors [0, π].
-                (PI * j as f64 / n_psi as f64, 2.0 * w * PI / n_psi as f64)
+                let p = PI * j as f64 / n_psi as f64;
+                (p.cos(), 2.0 * w * PI / n_psi as f64)
             })
             .collect();
-        let cos_m_psi: Vec<f64> = psi
-            .iter()
-            .flat_map(|&(p, _)| (0..modes).map(move |m| (m as f64 * p).cos()))
+        let cos_m_psi: Vec<f64> = (0..=n_psi)
+            .flat_map(|j| {
+                let p = PI * j as f64 / n_psi as f64;
+                (0..modes).map(move |m| (m as f64 * p).cos())
+            })
             .collect();
         let [n_r, n_mu, _, _] = grid.dims;
         let per_view = polar * modes;
+        let n_groups = groups.len();
         // The same phase function in every channel needs one Mie kernel.
-        let grey_mie = params
-            .mie
-            .as_ref()
-            .is_none_or(|m| m.phase.is_channel_independent());
-        let mut data = vec![[0.0f32; 4]; n_r * n_mu * per_view];
-        data.par_chunks_mut(per_view)
+        let grey_mie: Vec<bool> = groups
+            .iter()
+            .map(|p| {
+                p.mie
+                    .as_ref()
+                    .is_none_or(|m| m.phase.is_channel_independent())
+            })
+            .collect();
+        // Columns of the integrand: Rayleigh, then each group's Mie
+        // channels (one where they are all the same).
+        let mut first_column = Vec::with_capacity(n_groups);
+        let mut columns = 1;
+        for &grey in &grey_mie {
+            first_column.push(columns);
+            columns += if grey { 1 } else { 3 };
+        }
+        // [view][group][k · modes + m]
+        let mut data = vec![[0.0f32; 4]; n_r * n_mu * n_groups * per_view];
+        data.par_chunks_mut(n_groups * per_view)
             .enumerate()
             .for_each(|(i, out)| {
                 let r = grid.texel_r(i / n_mu);
                 let (mu_v, _) = grid.texel_mu(r, i % n_mu);
                 let sin_v = (1.0 - mu_v * mu_v).max(0.0).sqrt();
-                let mut acc = vec![[0.0f64; 4]; modes];
+                // The weighted integrand at every ψ, then its cosine
+                // transform: acc[m][c] = Σ_j cos(mψ_j) p_c(ν_j) w_j dμ.
+                let mut integrand = vec![0.0f64; psi.len() * columns];
+                let mut acc = vec![0.0f64; modes * columns];
                 for k in 0..polar {
                     let mu_hi = (PI * k as f64 / polar as f64).cos();
                     let mu_lo = (PI * (k + 1) as f64 / polar as f64).cos();
                     let dmu = (mu_hi - mu_lo) / sub as f64;
-                    acc.iter_mut().for_each(|a| *a = [0.0; 4]);
+                    acc.fill(0.0);
                     for s in 0..sub {
                         let mu = mu_lo + (s as f64 + 0.5) * dmu;
                         let sin_i = (1.0 - mu * mu).max(0.0).sqrt();
-                        for (j, &(p, w)) in psi.iter().enumerate() {
-                            let nu = (mu_v * mu + sin_v * sin_i * p.cos()).clamp(-1.0, 1.0);
-                            let pr = rayleigh_phase(nu) * w * dmu;
-                            let pm = params.mie_phase(nu) * (w * dmu);
-                            let c = &cos_m_psi[j * modes..(j + 1) * modes];
-                            if grey_mie {
-                                for m in 0..modes {
-                                    acc[m][0] += pr * c[m];
-                                    acc[m][1] += pm.x * c[m];
+                        for (p, &(cos_psi, w)) in integrand.chunks_exact_mut(columns).zip(&psi) {
+                            let nu = (mu_v * mu + sin_v * sin_i * cos_psi).clamp(-1.0, 1.0);
+                            let arg = PhaseArgument::new(nu);
+                            p[0] = rayleigh_phase(nu) * w * dmu;
+                            for (g, params) in groups.iter().enumerate() {
+                                let pm = params.mie_phase_linear_at(&arg) * (w * dmu);
+                                let c = first_column[g];
+                                p[c] = pm.x;
+                                if !grey_mie[g] {
+                                    p[c + 1] = pm.y;
+                                    p[c + 2] = pm.z;
                                 }
-                            } else {
-                                for m in 0..modes {
-                                    let a = &mut acc[m];
-                                    a[0] += pr * c[m];
-                                    a[1] += pm.x * c[m];
-                                    a[2] += pm.y * c[m];
-                                    a[3] += pm.z * c[m];
+                            }
+                        }
+                        for (p, c) in integrand
+                            .chunks_exact(columns)
+                            .zip(cos_m_psi.chunks_exact(modes))
+                        {
+                            for (a, &c) in acc.chunks_exact_mut(columns).zip(c) {
+                                for (a, &p) in a.iter_mut().zip(p) {
+                                    *a += c * p;
                                 }
                             }
                         }
                     }
-                    for m in 0..modes {
-                        if grey_mie {
-                            acc[m][2] = acc[m][1];
-                            acc[m][3] = acc[m][1];
+                    for g in 0..n_groups {
+                        let c = first_column[g];
+                        for m in 0..modes {
+                            let a = &acc[m * columns..(m + 1) * columns];
+                            let mie = if grey_mie[g] {
+                                [a[c]; 3]
+                            } else {
+                                [a[c], a[c + 1], a[c + 2]]
+                            };
+                            out[g * per_view + k * modes + m] =
+                                [a[0], mie[0], mie[1], mie[2]].map(|x| x as f32);
                         }
-                        out[k * modes + m] = acc[m].map(|x| x as f32);
                     }
                 }
             });
-        PhaseKernels {
-            polar,
-            modes,
-            mu_count: n_mu,
-            data,
-        }
+        let view_blocks: Vec<&[[f32; 4]]> = data.chunks(per_view).collect();
+        (0..n_groups)
+            .map(|g| PhaseKernels {
+                polar,
+                modes,
+                mu_count: n_mu,
+                data: view_blocks
+                    .iter()
+                    .skip(g)
+                    .step_by(n_groups)
+                    .flat_map(|b| b.iter().copied())
+                    .collect(),
+            })
+            .collect()
     }
 
     /// ∫ p dω as the kernels integrate it (Σ_k B_k0) for the view (ir, imu):
@@ -195,32 +246,41 @@ pub enum GroundIrradiance<'a> {
     Table(&'a Table2D),
 }
 
-/// F_R and F_M of one order, interleaved per texel: (F_R rgb, F_M rgb),
-/// W m⁻² sr⁻¹ nm⁻¹ (radiance convolved with a normalised phase function).
+/// F_R and F_M of one order, interleaved per texel: (F_R rgb, F_M rgb) of
+/// each wavelength group in turn, W m⁻² sr⁻¹ nm⁻¹ (radiance convolved with
+/// a normalised phase function).
 pub struct ScatteringDensity {
-    pub table: Table4DInterleaved<6>,
+    pub table: Table4DChannels,
 }
 
-#[allow(clippy::too_many_arguments)]
+/// One wavelength group's inputs to [`compute_scattering_density`].
+pub struct DensityGroup<'a> {
+    pub params: &'a AtmosphereParameters,
+    pub kernels: &'a PhaseKernels,
+    pub optical_depth: &'a Table2D,
+    pub previous: PreviousOrder<'a>,
+    pub ground: GroundIrradiance<'a>,
+}
+
+/// The scattering density of every wavelength group (one atmosphere, see
+/// `medium::check_same_geometry`): the incoming directions, their table
+/// weights and the kernels' azimuth series are shared.
 pub fn compute_scattering_density(
-    params: &AtmosphereParameters,
+    groups: &[DensityGroup],
     grid: &ScatteringGrid,
     q: &DensityQuadrature,
-    kernels: &PhaseKernels,
-    optical_depth: &Table2D,
-    previous: &PreviousOrder,
-    ground: &GroundIrradiance,
 ) -> ScatteringDensity {
+    let n_groups = groups.len();
     let [_, n_mu, n_mus, n_nu] = grid.dims;
     let tgrid = TransmittanceGrid { shell: grid.shell };
     let igrid = IrradianceGrid { shell: grid.shell };
     let polar = q.polar;
     let modes = q.azimuth / 2;
     let dphi = 2.0 * PI / q.azimuth as f64;
-    let albedo_over_pi = params.ground_albedo / PI;
-    let bottom = params.bottom_radius_m;
+    let bottom = groups[0].params.bottom_radius_m;
+    let channels = 6 * n_groups;
     let mut out = ScatteringDensity {
-        table: Table4DInterleaved::new(grid.dims),
+        table: Table4DChannels::new(grid.dims, channels),
     };
     // cos(mφ_l) of the incoming azimuths, shared by all table points.
     let half_az = q.azimuth / 2;
@@ -230,14 +290,15 @@ pub fn compute_scattering_density(
             (0..modes).map(move |m| (m as f64 * phi).cos())
         })
         .collect();
-    let block = 6 * n_mu * n_mus * n_nu;
+    let block = channels * n_mu * n_mus * n_nu;
     out.table
         .data
         .par_chunks_mut(block)
         .enumerate()
         .for_each(|(ir, f_block)| {
             let r = grid.texel_r(ir);
-            let mut a = vec![DVec3::ZERO; polar * modes];
+            // [group][k · modes + m]
+            let mut a = vec![DVec3::ZERO; n_groups * polar * modes];
             let mut g_r = vec![DVec3::ZERO; modes];
             let mut g_m = vec![DVec3::ZERO; modes];
             let mut cos_m = vec![0.0; modes];
@@ -253,63 +314,79 @@ pub fn compute_scattering_density(
                     for l in 0..half_az {
                         let phi = (l as f64 + 0.5) * dphi;
                         let nu_i = sin_i * phi.cos() * sin_s + mu_i * mu_s;
-                        let mut li =
-                            previous.radiance(params, grid, r, mu_i, mu_s, nu_i, hits_ground);
-                        if hits_ground {
-                            let d = grid.shell.distance_to_bottom_boundary(r, mu_i);
-                            let t =
-                                transmittance_along_ray(optical_depth, &tgrid, r, mu_i, d, true);
-                            let mu_s_g = ((r * mu_s + d * nu_i) / bottom).clamp(-1.0, 1.0);
-                            let e = match ground {
-                                GroundIrradiance::Direct => {
-                                    compute_direct_irradiance(params, optical_depth, bottom, mu_s_g)
-                                }
-                                GroundIrradiance::Table(tab) => {
-                                    irradiance(tab, &igrid, bottom, mu_s_g)
-                                }
-                            };
-                            li += t * albedo_over_pi * e;
-                        }
+                        let rm = grid.r_mu_weights(r, mu_i, hits_ground);
+                        let sn = grid.mu_s_nu_weights(mu_i, mu_s, nu_i);
+                        let d = grid.shell.distance_to_bottom_boundary(r, mu_i);
+                        let mu_s_g = ((r * mu_s + d * nu_i) / bottom).clamp(-1.0, 1.0);
                         // Both mirror halves: a_0 = mean, a_m = 2·mean(L cos mφ).
                         let base = 2.0 / q.azimuth as f64;
                         let c = &cos_in[l * modes..(l + 1) * modes];
-                        a[k * modes] += li * base;
-                        for m in 1..modes {
-                            a[k * modes + m] += li * (2.0 * base * c[m]);
+                        for (g, grp) in groups.iter().enumerate() {
+                            let mut li = grp.previous.radiance_at(grp.params, &rm, &sn, nu_i);
+                            if hits_ground {
+                                let t = transmittance_along_ray(
+                                    grp.optical_depth,
+                                    &tgrid,
+                                    r,
+                                    mu_i,
+                                    d,
+                                    true,
+                                );
+                                let e = match grp.ground {
+                                    GroundIrradiance::Direct => compute_direct_irradiance(
+                                        grp.params,
+                                        grp.optical_depth,
+                                        bottom,
+                                        mu_s_g,
+                                    ),
+                                    GroundIrradiance::Table(tab) => {
+                                        irradiance(tab, &igrid, bottom, mu_s_g)
+                                    }
+                                };
+                                li += t * (grp.params.ground_albedo / PI) * e;
+                            }
+                            let a = &mut a[(g * polar + k) * modes..(g * polar + k + 1) * modes];
+                            a[0] += li * base;
+                            for m in 1..modes {
+                                a[m] += li * (2.0 * base * c[m]);
+                            }
                         }
                     }
                 }
                 for imu in 0..n_mu {
                     let (mu_v, _) = grid.texel_mu(r, imu);
-                    let kern = kernels.view(ir, imu);
-                    g_r.iter_mut().for_each(|x| *x = DVec3::ZERO);
-                    g_m.iter_mut().for_each(|x| *x = DVec3::ZERO);
-                    for k in 0..polar {
-                        for m in 0..modes {
-                            let b = kern[k * modes + m];
-                            let ak = a[k * modes + m];
-                            g_r[m] += ak * b[0] as f64;
-                            g_m[m] += ak * DVec3::new(b[1] as f64, b[2] as f64, b[3] as f64);
+                    for (g, grp) in groups.iter().enumerate() {
+                        let kern = grp.kernels.view(ir, imu);
+                        let a = &a[g * polar * modes..(g + 1) * polar * modes];
+                        g_r.iter_mut().for_each(|x| *x = DVec3::ZERO);
+                        g_m.iter_mut().for_each(|x| *x = DVec3::ZERO);
+                        for k in 0..polar {
+                            for m in 0..modes {
+                                let b = kern[k * modes + m];
+                                let ak = a[k * modes + m];
+                                g_r[m] += ak * b[0] as f64;
+                                g_m[m] += ak * DVec3::new(b[1] as f64, b[2] as f64, b[3] as f64);
+                            }
                         }
-                    }
-                    for inu in 0..n_nu {
-                        let nu = grid.texel_nu(inu, mu_v, mu_s);
-                        let cos_phi = cos_sun_azimuth(mu_v, mu_s, nu);
-                        // cos(mφ) by the Chebyshev recurrence.
-                        cos_m[0] = 1.0;
-                        if modes > 1 {
-                            cos_m[1] = cos_phi;
+                        for inu in 0..n_nu {
+                            let nu = grid.texel_nu(inu, mu_v, mu_s);
+                            let cos_phi = cos_sun_azimuth(mu_v, mu_s, nu);
+                            // cos(mφ) by the Chebyshev recurrence.
+                            cos_m[0] = 1.0;
+                            if modes > 1 {
+                                cos_m[1] = cos_phi;
+                            }
+                            for m in 2..modes {
+                                cos_m[m] = 2.0 * cos_phi * cos_m[m - 1] - cos_m[m - 2];
+                            }
+                            let fr: DVec3 = g_r.iter().zip(&cos_m).map(|(g, c)| *g * *c).sum();
+                            let fm: DVec3 = g_m.iter().zip(&cos_m).map(|(g, c)| *g * *c).sum();
+                            let o = channels * ((imu * n_mus + imus) * n_nu + inu) + 6 * g;
+                            f_block[o..o + 3]
+                                .copy_from_slice(&fr.max(DVec3::ZERO).as_vec3().to_array());
+                            f_block[o + 3..o + 6]
+                                .copy_from_slice(&fm.max(DVec3::ZERO).as_vec3().to_array());
                         }
-                        for m in 2..modes {
-                            cos_m[m] = 2.0 * cos_phi * cos_m[m - 1] - cos_m[m - 2];
-                        }
-                        let fr: DVec3 = g_r.iter().zip(&cos_m).map(|(g, c)| *g * *c).sum();
-                        let fm: DVec3 = g_m.iter().zip(&cos_m).map(|(g, c)| *g * *c).sum();
-                        let o = 6 * ((imu * n_mus + imus) * n_nu + inu);
-                        f_block[o..o + 3]
-                            .copy_from_slice(&fr.max(DVec3::ZERO).as_vec3().to_array());
-                        f_block[o + 3..o + 6]
-                            .copy_from_slice(&fm.max(DVec3::ZERO).as_vec3().to_array());
                     }
                 }
             }

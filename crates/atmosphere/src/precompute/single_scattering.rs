@@ -5,14 +5,14 @@
 //!
 //! stored without the phase function, Rayleigh and Mie separately, per
 //! channel. Each (r, μ) row shares one set of ray nodes across its (μs, ν)
-//! texels; only the sun transmittance is looked up per texel.
+//! texels; only the sun transmittance is looked up per texel, with one set
+//! of table weights for every wavelength group.
 
+use super::medium::{split_rows, CpuMedium};
 use super::path::{trace_path, PathNode};
-use super::quadrature::RayQuadrature;
-use crate::params::AtmosphereParameters;
-use crate::tables::lookup::transmittance_to_sun;
+use crate::tables::lookup::{transmittance_to_sun_at, SunLookup};
 use crate::tables::parameterization::{ScatteringGrid, TransmittanceGrid};
-use crate::tables::{Table2D, Table4D};
+use crate::tables::Table4D;
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -22,80 +22,68 @@ pub struct SingleScattering {
     pub mie: Table4D,
 }
 
-/// Runs `f(ir, imu, row_a, row_b)` over all (r, μ) rows of two 4D tables in
-/// parallel.
-pub(crate) fn for_each_row_pair(
-    a: &mut Table4D,
-    b: &mut Table4D,
-    f: impl Fn(usize, usize, &mut [f32], &mut [f32]) + Sync,
-) {
-    let dims = a.dims;
-    let row = 3 * dims[2] * dims[3];
-    a.data
-        .par_chunks_mut(row)
-        .zip(b.data.par_chunks_mut(row))
-        .enumerate()
-        .for_each(|(i, (ra, rb))| f(i / dims[1], i % dims[1], ra, rb));
-}
-
-/// Integrates single scattering for one texel from its ray's nodes.
-#[inline]
-fn integrate_texel(
-    params: &AtmosphereParameters,
-    tgrid: &TransmittanceGrid,
-    optical_depth: &Table2D,
-    nodes: &[PathNode],
-    r: f64,
-    mu_s: f64,
-    nu: f64,
-) -> (DVec3, DVec3) {
-    let mut ray = DVec3::ZERO;
-    let mut mie = DVec3::ZERO;
-    for n in nodes {
-        let mu_s_t = ((r * mu_s + n.t * nu) / n.r).clamp(-1.0, 1.0);
-        let t_sun = transmittance_to_sun(
-            optical_depth,
-            tgrid,
-            params.sun_angular_radius_rad,
-            n.r,
-            mu_s_t,
-        );
-        let t = n.transmittance * t_sun * n.weight;
-        ray += t * n.rayleigh_density;
-        mie += t * n.mie_density;
-    }
-    (
-        ray * params.solar_irradiance * params.rayleigh_scattering_per_m(),
-        mie * params.solar_irradiance * params.mie_scattering_per_m(),
-    )
-}
-
+/// The single scattering of each wavelength group (media of one
+/// atmosphere, see `medium::check_same_geometry`).
 pub fn compute_single_scattering(
-    params: &AtmosphereParameters,
-    quad: &RayQuadrature,
+    media: &[CpuMedium],
     grid: &ScatteringGrid,
-    optical_depth: &Table2D,
-) -> SingleScattering {
+) -> Vec<SingleScattering> {
+    let groups = media.len();
     let tgrid = TransmittanceGrid { shell: grid.shell };
-    let mut rayleigh = Table4D::new(grid.dims);
-    let mut mie = Table4D::new(grid.dims);
-    let [_, _, n_mus, n_nu] = grid.dims;
+    let [n_r, n_mu, n_mus, n_nu] = grid.dims;
+    let row = 3 * n_mus * n_nu;
     let mu_s_values: Vec<f64> = (0..n_mus).map(|i| grid.texel_mu_s(i)).collect();
-    for_each_row_pair(&mut rayleigh, &mut mie, |ir, imu, row_r, row_m| {
-        let r = grid.texel_r(ir);
-        let (mu, ground) = grid.texel_mu(r, imu);
-        let d = grid.shell.distance_to_nearest_boundary(r, mu, ground);
-        let mut nodes = Vec::new();
-        trace_path(params, quad, r, mu, d, &mut nodes);
-        for (imus, &mu_s) in mu_s_values.iter().enumerate() {
-            for inu in 0..n_nu {
-                let nu = grid.texel_nu(inu, mu, mu_s);
-                let (lr, lm) = integrate_texel(params, &tgrid, optical_depth, &nodes, r, mu_s, nu);
-                let o = 3 * (imus * n_nu + inu);
-                row_r[o..o + 3].copy_from_slice(&lr.as_vec3().to_array());
-                row_m[o..o + 3].copy_from_slice(&lm.as_vec3().to_array());
+    let alpha = media[0].params.sun_angular_radius_rad;
+    let mut rayleigh = vec![0.0f32; n_r * n_mu * groups * row];
+    let mut mie = rayleigh.clone();
+    rayleigh
+        .par_chunks_mut(groups * row)
+        .zip(mie.par_chunks_mut(groups * row))
+        .enumerate()
+        .for_each(|(i, (row_r, row_m))| {
+            let r = grid.texel_r(i / n_mu);
+            let (mu, ground) = grid.texel_mu(r, i % n_mu);
+            let d = grid.shell.distance_to_nearest_boundary(r, mu, ground);
+            let paths: Vec<Vec<PathNode>> = media
+                .iter()
+                .map(|m| {
+                    let mut nodes = Vec::new();
+                    trace_path(&m.params, &m.quad, r, mu, d, &mut nodes);
+                    nodes
+                })
+                .collect();
+            let mut acc = vec![(DVec3::ZERO, DVec3::ZERO); groups];
+            for (imus, &mu_s) in mu_s_values.iter().enumerate() {
+                for inu in 0..n_nu {
+                    let nu = grid.texel_nu(inu, mu, mu_s);
+                    acc.fill((DVec3::ZERO, DVec3::ZERO));
+                    for (j, n) in paths[0].iter().enumerate() {
+                        let mu_s_t = ((r * mu_s + n.t * nu) / n.r).clamp(-1.0, 1.0);
+                        let sun =
+                            SunLookup::new(&media[0].optical_depth, &tgrid, alpha, n.r, mu_s_t);
+                        for ((m, path), a) in media.iter().zip(&paths).zip(acc.iter_mut()) {
+                            let n = &path[j];
+                            let t_sun = transmittance_to_sun_at(&m.optical_depth, &sun);
+                            let t = n.transmittance * t_sun * n.weight;
+                            a.0 += t * n.rayleigh_density;
+                            a.1 += t * n.mie_density;
+                        }
+                    }
+                    let o = 3 * (imus * n_nu + inu);
+                    for (g, (m, a)) in media.iter().zip(&acc).enumerate() {
+                        let p = &m.params;
+                        let lr = a.0 * p.solar_irradiance * p.rayleigh_scattering_per_m();
+                        let lm = a.1 * p.solar_irradiance * p.mie_scattering_per_m();
+                        let o = g * row + o;
+                        row_r[o..o + 3].copy_from_slice(&lr.as_vec3().to_array());
+                        row_m[o..o + 3].copy_from_slice(&lm.as_vec3().to_array());
+                    }
+                }
             }
-        }
-    });
-    SingleScattering { rayleigh, mie }
+        });
+    split_rows(&rayleigh, groups, grid.dims)
+        .into_iter()
+        .zip(split_rows(&mie, groups, grid.dims))
+        .map(|(rayleigh, mie)| SingleScattering { rayleigh, mie })
+        .collect()
 }

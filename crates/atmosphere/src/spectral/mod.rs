@@ -95,18 +95,23 @@ impl SpectralAtmosphere {
         let edges = bin_edges_nm(&wavelengths_nm);
         let irradiance: Vec<f64> = (0..n).map(|i| solar(edges[i], edges[i + 1])).collect();
         let triple = |c: [usize; 3], v: &[f64]| DVec3::new(v[c[0]], v[c[1]], v[c[2]]);
-        let groups = group_channels(n)
-            .par_iter()
-            .map(|&c| make(triple(c, &wavelengths_nm), triple(c, &irradiance)))
-            .collect();
         // The representative wavelengths' sun, from their own 20 nm bins.
         let rep = DVec3::new(680.0, 550.0, 440.0);
         let rep_solar = rep.to_array().map(|w| solar(w - 10.0, w + 10.0));
+        let (groups, representative) = rayon::join(
+            || {
+                group_channels(n)
+                    .par_iter()
+                    .map(|&c| make(triple(c, &wavelengths_nm), triple(c, &irradiance)))
+                    .collect()
+            },
+            || make(rep, DVec3::from_array(rep_solar)),
+        );
         Ok(SpectralAtmosphere {
             name: name.into(),
             wavelengths_nm,
             groups,
-            representative: make(rep, DVec3::from_array(rep_solar)),
+            representative,
         })
     }
 

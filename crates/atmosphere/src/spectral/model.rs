@@ -6,7 +6,7 @@ use super::{group_channels, SpectralAtmosphere};
 use crate::error::Result;
 use crate::evaluate::AtmosphereModel;
 use crate::physics::spectra::xyz_weights;
-use crate::precompute::{precompute, PrecomputeSettings};
+use crate::precompute::{precompute_groups, PrecomputeSettings};
 use glam::DVec3;
 
 /// A spectrum of radiance (W m⁻² sr⁻¹ nm⁻¹, one value per wavelength) and
@@ -27,22 +27,17 @@ pub struct SpectralModel {
 }
 
 impl SpectralModel {
-    /// Precomputes every group with `settings` (the CPU order chain, one
-    /// group after the other, each in parallel).
+    /// Precomputes every group with `settings` (the CPU order chain, all
+    /// groups together: `precompute_groups`).
     pub fn precompute(
         atmosphere: SpectralAtmosphere,
         settings: &PrecomputeSettings,
     ) -> Result<Self> {
-        let groups = atmosphere
-            .groups
-            .iter()
-            .map(|p| {
-                Ok(AtmosphereModel::new(
-                    p.clone(),
-                    precompute(p, settings, &|_| {})?,
-                ))
-            })
-            .collect::<Result<Vec<_>>>()?;
+        let groups = precompute_groups(&atmosphere.groups, settings, &|_| {})?
+            .into_iter()
+            .zip(&atmosphere.groups)
+            .map(|(t, p)| AtmosphereModel::new(p.clone(), t))
+            .collect();
         Ok(Self::from_groups(atmosphere, groups))
     }
 

@@ -49,13 +49,37 @@ impl Table2D {
     }
 
     /// Bilinear sample at unit coordinates (x, y) ∈ [0, 1]².
+    #[inline]
     pub fn sample(&self, x: f64, y: f64) -> DVec3 {
+        self.sample_at(&self.weights(x, y))
+    }
+
+    /// The interpolation weights of unit coordinates (x, y), for every
+    /// table of this size.
+    #[inline]
+    pub fn weights(&self, x: f64, y: f64) -> Bilinear {
         let (ix, fx) = lerp_index(x, self.width);
         let (iy, fy) = lerp_index(y, self.height);
-        let a = self.get(ix, iy).lerp(self.get(ix + 1, iy), fx);
-        let b = self.get(ix, iy + 1).lerp(self.get(ix + 1, iy + 1), fx);
-        a.lerp(b, fy)
+        Bilinear { ix, fx, iy, fy }
     }
+
+    /// Bilinear sample with weights from [`Table2D::weights`].
+    #[inline]
+    pub fn sample_at(&self, w: &Bilinear) -> DVec3 {
+        let (ix, iy) = (w.ix, w.iy);
+        let a = self.get(ix, iy).lerp(self.get(ix + 1, iy), w.fx);
+        let b = self.get(ix, iy + 1).lerp(self.get(ix + 1, iy + 1), w.fx);
+        a.lerp(b, w.fy)
+    }
+}
+
+/// Indices and weights of a bilinear lookup in a [`Table2D`].
+#[derive(Debug, Clone, Copy)]
+pub struct Bilinear {
+    ix: usize,
+    fx: f64,
+    iy: usize,
+    fy: f64,
 }
 
 /// A 4D RGB table indexed [r][μ][μs][ν] (ν fastest).
@@ -163,28 +187,34 @@ impl Table4D {
     }
 }
 
-/// A 4D table with `K` interleaved channels per texel (used for the
-/// scattering density's Rayleigh and Mie parts, K = 6), same indexing as
-/// [`Table4D`].
+/// A 4D table with `channels` interleaved values per texel, same indexing
+/// as [`Table4D`]: the scattering density's Rayleigh and Mie parts (6 per
+/// wavelength group, groups side by side, so that one lookup's weights
+/// serve every group).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Table4DInterleaved<const K: usize> {
+pub struct Table4DChannels {
     pub dims: [usize; 4],
+    pub channels: usize,
     pub data: Vec<f32>,
 }
 
-impl<const K: usize> Table4DInterleaved<K> {
-    pub fn new(dims: [usize; 4]) -> Self {
-        Table4DInterleaved {
+impl Table4DChannels {
+    pub fn new(dims: [usize; 4], channels: usize) -> Self {
+        Table4DChannels {
             dims,
-            data: vec![0.0; K * dims.iter().product::<usize>()],
+            channels,
+            data: vec![0.0; channels * dims.iter().product::<usize>()],
         }
     }
 
-    /// Quadrilinear interpolation of all K channels (f32 accumulation).
+    /// Quadrilinear interpolation of all channels into `acc` (f32
+    /// accumulation; `acc` is overwritten).
     #[inline]
-    pub fn sample(&self, rm: &RMuWeights, sn: &MuSNuWeights) -> [f32; K] {
+    pub fn sample_into(&self, rm: &RMuWeights, sn: &MuSNuWeights, acc: &mut [f32]) {
         let [_, n_mu, n_mus, n_nu] = self.dims;
-        let mut acc = [0.0f32; K];
+        let k = self.channels;
+        let acc = &mut acc[..k];
+        acc.fill(0.0);
         let (fr, fmu, fmus, fnu) = (rm.fr as f32, rm.fmu as f32, sn.fmus as f32, sn.fnu as f32);
         let nu_taps = if sn.fnu == 0.0 { 1 } else { 2 };
         for (dr, wr) in [(0, 1.0 - fr), (1, fr)] {
@@ -196,22 +226,21 @@ impl<const K: usize> Table4DInterleaved<K> {
                     if w.is_nan() || w == 0.0 {
                         continue;
                     }
-                    let t0 = ((base + sn.imus + ds) * n_nu + sn.inu) * K;
+                    let t0 = ((base + sn.imus + ds) * n_nu + sn.inu) * k;
                     if nu_taps == 1 {
-                        let v = &self.data[t0..t0 + K];
-                        for c in 0..K {
-                            acc[c] += w * v[c];
+                        let v = &self.data[t0..t0 + k];
+                        for (a, v) in acc.iter_mut().zip(v) {
+                            *a += w * v;
                         }
                     } else {
-                        let v = &self.data[t0..t0 + 2 * K];
+                        let (v0, v1) = self.data[t0..t0 + 2 * k].split_at(k);
                         let (w0, w1) = (w * (1.0 - fnu), w * fnu);
-                        for c in 0..K {
-                            acc[c] += w0 * v[c] + w1 * v[K + c];
+                        for ((a, v0), v1) in acc.iter_mut().zip(v0).zip(v1) {
+                            *a += w0 * v0 + w1 * v1;
                         }
                     }
                 }
             }
         }
-        acc
     }
 }

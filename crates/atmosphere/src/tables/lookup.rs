@@ -2,7 +2,7 @@
 //! `GetIrradiance`), used by the precomputation of higher orders and by the
 //! evaluation. Radii in metres, angles as cosines.
 
-use super::grid::{Table2D, Table4D};
+use super::grid::{Bilinear, Table2D, Table4D};
 use super::parameterization::{IrradianceGrid, ScatteringGrid, TransmittanceGrid};
 use crate::physics::geometry::safe_sqrt;
 use glam::DVec3;
@@ -86,11 +86,45 @@ pub fn transmittance_to_sun(
     r: f64,
     mu_s: f64,
 ) -> DVec3 {
-    let v = sun_visible_fraction(grid, sun_angular_radius, r, mu_s);
-    if v == 0.0 {
+    transmittance_to_sun_at(
+        table,
+        &SunLookup::new(table, grid, sun_angular_radius, r, mu_s),
+    )
+}
+
+/// The geometry of a [`transmittance_to_sun`] lookup: the visible part of
+/// the disc and the table weights, the same for every optical-depth table
+/// of the grid (every wavelength group).
+#[derive(Debug, Clone, Copy)]
+pub struct SunLookup {
+    visible: f64,
+    weights: Bilinear,
+}
+
+impl SunLookup {
+    #[inline]
+    pub fn new(
+        table: &Table2D,
+        grid: &TransmittanceGrid,
+        sun_angular_radius: f64,
+        r: f64,
+        mu_s: f64,
+    ) -> Self {
+        let (x, y) = grid.unit_from_r_mu(r, mu_s);
+        SunLookup {
+            visible: sun_visible_fraction(grid, sun_angular_radius, r, mu_s),
+            weights: table.weights(x, y),
+        }
+    }
+}
+
+/// [`transmittance_to_sun`] from a prepared lookup.
+#[inline]
+pub fn transmittance_to_sun_at(table: &Table2D, l: &SunLookup) -> DVec3 {
+    if l.visible == 0.0 {
         return DVec3::ZERO;
     }
-    transmittance_to_top_atmosphere_boundary(table, grid, r, mu_s) * v
+    exp_neg(table.sample_at(&l.weights)) * l.visible
 }
 
 /// A 4D scattering table at (r, μ, μs, ν).

@@ -6,7 +6,7 @@ pub mod grid;
 pub mod lookup;
 pub mod parameterization;
 
-pub use grid::{Table2D, Table4D, Table4DInterleaved};
+pub use grid::{Bilinear, Table2D, Table4D, Table4DChannels};
 
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};

@@ -135,6 +135,7 @@ impl<'a> GpuChain<'a> {
 
 impl OrderBackend for GpuChain<'_> {
     type Error = Error;
+    type Params = AtmosphereParameters;
     type Medium = GpuMedium;
     type Single = GpuSingle;
     type Radiance = wgpu::Texture;

@@ -1,0 +1,86 @@
+//! Wavelength groups precomputed together share their geometry but must
+//! give each group exactly the tables it gets alone: bit for bit, for the
+//! spectral Mars (every group δ-M scaled) and for groups of which only
+//! some need the scaling; groups of different atmospheres are refused.
+
+use aresky_atmosphere::params::presets::preset;
+use aresky_atmosphere::physics::phase::PhaseFunction;
+use aresky_atmosphere::precompute::{precompute, precompute_groups, PrecomputeSettings};
+use aresky_atmosphere::spectral::{visible_wavelengths_nm, SpectralAtmosphere};
+use aresky_atmosphere::tables::{TableResolution, TableSet};
+use glam::DVec3;
+
+fn settings() -> PrecomputeSettings {
+    PrecomputeSettings {
+        resolution: TableResolution::small(),
+        ..PrecomputeSettings::with_orders(3)
+    }
+}
+
+fn assert_same_tables(together: &TableSet, alone: &TableSet, what: &str) {
+    assert!(
+        together.scattering == alone.scattering,
+        "{what}: scattering"
+    );
+    assert!(
+        together.irradiance == alone.irradiance,
+        "{what}: irradiance"
+    );
+    assert!(
+        together.single_mie_scattering == alone.single_mie_scattering,
+        "{what}: single Mie"
+    );
+    assert!(
+        together.optical_depth == alone.optical_depth,
+        "{what}: optical depth"
+    );
+}
+
+#[test]
+fn spectral_groups_computed_together_equal_each_group_alone() {
+    let atm = SpectralAtmosphere::mars("mars", 0.6, visible_wavelengths_nm(6)).unwrap();
+    let s = settings();
+    let together = precompute_groups(&atm.groups, &s, &|_| {}).unwrap();
+    assert_eq!(together.len(), 2);
+    for (i, (g, t)) in atm.groups.iter().zip(&together).enumerate() {
+        let alone = precompute(g, &s, &|_| {}).unwrap();
+        assert_same_tables(t, &alone, &format!("group {i}"));
+    }
+    // The groups differ: sharing did not copy one group's light into another.
+    assert!(together[0].scattering != together[1].scattering);
+}
+
+#[test]
+fn a_group_without_a_narrow_peak_is_unchanged_beside_a_scaled_one() {
+    let dusty = preset("mars").unwrap();
+    let mut broad = dusty.clone();
+    broad.name = "broad".into();
+    broad.dust = None;
+    let mie = broad.mie.as_mut().unwrap();
+    mie.phase = PhaseFunction::HenyeyGreenstein {
+        g: DVec3::splat(0.3),
+    };
+    let s = settings();
+    let together = precompute_groups(&[dusty.clone(), broad.clone()], &s, &|_| {}).unwrap();
+    assert_same_tables(
+        &together[0],
+        &precompute(&dusty, &s, &|_| {}).unwrap(),
+        "scaled group",
+    );
+    assert_same_tables(
+        &together[1],
+        &precompute(&broad, &s, &|_| {}).unwrap(),
+        "unscaled group",
+    );
+}
+
+#[test]
+fn groups_of_different_atmospheres_are_refused() {
+    let mars = preset("mars").unwrap();
+    let mut other = mars.clone();
+    other.top_radius_m += 1000.0;
+    let err = precompute_groups(&[mars, other], &settings(), &|_| {}).expect_err("refused");
+    let msg = err.to_string();
+    assert!(msg.contains("groups") && msg.contains("geometry"), "{msg}");
+    assert!(precompute_groups(&[], &settings(), &|_| {}).is_err());
+}
