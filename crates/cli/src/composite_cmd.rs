@@ -54,7 +54,10 @@ pub struct CompositeArgs {
 
 pub fn run(args: CompositeArgs) -> Result<ExitCode> {
     check_output("--output", &args.output, &["png", "exr"])?;
-    let exr_color = args.output_color.exr_color(args.atmosphere.wavelengths)?;
+    let params = args.atmosphere.params()?;
+    let exr_color = args
+        .output_color
+        .exr_color(args.atmosphere.wavelengths_for(&params))?;
     // A device or FIFO without an extension gets linear EXR.
     let png = args
         .output
@@ -124,7 +127,7 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
             Some(n.rgb(p)?.data)
         }
     };
-    let model = args.atmosphere.model(args.atmosphere.params()?)?;
+    let model = args.atmosphere.model(params)?;
     let out = composite(
         &model,
         &camera,

@@ -44,7 +44,7 @@ impl OutputColorArgs {
         let Some(n) = wavelengths else {
             if xyz || self.photometric {
                 bail!(
-                    "{}: needs CIE colour, which three-wavelength radiances do not have; add --wavelengths N (e.g. 15)",
+                    "{}: needs CIE colour, which three-wavelength radiances do not have; use --wavelengths N (e.g. 15; the Mars presets have it by default)",
                     if xyz { "--color-space xyz" } else { "--photometric" }
                 );
             }
@@ -62,6 +62,54 @@ impl OutputColorArgs {
 /// The most wavelengths `--wavelengths` takes (each 3 cost one table set).
 pub const MAX_WAVELENGTHS: usize = 96;
 
+/// The wavelengths of atmospheres with a spectral form when none are asked
+/// for (Bruneton 2017's and CosmoScout VR's 15, 360–830 nm).
+pub const DEFAULT_WAVELENGTHS: usize = 15;
+
+/// `--wavelengths`: N wavelengths from 360 to 830 nm in CIE colour, or
+/// `rgb`: the atmosphere's own three, written out as R, G, B.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Wavelengths {
+    Rgb,
+    Spectral(usize),
+}
+
+impl std::str::FromStr for Wavelengths {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        if s.eq_ignore_ascii_case("rgb") {
+            return Ok(Wavelengths::Rgb);
+        }
+        match s.parse::<usize>() {
+            Ok(n) if (3..=MAX_WAVELENGTHS).contains(&n) => Ok(Wavelengths::Spectral(n)),
+            Ok(n) => Err(format!("{n}: expected 3 to {MAX_WAVELENGTHS}, or rgb")),
+            Err(_) => Err(format!("`{s}`: expected a number of wavelengths or rgb")),
+        }
+    }
+}
+
+impl std::fmt::Display for Wavelengths {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Wavelengths::Rgb => write!(f, "rgb"),
+            Wavelengths::Spectral(n) => write!(f, "{n}"),
+        }
+    }
+}
+
+/// The wavelength count for `params`: as asked, or by default
+/// [`DEFAULT_WAVELENGTHS`] for the atmospheres with a spectral form and
+/// their own three (None) for the others.
+pub fn wavelengths_for(asked: Option<Wavelengths>, params: &AtmosphereParameters) -> Option<usize> {
+    match asked {
+        Some(Wavelengths::Rgb) => None,
+        Some(Wavelengths::Spectral(n)) => Some(n),
+        None => {
+            aresky_atmosphere::spectral::has_spectral_form(params).then_some(DEFAULT_WAVELENGTHS)
+        }
+    }
+}
+
 #[derive(Args, Debug, Clone)]
 pub struct AtmosphereArgs {
     /// A preset (earth, mars-collienne) or an atmosphere TOML file.
@@ -78,11 +126,11 @@ pub struct AtmosphereArgs {
     /// Recompute even if the cache has the tables.
     #[arg(long)]
     pub no_cache: bool,
-    /// Render spectrally from N wavelengths (360–830 nm) in CIE colour,
-    /// linear sRGB out (Bruneton's precomputed luminance); the Mars
-    /// presets only. Without it, the atmosphere's own three.
+    /// N wavelengths (360–830 nm) in CIE colour, linear sRGB out
+    /// (Bruneton's precomputed luminance), or `rgb`: the atmosphere's own
+    /// three as R, G, B. Default: 15 for the Mars presets, rgb otherwise.
     #[arg(long)]
-    pub wavelengths: Option<usize>,
+    pub wavelengths: Option<Wavelengths>,
 }
 
 fn parse_resolution(s: &str) -> Result<TableResolution> {
@@ -149,16 +197,18 @@ impl AtmosphereArgs {
         }
     }
 
+    /// The wavelength count for `params` ([`wavelengths_for`]).
+    pub fn wavelengths_for(&self, params: &AtmosphereParameters) -> Option<usize> {
+        wavelengths_for(self.wavelengths, params)
+    }
+
     /// With `--wavelengths N`, the spectral form of `params` with its
     /// groups' tables (from the cache or computed); None without it.
     pub fn spectral_model(&self, params: &AtmosphereParameters) -> Result<Option<SpectralModel>> {
         let settings = self.settings()?;
-        let Some(n) = self.wavelengths else {
+        let Some(n) = self.wavelengths_for(params) else {
             return Ok(None);
         };
-        if !(3..=MAX_WAVELENGTHS).contains(&n) {
-            bail!("--wavelengths {n}: expected 3 to {MAX_WAVELENGTHS}");
-        }
         let atm = SpectralAtmosphere::of(params, visible_wavelengths_nm(n))
             .with_context(|| format!("--wavelengths {n}"))?;
         let groups = self

@@ -28,7 +28,7 @@ fn check_writable(dir: &std::path::Path) -> Result<()> {
 }
 
 pub fn run(args: PrecomputeArgs) -> Result<ExitCode> {
-    if let Some(n) = args.atmosphere.wavelengths {
+    if let Some(crate::options::Wavelengths::Spectral(n)) = args.atmosphere.wavelengths {
         anyhow::bail!(
             "--wavelengths {n}: `precompute` writes one three-wavelength table set; a spectral atmosphere's groups are cached by the commands that use them"
         );

@@ -6,7 +6,7 @@
 use crate::image_io::{
     check_distinct, check_output, encode_exr, encode_exr_channels, encode_exr_with, encode_png,
 };
-use crate::options::AtmosphereArgs;
+use crate::options::{AtmosphereArgs, Wavelengths};
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::io::output::{OutputKind, OutputSet};
@@ -74,7 +74,7 @@ pub struct RenderArgs {
     /// linear sRGB out, from Bruneton's precomputed luminance (the Mars
     /// presets; each 3 wavelengths cost one table set).
     #[arg(long)]
-    pub wavelengths: Option<usize>,
+    pub wavelengths: Option<Wavelengths>,
     #[command(flatten)]
     pub output_color: crate::options::OutputColorArgs,
     /// Also write one EXR channel per wavelength (`spectral.<nm>`, W m⁻²
@@ -141,9 +141,10 @@ fn export_inputs(
             atmosphere.atmosphere,
             atmosphere.orders,
             atmosphere.resolution,
-            atmosphere
-                .wavelengths
-                .map_or(String::new(), |n| format!(" --wavelengths {n}")),
+            match atmosphere.wavelengths {
+                Some(w) => format!(" --wavelengths {w}"),
+                None => String::new(),
+            },
             sun.x,
             sun.y,
             sun.z
@@ -231,9 +232,10 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     check_size(w, h)?;
     // Outputs are checked before minutes of rendering.
     let png_kind = check_output("--output", &args.output, &["png"])?;
-    let exr_color = args.output_color.exr_color(args.wavelengths)?;
-    if args.spectral && (args.wavelengths.is_none() || args.exr.is_none()) {
-        bail!("--spectral: needs --wavelengths N (the spectrum) and --exr (where its channels go)");
+    let wavelengths = scene_wavelengths(&scene, args.wavelengths)?;
+    let exr_color = args.output_color.exr_color(wavelengths)?;
+    if args.spectral && (wavelengths.is_none() || args.exr.is_none()) {
+        bail!("--spectral: needs a spectral atmosphere (--wavelengths N; the Mars presets by default) and --exr (where its channels go)");
     }
     let exr_kind = match &args.exr {
         Some(p) => Some(check_output("--exr", p, &["exr"])?),
@@ -407,18 +409,29 @@ fn spectral_channels(
 
 /// The atmosphere's options, its parameters as the file or preset gives
 /// them, and its model (the scene's dust override applied, the tables).
+/// The wavelength count a scene renders with (`options::wavelengths_for`
+/// of its atmosphere).
+pub(crate) fn scene_wavelengths(
+    scene: &Scene,
+    asked: Option<Wavelengths>,
+) -> Result<Option<usize>> {
+    let params = aresky_atmosphere::params::presets::preset_or_file(&scene.atmosphere)
+        .with_context(|| format!("scene `{}`: atmosphere", scene.name))?;
+    Ok(crate::options::wavelengths_for(asked, &params))
+}
+
 pub(crate) fn load_model(
     scene: &Scene,
     resolution: &str,
     no_cache: bool,
-    wavelengths: Option<usize>,
+    wavelengths: Option<Wavelengths>,
 ) -> Result<(
     AtmosphereArgs,
     AtmosphereParameters,
     AtmosphereModel,
     Option<SpectralModel>,
 )> {
-    let atmosphere = AtmosphereArgs {
+    let mut atmosphere = AtmosphereArgs {
         wavelengths,
         atmosphere: scene.atmosphere.clone(),
         orders: match scene.orders {
@@ -442,6 +455,11 @@ pub(crate) fn load_model(
         }
         params = params.with_dust_optical_depth(tau);
     }
+    // Resolved, so that an exported composite command reproduces it.
+    atmosphere.wavelengths = Some(match atmosphere.wavelengths_for(&params) {
+        Some(n) => Wavelengths::Spectral(n),
+        None => Wavelengths::Rgb,
+    });
     let spectral = atmosphere.spectral_model(&params)?;
     let model = match &spectral {
         Some(m) => luminance_model(m),

@@ -155,12 +155,8 @@ impl SpectralAtmosphere {
     /// atmospheres that have one: the physically based Mars presets (any
     /// dust optical depth). Others are known at three wavelengths only.
     pub fn of(params: &AtmosphereParameters, wavelengths_nm: Vec<f64>) -> Result<Self> {
-        let tau = params.dust.as_ref().map(|d| d.optical_depth);
-        let is_preset = crate::params::presets::preset(&params.name)
-            .zip(tau)
-            .is_some_and(|(p, t)| p.dust.is_some() && p.with_dust_optical_depth(t) == *params);
-        match tau {
-            Some(tau) if is_preset => Self::mars(&params.name, tau, wavelengths_nm),
+        match spectral_mars_optical_depth(params) {
+            Some(tau) => Self::mars(&params.name, tau, wavelengths_nm),
             _ => Err(Error::invalid(
                 "wavelengths",
                 format!(
@@ -197,6 +193,19 @@ impl SpectralAtmosphere {
         }
         out
     }
+}
+
+/// The dust optical depth of `params` if it is a physically based Mars
+/// preset (at any optical depth), whose spectral form is known.
+fn spectral_mars_optical_depth(params: &AtmosphereParameters) -> Option<f64> {
+    let tau = params.dust.as_ref()?.optical_depth;
+    let p = crate::params::presets::preset(&params.name)?;
+    (p.dust.is_some() && p.with_dust_optical_depth(tau) == *params).then_some(tau)
+}
+
+/// Whether [`SpectralAtmosphere::of`] knows a spectral form of `params`.
+pub fn has_spectral_form(params: &AtmosphereParameters) -> bool {
+    spectral_mars_optical_depth(params).is_some()
 }
 
 /// Albedo of bright dusty Martian ground at `wavelength_nm`: linear between

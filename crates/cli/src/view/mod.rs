@@ -49,10 +49,10 @@ pub struct ViewArgs {
     /// Recompute the first tables even if the cache has them.
     #[arg(long)]
     pub no_cache: bool,
-    /// Render spectrally from N wavelengths in CIE colour (the Mars
-    /// presets; a τ change recomputes every group on the CPU).
+    /// N wavelengths in CIE colour or `rgb` (as `render`; the Mars presets
+    /// default to 15, and a τ change recomputes every group on the CPU).
     #[arg(long)]
-    pub wavelengths: Option<usize>,
+    pub wavelengths: Option<crate::options::Wavelengths>,
 }
 
 /// What the view starts from, resolved before the window opens.
@@ -89,9 +89,9 @@ impl Session {
         )
     }
 
-    /// The spectral wavelength count asked for (None: three wavelengths).
+    /// The spectral wavelength count (None: three wavelengths).
     fn wavelengths(&self) -> Option<usize> {
-        self.base.wavelengths
+        self.base.wavelengths_for(&self.base_params)
     }
 
     /// How to make the parameters of `key` on a worker: the starting
