@@ -21,7 +21,7 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench, bench_tau);
+criterion_group!(benches, bench, bench_tau, bench_wavelengths);
 criterion_main!(benches);
 
 /// Dust optical depth as a live parameter: Mie theory and the phase kernels
@@ -60,5 +60,32 @@ fn bench_tau(c: &mut Criterion) {
     g.bench_function("mars/cold/auto-orders", |b| {
         b.iter(|| precompute(&mars, &auto, &|_| {}).unwrap())
     });
+    g.finish();
+}
+
+/// 3 against 15 wavelengths (issue 11's target: the 15-wavelength `mars`
+/// ≤ 30 s on 2 cores), the groups computed together, 4 orders; the
+/// atmosphere's Mie theory is outside the timing (it is cached after the
+/// first run).
+fn bench_wavelengths(c: &mut Criterion) {
+    use aresky_atmosphere::precompute::precompute_groups;
+    use aresky_atmosphere::spectral::{visible_wavelengths_nm, SpectralAtmosphere};
+    let mut g = c.benchmark_group("wavelengths");
+    g.sample_size(10)
+        .measurement_time(Duration::from_secs(120))
+        .warm_up_time(Duration::from_secs(1));
+    let s = PrecomputeSettings::with_orders(4);
+    for name in ["mars", "earth"] {
+        let p = preset(name).unwrap();
+        g.bench_function(format!("{name}/3/4-orders"), |b| {
+            b.iter(|| precompute(&p, &s, &|_| {}).unwrap())
+        });
+        let groups = SpectralAtmosphere::of(&p, visible_wavelengths_nm(15))
+            .unwrap()
+            .groups;
+        g.bench_function(format!("{name}/15/4-orders"), |b| {
+            b.iter(|| precompute_groups(&groups, &s, &|_| {}).unwrap())
+        });
+    }
     g.finish();
 }

@@ -44,7 +44,7 @@ impl OutputColorArgs {
         let Some(n) = wavelengths else {
             if xyz || self.photometric {
                 bail!(
-                    "{}: needs CIE colour, which three-wavelength radiances do not have; use --wavelengths N (e.g. 15; the Mars presets have it by default)",
+                    "{}: needs CIE colour, which three-wavelength radiances do not have; use --wavelengths N (e.g. 15; the earth and Mars presets have it by default)",
                     if xyz { "--color-space xyz" } else { "--photometric" }
                 );
             }
@@ -64,7 +64,7 @@ pub const MAX_WAVELENGTHS: usize = 96;
 
 /// The wavelengths of atmospheres with a spectral form when none are asked
 /// for (Bruneton 2017's and CosmoScout VR's 15, 360–830 nm).
-pub const DEFAULT_WAVELENGTHS: usize = 15;
+pub const DEFAULT_WAVELENGTHS: usize = aresky_atmosphere::spectral::SPECTRAL_WAVELENGTHS;
 
 /// `--wavelengths`: N wavelengths from 360 to 830 nm in CIE colour, or
 /// `rgb`: the atmosphere's own three, written out as R, G, B.
@@ -112,7 +112,8 @@ pub fn wavelengths_for(asked: Option<Wavelengths>, params: &AtmosphereParameters
 
 #[derive(Args, Debug, Clone)]
 pub struct AtmosphereArgs {
-    /// A preset (earth, mars-collienne) or an atmosphere TOML file.
+    /// A preset (earth, earth-rgb, mars, mars-clear, mars-dusty,
+    /// mars-dust-storm, mars-collienne) or an atmosphere TOML file.
     #[arg(long)]
     pub atmosphere: String,
     /// Number of scattering orders, or `auto`: add orders until one adds
@@ -128,7 +129,7 @@ pub struct AtmosphereArgs {
     pub no_cache: bool,
     /// N wavelengths (360–830 nm) in CIE colour, linear sRGB out
     /// (Bruneton's precomputed luminance), or `rgb`: the atmosphere's own
-    /// three as R, G, B. Default: 15 for the Mars presets, rgb otherwise.
+    /// three as R, G, B. Default: 15 for earth and the Mars presets, rgb otherwise.
     #[arg(long)]
     pub wavelengths: Option<Wavelengths>,
 }

@@ -235,7 +235,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     let wavelengths = scene_wavelengths(&scene, args.wavelengths)?;
     let exr_color = args.output_color.exr_color(wavelengths)?;
     if args.spectral && (wavelengths.is_none() || args.exr.is_none()) {
-        bail!("--spectral: needs a spectral atmosphere (--wavelengths N; the Mars presets by default) and --exr (where its channels go)");
+        bail!("--spectral: needs a spectral atmosphere (--wavelengths N; earth and the Mars presets by default) and --exr (where its channels go)");
     }
     let exr_kind = match &args.exr {
         Some(p) => Some(check_output("--exr", p, &["exr"])?),

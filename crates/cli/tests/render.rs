@@ -278,7 +278,7 @@ fn a_spectral_render_is_reproduced_by_composite_and_its_sky_is_butterscotch() {
     std::fs::write(&collienne, text).unwrap();
     for (extra, want) in [
         (vec!["--wavelengths", "15"], "three wavelengths only"),
-        (vec!["--wavelengths", "2"], "--wavelengths 2"),
+        (vec!["--wavelengths", "2"], "expected 3 to 96, or rgb"),
         (vec!["--color-space", "xyz"], "needs CIE colour"),
         (vec!["--photometric"], "needs CIE colour"),
         (vec!["--spectral"], "--spectral: needs"),

@@ -16,6 +16,7 @@ use std::path::Path;
 /// Names accepted by [`preset`].
 pub const PRESET_NAMES: &[&str] = &[
     "earth",
+    "earth-rgb",
     "mars-collienne",
     "mars",
     "mars-clear",
@@ -29,6 +30,11 @@ const BOLTZMANN_J_PER_K: f64 = 1.380_649e-23;
 /// Mean Sun–Mars distance, astronomical units (semi-major axis).
 pub const MARS_MEAN_DISTANCE_AU: f64 = 1.523_679;
 
+/// Ozone's peak number density, m⁻³: 300 Dobson units (2.687e20
+/// molecules m⁻² each) spread over the tent profile's equivalent width of
+/// 15 km.
+pub const EARTH_OZONE_PEAK_NUMBER_DENSITY_PER_M3: f64 = 300.0 * 2.687e20 / 15000.0;
+
 /// Earth as in Bruneton's 2017 demo (reference facts): Rayleigh
 /// 1.24062e-6 λ[µm]⁻⁴ m⁻¹ with H = 8 km, Mie extinction 4.44e-6 m⁻¹
 /// (scattering 0.9 of it) with H = 1.2 km and Cornette–Shanks g = 0.8, and a
@@ -38,8 +44,7 @@ pub fn earth() -> AtmosphereParameters {
     let wavelengths = DVec3::new(680.0, 550.0, 440.0);
     let rayleigh = DVec3::new(5.802e-6, 13.558e-6, 33.1e-6);
     let mie_extinction = 5.328e-3 / 1200.0;
-    // Ozone: 300 Dobson units spread over a tent of equivalent width 15 km.
-    let ozone_peak_number_density = 300.0 * 2.687e20 / 15000.0;
+    let ozone_peak_number_density = EARTH_OZONE_PEAK_NUMBER_DENSITY_PER_M3;
     let ozone_cross_section_m2 = DVec3::new(1.209e-25, 3.5e-25, 1.582e-26);
     AtmosphereParameters {
         name: "earth".into(),
@@ -189,6 +194,12 @@ pub fn mars_at(
 pub fn preset(name: &str) -> Option<AtmosphereParameters> {
     match name {
         "earth" => Some(earth()),
+        // The same three-wavelength Earth under a name without a spectral
+        // form, for comparisons with Bruneton's demo values.
+        "earth-rgb" => Some(AtmosphereParameters {
+            name: "earth-rgb".into(),
+            ..earth()
+        }),
         "mars-collienne" => Some(mars_collienne()),
         // Typical season (τ 0.5), clear season (0.3), MER-like dusty (0.9),
         // and a global dust storm (5; the 2018 storm peaked at 8.5 at Gale).

@@ -1,6 +1,6 @@
 //! Tabulated spectra (`data/spectra/`, sources and licences in its README):
-//! the extraterrestrial solar spectrum (ASTM G173-03) and the CIE 1931 2°
-//! colour-matching functions, as piecewise-linear functions of the
+//! the extraterrestrial solar spectrum (ASTM G173-03), the CIE 1931 2°
+//! colour-matching functions and ozone's absorption cross-section, as piecewise-linear functions of the
 //! wavelength, with the bin averages that N-wavelength tables need.
 
 /// A function of wavelength given at ascending samples and linear between
@@ -84,6 +84,16 @@ fn parse_columns(csv: &str, columns: usize) -> Vec<SampledSpectrum> {
 pub fn solar_irradiance_astm_g173() -> SampledSpectrum {
     let csv = include_str!("../../../../data/spectra/astm-g173-extraterrestrial.csv");
     parse_columns(csv, 1).remove(0)
+}
+
+/// The ozone absorption cross-section, m² per molecule, 342.5–845 nm
+/// (WMO 1985 / JPL compilation, `data/spectra/ozone-cross-section.csv`,
+/// given there in cm²).
+pub fn ozone_cross_section_m2() -> SampledSpectrum {
+    let csv = include_str!("../../../../data/spectra/ozone-cross-section.csv");
+    let mut s = parse_columns(csv, 1).remove(0);
+    s.values.iter_mut().for_each(|v| *v *= 1e-4);
+    s
 }
 
 /// The CIE 1931 2° colour-matching functions [x̄, ȳ, z̄], 360–830 nm.

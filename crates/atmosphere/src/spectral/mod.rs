@@ -17,9 +17,10 @@ use crate::error::{Error, Result};
 use crate::params::presets::{mars_at, MARS_MEAN_DISTANCE_AU};
 use crate::params::AtmosphereParameters;
 use crate::physics::rayleigh::{
-    co2_king_factor, co2_refractive_index, rayleigh_cross_section, REFERENCE_NUMBER_DENSITY_PER_M3,
+    air_king_factor, air_refractive_index, co2_king_factor, co2_refractive_index,
+    rayleigh_cross_section, REFERENCE_NUMBER_DENSITY_PER_M3,
 };
-use crate::physics::spectra::{bin_edges_nm, solar_irradiance_astm_g173};
+use crate::physics::spectra::{bin_edges_nm, ozone_cross_section_m2, solar_irradiance_astm_g173};
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -151,16 +152,71 @@ impl SpectralAtmosphere {
         )
     }
 
+    /// Earth at `wavelengths_nm`: the geometry, density profiles, grey
+    /// aerosols (Ångström α = 0) and 300 DU ozone layer of the
+    /// three-wavelength `earth` preset, with air's Rayleigh cross-sections
+    /// from its refractive index and King factor (Peck & Reeder 1972,
+    /// Bates 1984; Bodhaine et al. 1999 eqs. 2–6) at the standard
+    /// atmosphere's sea-level number density, ozone's cross-sections
+    /// averaged over each wavelength's bin, and the ASTM G173
+    /// extraterrestrial spectrum at 1 AU over each bin.
+    pub fn earth(name: &str, wavelengths_nm: Vec<f64>) -> Result<Self> {
+        let sun = solar_irradiance_astm_g173();
+        let ozone = ozone_cross_section_m2();
+        let edges = bin_edges_nm(&wavelengths_nm);
+        let bin_of = |nm: f64| {
+            let i = wavelengths_nm.iter().position(|&w| w == nm);
+            // The representative wavelengths have 20 nm bins of their own.
+            i.map_or((nm - 10.0, nm + 10.0), |i| (edges[i], edges[i + 1]))
+        };
+        let base = crate::params::presets::earth();
+        let peak_ozone_per_m3 = crate::params::presets::EARTH_OZONE_PEAK_NUMBER_DENSITY_PER_M3;
+        Self::new(
+            name,
+            wavelengths_nm.clone(),
+            |lo, hi| sun.bin_mean(lo, hi),
+            |w, solar| {
+                let air = w.to_array().map(|nm| {
+                    let m = nm * 1e-9;
+                    rayleigh_cross_section(
+                        air_refractive_index(m),
+                        REFERENCE_NUMBER_DENSITY_PER_M3,
+                        m,
+                        air_king_factor(m),
+                    ) * REFERENCE_NUMBER_DENSITY_PER_M3
+                });
+                let o3 = w.to_array().map(|nm| {
+                    let (lo, hi) = bin_of(nm);
+                    ozone.bin_mean(lo, hi) * peak_ozone_per_m3
+                });
+                let mut p = base.clone();
+                p.name = name.into();
+                p.wavelengths_nm = w;
+                p.solar_irradiance = solar;
+                if let Some(r) = p.rayleigh.as_mut() {
+                    r.scattering_per_m = DVec3::from_array(air);
+                }
+                if let Some(a) = p.absorption.as_mut() {
+                    a.extinction_per_m = DVec3::from_array(o3);
+                }
+                p
+            },
+        )
+    }
+
     /// The spectral form of `params` at `wavelengths_nm`, for the
     /// atmospheres that have one: the physically based Mars presets (any
     /// dust optical depth). Others are known at three wavelengths only.
     pub fn of(params: &AtmosphereParameters, wavelengths_nm: Vec<f64>) -> Result<Self> {
+        if is_spectral_earth(params) {
+            return Self::earth(&params.name, wavelengths_nm);
+        }
         match spectral_mars_optical_depth(params) {
             Some(tau) => Self::mars(&params.name, tau, wavelengths_nm),
             _ => Err(Error::invalid(
                 "wavelengths",
                 format!(
-                    "atmosphere `{}` is defined at three wavelengths only; the spectral ones are mars, mars-clear, mars-dusty and mars-dust-storm",
+                    "atmosphere `{}` is defined at three wavelengths only; the spectral ones are earth, mars, mars-clear, mars-dusty and mars-dust-storm",
                     params.name
                 ),
             )),
@@ -203,9 +259,14 @@ fn spectral_mars_optical_depth(params: &AtmosphereParameters) -> Option<f64> {
     (p.dust.is_some() && p.with_dust_optical_depth(tau) == *params).then_some(tau)
 }
 
+/// Whether `params` is the `earth` preset, whose spectral form is known.
+fn is_spectral_earth(params: &AtmosphereParameters) -> bool {
+    params.name == "earth" && *params == crate::params::presets::earth()
+}
+
 /// Whether [`SpectralAtmosphere::of`] knows a spectral form of `params`.
 pub fn has_spectral_form(params: &AtmosphereParameters) -> bool {
-    spectral_mars_optical_depth(params).is_some()
+    is_spectral_earth(params) || spectral_mars_optical_depth(params).is_some()
 }
 
 /// Albedo of bright dusty Martian ground at `wavelength_nm`: linear between

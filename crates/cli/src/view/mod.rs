@@ -49,7 +49,7 @@ pub struct ViewArgs {
     /// Recompute the first tables even if the cache has them.
     #[arg(long)]
     pub no_cache: bool,
-    /// N wavelengths in CIE colour or `rgb` (as `render`; the Mars presets
+    /// N wavelengths in CIE colour or `rgb` (as `render`; earth and the Mars presets
     /// default to 15, and a τ change recomputes every group on the CPU).
     #[arg(long)]
     pub wavelengths: Option<crate::options::Wavelengths>,
