@@ -55,9 +55,9 @@ pub struct CompositeArgs {
 pub fn run(args: CompositeArgs) -> Result<ExitCode> {
     check_output("--output", &args.output, &["png", "exr"])?;
     let params = args.atmosphere.params()?;
-    let exr_color = args
-        .output_color
-        .exr_color(args.atmosphere.wavelengths_for(&params))?;
+    let wavelengths = args.atmosphere.wavelengths_for(&params);
+    let exr_color = args.output_color.exr_color(wavelengths)?;
+    let png_exposure = args.output_color.png_exposure(args.exposure, wavelengths)?;
     // A device or FIFO without an extension gets linear EXR.
     let png = args
         .output
@@ -143,7 +143,7 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
         },
     )?;
     let bytes = if png {
-        encode_png(out.width, out.height, &to_srgb8(&out, args.exposure, tone))?
+        encode_png(out.width, out.height, &to_srgb8(&out, png_exposure, tone))?
     } else {
         encode_exr_as(&out, None, exr_color)?
     };

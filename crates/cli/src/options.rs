@@ -34,9 +34,41 @@ pub struct OutputColorArgs {
     /// instead of the radiance scale; needs `--wavelengths N`.
     #[arg(long)]
     pub photometric: bool,
+    /// Photographic exposure of the PNG, EV at ISO 100 (EV100): the
+    /// saturating luminance is 1.2 × 2^EV100 cd m⁻² (the ISO 12232
+    /// saturation-based speed with 78 / (100 × 0.65)); replaces the scene's
+    /// or `--exposure`. "Sunny 16" is EV100 15 on Earth, ≈ 13.8 on Mars
+    /// (43 % of the sunlight); needs CIE colour.
+    #[arg(long, allow_negative_numbers = true)]
+    pub ev100: Option<f64>,
+}
+
+/// The luminance (cd m⁻²) that saturates an ISO 100 exposure of `ev100`
+/// (ISO 12232 saturation-based speed: L_sat = 78 / (S q) 2^EV with
+/// S = 100, q = 0.65).
+pub fn saturating_luminance_cd_m2(ev100: f64) -> f64 {
+    78.0 / (100.0 * 0.65) * 2f64.powf(ev100)
 }
 
 impl OutputColorArgs {
+    /// The PNG's exposure: from `--ev100` on CIE colour (pixel luminance ÷
+    /// the saturating luminance), else `fallback`.
+    pub fn png_exposure(&self, fallback: f32, wavelengths: Option<usize>) -> Result<f32> {
+        let Some(ev) = self.ev100 else {
+            return Ok(fallback);
+        };
+        if !(ev.is_finite() && (-10.0..=30.0).contains(&ev)) {
+            bail!("--ev100 {ev}: must lie in [-10, 30]");
+        }
+        let Some(n) = wavelengths else {
+            bail!(
+                "--ev100: needs CIE colour (luminance), which three-wavelength radiances do not have; use --wavelengths N"
+            );
+        };
+        let cd_per_unit = aresky_atmosphere::spectral::candela_per_unit(&visible_wavelengths_nm(n));
+        Ok((cd_per_unit / saturating_luminance_cd_m2(ev)) as f32)
+    }
+
     /// The EXR colour for a model of `wavelengths` (None: the atmosphere's
     /// own three, which have no CIE colour).
     pub fn exr_color(&self, wavelengths: Option<usize>) -> Result<crate::image_io::ExrColor> {

@@ -234,6 +234,9 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     let png_kind = check_output("--output", &args.output, &["png"])?;
     let wavelengths = scene_wavelengths(&scene, args.wavelengths)?;
     let exr_color = args.output_color.exr_color(wavelengths)?;
+    let png_exposure = args
+        .output_color
+        .png_exposure(scene.exposure as f32, wavelengths)?;
     if args.spectral && (wavelengths.is_none() || args.exr.is_none()) {
         bail!("--spectral: needs a spectral atmosphere (--wavelengths N; earth and the Mars presets by default) and --exr (where its channels go)");
     }
@@ -323,7 +326,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             // Every output of the frame goes to a temporary first: none is put
             // in place unless all of them could be written.
             let mut outputs = OutputSet::default();
-            let srgb = to_srgb8(&frame.image, scene.exposure as f32, tone);
+            let srgb = to_srgb8(&frame.image, png_exposure, tone);
             outputs
                 .stage(&png, &encode_png(w, h, &srgb)?)
                 .context("--output")?;

@@ -546,3 +546,53 @@ fn malformed_exr_inputs_are_errors() {
         }
     }
 }
+
+/// `--ev100` is a photographic exposure: the PNG equals `--exposure` set to
+/// the pixel luminance's share of ISO 12232's saturating luminance
+/// 78 / (100 × 0.65) × 2^EV, darkens as EV rises, and needs CIE colour.
+#[test]
+fn composite_ev100_is_a_photographic_exposure() {
+    let dir = tempfile::tempdir().unwrap();
+    let inputs = export(dir.path());
+    let png = |extra: &[&str], name: &str| {
+        let out = dir.path().join(name);
+        let mut args = vec!["--sun", "0.3,0.2,0.9"];
+        args.extend_from_slice(extra);
+        let o = composite(&inputs, "camera.toml", &args, &out);
+        assert!(o.status.success(), "{}", stderr(&o));
+        std::fs::read(out).unwrap()
+    };
+    let cd_per_unit = aresky_atmosphere::spectral::candela_per_unit(
+        &aresky_atmosphere::spectral::visible_wavelengths_nm(15),
+    );
+    let exposure = (cd_per_unit / (78.0 / (100.0 * 0.65) * 2f64.powf(11.0))) as f32;
+    let by_ev = png(&["--ev100", "11"], "ev.png");
+    let by_exposure = png(&["--exposure", &exposure.to_string()], "exposure.png");
+    assert!(by_ev == by_exposure, "--ev100 11 ≠ --exposure {exposure}");
+    let mean = |bytes: &[u8]| {
+        let img = image::load_from_memory(bytes).unwrap().to_rgb8();
+        img.pixels()
+            .map(|p| p.0.iter().map(|&v| v as f64).sum::<f64>())
+            .sum::<f64>()
+    };
+    assert!(mean(&png(&["--ev100", "9"], "bright.png")) > mean(&by_ev));
+    for (extra, want) in [
+        (
+            vec!["--wavelengths", "rgb", "--ev100", "11"],
+            "--ev100: needs CIE colour",
+        ),
+        (vec!["--ev100", "NaN"], "--ev100"),
+        (vec!["--ev100", "99"], "--ev100 99"),
+    ] {
+        let out = dir.path().join("bad.png");
+        let mut args = vec!["--sun", "0.3,0.2,0.9"];
+        args.extend_from_slice(&extra);
+        let o = composite(&inputs, "camera.toml", &args, &out);
+        assert!(
+            !o.status.success() && stderr(&o).contains(want),
+            "{}",
+            stderr(&o)
+        );
+        assert!(!out.exists());
+    }
+}
