@@ -4,7 +4,7 @@
 //! luminance of 45; and Bruneton's precomputed luminance (the 15
 //! wavelengths' tables folded into linear sRGB, transmittance and phase at
 //! 680/550/440 nm) against full spectral integration over 45 wavelengths,
-//! for Mars at two dust loads and several sun angles: ΔE2000 and the
+//! for Mars at two dust loads and Earth, at several sun angles: ΔE2000 and the
 //! luminance error.
 
 use aresky_atmosphere::physics::color::{
@@ -24,12 +24,24 @@ fn settings() -> PrecomputeSettings {
     }
 }
 
-fn model(tau: f64, n: usize) -> SpectralModel {
+/// The atmospheres checked: Mars at two dust loads, and Earth.
+#[derive(Debug, Clone, Copy)]
+enum Planet {
+    Mars { tau: f64 },
+    Earth,
+}
+
+fn model(planet: Planet, n: usize) -> SpectralModel {
     let started = Instant::now();
-    let atm = SpectralAtmosphere::mars("mars", tau, visible_wavelengths_nm(n)).unwrap();
+    let w = visible_wavelengths_nm(n);
+    let atm = match planet {
+        Planet::Mars { tau } => SpectralAtmosphere::mars("mars", tau, w),
+        Planet::Earth => SpectralAtmosphere::earth("earth", w),
+    }
+    .unwrap();
     let m = SpectralModel::precompute(atm, &settings()).unwrap();
     println!(
-        "τ {tau}, {n} wavelengths: {:.1} s",
+        "{planet:?}, {n} wavelengths: {:.1} s",
         started.elapsed().as_secs_f64()
     );
     m
@@ -83,9 +95,13 @@ fn the_equal_energy_spectrum_has_the_white_point_of_illuminant_e() {
 #[test]
 fn fifteen_wavelengths_and_precomputed_luminance_match_full_spectral_integration() {
     let mut worst = [(0.0f64, 0.0f64); 2];
-    for tau in [0.5, 2.0] {
-        let m15 = model(tau, 15);
-        let m45 = model(tau, 45);
+    for planet in [
+        Planet::Mars { tau: 0.5 },
+        Planet::Mars { tau: 2.0 },
+        Planet::Earth,
+    ] {
+        let m15 = model(planet, 15);
+        let m45 = model(planet, 45);
         let lum = luminance_model(&m15);
         for sun_zenith in [30.0, 60.0, 80.0] {
             let (sun, views) = views(sun_zenith);
@@ -98,7 +114,7 @@ fn fifteen_wavelengths_and_precomputed_luminance_match_full_spectral_integration
                 let a = compare(full, fifteen);
                 let b = compare(full, folded);
                 println!(
-                    "τ {tau}, sun {sun_zenith}°, {what}: xy {:.4} {:.4}; 15 λ ΔE {:.2} ({:+.2} %), precomputed luminance ΔE {:.2} ({:+.2} %)",
+                    "{planet:?}, sun {sun_zenith}°, {what}: xy {:.4} {:.4}; 15 λ ΔE {:.2} ({:+.2} %), precomputed luminance ΔE {:.2} ({:+.2} %)",
                     chromaticity(full)[0],
                     chromaticity(full)[1],
                     a.0,
