@@ -130,15 +130,7 @@ impl SpectralAtmosphere {
             wavelengths_nm,
             |lo, hi| sun.bin_mean(lo, hi) / d2,
             |w, solar| {
-                let co2 = w.to_array().map(|nm| {
-                    let m = nm * 1e-9;
-                    rayleigh_cross_section(
-                        co2_refractive_index(m),
-                        REFERENCE_NUMBER_DENSITY_PER_M3,
-                        m,
-                        co2_king_factor(m),
-                    )
-                });
+                let co2 = gas_cross_sections_m2(w, co2_refractive_index, co2_king_factor);
                 let albedo = w.to_array().map(mars_ground_albedo);
                 mars_at(
                     name,
@@ -176,15 +168,8 @@ impl SpectralAtmosphere {
             wavelengths_nm.clone(),
             |lo, hi| sun.bin_mean(lo, hi),
             |w, solar| {
-                let air = w.to_array().map(|nm| {
-                    let m = nm * 1e-9;
-                    rayleigh_cross_section(
-                        air_refractive_index(m),
-                        REFERENCE_NUMBER_DENSITY_PER_M3,
-                        m,
-                        air_king_factor(m),
-                    ) * REFERENCE_NUMBER_DENSITY_PER_M3
-                });
+                let air = gas_cross_sections_m2(w, air_refractive_index, air_king_factor)
+                    .map(|s| s * REFERENCE_NUMBER_DENSITY_PER_M3);
                 let o3 = w.to_array().map(|nm| {
                     let (lo, hi) = bin_of(nm);
                     ozone.bin_mean(lo, hi) * peak_ozone_per_m3
@@ -249,6 +234,25 @@ impl SpectralAtmosphere {
         }
         out
     }
+}
+
+/// Rayleigh cross-sections (m², `rayleigh_cross_section`) of a gas at the
+/// wavelengths `w` (nm) from its refractive index and King factor (both
+/// functions of the wavelength in metres, at the reference number density).
+fn gas_cross_sections_m2(
+    w: DVec3,
+    refractive_index: fn(f64) -> f64,
+    king_factor: fn(f64) -> f64,
+) -> [f64; 3] {
+    w.to_array().map(|nm| {
+        let m = nm * 1e-9;
+        rayleigh_cross_section(
+            refractive_index(m),
+            REFERENCE_NUMBER_DENSITY_PER_M3,
+            m,
+            king_factor(m),
+        )
+    })
 }
 
 /// The dust optical depth of `params` if it is a physically based Mars
