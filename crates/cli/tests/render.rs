@@ -93,10 +93,13 @@ fn render_then_composite_reproduces_the_image() {
     let png = dir.path().join("out.png");
     let exr = dir.path().join("out.exr");
     let inputs = dir.path().join("inputs");
+    // The three-wavelength path (the spectral one has its own test below).
     let o = render_small(
         &scene,
         &png,
         &[
+            "--wavelengths",
+            "rgb",
             "--exr",
             exr.to_str().unwrap(),
             "--export-inputs",

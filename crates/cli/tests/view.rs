@@ -95,8 +95,10 @@ fn aresky(args: &[&str], dir: &Path, display: Option<&str>) -> Output {
 }
 
 /// `aresky view SCENE --script script.toml --resolution small` in `dir`.
+/// The atmosphere's own three wavelengths: the GPU order chain's path
+/// (spectral views have tests of their own).
 fn view_script(scene: &Path, dir: &Path, x: &Display) -> Output {
-    view_script_with(scene, dir, x, &[])
+    view_script_with(scene, dir, x, &["--wavelengths", "rgb"])
 }
 
 /// [`view_script`] with `extra` arguments.
@@ -143,8 +145,9 @@ fn psnr(a: &Path, b: &Path) -> f64 {
     10.0 * (255.0f64.powi(2) / mse.max(1e-12)).log10()
 }
 
+/// At the atmosphere's own three wavelengths, as [`view_script`].
 fn render_gpu(scene: &Path, out: &str, dir: &Path) {
-    render_gpu_with(scene, out, dir, &[]);
+    render_gpu_with(scene, out, dir, &["--wavelengths", "rgb"]);
 }
 
 /// [`render_gpu`] with `extra` arguments.
