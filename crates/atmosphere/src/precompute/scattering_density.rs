@@ -316,14 +316,17 @@ pub fn compute_scattering_density(
                         let nu_i = sin_i * phi.cos() * sin_s + mu_i * mu_s;
                         let rm = grid.r_mu_weights(r, mu_i, hits_ground);
                         let sn = grid.mu_s_nu_weights(mu_i, mu_s, nu_i);
-                        let d = grid.shell.distance_to_bottom_boundary(r, mu_i);
-                        let mu_s_g = ((r * mu_s + d * nu_i) / bottom).clamp(-1.0, 1.0);
+                        // The ground point the ray meets (distance, sun cosine there).
+                        let ground = hits_ground.then(|| {
+                            let d = grid.shell.distance_to_bottom_boundary(r, mu_i);
+                            (d, ((r * mu_s + d * nu_i) / bottom).clamp(-1.0, 1.0))
+                        });
                         // Both mirror halves: a_0 = mean, a_m = 2·mean(L cos mφ).
                         let base = 2.0 / q.azimuth as f64;
                         let c = &cos_in[l * modes..(l + 1) * modes];
                         for (g, grp) in groups.iter().enumerate() {
                             let mut li = grp.previous.radiance_at(grp.params, &rm, &sn, nu_i);
-                            if hits_ground {
+                            if let Some((d, mu_s_g)) = ground {
                                 let t = transmittance_along_ray(
                                     grp.optical_depth,
                                     &tgrid,
