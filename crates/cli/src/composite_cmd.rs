@@ -10,7 +10,7 @@ use crate::options::OutputColorArgs;
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::io::output::write_output;
 use aresky_composite::{composite, CompositeSettings, Inputs, SurfaceMode};
-use aresky_frame::tonemap::{to_srgb8, ToneMapper};
+use aresky_frame::tonemap::{to_srgb8_quantised, ToneMapper};
 use clap::Args;
 use glam::DVec3;
 use std::path::PathBuf;
@@ -143,7 +143,9 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
         },
     )?;
     let bytes = if png {
-        encode_png(out.width, out.height, &to_srgb8(&out, png_exposure, tone))?
+        let quantise = args.output_color.quantise();
+        let srgb = to_srgb8_quantised(&out, png_exposure, tone, quantise);
+        encode_png(out.width, out.height, &srgb)?
     } else {
         encode_exr_as(&out, None, exr_color)?
     };

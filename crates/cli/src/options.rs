@@ -10,6 +10,7 @@ use aresky_atmosphere::precompute::{PrecomputeSettings, Stage};
 use aresky_atmosphere::spectral::luminance::luminance_model;
 use aresky_atmosphere::spectral::{visible_wavelengths_nm, SpectralAtmosphere, SpectralModel};
 use aresky_atmosphere::tables::{TableResolution, TableSet};
+use aresky_frame::tonemap::Quantise;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -41,6 +42,11 @@ pub struct OutputColorArgs {
     /// (43 % of the sunlight); needs CIE colour.
     #[arg(long, allow_negative_numbers = true)]
     pub ev100: Option<f64>,
+    /// Round the PNG to the nearest 8-bit step, without the triangular
+    /// dither that keeps smooth skies from banding (for bit-exact
+    /// comparisons). The EXR is never dithered.
+    #[arg(long)]
+    pub no_dither: bool,
 }
 
 /// The luminance (cd m⁻²) that saturates an ISO 100 exposure of `ev100`
@@ -51,6 +57,14 @@ pub fn saturating_luminance_cd_m2(ev100: f64) -> f64 {
 }
 
 impl OutputColorArgs {
+    /// How the PNG is quantised: dithered unless `--no-dither`.
+    pub fn quantise(&self) -> Quantise {
+        match self.no_dither {
+            true => Quantise::Nearest,
+            false => Quantise::Triangular,
+        }
+    }
+
     /// The PNG's exposure: from `--ev100` on CIE colour (pixel luminance ÷
     /// the saturating luminance), else `fallback`.
     pub fn png_exposure(&self, fallback: f32, wavelengths: Option<usize>) -> Result<f32> {

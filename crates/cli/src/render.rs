@@ -14,7 +14,7 @@ use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::spectral::luminance::luminance_model;
 use aresky_atmosphere::spectral::SpectralModel;
 use aresky_composite::spectral::composite_spectral;
-use aresky_frame::tonemap::{to_srgb8, ToneMapper};
+use aresky_frame::tonemap::{to_srgb8_quantised, ToneMapper};
 use aresky_frame::LinearImage;
 use aresky_pipeline::{Backend, DeviceChoice, FramePipeline};
 use aresky_scene::{Orders, PlacedCamera, Scene};
@@ -326,7 +326,8 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
             // Every output of the frame goes to a temporary first: none is put
             // in place unless all of them could be written.
             let mut outputs = OutputSet::default();
-            let srgb = to_srgb8(&frame.image, png_exposure, tone);
+            let quantise = args.output_color.quantise();
+            let srgb = to_srgb8_quantised(&frame.image, png_exposure, tone, quantise);
             outputs
                 .stage(&png, &encode_png(w, h, &srgb)?)
                 .context("--output")?;

@@ -4,7 +4,7 @@
 
 use aresky_frame::gpu::display::{display_texture, DisplayOp, DisplayPass};
 use aresky_frame::gpu::transfer::{read_texture_rgba8, upload_rgb};
-use aresky_frame::tonemap::{to_srgb8, ToneMapper};
+use aresky_frame::tonemap::{to_srgb8_quantised, Quantise, ToneMapper};
 use aresky_frame::{test_context, LinearImage};
 
 /// A ramp over six decades, with a NaN and an infinity (drawn black).
@@ -26,13 +26,18 @@ fn gpu_tone_map_matches_the_cpu_within_one_step() {
     let image = ramp(w, h);
     let input = upload_rgb(&ctx.device, &ctx.queue, w, h, &image.data).unwrap();
     let pass = DisplayPass::new(&ctx.device, wgpu_format());
-    for name in ToneMapper::NAMES {
+    let quantisations = [Quantise::Nearest, Quantise::Triangular];
+    for (name, quantise) in ToneMapper::NAMES
+        .iter()
+        .flat_map(|n| quantisations.map(|q| (n, q)))
+    {
         let mapper = ToneMapper::parse(name).unwrap();
         let out = display_texture(&ctx.device, w as u32, h as u32);
         let mut encoder = ctx.device.create_command_encoder(&Default::default());
         let op = DisplayOp::ToneMap {
             exposure: 1.7,
             mapper,
+            quantise,
         };
         pass.encode(
             &ctx.device,
@@ -44,13 +49,16 @@ fn gpu_tone_map_matches_the_cpu_within_one_step() {
         );
         ctx.queue.submit([encoder.finish()]);
         let gpu = read_texture_rgba8(&ctx.device, &ctx.queue, &out).unwrap();
-        let cpu = to_srgb8(&image, 1.7, mapper);
+        let cpu = to_srgb8_quantised(&image, 1.7, mapper, quantise);
         let worst = (0..w * h)
             .flat_map(|i| (0..3).map(move |c| (i, c)))
             .map(|(i, c)| (gpu[4 * i + c] as i32 - cpu[3 * i + c] as i32).abs())
             .max()
             .unwrap();
-        assert!(worst <= 1, "{name}: GPU and CPU differ by {worst}/255");
+        assert!(
+            worst <= 1,
+            "{name}, {quantise:?}: GPU and CPU differ by {worst}/255"
+        );
         assert_eq!(gpu[4 * 3], 0, "{name}: a NaN is drawn black");
         assert_eq!(gpu[4 * 5], 0, "{name}: an infinity is drawn black");
     }

@@ -9,7 +9,7 @@ use aresky_composite::CompositeSettings;
 use aresky_frame::gpu::display::{display_texture, DisplayOp, DisplayPass};
 use aresky_frame::gpu::timing::GpuTimer;
 use aresky_frame::gpu::transfer::output_texture;
-use aresky_frame::tonemap::ToneMapper;
+use aresky_frame::tonemap::{Quantise, ToneMapper};
 use aresky_frame::wgpu;
 use aresky_scene::clipmap::gpu::{GpuClipmap, TerrainDraw};
 use aresky_scene::clipmap::Clipmap;
@@ -127,6 +127,7 @@ impl GpuScene {
                 DisplayOp::ToneMap {
                     exposure: self.exposure,
                     mapper: self.mapper,
+                    quantise: Quantise::Triangular,
                 },
                 &hdr,
                 &display_view,

@@ -4,7 +4,7 @@
 //! (the swapchain). Both resample when the sizes differ (dynamic
 //! resolution).
 
-use crate::tonemap::ToneMapper;
+use crate::tonemap::{Quantise, ToneMapper};
 use wgpu::util::DeviceExt;
 
 /// The shader's index of a tone mapper (its `apply`).
@@ -20,8 +20,13 @@ fn mapper_index(m: ToneMapper) -> u32 {
 /// What a display pass does.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum DisplayOp {
-    /// Linear radiance × exposure through the curve, then sRGB-encoded.
-    ToneMap { exposure: f32, mapper: ToneMapper },
+    /// Linear radiance × exposure through the curve, then sRGB-encoded and
+    /// (to an 8-bit target) quantised as `quantise` says.
+    ToneMap {
+        exposure: f32,
+        mapper: ToneMapper,
+        quantise: Quantise,
+    },
     /// A copy of display-encoded values.
     Blit,
 }
@@ -112,11 +117,16 @@ impl DisplayPass {
         output: &wgpu::TextureView,
         output_size: (u32, u32),
     ) {
-        let (exposure, mapper, pipeline) = match op {
-            DisplayOp::ToneMap { exposure, mapper } => {
-                (exposure, mapper_index(mapper), &self.tone_map)
+        let (exposure, mapper, dither, pipeline) = match op {
+            DisplayOp::ToneMap {
+                exposure,
+                mapper,
+                quantise,
+            } => {
+                let dither = u32::from(quantise == Quantise::Triangular);
+                (exposure, mapper_index(mapper), dither, &self.tone_map)
             }
-            DisplayOp::Blit => (1.0, 0, &self.blit),
+            DisplayOp::Blit => (1.0, 0, 0, &self.blit),
         };
         let size = input.size();
         let uniform: [f32; 8] = [
@@ -126,7 +136,7 @@ impl DisplayPass {
             output_size.1 as f32,
             exposure,
             f32::from_bits(mapper),
-            0.0,
+            f32::from_bits(dither),
             0.0,
         ];
         let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {

@@ -8,7 +8,9 @@ struct Display {
     exposure: f32,
     // 0 clamp, 1 reinhard, 2 exponential, 3 aces (ToneMapper's order).
     mapper: u32,
-    _pad: vec2<f32>,
+    // 1: triangular dither before the 8-bit target rounds (Quantise).
+    dither: u32,
+    _pad: f32,
 }
 @group(0) @binding(0) var<uniform> display: Display;
 @group(0) @binding(1) var source: texture_2d<f32>;
@@ -64,13 +66,41 @@ fn source_at(p: vec2<f32>) -> vec3<f32> {
     return mix(mix(a, b, f.x), mix(c, d, f.x), f.y);
 }
 
+// hash: the 32-bit integer hash of tonemap.rs.
+fn hash(x_in: u32) -> u32 {
+    var x = x_in;
+    x ^= x >> 16u;
+    x *= 0x7feb352du;
+    x ^= x >> 15u;
+    x *= 0x846ca68bu;
+    return x ^ (x >> 16u);
+}
+
+// triangular_noise: TPDF noise in (−1, 1) steps for pixel (x, y), channel c.
+fn triangular_noise(x: u32, y: u32, c: u32) -> f32 {
+    let h = hash(x ^ hash(y ^ hash(c)));
+    let u1 = f32(h & 0xffffu) / 65536.0;
+    let u2 = f32(h >> 16u) / 65536.0;
+    return u1 + u2 - 1.0;
+}
+
+// One encoded channel, dithered as to_srgb8_quantised does (never at the
+// curve's ends); the 8-bit target then rounds to the nearest step.
+fn quantised(e: f32, pixel: vec2<u32>, c: u32) -> f32 {
+    if display.dither == 0u || e <= 0.0 || e >= 1.0 {
+        return e;
+    }
+    return clamp(e + triangular_noise(pixel.x, pixel.y, c) / 255.0, 0.0, 1.0);
+}
+
 @fragment
 fn fs_tone_map(@builtin(position) p: vec4<f32>) -> @location(0) vec4<f32> {
     let v = source_at(p.xy) * display.exposure;
+    let pixel = vec2<u32>(p.xy);
     return vec4<f32>(
-        srgb_encode(apply(display.mapper, v.r)),
-        srgb_encode(apply(display.mapper, v.g)),
-        srgb_encode(apply(display.mapper, v.b)),
+        quantised(srgb_encode(apply(display.mapper, v.r)), pixel, 0u),
+        quantised(srgb_encode(apply(display.mapper, v.g)), pixel, 1u),
+        quantised(srgb_encode(apply(display.mapper, v.b)), pixel, 2u),
         1.0,
     );
 }

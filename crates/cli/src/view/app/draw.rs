@@ -10,6 +10,7 @@ use anyhow::{bail, Context, Result};
 use aresky_atmosphere::io::output::OutputSet;
 use aresky_frame::gpu::display::DisplayOp;
 use aresky_frame::gpu::transfer::{read_image, read_texture_rgba32f, read_texture_rgba8};
+use aresky_frame::tonemap::Quantise;
 use aresky_frame::wgpu;
 use aresky_scene::clipmap::gpu::TerrainDraw;
 use aresky_scene::PlacedCamera;
@@ -109,6 +110,9 @@ impl Viewer {
             DisplayOp::ToneMap {
                 exposure: self.controls.exposure as f32,
                 mapper: self.controls.mapper,
+                // The window and its screenshots are 8-bit: dithered as
+                // `render`'s PNGs are.
+                quantise: Quantise::Triangular,
             },
             &t.hdr,
             &display_view,
