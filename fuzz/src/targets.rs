@@ -191,6 +191,7 @@ pub fn camera_toml(data: &[u8]) {
         color: &color,
         depth: &depth,
         normals: None,
+        sun_visibility: None,
     };
     if let Ok(img) = composite(model(), &camera, &planet, &settings, &inputs) {
         for px in &img.data {

@@ -140,6 +140,7 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
             color: &color,
             depth: &depth,
             normals: normals.as_deref(),
+            sun_visibility: None,
         },
     )?;
     let bytes = if png {

@@ -400,6 +400,7 @@ fn spectral_channels(
             color: &buffers.color,
             depth: &buffers.depth,
             normals: Some(&buffers.normals),
+            sun_visibility: Some(&buffers.sun_visibility),
         },
     )?;
     Ok(model

@@ -51,6 +51,7 @@ fn bench(c: &mut Criterion) {
         color: &color,
         depth: &depth,
         normals: None,
+        sun_visibility: None,
     };
     let mut g = c.benchmark_group("composite");
     g.sample_size(10).measurement_time(Duration::from_secs(10));

@@ -87,6 +87,10 @@ pub struct Inputs<'a> {
     pub depth: &'a [f32],
     /// World-space normals, for [`SurfaceMode::Albedo`].
     pub normals: Option<&'a [[f32; 3]]>,
+    /// For [`SurfaceMode::Albedo`]: the fraction of the sun's disc each
+    /// pixel sees past the terrain (its shadows), in [0, 1]; it scales the
+    /// direct sun only, never the skylight. None: 1 everywhere.
+    pub sun_visibility: Option<&'a [f32]>,
 }
 
 fn validate(planet: &PlanetFrame, settings: &CompositeSettings, inputs: &Inputs) -> Result<()> {
@@ -146,6 +150,25 @@ fn validate(planet: &PlanetFrame, settings: &CompositeSettings, inputs: &Inputs)
             ))
         }
         _ => {}
+    }
+    if let Some(v) = inputs.sun_visibility {
+        if v.len() != w * h {
+            return Err(Error::input(
+                "sun_visibility",
+                format!("has {} values, the colour image is {w}×{h}", v.len()),
+            ));
+        }
+        if let Some(i) = v.iter().position(|v| !(0.0..=1.0).contains(v)) {
+            return Err(Error::input(
+                "sun_visibility",
+                format!(
+                    "pixel ({}, {}): {} is not a fraction in [0, 1]",
+                    i % w,
+                    i / w,
+                    v[i]
+                ),
+            ));
+        }
     }
     Ok(())
 }
@@ -281,7 +304,8 @@ pub fn composite(
                         ));
                         let normal = normal.try_normalize().unwrap_or(point.normalize());
                         let (e_sun, e_sky) = model.sun_and_sky_irradiance(point, normal, sun);
-                        colour / PI * (e_sun + e_sky) * scale
+                        let visible = inputs.sun_visibility.map_or(1.0, |v| v[i] as f64);
+                        colour / PI * (e_sun * visible + e_sky) * scale
                     }
                 };
                 seg.radiance * scale + seg.transmittance * surface

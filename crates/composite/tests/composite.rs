@@ -54,6 +54,7 @@ fn run(s: &Scene, mode: SurfaceMode) -> LinearImage {
         color: &s.color,
         depth: &s.depth,
         normals: Some(&s.normals),
+        sun_visibility: None,
     };
     composite(model(), &s.camera, &s.planet, &settings(mode), &inputs).unwrap()
 }
@@ -179,6 +180,79 @@ fn albedo_mode_lights_the_surface_with_sun_and_sky() {
     );
 }
 
+/// The sun's visibility scales the direct sun only: L(v) = L(0) + v (L(1) −
+/// L(0)) on the ground, where L(0) is still lit by the sky, and sky pixels
+/// do not change.
+#[test]
+fn sun_visibility_shadows_the_direct_sun_but_not_the_sky() {
+    let s = scene(2000.0, 20.0, 1.0, DepthConvention::ReversedZ);
+    let with = |v: f32| {
+        let visibility = vec![v; W * H];
+        let inputs = Inputs {
+            color: &s.color,
+            depth: &s.depth,
+            normals: Some(&s.normals),
+            sun_visibility: Some(&visibility),
+        };
+        composite(
+            model(),
+            &s.camera,
+            &s.planet,
+            &settings(SurfaceMode::Albedo),
+            &inputs,
+        )
+        .unwrap()
+    };
+    let (dark, lit, third) = (with(0.0), with(1.0), with(1.0 / 3.0));
+    assert_eq!(
+        lit,
+        run(&s, SurfaceMode::Albedo),
+        "visibility 1 is no shadow"
+    );
+    let air = run(
+        &SyntheticFrame {
+            color: LinearImage::new(W, H),
+            ..s.clone()
+        },
+        SurfaceMode::Albedo,
+    );
+    let mut ground = 0;
+    for i in 0..W * H {
+        for c in 0..3 {
+            let (d, l, t) = (dark.data[i][c], lit.data[i][c], third.data[i][c]);
+            if s.depth[i] == 0.0 {
+                assert_eq!((d, t), (l, l), "sky pixel {i} changed");
+                continue;
+            }
+            ground += 1;
+            let want = d + (l - d) / 3.0;
+            assert!((t - want).abs() <= 1e-5 * l, "pixel {i}: {t} vs {want}");
+            // In full shadow the skylight still lights the ground.
+            assert!(
+                d > air.data[i][c] && l > d,
+                "pixel {i}: {} < {d} < {l}",
+                air.data[i][c]
+            );
+        }
+    }
+    assert!(ground > 0, "the view must show ground");
+    let bad = vec![1.5; W * H];
+    let e = composite(
+        model(),
+        &s.camera,
+        &s.planet,
+        &settings(SurfaceMode::Albedo),
+        &Inputs {
+            color: &s.color,
+            depth: &s.depth,
+            normals: Some(&s.normals),
+            sun_visibility: Some(&bad),
+        },
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("sun_visibility"), "{e}");
+}
+
 #[test]
 fn sky_pixels_over_the_planet_fall_back_to_a_ground_sphere() {
     // Orbit view with nothing drawn: the planet still appears.
@@ -201,6 +275,7 @@ fn bad_inputs_are_errors() {
         color: &s.color,
         depth: &s.depth,
         normals: None,
+        sun_visibility: None,
     };
     let short = &s.depth[..10];
     let e = composite(
@@ -265,6 +340,7 @@ fn solar_scale_scales_the_atmosphere_but_not_a_lit_colour() {
         color: &s.color,
         depth: &s.depth,
         normals: None,
+        sun_visibility: None,
     };
     let half = CompositeSettings {
         solar_scale: 0.5,
@@ -347,6 +423,7 @@ fn surface_modes_follow_the_documented_formulas() {
             color: colour,
             depth: &s.depth,
             normals: Some(&s.normals),
+            sun_visibility: None,
         };
         composite(m, &s.camera, &s.planet, &settings, &inputs).unwrap()
     };

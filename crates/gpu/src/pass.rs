@@ -59,7 +59,10 @@ pub struct PassInputs<'a> {
     pub color: &'a wgpu::Texture,
     /// Depth32Float in [0, 1], in `camera.depth`'s convention.
     pub depth: &'a wgpu::Texture,
-    /// World-space normals (xyz), for [`SurfaceMode::Albedo`].
+    /// World-space normals (xyz), for [`SurfaceMode::Albedo`]; alpha is the
+    /// sun's visibility past the terrain, `Inputs::sun_visibility` of the
+    /// CPU pass (write 1 where nothing shadows; a format without alpha
+    /// reads 1). It scales the direct sun, never the skylight.
     pub normals: Option<&'a wgpu::Texture>,
     pub camera: CameraFrame,
     pub planet: PlanetFrame,

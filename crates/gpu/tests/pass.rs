@@ -8,7 +8,7 @@ use aresky_composite::synthetic::{sphere_frame, SphereFrameSpec};
 use aresky_composite::{composite, CompositeSettings, DepthConvention, Inputs, SurfaceMode};
 use aresky_gpu::test_context;
 use aresky_gpu::PassConfig;
-use common::{gpu_composite, gpu_pass, gpu_pass_with, psnr, small_model};
+use common::{gpu_composite, gpu_composite_shadowed, gpu_pass, gpu_pass_with, psnr, small_model};
 use glam::{DVec3, DVec4};
 
 const W: usize = 96;
@@ -84,6 +84,12 @@ fn gpu_pass_matches_the_cpu_twin() {
                     sun_disc: false,
                     ..CompositeSettings::new(sun)
                 };
+                // Albedo: terrain shadows in bands (full, partial, none),
+                // the CPU's input and the GPU's normals' alpha.
+                let visibility: Vec<f32> = (0..W * H)
+                    .map(|i| [0.0, 0.4, 1.0][(i % W) * 3 / W])
+                    .collect();
+                let visibility = (surface == SurfaceMode::Albedo).then_some(&visibility[..]);
                 let cpu = composite(
                     model,
                     &frame.camera,
@@ -93,10 +99,11 @@ fn gpu_pass_matches_the_cpu_twin() {
                         color: &frame.color,
                         depth: &frame.depth,
                         normals: Some(&frame.normals),
+                        sun_visibility: visibility,
                     },
                 )
                 .unwrap();
-                let gpu = gpu_composite(&ctx, &pass, &frame, &settings);
+                let gpu = gpu_composite_shadowed(&ctx, &pass, &frame, &settings, visibility);
                 let p = psnr(&gpu, &cpu);
                 println!("{preset} {name} {surface:?}: PSNR {p:.1} dB");
                 assert!(p >= 45.0, "{preset} {name} {surface:?}: PSNR {p:.1} dB");

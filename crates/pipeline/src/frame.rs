@@ -71,8 +71,9 @@ pub fn heightfield_around(terrain: &ProceduralTerrain, camera: &SceneCamera) -> 
 }
 
 /// The clipmap `render` draws for `camera` (placed over ground `ground_m`
-/// high) under `lighting`: heights and albedo from `terrain`, shadows (lit
-/// shading only) from `render`'s [`SunShadows`] on `hf`.
+/// high) under `lighting`: heights and albedo from `terrain`, shadows from
+/// `render`'s [`SunShadows`] on `hf` (in the lit colour, or as the sun's
+/// visibility for the pass to light albedo with).
 pub fn clipmap_for(
     hf: &Heightfield,
     terrain: &ProceduralTerrain,
@@ -80,10 +81,10 @@ pub fn clipmap_for(
     lighting: &Lighting,
     ground_m: f64,
 ) -> Clipmap {
-    let shadows = (lighting.shading == Shading::Lit).then(|| SunShadows::new(hf, lighting.sun));
+    let shadows = SunShadows::new(hf, lighting.sun);
     let src = Sources {
         terrain,
-        shadows: shadows.as_ref().map(|s| (hf, s)),
+        shadows: Some((hf, &shadows)),
     };
     Clipmap::for_camera(camera, ground_m, src)
 }
@@ -200,6 +201,7 @@ impl FramePipeline {
                         color: &frame.color,
                         depth: &frame.depth,
                         normals: Some(&frame.normals),
+                        sun_visibility: Some(&frame.sun_visibility),
                     },
                 )?;
                 (image, Some(frame), terrain_s)

@@ -101,6 +101,7 @@ fn frame(c: &mut Criterion) {
                     color: &f.color,
                     depth: &f.depth,
                     normals: None,
+                    sun_visibility: None,
                 },
             )
             .unwrap()

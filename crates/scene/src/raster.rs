@@ -11,7 +11,8 @@ use aresky_frame::GpuContext;
 pub struct GpuTerrainFrame {
     /// rgba32float: colour (radiance or albedo), alpha = distance (m).
     pub color: wgpu::Texture,
-    /// rgba32float: world normal.
+    /// rgba32float: world normal, alpha the sun's visibility (lit
+    /// fraction).
     pub normals: wgpu::Texture,
     /// Depth32Float, reversed-Z (0 where nothing was drawn).
     pub depth: wgpu::Texture,
@@ -73,6 +74,7 @@ pub fn read_back(ctx: &GpuContext, frame: &GpuTerrainFrame) -> aresky_frame::Res
         },
         distance_m: color.iter().map(|c| c[3]).collect(),
         normals: normals.iter().map(|n| [n[0], n[1], n[2]]).collect(),
+        sun_visibility: normals.iter().map(|n| n[3].clamp(0.0, 1.0)).collect(),
         depth,
     })
 }

@@ -19,7 +19,9 @@ pub enum Shading {
     /// Radiance of the surface lit by the unattenuated sun (Lambert,
     /// terrain shadows), W m⁻² sr⁻¹ nm⁻¹.
     Lit,
-    /// Albedo (normals in the normal image).
+    /// Albedo (normals in the normal image, the sun's visibility past the
+    /// terrain in `RenderedFrame::sun_visibility`): the atmosphere pass
+    /// lights it with sun and sky.
     Albedo,
 }
 
@@ -30,6 +32,9 @@ pub struct RenderedFrame {
     /// Reversed-Z depth, 0 where nothing was hit.
     pub depth: Vec<f32>,
     pub normals: Vec<[f32; 3]>,
+    /// The fraction of the sun's disc each pixel sees past the terrain's
+    /// shadows, [0, 1] (1 for the sky and surfaces facing away from it).
+    pub sun_visibility: Vec<f32>,
     /// Distance to the surface, m (∞ for the sky).
     pub distance_m: Vec<f32>,
 }
@@ -112,10 +117,11 @@ pub fn render(
     let un = Unprojector::new(&camera.frame).expect("a placed camera is invertible");
     let n = width * height;
     let hits = primary_hits(hf, camera, &un, on_line);
-    let shadows = (shading == Shading::Lit).then(|| SunShadows::new(hf, sun));
+    let shadows = SunShadows::new(hf, sun);
     let mut color = LinearImage::new(width, height);
     let mut depth = vec![0f32; n];
     let mut normals = vec![[0f32; 3]; n];
+    let mut visibility = vec![1f32; n];
     let mut distance = vec![f32::INFINITY; n];
     let sun = sun.normalize();
     color
@@ -123,9 +129,10 @@ pub fn render(
         .par_chunks_mut(width)
         .zip(depth.par_chunks_mut(width))
         .zip(normals.par_chunks_mut(width))
+        .zip(visibility.par_chunks_mut(width))
         .zip(distance.par_chunks_mut(width))
         .enumerate()
-        .for_each(|(y, (((c_row, d_row), n_row), t_row))| {
+        .for_each(|(y, ((((c_row, d_row), n_row), v_row), t_row))| {
             let ndc_y = pixel_ndc_y(y, height);
             for x in 0..width {
                 let t = hits[y * width + x] as f64;
@@ -147,16 +154,14 @@ pub fn render(
                 d_row[x] = camera.depth_of(dir, t);
                 t_row[x] = t as f32;
                 n_row[x] = normal.as_vec3().to_array();
+                let cos = normal.dot(sun).max(0.0);
+                let visible = if cos > 0.0 { shadows.lit(hf, up) } else { 1.0 };
+                v_row[x] = visible as f32;
                 c_row[x] = match shading {
                     Shading::Albedo => albedo.as_vec3().to_array(),
-                    Shading::Lit => {
-                        let cos = normal.dot(sun).max(0.0);
-                        let lit = match &shadows {
-                            Some(s) if cos > 0.0 => cos * s.lit(hf, up),
-                            _ => 0.0,
-                        };
-                        (albedo * sun_irradiance * (lit / PI)).as_vec3().to_array()
-                    }
+                    Shading::Lit => (albedo * sun_irradiance * (cos * visible / PI))
+                        .as_vec3()
+                        .to_array(),
                 };
             }
             on_line();
@@ -165,6 +170,7 @@ pub fn render(
         color,
         depth,
         normals,
+        sun_visibility: visibility,
         distance_m: distance,
     }
 }

@@ -74,7 +74,9 @@ pub struct Scene {
     pub sun: SunSpec,
     pub exposure: f64,
     pub tone_mapper: String,
-    /// Lit colour (the paper's mode) or albedo + normals.
+    /// Albedo + normals + the sun's visibility for the pass to light with
+    /// sun and sky (the default), or the lit colour (the paper's mode:
+    /// direct sun only, no skylight on the ground).
     pub albedo_mode: bool,
     pub sun_disc: bool,
     pub sequence: Option<Sequence>,
@@ -501,12 +503,12 @@ impl Scene {
             ));
         }
         let albedo_mode = match r.and_then(|r| r.surface.as_deref()) {
-            None | Some("lit") => false,
-            Some("albedo") => true,
+            Some("lit") => false,
+            None | Some("albedo") => true,
             Some(o) => {
                 return Err(bad(
                     "render.surface",
-                    format!("expected \"lit\" or \"albedo\", got \"{o}\""),
+                    format!("expected \"albedo\" or \"lit\", got \"{o}\""),
                 ))
             }
         };

@@ -58,6 +58,7 @@ fn terrain_below_and_above_the_datum_is_hazed_with_distance() {
                 color,
                 depth: &frame.depth,
                 normals: None,
+                sun_visibility: None,
             },
         )
         .unwrap()

@@ -25,7 +25,7 @@ use aresky_scene::clipmap::gpu::GpuClipmap;
 use aresky_scene::clipmap::Clipmap;
 use aresky_scene::raster::GpuTerrainFrame;
 use aresky_scene::terrain::direction;
-use aresky_scene::{PlacedCamera, Shading, SunSpec};
+use aresky_scene::{PlacedCamera, SunSpec};
 use glam::DVec3;
 use meter::Meter;
 use std::collections::HashSet;
@@ -539,8 +539,7 @@ impl Viewer {
         let recentre = !exact
             && (moved_m > RECENTRE_FRACTION * reach
                 || !(1.0 / RESCALE_FACTOR..=RESCALE_FACTOR).contains(&scale));
-        let relight = lighting.shading == Shading::Lit
-            && lighting.sun.angle_between(t.src.lighting.sun) > RELIGHT_RAD;
+        let relight = lighting.sun.angle_between(t.src.lighting.sun) > RELIGHT_RAD;
         if recentre || relight {
             let (src, layout) = (t.src.clone(), t.map.layout.clone());
             self.terrain_job = spawn(Box::new(move || {

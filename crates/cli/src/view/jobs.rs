@@ -11,7 +11,7 @@ use aresky_gpu::{GpuAtmosphere, GpuPrecomputer};
 use aresky_scene::clipmap::{self, Clipmap, Layout, Patch, Relight, Sources};
 use aresky_scene::shadows::SunShadows;
 use aresky_scene::terrain::{direction, ProceduralTerrain};
-use aresky_scene::{Heightfield, Lighting, SceneCamera, Shading};
+use aresky_scene::{Heightfield, Lighting, SceneCamera};
 use std::sync::mpsc::{channel, Receiver, TryRecvError};
 use std::sync::Arc;
 use std::time::Instant;
@@ -91,8 +91,7 @@ impl TerrainSources {
         camera: SceneCamera,
         lighting: Lighting,
     ) -> Self {
-        let shadows = (lighting.shading == Shading::Lit)
-            .then(|| Arc::new(SunShadows::new(&heightfield, lighting.sun)));
+        let shadows = Some(Arc::new(SunShadows::new(&heightfield, lighting.sun)));
         TerrainSources {
             terrain,
             heightfield,

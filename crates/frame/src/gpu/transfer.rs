@@ -152,7 +152,8 @@ pub fn output_texture(device: &wgpu::Device, width: u32, height: u32) -> wgpu::T
     image_texture(device, width, height, "aresky output")
 }
 
-/// Uploads RGB pixels (`width × height`, top row first) as rgba32float.
+/// Uploads RGB pixels (`width × height`, top row first) as rgba32float,
+/// alpha 1.
 pub fn upload_rgb(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
@@ -160,18 +161,40 @@ pub fn upload_rgb(
     height: usize,
     pixels: &[[f32; 3]],
 ) -> Result<wgpu::Texture> {
-    if pixels.len() != width * height {
-        return Err(Error::input(
-            "image",
-            format!(
-                "has {} pixels, {width}×{height} needs {}",
-                pixels.len(),
-                width * height
-            ),
-        ));
+    upload_rgb_alpha(device, queue, width, height, pixels, None)
+}
+
+/// Uploads RGB pixels with a per-pixel alpha (None: 1) as rgba32float: a
+/// G-buffer's normals with the sun's visibility, as the atmosphere pass
+/// reads them.
+pub fn upload_rgb_alpha(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    width: usize,
+    height: usize,
+    pixels: &[[f32; 3]],
+    alpha: Option<&[f32]>,
+) -> Result<wgpu::Texture> {
+    for (name, len) in [
+        ("image", Some(pixels.len())),
+        ("alpha", alpha.map(<[f32]>::len)),
+    ] {
+        match len {
+            Some(n) if n != width * height => {
+                return Err(Error::input(
+                    name,
+                    format!("has {n} values, {width}×{height} needs {}", width * height),
+                ))
+            }
+            _ => {}
+        }
     }
     let texture = image_texture(device, width as u32, height as u32, "aresky image");
-    let rgba: Vec<[f32; 4]> = pixels.iter().map(|p| [p[0], p[1], p[2], 1.0]).collect();
+    let rgba: Vec<[f32; 4]> = pixels
+        .iter()
+        .enumerate()
+        .map(|(i, p)| [p[0], p[1], p[2], alpha.map_or(1.0, |a| a[i])])
+        .collect();
     queue.write_texture(
         texture.as_image_copy(),
         bytemuck::cast_slice(&rgba),

@@ -101,12 +101,16 @@ fn composite_pixel(pixel: vec2<u32>, ndc: vec2<f32>) -> vec3<f32> {
         let r = length(point);
         surface = colour * transmittance_to_sun(r, dot(point, sun) / r);
     } else {
-        var normal = (frame.world_to_planet * vec4<f32>(textureLoad(normal_texture, pixel, 0).xyz, 0.0)).xyz;
+        let texel = textureLoad(normal_texture, pixel, 0);
+        var normal = (frame.world_to_planet * vec4<f32>(texel.xyz, 0.0)).xyz;
         if !(length(normal) > 0.0) {
             normal = point;
         }
+        // Alpha: the sun's visibility past the terrain (1: fully lit, as an
+        // RGB-only format reads); the skylight is never shadowed.
+        let visible = clamp(texel.w, 0.0, 1.0);
         let e = sun_and_sky_irradiance(point, normal, sun);
-        surface = scale * colour / PI * (e.sun + e.sky);
+        surface = scale * colour / PI * (e.sun * visible + e.sky);
     }
     return scale * seg.radiance + seg.transmittance * surface;
 }

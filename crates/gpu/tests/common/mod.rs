@@ -9,7 +9,9 @@ use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
 use aresky_atmosphere::tables::TableResolution;
 use aresky_composite::synthetic::SyntheticFrame;
 use aresky_composite::{CompositeSettings, LinearImage};
-use aresky_gpu::transfer::{output_texture, read_image, upload_depth, upload_rgb};
+use aresky_gpu::transfer::{
+    output_texture, read_image, upload_depth, upload_rgb, upload_rgb_alpha,
+};
 use aresky_gpu::{AtmospherePass, GpuAtmosphere, GpuContext, PassConfig, PassInputs};
 use std::collections::HashMap;
 use std::sync::{Mutex, OnceLock};
@@ -37,11 +39,22 @@ pub fn gpu_composite(
     frame: &SyntheticFrame,
     settings: &CompositeSettings,
 ) -> LinearImage {
+    gpu_composite_shadowed(ctx, pass, frame, settings, None)
+}
+
+/// [`gpu_composite`] with the sun's visibility in the normals' alpha.
+pub fn gpu_composite_shadowed(
+    ctx: &GpuContext,
+    pass: &AtmospherePass,
+    frame: &SyntheticFrame,
+    settings: &CompositeSettings,
+    visibility: Option<&[f32]>,
+) -> LinearImage {
     let (w, h) = (frame.color.width, frame.color.height);
     let (device, queue) = (&ctx.device, &ctx.queue);
     let color = upload_rgb(device, queue, w, h, &frame.color.data).unwrap();
     let depth = upload_depth(device, queue, w, h, &frame.depth).unwrap();
-    let normals = upload_rgb(device, queue, w, h, &frame.normals).unwrap();
+    let normals = upload_rgb_alpha(device, queue, w, h, &frame.normals, visibility).unwrap();
     let out = output_texture(device, w as u32, h as u32);
     let mut encoder = device.create_command_encoder(&Default::default());
     let inputs = PassInputs {

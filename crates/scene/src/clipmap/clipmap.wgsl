@@ -160,7 +160,8 @@ fn vs_global(@builtin(vertex_index) vi: u32) -> VertexOut {
 struct FragmentOut {
     // rgb: colour (radiance or albedo), a: distance to the camera (m).
     @location(0) color: vec4<f32>,
-    // xyz: unit normal.
+    // xyz: unit normal; w: the lit fraction, the sun's visibility past the
+    // terrain for the pass (`RenderedFrame::sun_visibility`).
     @location(1) normal: vec4<f32>,
 }
 
@@ -176,7 +177,8 @@ fn terrain_radiance(albedo: vec3<f32>, normal: vec3<f32>, lit: f32) -> vec3<f32>
 
 fn fragment(in: VertexOut) -> FragmentOut {
     let n = normalize(in.normal);
-    return FragmentOut(vec4<f32>(terrain_radiance(in.albedo, n, in.lit), length(in.relative)), vec4<f32>(n, 0.0));
+    let visible = clamp(in.lit, 0.0, 1.0);
+    return FragmentOut(vec4<f32>(terrain_radiance(in.albedo, n, in.lit), length(in.relative)), vec4<f32>(n, visible));
 }
 
 @fragment

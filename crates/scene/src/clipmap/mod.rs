@@ -199,11 +199,11 @@ pub fn entering(old: Option<[i64; 2]>, new: [i64; 2]) -> Vec<Rect> {
 }
 
 /// What the samples are taken from: the terrain itself (heights, albedo)
-/// and, for lit shading, `render`'s terrain shadows on its heightfield.
+/// and `render`'s terrain shadows on its heightfield.
 #[derive(Clone, Copy)]
 pub struct Sources<'a> {
     pub terrain: &'a ProceduralTerrain,
-    /// None: no shadows (albedo shading), lit fraction 1.
+    /// None: no shadows, lit fraction 1.
     pub shadows: Option<(&'a Heightfield, &'a SunShadows)>,
 }
 
