@@ -25,7 +25,9 @@ pub struct CompositeArgs {
     /// Depth buffer in [0, 1] (channel Z, or the only channel).
     #[arg(long)]
     pub depth: PathBuf,
-    /// World-space normals (R, G, B = x, y, z), for `--surface albedo`.
+    /// World-space normals (R, G, B = x, y, z), for `--surface albedo`;
+    /// an A channel, if present, is the sun's visibility past the terrain
+    /// in [0, 1] (shadows on the direct sun only).
     #[arg(long)]
     pub normals: Option<PathBuf>,
     /// Camera file (TOML): view, projection, depth, planet frame; see
@@ -124,8 +126,14 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
                     color.height
                 );
             }
-            Some(n.rgb(p)?.data)
+            // A, if present: the sun's visibility past the terrain.
+            let visibility = n.channel(p, "A").ok().map(<[f32]>::to_vec);
+            Some((n.rgb(p)?.data, visibility))
         }
+    };
+    let (normals, sun_visibility) = match normals {
+        Some((n, v)) => (Some(n), v),
+        None => (None, None),
     };
     let model = args.atmosphere.model(params)?;
     let out = composite(
@@ -140,7 +148,7 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
             color: &color,
             depth: &depth,
             normals: normals.as_deref(),
-            sun_visibility: None,
+            sun_visibility: sun_visibility.as_deref(),
         },
     )?;
     let bytes = if png {

@@ -15,7 +15,6 @@ use aresky_atmosphere::spectral::luminance::luminance_model;
 use aresky_atmosphere::spectral::SpectralModel;
 use aresky_composite::spectral::composite_spectral;
 use aresky_frame::tonemap::{to_srgb8_quantised, ToneMapper};
-use aresky_frame::LinearImage;
 use aresky_pipeline::{Backend, DeviceChoice, FramePipeline};
 use aresky_scene::{Orders, PlacedCamera, Scene};
 use clap::{Args, ValueEnum};
@@ -99,6 +98,7 @@ fn export_inputs(
     camera: &PlacedCamera,
     sun: DVec3,
     atmosphere: &AtmosphereArgs,
+    albedo_mode: bool,
 ) -> Result<()> {
     std::fs::create_dir_all(dir)
         .with_context(|| format!("--export-inputs `{}`: cannot create it", dir.display()))?;
@@ -113,12 +113,23 @@ fn export_inputs(
         "depth.exr",
         encode_exr_channels(w, h, "depth", vec![("Z", frame.depth.clone())])?,
     )?;
-    let normals = LinearImage {
-        width: w,
-        height: h,
-        data: frame.normals.clone(),
-    };
-    stage("normals.exr", encode_exr(&normals, None)?)?;
+    // Normals in R, G, B and the sun's visibility past the terrain in A,
+    // as `composite --normals` reads them.
+    let channel = |c: usize| frame.normals.iter().map(|n| n[c]).collect::<Vec<f32>>();
+    stage(
+        "normals.exr",
+        encode_exr_channels(
+            w,
+            h,
+            "normals",
+            vec![
+                ("R", channel(0)),
+                ("G", channel(1)),
+                ("B", channel(2)),
+                ("A", frame.sun_visibility.clone()),
+            ],
+        )?,
+    )?;
     let list = |m: glam::DMat4| {
         m.to_cols_array()
             .iter()
@@ -137,7 +148,11 @@ fn export_inputs(
     stage(
         "composite-command.txt",
         format!(
-            "aresky composite --color {d}/color.exr --depth {d}/depth.exr --camera {d}/camera.toml --atmosphere {} --orders {} --resolution {}{} --sun {:e},{:e},{:e} -o out.exr\n",
+            "aresky composite --color {d}/color.exr --depth {d}/depth.exr --camera {d}/camera.toml{} --atmosphere {} --orders {} --resolution {}{} --sun {:e},{:e},{:e} -o out.exr\n",
+            match albedo_mode {
+                true => format!(" --surface albedo --normals {d}/normals.exr"),
+                false => String::new(),
+            },
             atmosphere.atmosphere,
             atmosphere.orders,
             atmosphere.resolution,
@@ -356,6 +371,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
                     &frame.camera,
                     frame.sun,
                     &atmosphere,
+                    scene.albedo_mode,
                 )?;
             }
             outputs.commit()?;
