@@ -178,6 +178,13 @@ pub struct AtmosphereArgs {
     /// three as R, G, B. Default: 15 for earth and the Mars presets, rgb otherwise.
     #[arg(long)]
     pub wavelengths: Option<Wavelengths>,
+    /// Start the tables at this altitude above the atmosphere's bottom
+    /// (the datum), m: a site's real altitude. The density profiles keep
+    /// their absolute altitudes, so the air column above the new ground is
+    /// the one above that altitude (Gale's floor, −4500 m, has 1.5× the
+    /// datum's). Positions stay in the planet frame.
+    #[arg(long, allow_negative_numbers = true)]
+    pub ground_elevation_m: Option<f64>,
 }
 
 fn parse_resolution(s: &str) -> Result<TableResolution> {
@@ -235,12 +242,24 @@ impl AtmosphereArgs {
     /// precomputed-luminance model of its spectral form (each group's
     /// tables from the cache or computed).
     pub fn model(&self, params: AtmosphereParameters) -> Result<AtmosphereModel> {
+        let datum = params.bottom_radius_m;
         match self.spectral_model(&params)? {
-            Some(m) => Ok(luminance_model(&m)),
+            Some(m) => Ok(luminance_model(&m).with_datum_radius(datum)),
             None => {
+                let params = self.at_ground(&params)?;
                 let tables = self.tables(&params, &self.settings()?)?;
-                Ok(AtmosphereModel::new(params, tables))
+                Ok(AtmosphereModel::new(params, tables).with_datum_radius(datum))
             }
+        }
+    }
+
+    /// `params` over `--ground-elevation-m`, if given.
+    pub fn at_ground(&self, params: &AtmosphereParameters) -> Result<AtmosphereParameters> {
+        match self.ground_elevation_m {
+            None => Ok(params.clone()),
+            Some(h) => params
+                .with_ground_elevation(h)
+                .with_context(|| format!("--ground-elevation-m {h}")),
         }
     }
 
@@ -256,8 +275,12 @@ impl AtmosphereArgs {
         let Some(n) = self.wavelengths_for(params) else {
             return Ok(None);
         };
-        let atm = SpectralAtmosphere::of(params, visible_wavelengths_nm(n))
+        let mut atm = SpectralAtmosphere::of(params, visible_wavelengths_nm(n))
             .with_context(|| format!("--wavelengths {n}"))?;
+        // Every group, and the representative the luminance tables use.
+        for g in atm.groups.iter_mut().chain([&mut atm.representative]) {
+            *g = self.at_ground(g)?;
+        }
         let groups = self
             .group_tables(&atm.groups, &settings)?
             .into_iter()

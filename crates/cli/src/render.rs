@@ -148,7 +148,7 @@ fn export_inputs(
     stage(
         "composite-command.txt",
         format!(
-            "aresky composite --color {d}/color.exr --depth {d}/depth.exr --camera {d}/camera.toml{} --atmosphere {} --orders {} --resolution {}{} --sun {:e},{:e},{:e} -o out.exr\n",
+            "aresky composite --color {d}/color.exr --depth {d}/depth.exr --camera {d}/camera.toml{} --atmosphere {} --orders {} --resolution {}{}{} --sun {:e},{:e},{:e} -o out.exr\n",
             match albedo_mode {
                 true => format!(" --surface albedo --normals {d}/normals.exr"),
                 false => String::new(),
@@ -158,6 +158,10 @@ fn export_inputs(
             atmosphere.resolution,
             match atmosphere.wavelengths {
                 Some(w) => format!(" --wavelengths {w}"),
+                None => String::new(),
+            },
+            match atmosphere.ground_elevation_m {
+                Some(h) => format!(" --ground-elevation-m {h}"),
                 None => String::new(),
             },
             sun.x,
@@ -298,8 +302,17 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     };
     let tone = ToneMapper::parse(&scene.tone_mapper).expect("validated");
 
-    let (atmosphere, _, model, spectral) =
-        load_model(&scene, &args.resolution, args.no_cache, args.wavelengths)?;
+    let ground_m = scene_ground_elevation_m(&scene)?;
+    if ground_m != 0.0 {
+        eprintln!("aresky: the atmosphere's tables start at the site's ground, {ground_m:+.0} m from the datum");
+    }
+    let (atmosphere, _, model, spectral) = load_model(
+        &scene,
+        &args.resolution,
+        args.no_cache,
+        args.wavelengths,
+        Some(ground_m),
+    )?;
     let spectral = spectral.filter(|_| args.spectral);
     let choice = match args.device {
         Device::Auto => DeviceChoice::Auto,
@@ -441,11 +454,26 @@ pub(crate) fn scene_wavelengths(
     Ok(crate::options::wavelengths_for(asked, &params))
 }
 
+/// Where the tables of `scene` start, m above the datum
+/// ([`Scene::ground_elevation_m`], from its terrain on the atmosphere's
+/// planet).
+fn scene_ground_elevation_m(scene: &Scene) -> Result<f64> {
+    let params = aresky_atmosphere::params::presets::preset_or_file(&scene.atmosphere)
+        .with_context(|| format!("scene `{}`: atmosphere", scene.name))?;
+    let site =
+        aresky_scene::terrain::direction(scene.camera.latitude_deg, scene.camera.longitude_deg);
+    let terrain = scene.terrain(params.bottom_radius_m, site)?;
+    Ok(scene.ground_elevation_m(&terrain))
+}
+
+/// The scene's atmosphere and its model. `ground_elevation_m`: where its
+/// tables start, m above the datum (None: at the datum).
 pub(crate) fn load_model(
     scene: &Scene,
     resolution: &str,
     no_cache: bool,
     wavelengths: Option<Wavelengths>,
+    ground_elevation_m: Option<f64>,
 ) -> Result<(
     AtmosphereArgs,
     AtmosphereParameters,
@@ -461,6 +489,7 @@ pub(crate) fn load_model(
         },
         resolution: resolution.to_string(),
         no_cache,
+        ground_elevation_m: ground_elevation_m.filter(|h| *h != 0.0),
     };
     let base = atmosphere
         .params()
@@ -483,7 +512,7 @@ pub(crate) fn load_model(
     });
     let spectral = atmosphere.spectral_model(&params)?;
     let model = match &spectral {
-        Some(m) => luminance_model(m),
+        Some(m) => luminance_model(m).with_datum_radius(base.bottom_radius_m),
         None => atmosphere.model(params)?,
     };
     Ok((atmosphere, base, model, spectral))

@@ -147,7 +147,7 @@ impl FramePipeline {
         if self.terrain.as_ref().is_some_and(|(k, _, _)| *k == key) {
             return Ok(());
         }
-        let terrain = scene.terrain(self.model.params.bottom_radius_m, site)?;
+        let terrain = scene.terrain(self.model.datum_radius_m, site)?;
         let hf = heightfield_around(&terrain, camera);
         self.terrain = Some((key, terrain, hf));
         Ok(())
@@ -175,7 +175,7 @@ impl FramePipeline {
                 scene.name, camera.altitude_m
             )));
         }
-        let placed = camera.place(self.model.params.bottom_radius_m, ground);
+        let placed = camera.place(self.model.datum_radius_m, ground);
         let (sun, solar_scale) = sun.direction(&placed)?;
         let (lighting, settings) =
             scene_light(scene, sun, solar_scale, self.model.params.solar_irradiance);
@@ -186,7 +186,7 @@ impl FramePipeline {
                 if let Some(i) = frame.depth.iter().position(|d| !d.is_finite()) {
                     return Err(Error::Input(format!(
                         "the camera ({:.2} m above the datum) is inside the terrain: the view ray of pixel ({}, {}) starts below the surface",
-                        placed.eye.length() - self.model.params.bottom_radius_m,
+                        placed.eye.length() - self.model.datum_radius_m,
                         i % placed.width,
                         i / placed.width
                     )));

@@ -55,6 +55,7 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
         finest_m: 0.25,
         craters: Vec::new(),
         mounds: Vec::new(),
+        base_elevation_m: 0.0,
         palette,
         elevation: None,
         colour: None,
@@ -65,6 +66,8 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
         "gale" => {
             let gale = direction(-5.4, 137.8);
             let mut t = base(400.0, MARS_PALETTE);
+            // Curiosity's landing site is 4.5 km below the datum (MOLA).
+            t.base_elevation_m = -3600.0;
             t.craters.push(Crater {
                 center: gale,
                 radius_m: 77_000.0,
@@ -90,6 +93,8 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
         "jezero" => {
             let jezero = direction(18.38, 77.58);
             let mut t = base(300.0, MARS_PALETTE);
+            // Perseverance's landing site is 2.6 km below the datum (MOLA).
+            t.base_elevation_m = -2000.0;
             t.craters.push(Crater {
                 center: jezero,
                 radius_m: 22_500.0,
@@ -121,6 +126,8 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
                     snow: Some(([0.80, 0.82, 0.86], 2800.0)),
                 },
             );
+            // Alpine valleys lie ~1 km above sea level.
+            t.base_elevation_m = 1000.0;
             for (lat, lon, h) in [
                 (45.9, 7.0, 3300.0),
                 (45.95, 7.25, 2800.0),

@@ -67,6 +67,9 @@ pub struct Scene {
     /// Overrides the atmosphere's dust optical depth (at its reference
     /// wavelength), if set.
     pub dust_optical_depth: Option<f64>,
+    /// Where the atmosphere's tables start, m above the datum (see
+    /// [`Scene::ground_elevation_m`]); None: found from the terrain.
+    pub ground_elevation_m: Option<f64>,
     pub terrain: String,
     pub seed: u64,
     pub maps: Option<TerrainMaps>,
@@ -104,6 +107,7 @@ struct SceneFile {
     atmosphere: String,
     orders: Option<toml::Value>,
     dust_optical_depth: Option<f64>,
+    ground_elevation_m: Option<f64>,
     terrain: TerrainFile,
     camera: CameraFile,
     sun: SunFile,
@@ -168,6 +172,13 @@ struct SequenceFile {
     camera_latitude_end_deg: Option<f64>,
     camera_longitude_end_deg: Option<f64>,
 }
+
+/// Highest camera (m above the terrain) whose view is local: its tables
+/// start at the site's lowest terrain, not at the datum.
+pub const LOCAL_VIEW_ALTITUDE_M: f64 = 20_000.0;
+
+/// How far around a local camera the lowest terrain is looked for, m.
+pub const LOCAL_VIEW_RADIUS_M: f64 = 15_000.0;
 
 /// Largest image side accepted.
 pub const MAX_SIDE: usize = 65536;
@@ -300,14 +311,54 @@ impl Scene {
                 m.metres_per_unit,
                 m.offset_m,
             )?));
-            // The map carries the relief: no made-up craters or mounds.
+            // The map carries the relief: no made-up craters, mounds or
+            // regional height.
             t.craters.clear();
             t.mounds.clear();
+            t.base_elevation_m = 0.0;
             if let Some(c) = &m.colour {
                 t.colour = Some(std::sync::Arc::new(crate::maps::load_colour(c)?));
             }
         }
         Ok(t)
+    }
+
+    /// The altitude above the datum (m) where the scene's atmosphere tables
+    /// start, so that the air column above the site is the real one: the
+    /// file's `ground_elevation_m`, else, for a camera within
+    /// [`LOCAL_VIEW_ALTITUDE_M`] of the ground, the lowest terrain within
+    /// [`LOCAL_VIEW_RADIUS_M`] of it (10 m steps, so nearby cameras share
+    /// tables), else 0: a view from orbit sees the whole planet, whose
+    /// mean is the datum. Terrain lower than this is lit as if at it.
+    pub fn ground_elevation_m(&self, terrain: &crate::terrain::ProceduralTerrain) -> f64 {
+        if let Some(h) = self.ground_elevation_m {
+            return h;
+        }
+        let site = crate::terrain::direction(self.camera.latitude_deg, self.camera.longitude_deg);
+        let ground = terrain.height(site, 50.0);
+        let above = match self.camera.altitude_reference {
+            AltitudeReference::Terrain => self.camera.altitude_m,
+            AltitudeReference::Datum => self.camera.altitude_m - ground,
+        };
+        if above > LOCAL_VIEW_ALTITUDE_M {
+            return 0.0;
+        }
+        // Rings around the site, on the tangent plane.
+        let east = glam::DVec3::Z
+            .cross(site)
+            .try_normalize()
+            .unwrap_or(glam::DVec3::X);
+        let north = site.cross(east);
+        let mut lowest = ground;
+        for ring in 1..=6 {
+            let d = LOCAL_VIEW_RADIUS_M * ring as f64 / 6.0 / terrain.radius_m;
+            for k in 0..24 {
+                let a = std::f64::consts::TAU * k as f64 / 24.0;
+                let dir = (site + (east * a.cos() + north * a.sin()) * d).normalize();
+                lowest = lowest.min(terrain.height(dir, 50.0));
+            }
+        }
+        (lowest / 10.0).floor() * 10.0
     }
 
     /// Resolves the relative paths of the atmosphere file and the maps
@@ -369,6 +420,14 @@ impl Scene {
                 return Err(bad(
                     "dust_optical_depth",
                     format!("must be finite and ≥ 0, got {t}"),
+                ));
+            }
+        }
+        if let Some(h) = f.ground_elevation_m {
+            if !(h.is_finite() && h.abs() <= 30_000.0) {
+                return Err(bad(
+                    "ground_elevation_m",
+                    format!("must be finite and within ±30000 m of the datum, got {h}"),
                 ));
             }
         }
@@ -590,6 +649,7 @@ impl Scene {
             atmosphere: f.atmosphere,
             orders,
             dust_optical_depth: f.dust_optical_depth,
+            ground_elevation_m: f.ground_elevation_m,
             terrain: f.terrain.preset,
             seed: f.terrain.seed.unwrap_or(7),
             maps,

@@ -54,6 +54,9 @@ pub struct ProceduralTerrain {
     pub finest_m: f64,
     pub craters: Vec<Crater>,
     pub mounds: Vec<Mound>,
+    /// The region's mean height above the datum, m, added everywhere (a
+    /// site's real altitude: Gale's floor is 4.5 km below the Mars datum).
+    pub base_elevation_m: f64,
     pub palette: Palette,
     /// A user's elevation map (m): replaces the fractal's octaves coarser
     /// than its cells (the finer ones add detail near the camera).
@@ -96,6 +99,7 @@ impl ProceduralTerrain {
                     + fbm(p.to_array(), self.seed, lambda, amp, self.gain, finest)
             }
         };
+        h += self.base_elevation_m;
         for c in &self.craters {
             h += crater_profile(c, dir, self.radius_m);
         }
@@ -123,7 +127,8 @@ impl ProceduralTerrain {
         let up: f64 = self.craters.iter().map(|c| c.rim_m).sum::<f64>()
             + self.mounds.iter().map(|m| m.height_m.max(0.0)).sum::<f64>();
         let (map_lo, map_hi) = self.elevation.as_ref().map_or((0.0, 0.0), |m| m.range_m);
-        (-n - down + map_lo.min(0.0), n + up + map_hi.max(0.0))
+        let b = self.base_elevation_m;
+        (b - n - down + map_lo.min(0.0), b + n + up + map_hi.max(0.0))
     }
 
     /// Albedo at a point of height `h_m` and local slope `slope` (tan).
@@ -195,6 +200,7 @@ mod tests {
             finest_m: 1.0,
             craters: vec![],
             mounds: vec![],
+            base_elevation_m: 0.0,
             palette: Palette {
                 low: [0.2; 3],
                 high: [0.3; 3],

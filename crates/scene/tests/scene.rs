@@ -21,6 +21,7 @@ fn smooth_terrain(amplitude_m: f64) -> ProceduralTerrain {
         finest_m: 1.0,
         craters: vec![],
         mounds: vec![],
+        base_elevation_m: 0.0,
         palette: Palette {
             low: [0.3, 0.2, 0.1],
             high: [0.3, 0.2, 0.1],
@@ -82,8 +83,9 @@ fn heightfield_reproduces_the_terrain_function() {
         assert!(worst < tol, "at {d} m: {worst} m");
     }
     let (lo, hi) = (hf.min_height_m, hf.max_height_m);
+    // The floor lies 4.5 km below the Mars datum, Aeolis Mons 5 km above it.
     assert!(
-        lo < -2000.0 && hi > 1000.0,
+        lo < -4500.0 && hi - lo > 5000.0,
         "Gale has a deep floor and a mound ({lo}, {hi})"
     );
 }

@@ -25,6 +25,10 @@ pub const LOG_FLOOR: f64 = 1e-30;
 pub struct AtmosphereModel {
     pub params: AtmosphereParameters,
     pub tables: TableSet,
+    /// The planet's datum radius, m, that terrain heights are measured
+    /// from: the atmosphere's bottom unless the tables start at a site's
+    /// altitude (`AtmosphereParameters::with_ground_elevation`).
+    pub datum_radius_m: f64,
     tgrid: TransmittanceGrid,
     sgrid: ScatteringGrid,
     igrid: IrradianceGrid,
@@ -38,8 +42,15 @@ impl AtmosphereModel {
             tgrid: TransmittanceGrid { shell },
             igrid: IrradianceGrid { shell },
             sgrid,
+            datum_radius_m: params.bottom_radius_m,
             params,
             tables,
         }
+    }
+
+    /// The model with `datum_radius_m` (m) as the planet's datum.
+    pub fn with_datum_radius(mut self, datum_radius_m: f64) -> Self {
+        self.datum_radius_m = datum_radius_m;
+        self
     }
 }

@@ -97,6 +97,59 @@ impl DensityProfile {
         out
     }
 
+    /// The profile above a ground `elevation_m` higher than this one's
+    /// (lower if negative), in the same absolute altitudes: with a the new
+    /// altitude, ρ'(a) = ρ(a + elevation_m) / k. k ≥ 1 keeps ρ' within
+    /// Bruneton's [0, 1] where a lowered ground reaches densities above 1
+    /// (below the datum an exponential exceeds 1): the caller multiplies
+    /// the component's coefficients by k. Returns (profile, k).
+    ///
+    /// Each layer's terms become e·exp(s·Δ)/k, l/k, (c + l·Δ)/k and its top
+    /// moves down by Δ; layers wholly below the new ground are dropped. A
+    /// density the old profile clamped to 1 above the old ground is
+    /// divided by k too (no preset has one).
+    pub fn raised(&self, elevation_m: f64) -> (DensityProfile, f64) {
+        let dh = elevation_m;
+        let n = self.layers.len();
+        let mut layers = Vec::new();
+        let mut base = 0.0;
+        for (i, l) in self.layers.iter().enumerate() {
+            let last = i + 1 == n;
+            let top = base + l.width_m;
+            base = top;
+            if !last && top <= dh {
+                continue;
+            }
+            let new_base = layers.iter().map(|l: &DensityLayer| l.width_m).sum::<f64>();
+            layers.push(DensityLayer {
+                width_m: if last { l.width_m } else { top - dh - new_base },
+                exp_term: l.exp_term * (l.exp_scale_per_m * dh).exp(),
+                exp_scale_per_m: l.exp_scale_per_m,
+                linear_term_per_m: l.linear_term_per_m,
+                constant_term: l.constant_term + l.linear_term_per_m * dh,
+            });
+        }
+        // The largest unclamped density over the added depth [0, −Δ] of the
+        // first layer (elsewhere the old profile's values hold).
+        let k = match layers.first() {
+            Some(first) if dh < 0.0 => (0..=64)
+                .map(|j| {
+                    let a = -dh * j as f64 / 64.0;
+                    first.exp_term * (first.exp_scale_per_m * a).exp()
+                        + first.linear_term_per_m * a
+                        + first.constant_term
+                })
+                .fold(1.0, f64::max),
+            _ => 1.0,
+        };
+        for l in &mut layers {
+            l.exp_term /= k;
+            l.linear_term_per_m /= k;
+            l.constant_term /= k;
+        }
+        (DensityProfile { layers }, k)
+    }
+
     /// Smallest exponential scale height (m) among the layers, if any.
     pub fn min_scale_height_m(&self) -> Option<f64> {
         self.layers

@@ -81,6 +81,49 @@ impl AtmosphereParameters {
         p
     }
 
+    /// The same atmosphere over a ground `elevation_m` above this one's
+    /// bottom (below it if negative): the tables then start at the site's
+    /// real altitude while the density profiles keep their absolute
+    /// altitudes, so the gas and dust column above the new ground is the
+    /// one above that altitude (`DensityProfile::raised`). The top stays.
+    /// `dust` is dropped: its optical depth describes the old column (set
+    /// τ first with [`Self::with_dust_optical_depth`]).
+    pub fn with_ground_elevation(&self, elevation_m: f64) -> crate::error::Result<Self> {
+        let depth = self.top_radius_m - self.bottom_radius_m;
+        if !(elevation_m.is_finite() && elevation_m < 0.5 * depth && elevation_m > -0.5 * depth) {
+            return Err(crate::error::Error::invalid(
+                "ground_elevation_m",
+                format!(
+                    "{elevation_m} m: must be finite and within ±{:.0} m (half the atmosphere's {depth:.0} m depth) of its bottom",
+                    0.5 * depth
+                ),
+            ));
+        }
+        if elevation_m == 0.0 {
+            return Ok(self.clone());
+        }
+        let mut p = self.clone();
+        p.bottom_radius_m += elevation_m;
+        if let Some(c) = &mut p.rayleigh {
+            let (density, k) = c.density.raised(elevation_m);
+            c.density = density;
+            c.scattering_per_m *= k;
+        }
+        if let Some(c) = &mut p.mie {
+            let (density, k) = c.density.raised(elevation_m);
+            c.density = density;
+            c.scattering_per_m *= k;
+            c.extinction_per_m *= k;
+        }
+        if let Some(c) = &mut p.absorption {
+            let (density, k) = c.density.raised(elevation_m);
+            c.density = density;
+            c.extinction_per_m *= k;
+        }
+        p.dust = None;
+        Ok(p)
+    }
+
     pub fn shell(&self) -> Shell {
         Shell {
             bottom_radius_m: self.bottom_radius_m,

@@ -169,9 +169,14 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
     let scene = resolve_target(&args.target)?;
     check_display()?;
 
-    let (base, base_params, model) =
-        crate::render::load_model(&scene, &args.resolution, args.no_cache, args.wavelengths)
-            .map(|(a, b, c, _)| (a, b, c))?;
+    let (base, base_params, model) = crate::render::load_model(
+        &scene,
+        &args.resolution,
+        args.no_cache,
+        args.wavelengths,
+        None,
+    )
+    .map(|(a, b, c, _)| (a, b, c))?;
     let settings = base.settings()?;
     let radius = model.params.bottom_radius_m;
     let site_dir = direction(scene.camera.latitude_deg, scene.camera.longitude_deg);
