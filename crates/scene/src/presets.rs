@@ -5,7 +5,7 @@ use crate::terrain::{direction, Crater, Mound, Palette, ProceduralTerrain};
 use glam::DVec3;
 
 /// Names of the built-in terrains.
-pub const TERRAINS: [&str; 4] = ["gale", "jezero", "mars", "earth-alps"];
+pub const TERRAINS: [&str; 5] = ["gale", "jezero", "ares-vallis", "mars", "earth-alps"];
 
 /// Mars soil and rock reflectance (R 680 nm, G 550 nm, B 440 nm).
 const MARS_PALETTE: Palette = Palette {
@@ -107,6 +107,21 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
                 200_000.0,
                 50,
                 seed ^ 0x1e2e,
+            ));
+            t
+        }
+        // Ares Vallis, Pathfinder's site: a flood plain 3.7 km below the
+        // datum (MOLA), gently rolling, with scattered craters.
+        "ares-vallis" => {
+            let site = direction(19.13, 326.78);
+            let mut t = base(250.0, MARS_PALETTE);
+            t.base_elevation_m = -3700.0;
+            t.craters.extend(scattered_craters(
+                site,
+                radius_m,
+                150_000.0,
+                40,
+                seed ^ 0xa7e5,
             ));
             t
         }

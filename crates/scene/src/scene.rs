@@ -247,7 +247,7 @@ impl Ranges<'_> {
 }
 
 /// The built-in scenes (name, TOML).
-pub const BUILTIN: [(&str, &str); 9] = [
+pub const BUILTIN: [(&str, &str); 12] = [
     ("mars-noon", include_str!("../../../scenes/mars-noon.toml")),
     (
         "mars-sunset",
@@ -281,9 +281,21 @@ pub const BUILTIN: [(&str, &str); 9] = [
         "mars-dust-storm",
         include_str!("../../../scenes/mars-dust-storm.toml"),
     ),
+    (
+        "mars-mount-sharp",
+        include_str!("../../../scenes/mars-mount-sharp.toml"),
+    ),
+    (
+        "mars-pathfinder-sol24",
+        include_str!("../../../scenes/mars-pathfinder-sol24.toml"),
+    ),
+    (
+        "mars-dayside-orbit",
+        include_str!("../../../scenes/mars-dayside-orbit.toml"),
+    ),
 ];
 
-pub const BUILTIN_NAMES: [&str; 9] = [
+pub const BUILTIN_NAMES: [&str; 12] = [
     "mars-noon",
     "mars-sunset",
     "mars-orbit",
@@ -293,6 +305,9 @@ pub const BUILTIN_NAMES: [&str; 9] = [
     "mars-sunset-gale-sol956",
     "mars-noon-jezero",
     "mars-dust-storm",
+    "mars-mount-sharp",
+    "mars-pathfinder-sol24",
+    "mars-dayside-orbit",
 ];
 
 impl Scene {

@@ -238,6 +238,10 @@ fn builtin_scenes_parse_and_bad_scenes_name_the_problem() {
         ),
         (format!("{base}\n[sun2]"), "sun2"),
         (base.replace("orders = \"auto\"", "orders = 0"), "orders"),
+        (
+            base.replace("orders = \"auto\"", "orders = 2\nground_elevation_m = 1e6"),
+            "ground_elevation_m",
+        ),
         ("this is = = not toml".to_string(), "scene.toml"),
     ];
     for (text, key) in cases {
