@@ -29,8 +29,11 @@ fn aresky(args: &[&str], cache: &Path, stdin: Option<&str>) -> Output {
     o
 }
 
+/// An EXR's channels: (name, values).
+type Channels = Vec<(String, Vec<f32>)>;
+
 /// Channels of an EXR by name.
-fn exr_channels(path: &Path) -> Vec<(String, Vec<f32>)> {
+fn exr_channels(path: &Path) -> Channels {
     use exr::prelude::*;
     let img = read()
         .no_deep_data()
@@ -86,7 +89,7 @@ fn dominant_wavelength(c: [f64; 2]) -> (f64, f64) {
 
 /// A built-in scene at 96×54 on small tables, CPU, undithered; returns the
 /// PNG's pixels and the EXR's channels.
-fn render(name: &str, dir: &Path) -> (Vec<[u8; 3]>, Vec<(String, Vec<f32>)>) {
+fn render(name: &str, dir: &Path) -> (Vec<[u8; 3]>, Channels) {
     let (png, exr) = (
         dir.join(format!("{name}.png")),
         dir.join(format!("{name}.exr")),
