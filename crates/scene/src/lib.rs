@@ -9,6 +9,7 @@
 
 pub mod camera;
 pub mod clipmap;
+pub mod crater_field;
 pub mod heightfield;
 pub mod intersect;
 pub mod maps;

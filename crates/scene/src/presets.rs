@@ -1,5 +1,6 @@
 //! Built-in terrains, scaled to the atmosphere's planet radius.
 
+use crate::crater_field::CraterField;
 use crate::noise::value_noise;
 use crate::terrain::{direction, Crater, Mound, Palette, ProceduralTerrain};
 use glam::DVec3;
@@ -8,10 +9,20 @@ use glam::DVec3;
 pub const TERRAINS: [&str; 5] = ["gale", "jezero", "ares-vallis", "mars", "earth-alps"];
 
 /// Mars soil and rock reflectance (R 680 nm, G 550 nm, B 440 nm).
+/// The bright unit is dust-mantled soil; the dark one basaltic sand and
+/// rock (albedo ~0.1–0.15 in red against ~0.25–0.3, Mustard & Bell 1994).
 const MARS_PALETTE: Palette = Palette {
     low: [0.26, 0.14, 0.07],
     high: [0.33, 0.20, 0.11],
     snow: None,
+    dark: Some([0.13, 0.09, 0.065]),
+};
+
+/// Small craters on Mars: radii 4 m – 500 m (the listed craters are larger).
+const MARS_CRATER_FIELD: CraterField = CraterField {
+    largest_radius_m: 250.0,
+    smallest_radius_m: 3.9,
+    probability: 0.35,
 };
 
 /// `count` craters of 0.3–8 km radius within `spread_m` of `center`.
@@ -54,6 +65,7 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
         gain: 0.6,
         finest_m: 0.25,
         craters: Vec::new(),
+        crater_field: None,
         mounds: Vec::new(),
         base_elevation_m: 0.0,
         palette,
@@ -66,6 +78,7 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
         "gale" => {
             let gale = direction(-5.4, 137.8);
             let mut t = base(400.0, MARS_PALETTE);
+            t.crater_field = Some(MARS_CRATER_FIELD);
             // Curiosity's landing site is 4.5 km below the datum (MOLA).
             t.base_elevation_m = -3600.0;
             t.craters.push(Crater {
@@ -93,6 +106,7 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
         "jezero" => {
             let jezero = direction(18.38, 77.58);
             let mut t = base(300.0, MARS_PALETTE);
+            t.crater_field = Some(MARS_CRATER_FIELD);
             // Perseverance's landing site is 2.6 km below the datum (MOLA).
             t.base_elevation_m = -2000.0;
             t.craters.push(Crater {
@@ -115,6 +129,7 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
         "ares-vallis" => {
             let site = direction(19.13, 326.78);
             let mut t = base(250.0, MARS_PALETTE);
+            t.crater_field = Some(MARS_CRATER_FIELD);
             t.base_elevation_m = -3700.0;
             t.craters.extend(scattered_craters(
                 site,
@@ -127,6 +142,7 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
         }
         "mars" => {
             let mut t = base(900.0, MARS_PALETTE);
+            t.crater_field = Some(MARS_CRATER_FIELD);
             t.craters
                 .extend(scattered_craters(center, radius_m, 400_000.0, 80, seed));
             t
@@ -139,6 +155,7 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
                     low: [0.10, 0.13, 0.05],
                     high: [0.22, 0.20, 0.18],
                     snow: Some(([0.80, 0.82, 0.86], 2800.0)),
+                    dark: None,
                 },
             );
             // Alpine valleys lie ~1 km above sea level.

@@ -37,6 +37,10 @@ pub struct Palette {
     pub high: [f64; 3],
     /// Albedo above the snow line (Earth), if any.
     pub snow: Option<([f64; 3], f64)>,
+    /// A second, darker unit (Mars' basalt beside its bright dust), in
+    /// patches of a few kilometres and on steep slopes, where dust does not
+    /// stay; if any.
+    pub dark: Option<[f64; 3]>,
 }
 
 /// The terrain of a planet.
@@ -53,6 +57,8 @@ pub struct ProceduralTerrain {
     /// Finest detail generated, m.
     pub finest_m: f64,
     pub craters: Vec<Crater>,
+    /// Small craters everywhere (none if None).
+    pub crater_field: Option<crate::crater_field::CraterField>,
     pub mounds: Vec<Mound>,
     /// The region's mean height above the datum, m, added everywhere (a
     /// site's real altitude: Gale's floor is 4.5 km below the Mars datum).
@@ -103,6 +109,9 @@ impl ProceduralTerrain {
         for c in &self.craters {
             h += crater_profile(c, dir, self.radius_m);
         }
+        if let Some(f) = &self.crater_field {
+            h += f.height_m(p, self.radius_m, finest, self.seed);
+        }
         for m in &self.mounds {
             // Beyond 8σ the Gaussian is below 1e-14 of its height.
             let reach = 8.0 * m.sigma_m / self.radius_m;
@@ -127,8 +136,10 @@ impl ProceduralTerrain {
         let up: f64 = self.craters.iter().map(|c| c.rim_m).sum::<f64>()
             + self.mounds.iter().map(|m| m.height_m.max(0.0)).sum::<f64>();
         let (map_lo, map_hi) = self.elevation.as_ref().map_or((0.0, 0.0), |m| m.range_m);
-        let b = self.base_elevation_m;
-        (b - n - down + map_lo.min(0.0), b + n + up + map_hi.max(0.0))
+        let (field_lo, field_hi) = self.crater_field.map_or((0.0, 0.0), |f| f.bounds_m());
+        let b = self.base_elevation_m + field_lo;
+        let t = self.base_elevation_m + field_hi;
+        (b - n - down + map_lo.min(0.0), t + n + up + map_hi.max(0.0))
     }
 
     /// Albedo at a point of height `h_m` and local slope `slope` (tan).
@@ -147,8 +158,27 @@ impl ProceduralTerrain {
         let p = dir * (self.radius_m / 2000.0);
         let var = 1.0 + 0.12 * value_noise(p.to_array(), self.seed ^ 0xA1B3);
         let shade = 1.0 - 0.25 * (slope / (1.0 + slope)).clamp(0.0, 1.0);
-        let mut a: [f64; 3] =
-            std::array::from_fn(|c| (pal.low[c] + (pal.high[c] - pal.low[c]) * f) * var * shade);
+        // Detail finer than the heightfield's cells (0.2–2 m), so close-ups
+        // are not smooth: pebbles and sand in the albedo.
+        let q = dir * self.radius_m;
+        let fine = 1.0
+            + 0.08 * value_noise((q / 1.9).to_array(), self.seed ^ 0x51)
+            + 0.06 * value_noise((q / 0.23).to_array(), self.seed ^ 0x52);
+        let mut a: [f64; 3] = std::array::from_fn(|c| {
+            (pal.low[c] + (pal.high[c] - pal.low[c]) * f) * var * shade * fine
+        });
+        if let Some(dark) = pal.dark {
+            // Dark patches from noise at ~5 km, and slopes steeper
+            // than ~20° (dust slides off).
+            let n = value_noise((q / 5000.0).to_array(), self.seed ^ 0xD4);
+            let patch = ((n - 0.3) / 0.3).clamp(0.0, 1.0);
+            let steep = ((slope - 0.3) / 0.4).clamp(0.0, 1.0);
+            let m = patch.max(steep);
+            let m = m * m * (3.0 - 2.0 * m);
+            for (v, d) in a.iter_mut().zip(dark) {
+                *v += (d * var * fine - *v) * m;
+            }
+        }
         if let Some((snow, line_m)) = pal.snow {
             let s = ((h_m - line_m) / 200.0).clamp(0.0, 1.0) * (1.0 - slope.min(1.0));
             for (v, w) in a.iter_mut().zip(snow) {
@@ -174,16 +204,32 @@ fn crater_profile(c: &Crater, dir: DVec3, planet_radius_m: f64) -> f64 {
         return 0.0;
     }
     let d = great_circle_m(dir, c.center, planet_radius_m);
-    let x = d / c.radius_m;
+    crater_shape(c, d / c.radius_m)
+}
+
+/// Radius of the simple-to-complex transition on Mars, m (D ≈ 7 km,
+/// Garvin et al. 2003): larger craters have a flat floor and a central
+/// peak.
+const COMPLEX_RADIUS_M: f64 = 3500.0;
+
+/// Height offset of crater `c` at `x` radii from its centre: a parabolic
+/// bowl, or for complex craters a flat floor (inner half) with a central
+/// peak of ~half the depth, then the rim and its ejecta blanket falling
+/// off as x⁻³ (McGetchin et al. 1973), tapered to 0 at four radii.
+pub(crate) fn crater_shape(c: &Crater, x: f64) -> f64 {
     if x > 4.0 {
         return 0.0;
     }
-    if x < 1.0 {
-        // Parabolic bowl from −depth at the centre to the rim crest.
-        -c.depth_m + (c.depth_m + c.rim_m) * x * x
-    } else {
-        c.rim_m * x.powi(-3) * (1.0 - ((x - 1.0) / 3.0).powi(2))
+    if x >= 1.0 {
+        return c.rim_m * x.powi(-3) * (1.0 - ((x - 1.0) / 3.0).powi(2));
     }
+    if c.radius_m < COMPLEX_RADIUS_M {
+        // Parabolic bowl from −depth at the centre to the rim crest.
+        return -c.depth_m + (c.depth_m + c.rim_m) * x * x;
+    }
+    let wall = ((x - 0.5) / 0.5).max(0.0);
+    let peak = 0.5 * c.depth_m * (-(x / 0.12).powi(2)).exp();
+    -c.depth_m + (c.depth_m + c.rim_m) * wall * wall + peak
 }
 
 #[cfg(test)]
@@ -199,12 +245,14 @@ mod tests {
             gain: 0.5,
             finest_m: 1.0,
             craters: vec![],
+            crater_field: None,
             mounds: vec![],
             base_elevation_m: 0.0,
             palette: Palette {
                 low: [0.2; 3],
                 high: [0.3; 3],
                 snow: None,
+                dark: None,
             },
             elevation: None,
             colour: None,
@@ -223,7 +271,10 @@ mod tests {
             rim_m: 300.0,
         });
         let at = |d_m: f64| t.height(direction(0.0, (d_m / r).to_degrees()), 1.0);
-        assert!((at(0.0) + 2000.0).abs() < 1.0, "floor {}", at(0.0));
+        // A complex crater (D = 20 km > 7 km): flat floor, central peak of
+        // half the depth.
+        assert!((at(4_000.0) + 2000.0).abs() < 1.0, "floor {}", at(4_000.0));
+        assert!((at(0.0) + 1000.0).abs() < 1.0, "central peak {}", at(0.0));
         assert!((at(10_000.0) - 300.0).abs() < 1.0, "rim {}", at(10_000.0));
         assert!(at(40_001.0).abs() < 1e-9, "far field {}", at(40_001.0));
         for d in [9_999.0, 39_999.0] {
@@ -231,6 +282,44 @@ mod tests {
         }
         let (lo, hi) = t.height_bounds();
         assert!(lo <= -2000.0 && hi >= 300.0);
+        // A simple one (D = 2 km): a bowl, deepest at the centre.
+        let simple = Crater {
+            center,
+            radius_m: 1000.0,
+            depth_m: 200.0,
+            rim_m: 40.0,
+        };
+        assert_eq!(crater_shape(&simple, 0.0), -200.0);
+        assert!((crater_shape(&simple, 1.0) - 40.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_crater_field_is_deterministic_cratered_and_bounded() {
+        let r = 3.3895e6;
+        let field = crate::crater_field::CraterField {
+            largest_radius_m: 100.0,
+            smallest_radius_m: 3.0,
+            probability: 0.35,
+        };
+        let (lo, hi) = field.bounds_m();
+        let site = direction(-4.6, 137.4) * r;
+        let (east, _) = crate::heightfield::tangent_basis(site.normalize());
+        let heights: Vec<f64> = (0..4000)
+            .map(|i| field.height_m((site + east * (i as f64)).normalize() * r, r, 1.0, 7))
+            .collect();
+        let again = field.height_m((site + east * 1234.0).normalize() * r, r, 1.0, 7);
+        assert_eq!(again, heights[1234], "deterministic");
+        assert!(
+            heights.iter().all(|h| (lo..=hi).contains(h)),
+            "within bounds"
+        );
+        // Along 4 km, some ground in bowls (deeper than 1 m) and some on rims.
+        let bowls = heights.iter().filter(|&&h| h < -1.0).count();
+        let rims = heights.iter().filter(|&&h| h > 0.2).count();
+        assert!(bowls > 40 && rims > 40, "bowls {bowls}, rims {rims}");
+        // A coarser level of detail leaves the small craters out.
+        let coarse = field.height_m((site + east * 1234.0).normalize() * r, r, 500.0, 7);
+        assert_eq!(coarse, 0.0);
     }
 
     #[test]

@@ -1,0 +1,109 @@
+//! Small impact craters everywhere, without a list: the space around the
+//! planet is cut into cubic cells at each size class, and each cell holds
+//! at most one crater, placed and sized by a hash of the cell. Cells shrink
+//! with the craters' radii, so equal odds per cell give the cumulative
+//! size-frequency N(>R) ∝ R⁻² of small craters on Mars (Hartmann 2005's
+//! production slope for ~10 m–1 km). Deterministic from the seed; a height
+//! sample looks at 8 cells per class, and classes below the sample's level
+//! of detail are skipped.
+
+use crate::terrain::{crater_shape, Crater};
+use glam::DVec3;
+
+/// The field's parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CraterField {
+    /// Radius of the largest class, m (craters of [R, 2R) in each class).
+    pub largest_radius_m: f64,
+    /// Radius of the smallest class, m.
+    pub smallest_radius_m: f64,
+    /// Chance that a cell holds a crater.
+    pub probability: f64,
+}
+
+/// Cell side over the class radius: wide enough that craters seldom
+/// overlap, close enough that the ground is well cratered.
+const CELL_PER_RADIUS: f64 = 9.0;
+
+/// A crater's reach in radii (where its rim and ejecta have faded).
+const REACH: f64 = 4.0;
+
+fn hash(ix: i64, iy: i64, iz: i64, seed: u64) -> u64 {
+    let mut h = seed
+        ^ (ix as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ (iy as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
+        ^ (iz as u64).wrapping_mul(0x1656_67B1_9E37_79F9);
+    h = (h ^ (h >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    h = (h ^ (h >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    h ^ (h >> 31)
+}
+
+/// Uniform in [0, 1) from 16 bits of `h` starting at `bit`.
+fn unit(h: u64, bit: u32) -> f64 {
+    ((h >> bit) & 0xffff) as f64 / 65536.0
+}
+
+impl CraterField {
+    /// Height offset (m) of the field's craters at point `p_m` on the
+    /// sphere of `radius_m` (planet frame, metres), craters smaller than
+    /// `lod_m` left out (they are below the sample's resolution).
+    pub fn height_m(&self, p_m: DVec3, radius_m: f64, lod_m: f64, seed: u64) -> f64 {
+        let mut h = 0.0;
+        let mut r_class = self.largest_radius_m;
+        let mut class = 0u64;
+        while r_class >= self.smallest_radius_m.max(0.5 * lod_m) && class < 24 {
+            let cell = CELL_PER_RADIUS * r_class;
+            let reach = REACH * 2.0 * r_class;
+            let lo = ((p_m - DVec3::splat(reach)) / cell).floor();
+            let hi = ((p_m + DVec3::splat(reach)) / cell).floor();
+            let s = seed ^ class.wrapping_mul(0xA24B_AED4_963E_E407);
+            for ix in lo.x as i64..=hi.x as i64 {
+                for iy in lo.y as i64..=hi.y as i64 {
+                    for iz in lo.z as i64..=hi.z as i64 {
+                        let k = hash(ix, iy, iz, s);
+                        if unit(k, 0) >= self.probability {
+                            continue;
+                        }
+                        // The cell's point, projected onto the sphere.
+                        let q = DVec3::new(
+                            (ix as f64 + unit(k, 16)) * cell,
+                            (iy as f64 + unit(k, 32)) * cell,
+                            (iz as f64 + unit(k, 48)) * cell,
+                        );
+                        let center = q.normalize() * radius_m;
+                        let d = p_m.distance(center);
+                        let radius = r_class * (1.0 + unit(hash(ix, iy, iz, !s), 0));
+                        if d > REACH * radius {
+                            continue;
+                        }
+                        // Older craters are shallower (infill, erosion).
+                        let fresh = 0.25 + 0.75 * unit(hash(ix, iy, iz, !s), 16).powi(2);
+                        let c = Crater {
+                            center: center / radius_m,
+                            radius_m: radius,
+                            depth_m: 0.2 * radius * fresh,
+                            rim_m: 0.05 * radius * fresh,
+                        };
+                        h += crater_shape(&c, d / radius);
+                    }
+                }
+            }
+            r_class *= 0.5;
+            class += 1;
+        }
+        h
+    }
+
+    /// Bounds (m) on the field's height offset (every class at its
+    /// deepest and highest, the overlap of a few).
+    pub fn bounds_m(&self) -> (f64, f64) {
+        let mut r = self.largest_radius_m;
+        let (mut lo, mut hi) = (0.0, 0.0);
+        while r >= self.smallest_radius_m {
+            lo -= 0.2 * 2.0 * r;
+            hi += 0.05 * 2.0 * r;
+            r *= 0.5;
+        }
+        (lo, hi)
+    }
+}
