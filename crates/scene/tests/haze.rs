@@ -110,8 +110,9 @@ fn terrain_below_and_above_the_datum_is_hazed_with_distance() {
     );
     samples.sort_by(|a, b| a.0.total_cmp(&b.0));
     // Rows differ in direction too (phase angle): compare points at least
-    // 1.5× farther.
-    for (k, &(d0, a0, t0)) in samples.iter().enumerate() {
+    // 1.5× farther, beyond 100 m (nearer, the craters' slopes put rows of
+    // very different directions a few metres apart).
+    for (k, &(d0, a0, t0)) in samples.iter().enumerate().filter(|(_, s)| s.0 > 100.0) {
         for &(d1, a1, t1) in samples[k..].iter().filter(|s| s.0 >= 1.5 * d0) {
             assert!(
                 a1 > a0,
