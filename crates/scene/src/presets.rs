@@ -1,6 +1,6 @@
 //! Built-in terrains, scaled to the atmosphere's planet radius.
 
-use crate::crater_field::CraterField;
+use crate::crater_field::{CraterField, RockField};
 use crate::noise::value_noise;
 use crate::terrain::{direction, Crater, Mound, Palette, ProceduralTerrain};
 use glam::DVec3;
@@ -23,6 +23,15 @@ const MARS_CRATER_FIELD: CraterField = CraterField {
     largest_radius_m: 250.0,
     smallest_radius_m: 3.9,
     probability: 0.35,
+};
+
+/// Boulders on Mars: radii 1–2 m, a few per cent of the ground (the
+/// heightfield around a camera 2 m up is 0.5 m fine: smaller rocks would
+/// alias).
+const MARS_ROCKS: RockField = RockField {
+    largest_radius_m: 1.0,
+    smallest_radius_m: 1.0,
+    probability: 0.12,
 };
 
 /// `count` craters of 0.3–8 km radius within `spread_m` of `center`.
@@ -66,6 +75,7 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
         finest_m: 0.25,
         craters: Vec::new(),
         crater_field: None,
+        rocks: None,
         mounds: Vec::new(),
         base_elevation_m: 0.0,
         palette,
@@ -79,6 +89,7 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
             let gale = direction(-5.4, 137.8);
             let mut t = base(400.0, MARS_PALETTE);
             t.crater_field = Some(MARS_CRATER_FIELD);
+            t.rocks = Some(MARS_ROCKS);
             // Curiosity's landing site is 4.5 km below the datum (MOLA).
             t.base_elevation_m = -3600.0;
             t.craters.push(Crater {
@@ -91,6 +102,8 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
                 center: direction(-5.08, 137.85),
                 sigma_m: 17_000.0,
                 height_m: 5000.0,
+                // Aeolis Mons is layered sediment: benches every ~150 m.
+                layer_m: 150.0,
             });
             t.craters.extend(scattered_craters(
                 gale,
@@ -107,6 +120,7 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
             let jezero = direction(18.38, 77.58);
             let mut t = base(300.0, MARS_PALETTE);
             t.crater_field = Some(MARS_CRATER_FIELD);
+            t.rocks = Some(MARS_ROCKS);
             // Perseverance's landing site is 2.6 km below the datum (MOLA).
             t.base_elevation_m = -2000.0;
             t.craters.push(Crater {
@@ -130,6 +144,7 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
             let site = direction(19.13, 326.78);
             let mut t = base(250.0, MARS_PALETTE);
             t.crater_field = Some(MARS_CRATER_FIELD);
+            t.rocks = Some(MARS_ROCKS);
             t.base_elevation_m = -3700.0;
             t.craters.extend(scattered_craters(
                 site,
@@ -143,6 +158,7 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
         "mars" => {
             let mut t = base(900.0, MARS_PALETTE);
             t.crater_field = Some(MARS_CRATER_FIELD);
+            t.rocks = Some(MARS_ROCKS);
             t.craters
                 .extend(scattered_craters(center, radius_m, 400_000.0, 80, seed));
             t
@@ -169,6 +185,7 @@ pub fn terrain(name: &str, radius_m: f64, seed: u64, center: DVec3) -> Option<Pr
                     center: direction(lat, lon),
                     sigma_m: 6000.0,
                     height_m: h,
+                    layer_m: 0.0,
                 });
             }
             t

@@ -329,6 +329,8 @@ impl Scene {
             // The map carries the relief: no made-up craters, mounds or
             // regional height.
             t.craters.clear();
+            t.crater_field = None;
+            t.rocks = None;
             t.mounds.clear();
             t.base_elevation_m = 0.0;
             if let Some(c) = &m.colour {

@@ -27,6 +27,9 @@ pub struct Mound {
     /// Standard deviation of the Gaussian, m.
     pub sigma_m: f64,
     pub height_m: f64,
+    /// Thickness of its sedimentary layers, m (0: none): the slope steps
+    /// between steeper risers and gentler benches.
+    pub layer_m: f64,
 }
 
 /// Surface colours: albedo per channel (R, G, B as the atmosphere's
@@ -59,6 +62,8 @@ pub struct ProceduralTerrain {
     pub craters: Vec<Crater>,
     /// Small craters everywhere (none if None).
     pub crater_field: Option<crate::crater_field::CraterField>,
+    /// Rocks and boulders (none if None).
+    pub rocks: Option<crate::crater_field::RockField>,
     pub mounds: Vec<Mound>,
     /// The region's mean height above the datum, m, added everywhere (a
     /// site's real altitude: Gale's floor is 4.5 km below the Mars datum).
@@ -112,6 +117,9 @@ impl ProceduralTerrain {
         if let Some(f) = &self.crater_field {
             h += f.height_m(p, self.radius_m, finest, self.seed);
         }
+        if let Some(f) = &self.rocks {
+            h += f.height_m(p, self.radius_m, finest, self.seed);
+        }
         for m in &self.mounds {
             // Beyond 8σ the Gaussian is below 1e-14 of its height.
             let reach = 8.0 * m.sigma_m / self.radius_m;
@@ -119,7 +127,16 @@ impl ProceduralTerrain {
                 continue;
             }
             let d = great_circle_m(dir, m.center, self.radius_m);
-            h += m.height_m * (-0.5 * (d / m.sigma_m).powi(2)).exp();
+            let g = m.height_m * (-0.5 * (d / m.sigma_m).powi(2)).exp();
+            h += match m.layer_m > 0.0 {
+                // A smoothed staircase, monotonic (slope factor 1 − 0.8
+                // cos ≥ 0.2): benches and risers at every layer.
+                true => {
+                    let w = std::f64::consts::TAU / m.layer_m;
+                    g - 0.8 * (w * g).sin() / w
+                }
+                false => g,
+            };
         }
         h
     }
@@ -138,7 +155,8 @@ impl ProceduralTerrain {
         let (map_lo, map_hi) = self.elevation.as_ref().map_or((0.0, 0.0), |m| m.range_m);
         let (field_lo, field_hi) = self.crater_field.map_or((0.0, 0.0), |f| f.bounds_m());
         let b = self.base_elevation_m + field_lo;
-        let t = self.base_elevation_m + field_hi;
+        let rocks = self.rocks.map_or(0.0, |r| r.max_height_m());
+        let t = self.base_elevation_m + field_hi + rocks;
         (b - n - down + map_lo.min(0.0), t + n + up + map_hi.max(0.0))
     }
 
@@ -158,25 +176,20 @@ impl ProceduralTerrain {
         let p = dir * (self.radius_m / 2000.0);
         let var = 1.0 + 0.12 * value_noise(p.to_array(), self.seed ^ 0xA1B3);
         let shade = 1.0 - 0.25 * (slope / (1.0 + slope)).clamp(0.0, 1.0);
-        // Detail finer than the heightfield's cells (0.2–2 m), so close-ups
-        // are not smooth: pebbles and sand in the albedo.
         let q = dir * self.radius_m;
-        let fine = 1.0
-            + 0.08 * value_noise((q / 1.9).to_array(), self.seed ^ 0x51)
-            + 0.06 * value_noise((q / 0.23).to_array(), self.seed ^ 0x52);
-        let mut a: [f64; 3] = std::array::from_fn(|c| {
-            (pal.low[c] + (pal.high[c] - pal.low[c]) * f) * var * shade * fine
-        });
+        let mut a: [f64; 3] =
+            std::array::from_fn(|c| (pal.low[c] + (pal.high[c] - pal.low[c]) * f) * var * shade);
         if let Some(dark) = pal.dark {
-            // Dark patches from noise at ~5 km, and slopes steeper
-            // than ~20° (dust slides off).
-            let n = value_noise((q / 5000.0).to_array(), self.seed ^ 0xD4);
+            // Dark regions from noise at ~40 km (regional units, resolved
+            // by every level of detail), and slopes steeper than ~20°
+            // (dust slides off).
+            let n = value_noise((q / 40_000.0).to_array(), self.seed ^ 0xD4);
             let patch = ((n - 0.3) / 0.3).clamp(0.0, 1.0);
             let steep = ((slope - 0.3) / 0.4).clamp(0.0, 1.0);
             let m = patch.max(steep);
             let m = m * m * (3.0 - 2.0 * m);
             for (v, d) in a.iter_mut().zip(dark) {
-                *v += (d * var * fine - *v) * m;
+                *v += (d * var * shade - *v) * m;
             }
         }
         if let Some((snow, line_m)) = pal.snow {
@@ -246,6 +259,7 @@ mod tests {
             finest_m: 1.0,
             craters: vec![],
             crater_field: None,
+            rocks: None,
             mounds: vec![],
             base_elevation_m: 0.0,
             palette: Palette {
@@ -320,6 +334,35 @@ mod tests {
         // A coarser level of detail leaves the small craters out.
         let coarse = field.height_m((site + east * 1234.0).normalize() * r, r, 500.0, 7);
         assert_eq!(coarse, 0.0);
+        // Boulders: a few per cent of the ground, never below it, never
+        // taller than their bound, gone where the sampling is too coarse.
+        let rocks = crate::crater_field::RockField {
+            largest_radius_m: 1.0,
+            smallest_radius_m: 1.0,
+            probability: 0.12,
+        };
+        let h: Vec<f64> = (0..4000)
+            .map(|i| {
+                rocks.height_m(
+                    (site + east * (0.25 * i as f64)).normalize() * r,
+                    r,
+                    0.25,
+                    7,
+                )
+            })
+            .collect();
+        let on_rock = h.iter().filter(|&&h| h > 0.05).count() as f64 / h.len() as f64;
+        assert!(h.iter().all(|&h| (0.0..=rocks.max_height_m()).contains(&h)));
+        assert!(
+            (0.005..0.2).contains(&on_rock),
+            "{:.1} % on rocks",
+            100.0 * on_rock
+        );
+        assert_eq!(
+            rocks.height_m(site, r, 1.0, 7),
+            0.0,
+            "aliasing rocks are left out"
+        );
     }
 
     #[test]
@@ -329,6 +372,7 @@ mod tests {
             center: direction(10.0, 20.0),
             sigma_m: 5000.0,
             height_m: 1500.0,
+            layer_m: 0.0,
         });
         assert!((t.height(direction(10.0, 20.0), 1.0) - 1500.0).abs() < 1e-6);
         assert!(t.height(direction(10.0, 21.0), 1.0) < 1.0);

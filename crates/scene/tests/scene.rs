@@ -21,6 +21,7 @@ fn smooth_terrain(amplitude_m: f64) -> ProceduralTerrain {
         finest_m: 1.0,
         craters: vec![],
         crater_field: None,
+        rocks: None,
         mounds: vec![],
         base_elevation_m: 0.0,
         palette: Palette {
@@ -187,6 +188,7 @@ fn a_mound_casts_a_shadow_toward_the_low_sun() {
         center: site,
         sigma_m: 300.0,
         height_m: 300.0,
+        layer_m: 0.0,
     });
     let hf = Heightfield::new(&t, site, 0.5, 3.0e6);
     let sun = (site * 0.2 + east).normalize(); // 11° up, from the east
