@@ -33,7 +33,7 @@ pub fn run(args: PrecomputeArgs) -> Result<ExitCode> {
             "--wavelengths {n}: `precompute` writes one three-wavelength table set; a spectral atmosphere's groups are cached by the commands that use them"
         );
     }
-    let params = args.atmosphere.params()?;
+    let params = args.atmosphere.at_ground(&args.atmosphere.params()?)?;
     let settings = args.atmosphere.settings()?;
     check_writable(&args.out)?;
     let tables = args.atmosphere.tables(&params, &settings)?;

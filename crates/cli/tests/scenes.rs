@@ -270,3 +270,33 @@ fn sunset_skies_have_a_blue_aureole_and_are_red_away_from_the_sun() {
         }
     }
 }
+
+/// A ground outside the atmosphere is refused, naming the option.
+#[test]
+fn an_impossible_ground_elevation_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    for bad in ["1e6", "-2e5", "NaN"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_aresky"))
+            .args([
+                "query",
+                "--atmosphere",
+                "mars",
+                "--resolution",
+                "small",
+                "--orders",
+                "1",
+            ])
+            .args(["--ground-elevation-m", bad])
+            .env("ARESKY_CACHE_DIR", dir.path())
+            .stdin(std::process::Stdio::null())
+            .output()
+            .unwrap();
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{bad}: accepted");
+        assert!(
+            e.contains("--ground-elevation-m") && e.contains("ground_elevation_m"),
+            "{bad}: {e}"
+        );
+        assert!(!e.contains("panicked"), "{e}");
+    }
+}
