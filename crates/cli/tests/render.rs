@@ -1,5 +1,7 @@
 //! `aresky render` and `aresky composite` end to end, and their bad input.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -43,30 +45,7 @@ fn render_small(scene: &Path, png: &Path, extra: &[&str], cache: &Path) -> Outpu
 }
 
 fn exr_rgb(path: &Path) -> (Vec<String>, Vec<Vec<f32>>) {
-    use exr::prelude::*;
-    let img = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .all_channels()
-        .first_valid_layer()
-        .all_attributes()
-        .from_file(path)
-        .unwrap();
-    let names = img
-        .layer_data
-        .channel_data
-        .list
-        .iter()
-        .map(|c| c.name.to_string())
-        .collect();
-    let values = img
-        .layer_data
-        .channel_data
-        .list
-        .iter()
-        .map(|c| c.sample_data.values_as_f32().collect())
-        .collect();
-    (names, values)
+    common::exr_channels(path).into_iter().unzip()
 }
 
 /// Runs the exported `aresky composite` command `cmd` into `out` and checks

@@ -2,8 +2,11 @@
 //! the measured facts (`shared/reference`) say: lit ground under a bright
 //! sky, a butterscotch day sky on Mars, a blue sunset aureole.
 
+mod common;
+
 use aresky_atmosphere::physics::spectra::cie_1931_2deg;
 use aresky_scene::scene::BUILTIN_NAMES;
+use common::{exr_channels, Channels};
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -27,28 +30,6 @@ fn aresky(args: &[&str], cache: &Path, stdin: Option<&str>) -> Output {
         String::from_utf8_lossy(&o.stderr)
     );
     o
-}
-
-/// An EXR's channels: (name, values).
-type Channels = Vec<(String, Vec<f32>)>;
-
-/// Channels of an EXR by name.
-fn exr_channels(path: &Path) -> Channels {
-    use exr::prelude::*;
-    let img = read()
-        .no_deep_data()
-        .largest_resolution_level()
-        .all_channels()
-        .first_valid_layer()
-        .all_attributes()
-        .from_file(path)
-        .unwrap();
-    img.layer_data
-        .channel_data
-        .list
-        .iter()
-        .map(|c| (c.name.to_string(), c.sample_data.values_as_f32().collect()))
-        .collect()
 }
 
 fn channel<'a>(c: &'a [(String, Vec<f32>)], name: &str) -> &'a [f32] {

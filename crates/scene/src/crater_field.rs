@@ -8,6 +8,7 @@
 //! seed; a height sample looks at 8 cells per class, and classes below the
 //! sample's level of detail are skipped.
 
+use crate::noise::hash;
 use crate::terrain::{crater_shape, Crater};
 use glam::DVec3;
 
@@ -28,16 +29,6 @@ const CELL_PER_RADIUS: f64 = 9.0;
 
 /// A crater's reach in radii (where its rim and ejecta have faded).
 const REACH: f64 = 4.0;
-
-fn hash(ix: i64, iy: i64, iz: i64, seed: u64) -> u64 {
-    let mut h = seed
-        ^ (ix as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
-        ^ (iy as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
-        ^ (iz as u64).wrapping_mul(0x1656_67B1_9E37_79F9);
-    h = (h ^ (h >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    h = (h ^ (h >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    h ^ (h >> 31)
-}
 
 /// Uniform in [0, 1) from 16 bits of `h` starting at `bit`.
 fn unit(h: u64, bit: u32) -> f64 {
@@ -143,7 +134,7 @@ impl CraterField {
 }
 
 /// Rocks and boulders strewn on the ground: half-buried rounded blocks
-/// (height 0.5–0.9 × radius), by size class like the
+/// (height 0.2–0.5 × radius), by size class like the
 /// craters. They only show where the heightfield is finer than they are:
 /// around a camera near the ground.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -177,7 +168,7 @@ impl RockField {
                 seed: s,
             };
             each_feature(p_m, radius_m, &c, |d, radius, shape| {
-                let height = radius * (0.5 + 0.4 * unit(shape, 16));
+                let height = radius * (0.2 + 0.3 * unit(shape, 16));
                 let x = d / radius;
                 // A smooth rounded block, (1 − x²)^1.5: no edge sharper than
                 // the heightfield holds. Overlapping rocks: the higher shows.
@@ -192,6 +183,6 @@ impl RockField {
 
     /// The highest a rock stands, m.
     pub fn max_height_m(&self) -> f64 {
-        2.0 * self.largest_radius_m * 0.9
+        2.0 * self.largest_radius_m * 0.5
     }
 }

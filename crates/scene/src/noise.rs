@@ -2,7 +2,7 @@
 
 /// A 64-bit mix of the lattice point and the seed (SplitMix64 finaliser).
 #[inline]
-fn hash(ix: i64, iy: i64, iz: i64, seed: u64) -> u64 {
+pub(crate) fn hash(ix: i64, iy: i64, iz: i64, seed: u64) -> u64 {
     let mut h = seed
         ^ (ix as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
         ^ (iy as u64).wrapping_mul(0xC2B2_AE3D_27D4_EB4F)

@@ -25,13 +25,13 @@ const MARS_CRATER_FIELD: CraterField = CraterField {
     probability: 0.35,
 };
 
-/// Boulders on Mars: radii 1–2 m, a few per cent of the ground (the
+/// Boulders on Mars: radii 1–2 m, ~1 % of the ground (the
 /// heightfield around a camera 2 m up is 0.5 m fine: smaller rocks would
 /// alias).
 const MARS_ROCKS: RockField = RockField {
     largest_radius_m: 1.0,
     smallest_radius_m: 1.0,
-    probability: 0.12,
+    probability: 0.06,
 };
 
 /// `count` craters of 0.3–8 km radius within `spread_m` of `center`.

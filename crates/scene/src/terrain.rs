@@ -339,7 +339,7 @@ mod tests {
         let rocks = crate::crater_field::RockField {
             largest_radius_m: 1.0,
             smallest_radius_m: 1.0,
-            probability: 0.12,
+            probability: 0.06,
         };
         let h: Vec<f64> = (0..4000)
             .map(|i| {

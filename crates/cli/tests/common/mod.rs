@@ -7,6 +7,7 @@ use std::process::{Command, Stdio};
 /// time: each line is written and flushed, and its answer read, before the
 /// next, as a client that waits for each answer does (a server that does
 /// not flush deadlocks here). Returns the answers and the exit code.
+#[allow(dead_code)] // not every test binary runs JSON-Lines commands
 pub fn answer_one_at_a_time(
     command: &mut Command,
     lines: &[Vec<u8>],
@@ -30,4 +31,27 @@ pub fn answer_one_at_a_time(
     }
     drop(stdin);
     (answers, child.wait().unwrap().code())
+}
+
+/// An EXR's channels: (name, values), in the file's order.
+pub type Channels = Vec<(String, Vec<f32>)>;
+
+/// Every channel of the first layer of the EXR at `path`.
+#[allow(dead_code)] // not every test binary reads EXRs
+pub fn exr_channels(path: &std::path::Path) -> Channels {
+    use exr::prelude::*;
+    let img = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .first_valid_layer()
+        .all_attributes()
+        .from_file(path)
+        .unwrap();
+    img.layer_data
+        .channel_data
+        .list
+        .iter()
+        .map(|c| (c.name.to_string(), c.sample_data.values_as_f32().collect()))
+        .collect()
 }
