@@ -119,10 +119,15 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// mars-noon with 2 orders (and `extra` top-level keys), as a file.
+/// mars-noon with 2 orders (and `extra` top-level keys), as a file. Its
+/// tables start at the datum: the view does not yet follow the site's
+/// altitude (`render` does, by default), so both are pinned to the datum
+/// for their images to be comparable.
 fn scene(dir: &Path, name: &str, extra: &str) -> PathBuf {
-    let text = include_str!("../../../scenes/mars-noon.toml")
-        .replace("orders = \"auto\"", &format!("orders = 2\n{extra}"));
+    let text = include_str!("../../../scenes/mars-noon.toml").replace(
+        "orders = \"auto\"",
+        &format!("orders = 2\nground_elevation_m = 0.0\n{extra}"),
+    );
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     path
