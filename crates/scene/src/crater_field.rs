@@ -2,11 +2,10 @@
 //! around the planet is cut into cubic cells at each size class, and each
 //! cell holds at most one feature, placed and sized by a hash of the cell.
 //! Cells shrink with the features' radii, so equal odds per cell give the
-//! cumulative size-frequency N(>R) ∝ R⁻² (Hartmann 2005's production slope
-//! of small Martian craters, ~10 m–1 km; Golombek & Rapp 1997's rock
-//! distributions are as steep at the metre scale). Deterministic from the
-//! seed; a height sample looks at 8 cells per class, and classes below the
-//! sample's level of detail are skipped.
+//! cumulative size-frequency N(>R) ∝ R⁻² of small craters in equilibrium
+//! (Hartmann 1984's saturation slope; Martian plains below ~1 km are near
+//! it). Deterministic from the seed; a height sample looks at 8 cells per
+//! class, and classes below the sample's level of detail are skipped.
 
 use crate::noise::hash;
 use crate::terrain::{crater_shape, Crater};
