@@ -473,7 +473,8 @@ fn a_camera_that_sinks_into_the_terrain_names_the_frame() {
     let scene = scene_file(dir.path(), |t| {
         t.replace("altitude_m = 2.0", "altitude_m = 3000.0")
             .replace("\"terrain\"", "\"datum\"")
-            + "\n[sequence]\ncamera_altitude_end_m = -3000.0\n"
+            // Gale's floor lies 4.5 km below the datum.
+            + "\n[sequence]\ncamera_altitude_end_m = -7000.0\n"
     });
     let o = render(
         &scene,
