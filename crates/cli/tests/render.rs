@@ -358,7 +358,7 @@ fn bad_render_input_is_a_clear_error_and_writes_nothing() {
             "altitude_reference = \"terrain\"",
             "altitude_reference = \"datum\"",
         )
-        .replace("altitude_m = 2.0", "altitude_m = -3000.0");
+        .replace("altitude_m = 2.0", "altitude_m = -7000.0");
     std::fs::write(&below, text).unwrap();
     check(
         &[
