@@ -302,16 +302,12 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     };
     let tone = ToneMapper::parse(&scene.tone_mapper).expect("validated");
 
-    let ground_m = scene_ground_elevation_m(&scene)?;
-    if ground_m != 0.0 {
-        eprintln!("aresky: the atmosphere's tables start at the site's ground, {ground_m:+.0} m from the datum");
-    }
     let (atmosphere, _, model, spectral) = load_model(
         &scene,
         &args.resolution,
         args.no_cache,
         args.wavelengths,
-        Some(ground_m),
+        true,
     )?;
     let spectral = spectral.filter(|_| args.spectral);
     let choice = match args.device {
@@ -454,26 +450,27 @@ pub(crate) fn scene_wavelengths(
     Ok(crate::options::wavelengths_for(asked, &params))
 }
 
-/// Where the tables of `scene` start, m above the datum
-/// ([`Scene::ground_elevation_m`], from its terrain on the atmosphere's
-/// planet).
-fn scene_ground_elevation_m(scene: &Scene) -> Result<f64> {
-    let params = aresky_atmosphere::params::presets::preset_or_file(&scene.atmosphere)
-        .with_context(|| format!("scene `{}`: atmosphere", scene.name))?;
+/// Where the tables of `scene` start, m above the datum: the file's
+/// value, else found from its terrain on a planet of `datum_radius_m`
+/// ([`Scene::ground_elevation_m`]; the terrain is only built then).
+fn scene_ground_elevation_m(scene: &Scene, datum_radius_m: f64) -> Result<f64> {
+    if let Some(h) = scene.ground_elevation_m {
+        return Ok(h);
+    }
     let site =
         aresky_scene::terrain::direction(scene.camera.latitude_deg, scene.camera.longitude_deg);
-    let terrain = scene.terrain(params.bottom_radius_m, site)?;
+    let terrain = scene.terrain(datum_radius_m, site)?;
     Ok(scene.ground_elevation_m(&terrain))
 }
 
-/// The scene's atmosphere and its model. `ground_elevation_m`: where its
-/// tables start, m above the datum (None: at the datum).
+/// The scene's atmosphere and its model. `at_site`: its tables start at
+/// the site's ground ([`scene_ground_elevation_m`]), else at the datum.
 pub(crate) fn load_model(
     scene: &Scene,
     resolution: &str,
     no_cache: bool,
     wavelengths: Option<Wavelengths>,
-    ground_elevation_m: Option<f64>,
+    at_site: bool,
 ) -> Result<(
     AtmosphereArgs,
     AtmosphereParameters,
@@ -489,11 +486,18 @@ pub(crate) fn load_model(
         },
         resolution: resolution.to_string(),
         no_cache,
-        ground_elevation_m: ground_elevation_m.filter(|h| *h != 0.0),
+        ground_elevation_m: None,
     };
     let base = atmosphere
         .params()
         .with_context(|| format!("scene `{}`: atmosphere", scene.name))?;
+    if at_site {
+        let ground_m = scene_ground_elevation_m(scene, base.bottom_radius_m)?;
+        if ground_m != 0.0 {
+            eprintln!("aresky: the atmosphere's tables start at the site's ground, {ground_m:+.0} m from the datum");
+            atmosphere.ground_elevation_m = Some(ground_m);
+        }
+    }
     let mut params = base.clone();
     if let Some(tau) = scene.dust_optical_depth {
         if params.dust.is_none() {

@@ -41,8 +41,8 @@ pub struct Palette {
     /// Albedo above the snow line (Earth), if any.
     pub snow: Option<([f64; 3], f64)>,
     /// A second, darker unit (Mars' basalt beside its bright dust), in
-    /// patches of a few kilometres and on steep slopes, where dust does not
-    /// stay; if any.
+    /// regional patches (tens of kilometres) and on steep slopes, where
+    /// dust does not stay; if any.
     pub dark: Option<[f64; 3]>,
 }
 

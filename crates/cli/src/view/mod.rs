@@ -174,7 +174,7 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
         &args.resolution,
         args.no_cache,
         args.wavelengths,
-        None,
+        false,
     )
     .map(|(a, b, c, _)| (a, b, c))?;
     let settings = base.settings()?;
