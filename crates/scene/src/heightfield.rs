@@ -26,6 +26,11 @@ const BLEND_END: f64 = 0.9;
 struct Level {
     spacing_m: f64,
     half_extent_m: f64,
+    /// 1 / spacing_m and the blend's bounds, BLEND_START × and BLEND_END ×
+    /// half_extent_m: the per-lookup work is multiplies and compares.
+    per_spacing: f64,
+    blend_start_m: f64,
+    blend_end_m: f64,
     data: Vec<f32>,
 }
 
@@ -82,6 +87,9 @@ impl Heightfield {
             levels.push(Level {
                 spacing_m: spacing,
                 half_extent_m: half,
+                per_spacing: 1.0 / spacing,
+                blend_start_m: BLEND_START * half,
+                blend_end_m: BLEND_END * half,
                 data,
             });
             if half > reach_m {
@@ -132,8 +140,8 @@ impl Heightfield {
     }
 
     fn sample_level(&self, level: &Level, x: f64, y: f64) -> f64 {
-        let fx = x / level.spacing_m + (N - 1) as f64 / 2.0;
-        let fy = y / level.spacing_m + (N - 1) as f64 / 2.0;
+        let fx = x * level.per_spacing + (N - 1) as f64 / 2.0;
+        let fy = y * level.per_spacing + (N - 1) as f64 / 2.0;
         let (i, j) = (
             (fx.floor() as isize).clamp(0, N as isize - 2) as usize,
             (fy.floor() as isize).clamp(0, N as isize - 2) as usize,
@@ -201,19 +209,19 @@ impl Heightfield {
     ) -> f64 {
         let c = dir.dot(self.up);
         if c > 0.3 {
-            let x = dir.dot(self.east) / c * self.radius_m;
-            let y = dir.dot(self.north) / c * self.radius_m;
+            let to_plane = self.radius_m / c;
+            let x = dir.dot(self.east) * to_plane;
+            let y = dir.dot(self.north) * to_plane;
             let m = x.abs().max(y.abs());
             for (k, l) in self.levels.iter().enumerate() {
-                let f = m / l.half_extent_m;
-                if f >= BLEND_END {
+                if m >= l.blend_end_m {
                     continue;
                 }
                 let h = level(k, x, y);
-                if f <= BLEND_START {
+                if m <= l.blend_start_m {
                     return h;
                 }
-                let w = (f - BLEND_START) / (BLEND_END - BLEND_START);
+                let w = (m - l.blend_start_m) / (l.blend_end_m - l.blend_start_m);
                 let next = if k + 1 < self.levels.len() {
                     level(k + 1, x, y)
                 } else {
@@ -229,10 +237,11 @@ impl Heightfield {
     pub fn spacing_at(&self, dir: DVec3) -> f64 {
         let c = dir.dot(self.up);
         if c > 0.3 {
-            let x = dir.dot(self.east) / c * self.radius_m;
-            let y = dir.dot(self.north) / c * self.radius_m;
+            let to_plane = self.radius_m / c;
+            let x = dir.dot(self.east) * to_plane;
+            let y = dir.dot(self.north) * to_plane;
             let m = x.abs().max(y.abs());
-            if let Some(l) = self.levels.iter().find(|l| m < BLEND_END * l.half_extent_m) {
+            if let Some(l) = self.levels.iter().find(|l| m < l.blend_end_m) {
                 return l.spacing_m;
             }
         }

@@ -8,9 +8,11 @@ use glam::DVec3;
 
 /// Fraction of the clearance a step may take (safe for slopes up to ~60°).
 const STEP_FRACTION: f64 = 0.6;
-/// Bisections of the last step: the hit to 1/256 of it (near grazing, where
-/// steps are a pixel's footprint, to 1/256 of a pixel).
-const BISECTIONS: usize = 8;
+/// Refinements of the last step by false position (Illinois): the
+/// clearance is nearly linear across one step, so three of them place the
+/// hit as close as eight bisections did (within 1/256 of the step, a few
+/// thousandths at worst on Gale's terrain) for fewer height lookups.
+const REFINEMENTS: usize = 3;
 /// Steps before a ray is given up as sky.
 const MAX_STEPS: usize = 4000;
 
@@ -47,13 +49,16 @@ pub fn intersect_from(
         let r = p.length();
         (r - radius - hf.height(p / r), p, r)
     };
-    if t_start > t {
-        let (c, _, _) = clearance(t_start);
-        if c > 0.0 {
+    let from_start = (t_start > t)
+        .then(|| clearance(t_start).0)
+        .filter(|c| *c > 0.0);
+    let mut c = match from_start {
+        Some(c) => {
             t = t_start;
+            c
         }
-    }
-    let (mut c, _, _) = clearance(t);
+        None => clearance(t).0,
+    };
     if c < 0.0 {
         return Some(t);
     }
@@ -63,17 +68,7 @@ pub fn intersect_from(
         t += step;
         let (c_new, p, r) = clearance(t);
         if c_new < 0.0 {
-            // Bisection between the last point above and this one below.
-            let (mut lo, mut hi) = (t_prev, t);
-            for _ in 0..BISECTIONS {
-                let mid = 0.5 * (lo + hi);
-                if clearance(mid).0 < 0.0 {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            return Some(0.5 * (lo + hi));
+            return Some(refine(&clearance, t_prev, c, t, c_new));
         }
         if r > r_top && p.dot(dir) > 0.0 {
             return None;
@@ -81,4 +76,37 @@ pub fn intersect_from(
         c = c_new;
     }
     None
+}
+
+/// The root of `clearance` between `lo` (clearance `c_lo` ≥ 0) and `hi`
+/// (`c_hi` < 0) by the Illinois variant of false position: the end kept
+/// twice in a row has its value halved, so the bracket shrinks from both
+/// sides even where the clearance curves.
+fn refine(
+    clearance: &impl Fn(f64) -> (f64, DVec3, f64),
+    mut lo: f64,
+    mut c_lo: f64,
+    mut hi: f64,
+    mut c_hi: f64,
+) -> f64 {
+    let secant = |lo: f64, c_lo: f64, hi: f64, c_hi: f64| lo + (hi - lo) * c_lo / (c_lo - c_hi);
+    let mut kept = 0i8; // +1: `lo` kept last time, −1: `hi`
+    for _ in 0..REFINEMENTS {
+        let mid = secant(lo, c_lo, hi, c_hi);
+        let c = clearance(mid).0;
+        if c < 0.0 {
+            (hi, c_hi) = (mid, c);
+            if kept == 1 {
+                c_lo *= 0.5;
+            }
+            kept = 1;
+        } else {
+            (lo, c_lo) = (mid, c);
+            if kept == -1 {
+                c_hi *= 0.5;
+            }
+            kept = -1;
+        }
+    }
+    secant(lo, c_lo, hi, c_hi)
 }

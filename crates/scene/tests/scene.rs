@@ -61,6 +61,41 @@ fn rays_hit_a_bare_sphere_where_geometry_says() {
 }
 
 #[test]
+fn hits_on_rough_terrain_lie_on_the_surface() {
+    // Gale's field (craters, rocks, the mound): where a ray is reported to
+    // meet the ground, the distance to the true crossing, |clearance| over
+    // its rate of change along the ray, is within 1/256 of the step there.
+    let site = direction(-4.59, 137.44);
+    let t = aresky_scene::presets::terrain("gale", R, 7, site).unwrap();
+    let hf = Heightfield::new(&t, site, 0.5, 3.0e6);
+    let (east, north) = aresky_scene::heightfield::tangent_basis(site);
+    let eye = site * (R + hf.height(site) + 2.0);
+    let footprint = 1e-3;
+    let clearance = |d: DVec3, t: f64| {
+        let p = eye + d * t;
+        p.length() - R - hf.height(p.normalize())
+    };
+    let (mut hits, mut worst) = (0, 0.0f64);
+    for k in 0..400 {
+        let down = -0.002 - 0.3 * (k as f64 / 400.0).powi(2);
+        let az = k as f64 * 0.37;
+        let dir = (east * az.cos() + north * az.sin() + site * down).normalize();
+        let Some(hit) = intersect(&hf, eye, dir, footprint) else {
+            continue;
+        };
+        hits += 1;
+        let step = (hit * footprint).max(0.02);
+        let h = 1e-4 * step;
+        let rate = (clearance(dir, hit + h) - clearance(dir, hit - h)) / (2.0 * h);
+        let error = clearance(dir, hit).abs() / rate.abs().max(1e-9);
+        worst = worst.max(error / step);
+    }
+    println!("{hits} hits, worst distance error {worst:.2e} steps");
+    assert!(hits > 300, "{hits} of 400 rays hit");
+    assert!(worst < 1.0 / 256.0, "{worst}");
+}
+
+#[test]
 fn heightfield_reproduces_the_terrain_function() {
     let t = aresky_scene::presets::terrain("gale", R, 7, direction(-4.59, 137.44)).unwrap();
     let site = direction(-4.59, 137.44);

@@ -107,6 +107,40 @@ impl MieSphere {
         }
         s1.norm_sqr() + s2.norm_sqr()
     }
+
+    /// Adds `weight` × (|S1|² + |S2|²) at every scattering cosine of `mus`
+    /// to `out` (the sum of [`MieSphere::intensity`], eq. 4.74): the same
+    /// series with the angles in the inner loop, so that it vectorises, and
+    /// the factors of each term computed once for all angles.
+    pub fn add_intensities(&self, mus: &[f64], weight: f64, out: &mut [f64]) {
+        let m = mus.len();
+        assert_eq!(out.len(), m, "one output per angle");
+        // π_{n−1}, π_n and the real and imaginary parts of S1 and S2.
+        let mut pi0 = vec![0.0; m];
+        let mut pi1 = vec![1.0; m];
+        let (mut s1r, mut s1i) = (vec![0.0; m], vec![0.0; m]);
+        let (mut s2r, mut s2i) = (vec![0.0; m], vec![0.0; m]);
+        for (i, (an, bn)) in self.a.iter().zip(&self.b).enumerate() {
+            let n = (i + 1) as f64;
+            let f = (2.0 * n + 1.0) / (n * (n + 1.0));
+            let (ar, ai, br, bi) = (an.re * f, an.im * f, bn.re * f, bn.im * f);
+            let (c_mu, c_prev) = ((2.0 * n + 1.0) / n, (n + 1.0) / n);
+            for j in 0..m {
+                let (mu, p0, p1) = (mus[j], pi0[j], pi1[j]);
+                let tau = n * mu * p1 - (n + 1.0) * p0;
+                s1r[j] += ar * p1 + br * tau;
+                s1i[j] += ai * p1 + bi * tau;
+                s2r[j] += ar * tau + br * p1;
+                s2i[j] += ai * tau + bi * p1;
+                pi0[j] = p1;
+                pi1[j] = c_mu * mu * p1 - c_prev * p0;
+            }
+        }
+        for j in 0..m {
+            out[j] +=
+                weight * (s1r[j] * s1r[j] + s1i[j] * s1i[j] + s2r[j] * s2r[j] + s2i[j] * s2i[j]);
+        }
+    }
 }
 
 /// Particle size distributions (number per unit radius, unnormalised).
@@ -260,9 +294,7 @@ pub fn mie_ensemble(
         c_ext += w * s.q_ext * area;
         c_sca += w * s.q_sca * area;
         gc += w * s.q_sca * area * s.g;
-        for (j, &mu) in mus.iter().enumerate() {
-            num[j] += w * s.intensity(mu) / (2.0 * k * k);
-        }
+        s.add_intensities(&mus, w / (2.0 * k * k), &mut num);
     }
     let phase = num.iter().map(|v| v / c_sca).collect();
     MieEnsemble {
@@ -272,5 +304,33 @@ pub fn mie_ensemble(
         single_scattering_albedo: c_sca / c_ext,
         g: gc / c_sca,
         phase,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vectorised_intensities_equal_the_series_at_each_angle() {
+        let mus: Vec<f64> = (0..=64)
+            .map(|i| 1.0 - 2.0 * (i as f64 / 64.0).powi(2))
+            .collect();
+        for (x, m) in [
+            (0.3, Complex64::new(1.33, 0.0)),
+            (12.0, Complex64::new(1.52, 0.003)),
+            (150.0, Complex64::new(1.5, 0.01)),
+        ] {
+            let s = mie_sphere(x, m);
+            let mut out = vec![1.0; mus.len()];
+            s.add_intensities(&mus, 0.5, &mut out);
+            for (mu, v) in mus.iter().zip(&out) {
+                let want = 1.0 + 0.5 * s.intensity(*mu);
+                assert!(
+                    (v - want).abs() <= 1e-12 * want,
+                    "x {x}, μ {mu}: {v} against {want}"
+                );
+            }
+        }
     }
 }
