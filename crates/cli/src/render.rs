@@ -174,7 +174,7 @@ fn export_inputs(
 }
 
 /// A built-in scene or a scene file.
-pub(crate) fn load_scene(name: &str) -> Result<Scene> {
+pub fn load_scene(name: &str) -> Result<Scene> {
     let path = Path::new(name);
     if name.ends_with(".toml") || path.exists() {
         let text = std::fs::read_to_string(path)
@@ -465,7 +465,7 @@ fn scene_ground_elevation_m(scene: &Scene, datum_radius_m: f64) -> Result<f64> {
 
 /// The scene's atmosphere and its model. `at_site`: its tables start at
 /// the site's ground ([`scene_ground_elevation_m`]), else at the datum.
-pub(crate) fn load_model(
+pub fn load_model(
     scene: &Scene,
     resolution: &str,
     no_cache: bool,

@@ -138,6 +138,12 @@ impl FramePipeline {
         }
     }
 
+    /// Drops the terrain kept from the last frame: the next one builds its
+    /// heightfield again (a whole frame's cost, as a benchmark measures it).
+    pub fn forget_terrain(&mut self) {
+        self.terrain = None;
+    }
+
     /// The heightfield and terrain around `camera`, reused when the site and
     /// the resolution are the same as the last frame's.
     fn terrain_for(&mut self, scene: &Scene, camera: &SceneCamera) -> Result<()> {
