@@ -36,7 +36,8 @@ pub enum Device {
 pub struct RenderArgs {
     /// A built-in scene (mars-noon, mars-sunset, mars-orbit, earth-noon,
     /// earth-sunset, earth-orbit, mars-sunset-gale-sol956, mars-noon-jezero,
-    /// mars-dust-storm) or a scene TOML file.
+    /// mars-dust-storm, mars-mount-sharp, mars-pathfinder-sol24,
+    /// mars-dayside-orbit) or a scene TOML file.
     pub scene: String,
     /// Output PNG (tone-mapped sRGB).
     #[arg(short, long)]

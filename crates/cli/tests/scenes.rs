@@ -281,3 +281,13 @@ fn an_impossible_ground_elevation_is_a_clear_error() {
         assert!(!e.contains("panicked"), "{e}");
     }
 }
+
+#[test]
+fn render_help_names_every_built_in_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = aresky(&["render", "--help"], dir.path(), None);
+    let help = String::from_utf8_lossy(&o.stdout).replace(['\n', ' '], "");
+    for name in BUILTIN_NAMES {
+        assert!(help.contains(name), "`aresky render --help` lacks {name}");
+    }
+}
