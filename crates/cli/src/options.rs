@@ -277,9 +277,10 @@ impl AtmosphereArgs {
         };
         let mut atm = SpectralAtmosphere::of(params, visible_wavelengths_nm(n))
             .with_context(|| format!("--wavelengths {n}"))?;
-        // Every group, and the representative the luminance tables use.
-        for g in atm.groups.iter_mut().chain([&mut atm.representative]) {
-            *g = self.at_ground(g)?;
+        if let Some(h) = self.ground_elevation_m {
+            atm = atm
+                .with_ground_elevation(h)
+                .with_context(|| format!("--ground-elevation-m {h}"))?;
         }
         let groups = self
             .group_tables(&atm.groups, &settings)?

@@ -120,14 +120,11 @@ fn stderr(o: &Output) -> String {
 }
 
 /// mars-noon with 2 orders (and `extra` top-level keys), as a file. Its
-/// tables start at the datum: the view does not yet follow the site's
-/// altitude (`render` does, by default), so both are pinned to the datum
-/// for their images to be comparable.
+/// tables start at the site's ground in the view as in `render` (Gale's
+/// floor, 4.5 km below the datum), also after a change of τ.
 fn scene(dir: &Path, name: &str, extra: &str) -> PathBuf {
-    let text = include_str!("../../../scenes/mars-noon.toml").replace(
-        "orders = \"auto\"",
-        &format!("orders = 2\nground_elevation_m = 0.0\n{extra}"),
-    );
+    let text = include_str!("../../../scenes/mars-noon.toml")
+        .replace("orders = \"auto\"", &format!("orders = 2\n{extra}"));
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     path

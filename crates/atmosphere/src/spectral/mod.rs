@@ -73,6 +73,15 @@ pub fn group_channels(n: usize) -> Vec<[usize; 3]> {
 }
 
 impl SpectralAtmosphere {
+    /// Every group and the representative over a ground `elevation_m`
+    /// above the datum ([`AtmosphereParameters::with_ground_elevation`]).
+    pub fn with_ground_elevation(mut self, elevation_m: f64) -> Result<Self> {
+        for g in self.groups.iter_mut().chain([&mut self.representative]) {
+            *g = g.with_ground_elevation(elevation_m)?;
+        }
+        Ok(self)
+    }
+
     /// The atmosphere `make` builds for each triple of wavelengths (nm, in
     /// channel order) with each wavelength's bin-mean solar irradiance
     /// (W m⁻² nm⁻¹, from `solar(lo, hi)` over the bin around it).

@@ -317,7 +317,7 @@ impl Viewer {
         let started = Instant::now();
         let camera = session.flight.camera(w as usize, h as usize);
         let heightfield = session.heightfield.clone();
-        let radius = session.model.params.bottom_radius_m;
+        let radius = session.model.datum_radius_m;
         let ground = heightfield.height(direction(camera.latitude_deg, camera.longitude_deg));
         let placed = camera.place(radius, ground);
         let (sun, scale) = sun_of(&session.controls.sun, &placed, &session.site)?;
@@ -476,19 +476,19 @@ impl Viewer {
             self.controls.dust_optical_depth,
         );
         if self.tables_job.is_none() && key != self.tables_key {
-            let on = match &self.precomputer {
-                Some(p) => jobs::TableDevice::Gpu(p.clone()),
-                None => jobs::TableDevice::Cpu,
+            let recipe = jobs::TableRecipe {
+                on: match &self.precomputer {
+                    Some(p) => jobs::TableDevice::Gpu(p.clone()),
+                    None => jobs::TableDevice::Cpu,
+                },
+                settings: session.settings,
+                wavelengths: session.wavelengths(),
+                ground_elevation_m: session.base.ground_elevation_m,
             };
-            let (device, queue, settings) = (
-                self.gpu.ctx.device.clone(),
-                self.gpu.ctx.queue.clone(),
-                session.settings,
-            );
+            let (device, queue) = (self.gpu.ctx.device.clone(), self.gpu.ctx.queue.clone());
             let make = session.params_maker(&key);
-            let wavelengths = session.wavelengths();
             self.tables_job = Some(Job::spawn(move || {
-                jobs::tables(on, device, queue, key, make, settings, wavelengths)
+                jobs::tables(recipe, device, queue, key, make)
             }));
         }
         if self.terrain_job.is_some() {
@@ -496,7 +496,7 @@ impl Viewer {
         }
         let camera = self.flight.camera(1, 1);
         let lighting = session.light(sun, solar_scale).0;
-        let radius = session.model.params.bottom_radius_m;
+        let radius = session.model.datum_radius_m;
         let t = &self.terrain;
         let spawn = |work: Box<dyn FnOnce() -> TerrainUpdate + Send>| {
             Some(Job::spawn(move || {
@@ -553,7 +553,7 @@ impl Viewer {
         let now = Instant::now();
         let dt = (now - self.last_frame).as_secs_f64().min(0.5);
         self.last_frame = now;
-        let radius = session.model.params.bottom_radius_m;
+        let radius = session.model.datum_radius_m;
 
         // Input: the script's step, or the keyboard.
         let mut stick = Stick::default();

@@ -196,45 +196,77 @@ pub enum TableDevice {
     Cpu,
 }
 
+/// How the view's tables are made: on which device, with which settings,
+/// at which wavelengths, from which ground.
+pub struct TableRecipe {
+    pub on: TableDevice,
+    pub settings: PrecomputeSettings,
+    /// The spectral wavelength count (None: the parameters' three).
+    pub wavelengths: Option<usize>,
+    /// Where the tables start, m above the datum (the site's ground, as
+    /// `render` has it); None: at the datum.
+    pub ground_elevation_m: Option<f64>,
+}
+
 /// The parameters `make` gives (Mie theory may run there), then the order
-/// chain for them on `on`, the tables ending on `ctx`'s device. With
-/// `wavelengths`, the parameters' spectral form instead: every group on the
-/// CPU, folded into precomputed luminance.
+/// chain for them on `recipe.on`, over the recipe's ground, the tables
+/// ending on `device`. With `wavelengths`, the parameters' spectral form
+/// instead: every group on the CPU, folded into precomputed luminance.
+/// The update carries the parameters as `make` gave them (with their dust
+/// and its τ, which the raised ground drops).
 pub fn tables(
-    on: TableDevice,
+    recipe: TableRecipe,
     device: aresky_frame::wgpu::Device,
     queue: aresky_frame::wgpu::Queue,
     key: TablesKey,
     make: impl FnOnce() -> anyhow::Result<AtmosphereParameters>,
-    settings: PrecomputeSettings,
-    wavelengths: Option<usize>,
 ) -> TablesUpdate {
     let started = Instant::now();
+    let TableRecipe {
+        on,
+        settings,
+        wavelengths,
+        ground_elevation_m,
+    } = recipe;
     let result = make().and_then(|params| {
         let upload = |model: &aresky_atmosphere::evaluate::AtmosphereModel| {
             GpuAtmosphere::upload(&device, &queue, model)
         };
-        let (params, atmosphere) = match (wavelengths, on) {
-            (Some(n), _) => {
-                let spectral = aresky_atmosphere::spectral::SpectralAtmosphere::of(
+        let atmosphere = match wavelengths {
+            Some(n) => {
+                let mut spectral = aresky_atmosphere::spectral::SpectralAtmosphere::of(
                     &params,
                     aresky_atmosphere::spectral::visible_wavelengths_nm(n),
                 )?;
+                if let Some(h) = ground_elevation_m {
+                    spectral = spectral.with_ground_elevation(h)?;
+                }
                 let model =
                     aresky_atmosphere::spectral::SpectralModel::precompute(spectral, &settings)?;
-                let lum = aresky_atmosphere::spectral::luminance::luminance_model(&model);
-                (lum.params.clone(), upload(&lum)?)
+                upload(&aresky_atmosphere::spectral::luminance::luminance_model(
+                    &model,
+                ))?
             }
-            (None, TableDevice::Gpu(precomputer)) => {
-                let a = precomputer.precompute(&params, &settings)?;
-                (params, a)
-            }
-            (None, TableDevice::Cpu) => {
-                let tables =
-                    aresky_atmosphere::precompute::precompute(&params, &settings, &|_| {})?;
-                let model =
-                    aresky_atmosphere::evaluate::AtmosphereModel::new(params.clone(), tables);
-                (params, upload(&model)?)
+            None => {
+                let at_ground = match ground_elevation_m {
+                    Some(h) => params.with_ground_elevation(h)?,
+                    None => params.clone(),
+                };
+                match on {
+                    TableDevice::Gpu(precomputer) => {
+                        precomputer.precompute(&at_ground, &settings)?
+                    }
+                    TableDevice::Cpu => {
+                        let tables = aresky_atmosphere::precompute::precompute(
+                            &at_ground,
+                            &settings,
+                            &|_| {},
+                        )?;
+                        upload(&aresky_atmosphere::evaluate::AtmosphereModel::new(
+                            at_ground, tables,
+                        ))?
+                    }
+                }
             }
         };
         aresky_frame::gpu::context::wait(&device)?;

@@ -174,11 +174,11 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
         &args.resolution,
         args.no_cache,
         args.wavelengths,
-        false,
+        true,
     )
     .map(|(a, b, c, _)| (a, b, c))?;
     let settings = base.settings()?;
-    let radius = model.params.bottom_radius_m;
+    let radius = model.datum_radius_m;
     let site_dir = direction(scene.camera.latitude_deg, scene.camera.longitude_deg);
     let terrain = Arc::new(scene.terrain(radius, site_dir)?);
     let heightfield = Arc::new(aresky_pipeline::heightfield_around(&terrain, &scene.camera));
@@ -210,7 +210,11 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
         playing: false,
         time_lapse: 600.0,
         atmosphere: scene.atmosphere.clone(),
-        dust_optical_depth: model.params.dust.as_ref().map(|d| d.optical_depth),
+        // From the parameters before the site's ground drops their dust.
+        dust_optical_depth: base_params
+            .dust
+            .as_ref()
+            .map(|d| scene.dust_optical_depth.unwrap_or(d.optical_depth)),
         exposure: scene.exposure,
         auto_exposure: false,
         mapper: ToneMapper::parse(&scene.tone_mapper).expect("validated"),
