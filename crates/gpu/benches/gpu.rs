@@ -5,6 +5,7 @@
 
 use aresky_atmosphere::params::presets::preset;
 use aresky_atmosphere::precompute::PrecomputeSettings;
+use aresky_atmosphere::spectral::{visible_wavelengths_nm, SpectralAtmosphere};
 use aresky_atmosphere::tables::TableResolution;
 use aresky_composite::synthetic::{sphere_frame, SphereFrameSpec};
 use aresky_composite::CompositeSettings;
@@ -58,6 +59,34 @@ fn gpu(c: &mut Criterion) {
             })
         });
     }
+    // 3 against 15 wavelengths (issue 11): the spectral groups one after
+    // another, read back (as the view folds them into luminance). Small
+    // tables on a CPU driver, where default ones take minutes a group.
+    let cpu_driver = ctx.adapter_info.device_type == aresky_gpu::wgpu::DeviceType::Cpu;
+    let resolution = if cpu_driver {
+        TableResolution::small()
+    } else {
+        TableResolution::default()
+    };
+    let label = if cpu_driver { "small" } else { "default" };
+    let settings = PrecomputeSettings {
+        resolution,
+        ..PrecomputeSettings::with_orders(4)
+    };
+    let spectral = SpectralAtmosphere::of(&mars, visible_wavelengths_nm(15)).unwrap();
+    precomputer
+        .precompute_spectral(spectral.clone(), &settings)
+        .unwrap(); // every group's phase kernels
+    group.bench_function(
+        format!("precompute mars 15 wavelengths {label} 4 orders"),
+        |b| {
+            b.iter(|| {
+                precomputer
+                    .precompute_spectral(spectral.clone(), &settings)
+                    .unwrap()
+            })
+        },
+    );
     let settings = PrecomputeSettings::with_orders(4);
     let atmosphere = precomputer.precompute(&mars, &settings).unwrap();
     let pass = AtmospherePass::new(&ctx.device, &atmosphere, PassConfig::default()).unwrap();

@@ -136,3 +136,38 @@ fn gpu_converged_orders_match_the_cpu() {
     }
     assert!(failures.is_empty(), "GPU vs CPU above 0.5 %: {failures:#?}");
 }
+
+/// A spectral atmosphere's groups on the GPU (one order chain per group)
+/// against the CPU's (all groups together): each group's tables, and the
+/// precomputed-luminance tables folded from them, within 0.5 %.
+#[test]
+fn gpu_spectral_groups_match_the_cpu() {
+    use aresky_atmosphere::spectral::luminance::luminance_model;
+    use aresky_atmosphere::spectral::{visible_wavelengths_nm, SpectralAtmosphere, SpectralModel};
+    let Some(ctx) = test_context() else { return };
+    let gpu = GpuPrecomputer::new(&ctx.device, &ctx.queue);
+    let atmosphere =
+        SpectralAtmosphere::of(&preset("mars").unwrap(), visible_wavelengths_nm(6)).unwrap();
+    let settings = PrecomputeSettings {
+        resolution: TableResolution::small(),
+        ..PrecomputeSettings::with_orders(3)
+    };
+    let cpu = SpectralModel::precompute(atmosphere.clone(), &settings).unwrap();
+    let on_gpu = gpu.precompute_spectral(atmosphere, &settings).unwrap();
+    assert_eq!(on_gpu.groups.len(), 2);
+    let mut failures = Vec::new();
+    for (g, (a, b)) in on_gpu.groups.iter().zip(&cpu.groups).enumerate() {
+        for (what, w) in compare(&format!("group {g}"), 3, &a.tables, &b.tables) {
+            if w > 5e-3 {
+                failures.push(format!("{what}: {w:.2e}"));
+            }
+        }
+    }
+    let (lg, lc) = (luminance_model(&on_gpu), luminance_model(&cpu));
+    for (what, w) in compare("luminance", 3, &lg.tables, &lc.tables) {
+        if w > 5e-3 {
+            failures.push(format!("{what}: {w:.2e}"));
+        }
+    }
+    assert!(failures.is_empty(), "GPU vs CPU above 0.5 %: {failures:#?}");
+}

@@ -211,7 +211,8 @@ pub struct TableRecipe {
 /// The parameters `make` gives (Mie theory may run there), then the order
 /// chain for them on `recipe.on`, over the recipe's ground, the tables
 /// ending on `device`. With `wavelengths`, the parameters' spectral form
-/// instead: every group on the CPU, folded into precomputed luminance.
+/// instead: every group on `recipe.on`, folded into precomputed luminance
+/// on the CPU.
 /// The update carries the parameters as `make` gave them (with their dust
 /// and its τ, which the raised ground drops).
 pub fn tables(
@@ -241,8 +242,14 @@ pub fn tables(
                 if let Some(h) = ground_elevation_m {
                     spectral = spectral.with_ground_elevation(h)?;
                 }
-                let model =
-                    aresky_atmosphere::spectral::SpectralModel::precompute(spectral, &settings)?;
+                let model = match on {
+                    TableDevice::Gpu(precomputer) => {
+                        precomputer.precompute_spectral(spectral, &settings)?
+                    }
+                    TableDevice::Cpu => {
+                        aresky_atmosphere::spectral::SpectralModel::precompute(spectral, &settings)?
+                    }
+                };
                 upload(&aresky_atmosphere::spectral::luminance::luminance_model(
                     &model,
                 ))?

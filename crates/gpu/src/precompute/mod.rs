@@ -12,6 +12,7 @@
 //! profile.
 
 mod chain;
+mod spectral;
 mod uniforms;
 
 use crate::tables::{
@@ -76,8 +77,14 @@ pub struct GpuPrecomputer {
     step_layout: wgpu::BindGroupLayout,
     dummies: Dummies,
     sampler: wgpu::Sampler,
-    kernels: Mutex<Option<(KernelKey, Arc<wgpu::Buffer>)>>,
+    /// The phase kernels of the last atmospheres, most recent last: one
+    /// per spectral group, so a change of τ reuses every group's.
+    kernels: Mutex<Vec<(KernelKey, Arc<wgpu::Buffer>)>>,
 }
+
+/// Phase kernels kept: a 15-wavelength atmosphere has 5 groups, one
+/// kernel each (of the atmosphere its orders ≥ 2 run in); room for two.
+const KEPT_KERNELS: usize = 10;
 
 fn texture(device: &wgpu::Device, label: &str, size: [u32; 3]) -> wgpu::Texture {
     table_texture(device, label, size, wgpu::TextureDimension::D2)
@@ -206,7 +213,7 @@ impl GpuPrecomputer {
             step_layout,
             dummies,
             sampler: crate::tables::table_sampler(device),
-            kernels: Mutex::new(None),
+            kernels: Mutex::new(Vec::new()),
         }
     }
 
@@ -354,11 +361,12 @@ impl GpuPrecomputer {
     ) -> Arc<wgpu::Buffer> {
         let grid = scattering_grid(chain, &settings.resolution);
         let key = KernelKey::new(chain, &grid, &settings.density);
-        let mut slot = self.kernels.lock().expect("kernel cache lock");
-        if let Some((k, b)) = slot.as_ref() {
-            if *k == key {
-                return b.clone();
-            }
+        let mut kept = self.kernels.lock().expect("kernel cache lock");
+        if let Some(i) = kept.iter().position(|(k, _)| *k == key) {
+            let entry = kept.remove(i);
+            let buffer = entry.1.clone();
+            kept.push(entry);
+            return buffer;
         }
         let kernels = PhaseKernels::compute(chain, &grid, &settings.density);
         let buffer = Arc::new(
@@ -369,7 +377,10 @@ impl GpuPrecomputer {
                     usage: wgpu::BufferUsages::STORAGE,
                 }),
         );
-        *slot = Some((key, buffer.clone()));
+        if kept.len() >= KEPT_KERNELS {
+            kept.remove(0);
+        }
+        kept.push((key, buffer.clone()));
         buffer
     }
 
