@@ -5,7 +5,9 @@
 
 use aresky_atmosphere::params::presets::preset;
 use aresky_atmosphere::physics::phase::PhaseFunction;
-use aresky_atmosphere::precompute::{precompute, precompute_groups, PrecomputeSettings};
+use aresky_atmosphere::precompute::{
+    precompute, precompute_groups, PrecomputeSettings, Precomputer,
+};
 use aresky_atmosphere::spectral::{visible_wavelengths_nm, SpectralAtmosphere};
 use aresky_atmosphere::tables::{TableResolution, TableSet};
 use glam::DVec3;
@@ -83,4 +85,38 @@ fn groups_of_different_atmospheres_are_refused() {
     let msg = err.to_string();
     assert!(msg.contains("groups") && msg.contains("geometry"), "{msg}");
     assert!(precompute_groups(&[], &settings(), &|_| {}).is_err());
+}
+
+/// A warm precomputer reuses the groups' phase kernels (all of them cached:
+/// nothing is left to compute, which once panicked) and gives the tables a
+/// cold run gives, for the same atmosphere again and for another τ.
+#[test]
+fn a_warm_precomputer_reuses_every_kernel_and_matches_a_cold_run() {
+    let mars = preset("mars").unwrap();
+    let groups = SpectralAtmosphere::of(&mars, visible_wavelengths_nm(6))
+        .unwrap()
+        .groups;
+    let warm = Precomputer::default();
+    warm.precompute_groups(&groups, &settings(), &|_| {})
+        .unwrap();
+    let again = warm
+        .precompute_groups(&groups, &settings(), &|_| {})
+        .unwrap();
+    let cold = precompute_groups(&groups, &settings(), &|_| {}).unwrap();
+    for (g, (a, c)) in again.iter().zip(&cold).enumerate() {
+        assert_same_tables(a, c, &format!("group {g} again"));
+    }
+    let dusty = SpectralAtmosphere::of(
+        &mars.with_dust_optical_depth(1.2),
+        visible_wavelengths_nm(6),
+    )
+    .unwrap()
+    .groups;
+    let warm_dusty = warm
+        .precompute_groups(&dusty, &settings(), &|_| {})
+        .unwrap();
+    let cold_dusty = precompute_groups(&dusty, &settings(), &|_| {}).unwrap();
+    for (g, (a, c)) in warm_dusty.iter().zip(&cold_dusty).enumerate() {
+        assert_same_tables(a, c, &format!("group {g} at τ 1.2"));
+    }
 }

@@ -93,6 +93,9 @@ impl PhaseKernels {
         grid: &ScatteringGrid,
         q: &DensityQuadrature,
     ) -> Vec<Self> {
+        if groups.is_empty() {
+            return Vec::new(); // (every group's kernels were cached)
+        }
         let polar = q.polar;
         let modes = q.azimuth / 2;
         let n_psi = q.kernel_azimuth_samples;
