@@ -150,7 +150,7 @@ pub fn render(
                     let c = normal.dot(up).clamp(1e-3, 1.0);
                     (1.0 - c * c).sqrt() / c
                 };
-                let albedo = DVec3::from_array(terrain.albedo(up, h, slope));
+                let albedo = DVec3::from_array(terrain.albedo(up, h, slope, spacing));
                 d_row[x] = camera.depth_of(dir, t);
                 t_row[x] = t as f32;
                 n_row[x] = normal.as_vec3().to_array();

@@ -160,8 +160,12 @@ impl ProceduralTerrain {
         (b - n - down + map_lo.min(0.0), t + n + up + map_hi.max(0.0))
     }
 
-    /// Albedo at a point of height `h_m` and local slope `slope` (tan).
-    pub fn albedo(&self, dir: DVec3, h_m: f64, slope: f64) -> [f64; 3] {
+    /// Albedo at a point of height `h_m` and local slope `slope` (tan),
+    /// sampled `lod_m` metres apart (a pixel's footprint, a vertex spacing):
+    /// detail finer than that is left out, so that every sampling of the
+    /// ground sees the same mottling where it resolves it and none where
+    /// it would alias.
+    pub fn albedo(&self, dir: DVec3, h_m: f64, slope: f64, lod_m: f64) -> [f64; 3] {
         let (lo, hi) = self.height_bounds();
         let f = ((h_m - lo) / (hi - lo).max(1.0)).clamp(0.0, 1.0);
         let pal = &self.palette;
@@ -174,9 +178,19 @@ impl ProceduralTerrain {
         }
         // Patchy variation at ~2 km and steep slopes a little darker.
         let p = dir * (self.radius_m / 2000.0);
-        let var = 1.0 + 0.12 * value_noise(p.to_array(), self.seed ^ 0xA1B3);
-        let shade = 1.0 - 0.25 * (slope / (1.0 + slope)).clamp(0.0, 1.0);
         let q = dir * self.radius_m;
+        // Mottling from 8 m down to the sampling (dust drifts, pebbles,
+        // dark clasts): octaves shorter than 4 samples are left out.
+        let mottle = fbm(
+            q.to_array(),
+            self.seed ^ 0x3077,
+            MOTTLE_LARGEST_M,
+            MOTTLE_AMPLITUDE,
+            0.6,
+            4.0 * lod_m,
+        );
+        let var = (1.0 + 0.12 * value_noise(p.to_array(), self.seed ^ 0xA1B3)) * (1.0 + mottle);
+        let shade = 1.0 - 0.25 * (slope / (1.0 + slope)).clamp(0.0, 1.0);
         let mut a: [f64; 3] =
             std::array::from_fn(|c| (pal.low[c] + (pal.high[c] - pal.low[c]) * f) * var * shade);
         if let Some(dark) = pal.dark {
@@ -201,6 +215,11 @@ impl ProceduralTerrain {
         a.map(|v| v.clamp(0.0, 1.0))
     }
 }
+
+/// Longest wavelength of the albedo's mottling, m, and its first octave's
+/// relative amplitude (five octaves reach ±0.35 at most, ±0.1 typically).
+const MOTTLE_LARGEST_M: f64 = 8.0;
+const MOTTLE_AMPLITUDE: f64 = 0.15;
 
 /// Distance along the sphere between two unit directions, m.
 pub fn great_circle_m(a: DVec3, b: DVec3, radius_m: f64) -> f64 {
@@ -376,5 +395,35 @@ mod tests {
         });
         assert!((t.height(direction(10.0, 20.0), 1.0) - 1500.0).abs() < 1e-6);
         assert!(t.height(direction(10.0, 21.0), 1.0) < 1.0);
+    }
+
+    #[test]
+    fn albedo_mottling_follows_the_sampling() {
+        let r = 3.3895e6;
+        let t = flat(r);
+        let (east, _) = crate::heightfield::tangent_basis(direction(0.0, 0.0));
+        let at = |k: usize, lod_m: f64| {
+            let d = (direction(0.0, 0.0) + east * (k as f64 * 0.37 / r)).normalize();
+            t.albedo(d, 0.0, 0.0, lod_m)[0]
+        };
+        let n = 400;
+        // Sampled 4 m apart or coarser there is none: the plain albedo.
+        for k in 0..n {
+            assert_eq!(at(k, 4.0), at(k, 100.0), "mottled at 4 m, point {k}");
+        }
+        // Sampled at 0.25 m it varies by ~10 % about the same mean, and
+        // fades in with the sampling (no jump between nearby spacings).
+        let fine: Vec<f64> = (0..n).map(|k| at(k, 0.25)).collect();
+        let plain: f64 = (0..n).map(|k| at(k, 100.0)).sum::<f64>() / n as f64;
+        let mean = fine.iter().sum::<f64>() / n as f64;
+        let sd = (fine.iter().map(|a| (a - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
+        assert!(sd > 0.03 * mean && sd < 0.2 * mean, "spread {sd} of {mean}");
+        assert!(
+            (mean - plain).abs() < 0.05 * plain,
+            "mean {mean} against {plain}"
+        );
+        for k in 0..n {
+            assert!((at(k, 1.0) - at(k, 1.0001)).abs() < 1e-3 * plain);
+        }
     }
 }

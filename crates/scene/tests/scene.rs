@@ -202,7 +202,11 @@ fn rendered_depth_matches_the_hit_distance_and_shading_is_lambert() {
             let up = p.normalize();
             let n = DVec3::from_array(frame.normals[i].map(|v| v as f64));
             assert!(n.dot(up) > 0.9999, "normal {n:?} vs up {up:?}");
-            let albedo = t.albedo(up, p.length() - R, 0.0)[0];
+            // The renderer's sampling: its heightfield or the pixel's footprint.
+            let lod = hf
+                .spacing_at(up)
+                .max(frame.distance_m[i] as f64 * cam.pixel_angle);
+            let albedo = t.albedo(up, p.length() - R, 0.0, lod)[0];
             let want = albedo * 0.6 * sun.dot(up) / std::f64::consts::PI;
             let got = frame.color.data[i][0] as f64;
             assert!((got - want).abs() < 0.03 * want, "{got} vs {want}");
@@ -333,7 +337,7 @@ fn elevation_and_colour_maps_replace_the_procedural_terrain() {
         );
     }
     // sRGB 188/255 decodes to linear 0.5.
-    let a = t.albedo(direction(10.0, 10.0), 0.0, 0.0);
+    let a = t.albedo(direction(10.0, 10.0), 0.0, 0.0, 1.0);
     assert!((a[0] - 0.5029).abs() < 2e-3, "{a:?}");
     // An 8-bit elevation map is refused, naming the file and the reason.
     rgb.save(dir.path().join("elev8.png")).unwrap();
@@ -377,7 +381,7 @@ fn elevation_map_bounds_are_found_once() {
     let mut sum = 0.0;
     for i in 0..20_000 {
         let d = direction((i % 170) as f64 - 85.0, (i % 360) as f64 - 180.0);
-        sum += t.albedo(d, 100.0, 0.1)[0];
+        sum += t.albedo(d, 100.0, 0.1, 1.0)[0];
     }
     assert!(sum.is_finite() && sum > 0.0);
 }

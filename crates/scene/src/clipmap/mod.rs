@@ -213,13 +213,14 @@ impl Sources<'_> {
     }
 
     /// The sample at unit direction `dir` of a surface `height_m` high
-    /// with unit `normal`: the palette's albedo at that slope, as `render`
-    /// shades, and the lit fraction.
-    fn texel(&self, dir: DVec3, height_m: f64, normal: DVec3) -> Texel {
+    /// with unit `normal`, on a lattice `spacing_m` apart: the palette's
+    /// albedo at that slope and detail, as `render` shades, and the lit
+    /// fraction.
+    fn texel(&self, dir: DVec3, height_m: f64, normal: DVec3, spacing_m: f64) -> Texel {
         let c = normal.dot(dir).clamp(1e-3, 1.0);
         let albedo = self
             .terrain
-            .albedo(dir, height_m, (1.0 - c * c).sqrt() / c)
+            .albedo(dir, height_m, (1.0 - c * c).sqrt() / c, spacing_m)
             .map(|a| a as f32);
         (
             [height_m as f32, albedo[0], albedo[1], albedo[2]],
@@ -262,7 +263,7 @@ pub fn compute(frame: &PlaneFrame, k: usize, rect: Rect, src: Sources) -> Vec<Te
             let dx = surface(i + 1, j) - surface(i - 1, j);
             let dy = surface(i, j + 1) - surface(i, j - 1);
             let normal = dx.cross(dy).try_normalize().unwrap_or(dir);
-            src.texel(dir, height, normal)
+            src.texel(dir, height, normal, s)
         })
         .collect()
 }
@@ -307,7 +308,7 @@ pub fn compute_global(src: Sources) -> Vec<Texel> {
             let normal = (dir - e * (dh_e / step_e) - nn * (dh_n / step_n))
                 .try_normalize()
                 .unwrap_or(dir);
-            src.texel(dir, height, normal)
+            src.texel(dir, height, normal, lod)
         })
         .collect()
 }
