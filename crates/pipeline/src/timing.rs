@@ -36,6 +36,9 @@ pub struct GpuScene {
     gpu_map: GpuClipmap,
     lighting: aresky_scene::Lighting,
     camera: SceneCamera,
+    /// The planet's datum radius, m: the terrain's (the atmosphere's
+    /// tables may start at the site's ground instead).
+    radius_m: f64,
     ground_m: f64,
     settings: CompositeSettings,
     display: DisplayPass,
@@ -45,6 +48,7 @@ pub struct GpuScene {
 }
 
 impl GpuScene {
+    /// The scene's first frame over a planet of datum radius `radius_m`.
     pub fn new(
         backend: GpuBackend,
         scene: &Scene,
@@ -76,6 +80,7 @@ impl GpuScene {
             gpu_map,
             lighting,
             camera,
+            radius_m,
             ground_m,
             settings,
             timers,
@@ -86,7 +91,7 @@ impl GpuScene {
     /// and returns each one's times.
     pub fn time_frames(&self, width: u32, height: u32, frames: usize) -> Result<Vec<FrameTimes>> {
         let ctx = &self.backend.ctx;
-        let radius = self.backend.atmosphere.params.bottom_radius_m;
+        let radius = self.radius_m;
         let camera = SceneCamera {
             width: width as usize,
             height: height as usize,

@@ -6,6 +6,7 @@
 
 use glam::DVec3;
 use std::path::Path;
+use std::sync::{Arc, Mutex};
 
 #[derive(Debug, thiserror::Error, PartialEq)]
 #[error("{path}: {reason}")]
@@ -144,4 +145,58 @@ pub fn load_colour(path: &Path) -> Result<LatLonGrid<[f32; 3]>, MapError> {
             .map(|p| [decode(p[0]), decode(p[1]), decode(p[2])])
             .collect(),
     })
+}
+
+/// A map file as read: its path, size and modification time (a file
+/// rewritten since is read again).
+type FileStamp = (std::path::PathBuf, u64, Option<std::time::SystemTime>);
+
+fn stamp(path: &Path) -> FileStamp {
+    let meta = std::fs::metadata(path).ok();
+    (
+        path.to_path_buf(),
+        meta.as_ref().map_or(0, |m| m.len()),
+        meta.and_then(|m| m.modified().ok()),
+    )
+}
+
+/// [`load_elevation`] and [`load_colour`] remembered for the process: a
+/// render reads the scene's terrain once to find the site's ground and
+/// again for the frame; a large map is decoded once. The last few maps
+/// are kept.
+pub fn shared_elevation(
+    path: &Path,
+    metres_per_unit: f64,
+    offset_m: f64,
+) -> Result<Arc<ElevationMap>, MapError> {
+    type Key = (FileStamp, u64, u64);
+    static KEPT: Mutex<Vec<(Key, Arc<ElevationMap>)>> = Mutex::new(Vec::new());
+    let key = (stamp(path), metres_per_unit.to_bits(), offset_m.to_bits());
+    remembered(&KEPT, key, || {
+        load_elevation(path, metres_per_unit, offset_m)
+    })
+}
+
+/// See [`shared_elevation`].
+pub fn shared_colour(path: &Path) -> Result<Arc<LatLonGrid<[f32; 3]>>, MapError> {
+    static KEPT: Mutex<Vec<(FileStamp, Arc<LatLonGrid<[f32; 3]>>)>> = Mutex::new(Vec::new());
+    remembered(&KEPT, stamp(path), || load_colour(path))
+}
+
+/// The value for `key` from `kept`, else `load`ed and kept (the last 4).
+fn remembered<K: PartialEq, V>(
+    kept: &Mutex<Vec<(K, Arc<V>)>>,
+    key: K,
+    load: impl FnOnce() -> Result<V, MapError>,
+) -> Result<Arc<V>, MapError> {
+    let mut kept = kept.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, v)) = kept.iter().find(|(k, _)| *k == key) {
+        return Ok(v.clone());
+    }
+    let v = Arc::new(load()?);
+    if kept.len() >= 4 {
+        kept.remove(0);
+    }
+    kept.push((key, v.clone()));
+    Ok(v)
 }

@@ -321,11 +321,11 @@ impl Scene {
         let mut t = crate::presets::terrain(&self.terrain, radius_m, self.seed, center)
             .expect("validated terrain preset");
         if let Some(m) = &self.maps {
-            t.elevation = Some(std::sync::Arc::new(crate::maps::load_elevation(
+            t.elevation = Some(crate::maps::shared_elevation(
                 &m.elevation,
                 m.metres_per_unit,
                 m.offset_m,
-            )?));
+            )?);
             // The map carries the relief: no made-up craters, mounds or
             // regional height.
             t.craters.clear();
@@ -334,7 +334,7 @@ impl Scene {
             t.mounds.clear();
             t.base_elevation_m = 0.0;
             if let Some(c) = &m.colour {
-                t.colour = Some(std::sync::Arc::new(crate::maps::load_colour(c)?));
+                t.colour = Some(crate::maps::shared_colour(c)?);
             }
         }
         Ok(t)

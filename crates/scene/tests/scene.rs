@@ -325,6 +325,23 @@ fn elevation_and_colour_maps_replace_the_procedural_terrain() {
     let mut scene = Scene::parse(&base, "maps.toml").unwrap();
     scene.resolve_paths(dir.path(), &["mars-collienne"]);
     let mut t = scene.terrain(R, direction(0.0, 0.0)).unwrap();
+    // A second terrain (render's: the site's ground, then the frame) reads
+    // neither file again; a map rewritten since is read anew.
+    let again = scene.terrain(R, direction(0.0, 0.0)).unwrap();
+    fn same<T>(a: &Option<std::sync::Arc<T>>, b: &Option<std::sync::Arc<T>>) -> bool {
+        std::sync::Arc::ptr_eq(a.as_ref().unwrap(), b.as_ref().unwrap())
+    }
+    assert!(same(&t.elevation, &again.elevation) && same(&t.colour, &again.colour));
+    let mut bigger = grey.clone();
+    bigger.put_pixel(0, 0, image::Luma([1]));
+    let resized = image::imageops::resize(&bigger, 74, 37, image::imageops::FilterType::Nearest);
+    resized.save(dir.path().join("elev.png")).unwrap();
+    let rewritten = scene.terrain(R, direction(0.0, 0.0)).unwrap();
+    assert!(
+        !same(&t.elevation, &rewritten.elevation),
+        "a rewritten map is read again"
+    );
+    grey.save(dir.path().join("elev.png")).unwrap();
     t.amplitude_m = 0.0; // only the map
     for (lat, lon) in [(0.0, 0.0), (45.0, 90.0), (-30.0, -120.0), (85.0, 175.0)] {
         let x = (lon + 180.0) / 5.0;
