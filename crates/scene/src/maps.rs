@@ -179,7 +179,8 @@ pub fn shared_elevation(
 
 /// See [`shared_elevation`].
 pub fn shared_colour(path: &Path) -> Result<Arc<LatLonGrid<[f32; 3]>>, MapError> {
-    static KEPT: Mutex<Vec<(FileStamp, Arc<LatLonGrid<[f32; 3]>>)>> = Mutex::new(Vec::new());
+    type Colour = LatLonGrid<[f32; 3]>;
+    static KEPT: Mutex<Vec<(FileStamp, Arc<Colour>)>> = Mutex::new(Vec::new());
     remembered(&KEPT, stamp(path), || load_colour(path))
 }
 
