@@ -8,7 +8,7 @@
 //! class, and classes below the sample's level of detail are skipped.
 
 use crate::noise::hash;
-use crate::terrain::{crater_shape, Crater};
+use crate::terrain::{crater_shape, CraterShape};
 use glam::DVec3;
 
 /// The field's parameters.
@@ -104,8 +104,7 @@ impl CraterField {
             each_feature(p_m, radius_m, &c, |d, radius, shape| {
                 // Older craters are shallower (infill, erosion).
                 let fresh = 0.25 + 0.75 * unit(shape, 16).powi(2);
-                let c = Crater {
-                    center: DVec3::Z,
+                let c = CraterShape {
                     radius_m: radius,
                     depth_m: 0.2 * radius * fresh,
                     rim_m: 0.05 * radius * fresh,

@@ -20,6 +20,24 @@ pub struct Crater {
     pub rim_m: f64,
 }
 
+/// A crater's profile, wherever it lies: what [`crater_shape`] needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct CraterShape {
+    pub radius_m: f64,
+    pub depth_m: f64,
+    pub rim_m: f64,
+}
+
+impl Crater {
+    pub(crate) fn shape(&self) -> CraterShape {
+        CraterShape {
+            radius_m: self.radius_m,
+            depth_m: self.depth_m,
+            rim_m: self.rim_m,
+        }
+    }
+}
+
 /// A Gaussian mound (e.g. Aeolis Mons in Gale).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mound {
@@ -236,7 +254,7 @@ fn crater_profile(c: &Crater, dir: DVec3, planet_radius_m: f64) -> f64 {
         return 0.0;
     }
     let d = great_circle_m(dir, c.center, planet_radius_m);
-    crater_shape(c, d / c.radius_m)
+    crater_shape(&c.shape(), d / c.radius_m)
 }
 
 /// Radius of the simple-to-complex transition on Mars, m (D ≈ 7 km,
@@ -248,7 +266,7 @@ const COMPLEX_RADIUS_M: f64 = 3500.0;
 /// bowl, or for complex craters a flat floor (inner half) with a central
 /// peak of ~half the depth, then the rim and its ejecta blanket falling
 /// off as x⁻³ (McGetchin et al. 1973), tapered to 0 at four radii.
-pub(crate) fn crater_shape(c: &Crater, x: f64) -> f64 {
+pub(crate) fn crater_shape(c: &CraterShape, x: f64) -> f64 {
     if x > 4.0 {
         return 0.0;
     }
@@ -322,8 +340,8 @@ mod tests {
             depth_m: 200.0,
             rim_m: 40.0,
         };
-        assert_eq!(crater_shape(&simple, 0.0), -200.0);
-        assert!((crater_shape(&simple, 1.0) - 40.0).abs() < 1e-12);
+        assert_eq!(crater_shape(&simple.shape(), 0.0), -200.0);
+        assert!((crater_shape(&simple.shape(), 1.0) - 40.0).abs() < 1e-12);
     }
 
     #[test]
