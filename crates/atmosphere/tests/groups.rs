@@ -120,3 +120,40 @@ fn a_warm_precomputer_reuses_every_kernel_and_matches_a_cold_run() {
         assert_same_tables(a, c, &format!("group {g} at τ 1.2"));
     }
 }
+
+/// With `--orders auto` the groups computed together stop once every group
+/// has converged by its own test, each with its own geometric tail: as
+/// many orders as the slowest group alone, and a group that needs that
+/// many alone gets exactly its own tables (the summed series of all groups
+/// used to run 2 orders longer, its ratio drifting).
+#[test]
+fn groups_together_converge_as_each_does_alone() {
+    let mars = preset("mars").unwrap();
+    let groups = SpectralAtmosphere::of(&mars, visible_wavelengths_nm(15))
+        .unwrap()
+        .groups;
+    let s = PrecomputeSettings {
+        resolution: TableResolution::small(),
+        ..PrecomputeSettings::converged_orders()
+    };
+    let alone: Vec<TableSet> = groups
+        .iter()
+        .map(|p| precompute(p, &s, &|_| {}).unwrap())
+        .collect();
+    let orders: Vec<usize> = alone.iter().map(|t| t.order_contributions.len()).collect();
+    let together = precompute_groups(&groups, &s, &|_| {}).unwrap();
+    let slowest = *orders.iter().max().unwrap();
+    println!(
+        "alone: {orders:?} orders; together: {}",
+        together[0].order_contributions.len()
+    );
+    assert_eq!(together[0].order_contributions.len(), slowest);
+    let mut matched = 0;
+    for (g, (t, a)) in together.iter().zip(&alone).enumerate() {
+        if orders[g] == slowest {
+            assert_same_tables(t, a, &format!("group {g}"));
+            matched += 1;
+        }
+    }
+    assert!(matched >= 1);
+}

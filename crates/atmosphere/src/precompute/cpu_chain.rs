@@ -38,6 +38,11 @@ fn previous<'t>(s: Source<'t, CpuChain<'_>>, g: usize) -> PreviousOrder<'t> {
     }
 }
 
+/// Group `g`'s factor of `scale` (one per group, or one for all).
+fn group_scale(scale: &[f32], g: usize) -> f32 {
+    scale[g.min(scale.len() - 1)]
+}
+
 fn total_of(t: &Table4D) -> f64 {
     t.data.iter().map(|&v| v as f64).sum()
 }
@@ -150,13 +155,13 @@ impl OrderBackend for CpuChain<'_> {
         ))
     }
 
-    fn total(&mut self, t: Source<'_, Self>) -> Result<f64, Error> {
+    fn total(&mut self, t: Source<'_, Self>) -> Result<Vec<f64>, Error> {
         Ok(match t {
             Source::Single(s) => s
                 .iter()
                 .map(|s| total_of(&s.rayleigh) + total_of(&s.mie))
-                .sum(),
-            Source::Multiple(t) => t.iter().map(total_of).sum(),
+                .collect(),
+            Source::Multiple(t) => t.iter().map(total_of).collect(),
         })
     }
 
@@ -176,9 +181,10 @@ impl OrderBackend for CpuChain<'_> {
         &mut self,
         sum: &mut Vec<Table4D>,
         delta: &Vec<Table4D>,
-        scale: f32,
+        scale: &[f32],
     ) -> Result<(), Error> {
-        for (sum, delta) in sum.iter_mut().zip(delta) {
+        for (g, (sum, delta)) in sum.iter_mut().zip(delta).enumerate() {
+            let scale = group_scale(scale, g);
             for_each_texel_nu(&self.grid, |texel, nu| {
                 let f = scale / rayleigh_phase(nu) as f32;
                 let o = 3 * texel;
@@ -194,9 +200,10 @@ impl OrderBackend for CpuChain<'_> {
         &mut self,
         sum: &mut Vec<Table2D>,
         e: &Vec<Table2D>,
-        scale: f32,
+        scale: &[f32],
     ) -> Result<(), Error> {
-        for (sum, e) in sum.iter_mut().zip(e) {
+        for (g, (sum, e)) in sum.iter_mut().zip(e).enumerate() {
+            let scale = group_scale(scale, g);
             for (a, b) in sum.data.iter_mut().zip(&e.data) {
                 *a += *b * scale;
             }

@@ -95,26 +95,28 @@ pub trait OrderBackend {
         density: &Self::Density,
     ) -> Result<Self::Radiance, Self::Error>;
     /// The sum over a table's texels and channels (single: Rayleigh plus
-    /// Mie, without phase), the convergence test's measure of an order.
-    fn total(&mut self, t: Source<'_, Self>) -> Result<f64, Self::Error>;
+    /// Mie, without phase), the convergence test's measure of an order:
+    /// one per wavelength group.
+    fn total(&mut self, t: Source<'_, Self>) -> Result<Vec<f64>, Self::Error>;
     /// The scattering sum's start: the single Rayleigh scattering.
     fn scattering_sum(&mut self, single: &Self::Single) -> Result<Self::Radiance, Self::Error>;
     /// An irradiance sum's start: zero.
     fn irradiance_sum(&mut self) -> Result<Self::Irradiance, Self::Error>;
     /// sum += scale · delta / p_R(ν) (`accumulate_scattering`: the sum is
     /// stored divided by the Rayleigh phase, Bruneton's convention).
+    /// `scale`: one per wavelength group, or one for all.
     fn accumulate_scattering(
         &mut self,
         sum: &mut Self::Radiance,
         delta: &Self::Radiance,
-        scale: f32,
+        scale: &[f32],
     ) -> Result<(), Self::Error>;
-    /// sum += scale · e (`accumulate_irradiance`).
+    /// sum += scale · e (`accumulate_irradiance`; `scale` as above).
     fn accumulate_irradiance(
         &mut self,
         sum: &mut Self::Irradiance,
         e: &Self::Irradiance,
-        scale: f32,
+        scale: &[f32],
     ) -> Result<(), Self::Error>;
 }
 
@@ -239,8 +241,17 @@ pub fn compute_orders<B: OrderBackend>(
     let mut scattering = b.scattering_sum(&single)?;
     let mut irradiance = b.irradiance_sum()?;
     let track = B::CHEAP_TOTALS || settings.order_tolerance.is_some();
+    // The whole series (the order shares reported) and each group's: the
+    // groups stop together once every one has converged, each with its
+    // own tail (their ratios differ: dust absorbs more in the blue).
     let mut convergence = match track {
-        true => Some(Convergence::new(b.total(Source::Single(&single))?)),
+        true => {
+            let totals = b.total(Source::Single(&single))?;
+            Some((
+                Convergence::new(totals.iter().sum()),
+                totals.into_iter().map(Convergence::new).collect::<Vec<_>>(),
+            ))
+        }
         false => None,
     };
     let mut order_contributions = if track { vec![1.0] } else { Vec::new() };
@@ -255,8 +266,8 @@ pub fn compute_orders<B: OrderBackend>(
                 let s = b.single_scattering(&m)?;
                 let corr = b.delta_m_single_correction((&medium, &single), (&m, &s))?;
                 let e = b.indirect_irradiance(&medium, Source::Multiple(&corr))?;
-                b.accumulate_scattering(&mut scattering, &corr, 1.0)?;
-                b.accumulate_irradiance(&mut irradiance, &e, 1.0)?;
+                b.accumulate_scattering(&mut scattering, &corr, &[1.0])?;
+                b.accumulate_irradiance(&mut irradiance, &e, &[1.0])?;
                 Some((m, s))
             }
             None => None,
@@ -286,28 +297,52 @@ pub fn compute_orders<B: OrderBackend>(
                 2 => b.indirect_irradiance(&medium, Source::Single(&single))?,
                 _ => b.indirect_irradiance(chain, source)?,
             };
-            b.accumulate_irradiance(&mut irradiance, &e, 1.0)?;
+            b.accumulate_irradiance(&mut irradiance, &e, &[1.0])?;
             let delta = b.multiple_scattering(chain, &density)?;
             drop(density);
-            b.accumulate_scattering(&mut scattering, &delta, 1.0)?;
+            b.accumulate_scattering(&mut scattering, &delta, &[1.0])?;
             // The ground of the scaled chain is lit by its own sun.
             let e = match (n, &scaled) {
                 (2, Some(_)) => b.indirect_irradiance(chain, Source::Single(chain_single))?,
                 _ => e,
             };
-            if let Some(c) = convergence.as_mut() {
-                let step = c.add(n, b.total(Source::Multiple(&delta))?);
-                order_contributions.push(step.fraction);
+            if let Some((whole, groups)) = convergence.as_mut() {
+                let added = b.total(Source::Multiple(&delta))?;
+                order_contributions.push(whole.add(n, added.iter().sum()).fraction);
+                let steps: Vec<OrderStep> = groups
+                    .iter_mut()
+                    .zip(&added)
+                    .map(|(c, a)| c.add(n, *a))
+                    .collect();
                 if let Some(tol) = settings.order_tolerance {
-                    if step.fraction == 0.0 {
+                    if steps.iter().all(|s| s.fraction == 0.0) {
                         break; // nothing scatters: no further orders either
                     }
-                    if step.fraction * step.tail < tol || step.steady {
-                        // The remaining orders as a geometric series of this one.
-                        let scale = step.tail as f32;
-                        b.accumulate_scattering(&mut scattering, &delta, scale)?;
-                        b.accumulate_irradiance(&mut irradiance, &e, scale)?;
-                        extrapolated_tail = step.fraction * step.tail;
+                    let done =
+                        |s: &OrderStep| s.fraction == 0.0 || s.fraction * s.tail < tol || s.steady;
+                    if steps.iter().all(done) {
+                        // Each group's remaining orders as a geometric
+                        // series of this one.
+                        let scales: Vec<f32> = steps
+                            .iter()
+                            .map(|s| {
+                                if s.fraction == 0.0 {
+                                    0.0
+                                } else {
+                                    s.tail as f32
+                                }
+                            })
+                            .collect();
+                        b.accumulate_scattering(&mut scattering, &delta, &scales)?;
+                        b.accumulate_irradiance(&mut irradiance, &e, &scales)?;
+                        // The tail's share of the whole radiance.
+                        let tail: f64 = steps
+                            .iter()
+                            .zip(groups.iter())
+                            .filter(|(s, _)| s.fraction > 0.0)
+                            .map(|(s, c)| s.fraction * s.tail * c.accumulated)
+                            .sum();
+                        extrapolated_tail = tail / whole.accumulated;
                         break;
                     }
                 }

@@ -350,7 +350,7 @@ impl OrderBackend for GpuChain<'_> {
         Ok(out)
     }
 
-    fn total(&mut self, t: Source<'_, Self>) -> Result<f64> {
+    fn total(&mut self, t: Source<'_, Self>) -> Result<Vec<f64>> {
         let gpu = self.gpu;
         let res = &self.settings.resolution;
         let rows = (res.scattering_mu * res.scattering_r) as u64;
@@ -387,7 +387,7 @@ impl OrderBackend for GpuChain<'_> {
         self.submit();
         let bytes = crate::transfer::map_read(&gpu.device, &read)?;
         let values: &[f32] = bytemuck::cast_slice(&bytes);
-        Ok(values.iter().map(|&v| v as f64).sum())
+        Ok(vec![values.iter().map(|&v| v as f64).sum()])
     }
 
     fn scattering_sum(&mut self, single: &GpuSingle) -> Result<wgpu::Texture> {
@@ -417,9 +417,9 @@ impl OrderBackend for GpuChain<'_> {
         &mut self,
         sum: &mut wgpu::Texture,
         delta: &wgpu::Texture,
-        scale: f32,
+        scale: &[f32],
     ) -> Result<()> {
-        let (group, u) = self.sizes_step(3, scale)?;
+        let (group, u) = self.sizes_step(3, scale[0])?;
         let out = match self.spare_scattering.take() {
             Some(t) => t,
             None => texture_3d(
@@ -448,9 +448,9 @@ impl OrderBackend for GpuChain<'_> {
         &mut self,
         sum: &mut wgpu::Texture,
         e: &wgpu::Texture,
-        scale: f32,
+        scale: &[f32],
     ) -> Result<()> {
-        let (group, u) = self.sizes_step(3, scale)?;
+        let (group, u) = self.sizes_step(3, scale[0])?;
         let out = match self.spare_irradiance.take() {
             Some(t) => t,
             None => texture(
