@@ -4,6 +4,7 @@
 //! some need the scaling; groups of different atmospheres are refused.
 
 use aresky_atmosphere::params::presets::preset;
+use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::physics::phase::PhaseFunction;
 use aresky_atmosphere::precompute::{
     precompute, precompute_groups, PrecomputeSettings, Precomputer,
@@ -17,6 +18,13 @@ fn settings() -> PrecomputeSettings {
         resolution: TableResolution::small(),
         ..PrecomputeSettings::with_orders(3)
     }
+}
+
+/// The wavelength groups of `params`' spectral form at `n` wavelengths.
+fn groups_of(params: &AtmosphereParameters, n: usize) -> Vec<AtmosphereParameters> {
+    SpectralAtmosphere::of(params, visible_wavelengths_nm(n))
+        .unwrap()
+        .groups
 }
 
 fn assert_same_tables(together: &TableSet, alone: &TableSet, what: &str) {
@@ -93,9 +101,7 @@ fn groups_of_different_atmospheres_are_refused() {
 #[test]
 fn a_warm_precomputer_reuses_every_kernel_and_matches_a_cold_run() {
     let mars = preset("mars").unwrap();
-    let groups = SpectralAtmosphere::of(&mars, visible_wavelengths_nm(6))
-        .unwrap()
-        .groups;
+    let groups = groups_of(&mars, 6);
     let warm = Precomputer::default();
     warm.precompute_groups(&groups, &settings(), &|_| {})
         .unwrap();
@@ -106,12 +112,7 @@ fn a_warm_precomputer_reuses_every_kernel_and_matches_a_cold_run() {
     for (g, (a, c)) in again.iter().zip(&cold).enumerate() {
         assert_same_tables(a, c, &format!("group {g} again"));
     }
-    let dusty = SpectralAtmosphere::of(
-        &mars.with_dust_optical_depth(1.2),
-        visible_wavelengths_nm(6),
-    )
-    .unwrap()
-    .groups;
+    let dusty = groups_of(&mars.with_dust_optical_depth(1.2), 6);
     let warm_dusty = warm
         .precompute_groups(&dusty, &settings(), &|_| {})
         .unwrap();
@@ -129,9 +130,7 @@ fn a_warm_precomputer_reuses_every_kernel_and_matches_a_cold_run() {
 #[test]
 fn groups_together_converge_as_each_does_alone() {
     let mars = preset("mars").unwrap();
-    let groups = SpectralAtmosphere::of(&mars, visible_wavelengths_nm(15))
-        .unwrap()
-        .groups;
+    let groups = groups_of(&mars, 15);
     let s = PrecomputeSettings {
         resolution: TableResolution::small(),
         ..PrecomputeSettings::converged_orders()
