@@ -105,21 +105,20 @@ fn a_warm_precomputer_reuses_every_kernel_and_matches_a_cold_run() {
     let warm = Precomputer::default();
     warm.precompute_groups(&groups, &settings(), &|_| {})
         .unwrap();
-    let again = warm
-        .precompute_groups(&groups, &settings(), &|_| {})
-        .unwrap();
-    let cold = precompute_groups(&groups, &settings(), &|_| {}).unwrap();
-    for (g, (a, c)) in again.iter().zip(&cold).enumerate() {
-        assert_same_tables(a, c, &format!("group {g} again"));
-    }
-    let dusty = groups_of(&mars.with_dust_optical_depth(1.2), 6);
-    let warm_dusty = warm
-        .precompute_groups(&dusty, &settings(), &|_| {})
-        .unwrap();
-    let cold_dusty = precompute_groups(&dusty, &settings(), &|_| {}).unwrap();
-    for (g, (a, c)) in warm_dusty.iter().zip(&cold_dusty).enumerate() {
-        assert_same_tables(a, c, &format!("group {g} at τ 1.2"));
-    }
+    let warm_matches_cold = |groups: &[AtmosphereParameters], what: &str| {
+        let w = warm
+            .precompute_groups(groups, &settings(), &|_| {})
+            .unwrap();
+        let c = precompute_groups(groups, &settings(), &|_| {}).unwrap();
+        for (g, (a, c)) in w.iter().zip(&c).enumerate() {
+            assert_same_tables(a, c, &format!("group {g} {what}"));
+        }
+    };
+    warm_matches_cold(&groups, "again");
+    warm_matches_cold(
+        &groups_of(&mars.with_dust_optical_depth(1.2), 6),
+        "at τ 1.2",
+    );
 }
 
 /// With `--orders auto` the groups computed together stop once every group
