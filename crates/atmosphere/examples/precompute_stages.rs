@@ -50,6 +50,16 @@ fn main() {
         started.elapsed().as_secs_f64(),
         sets[0].order_contributions.len()
     );
+    let shares: Vec<String> = sets[0]
+        .order_contributions
+        .iter()
+        .map(|c| format!("{c:.4}"))
+        .collect();
+    eprintln!(
+        "order shares: {}; tail {:.5}",
+        shares.join(" "),
+        sets[0].extrapolated_tail
+    );
     if check {
         for (i, (g, set)) in groups.iter().zip(&sets).enumerate() {
             let alone = precompute(g, &settings, &|_| {}).expect("precomputation");

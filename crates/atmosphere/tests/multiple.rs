@@ -197,3 +197,59 @@ fn converged_orders_stop_at_once_without_scatterers() {
     );
     assert!(t.scattering.data.iter().all(|&v| v == 0.0));
 }
+
+/// Relative differences of `a` from `reference`: (Σ|a − ref| / Σ ref, the
+/// largest |a − ref| / ref where ref is at least 1e-4 of the largest).
+fn table_error(a: &[f32], reference: &[f32]) -> (f64, f64) {
+    let peak = reference.iter().fold(0.0f32, |m, &v| m.max(v)) as f64;
+    let (mut diff, mut sum, mut worst) = (0.0, 0.0, 0.0f64);
+    for (&x, &r) in a.iter().zip(reference) {
+        let (x, r) = (x as f64, r as f64);
+        diff += (x - r).abs();
+        sum += r;
+        if r > 1e-4 * peak {
+            worst = worst.max((x - r).abs() / r);
+        }
+    }
+    (diff / sum, worst)
+}
+
+/// `--orders auto` against a direct sum of 40 orders (no tail): the
+/// geometric tail it adds must bring the tables closer to the sum than the
+/// same orders without it. Measured (mars, small tables, 8 orders): mean
+/// 0.06 %, worst texel 7.2 % (twilight texels, where the high orders decay
+/// slowest); without the tail 0.40 % and 15.7 %.
+#[test]
+fn the_extrapolated_tail_brings_the_tables_to_a_direct_sum_of_orders() {
+    let p = preset("mars").unwrap();
+    let small = |s: PrecomputeSettings| PrecomputeSettings {
+        resolution: TableResolution::small(),
+        ..s
+    };
+    let run = |s: PrecomputeSettings| precompute(&p, &small(s), &|_| {}).unwrap();
+    let auto = run(PrecomputeSettings::converged_orders());
+    let n = auto.order_contributions.len();
+    let direct = run(PrecomputeSettings::with_orders(40));
+    let cut = run(PrecomputeSettings::with_orders(n));
+    let (mean, worst) = table_error(&auto.scattering.data, &direct.scattering.data);
+    let (cut_mean, cut_worst) = table_error(&cut.scattering.data, &direct.scattering.data);
+    let (e_mean, e_worst) = table_error(&auto.irradiance.data, &direct.irradiance.data);
+    println!(
+        "{n} orders, tail {:.4}: scattering mean {:.3} % worst {:.2} % (without the tail \
+         {:.3} % / {:.2} %); irradiance mean {:.3} % worst {:.2} %",
+        auto.extrapolated_tail,
+        100.0 * mean,
+        100.0 * worst,
+        100.0 * cut_mean,
+        100.0 * cut_worst,
+        100.0 * e_mean,
+        100.0 * e_worst
+    );
+    assert!(auto.extrapolated_tail > 0.0);
+    assert!(mean < 0.5 * cut_mean && worst < 0.7 * cut_worst);
+    assert!(mean < 2e-3 && worst < 0.12, "scattering: {mean} / {worst}");
+    assert!(
+        e_mean < 1e-3 && e_worst < 0.05,
+        "irradiance: {e_mean} / {e_worst}"
+    );
+}

@@ -68,27 +68,37 @@ pub fn compute_multiple_scattering(
                     coefficients[j * groups + g] = [a.x, a.y, a.z, b.x, b.y, b.z];
                 }
             }
+            // Node by node: the density's (r, μ) slice at the node, then
+            // every (μs, ν) texel's lookup in it (a quarter of the taps of
+            // a 4D lookup per texel).
+            let nu_values: Vec<f64> = mu_s_values
+                .iter()
+                .flat_map(|&mu_s| (0..n_nu).map(move |inu| grid.texel_nu(inu, mu, mu_s)))
+                .collect();
+            let mut slice = vec![0.0f32; n_mus * n_nu * 6 * groups];
             let mut f = vec![0.0f32; 6 * groups];
-            let mut l = vec![0.0f32; 3 * groups];
-            for (imus, &mu_s) in mu_s_values.iter().enumerate() {
-                for inu in 0..n_nu {
-                    let nu = grid.texel_nu(inu, mu, mu_s);
-                    l.fill(0.0);
-                    for (j, n) in nodes.iter().enumerate() {
-                        let mu_s_t = ((r * mu_s + n.t * nu) / n.r).clamp(-1.0, 1.0);
-                        let sn = grid.mu_s_nu_weights(n.mu, mu_s_t, nu);
-                        density.table.sample_into(&n.rm, &sn, &mut f);
-                        let c = &coefficients[j * groups..(j + 1) * groups];
-                        for ((l, f), c) in l.chunks_exact_mut(3).zip(f.chunks_exact(6)).zip(c) {
-                            for ch in 0..3 {
-                                l[ch] += c[ch] * f[ch] + c[ch + 3] * f[ch + 3];
-                            }
+            let mut l = vec![0.0f32; n_mus * n_nu * 3 * groups];
+            for (j, n) in nodes.iter().enumerate() {
+                density.table.r_mu_slice_into(&n.rm, &mut slice);
+                let c = &coefficients[j * groups..(j + 1) * groups];
+                for (texel, (l, &nu)) in l.chunks_exact_mut(3 * groups).zip(&nu_values).enumerate()
+                {
+                    let mu_s = mu_s_values[texel / n_nu];
+                    let mu_s_t = ((r * mu_s + n.t * nu) / n.r).clamp(-1.0, 1.0);
+                    let sn = grid.mu_s_nu_weights(n.mu, mu_s_t, nu);
+                    density.table.sample_slice_into(&slice, &sn, &mut f);
+                    for ((l, f), c) in l.chunks_exact_mut(3).zip(f.chunks_exact(6)).zip(c) {
+                        for ch in 0..3 {
+                            l[ch] += c[ch] * f[ch] + c[ch + 3] * f[ch + 3];
                         }
                     }
-                    let o = 3 * (imus * n_nu + inu);
-                    for (g, l) in l.chunks_exact(3).enumerate() {
-                        rows[g * row + o..g * row + o + 3].copy_from_slice(l);
-                    }
+                }
+            }
+            // [texel][group][channel] → rows [group][texel][channel]
+            for (texel, l) in l.chunks_exact(3 * groups).enumerate() {
+                for (g, l) in l.chunks_exact(3).enumerate() {
+                    let o = g * row + 3 * texel;
+                    rows[o..o + 3].copy_from_slice(l);
                 }
             }
         });

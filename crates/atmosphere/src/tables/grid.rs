@@ -207,38 +207,56 @@ impl Table4DChannels {
         }
     }
 
-    /// Quadrilinear interpolation of all channels into `acc` (f32
-    /// accumulation; `acc` is overwritten).
-    #[inline]
-    pub fn sample_into(&self, rm: &RMuWeights, sn: &MuSNuWeights, acc: &mut [f32]) {
+    /// The (r, μ) interpolation of the table: the 2D (μs, ν) slice at `rm`,
+    /// all channels, into `slice` ([μs][ν][channel], overwritten). A lookup
+    /// in the slice ([`Table4DChannels::sample_slice_into`]) equals the
+    /// quadrilinear lookup at (rm, sn); a ray whose nodes each serve every
+    /// (μs, ν) texel of a row builds the slice once per node.
+    pub fn r_mu_slice_into(&self, rm: &RMuWeights, slice: &mut [f32]) {
         let [_, n_mu, n_mus, n_nu] = self.dims;
+        let len = n_mus * n_nu * self.channels;
+        let slice = &mut slice[..len];
+        slice.fill(0.0);
+        let (fr, fmu) = (rm.fr as f32, rm.fmu as f32);
+        for (dr, wr) in [(0, 1.0 - fr), (1, fr)] {
+            for (dm, wm) in [(0, 1.0 - fmu), (1, fmu)] {
+                let w = wr * wm;
+                // Also skips NaN weights: never a row past the edge.
+                if w.is_nan() || w == 0.0 {
+                    continue;
+                }
+                let o = ((rm.ir + dr) * n_mu + rm.imu + dm) * len;
+                for (a, v) in slice.iter_mut().zip(&self.data[o..o + len]) {
+                    *a += w * v;
+                }
+            }
+        }
+    }
+
+    /// Bilinear (μs, ν) interpolation of all channels of a slice from
+    /// [`Table4DChannels::r_mu_slice_into`] into `acc` (f32 accumulation;
+    /// `acc` is overwritten).
+    #[inline]
+    pub fn sample_slice_into(&self, slice: &[f32], sn: &MuSNuWeights, acc: &mut [f32]) {
+        let n_nu = self.dims[3];
         let k = self.channels;
         let acc = &mut acc[..k];
         acc.fill(0.0);
-        let (fr, fmu, fmus, fnu) = (rm.fr as f32, rm.fmu as f32, sn.fmus as f32, sn.fnu as f32);
-        let nu_taps = if sn.fnu == 0.0 { 1 } else { 2 };
-        for (dr, wr) in [(0, 1.0 - fr), (1, fr)] {
-            for (dm, wm) in [(0, 1.0 - fmu), (1, fmu)] {
-                let base = ((rm.ir + dr) * n_mu + rm.imu + dm) * n_mus;
-                for (ds, ws) in [(0, 1.0 - fmus), (1, fmus)] {
-                    let w = wr * wm * ws;
-                    // Also skips NaN weights: never a tap past the edge.
-                    if w.is_nan() || w == 0.0 {
-                        continue;
-                    }
-                    let t0 = ((base + sn.imus + ds) * n_nu + sn.inu) * k;
-                    if nu_taps == 1 {
-                        let v = &self.data[t0..t0 + k];
-                        for (a, v) in acc.iter_mut().zip(v) {
-                            *a += w * v;
-                        }
-                    } else {
-                        let (v0, v1) = self.data[t0..t0 + 2 * k].split_at(k);
-                        let (w0, w1) = (w * (1.0 - fnu), w * fnu);
-                        for ((a, v0), v1) in acc.iter_mut().zip(v0).zip(v1) {
-                            *a += w0 * v0 + w1 * v1;
-                        }
-                    }
+        let (fmus, fnu) = (sn.fmus as f32, sn.fnu as f32);
+        for (ds, ws) in [(0, 1.0 - fmus), (1, fmus)] {
+            if ws.is_nan() || ws == 0.0 {
+                continue;
+            }
+            let t0 = ((sn.imus + ds) * n_nu + sn.inu) * k;
+            if fnu == 0.0 {
+                for (a, v) in acc.iter_mut().zip(&slice[t0..t0 + k]) {
+                    *a += ws * v;
+                }
+            } else {
+                let (v0, v1) = slice[t0..t0 + 2 * k].split_at(k);
+                let (w0, w1) = (ws * (1.0 - fnu), ws * fnu);
+                for ((a, v0), v1) in acc.iter_mut().zip(v0).zip(v1) {
+                    *a += w0 * v0 + w1 * v1;
                 }
             }
         }
