@@ -4,6 +4,7 @@
 //! built anew each frame, the CPU ray marcher and the CPU atmosphere pass
 //! (PNG encoding left out). The stages' mean times are printed after.
 
+use aresky_cli::options::PrecomputeDevice;
 use aresky_cli::render::{load_model, load_scene};
 use aresky_pipeline::{Backend, FramePipeline};
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -12,8 +13,8 @@ use std::cell::RefCell;
 fn frame(c: &mut Criterion) {
     let mut scene = load_scene("mars-noon").expect("built-in scene");
     (scene.camera.width, scene.camera.height) = (1920, 1080);
-    let (_, _, model, _) =
-        load_model(&scene, "default", false, None, true).expect("the scene's atmosphere");
+    let (_, _, model, _) = load_model(&scene, "default", false, PrecomputeDevice::Cpu, None, true)
+        .expect("the scene's atmosphere");
     let (camera, sun) = scene.at_frame(0, 1).expect("the scene's sun");
     let mut pipeline = FramePipeline::new(model, Backend::Cpu);
     let stages = RefCell::new(Vec::new());

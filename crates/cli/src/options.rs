@@ -3,10 +3,10 @@
 
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
-use aresky_atmosphere::io::cache::{load_or_compute_groups, CacheOutcome};
+use aresky_atmosphere::io::cache::{cache_dir, load_or_compute_groups_with, CacheOutcome};
 use aresky_atmosphere::params::presets::preset_or_file;
 use aresky_atmosphere::params::AtmosphereParameters;
-use aresky_atmosphere::precompute::{PrecomputeSettings, Stage};
+use aresky_atmosphere::precompute::{precompute_groups, PrecomputeSettings, Stage};
 use aresky_atmosphere::spectral::luminance::luminance_model;
 use aresky_atmosphere::spectral::{visible_wavelengths_nm, SpectralAtmosphere, SpectralModel};
 use aresky_atmosphere::tables::{TableResolution, TableSet};
@@ -185,6 +185,55 @@ pub struct AtmosphereArgs {
     /// datum's). Positions stay in the planet frame.
     #[arg(long, allow_negative_numbers = true)]
     pub ground_elevation_m: Option<f64>,
+    /// Where tables missing from the cache are computed: `auto` (a GPU
+    /// that is not a CPU driver if there is one, else the CPU), `cpu`, or
+    /// `gpu` (any Vulkan adapter, a CPU driver too). GPU tables agree with
+    /// the CPU's to 0.5 % and are cached alike.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub precompute_device: PrecomputeDevice,
+}
+
+/// Where tables are precomputed (`--precompute-device`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PrecomputeDevice {
+    Auto,
+    Cpu,
+    Gpu,
+}
+
+/// The tables of `groups` on the GPU for `--precompute-device` (each
+/// group's order chain on the GPU backend, read back), or None where the
+/// CPU should compute them: `auto` without a GPU, or with only a CPU
+/// driver (slower than the CPU's own kernels).
+fn gpu_tables(
+    device: PrecomputeDevice,
+    groups: &[AtmosphereParameters],
+    settings: &PrecomputeSettings,
+) -> Result<Option<Vec<TableSet>>> {
+    use aresky_gpu::wgpu::DeviceType;
+    use aresky_gpu::{GpuContext, GpuPrecomputer};
+    if device == PrecomputeDevice::Cpu {
+        return Ok(None);
+    }
+    let ctx = match GpuContext::new() {
+        Ok(ctx) => ctx,
+        Err(_) if device == PrecomputeDevice::Auto => return Ok(None),
+        Err(e) => bail!("--precompute-device gpu: {e}"),
+    };
+    if device == PrecomputeDevice::Auto && ctx.adapter_info.device_type == DeviceType::Cpu {
+        return Ok(None);
+    }
+    eprintln!("aresky: precomputing on the GPU: {}", ctx.describe());
+    let gpu = GpuPrecomputer::new(&ctx.device, &ctx.queue);
+    let sets = groups
+        .iter()
+        .map(|p| {
+            gpu.precompute(p, settings)?
+                .read_tables(&ctx.device, &ctx.queue)
+        })
+        .collect::<aresky_gpu::Result<Vec<_>>>()
+        .context("GPU precomputation")?;
+    Ok(Some(sets))
 }
 
 fn parse_resolution(s: &str) -> Result<TableResolution> {
@@ -324,7 +373,18 @@ impl AtmosphereArgs {
                 bar.set_message(format!("{s:?}"));
             }
         };
-        let sets = load_or_compute_groups(groups, settings, !self.no_cache, &progress)?;
+        let sets = load_or_compute_groups_with(
+            &cache_dir(),
+            groups,
+            settings,
+            !self.no_cache,
+            |missing| -> Result<Vec<TableSet>> {
+                match gpu_tables(self.precompute_device, missing, settings)? {
+                    Some(sets) => Ok(sets),
+                    None => Ok(precompute_groups(missing, settings, &progress)?),
+                }
+            },
+        )?;
         bar.finish_and_clear();
         let computed: Vec<(&TableSet, &String)> = sets
             .iter()

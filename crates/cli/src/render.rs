@@ -6,7 +6,7 @@
 use crate::image_io::{
     check_distinct, check_output, encode_exr, encode_exr_channels, encode_exr_with, encode_png,
 };
-use crate::options::{AtmosphereArgs, Wavelengths};
+use crate::options::{AtmosphereArgs, PrecomputeDevice, Wavelengths};
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::io::output::{OutputKind, OutputSet};
@@ -70,6 +70,10 @@ pub struct RenderArgs {
     /// Recompute the tables even if the cache has them.
     #[arg(long)]
     pub no_cache: bool,
+    /// Where tables missing from the cache are computed (auto: a GPU that
+    /// is not a CPU driver if there is one, else the CPU; cpu; gpu).
+    #[arg(long, value_enum, default_value = "auto")]
+    pub precompute_device: PrecomputeDevice,
     /// Render spectrally from N wavelengths (360–830 nm) in CIE colour:
     /// linear sRGB out, from Bruneton's precomputed luminance (the Mars
     /// presets; each 3 wavelengths cost one table set).
@@ -307,6 +311,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         &scene,
         &args.resolution,
         args.no_cache,
+        args.precompute_device,
         args.wavelengths,
         true,
     )?;
@@ -470,6 +475,7 @@ pub fn load_model(
     scene: &Scene,
     resolution: &str,
     no_cache: bool,
+    precompute_device: PrecomputeDevice,
     wavelengths: Option<Wavelengths>,
     at_site: bool,
 ) -> Result<(
@@ -488,6 +494,7 @@ pub fn load_model(
         resolution: resolution.to_string(),
         no_cache,
         ground_elevation_m: None,
+        precompute_device,
     };
     let base = atmosphere
         .params()

@@ -374,3 +374,59 @@ fn spectral_query_answers_per_wavelength_with_photometric_units() {
     println!("sun at Mars: {e_top:.0} lx (expected {expected:.0}); sky {sky_lux:.0} lx; zenith {lum:.0} cd/m²");
     assert!((e_top / expected - 1.0).abs() < 0.02, "{e_top} lx");
 }
+
+/// `--precompute-device gpu` computes the tables the cache lacks on the GPU
+/// (lavapipe in CI), caches them, and answers as the CPU's tables do; with
+/// `auto` a CPU driver is passed over for the CPU's own kernels.
+#[test]
+fn tables_missing_from_the_cache_are_computed_on_the_gpu_when_asked() {
+    let Some(ctx) = aresky_gpu::test_context() else {
+        return;
+    };
+    let cpu_driver = ctx.adapter_info.device_type == aresky_gpu::wgpu::DeviceType::Cpu;
+    drop(ctx);
+    let line = concat!(
+        r#"{"id":1,"kind":"sky","camera":[0,0,3389502],"view":[0,0.3,1],"sun":[0.5,0,0.866]}"#,
+        "\n",
+        r#"{"id":2,"kind":"sky","camera":[0,0,3389502],"view":[0.9,0,0.1],"sun":[0.5,0,0.866]}"#,
+        "\n"
+    );
+    let answers = |device: &str, cache: &Path| {
+        let mut args = vec!["query", "--atmosphere", "mars", "--wavelengths", "6"];
+        args.extend_from_slice(SMALL);
+        args.extend_from_slice(&["--precompute-device", device]);
+        let out = aresky(&args, line, cache);
+        let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+        assert!(out.status.success(), "{stderr}");
+        let radiance: Vec<Vec<f64>> = String::from_utf8(out.stdout)
+            .unwrap()
+            .lines()
+            .map(|l| {
+                let v: Value = serde_json::from_str(l).unwrap();
+                v["radiance"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect()
+            })
+            .collect();
+        (radiance, stderr)
+    };
+    let (gpu_dir, cpu_dir) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let (gpu, said) = answers("gpu", gpu_dir.path());
+    assert!(said.contains("precomputing on the GPU"), "{said}");
+    let (cpu, said) = answers("cpu", cpu_dir.path());
+    assert!(!said.contains("on the GPU"), "{said}");
+    for (g, c) in gpu.iter().flatten().zip(cpu.iter().flatten()) {
+        assert!((g / c - 1.0).abs() < 5e-3, "GPU {gpu:?} vs CPU {cpu:?}");
+    }
+    // The GPU's tables were cached: a second run reads them.
+    let (again, said) = answers("gpu", gpu_dir.path());
+    assert!(!said.contains("precomputing"), "{said}");
+    assert_eq!(again, gpu);
+    // `auto` takes the GPU only where it is not a CPU driver.
+    let auto_dir = tempfile::tempdir().unwrap();
+    let (_, said) = answers("auto", auto_dir.path());
+    assert_eq!(said.contains("precomputing on the GPU"), !cpu_driver, "{said}");
+}

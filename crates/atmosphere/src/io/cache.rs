@@ -90,6 +90,22 @@ pub fn load_or_compute_groups_in(
     use_cache: bool,
     progress: &(dyn Fn(Stage) + Sync),
 ) -> Result<Vec<(TableSet, CacheOutcome)>> {
+    load_or_compute_groups_with(cache_root, groups, settings, use_cache, |missing| {
+        precompute_groups(missing, settings, progress)
+    })
+}
+
+/// [`load_or_compute_groups_in`] with the groups missing from the cache
+/// computed by `compute` (in their order; another device's precomputation,
+/// e.g. the GPU's), which is called at most once and not at all when every
+/// group is cached.
+pub fn load_or_compute_groups_with<E: From<crate::error::Error>>(
+    cache_root: &Path,
+    groups: &[AtmosphereParameters],
+    settings: &PrecomputeSettings,
+    use_cache: bool,
+    compute: impl FnOnce(&[AtmosphereParameters]) -> std::result::Result<Vec<TableSet>, E>,
+) -> std::result::Result<Vec<(TableSet, CacheOutcome)>, E> {
     let dirs: Vec<_> = groups
         .iter()
         .map(|p| cache_root.join(cache_key(p, settings)))
@@ -111,12 +127,23 @@ pub fn load_or_compute_groups_in(
     let missing: Vec<usize> = (0..groups.len()).filter(|&g| found[g].is_err()).collect();
     let to_compute: Vec<AtmosphereParameters> =
         missing.iter().map(|&g| groups[g].clone()).collect();
-    let mut computed = if to_compute.is_empty() {
+    let computed = if to_compute.is_empty() {
         Vec::new()
     } else {
-        precompute_groups(&to_compute, settings, progress)?
+        compute(&to_compute)?
+    };
+    if computed.len() != to_compute.len() {
+        return Err(crate::error::Error::invalid(
+            "groups",
+            format!(
+                "{} table sets computed for {} missing groups",
+                computed.len(),
+                to_compute.len()
+            ),
+        )
+        .into());
     }
-    .into_iter();
+    let mut computed = computed.into_iter();
     let mut out = Vec::with_capacity(groups.len());
     for (g, f) in found.into_iter().enumerate() {
         out.push(match f {

@@ -49,8 +49,12 @@ pub struct ViewArgs {
     /// Recompute the first tables even if the cache has them.
     #[arg(long)]
     pub no_cache: bool,
+    /// Where the first tables are computed if the cache lacks them (as
+    /// `render`; a τ change is computed on the GPU unless it is a CPU driver).
+    #[arg(long, value_enum, default_value = "auto")]
+    pub precompute_device: crate::options::PrecomputeDevice,
     /// N wavelengths in CIE colour or `rgb` (as `render`; earth and the Mars presets
-    /// default to 15, and a τ change recomputes every group on the CPU).
+    /// default to 15).
     #[arg(long)]
     pub wavelengths: Option<crate::options::Wavelengths>,
 }
@@ -173,6 +177,7 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
         &scene,
         &args.resolution,
         args.no_cache,
+        args.precompute_device,
         args.wavelengths,
         true,
     )
