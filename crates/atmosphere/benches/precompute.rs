@@ -64,7 +64,8 @@ fn bench_tau(c: &mut Criterion) {
 }
 
 /// 3 against 15 wavelengths (issue 11's target: the 15-wavelength `mars`
-/// ≤ 30 s on 2 cores), the groups computed together, 4 orders; the
+/// ≤ 30 s on 2 cores), the groups computed together, 4 orders (and
+/// `--orders auto` for the 15-wavelength `mars`); the
 /// atmosphere's Mie theory is outside the timing (it is cached after the
 /// first run).
 fn bench_wavelengths(c: &mut Criterion) {
@@ -86,6 +87,13 @@ fn bench_wavelengths(c: &mut Criterion) {
         g.bench_function(format!("{name}/15/4-orders"), |b| {
             b.iter(|| precompute_groups(&groups, &s, &|_| {}).unwrap())
         });
+        if name == "mars" {
+            // What a cold `aresky render` computes (the scenes' orders).
+            let auto = PrecomputeSettings::converged_orders();
+            g.bench_function(format!("{name}/15/auto-orders"), |b| {
+                b.iter(|| precompute_groups(&groups, &auto, &|_| {}).unwrap())
+            });
+        }
     }
     g.finish();
 }

@@ -428,5 +428,9 @@ fn tables_missing_from_the_cache_are_computed_on_the_gpu_when_asked() {
     // `auto` takes the GPU only where it is not a CPU driver.
     let auto_dir = tempfile::tempdir().unwrap();
     let (_, said) = answers("auto", auto_dir.path());
-    assert_eq!(said.contains("precomputing on the GPU"), !cpu_driver, "{said}");
+    assert_eq!(
+        said.contains("precomputing on the GPU"),
+        !cpu_driver,
+        "{said}"
+    );
 }

@@ -10,6 +10,7 @@ use super::{transmittance, PrecomputeSettings};
 use crate::error::{Error, Result};
 use crate::params::AtmosphereParameters;
 use crate::tables::{Table2D, Table4D};
+use rayon::prelude::*;
 
 /// One wavelength group's atmosphere with its optical depth and scattering
 /// quadrature.
@@ -64,18 +65,34 @@ pub fn check_same_geometry(groups: &[AtmosphereParameters]) -> Result<()> {
     Ok(())
 }
 
-/// Splits rows laid out [row][group][texels of the row] into one table per
-/// group.
-pub(crate) fn split_rows(buffer: &[f32], groups: usize, dims: [usize; 4]) -> Vec<Table4D> {
+/// `count` tables of `dims` computed row by row in parallel: `f(i, rows)`
+/// fills (r, μ) row i of every table, `rows` laid out [table][texels of the
+/// row]. The rows are computed a block at a time and copied into their
+/// tables, so that beyond the tables only one block's rows exist (a
+/// 15-wavelength table set is hundreds of MB).
+pub(crate) fn compute_rows(
+    dims: [usize; 4],
+    count: usize,
+    f: impl Fn(usize, &mut [f32]) + Sync,
+) -> Vec<Table4D> {
     let row = 3 * dims[2] * dims[3];
-    (0..groups)
-        .map(|g| {
-            let mut t = Table4D::new(dims);
-            for (i, out) in t.data.chunks_mut(row).enumerate() {
-                let o = (i * groups + g) * row;
-                out.copy_from_slice(&buffer[o..o + row]);
+    let n_rows = dims[0] * dims[1];
+    let mut tables = vec![Table4D::new(dims); count];
+    let block = n_rows.div_ceil(16).max(1);
+    let mut buffer = vec![0.0f32; block * count * row];
+    for first in (0..n_rows).step_by(block) {
+        let rows = block.min(n_rows - first);
+        let buffer = &mut buffer[..rows * count * row];
+        buffer
+            .par_chunks_mut(count * row)
+            .enumerate()
+            .for_each(|(i, rows)| f(first + i, rows));
+        for (i, rows) in buffer.chunks_exact(count * row).enumerate() {
+            let o = (first + i) * row;
+            for (t, r) in tables.iter_mut().zip(rows.chunks_exact(row)) {
+                t.data[o..o + row].copy_from_slice(r);
             }
-            t
-        })
-        .collect()
+        }
+    }
+    tables
 }

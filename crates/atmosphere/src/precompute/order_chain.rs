@@ -260,7 +260,7 @@ pub fn compute_orders<B: OrderBackend>(
         // Orders ≥ 2 in the δ-M scaled atmosphere if the aerosol peak is
         // narrower than the density's polar cells.
         let theta_c = std::f64::consts::PI / settings.density.polar as f64;
-        let scaled = match params.delta_scaled(theta_c) {
+        let (scaled, mut scaled_single) = match params.delta_scaled(theta_c) {
             Some(sp) => {
                 let m = b.medium(&sp)?;
                 let s = b.single_scattering(&m)?;
@@ -268,14 +268,11 @@ pub fn compute_orders<B: OrderBackend>(
                 let e = b.indirect_irradiance(&medium, Source::Multiple(&corr))?;
                 b.accumulate_scattering(&mut scattering, &corr, &[1.0])?;
                 b.accumulate_irradiance(&mut irradiance, &e, &[1.0])?;
-                Some((m, s))
+                (Some(m), Some(s))
             }
-            None => None,
+            None => (None, None),
         };
-        let (chain, chain_single) = match &scaled {
-            Some((m, s)) => (m, s),
-            None => (&medium, &single),
-        };
+        let chain = scaled.as_ref().unwrap_or(&medium);
         progress(Stage::PhaseKernels);
         let kernels = b.phase_kernels(chain)?;
         // The previous order's radiance and the ground light of the one
@@ -286,6 +283,8 @@ pub fn compute_orders<B: OrderBackend>(
                 n,
                 total: settings.scattering_orders,
             });
+            // The chain's single scattering serves order 2 only.
+            let chain_single = scaled_single.as_ref().unwrap_or(&single);
             let (source, ground) = match &previous {
                 None => (Source::Single(chain_single), Ground::Direct),
                 Some((l, e)) => (Source::Multiple(l), Ground::Table(e)),
@@ -306,6 +305,7 @@ pub fn compute_orders<B: OrderBackend>(
                 (2, Some(_)) => b.indirect_irradiance(chain, Source::Single(chain_single))?,
                 _ => e,
             };
+            scaled_single = None;
             if let Some((whole, groups)) = convergence.as_mut() {
                 let added = b.total(Source::Multiple(&delta))?;
                 order_contributions.push(whole.add(n, added.iter().sum()).fraction);
