@@ -162,8 +162,9 @@ pub struct AtmosphereArgs {
     /// mars-dust-storm, mars-collienne) or an atmosphere TOML file.
     #[arg(long)]
     pub atmosphere: String,
-    /// Number of scattering orders, or `auto`: add orders until one adds
-    /// less than 0.1 % (dusty Mars needs ten or more).
+    /// Number of scattering orders, or `auto`: add orders until the
+    /// estimated remainder is below 0.1 % of the table's sum, then add it
+    /// as a geometric tail (dusty Mars needs eight or more).
     #[arg(long, default_value = "4")]
     pub orders: String,
     /// Table sizes: `default`, `small`, or R,MU,MUS,NU for the scattering
