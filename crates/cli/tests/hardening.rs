@@ -257,6 +257,36 @@ fn absurd_table_sizes_are_errors() {
     assert_refused(&o, &["resolution.scattering", "overflows"]);
 }
 
+/// Tables the CPU could compute but the GPU cannot hold (a 3D texture
+/// wider than the device's limit, 2048 on lavapipe) are refused with the
+/// limit, not a wgpu validation panic.
+#[test]
+fn tables_too_wide_for_the_gpu_are_errors() {
+    if aresky_gpu::test_context().is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t");
+    let o = aresky(&[
+        "precompute",
+        "--atmosphere",
+        "mars-collienne",
+        "--orders",
+        "1",
+        "--resolution",
+        "8,8,1024,64",
+        "--precompute-device",
+        "gpu",
+        "--no-cache",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_refused(&o, &["table resolution", "65536 × 8 × 8", "at most"]);
+    // (`precompute` makes the folder first, to know it can write there.)
+    let written = std::fs::read_dir(&out).map_or(0, |d| d.count());
+    assert_eq!(written, 0, "no tables written for refused tables");
+}
+
 /// An atmosphere file (mars-collienne with `top_radius` edited) in `dir`.
 fn atmosphere_file(dir: &Path, top_radius: &str) -> PathBuf {
     let text = include_str!("../../../atmospheres/mars-collienne.toml").replace(

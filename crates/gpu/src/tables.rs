@@ -121,6 +121,40 @@ pub(crate) fn irradiance_texture_size(r: &TableResolution) -> [u32; 3] {
     [r.irradiance_mu_s as u32, r.irradiance_r as u32, 1]
 }
 
+/// Refuses a resolution whose textures this device cannot hold (wgpu
+/// would fail validation with a panic): the scattering table's 3D texture
+/// is (μs · ν) × μ × r texels.
+fn check_texture_limits(device: &wgpu::Device, r: &TableResolution) -> Result<()> {
+    let limits = device.limits();
+    let too_big = |what: &str, size: [u32; 3], max: u32| -> Result<()> {
+        match size.iter().any(|&n| n > max) {
+            true => Err(crate::Error::input(
+                "table resolution",
+                format!(
+                    "the {what} table needs a {} × {} × {} texture; this GPU takes at most {max} texels a side",
+                    size[0], size[1], size[2]
+                ),
+            )),
+            false => Ok(()),
+        }
+    };
+    too_big(
+        "scattering (μs · ν × μ × r)",
+        scattering_texture_size(r),
+        limits.max_texture_dimension_3d,
+    )?;
+    too_big(
+        "transmittance",
+        [r.transmittance_mu as u32, r.transmittance_r as u32, 1],
+        limits.max_texture_dimension_2d,
+    )?;
+    too_big(
+        "irradiance",
+        irradiance_texture_size(r),
+        limits.max_texture_dimension_2d,
+    )
+}
+
 /// An rgba32float table texture, sampled and written by shaders and
 /// copied both ways.
 pub(crate) fn table_texture(
@@ -240,6 +274,7 @@ impl GpuAtmosphere {
         resolution
             .validate()
             .map_err(|e| crate::Error::input("table resolution", e.to_string()))?;
+        check_texture_limits(device, resolution)?;
         let r = resolution;
         use wgpu::TextureDimension::{D2, D3};
         let optical_depth = table_texture(

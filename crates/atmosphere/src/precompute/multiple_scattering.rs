@@ -4,9 +4,10 @@
 //! L_n(x, v) = ∫₀ᵈ T(x, y) J_n(y, v) dt,  J_n = β_R ρ_R F_R + β_M ρ_M ⊙ F_M,
 //!
 //! with ν constant along the ray and μs varying. Nodes, transmittance,
-//! densities and the (r, μ) interpolation weights are per ray; only the
-//! (μs, ν) weights are per texel, and one lookup reads every wavelength
-//! group's density (they lie side by side in the table).
+//! densities and the (r, μ) interpolation are per ray: at each node the
+//! density is interpolated in (r, μ) once, into a (μs, ν) slice that every
+//! texel of the row reads with its own (μs, ν) weights, and one lookup
+//! reads every wavelength group's density (they lie side by side).
 
 use super::medium::{compute_rows, CpuMedium};
 use super::path::{trace_path, PathNode};
