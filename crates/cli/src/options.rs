@@ -211,7 +211,6 @@ fn gpu_tables(
     groups: &[AtmosphereParameters],
     settings: &PrecomputeSettings,
 ) -> Result<Option<Vec<TableSet>>> {
-    use aresky_gpu::wgpu::DeviceType;
     use aresky_gpu::{GpuContext, GpuPrecomputer};
     if device == PrecomputeDevice::Cpu {
         return Ok(None);
@@ -221,7 +220,7 @@ fn gpu_tables(
         Err(_) if device == PrecomputeDevice::Auto => return Ok(None),
         Err(e) => bail!("--precompute-device gpu: {e}"),
     };
-    if device == PrecomputeDevice::Auto && ctx.adapter_info.device_type == DeviceType::Cpu {
+    if device == PrecomputeDevice::Auto && ctx.is_cpu_driver() {
         return Ok(None);
     }
     eprintln!("aresky: precomputing on the GPU: {}", ctx.describe());

@@ -383,7 +383,7 @@ fn tables_missing_from_the_cache_are_computed_on_the_gpu_when_asked() {
     let Some(ctx) = aresky_gpu::test_context() else {
         return;
     };
-    let cpu_driver = ctx.adapter_info.device_type == aresky_gpu::wgpu::DeviceType::Cpu;
+    let cpu_driver = ctx.is_cpu_driver();
     drop(ctx);
     let line = concat!(
         r#"{"id":1,"kind":"sky","camera":[0,0,3389502],"view":[0,0.3,1],"sun":[0.5,0,0.866]}"#,

@@ -62,7 +62,7 @@ fn gpu(c: &mut Criterion) {
     // 3 against 15 wavelengths (issue 11): the spectral groups one after
     // another, read back (as the view folds them into luminance). Small
     // tables on a CPU driver, where default ones take minutes a group.
-    let cpu_driver = ctx.adapter_info.device_type == aresky_gpu::wgpu::DeviceType::Cpu;
+    let cpu_driver = ctx.is_cpu_driver();
     let resolution = if cpu_driver {
         TableResolution::small()
     } else {

@@ -136,8 +136,7 @@ impl Backend {
         }
         match GpuContext::new() {
             Ok(ctx) => {
-                let is_cpu_driver =
-                    ctx.adapter_info.device_type == aresky_frame::wgpu::DeviceType::Cpu;
+                let is_cpu_driver = ctx.is_cpu_driver();
                 if choice == DeviceChoice::Auto && is_cpu_driver {
                     return Ok(cpu(format!(
                         "; the only adapter, {}, is a CPU driver (slower than the CPU path)",

@@ -287,7 +287,7 @@ impl Viewer {
             },
         };
         surface.configure(&ctx.device, &config);
-        let is_cpu_driver = ctx.adapter_info.device_type == wgpu::DeviceType::Cpu;
+        let is_cpu_driver = ctx.is_cpu_driver();
         let timers = GpuTimer::new(&ctx)
             .zip(GpuTimer::new(&ctx))
             .filter(|(t, _)| t.inside_encoders);

@@ -58,6 +58,12 @@ impl GpuContext {
         })
     }
 
+    /// Whether the adapter is a CPU driver (lavapipe, llvmpipe): slower
+    /// than the CPU paths, so `auto` choices pass it over.
+    pub fn is_cpu_driver(&self) -> bool {
+        self.adapter_info.device_type == wgpu::DeviceType::Cpu
+    }
+
     /// A one-line description of the adapter ("NVIDIA H100 (Vulkan, …)").
     pub fn describe(&self) -> String {
         let i = &self.adapter_info;
