@@ -26,6 +26,7 @@
 pub mod error;
 pub mod evaluate;
 pub mod io;
+pub mod math;
 pub mod memory;
 pub mod params;
 pub mod physics;

@@ -8,20 +8,23 @@ use super::radiance::PreviousOrder;
 use super::scattering_density::{DensityGroup, GroundIrradiance, PhaseKernels, ScatteringDensity};
 use super::single_scattering::SingleScattering;
 use super::{
-    delta_m_single_correction, for_each_texel_nu, irradiance, multiple_scattering,
-    scattering_density, single_scattering, PrecomputeSettings, Precomputer,
+    delta_m_single_correction, irradiance, multiple_scattering, scattering_density,
+    single_scattering, PrecomputeSettings, Precomputer,
 };
 use crate::error::Error;
 use crate::params::AtmosphereParameters;
 use crate::physics::phase::rayleigh_phase;
 use crate::tables::parameterization::{IrradianceGrid, ScatteringGrid};
 use crate::tables::{Table2D, Table4D};
+use rayon::prelude::*;
 use std::sync::Arc;
 
 pub(super) struct CpuChain<'a> {
     pub cache: &'a Precomputer,
     pub settings: &'a PrecomputeSettings,
     pub grid: ScatteringGrid,
+    /// The ν of each texel of `grid` (`precompute::texel_nus`).
+    pub texel_nus: Vec<f64>,
     pub igrid: IrradianceGrid,
     /// Number of wavelength groups.
     pub groups: usize,
@@ -89,6 +92,7 @@ impl OrderBackend for CpuChain<'_> {
                     &exact.1[g],
                     &chain.1[g],
                     &self.grid,
+                    &self.texel_nus,
                 )
             })
             .collect())
@@ -183,15 +187,23 @@ impl OrderBackend for CpuChain<'_> {
         delta: &Vec<Table4D>,
         scale: &[f32],
     ) -> Result<(), Error> {
+        let row = self.grid.dims[2] * self.grid.dims[3];
         for (g, (sum, delta)) in sum.iter_mut().zip(delta).enumerate() {
             let scale = group_scale(scale, g);
-            for_each_texel_nu(&self.grid, |texel, nu| {
-                let f = scale / rayleigh_phase(nu) as f32;
-                let o = 3 * texel;
-                for c in 0..3 {
-                    sum.data[o + c] += delta.data[o + c] * f;
-                }
-            });
+            sum.data
+                .par_chunks_mut(3 * row)
+                .zip(delta.data.par_chunks(3 * row))
+                .zip(self.texel_nus.par_chunks(row))
+                .for_each(|((sum, delta), nus)| {
+                    for ((sum, delta), &nu) in
+                        sum.chunks_exact_mut(3).zip(delta.chunks_exact(3)).zip(nus)
+                    {
+                        let f = scale / rayleigh_phase(nu) as f32;
+                        for c in 0..3 {
+                            sum[c] += delta[c] * f;
+                        }
+                    }
+                });
         }
         Ok(())
     }

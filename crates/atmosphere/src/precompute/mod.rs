@@ -25,6 +25,7 @@ use crate::params::AtmosphereParameters;
 use crate::physics::phase::rayleigh_phase;
 use crate::tables::parameterization::{IrradianceGrid, ScatteringGrid};
 use crate::tables::{Table4D, TableResolution, TableSet};
+use rayon::prelude::*;
 use scattering_density::{DensityQuadrature, PhaseKernels};
 use serde::{Deserialize, Serialize};
 
@@ -191,24 +192,22 @@ pub fn scattering_grid(params: &AtmosphereParameters, res: &TableResolution) -> 
     }
 }
 
-/// Calls `f(texel, ν)` for every texel of the scattering grid, in table
-/// order, with the ν the texel stands for.
-fn for_each_texel_nu(grid: &ScatteringGrid, mut f: impl FnMut(usize, f64)) {
-    let [n_r, n_mu, n_mus, n_nu] = grid.dims;
-    let mut texel = 0;
-    for ir in 0..n_r {
-        let r = grid.texel_r(ir);
-        for imu in 0..n_mu {
-            let (mu, _) = grid.texel_mu(r, imu);
-            for imus in 0..n_mus {
-                let mu_s = grid.texel_mu_s(imus);
-                for inu in 0..n_nu {
-                    f(texel, grid.texel_nu(inu, mu, mu_s));
-                    texel += 1;
-                }
+/// The ν every texel of the scattering grid stands for, in table order
+/// (rows in parallel).
+fn texel_nus(grid: &ScatteringGrid) -> Vec<f64> {
+    let [_, n_mu, n_mus, n_nu] = grid.dims;
+    let mu_s: Vec<f64> = (0..n_mus).map(|i| grid.texel_mu_s(i)).collect();
+    let mut out = vec![0.0; grid.dims.iter().product()];
+    out.par_chunks_mut(n_mus * n_nu)
+        .enumerate()
+        .for_each(|(i, row)| {
+            let r = grid.texel_r(i / n_mu);
+            let (mu, _) = grid.texel_mu(r, i % n_mu);
+            for (j, nu) in row.iter_mut().enumerate() {
+                *nu = grid.texel_nu(j % n_nu, mu, mu_s[j / n_nu]);
             }
-        }
-    }
+        });
+    out
 }
 
 /// The single scattering of the δ-M chain's stronger direct beam that the
@@ -227,18 +226,28 @@ fn delta_m_single_correction(
     exact: &single_scattering::SingleScattering,
     scaled: &single_scattering::SingleScattering,
     grid: &ScatteringGrid,
+    nus: &[f64],
 ) -> Table4D {
     let kept = delta_scaling::kept_fraction(params, chain);
     let mut out = Table4D::new(grid.dims);
-    for_each_texel_nu(grid, |texel, nu| {
-        let (p_r, p_m) = (rayleigh_phase(nu), chain.mie_phase(nu));
-        let o = 3 * texel;
-        for c in 0..3 {
-            let d_r = (scaled.rayleigh.data[o + c] - exact.rayleigh.data[o + c]) as f64;
-            let d_m = scaled.mie.data[o + c] as f64 - kept[c] * exact.mie.data[o + c] as f64;
-            out.data[o + c] = (d_r * p_r + d_m * p_m[c]) as f32;
-        }
-    });
+    // Whole (μs, ν) rows per task.
+    let row = grid.dims[2] * grid.dims[3];
+    out.data
+        .par_chunks_mut(3 * row)
+        .zip(nus.par_chunks(row))
+        .enumerate()
+        .for_each(|(i, (out, nus))| {
+            for (j, (out, &nu)) in out.chunks_exact_mut(3).zip(nus).enumerate() {
+                let (p_r, p_m) = (rayleigh_phase(nu), chain.mie_phase(nu));
+                let o = 3 * (i * row + j);
+                for c in 0..3 {
+                    let d_r = (scaled.rayleigh.data[o + c] - exact.rayleigh.data[o + c]) as f64;
+                    let d_m =
+                        scaled.mie.data[o + c] as f64 - kept[c] * exact.mie.data[o + c] as f64;
+                    out[c] = (d_r * p_r + d_m * p_m[c]) as f32;
+                }
+            }
+        });
     out
 }
 
@@ -357,10 +366,12 @@ impl Precomputer {
             .precompute_bytes()
             .and_then(|b| b.checked_mul(groups.len() as u64));
         crate::memory::check("resolution", bytes)?;
+        let grid = scattering_grid(&groups[0], res);
         let mut backend = cpu_chain::CpuChain {
             cache: self,
             settings,
-            grid: scattering_grid(&groups[0], res),
+            grid,
+            texel_nus: texel_nus(&grid),
             igrid: IrradianceGrid {
                 shell: groups[0].shell(),
             },

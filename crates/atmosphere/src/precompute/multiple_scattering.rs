@@ -5,14 +5,15 @@
 //!
 //! with ν constant along the ray and μs varying. Nodes, transmittance,
 //! densities and the (r, μ) interpolation are per ray: at each node the
-//! density is interpolated in (r, μ) once, into a (μs, ν) slice that every
-//! texel of the row reads with its own (μs, ν) weights, and one lookup
-//! reads every wavelength group's density (they lie side by side).
+//! density is interpolated in (r, μ) once and weighted by the node's
+//! factors, into a (μs, ν) slice of J's three channels per group that
+//! every texel of the row reads with its own (μs, ν) weights (one lookup
+//! for all wavelength groups: they lie side by side).
 
 use super::medium::{compute_rows, CpuMedium};
 use super::path::{trace_path, PathNode};
 use super::scattering_density::ScatteringDensity;
-use crate::tables::grid::RMuWeights;
+use crate::tables::grid::{MuSNuWeights, RMuWeights};
 use crate::tables::parameterization::ScatteringGrid;
 use crate::tables::Table4D;
 
@@ -39,8 +40,10 @@ pub fn compute_multiple_scattering(
         let (mu, ground) = grid.texel_mu(r, i % n_mu);
         let d = grid.shell.distance_to_nearest_boundary(r, mu, ground);
         let mut path: Vec<PathNode> = Vec::new();
-        // Per node and group: T(x, y) w β_R ρ_R and T(x, y) w β_M ρ_M.
-        let mut coefficients: Vec<[f32; 6]> = Vec::new();
+        // Per node: T(x, y) w β_R ρ_R and T(x, y) w β_M ρ_M of each
+        // group's channels, [node][group · 3 + channel].
+        let mut c_r: Vec<f32> = Vec::new();
+        let mut c_m: Vec<f32> = Vec::new();
         let mut nodes: Vec<Node> = Vec::new();
         for (g, m) in media.iter().enumerate() {
             trace_path(&m.params, &m.quad, r, mu, d, &mut path);
@@ -54,40 +57,47 @@ pub fn compute_multiple_scattering(
                         rm: grid.r_mu_weights(n.r, n.mu, ground),
                     })
                     .collect();
-                coefficients = vec![[0.0; 6]; nodes.len() * groups];
+                c_r = vec![0.0; nodes.len() * 3 * groups];
+                c_m = vec![0.0; nodes.len() * 3 * groups];
             }
             let beta_r = m.params.rayleigh_scattering_per_m();
             let beta_m = m.params.mie_scattering_per_m();
             for (j, n) in path.iter().enumerate() {
                 let w = n.transmittance * n.weight;
-                let a = (w * beta_r * n.rayleigh_density).as_vec3();
-                let b = (w * beta_m * n.mie_density).as_vec3();
-                coefficients[j * groups + g] = [a.x, a.y, a.z, b.x, b.y, b.z];
+                let o = 3 * (j * groups + g);
+                c_r[o..o + 3]
+                    .copy_from_slice(&(w * beta_r * n.rayleigh_density).as_vec3().to_array());
+                c_m[o..o + 3].copy_from_slice(&(w * beta_m * n.mie_density).as_vec3().to_array());
             }
         }
-        // Node by node: the density's (r, μ) slice at the node, then
-        // every (μs, ν) texel's lookup in it (a quarter of the taps of
-        // a 4D lookup per texel).
+        // Node by node: the weighted density's (r, μ) slice at the node,
+        // then every (μs, ν) texel's lookup in it (a quarter of the taps
+        // of a 4D lookup, and a half of the channels, per texel).
         let nu_values: Vec<f64> = mu_s_values
             .iter()
             .flat_map(|&mu_s| (0..n_nu).map(move |inu| grid.texel_nu(inu, mu, mu_s)))
             .collect();
-        let mut slice = vec![0.0f32; n_mus * n_nu * 6 * groups];
-        let mut f = vec![0.0f32; 6 * groups];
-        let mut l = vec![0.0f32; n_mus * n_nu * 3 * groups];
+        let mu_s_row: Vec<f64> = mu_s_values
+            .iter()
+            .flat_map(|&mu_s| std::iter::repeat_n(mu_s, n_nu))
+            .collect();
+        let texels = n_mus * n_nu;
+        let mut slice = vec![0.0f32; texels * 3 * groups];
+        let mut l = vec![0.0f32; texels * 3 * groups];
+        // The sun zenith cosine at the node, and the (μs, ν) units there.
+        let mut mu_s_t = vec![0.0; texels];
+        let (mut x_mu_s, mut x_nu) = (vec![0.0; texels], vec![0.0; texels]);
         for (j, n) in nodes.iter().enumerate() {
-            density.table.r_mu_slice_into(&n.rm, &mut slice);
-            let c = &coefficients[j * groups..(j + 1) * groups];
-            for (texel, (l, &nu)) in l.chunks_exact_mut(3 * groups).zip(&nu_values).enumerate() {
-                let mu_s = mu_s_values[texel / n_nu];
-                let mu_s_t = ((r * mu_s + n.t * nu) / n.r).clamp(-1.0, 1.0);
-                let sn = grid.mu_s_nu_weights(n.mu, mu_s_t, nu);
-                density.table.sample_slice_into(&slice, &sn, &mut f);
-                for ((l, f), c) in l.chunks_exact_mut(3).zip(f.chunks_exact(6)).zip(c) {
-                    for ch in 0..3 {
-                        l[ch] += c[ch] * f[ch] + c[ch + 3] * f[ch + 3];
-                    }
-                }
+            let c = 3 * groups * j..3 * groups * (j + 1);
+            weighted_slice_into(density, &n.rm, &c_r[c.clone()], &c_m[c], &mut slice);
+            let inv_r = 1.0 / n.r;
+            for ((m, &mu_s), &nu) in mu_s_t.iter_mut().zip(&mu_s_row).zip(&nu_values) {
+                *m = ((r * mu_s + n.t * nu) * inv_r).clamp(-1.0, 1.0);
+            }
+            grid.units_from_mu_s_nu(n.mu, &mu_s_t, &nu_values, &mut x_mu_s, &mut x_nu);
+            for (l, (&xs, &xn)) in l.chunks_exact_mut(3 * groups).zip(x_mu_s.iter().zip(&x_nu)) {
+                let sn = grid.mu_s_nu_weights_from_units(xs, xn);
+                add_bilinear(&slice, n_nu, &sn, l);
             }
         }
         // [texel][group][channel] → rows [group][texel][channel]
@@ -98,4 +108,72 @@ pub fn compute_multiple_scattering(
             }
         }
     })
+}
+
+/// The density at a node, weighted by the node's factors and summed over
+/// scatterers, as a (μs, ν) slice: slice[texel][group · 3 + channel] =
+/// Σ over the four (r, μ) taps of w · (c_R F_R + c_M F_M), with `c_r` and
+/// `c_m` the node's factors in the density's channel order (`slice` is
+/// overwritten). A texel's contribution is then a bilinear lookup in the
+/// slice: its (μs, ν) weights are the only per-texel work.
+fn weighted_slice_into(
+    density: &ScatteringDensity,
+    rm: &RMuWeights,
+    c_r: &[f32],
+    c_m: &[f32],
+    slice: &mut [f32],
+) {
+    let table = &density.table;
+    let [_, n_mu, n_mus, n_nu] = table.dims;
+    let k = table.channels;
+    let half = k / 2;
+    let len = n_mus * n_nu * k;
+    slice.fill(0.0);
+    let (fr, fmu) = (rm.fr as f32, rm.fmu as f32);
+    let (mut wc_r, mut wc_m) = (vec![0.0f32; half], vec![0.0f32; half]);
+    for (dr, wr) in [(0, 1.0 - fr), (1, fr)] {
+        for (dm, wm) in [(0, 1.0 - fmu), (1, fmu)] {
+            let w = wr * wm;
+            // Also skips NaN weights: never a row past the edge.
+            if w.is_nan() || w == 0.0 {
+                continue;
+            }
+            for i in 0..half {
+                (wc_r[i], wc_m[i]) = (w * c_r[i], w * c_m[i]);
+            }
+            let o = ((rm.ir + dr) * n_mu + rm.imu + dm) * len;
+            let rows = table.data[o..o + len].chunks_exact(k);
+            for (out, f) in slice.chunks_exact_mut(half).zip(rows) {
+                let (f_r, f_m) = f.split_at(half);
+                for i in 0..half {
+                    out[i] += wc_r[i] * f_r[i] + wc_m[i] * f_m[i];
+                }
+            }
+        }
+    }
+}
+
+/// Adds the bilinear (μs, ν) lookup of a [`weighted_slice_into`] slice
+/// (`acc.len()` channels per texel, `n_nu` texels per μs) to `acc`.
+#[inline]
+fn add_bilinear(slice: &[f32], n_nu: usize, sn: &MuSNuWeights, acc: &mut [f32]) {
+    let k = acc.len();
+    let (fmus, fnu) = (sn.fmus as f32, sn.fnu as f32);
+    for (ds, ws) in [(0, 1.0 - fmus), (1, fmus)] {
+        if ws.is_nan() || ws == 0.0 {
+            continue;
+        }
+        let t0 = ((sn.imus + ds) * n_nu + sn.inu) * k;
+        if fnu == 0.0 {
+            for (a, v) in acc.iter_mut().zip(&slice[t0..t0 + k]) {
+                *a += ws * v;
+            }
+        } else {
+            let (v0, v1) = slice[t0..t0 + 2 * k].split_at(k);
+            let (w0, w1) = (ws * (1.0 - fnu), ws * fnu);
+            for ((a, v0), v1) in acc.iter_mut().zip(v0).zip(v1) {
+                *a += w0 * v0 + w1 * v1;
+            }
+        }
+    }
 }

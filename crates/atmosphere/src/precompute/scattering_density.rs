@@ -30,12 +30,13 @@ use super::irradiance::compute_direct_irradiance;
 use super::radiance::PreviousOrder;
 use crate::params::AtmosphereParameters;
 use crate::physics::phase::{rayleigh_phase, PhaseArgument};
+use crate::tables::grid::RMuWeights;
 use crate::tables::lookup::{irradiance, transmittance_along_ray};
 use crate::tables::parameterization::{
     cos_sun_azimuth, IrradianceGrid, ScatteringGrid, TransmittanceGrid,
 };
 use crate::tables::{Table2D, Table4DChannels};
-use glam::DVec3;
+use glam::{DVec3, Vec4};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -142,40 +143,43 @@ impl PhaseKernels {
                 let r = grid.texel_r(i / n_mu);
                 let (mu_v, _) = grid.texel_mu(r, i % n_mu);
                 let sin_v = (1.0 - mu_v * mu_v).max(0.0).sqrt();
-                // The weighted integrand at every ψ, then its cosine
-                // transform: acc[m][c] = Σ_j cos(mψ_j) p_c(ν_j) w_j dμ.
+                // The weighted integrand at every ψ summed over the cell's
+                // sub-samples, then its cosine transform (linear, so one
+                // transform per cell serves all sub-samples):
+                // acc[m][c] = Σ_j cos(mψ_j) Σ_s p_c(ν_sj) w_j dμ.
                 let mut integrand = vec![0.0f64; psi.len() * columns];
                 let mut acc = vec![0.0f64; modes * columns];
                 for k in 0..polar {
                     let mu_hi = (PI * k as f64 / polar as f64).cos();
                     let mu_lo = (PI * (k + 1) as f64 / polar as f64).cos();
                     let dmu = (mu_hi - mu_lo) / sub as f64;
-                    acc.fill(0.0);
+                    integrand.fill(0.0);
                     for s in 0..sub {
                         let mu = mu_lo + (s as f64 + 0.5) * dmu;
                         let sin_i = (1.0 - mu * mu).max(0.0).sqrt();
                         for (p, &(cos_psi, w)) in integrand.chunks_exact_mut(columns).zip(&psi) {
                             let nu = (mu_v * mu + sin_v * sin_i * cos_psi).clamp(-1.0, 1.0);
                             let arg = PhaseArgument::new(nu);
-                            p[0] = rayleigh_phase(nu) * w * dmu;
+                            p[0] += rayleigh_phase(nu) * w * dmu;
                             for (g, params) in groups.iter().enumerate() {
                                 let pm = params.mie_phase_linear_at(&arg) * (w * dmu);
                                 let c = first_column[g];
-                                p[c] = pm.x;
+                                p[c] += pm.x;
                                 if !grey_mie[g] {
-                                    p[c + 1] = pm.y;
-                                    p[c + 2] = pm.z;
+                                    p[c + 1] += pm.y;
+                                    p[c + 2] += pm.z;
                                 }
                             }
                         }
-                        for (p, c) in integrand
-                            .chunks_exact(columns)
-                            .zip(cos_m_psi.chunks_exact(modes))
-                        {
-                            for (a, &c) in acc.chunks_exact_mut(columns).zip(c) {
-                                for (a, &p) in a.iter_mut().zip(p) {
-                                    *a += c * p;
-                                }
+                    }
+                    acc.fill(0.0);
+                    for (p, c) in integrand
+                        .chunks_exact(columns)
+                        .zip(cos_m_psi.chunks_exact(modes))
+                    {
+                        for (a, &c) in acc.chunks_exact_mut(columns).zip(c) {
+                            for (a, &p) in a.iter_mut().zip(p) {
+                                *a += c * p;
                             }
                         }
                     }
@@ -249,11 +253,21 @@ pub enum GroundIrradiance<'a> {
     Table(&'a Table2D),
 }
 
-/// F_R and F_M of one order, interleaved per texel: (F_R rgb, F_M rgb) of
-/// each wavelength group in turn, W m⁻² sr⁻¹ nm⁻¹ (radiance convolved with
-/// a normalised phase function).
+/// F_R and F_M of one order, interleaved per texel: F_R rgb of each
+/// wavelength group in turn, then F_M rgb of each, W m⁻² sr⁻¹ nm⁻¹
+/// (radiance convolved with a normalised phase function).
 pub struct ScatteringDensity {
     pub table: Table4DChannels,
+}
+
+/// An incoming polar cell of the density's sphere integral at one radius.
+struct IncomingCell {
+    mu_i: f64,
+    sin_i: f64,
+    rm: RMuWeights,
+    /// The distance (m) to the ground and each group's transmittance to it,
+    /// for cells that see the ground.
+    ground: Option<(f64, Vec<DVec3>)>,
 }
 
 /// One wavelength group's inputs to [`compute_scattering_density`].
@@ -293,6 +307,9 @@ pub fn compute_scattering_density(
             (0..modes).map(move |m| (m as f64 * phi).cos())
         })
         .collect();
+    let cos_phi_in: Vec<f64> = (0..half_az)
+        .map(|l| ((l as f64 + 0.5) * dphi).cos())
+        .collect();
     let block = channels * n_mu * n_mus * n_nu;
     out.table
         .data
@@ -300,44 +317,62 @@ pub fn compute_scattering_density(
         .enumerate()
         .for_each(|(ir, f_block)| {
             let r = grid.texel_r(ir);
-            // [group][k · modes + m]
-            let mut a = vec![DVec3::ZERO; n_groups * polar * modes];
-            let mut g_r = vec![DVec3::ZERO; modes];
-            let mut g_m = vec![DVec3::ZERO; modes];
-            let mut cos_m = vec![0.0; modes];
-            for imus in 0..n_mus {
-                let mu_s = grid.texel_mu_s(imus);
-                let sin_s = (1.0 - mu_s * mu_s).max(0.0).sqrt();
-                // Cosine series of the incoming field, per polar cell.
-                a.iter_mut().for_each(|x| *x = DVec3::ZERO);
-                for k in 0..polar {
+            // What depends on the incoming polar cell only: its direction,
+            // its (r, μ) table weights and, for cells that see the ground,
+            // the distance to it and each group's transmittance there.
+            let cells: Vec<IncomingCell> = (0..polar)
+                .map(|k| {
                     let th = PI * (k as f64 + 0.5) / polar as f64;
                     let (mu_i, sin_i) = (th.cos(), th.sin());
                     let hits_ground = grid.shell.ray_intersects_ground(r, mu_i);
-                    for l in 0..half_az {
-                        let phi = (l as f64 + 0.5) * dphi;
-                        let nu_i = sin_i * phi.cos() * sin_s + mu_i * mu_s;
-                        let rm = grid.r_mu_weights(r, mu_i, hits_ground);
-                        let sn = grid.mu_s_nu_weights(mu_i, mu_s, nu_i);
-                        // The ground point the ray meets (distance, sun cosine there).
-                        let ground = hits_ground.then(|| {
-                            let d = grid.shell.distance_to_bottom_boundary(r, mu_i);
-                            (d, ((r * mu_s + d * nu_i) / bottom).clamp(-1.0, 1.0))
-                        });
-                        // Both mirror halves: a_0 = mean, a_m = 2·mean(L cos mφ).
-                        let base = 2.0 / q.azimuth as f64;
-                        let c = &cos_in[l * modes..(l + 1) * modes];
-                        for (g, grp) in groups.iter().enumerate() {
-                            let mut li = grp.previous.radiance_at(grp.params, &rm, &sn, nu_i);
-                            if let Some((d, mu_s_g)) = ground {
-                                let t = transmittance_along_ray(
-                                    grp.optical_depth,
-                                    &tgrid,
-                                    r,
-                                    mu_i,
-                                    d,
-                                    true,
-                                );
+                    let ground = hits_ground.then(|| {
+                        let d = grid.shell.distance_to_bottom_boundary(r, mu_i);
+                        let t = groups
+                            .iter()
+                            .map(|g| {
+                                transmittance_along_ray(g.optical_depth, &tgrid, r, mu_i, d, true)
+                            })
+                            .collect();
+                        (d, t)
+                    });
+                    IncomingCell {
+                        mu_i,
+                        sin_i,
+                        rm: grid.r_mu_weights(r, mu_i, hits_ground),
+                        ground,
+                    }
+                })
+                .collect();
+            // The incoming field's cosine series [group][k · modes + m],
+            // (0, rgb) per entry to match the kernels' (Rayleigh, Mie rgb).
+            let mut a = vec![Vec4::ZERO; n_groups * polar * modes];
+            let mut a64 = vec![DVec3::ZERO; modes];
+            let mut g_r = vec![Vec4::ZERO; modes];
+            let mut g_m = vec![Vec4::ZERO; modes];
+            let mut azimuths = vec![(0.0, grid.mu_s_nu_weights(1.0, 1.0, 1.0), 0.0); half_az];
+            // cos(mφ) of each ν texel of a view, [inu][m].
+            let mut cos_m = vec![0.0f32; n_nu * modes];
+            for imus in 0..n_mus {
+                let mu_s = grid.texel_mu_s(imus);
+                let sin_s = (1.0 - mu_s * mu_s).max(0.0).sqrt();
+                for (k, cell) in cells.iter().enumerate() {
+                    // Each incoming azimuth's ν, table weights and the
+                    // sun's zenith cosine at the ground point it sees.
+                    for (l, az) in azimuths.iter_mut().enumerate() {
+                        let nu_i = cell.sin_i * cos_phi_in[l] * sin_s + cell.mu_i * mu_s;
+                        *az = (
+                            nu_i,
+                            grid.mu_s_nu_weights(cell.mu_i, mu_s, nu_i),
+                            cell.ground.as_ref().map_or(0.0, |(d, _)| {
+                                ((r * mu_s + d * nu_i) / bottom).clamp(-1.0, 1.0)
+                            }),
+                        );
+                    }
+                    for (g, grp) in groups.iter().enumerate() {
+                        a64.fill(DVec3::ZERO);
+                        for (l, &(nu_i, sn, mu_s_g)) in azimuths.iter().enumerate() {
+                            let mut li = grp.previous.radiance_at(grp.params, &cell.rm, &sn, nu_i);
+                            if let Some((_, t)) = &cell.ground {
                                 let e = match grp.ground {
                                     GroundIrradiance::Direct => compute_direct_irradiance(
                                         grp.params,
@@ -349,49 +384,61 @@ pub fn compute_scattering_density(
                                         irradiance(tab, &igrid, bottom, mu_s_g)
                                     }
                                 };
-                                li += t * (grp.params.ground_albedo / PI) * e;
+                                li += t[g] * (grp.params.ground_albedo / PI) * e;
                             }
-                            let a = &mut a[(g * polar + k) * modes..(g * polar + k + 1) * modes];
-                            a[0] += li * base;
+                            // Both mirror halves: a_0 = mean, a_m = 2·mean(L cos mφ).
+                            let base = 2.0 / q.azimuth as f64;
+                            let c = &cos_in[l * modes..(l + 1) * modes];
+                            a64[0] += li * base;
                             for m in 1..modes {
-                                a[m] += li * (2.0 * base * c[m]);
+                                a64[m] += li * (2.0 * base * c[m]);
                             }
+                        }
+                        let a = &mut a[(g * polar + k) * modes..(g * polar + k + 1) * modes];
+                        for (a, v) in a.iter_mut().zip(&a64) {
+                            *a = Vec4::new(0.0, v.x as f32, v.y as f32, v.z as f32);
                         }
                     }
                 }
                 for imu in 0..n_mu {
                     let (mu_v, _) = grid.texel_mu(r, imu);
+                    for (inu, cos_m) in cos_m.chunks_exact_mut(modes).enumerate() {
+                        let nu = grid.texel_nu(inu, mu_v, mu_s);
+                        let cos_phi = cos_sun_azimuth(mu_v, mu_s, nu);
+                        // cos(mφ) by the Chebyshev recurrence.
+                        let (mut c0, mut c1) = (1.0, cos_phi);
+                        for c in cos_m.iter_mut() {
+                            *c = c0 as f32;
+                            (c0, c1) = (c1, 2.0 * cos_phi * c1 - c0);
+                        }
+                    }
                     for (g, grp) in groups.iter().enumerate() {
                         let kern = grp.kernels.view(ir, imu);
                         let a = &a[g * polar * modes..(g + 1) * polar * modes];
-                        g_r.iter_mut().for_each(|x| *x = DVec3::ZERO);
-                        g_m.iter_mut().for_each(|x| *x = DVec3::ZERO);
-                        for k in 0..polar {
-                            for m in 0..modes {
-                                let b = kern[k * modes + m];
-                                let ak = a[k * modes + m];
-                                g_r[m] += ak * b[0] as f64;
-                                g_m[m] += ak * DVec3::new(b[1] as f64, b[2] as f64, b[3] as f64);
+                        g_r.fill(Vec4::ZERO);
+                        g_m.fill(Vec4::ZERO);
+                        // Lanes 1–3 carry the channels: (0, a) · B_R
+                        // and (0, a) ⊙ (B_R, B_M rgb).
+                        for (kern, a) in kern.chunks_exact(modes).zip(a.chunks_exact(modes)) {
+                            for (((gr, gm), b), a) in g_r.iter_mut().zip(&mut g_m).zip(kern).zip(a)
+                            {
+                                let b = Vec4::from_array(*b);
+                                *gr += *a * b.x;
+                                *gm += *a * b;
                             }
                         }
-                        for inu in 0..n_nu {
-                            let nu = grid.texel_nu(inu, mu_v, mu_s);
-                            let cos_phi = cos_sun_azimuth(mu_v, mu_s, nu);
-                            // cos(mφ) by the Chebyshev recurrence.
-                            cos_m[0] = 1.0;
-                            if modes > 1 {
-                                cos_m[1] = cos_phi;
+                        for (inu, cos_m) in cos_m.chunks_exact(modes).enumerate() {
+                            let mut fr = Vec4::ZERO;
+                            let mut fm = Vec4::ZERO;
+                            for ((gr, gm), &c) in g_r.iter().zip(&g_m).zip(cos_m) {
+                                fr += *gr * c;
+                                fm += *gm * c;
                             }
-                            for m in 2..modes {
-                                cos_m[m] = 2.0 * cos_phi * cos_m[m - 1] - cos_m[m - 2];
-                            }
-                            let fr: DVec3 = g_r.iter().zip(&cos_m).map(|(g, c)| *g * *c).sum();
-                            let fm: DVec3 = g_m.iter().zip(&cos_m).map(|(g, c)| *g * *c).sum();
-                            let o = channels * ((imu * n_mus + imus) * n_nu + inu) + 6 * g;
-                            f_block[o..o + 3]
-                                .copy_from_slice(&fr.max(DVec3::ZERO).as_vec3().to_array());
-                            f_block[o + 3..o + 6]
-                                .copy_from_slice(&fm.max(DVec3::ZERO).as_vec3().to_array());
+                            let (fr, fm) = (fr.max(Vec4::ZERO), fm.max(Vec4::ZERO));
+                            let o = channels * ((imu * n_mus + imus) * n_nu + inu) + 3 * g;
+                            f_block[o..o + 3].copy_from_slice(&[fr.y, fr.z, fr.w]);
+                            let o = o + 3 * n_groups;
+                            f_block[o..o + 3].copy_from_slice(&[fm.y, fm.z, fm.w]);
                         }
                     }
                 }

@@ -18,6 +18,7 @@
 //!   ([`unit_from_azimuth`]).
 
 use super::grid::{lerp_index, MuSNuWeights, RMuWeights};
+use crate::math::acos_poly;
 use crate::physics::geometry::{clamp_cosine, safe_sqrt, Shell};
 
 /// The sky half's unit coordinate x of y, the distance to the top
@@ -165,13 +166,21 @@ impl ScatteringGrid {
     /// Interpolation weights for the (μs, ν) part of a lookup.
     #[inline]
     pub fn mu_s_nu_weights(&self, mu: f64, mu_s: f64, nu: f64) -> MuSNuWeights {
-        let (imus, fmus) = lerp_index(self.unit_from_mu_s(mu_s), self.dims[2]);
-        let (inu, fnu) = lerp_index(Self::unit_from_nu(mu, mu_s, nu), self.dims[3]);
-        // Texels sit exactly on ν slices; snap rounding noise so the lookup
+        self.mu_s_nu_weights_from_units(self.unit_from_mu_s(mu_s), Self::unit_from_nu(mu, mu_s, nu))
+    }
+
+    /// Interpolation weights for the (μs, ν) part of a lookup at the unit
+    /// coordinates (x_μs, x_ν).
+    #[inline]
+    pub fn mu_s_nu_weights_from_units(&self, x_mu_s: f64, x_nu: f64) -> MuSNuWeights {
+        let (imus, fmus) = lerp_index(x_mu_s, self.dims[2]);
+        let (inu, fnu) = lerp_index(x_nu, self.dims[3]);
+        // Texels sit exactly on ν slices; snap rounding noise (and the
+        // batch map's polynomial acos, 3·10⁻⁸ of a texel) so the lookup
         // reads one slice.
-        let (inu, fnu) = if fnu < 1e-9 {
+        let (inu, fnu) = if fnu < 1e-6 {
             (inu, 0.0)
-        } else if fnu > 1.0 - 1e-9 {
+        } else if fnu > 1.0 - 1e-6 {
             (inu + 1, 0.0)
         } else {
             (inu, fnu)
@@ -181,6 +190,47 @@ impl ScatteringGrid {
             fmus,
             inu: inu.min(self.dims[3] - 1),
             fnu: if inu + 1 >= self.dims[3] { 0.0 } else { fnu },
+        }
+    }
+
+    /// The unit coordinates (x_μs, x_ν) of many (μs, ν) pairs at one view
+    /// zenith cosine μ, into `x_mu_s` and `x_nu`: [`Self::unit_from_mu_s`]
+    /// and [`Self::unit_from_nu`] with the constants hoisted and acos by
+    /// [`crate::math::acos_poly`], so the loop has no call and vectorises (the
+    /// multiple-scattering integral evaluates it at every texel of every
+    /// ray node).
+    pub fn units_from_mu_s_nu(
+        &self,
+        mu: f64,
+        mu_s: &[f64],
+        nu: &[f64],
+        x_mu_s: &mut [f64],
+        x_nu: &mut [f64],
+    ) {
+        let bottom = self.shell.bottom_radius_m;
+        let top2 = self.shell.top_radius_m * self.shell.top_radius_m;
+        let d_min = self.shell.top_radius_m - bottom;
+        let d_max = self.shell.horizon_length_m();
+        let big_d = self.shell.distance_to_top_boundary(bottom, self.mu_s_min);
+        let big_a = (big_d - d_min) / (d_max - d_min);
+        let sin2_mu = 1.0 - mu * mu;
+        let n = mu_s.len();
+        let (nu, x_mu_s, x_nu) = (&nu[..n], &mut x_mu_s[..n], &mut x_nu[..n]);
+        for i in 0..n {
+            let ms = mu_s[i];
+            // unit_from_mu_s
+            let disc = bottom * bottom * (ms * ms - 1.0) + top2;
+            let d = (-bottom * ms + disc.max(0.0).sqrt()).max(0.0);
+            let a = (d - d_min) / (d_max - d_min);
+            x_mu_s[i] = ((1.0 - a / big_a).max(0.0) / (1.0 + a)).clamp(0.0, 1.0);
+            // unit_from_nu (cos_sun_azimuth, then unit_from_azimuth)
+            let s = (sin2_mu * (1.0 - ms * ms)).max(0.0).sqrt();
+            let cos_phi = if s > 1e-9 {
+                ((nu[i] - mu * ms) / s).clamp(-1.0, 1.0)
+            } else {
+                1.0
+            };
+            x_nu[i] = 1.0 - (acos_poly(cos_phi) * std::f64::consts::FRAC_1_PI).sqrt();
         }
     }
 

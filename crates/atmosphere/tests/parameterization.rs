@@ -1,0 +1,111 @@
+//! The scattering grid's batch coordinate map, which the multiple-scattering
+//! integral evaluates at every texel of every ray node, against the scalar
+//! map every lookup uses, and the polynomial acos and exp of the hot loops
+//! against the library's.
+
+use aresky_atmosphere::math::{acos_poly, exp_poly};
+use aresky_atmosphere::params::presets::preset;
+use aresky_atmosphere::precompute::scattering_grid;
+use aresky_atmosphere::tables::parameterization::ScatteringGrid;
+use aresky_atmosphere::tables::TableResolution;
+
+#[test]
+fn polynomial_acos_is_within_its_published_error() {
+    let n = 200_000;
+    let (mut worst_abs, mut worst_rel) = (0.0f64, 0.0f64);
+    for i in 0..=n {
+        let x = -1.0 + 2.0 * i as f64 / n as f64;
+        let (a, b) = (acos_poly(x), x.acos());
+        worst_abs = worst_abs.max((a - b).abs());
+        if b > 0.0 {
+            worst_rel = worst_rel.max((a - b).abs() / b);
+        }
+    }
+    // Abramowitz & Stegun 4.4.46: |ε| ≤ 2·10⁻⁸ on [0, 1], mirrored below 0.
+    assert!(worst_abs <= 2.5e-8, "acos off by {worst_abs:e} rad");
+    // The error vanishes with acos near x = 1 (√(1 − x) factor), so the
+    // sun's azimuth coordinate stays exact toward the sun.
+    assert!(worst_rel <= 2e-8, "acos off by {worst_rel:e} of itself");
+    assert_eq!(acos_poly(1.0), 0.0);
+    assert_eq!(acos_poly(2.0), 0.0, "clamped like the map's cosines");
+}
+
+#[test]
+fn polynomial_exp_matches_the_library_exp() {
+    let mut worst = 0.0f64;
+    for i in 0..=2_000_000 {
+        let x = -708.0 * (i as f64 / 2e6).powi(2);
+        let (a, b) = (exp_poly(x), x.exp());
+        worst = worst.max((a - b).abs() / b);
+    }
+    assert!(worst <= 1e-12, "e^x off by {worst:e} of itself");
+    assert_eq!(exp_poly(0.0), 1.0);
+    assert_eq!(exp_poly(1.0), 1.0, "x > 0 is taken as 0");
+    assert!(exp_poly(-1e6) < 1e-307);
+    assert!(exp_poly(f64::NAN).is_nan(), "NaN propagates, as in exp");
+}
+
+fn grids() -> Vec<(&'static str, ScatteringGrid)> {
+    ["mars", "earth", "mars-dust-storm"]
+        .into_iter()
+        .map(|name| {
+            let p = preset(name).unwrap();
+            (name, scattering_grid(&p, &TableResolution::default()))
+        })
+        .collect()
+}
+
+#[test]
+fn batch_coordinates_match_the_scalar_map() {
+    for (name, grid) in grids() {
+        let mut worst = (0.0f64, 0.0f64);
+        for imu in 0..=40 {
+            let mu = -1.0 + imu as f64 / 20.0;
+            // Every possible (μs, ν) at this μ: ν from the sun's azimuth,
+            // including the vertical sun and the azimuths 0 and π.
+            let mut mu_s = Vec::new();
+            let mut nu = Vec::new();
+            for ims in 0..=50 {
+                let ms = -1.0 + ims as f64 / 25.0;
+                let s = ((1.0 - mu * mu) * (1.0 - ms * ms)).max(0.0).sqrt();
+                for iphi in 0..=36 {
+                    let phi = std::f64::consts::PI * (iphi as f64 / 36.0).powi(2);
+                    mu_s.push(ms);
+                    nu.push(mu * ms + s * phi.cos());
+                }
+            }
+            let (mut x_mu_s, mut x_nu) = (vec![0.0; nu.len()], vec![0.0; nu.len()]);
+            grid.units_from_mu_s_nu(mu, &mu_s, &nu, &mut x_mu_s, &mut x_nu);
+            for i in 0..nu.len() {
+                let a = grid.unit_from_mu_s(mu_s[i]);
+                let b = ScatteringGrid::unit_from_nu(mu, mu_s[i], nu[i]);
+                worst.0 = worst.0.max((x_mu_s[i] - a).abs());
+                worst.1 = worst.1.max((x_nu[i] - b).abs());
+            }
+        }
+        // μs: the same arithmetic with constants hoisted (rounding only).
+        assert!(worst.0 <= 1e-12, "{name}: x_μs off by {:e}", worst.0);
+        // ν: acos to 2·10⁻⁸ rad, then √(φ/π): 10⁻⁶ of a unit is 10⁻⁵ of
+        // the default grid's ν texel.
+        assert!(worst.1 <= 1e-6, "{name}: x_ν off by {:e}", worst.1);
+    }
+}
+
+#[test]
+fn weights_from_batch_units_equal_the_scalar_weights() {
+    for (name, grid) in grids() {
+        let (mu, ms) = (0.3, 0.1);
+        for inu in 0..grid.dims[3] {
+            // Exactly on a ν texel: the snap to one slice must survive
+            // the batch map's rounding.
+            let nu = grid.texel_nu(inu, mu, ms);
+            let (mut xs, mut xn) = ([0.0], [0.0]);
+            grid.units_from_mu_s_nu(mu, &[ms], &[nu], &mut xs, &mut xn);
+            let a = grid.mu_s_nu_weights_from_units(xs[0], xn[0]);
+            let b = grid.mu_s_nu_weights(mu, ms, nu);
+            assert_eq!((a.imus, a.inu), (b.imus, b.inu), "{name}: ν texel {inu}");
+            assert!((a.fmus - b.fmus).abs() < 1e-12 && (a.fnu - b.fnu).abs() < 1e-6);
+            assert_eq!(a.fnu, 0.0, "{name}: ν texel {inu} reads one slice");
+        }
+    }
+}
