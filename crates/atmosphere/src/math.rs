@@ -32,7 +32,7 @@ pub fn acos_poly(x: f64) -> f64 {
 /// e^x for x ≤ 0 (x above 0 is taken as 0, below −708 as −708, where
 /// e^x < 10⁻³⁰⁷ is 0 to any f32 table; NaN stays NaN): x = k ln 2 + y
 /// with |y| ≤ ln 2 / 2 (Cody–Waite, ln 2 in two parts), e^y by its Taylor
-/// series to y¹¹ (relative error ≤ 3·10⁻¹³), and 2^k by building the
+/// series to y¹⁰ (relative error ≤ 3·10⁻¹³), and 2^k by building the
 /// float's exponent bits, so that no step is a call or a branch.
 #[inline]
 pub fn exp_poly(x: f64) -> f64 {
@@ -44,11 +44,21 @@ pub fn exp_poly(x: f64) -> f64 {
     let shifted = x * std::f64::consts::LOG2_E + SHIFT;
     let k = shifted - SHIFT;
     let y = (x - k * LN2_HI) - k * LN2_LO;
-    // Σ yⁿ/n!, n ≤ 11, by Horner.
-    let mut p = 1.0;
-    for n in (1..=11).rev() {
-        p = 1.0 + p * y / n as f64;
-    }
+    // Σ yⁿ/n!, n ≤ 10, by Horner.
+    const C: [f64; 11] = [
+        1.0,
+        1.0,
+        1.0 / 2.0,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5040.0,
+        1.0 / 40320.0,
+        1.0 / 362880.0,
+        1.0 / 3628800.0,
+    ];
+    let p = C.iter().rev().fold(0.0, |p, &c| p * y + c);
     // k as an integer, from the mantissa of `shifted` (|k| < 2⁵¹).
     let k_bits = shifted.to_bits().wrapping_sub(SHIFT.to_bits());
     let scale = f64::from_bits(k_bits.wrapping_add(1023) << 52);

@@ -69,7 +69,22 @@ impl OrderBackend for CpuChain<'_> {
     }
 
     fn single_scattering(&mut self, m: &Vec<CpuMedium>) -> Result<Vec<SingleScattering>, Error> {
-        Ok(single_scattering::compute_single_scattering(m, &self.grid))
+        let media: Vec<&CpuMedium> = m.iter().collect();
+        Ok(single_scattering::compute_single_scattering(
+            &media, &self.grid,
+        ))
+    }
+
+    fn single_scattering_pair(
+        &mut self,
+        a: &Vec<CpuMedium>,
+        b: &Vec<CpuMedium>,
+    ) -> Result<(Vec<SingleScattering>, Vec<SingleScattering>), Error> {
+        // One pass: the δ-M twin has the atmosphere's geometry.
+        let media: Vec<&CpuMedium> = a.iter().chain(b).collect();
+        let mut s = single_scattering::compute_single_scattering(&media, &self.grid);
+        let s_b = s.split_off(a.len());
+        Ok((s, s_b))
     }
 
     fn phase_kernels(&mut self, chain: &Vec<CpuMedium>) -> Result<Vec<Arc<PhaseKernels>>, Error> {

@@ -69,6 +69,15 @@ pub trait OrderBackend {
 
     fn medium(&mut self, params: &Self::Params) -> Result<Self::Medium, Self::Error>;
     fn single_scattering(&mut self, m: &Self::Medium) -> Result<Self::Single, Self::Error>;
+    /// The single scattering of an atmosphere and of its δ-M-scaled twin
+    /// (the same geometry): a backend that shares the work overrides it.
+    fn single_scattering_pair(
+        &mut self,
+        a: &Self::Medium,
+        b: &Self::Medium,
+    ) -> Result<(Self::Single, Self::Single), Self::Error> {
+        Ok((self.single_scattering(a)?, self.single_scattering(b)?))
+    }
     fn phase_kernels(&mut self, chain: &Self::Medium) -> Result<Self::Kernels, Self::Error>;
     /// `precompute::delta_m_single_correction`: ΔL of the chain's stronger
     /// direct beam, radiance.
@@ -236,8 +245,21 @@ pub fn compute_orders<B: OrderBackend>(
 ) -> Result<ChainTables<B>, B::Error> {
     progress(Stage::Transmittance);
     let medium = b.medium(params)?;
+    // Orders ≥ 2 in the δ-M scaled atmosphere if the aerosol peak is
+    // narrower than the density's polar cells.
+    let theta_c = std::f64::consts::PI / settings.density.polar as f64;
+    let scaled = match params.delta_scaled(theta_c) {
+        Some(sp) if settings.scattering_orders >= 2 => Some(b.medium(&sp)?),
+        _ => None,
+    };
     progress(Stage::SingleScattering);
-    let single = b.single_scattering(&medium)?;
+    let (single, mut scaled_single) = match &scaled {
+        Some(m) => {
+            let (s, s_scaled) = b.single_scattering_pair(&medium, m)?;
+            (s, Some(s_scaled))
+        }
+        None => (b.single_scattering(&medium)?, None),
+    };
     let mut scattering = b.scattering_sum(&single)?;
     let mut irradiance = b.irradiance_sum()?;
     let track = B::CHEAP_TOTALS || settings.order_tolerance.is_some();
@@ -257,21 +279,12 @@ pub fn compute_orders<B: OrderBackend>(
     let mut order_contributions = if track { vec![1.0] } else { Vec::new() };
     let mut extrapolated_tail = 0.0;
     if settings.scattering_orders >= 2 {
-        // Orders ≥ 2 in the δ-M scaled atmosphere if the aerosol peak is
-        // narrower than the density's polar cells.
-        let theta_c = std::f64::consts::PI / settings.density.polar as f64;
-        let (scaled, mut scaled_single) = match params.delta_scaled(theta_c) {
-            Some(sp) => {
-                let m = b.medium(&sp)?;
-                let s = b.single_scattering(&m)?;
-                let corr = b.delta_m_single_correction((&medium, &single), (&m, &s))?;
-                let e = b.indirect_irradiance(&medium, Source::Multiple(&corr))?;
-                b.accumulate_scattering(&mut scattering, &corr, &[1.0])?;
-                b.accumulate_irradiance(&mut irradiance, &e, &[1.0])?;
-                (Some(m), Some(s))
-            }
-            None => (None, None),
-        };
+        if let (Some(m), Some(s)) = (&scaled, &scaled_single) {
+            let corr = b.delta_m_single_correction((&medium, &single), (m, s))?;
+            let e = b.indirect_irradiance(&medium, Source::Multiple(&corr))?;
+            b.accumulate_scattering(&mut scattering, &corr, &[1.0])?;
+            b.accumulate_irradiance(&mut irradiance, &e, &[1.0])?;
+        }
         let chain = scaled.as_ref().unwrap_or(&medium);
         progress(Stage::PhaseKernels);
         let kernels = b.phase_kernels(chain)?;

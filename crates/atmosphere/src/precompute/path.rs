@@ -17,7 +17,9 @@ pub struct PathNode {
     pub r: f64,
     /// Zenith cosine of the ray direction at the node.
     pub mu: f64,
-    /// Transmittance from the ray origin to the node.
+    /// Optical depth from the ray origin to the node (per channel).
+    pub optical_depth: DVec3,
+    /// Transmittance from the ray origin to the node, e^−optical_depth.
     pub transmittance: DVec3,
     pub rayleigh_density: f64,
     pub mie_density: f64,
@@ -91,6 +93,7 @@ pub fn trace_path(
                 } else {
                     1.0
                 },
+                optical_depth: tau,
                 transmittance: DVec3::new((-tau.x).exp(), (-tau.y).exp(), (-tau.z).exp()),
                 rayleigh_density: params.rayleigh_density(h),
                 mie_density: params.mie_density(h),

@@ -82,6 +82,23 @@ pub struct Bilinear {
     fy: f64,
 }
 
+impl Bilinear {
+    /// The lookup's four (texel, weight) taps in a table `width` texels
+    /// wide (texel = y · width + x), for tables laid out like a
+    /// [`Table2D`] with any number of channels.
+    #[inline]
+    pub fn taps(&self, width: usize) -> [(usize, f64); 4] {
+        let t = self.iy * width + self.ix;
+        let (fx, fy) = (self.fx, self.fy);
+        [
+            (t, (1.0 - fx) * (1.0 - fy)),
+            (t + 1, fx * (1.0 - fy)),
+            (t + width, (1.0 - fx) * fy),
+            (t + width + 1, fx * fy),
+        ]
+    }
+}
+
 /// A 4D RGB table indexed [r][μ][μs][ν] (ν fastest).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table4D {

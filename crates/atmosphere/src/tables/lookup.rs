@@ -116,6 +116,19 @@ impl SunLookup {
             weights: table.weights(x, y),
         }
     }
+
+    /// The visible fraction of the sun's disc, or `None` if it is all
+    /// below the horizon.
+    #[inline]
+    pub fn visible(&self) -> Option<f64> {
+        (self.visible > 0.0).then_some(self.visible)
+    }
+
+    /// The optical-depth tables' bilinear weights.
+    #[inline]
+    pub fn weights(&self) -> &Bilinear {
+        &self.weights
+    }
 }
 
 /// [`transmittance_to_sun`] from a prepared lookup.
