@@ -80,6 +80,8 @@ pub fn compute_single_scattering(
                 nodes = path.clone();
                 tau_view = vec![0.0; nodes.len() * channels];
             }
+            // (The same profiles cut every medium's rays alike.)
+            debug_assert_eq!(path.len(), nodes.len());
             for (j, n) in path.iter().enumerate() {
                 let o = j * channels + 3 * g;
                 tau_view[o..o + 3].copy_from_slice(&n.optical_depth.to_array());
