@@ -116,6 +116,11 @@ pub(crate) fn scattering_texture_size(r: &TableResolution) -> [u32; 3] {
     ]
 }
 
+/// The optical-depth (transmittance) table's texture: (μ, r).
+pub(crate) fn transmittance_texture_size(r: &TableResolution) -> [u32; 3] {
+    [r.transmittance_mu as u32, r.transmittance_r as u32, 1]
+}
+
 /// The irradiance table's texture: (μs, r).
 pub(crate) fn irradiance_texture_size(r: &TableResolution) -> [u32; 3] {
     [r.irradiance_mu_s as u32, r.irradiance_r as u32, 1]
@@ -145,7 +150,7 @@ fn check_texture_limits(device: &wgpu::Device, r: &TableResolution) -> Result<()
     )?;
     too_big(
         "transmittance",
-        [r.transmittance_mu as u32, r.transmittance_r as u32, 1],
+        transmittance_texture_size(r),
         limits.max_texture_dimension_2d,
     )?;
     too_big(
@@ -280,7 +285,7 @@ impl GpuAtmosphere {
         let optical_depth = table_texture(
             device,
             "aresky optical depth",
-            [r.transmittance_mu as u32, r.transmittance_r as u32, 1],
+            transmittance_texture_size(r),
             D2,
         );
         let irradiance = table_texture(device, "aresky irradiance", irradiance_texture_size(r), D2);
