@@ -35,6 +35,11 @@ pub fn compute_multiple_scattering(
     let [_, n_mu, n_mus, n_nu] = grid.dims;
     let row = 3 * n_mus * n_nu;
     let mu_s_values: Vec<f64> = (0..n_mus).map(|i| grid.texel_mu_s(i)).collect();
+    // Each (μs, ν) texel's μs, the same in every row.
+    let mu_s_row: Vec<f64> = mu_s_values
+        .iter()
+        .flat_map(|&mu_s| std::iter::repeat_n(mu_s, n_nu))
+        .collect();
     compute_rows(grid.dims, groups, |i, rows| {
         let r = grid.texel_r(i / n_mu);
         let (mu, ground) = grid.texel_mu(r, i % n_mu);
@@ -63,7 +68,7 @@ pub fn compute_multiple_scattering(
             let beta_r = m.params.rayleigh_scattering_per_m();
             let beta_m = m.params.mie_scattering_per_m();
             for (j, n) in path.iter().enumerate() {
-                let w = n.transmittance * n.weight;
+                let w = n.transmittance() * n.weight;
                 let o = 3 * (j * groups + g);
                 c_r[o..o + 3]
                     .copy_from_slice(&(w * beta_r * n.rayleigh_density).as_vec3().to_array());
@@ -77,19 +82,23 @@ pub fn compute_multiple_scattering(
             .iter()
             .flat_map(|&mu_s| (0..n_nu).map(move |inu| grid.texel_nu(inu, mu, mu_s)))
             .collect();
-        let mu_s_row: Vec<f64> = mu_s_values
-            .iter()
-            .flat_map(|&mu_s| std::iter::repeat_n(mu_s, n_nu))
-            .collect();
         let texels = n_mus * n_nu;
         let mut slice = vec![0.0f32; texels * 3 * groups];
+        let mut scratch = vec![0.0f32; 6 * groups];
         let mut l = vec![0.0f32; texels * 3 * groups];
         // The sun zenith cosine at the node, and the (μs, ν) units there.
         let mut mu_s_t = vec![0.0; texels];
         let (mut x_mu_s, mut x_nu) = (vec![0.0; texels], vec![0.0; texels]);
         for (j, n) in nodes.iter().enumerate() {
             let c = 3 * groups * j..3 * groups * (j + 1);
-            weighted_slice_into(density, &n.rm, &c_r[c.clone()], &c_m[c], &mut slice);
+            weighted_slice_into(
+                density,
+                &n.rm,
+                &c_r[c.clone()],
+                &c_m[c],
+                &mut scratch,
+                &mut slice,
+            );
             let inv_r = 1.0 / n.r;
             for ((m, &mu_s), &nu) in mu_s_t.iter_mut().zip(&mu_s_row).zip(&nu_values) {
                 *m = ((r * mu_s + n.t * nu) * inv_r).clamp(-1.0, 1.0);
@@ -115,12 +124,15 @@ pub fn compute_multiple_scattering(
 /// Σ over the four (r, μ) taps of w · (c_R F_R + c_M F_M), with `c_r` and
 /// `c_m` the node's factors in the density's channel order (`slice` is
 /// overwritten). A texel's contribution is then a bilinear lookup in the
-/// slice: its (μs, ν) weights are the only per-texel work.
+/// slice: its (μs, ν) weights are the only per-texel work. `scratch`
+/// holds one tap's weighted factors (2 · `c_r.len()` values; the caller's,
+/// so that the per-node call allocates nothing).
 fn weighted_slice_into(
     density: &ScatteringDensity,
     rm: &RMuWeights,
     c_r: &[f32],
     c_m: &[f32],
+    scratch: &mut [f32],
     slice: &mut [f32],
 ) {
     let table = &density.table;
@@ -130,7 +142,7 @@ fn weighted_slice_into(
     let len = n_mus * n_nu * k;
     slice.fill(0.0);
     let (fr, fmu) = (rm.fr as f32, rm.fmu as f32);
-    let (mut wc_r, mut wc_m) = (vec![0.0f32; half], vec![0.0f32; half]);
+    let (wc_r, wc_m) = scratch[..2 * half].split_at_mut(half);
     for (dr, wr) in [(0, 1.0 - fr), (1, fr)] {
         for (dm, wm) in [(0, 1.0 - fmu), (1, fmu)] {
             let w = wr * wm;

@@ -19,10 +19,17 @@ pub struct PathNode {
     pub mu: f64,
     /// Optical depth from the ray origin to the node (per channel).
     pub optical_depth: DVec3,
-    /// Transmittance from the ray origin to the node, e^−optical_depth.
-    pub transmittance: DVec3,
     pub rayleigh_density: f64,
     pub mie_density: f64,
+}
+
+impl PathNode {
+    /// Transmittance from the ray origin to the node, e^−optical_depth.
+    #[inline]
+    pub fn transmittance(&self) -> DVec3 {
+        let tau = self.optical_depth;
+        DVec3::new((-tau.x).exp(), (-tau.y).exp(), (-tau.z).exp())
+    }
 }
 
 #[inline]
@@ -94,7 +101,6 @@ pub fn trace_path(
                     1.0
                 },
                 optical_depth: tau,
-                transmittance: DVec3::new((-tau.x).exp(), (-tau.y).exp(), (-tau.z).exp()),
                 rayleigh_density: params.rayleigh_density(h),
                 mie_density: params.mie_density(h),
             });
