@@ -119,7 +119,52 @@ fn absurd_resolutions_are_errors_not_aborts() {
         ..TableResolution::default()
     };
     let e = huge.validate().unwrap_err().to_string();
-    assert!(e.contains("overflows"), "{e}");
+    assert!(e.contains("too large"), "{e}");
+    // Each axis is bounded alone: 65536 radii with 32 texels in all
+    // passed the texel limit and ran for minutes.
+    let max = aresky_atmosphere::tables::MAX_SCATTERING_AXES;
+    let names = [
+        "scattering_r",
+        "scattering_mu",
+        "scattering_mu_s",
+        "scattering_nu",
+    ];
+    for axis in 0..4 {
+        let mut dims = [2, 4, 2, 2];
+        dims[axis] = 65536;
+        let one_long = TableResolution {
+            scattering_r: dims[0],
+            scattering_mu: dims[1],
+            scattering_mu_s: dims[2],
+            scattering_nu: dims[3],
+            ..TableResolution::default()
+        };
+        let e = one_long.validate().unwrap_err().to_string();
+        assert!(
+            e.contains(names[axis]) && e.contains(&format!("at most {}", max[axis])),
+            "{e}"
+        );
+        // The largest axis alone is accepted.
+        dims[axis] = max[axis];
+        let at_max = TableResolution {
+            scattering_r: dims[0],
+            scattering_mu: dims[1],
+            scattering_mu_s: dims[2],
+            scattering_nu: dims[3],
+            ..TableResolution::default()
+        };
+        at_max.validate().unwrap();
+    }
+    // Every axis at its largest is refused by the product.
+    let all_max = TableResolution {
+        scattering_r: max[0],
+        scattering_mu: max[1],
+        scattering_mu_s: max[2],
+        scattering_nu: max[3],
+        ..TableResolution::default()
+    };
+    let e = all_max.validate().unwrap_err().to_string();
+    assert!(e.contains("exceeds the limit"), "{e}");
     assert_eq!(huge.precompute_bytes(), None);
     let p = preset("earth").unwrap();
     let s = PrecomputeSettings {

@@ -38,7 +38,7 @@ fn matrix(path: &Path, key: &str, v: &[f64]) -> Result<DMat4> {
 
 /// Reads and parses a camera file.
 pub fn load_camera(path: &Path) -> Result<(CameraFrame, PlanetFrame)> {
-    let text = std::fs::read_to_string(path)
+    let text = aresky_atmosphere::io::input::read_text(path)
         .with_context(|| format!("camera file `{}`: cannot read it", path.display()))?;
     parse_camera(&text, path)
 }

@@ -8,8 +8,8 @@ use crate::image_io::{check_output, encode_exr_as, encode_png, ExrChannels};
 use crate::options::AtmosphereArgs;
 use crate::options::OutputColorArgs;
 use anyhow::{bail, Context, Result};
-use aresky_atmosphere::io::output::write_output;
-use aresky_composite::{composite, CompositeSettings, Inputs, SurfaceMode};
+use aresky_atmosphere::io::output::{check_outputs_spare_inputs, write_output};
+use aresky_composite::{check_colour_range, composite, CompositeSettings, Inputs, SurfaceMode};
 use aresky_frame::tonemap::{to_srgb8_quantised, ToneMapper};
 use clap::Args;
 use glam::DVec3;
@@ -46,8 +46,8 @@ pub struct CompositeArgs {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Exposure for PNG output.
-    #[arg(long, default_value = "10")]
-    pub exposure: f32,
+    #[arg(long, default_value = "10", allow_hyphen_values = true)]
+    pub exposure: f64,
     #[arg(long, default_value = "exponential")]
     pub tone_mapper: String,
     #[command(flatten)]
@@ -56,18 +56,33 @@ pub struct CompositeArgs {
 
 pub fn run(args: CompositeArgs) -> Result<ExitCode> {
     check_output("--output", &args.output, &["png", "exr"])?;
+    let mut inputs = vec![
+        ("--color", args.color.as_path()),
+        ("--depth", args.depth.as_path()),
+        ("--camera", args.camera.as_path()),
+    ];
+    inputs.extend(args.normals.as_deref().map(|n| ("--normals", n)));
+    inputs.extend(args.atmosphere.input_file());
+    check_outputs_spare_inputs(&[("--output", &args.output)], &inputs)?;
     let params = args.atmosphere.params()?;
     let wavelengths = args.atmosphere.wavelengths_for(&params);
     let exr_color = args.output_color.exr_color(wavelengths)?;
-    let png_exposure = args.output_color.png_exposure(args.exposure, wavelengths)?;
+    // Checked in f64, before the conversion can make 1e308 infinite.
+    if !(args.exposure.is_finite() && args.exposure > 0.0 && args.exposure <= f32::MAX as f64) {
+        bail!(
+            "--exposure {}: must be finite, > 0 and at most {:e}",
+            args.exposure,
+            f32::MAX
+        );
+    }
+    let png_exposure = args
+        .output_color
+        .png_exposure(args.exposure as f32, wavelengths)?;
     // A device or FIFO without an extension gets linear EXR.
     let png = args
         .output
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    if !(args.exposure.is_finite() && args.exposure > 0.0) {
-        bail!("--exposure {}: must be finite and > 0", args.exposure);
-    }
     let tone = ToneMapper::parse(&args.tone_mapper).with_context(|| {
         format!(
             "--tone-mapper `{}`: known: {}",
@@ -135,6 +150,13 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
         Some((n, v)) => (Some(n), v),
         None => (None, None),
     };
+    let clamped = check_colour_range(&color, surface == SurfaceMode::Albedo)
+        .with_context(|| format!("--color `{}`", args.color.display()))?;
+    if clamped > 0 {
+        eprintln!(
+            "aresky: --color: {clamped} slightly negative values (a filter's ringing) read as 0"
+        );
+    }
     let model = args.atmosphere.model(params)?;
     let out = composite(
         &model,

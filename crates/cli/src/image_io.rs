@@ -171,13 +171,74 @@ pub struct ExrChannels {
     pub channels: Vec<(String, Vec<f32>)>,
 }
 
+/// The most an EXR header may take before its pixels (real headers are
+/// a few kB; an attribute may declare up to 2 GiB).
+const MAX_EXR_HEADER_BYTES: u64 = 64 << 20;
+
+/// The bytes of decoded pixels that EXR headers declare (None: overflow).
+fn declared_pixel_bytes(meta: &exr::meta::MetaData) -> Option<u64> {
+    meta.headers.iter().try_fold(0u64, |acc, h| {
+        let px = (h.layer_size.width() as u64).checked_mul(h.layer_size.height() as u64)?;
+        acc.checked_add(px.checked_mul(4 * h.channels.list.len() as u64)?)
+    })
+}
+
+/// A reader that keeps what it passes on, up to `limit` bytes.
+struct Recorded<R> {
+    inner: R,
+    seen: Vec<u8>,
+    limit: u64,
+}
+
+impl<R: std::io::Read> std::io::Read for Recorded<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        if self.seen.len() as u64 >= self.limit {
+            return Err(std::io::Error::other(format!(
+                "no end of the header in its first {} bytes",
+                self.limit
+            )));
+        }
+        let n = self.inner.read(buf)?;
+        self.seen.extend_from_slice(&buf[..n]);
+        Ok(n)
+    }
+}
+
+/// Reads an EXR file or stream (`/dev/stdin`): the header first, then at
+/// most what its declared pixels can take stored (raw, with a line's or a
+/// tile's offset and chunk header per 4 bytes at worst), so a device such
+/// as `/dev/zero` or an endless stream ends with an error.
+fn read_exr_bytes(reader: impl std::io::Read, path: &Path) -> Result<Vec<u8>> {
+    let unreadable = || format!("`{}`: not a readable OpenEXR file", path.display());
+    let mut recorded = Recorded {
+        inner: reader,
+        seen: Vec::new(),
+        limit: MAX_EXR_HEADER_BYTES,
+    };
+    let meta =
+        exr::meta::MetaData::read_from_buffered(&mut recorded, false).with_context(unreadable)?;
+    let bound = declared_pixel_bytes(&meta)
+        .and_then(|b| b.checked_mul(7))
+        .and_then(|b| b.checked_add(1 << 20));
+    aresky_atmosphere::memory::check(&format!("`{}`", path.display()), bound)?;
+    let rest = bound
+        .unwrap_or(0)
+        .saturating_sub(recorded.seen.len() as u64);
+    let tail = aresky_atmosphere::io::input::read_at_most(recorded.inner, rest, path)?;
+    let mut bytes = recorded.seen;
+    bytes.extend_from_slice(&tail);
+    Ok(bytes)
+}
+
 impl ExrChannels {
+    /// Reads an EXR file, or a stream such as `/dev/stdin`.
     pub fn read(path: &Path) -> Result<Self> {
         if !path.exists() {
             bail!("`{}`: no such file", path.display());
         }
-        let bytes =
-            std::fs::read(path).with_context(|| format!("`{}`: cannot read it", path.display()))?;
+        let file = std::fs::File::open(path)
+            .with_context(|| format!("`{}`: cannot read it", path.display()))?;
+        let bytes = read_exr_bytes(std::io::BufReader::new(file), path)?;
         Self::parse(&bytes, path)
     }
 
@@ -206,10 +267,7 @@ impl ExrChannels {
                 }
             }
         }
-        let need = meta.headers.iter().try_fold(0u64, |acc, h| {
-            let px = (h.layer_size.width() as u64).checked_mul(h.layer_size.height() as u64)?;
-            acc.checked_add(px.checked_mul(4 * h.channels.list.len() as u64)?)
-        });
+        let need = declared_pixel_bytes(&meta);
         aresky_atmosphere::memory::check(&format!("`{}`", path.display()), need)?;
         // A header can claim far more pixels than its file holds (218 M × 6
         // in 460 bytes, found by fuzzing: 9 s to decode). No codec packs

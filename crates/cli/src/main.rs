@@ -33,7 +33,31 @@ enum Command {
     Truth(truth::TruthArgs),
 }
 
+/// Points an unset `XDG_RUNTIME_DIR` at a private folder of this user's
+/// (made 0700 under the temporary folder), so that Mesa's Vulkan drivers do
+/// not print a false "XDG_RUNTIME_DIR is invalid" on every GPU probe. The
+/// CLI's own environment only: the library never touches a host's.
+fn give_mesa_a_runtime_dir() {
+    use std::os::unix::fs::{DirBuilderExt, MetadataExt, PermissionsExt};
+    if std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|v| !v.is_empty()) {
+        return;
+    }
+    let Ok(uid) = std::fs::metadata("/proc/self").map(|m| m.uid()) else {
+        return;
+    };
+    let dir = std::env::temp_dir().join(format!("aresky-runtime-{uid}"));
+    let _ = std::fs::DirBuilder::new().mode(0o700).create(&dir);
+    // Only a folder that is this user's alone (not a planted one).
+    let private = std::fs::symlink_metadata(&dir)
+        .is_ok_and(|m| m.is_dir() && m.uid() == uid && m.permissions().mode() & 0o077 == 0);
+    if private {
+        // Single-threaded still: nothing else reads the environment yet.
+        std::env::set_var("XDG_RUNTIME_DIR", &dir);
+    }
+}
+
 fn main() -> ExitCode {
+    give_mesa_a_runtime_dir();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Precompute(a) => precompute_cmd::run(a),

@@ -126,8 +126,10 @@ impl std::str::FromStr for Wavelengths {
         if s.eq_ignore_ascii_case("rgb") {
             return Ok(Wavelengths::Rgb);
         }
-        match s.parse::<usize>() {
-            Ok(n) if (3..=MAX_WAVELENGTHS).contains(&n) => Ok(Wavelengths::Spectral(n)),
+        match s.parse::<i64>() {
+            Ok(n) if (3..=MAX_WAVELENGTHS as i64).contains(&n) => {
+                Ok(Wavelengths::Spectral(n as usize))
+            }
             Ok(n) => Err(format!("{n}: expected 3 to {MAX_WAVELENGTHS}, or rgb")),
             Err(_) => Err(format!("`{s}`: expected a number of wavelengths or rgb")),
         }
@@ -156,6 +158,18 @@ pub fn wavelengths_for(asked: Option<Wavelengths>, params: &AtmosphereParameters
     }
 }
 
+/// Parses a whole number ≥ 0 for an option that takes hyphen values (so
+/// `--width -5` is answered with the range, not clap's "unexpected
+/// argument '-5'").
+pub fn whole_number<T: std::str::FromStr>(s: &str) -> std::result::Result<T, String> {
+    if s.trim_start().starts_with('-') {
+        return Err(format!("{s} is negative; expected a whole number ≥ 0"));
+    }
+    s.trim()
+        .parse()
+        .map_err(|_| format!("`{s}`: expected a whole number ≥ 0"))
+}
+
 #[derive(Args, Debug, Clone)]
 pub struct AtmosphereArgs {
     /// A preset (earth, earth-rgb, mars, mars-clear, mars-dusty,
@@ -165,11 +179,11 @@ pub struct AtmosphereArgs {
     /// Number of scattering orders, or `auto`: add orders until the
     /// estimated remainder is below 0.1 % of the table's sum, then add it
     /// as a geometric tail (dusty Mars needs eight or more).
-    #[arg(long, default_value = "4")]
+    #[arg(long, default_value = "4", allow_hyphen_values = true)]
     pub orders: String,
     /// Table sizes: `default`, `small`, or R,MU,MUS,NU for the scattering
     /// table (2D tables keep their default sizes).
-    #[arg(long, default_value = "default")]
+    #[arg(long, default_value = "default", allow_hyphen_values = true)]
     pub resolution: String,
     /// Recompute even if the cache has the tables.
     #[arg(long)]
@@ -177,7 +191,7 @@ pub struct AtmosphereArgs {
     /// N wavelengths (360–830 nm) in CIE colour, linear sRGB out
     /// (Bruneton's precomputed luminance), or `rgb`: the atmosphere's own
     /// three as R, G, B. Default: 15 for earth and the Mars presets, rgb otherwise.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub wavelengths: Option<Wavelengths>,
     /// Start the tables at this altitude above the atmosphere's bottom
     /// (the datum), m: a site's real altitude. The density profiles keep
@@ -243,10 +257,12 @@ fn parse_resolution(s: &str) -> Result<TableResolution> {
         _ => {
             let v: Vec<usize> = s
                 .split(',')
-                .map(|x| x.trim().parse::<usize>())
+                .map(whole_number::<usize>)
                 .collect::<std::result::Result<_, _>>()
-                .with_context(|| {
-                    format!("--resolution `{s}`: expected default, small or R,MU,MUS,NU")
+                .map_err(|e| {
+                    anyhow::anyhow!(
+                        "--resolution `{s}`: expected default, small or R,MU,MUS,NU: {e}"
+                    )
                 })?;
             if v.len() != 4 {
                 bail!(
@@ -268,6 +284,13 @@ fn parse_resolution(s: &str) -> Result<TableResolution> {
 impl AtmosphereArgs {
     pub fn params(&self) -> Result<AtmosphereParameters> {
         Ok(preset_or_file(&self.atmosphere)?)
+    }
+
+    /// The atmosphere file read (`--atmosphere` when it is not a preset).
+    pub fn input_file(&self) -> Option<(&'static str, &std::path::Path)> {
+        let presets = aresky_atmosphere::params::presets::PRESET_NAMES;
+        (!presets.contains(&self.atmosphere.as_str()))
+            .then(|| ("--atmosphere", std::path::Path::new(&self.atmosphere)))
     }
 
     pub fn settings(&self) -> Result<PrecomputeSettings> {

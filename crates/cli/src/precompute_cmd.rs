@@ -2,7 +2,8 @@
 
 use crate::options::AtmosphereArgs;
 use anyhow::{Context, Result};
-use aresky_atmosphere::io::table_files::write_tables;
+use aresky_atmosphere::io::output::check_outputs_spare_inputs;
+use aresky_atmosphere::io::table_files::{write_tables, TABLE_FOLDER_FILES};
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -35,6 +36,14 @@ pub fn run(args: PrecomputeArgs) -> Result<ExitCode> {
     }
     let params = args.atmosphere.at_ground(&args.atmosphere.params()?)?;
     let settings = args.atmosphere.settings()?;
+    let outputs: Vec<std::path::PathBuf> = TABLE_FOLDER_FILES
+        .iter()
+        .map(|f| args.out.join(f))
+        .collect();
+    let outputs: Vec<(&str, &std::path::Path)> =
+        outputs.iter().map(|p| ("--out", p.as_path())).collect();
+    let inputs: Vec<_> = args.atmosphere.input_file().into_iter().collect();
+    check_outputs_spare_inputs(&outputs, &inputs)?;
     check_writable(&args.out)?;
     let tables = args.atmosphere.tables(&params, &settings)?;
     let manifest = write_tables(&args.out, &params, &settings, &tables)?;

@@ -6,10 +6,10 @@
 use crate::image_io::{
     check_distinct, check_output, encode_exr, encode_exr_channels, encode_exr_with, encode_png,
 };
-use crate::options::{AtmosphereArgs, PrecomputeDevice, Wavelengths};
+use crate::options::{whole_number, AtmosphereArgs, PrecomputeDevice, Wavelengths};
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
-use aresky_atmosphere::io::output::{OutputKind, OutputSet};
+use aresky_atmosphere::io::output::{check_outputs_spare_inputs, classify, OutputKind, OutputSet};
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::spectral::luminance::luminance_model;
 use aresky_atmosphere::spectral::SpectralModel;
@@ -48,9 +48,9 @@ pub struct RenderArgs {
     /// (`--photometric`).
     #[arg(long)]
     pub exr: Option<PathBuf>,
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = whole_number::<usize>)]
     pub width: Option<usize>,
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = whole_number::<usize>)]
     pub height: Option<usize>,
     /// Where the terrain raster and the atmosphere pass run (`auto`: a GPU
     /// adapter if there is one that is not a CPU driver, else the CPU).
@@ -58,14 +58,14 @@ pub struct RenderArgs {
     pub device: Device,
     /// Render a sequence of N frames (the scene's [sequence] says what
     /// moves), written as OUT-0000.png, OUT-0001.png, …
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = whole_number::<usize>)]
     pub frames: Option<usize>,
     /// Render only frames i with i mod N = K (0-based), e.g. a Slurm array
     /// task `--shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT`.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub shard: Option<String>,
     /// Table sizes (default, small, or R,MU,MUS,NU).
-    #[arg(long, default_value = "default")]
+    #[arg(long, default_value = "default", allow_hyphen_values = true)]
     pub resolution: String,
     /// Recompute the tables even if the cache has them.
     #[arg(long)]
@@ -77,7 +77,7 @@ pub struct RenderArgs {
     /// Render spectrally from N wavelengths (360–830 nm) in CIE colour:
     /// linear sRGB out, from Bruneton's precomputed luminance (the Mars
     /// presets; each 3 wavelengths cost one table set).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub wavelengths: Option<Wavelengths>,
     #[command(flatten)]
     pub output_color: crate::options::OutputColorArgs,
@@ -178,11 +178,60 @@ fn export_inputs(
     Ok(())
 }
 
+/// The files `--export-inputs` writes into its folder.
+const EXPORTED_FILES: [&str; 5] = [
+    "color.exr",
+    "depth.exr",
+    "normals.exr",
+    "camera.toml",
+    "composite-command.txt",
+];
+
+/// Refuses a render whose outputs (every frame's, the exported inputs)
+/// would overwrite a file it reads: the scene file, its atmosphere file or
+/// its maps.
+fn check_spares_inputs(
+    args: &RenderArgs,
+    scene: &Scene,
+    frame_indices: &[usize],
+    frames: usize,
+    png_kind: &OutputKind,
+    exr_kind: Option<&OutputKind>,
+) -> Result<()> {
+    let presets = aresky_atmosphere::params::presets::PRESET_NAMES;
+    let mut inputs: Vec<(&'static str, PathBuf)> = scene.input_files(presets);
+    if Path::new(&args.scene).exists() {
+        inputs.push(("SCENE", PathBuf::from(&args.scene)));
+    }
+    let mut outputs: Vec<(&'static str, PathBuf)> = Vec::new();
+    for &i in frame_indices {
+        let name = |p: &Path, k: &OutputKind| match frames {
+            1 => p.to_path_buf(),
+            _ => numbered(p, i, k),
+        };
+        outputs.push(("--output", name(&args.output, png_kind)));
+        if let (Some(p), Some(k)) = (&args.exr, exr_kind) {
+            outputs.push(("--exr", name(p, k)));
+        }
+    }
+    if let Some(dir) = &args.export_inputs {
+        outputs.extend(EXPORTED_FILES.map(|f| ("--export-inputs", dir.join(f))));
+    }
+    Ok(check_outputs_spare_inputs(
+        &as_refs(&outputs),
+        &as_refs(&inputs),
+    )?)
+}
+
+fn as_refs<'a>(v: &'a [(&'static str, PathBuf)]) -> Vec<(&'static str, &'a Path)> {
+    v.iter().map(|(n, p)| (*n, p.as_path())).collect()
+}
+
 /// A built-in scene or a scene file.
 pub fn load_scene(name: &str) -> Result<Scene> {
     let path = Path::new(name);
     if name.ends_with(".toml") || path.exists() {
-        let text = std::fs::read_to_string(path)
+        let text = aresky_atmosphere::io::input::read_text(path)
             .with_context(|| format!("scene file `{name}`: cannot read it"))?;
         let mut scene = Scene::parse(&text, name)?;
         scene.resolve_paths(
@@ -274,8 +323,21 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     }
     check_distinct(&named)?;
     if let Some(dir) = &args.export_inputs {
+        let dangling = std::fs::symlink_metadata(dir).is_ok() && !dir.exists();
+        if dangling {
+            bail!(
+                "--export-inputs `{}`: is a symlink to a missing folder",
+                dir.display()
+            );
+        }
         if dir.exists() && !dir.is_dir() {
             bail!("--export-inputs `{}`: is not a folder", dir.display());
+        }
+        if dir.is_dir() {
+            for name in EXPORTED_FILES {
+                classify(&dir.join(name))
+                    .with_context(|| format!("--export-inputs `{}`", dir.display()))?;
+            }
         }
         if let Some(parent) = dir.parent().filter(|p| !p.as_os_str().is_empty()) {
             if !parent.is_dir() {
@@ -305,6 +367,21 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         Some(s) => parse_shard(s)?,
         None => (0, 1),
     };
+    let frame_indices: Vec<usize> = (0..frames).filter(|i| i % shards == shard).collect();
+    if frame_indices.is_empty() {
+        eprintln!(
+            "aresky: shard {shard}/{shards} has no frames of {frames} (frames i with i mod {shards} = {shard}); nothing to render"
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    check_spares_inputs(
+        &args,
+        &scene,
+        &frame_indices,
+        frames,
+        &png_kind,
+        exr_kind.as_ref(),
+    )?;
     let tone = ToneMapper::parse(&scene.tone_mapper).expect("validated");
 
     let (atmosphere, _, model, spectral) = load_model(
@@ -321,13 +398,13 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
         Device::Gpu => DeviceChoice::Gpu,
         Device::Cpu => DeviceChoice::Cpu,
     };
-    let (backend, chosen) = Backend::choose(choice, &model, rayon::current_num_threads())?;
+    let (backend, chosen) = Backend::choose(choice, &model, rayon::current_num_threads(), (w, h))?;
     eprintln!("aresky: {chosen}");
     let luminance_sun = model.params.solar_irradiance;
     let mut pipeline = FramePipeline::new(model, backend);
     let wants_buffers = args.exr.is_some() || args.export_inputs.is_some();
 
-    for i in (0..frames).filter(|i| i % shards == shard) {
+    for i in frame_indices {
         // One frame; in a sequence its errors say which frame failed.
         let mut render_frame = || -> Result<()> {
             let (scene_camera, sun_spec) = scene.at_frame(i, frames)?;

@@ -17,13 +17,13 @@ pub struct TruthArgs {
     #[arg(long)]
     pub atmosphere: String,
     /// Stop a query once every channel's relative standard error is below this.
-    #[arg(long, default_value = "0.003")]
+    #[arg(long, default_value = "0.003", allow_hyphen_values = true)]
     pub rel_error: f64,
     /// … or after this many seconds per query.
-    #[arg(long, default_value = "120")]
+    #[arg(long, default_value = "120", allow_hyphen_values = true)]
     pub max_seconds: f64,
     /// Seed of the paths (query line n, path i use (seed, n, i)).
-    #[arg(long, default_value = "1")]
+    #[arg(long, default_value = "1", allow_hyphen_values = true, value_parser = crate::options::whole_number::<u64>)]
     pub seed: u64,
 }
 

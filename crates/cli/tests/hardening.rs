@@ -254,7 +254,7 @@ fn absurd_table_sizes_are_errors() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_refused(&o, &["resolution.scattering", "overflows"]);
+    assert_refused(&o, &["resolution.scattering_r", "at most 256"]);
 }
 
 /// Tables the CPU could compute but the GPU cannot hold (a 3D texture
@@ -274,7 +274,7 @@ fn tables_too_wide_for_the_gpu_are_errors() {
         "--orders",
         "1",
         "--resolution",
-        "8,8,1024,64",
+        "8,8,512,128",
         "--precompute-device",
         "gpu",
         "--no-cache",

@@ -21,7 +21,10 @@ pub mod synthetic;
 pub use aresky_frame::{
     pixel_ndc_x, pixel_ndc_y, CameraFrame, DepthConvention, LinearImage, PlanetFrame, Unprojector,
 };
-pub use pixel::{composite, validate_frame, CompositeSettings, Inputs, SurfaceMode};
+pub use pixel::{
+    check_colour_range, composite, validate_frame, CompositeSettings, Inputs, SurfaceMode,
+    NEGATIVE_COLOUR_TOLERANCE,
+};
 
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum Error {

@@ -93,7 +93,50 @@ pub struct Inputs<'a> {
     pub sun_visibility: Option<&'a [f32]>,
 }
 
-fn validate(planet: &PlanetFrame, settings: &CompositeSettings, inputs: &Inputs) -> Result<()> {
+/// How far below zero a colour value may lie and still be read as 0: the
+/// ringing of a sharpening or Lanczos filter, as a fraction of the image's
+/// largest value. Further below is an error (radiance and albedo are ≥ 0).
+pub const NEGATIVE_COLOUR_TOLERANCE: f32 = 0.01;
+
+/// Checks the colour's sign: returns how many values are slightly negative
+/// (within [`NEGATIVE_COLOUR_TOLERANCE`] of the image's largest value;
+/// the composite reads them as 0), or an error naming the first pixel
+/// beyond. With `albedo`, values above 1 are errors too.
+pub fn check_colour_range(color: &LinearImage, albedo: bool) -> Result<usize> {
+    let w = color.width.max(1);
+    let peak = color
+        .data
+        .iter()
+        .flatten()
+        .fold(0.0f32, |m, v| m.max(v.abs()));
+    let floor = -NEGATIVE_COLOUR_TOLERANCE * peak;
+    let mut clamped = 0;
+    for (i, c) in color.data.iter().enumerate() {
+        for &v in c {
+            if v < floor || (albedo && v > 1.0) {
+                let what = match albedo {
+                    true => "an albedo must lie in [0, 1]",
+                    false => {
+                        "radiance must be ≥ 0 (beyond a filter's ringing, 1 % of the image's peak)"
+                    }
+                };
+                return Err(Error::input(
+                    "color",
+                    format!("pixel ({}, {}) is {c:?}: {what}", i % w, i / w),
+                ));
+            }
+            clamped += (v < 0.0) as usize;
+        }
+    }
+    Ok(clamped)
+}
+
+fn validate(
+    camera: &CameraFrame,
+    planet: &PlanetFrame,
+    settings: &CompositeSettings,
+    inputs: &Inputs,
+) -> Result<()> {
     let (w, h) = (inputs.color.width, inputs.color.height);
     validate_frame(
         planet,
@@ -126,6 +169,17 @@ fn validate(planet: &PlanetFrame, settings: &CompositeSettings, inputs: &Inputs)
     if inputs.depth.iter().any(|d| !d.is_finite()) {
         return Err(Error::input("depth", "contains non-finite values"));
     }
+    if let Some(i) = inputs.depth.iter().position(|d| !(0.0..=1.0).contains(d)) {
+        return Err(Error::input(
+            "depth",
+            format!(
+                "pixel ({}, {}): {} is outside a depth buffer's [0, 1]",
+                i % w,
+                i / w,
+                inputs.depth[i]
+            ),
+        ));
+    }
     if let Some(i) = inputs
         .color
         .data
@@ -142,12 +196,33 @@ fn validate(planet: &PlanetFrame, settings: &CompositeSettings, inputs: &Inputs)
             ),
         ));
     }
+    let albedo = settings.surface == SurfaceMode::Albedo;
+    check_colour_range(inputs.color, albedo)?;
     match (settings.surface, inputs.normals) {
         (SurfaceMode::Albedo, Some(n)) if n.len() != w * h => {
             return Err(Error::input(
                 "normals",
                 format!("has {} values, the colour image is {w}×{h}", n.len()),
             ))
+        }
+        (SurfaceMode::Albedo, Some(n)) => {
+            // Surface pixels are lit by their normal; sky pixels ignore it.
+            let bad = (0..w * h).find(|&i| {
+                let v = DVec3::from_array(n[i].map(f64::from));
+                let usable = v.is_finite() && v.length() > 0.0;
+                !camera.depth.is_far(inputs.depth[i]) && !usable
+            });
+            if let Some(i) = bad {
+                return Err(Error::input(
+                    "normals",
+                    format!(
+                        "surface pixel ({}, {}) has normal {:?}: it must be finite and non-zero",
+                        i % w,
+                        i / w,
+                        n[i]
+                    ),
+                ));
+            }
         }
         _ => {}
     }
@@ -212,13 +287,16 @@ pub fn validate_frame(
             "metres per unit must be finite and > 0",
         ));
     }
-    if !(planet.center.is_finite()
-        && planet.orientation.is_finite()
-        && planet.orientation.length() > 0.0)
-    {
+    if !(planet.center.is_finite() && planet.orientation.is_finite()) {
         return Err(Error::input(
             "planet frame",
             "centre and orientation must be finite",
+        ));
+    }
+    if planet.orientation.length() == 0.0 {
+        return Err(Error::input(
+            "planet frame",
+            "the orientation quaternion must be non-zero",
         ));
     }
     Ok(())
@@ -232,7 +310,7 @@ pub fn composite(
     settings: &CompositeSettings,
     inputs: &Inputs,
 ) -> Result<LinearImage> {
-    validate(planet, settings, inputs)?;
+    validate(camera, planet, settings, inputs)?;
     let un = Unprojector::new(camera)?;
     let (w, h) = (inputs.color.width, inputs.color.height);
     let cam = planet.point_to_planet_m(un.camera_world);
@@ -288,8 +366,9 @@ pub fn composite(
                     continue;
                 }
                 let seg = model.sky_radiance_to_point(cam, point, sun);
-                let c = inputs.color.data[i];
-                let colour = DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64);
+                // A filter's slight negatives (validated) read as 0.
+                let c = inputs.color.data[i].map(|v| f64::from(v.max(0.0)));
+                let colour = DVec3::from_array(c);
                 let surface = match settings.surface {
                     SurfaceMode::LitColor => {
                         let r = point.length();

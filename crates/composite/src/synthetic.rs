@@ -106,7 +106,9 @@ pub fn sphere_frame(spec: &SphereFrameSpec) -> SyntheticFrame {
             let hit = eye + dir * t;
             let clip = projection * view * hit.extend(1.0);
             let i = y * w + x;
-            depth[i] = (clip.z / clip.w) as f32;
+            // Nearer than the near plane: on it, as a raster's clipping
+            // would put it (a depth buffer holds [0, 1]).
+            depth[i] = ((clip.z / clip.w) as f32).clamp(0.0, 1.0);
             color.data[i] = spec.color;
             let n = (hit - center).normalize();
             normals[i] = [n.x as f32, n.y as f32, n.z as f32];

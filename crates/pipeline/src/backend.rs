@@ -120,10 +120,14 @@ pub enum Backend {
 
 impl Backend {
     /// The backend for `choice`, and a line saying what was chosen and why.
+    /// `frame`: the largest frame (width, height in pixels) it will
+    /// render; a GPU that cannot hold it is an error for `Gpu` and passed
+    /// over for `Auto`.
     pub fn choose(
         choice: DeviceChoice,
         model: &AtmosphereModel,
         cpu_threads: usize,
+        frame: (usize, usize),
     ) -> Result<(Self, String)> {
         let cpu = |why: String| {
             (
@@ -136,6 +140,15 @@ impl Backend {
         }
         match GpuContext::new() {
             Ok(ctx) => {
+                if let Err(e) = ctx.check_frame_size(frame.0, frame.1) {
+                    if choice == DeviceChoice::Auto {
+                        return Ok(cpu(format!(
+                            "; the frame is beyond the GPU's limits ({e}), {}",
+                            ctx.describe()
+                        )));
+                    }
+                    return Err(crate::Error::Input(format!("--device gpu: {e}")));
+                }
                 let is_cpu_driver = ctx.is_cpu_driver();
                 if choice == DeviceChoice::Auto && is_cpu_driver {
                     return Ok(cpu(format!(

@@ -5,7 +5,8 @@
 
 use crate::{Estimate, Reference, StopRule};
 use aresky_atmosphere::evaluate::query::{
-    answer_line_with, direction, off_centre_position, position, Fields,
+    answer_line_with, check_keys, direction, not_underground, off_centre_position,
+    position_above_floor, query_keys, Fields,
 };
 use glam::DVec3;
 use serde_json::{json, Value};
@@ -39,11 +40,21 @@ pub fn answer(
         .ok_or("missing field `kind`")?
         .as_str()
         .ok_or("`kind` must be a string")?;
+    let keys = match kind {
+        "sky" | "sky_to_point" | "irradiance" | "transmittance" => {
+            query_keys(kind).expect("a query kind")
+        }
+        other => return Err(format!("unknown kind `{other}` ({KINDS})")),
+    };
+    check_keys(q, kind, keys)?;
+    let datum = reference.params().bottom_radius_m;
+    let camera = |name| not_underground(off_centre_position(q, name)?, name, datum);
+    let position = |name| position_above_floor(q, name, datum);
     let mut out = Fields::new();
     match kind {
         "sky" => {
             let (e, t) = reference.sky(
-                off_centre_position(q, "camera")?,
+                camera("camera")?,
                 direction(q, "view")?,
                 direction(q, "sun")?,
                 rule,
@@ -54,8 +65,8 @@ pub fn answer(
         }
         "sky_to_point" => {
             let (e, t) = reference.sky_to_point(
-                off_centre_position(q, "camera")?,
-                position(q, "point")?,
+                camera("camera")?,
+                position("point")?,
                 direction(q, "sun")?,
                 rule,
                 stream,
@@ -65,7 +76,7 @@ pub fn answer(
         }
         "irradiance" => {
             let (sun, sky) = reference.irradiance(
-                off_centre_position(q, "point")?,
+                camera("point")?,
                 direction(q, "normal")?,
                 direction(q, "sun")?,
                 rule,
@@ -75,7 +86,7 @@ pub fn answer(
             put_estimate(&mut out, "sky", &sky);
         }
         "transmittance" => {
-            let t = reference.transmittance(position(q, "from")?, position(q, "to")?);
+            let t = reference.transmittance(position("from")?, position("to")?);
             out.insert("transmittance".into(), arr(t));
         }
         other => return Err(format!("unknown kind `{other}` ({KINDS})")),

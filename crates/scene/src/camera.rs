@@ -99,11 +99,14 @@ impl SceneCamera {
 }
 
 impl PlacedCamera {
-    /// Depth-buffer value of a point at distance `t` along unit `dir`.
+    /// Depth-buffer value of a point at distance `t` along unit `dir`. A
+    /// point nearer than the near plane (a wide frame's edge, beside the
+    /// camera) is put on it, as a raster's clipping would: a depth buffer
+    /// holds [0, 1].
     pub fn depth_of(&self, dir: DVec3, t: f64) -> f32 {
         let p = self.eye + dir * t;
         let clip = self.frame.projection * self.frame.view * p.extend(1.0);
-        (clip.z / clip.w) as f32
+        ((clip.z / clip.w) as f32).min(1.0)
     }
 
     /// View × projection, for renderers that need it.

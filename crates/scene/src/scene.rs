@@ -378,6 +378,26 @@ impl Scene {
         (lowest / 10.0).floor() * 10.0
     }
 
+    /// The files this scene reads besides itself (after
+    /// [`Scene::resolve_paths`]): the atmosphere file unless it is one of
+    /// `atmosphere_presets`, and the maps; each with the key that names it.
+    pub fn input_files(
+        &self,
+        atmosphere_presets: &[&str],
+    ) -> Vec<(&'static str, std::path::PathBuf)> {
+        let mut files = Vec::new();
+        if !atmosphere_presets.contains(&self.atmosphere.as_str()) {
+            files.push(("the scene's atmosphere", self.atmosphere.clone().into()));
+        }
+        if let Some(m) = &self.maps {
+            files.push(("the scene's terrain.elevation_map", m.elevation.clone()));
+            if let Some(c) = &m.colour {
+                files.push(("the scene's terrain.colour_map", c.clone()));
+            }
+        }
+        files
+    }
+
     /// Resolves the relative paths of the atmosphere file and the maps
     /// against `dir` (the scene file's folder), as the format documents;
     /// `atmosphere_presets` are names, not paths.

@@ -2,7 +2,8 @@
 //! line in, one JSON object per line out. Every answer is total: a line
 //! whose inputs are out of range, or whose result would not be finite, gets
 //! `{"id":…,"error":"line N: …"}`, and JSON `null` never stands for a
-//! number.
+//! number. A field the kind does not take is an error (a typo is not
+//! ignored), and so is a position more than 20 km below the datum.
 
 use super::AtmosphereModel;
 use crate::physics::geometry::unit_direction;
@@ -17,6 +18,12 @@ pub const MAX_POSITION_M: f64 = 1.0e12;
 /// Closest a camera or surface point may be to the planet centre, metres
 /// (its zenith is undefined there).
 pub const MIN_POSITION_M: f64 = 1.0;
+
+/// Deepest a position may lie below the datum, metres. The deepest
+/// terrain is 11 km below Earth's datum and 8.2 km below Mars's (Hellas);
+/// a point deeper is a mistake (a radius in km, the wrong planet), not a
+/// place, and is refused rather than clamped to the ground.
+pub const MAX_DEPTH_BELOW_DATUM_M: f64 = 20_000.0;
 
 /// A query or answer object.
 pub type Fields = Map<String, Value>;
@@ -72,6 +79,58 @@ pub fn off_centre_position(q: &Fields, name: &str) -> Result<DVec3, String> {
     Ok(v)
 }
 
+/// Refuses `v` (field `name`) more than [`MAX_DEPTH_BELOW_DATUM_M`] below
+/// the datum sphere of radius `datum_radius_m`.
+pub fn not_underground(v: DVec3, name: &str, datum_radius_m: f64) -> Result<DVec3, String> {
+    let depth = datum_radius_m - v.length();
+    if depth > MAX_DEPTH_BELOW_DATUM_M {
+        return Err(format!(
+            "`{name}` is {:.0} m below the datum: positions may lie at most {MAX_DEPTH_BELOW_DATUM_M} m below it (radius {datum_radius_m} m)",
+            depth
+        ));
+    }
+    Ok(v)
+}
+
+/// [`position`] no deeper than [`MAX_DEPTH_BELOW_DATUM_M`] below the datum.
+pub fn position_above_floor(q: &Fields, name: &str, datum_radius_m: f64) -> Result<DVec3, String> {
+    not_underground(position(q, name)?, name, datum_radius_m)
+}
+
+/// The fields every query may have.
+pub const COMMON_KEYS: [&str; 2] = ["id", "kind"];
+
+/// Refuses a field that is neither in [`COMMON_KEYS`] nor in `keys` (the
+/// kind's own): a typo such as `"veiw"` would otherwise be ignored.
+pub fn check_keys(q: &Fields, kind: &str, keys: &[&str]) -> Result<(), String> {
+    match q
+        .keys()
+        .find(|k| !COMMON_KEYS.contains(&k.as_str()) && !keys.contains(&k.as_str()))
+    {
+        None => Ok(()),
+        Some(k) => {
+            let known: Vec<&str> = COMMON_KEYS.iter().chain(keys).copied().collect();
+            Err(format!(
+                "unknown field `{k}` for kind `{kind}` (it takes: {})",
+                known.join(", ")
+            ))
+        }
+    }
+}
+
+/// The fields each kind of `aresky query` takes besides `id` and `kind`.
+pub fn query_keys(kind: &str) -> Option<&'static [&'static str]> {
+    Some(match kind {
+        "sky" => &["camera", "view", "sun"],
+        "sky_to_point" => &["camera", "point", "sun"],
+        "irradiance" => &["point", "normal", "sun"],
+        "transmittance_to_top" => &["r", "mu"],
+        "transmittance" => &["from", "to"],
+        "solar_radiance" | "atmosphere" => &[],
+        _ => return None,
+    })
+}
+
 /// A direction of any non-zero length (normalised without overflow).
 pub fn direction(q: &Fields, name: &str) -> Result<DVec3, String> {
     unit_direction(vector(q, name)?).ok_or_else(|| format!("`{name}` must be a non-zero direction"))
@@ -101,11 +160,16 @@ pub fn answer(model: &AtmosphereModel, q: &Fields) -> Result<Fields, String> {
     let kind = field(q, "kind")?
         .as_str()
         .ok_or("`kind` must be a string")?;
+    let keys = query_keys(kind).ok_or_else(|| format!("unknown kind `{kind}` ({KINDS})"))?;
+    check_keys(q, kind, keys)?;
+    let datum = model.datum_radius_m;
+    let camera = |name| not_underground(off_centre_position(q, name)?, name, datum);
+    let position = |name| position_above_floor(q, name, datum);
     let mut out = Map::new();
     match kind {
         "sky" => {
             let s = model.sky_radiance(
-                off_centre_position(q, "camera")?,
+                camera("camera")?,
                 direction(q, "view")?,
                 direction(q, "sun")?,
             );
@@ -114,8 +178,8 @@ pub fn answer(model: &AtmosphereModel, q: &Fields) -> Result<Fields, String> {
         }
         "sky_to_point" => {
             let s = model.sky_radiance_to_point(
-                off_centre_position(q, "camera")?,
-                position(q, "point")?,
+                camera("camera")?,
+                position("point")?,
                 direction(q, "sun")?,
             );
             out.insert("radiance".into(), arr(s.radiance));
@@ -123,7 +187,7 @@ pub fn answer(model: &AtmosphereModel, q: &Fields) -> Result<Fields, String> {
         }
         "irradiance" => {
             let (sun, sky) = model.sun_and_sky_irradiance(
-                off_centre_position(q, "point")?,
+                camera("point")?,
                 direction(q, "normal")?,
                 direction(q, "sun")?,
             );
@@ -136,9 +200,10 @@ pub fn answer(model: &AtmosphereModel, q: &Fields) -> Result<Fields, String> {
             if !(-1.0..=1.0).contains(&mu) {
                 return Err(format!("`mu` must lie in [-1, 1], got {mu}"));
             }
-            if !(r > 0.0 && r <= MAX_POSITION_M) {
+            let floor = datum - MAX_DEPTH_BELOW_DATUM_M;
+            if !(r >= floor && r <= MAX_POSITION_M) {
                 return Err(format!(
-                    "`r` must lie in (0, {MAX_POSITION_M:e}] metres, got {r}"
+                    "`r` must lie in [{floor}, {MAX_POSITION_M:e}] metres (at most {MAX_DEPTH_BELOW_DATUM_M} m below the datum), got {r}"
                 ));
             }
             out.insert(
@@ -147,7 +212,7 @@ pub fn answer(model: &AtmosphereModel, q: &Fields) -> Result<Fields, String> {
             );
         }
         "transmittance" => {
-            let t = model.transmittance_between(position(q, "from")?, position(q, "to")?);
+            let t = model.transmittance_between(position("from")?, position("to")?);
             out.insert("transmittance".into(), arr(t));
         }
         "solar_radiance" => {
@@ -208,8 +273,11 @@ pub fn answer_line_with(
             Err(e) => (None, Err(err(format!("invalid JSON: {e}")))),
         },
     };
+    // An answer has an id only where its query had one (never `null`).
     let mut obj = Map::new();
-    obj.insert("id".into(), id.unwrap_or(Value::Null));
+    if let Some(id) = id {
+        obj.insert("id".into(), id);
+    }
     let failed = result.is_err();
     match result {
         Ok(fields) => obj.extend(fields),

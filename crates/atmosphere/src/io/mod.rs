@@ -7,6 +7,7 @@
 //! manifest is complete.
 
 pub mod cache;
+pub mod input;
 pub mod npy;
 pub mod output;
 pub mod table_files;

@@ -99,11 +99,61 @@ fn temporary_path(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
 }
 
+/// How long an output FIFO waits for a reader before the write fails.
+pub const FIFO_READER_WAIT: std::time::Duration = std::time::Duration::from_secs(10);
+
+/// Opens a device, FIFO or socket for writing. A FIFO's `open` blocks
+/// until a reader comes, so it is opened without blocking, retried until
+/// [`FIFO_READER_WAIT`], then made blocking again for the write.
+fn open_for_writing(path: &Path) -> Result<std::fs::File> {
+    use std::os::unix::fs::{FileTypeExt, OpenOptionsExt};
+    let is_fifo = std::fs::metadata(path).is_ok_and(|m| m.file_type().is_fifo());
+    if !is_fifo {
+        return std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .map_err(|e| Error::io(path, e));
+    }
+    let deadline = std::time::Instant::now() + FIFO_READER_WAIT;
+    loop {
+        let opened = std::fs::OpenOptions::new()
+            .write(true)
+            .custom_flags(libc::O_NONBLOCK)
+            .open(path);
+        match opened {
+            Ok(f) => {
+                use std::os::fd::AsRawFd;
+                let fd = f.as_raw_fd();
+                // SAFETY: fcntl on a descriptor this function owns.
+                let cleared = unsafe {
+                    let flags = libc::fcntl(fd, libc::F_GETFL);
+                    flags >= 0 && libc::fcntl(fd, libc::F_SETFL, flags & !libc::O_NONBLOCK) == 0
+                };
+                if !cleared {
+                    return Err(Error::io(path, std::io::Error::last_os_error()));
+                }
+                return Ok(f);
+            }
+            // ENXIO: no process has the FIFO open for reading yet.
+            Err(e) if e.raw_os_error() == Some(libc::ENXIO) => {
+                if std::time::Instant::now() >= deadline {
+                    return Err(refuse(
+                        path,
+                        &format!(
+                            "is a FIFO that no process read within {} s; start its reader first",
+                            FIFO_READER_WAIT.as_secs()
+                        ),
+                    ));
+                }
+                std::thread::sleep(std::time::Duration::from_millis(20));
+            }
+            Err(e) => return Err(Error::io(path, e)),
+        }
+    }
+}
+
 fn write_through(path: &Path, bytes: &[u8]) -> Result<()> {
-    let mut f = std::fs::OpenOptions::new()
-        .write(true)
-        .open(path)
-        .map_err(|e| Error::io(path, e))?;
+    let mut f = open_for_writing(path)?;
     f.write_all(bytes)
         .and_then(|()| f.flush())
         .map_err(|e| Error::io(path, e))
@@ -210,6 +260,47 @@ pub fn same_path(a: &Path, b: &Path) -> bool {
         (Some(x), Some(y)) => x == y,
         _ => a == b,
     }
+}
+
+/// Whether `a` and `b` are one file: the same device and inode where both
+/// exist (links, `..` and hard links see through), else the same absolute
+/// path with the parent folder resolved.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
+        (Err(_), Err(_)) => same_path(a, b),
+        // One exists and the other does not: not the same file now.
+        _ => false,
+    }
+}
+
+/// Refuses an output that is one of the inputs (`outputs`, `inputs`: the
+/// option that names each path, and the path). Writing it would destroy
+/// what is being read: `composite --depth d.exr -o d.exr`. Devices and
+/// FIFOs, written through and never replaced, may be both.
+pub fn check_outputs_spare_inputs(
+    outputs: &[(&str, &Path)],
+    inputs: &[(&str, &Path)],
+) -> Result<()> {
+    for (out_name, out) in outputs {
+        if !matches!(classify(out), Ok(OutputKind::Replace { .. })) {
+            continue;
+        }
+        for (in_name, input) in inputs {
+            if same_file(out, input) {
+                return Err(Error::invalid(
+                    *out_name,
+                    format!(
+                        "`{}` is the input {in_name} `{}`; writing it would destroy it (give another output path)",
+                        out.display(),
+                        input.display()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Removes the temporaries (`.NAME.tmpPID` / `.NAME.tmp-PID`) that a killed

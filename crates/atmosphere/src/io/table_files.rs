@@ -1,8 +1,9 @@
 //! Writing and reading a table folder (`manifest.json` + `.npy` files).
 
 use super::fnv1a64;
+use super::input::{read_regular, MAX_TEXT_BYTES};
 use super::npy::{decode_f32, encode_f32};
-use super::output::write_output;
+use super::output::OutputSet;
 use crate::error::{Error, Result};
 use crate::params::file::to_toml_string;
 use crate::params::AtmosphereParameters;
@@ -17,6 +18,10 @@ use std::path::{Path, PathBuf};
 /// sky half of μ is remapped by `unit_from_sky_distance`).
 pub const FORMAT_VERSION: u32 = 3;
 pub const MANIFEST: &str = "manifest.json";
+
+/// The most a `.npy` header may add to its data (the format pads it to
+/// 64 bytes; 64 KiB is far beyond any shape).
+const NPY_HEADER_MAX_BYTES: u64 = 64 << 10;
 
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct TableEntry {
@@ -112,6 +117,15 @@ fn specs(t: &TableSet) -> Vec<TableSpec<'_>> {
     ]
 }
 
+/// The files of a table folder: one `.npy` per table, then the manifest.
+pub const TABLE_FOLDER_FILES: [&str; 5] = [
+    "optical_depth.npy",
+    "irradiance.npy",
+    "scattering.npy",
+    "single_mie_scattering.npy",
+    MANIFEST,
+];
+
 /// Writes the table set to `dir` (created if missing).
 pub fn write_tables(
     dir: &Path,
@@ -120,11 +134,14 @@ pub fn write_tables(
     tables: &TableSet,
 ) -> Result<Manifest> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    // Staged together, the manifest last: a file that cannot be written
+    // leaves none of the set behind, and a folder with a manifest is whole.
+    let mut outputs = OutputSet::default();
     let mut entries = BTreeMap::new();
     for s in specs(tables) {
         let bytes = encode_f32(&s.shape, s.data);
         let file = format!("{}.npy", s.name);
-        write_output(&dir.join(&file), &bytes)?;
+        outputs.stage(&dir.join(&file), &bytes)?;
         entries.insert(
             s.name.to_string(),
             TableEntry {
@@ -153,14 +170,19 @@ pub fn write_tables(
         tables: entries,
     };
     let json = serde_json::to_string_pretty(&manifest).expect("manifest serialises");
-    write_output(&dir.join(MANIFEST), json.as_bytes())?;
+    outputs.stage(&dir.join(MANIFEST), json.as_bytes())?;
+    outputs.commit()?;
     Ok(manifest)
 }
 
 /// Reads the manifest of a table folder.
 pub fn read_manifest(dir: &Path) -> Result<Manifest> {
     let path = dir.join(MANIFEST);
-    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let bytes = read_regular(&path, MAX_TEXT_BYTES)?;
+    let text = String::from_utf8(bytes).map_err(|_| Error::TableFile {
+        path: path.clone(),
+        reason: "not UTF-8 text".into(),
+    })?;
     parse_manifest(&text, &path)
 }
 
@@ -190,18 +212,26 @@ fn load_table(dir: &Path, m: &Manifest, name: &str, expected_shape: &[usize]) ->
         reason: format!("no table `{name}`"),
     })?;
     let path: PathBuf = dir.join(&entry.file);
-    let bytes = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
     let bad = |reason: String| Error::TableFile {
         path: path.clone(),
         reason,
     };
+    // The manifest's claim is checked before the file is read.
+    if entry.shape != expected_shape {
+        return Err(bad(format!(
+            "the manifest claims shape {:?}, expected {expected_shape:?}",
+            entry.shape
+        )));
+    }
+    let data_bytes = expected_shape.iter().product::<usize>() as u64 * 4;
+    let bytes = read_regular(&path, data_bytes + NPY_HEADER_MAX_BYTES)?;
     if checksum(&bytes) != entry.checksum {
         return Err(bad(
             "checksum does not match the manifest (corrupt file)".into()
         ));
     }
     let (shape, data) = decode_f32(&bytes, &path)?;
-    if shape != expected_shape || entry.shape != expected_shape {
+    if shape != expected_shape {
         return Err(bad(format!("shape {shape:?}, expected {expected_shape:?}")));
     }
     if data.iter().any(|v| !v.is_finite()) {

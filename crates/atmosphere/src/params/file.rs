@@ -151,7 +151,7 @@ pub fn parse_atmosphere_toml(text: &str, source_name: &str) -> Result<Atmosphere
 
 /// Reads and parses an atmosphere TOML file.
 pub fn load_atmosphere_file(path: &Path) -> Result<AtmosphereParameters> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::io::input::read_text(path)?;
     parse_atmosphere_toml(&text, &path.display().to_string())
 }
 
@@ -307,6 +307,15 @@ fn profile(field: &str, layers: &[LayerFile]) -> Result<DensityProfile> {
     if layers.is_empty() {
         return Err(Error::invalid(field, "needs at least one layer"));
     }
+    if layers.len() > MAX_DENSITY_LAYERS {
+        return Err(Error::invalid(
+            field,
+            format!(
+                "has {} layers; at most {MAX_DENSITY_LAYERS} are taken (the GPU's precomputation takes 4)",
+                layers.len()
+            ),
+        ));
+    }
     let mut out = Vec::with_capacity(layers.len());
     for (i, l) in layers.iter().enumerate() {
         let f = |name: &str, x: f64| finite(&format!("{field}[{i}].{name}"), x);
@@ -385,10 +394,10 @@ fn validate(f: AtmosphereFile) -> Result<AtmosphereParameters> {
         "W m⁻² nm⁻¹",
     )?;
     let alpha = finite("sun_angular_radius", f.sun_angular_radius)?;
-    if !(alpha > 0.0 && alpha < 0.5) {
+    if !(MIN_SUN_ANGULAR_RADIUS_RAD..0.5).contains(&alpha) {
         return Err(Error::invalid(
             "sun_angular_radius",
-            format!("must lie in (0, 0.5) radians, got {alpha}"),
+            format!("must lie in [{MIN_SUN_ANGULAR_RADIUS_RAD:e}, 0.5) radians, got {alpha}"),
         ));
     }
     let max_sza = finite("max_sun_zenith_angle", f.max_sun_zenith_angle)?;
@@ -608,16 +617,16 @@ fn dust_component(d: &DustFile, wavelengths: DVec3, thickness_m: f64) -> Result<
                 ));
             }
             for (i, (&ni, &ki)) in n.iter().zip(k).enumerate() {
-                if !(ni.is_finite() && ni > 0.0) {
+                if !(ni.is_finite() && ni > 0.0 && ni <= MAX_REAL_INDEX) {
                     return Err(Error::invalid(
                         format!("{field}.n[{i}]"),
-                        format!("must be > 0, got {ni}"),
+                        format!("must be in (0, {MAX_REAL_INDEX}], got {ni}"),
                     ));
                 }
-                if !(ki.is_finite() && ki >= 0.0) {
+                if !(ki.is_finite() && (0.0..=MAX_IMAGINARY_INDEX).contains(&ki)) {
                     return Err(Error::invalid(
                         format!("{field}.k[{i}]"),
-                        format!("must be ≥ 0, got {ki}"),
+                        format!("must be in [0, {MAX_IMAGINARY_INDEX}] (Mie theory's cost grows with k), got {ki}"),
                     ));
                 }
             }

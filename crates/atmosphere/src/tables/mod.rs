@@ -51,6 +51,10 @@ impl Default for TableResolution {
 /// Largest scattering table accepted, in texels (16 Mi texels: 192 MiB per
 /// f32 RGB table; precomputation holds about six such tables).
 pub const MAX_SCATTERING_TEXELS: usize = 1 << 24;
+
+/// The largest scattering table per axis (r, μ, μs, ν): 8×, 8×, 16× and
+/// 12.8× the default sizes.
+pub const MAX_SCATTERING_AXES: [usize; 4] = [256, 1024, 512, 128];
 /// Largest 2D table accepted, in texels.
 pub const MAX_2D_TEXELS: usize = 1 << 22;
 
@@ -94,27 +98,34 @@ impl TableResolution {
 
     /// Rejects zero, degenerate and absurd sizes, naming the dimension.
     pub fn validate(&self) -> Result<()> {
+        // Each axis is bounded, not only the product: the work per texel
+        // of a long axis is not the same (65536 radii and 32 texels in
+        // all once ran for minutes).
         let dims = [
-            ("transmittance_mu", self.transmittance_mu),
-            ("transmittance_r", self.transmittance_r),
-            ("irradiance_mu_s", self.irradiance_mu_s),
-            ("irradiance_r", self.irradiance_r),
-            ("scattering_r", self.scattering_r),
-            ("scattering_mu", self.scattering_mu),
-            ("scattering_mu_s", self.scattering_mu_s),
-            ("scattering_nu", self.scattering_nu),
+            ("transmittance_mu", self.transmittance_mu, 8192),
+            ("transmittance_r", self.transmittance_r, 4096),
+            ("irradiance_mu_s", self.irradiance_mu_s, 4096),
+            ("irradiance_r", self.irradiance_r, 4096),
+            ("scattering_r", self.scattering_r, MAX_SCATTERING_AXES[0]),
+            ("scattering_mu", self.scattering_mu, MAX_SCATTERING_AXES[1]),
+            (
+                "scattering_mu_s",
+                self.scattering_mu_s,
+                MAX_SCATTERING_AXES[2],
+            ),
+            ("scattering_nu", self.scattering_nu, MAX_SCATTERING_AXES[3]),
         ];
-        for (name, n) in dims {
+        for (name, n, max) in dims {
             if n < 2 {
                 return Err(Error::invalid(
                     format!("resolution.{name}"),
                     format!("must be at least 2, got {n}"),
                 ));
             }
-            if n > 65536 {
+            if n > max {
                 return Err(Error::invalid(
                     format!("resolution.{name}"),
-                    format!("{n} is absurdly large (at most 65536)"),
+                    format!("{n} is too large (at most {max})"),
                 ));
             }
         }

@@ -39,12 +39,12 @@ pub struct ViewArgs {
     #[arg(long)]
     pub script: Option<PathBuf>,
     /// Window size (a script gives its own).
-    #[arg(long, default_value_t = 1280)]
+    #[arg(long, default_value_t = 1280, allow_hyphen_values = true, value_parser = crate::options::whole_number::<u32>)]
     pub width: u32,
-    #[arg(long, default_value_t = 720)]
+    #[arg(long, default_value_t = 720, allow_hyphen_values = true, value_parser = crate::options::whole_number::<u32>)]
     pub height: u32,
     /// Table sizes (default, small, or R,MU,MUS,NU).
-    #[arg(long, default_value = "default")]
+    #[arg(long, default_value = "default", allow_hyphen_values = true)]
     pub resolution: String,
     /// Recompute the first tables even if the cache has them.
     #[arg(long)]
@@ -55,7 +55,7 @@ pub struct ViewArgs {
     pub precompute_device: crate::options::PrecomputeDevice,
     /// N wavelengths in CIE colour or `rgb` (as `render`; earth and the Mars presets
     /// default to 15).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub wavelengths: Option<crate::options::Wavelengths>,
 }
 

@@ -244,7 +244,7 @@ impl Script {
 
     /// Reads and parses the script file at `path`.
     pub fn load(path: &Path) -> Result<Script> {
-        let text = std::fs::read_to_string(path)
+        let text = aresky_atmosphere::io::input::read_text(path)
             .with_context(|| format!("--script `{}`: cannot read it", path.display()))?;
         Script::parse(
             &text,

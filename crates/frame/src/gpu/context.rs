@@ -45,7 +45,10 @@ impl GpuContext {
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("aresky"),
             required_features: features,
-            required_limits: wgpu::Limits::default(),
+            // The adapter's own limits (wgpu's defaults cap a frame at
+            // 8192 px and a binding at 128 MiB on any GPU); each size is
+            // checked against them before its texture or buffer is made.
+            required_limits: adapter.limits(),
             ..Default::default()
         }))
         .map_err(|e| Error::Device(e.to_string()))?;
@@ -71,6 +74,36 @@ impl GpuContext {
             "{} ({:?}, {:?}, driver {})",
             i.name, i.backend, i.device_type, i.driver_info
         )
+    }
+
+    /// Refuses a frame of `width` × `height` pixels that this device cannot
+    /// hold: its targets' side (`max_texture_dimension_2d`) or the read-back
+    /// buffer of an rgba32float target (rows padded to 256 bytes,
+    /// `max_buffer_size`). The error names the limit.
+    pub fn check_frame_size(&self, width: usize, height: usize) -> Result<()> {
+        let limits = self.device.limits();
+        let max_side = limits.max_texture_dimension_2d as usize;
+        for (flag, v) in [("--width", width), ("--height", height)] {
+            if v > max_side {
+                return Err(Error::input(
+                    format!("{flag} {v}"),
+                    format!("this GPU's textures are at most {max_side} pixels a side"),
+                ));
+            }
+        }
+        let row = (width as u64 * 16).div_ceil(256) * 256;
+        let bytes = row * height as u64;
+        if bytes > limits.max_buffer_size {
+            return Err(Error::input(
+                format!("--width {width} --height {height}"),
+                format!(
+                    "a frame's read-back needs a {} MiB buffer; this GPU's buffers are at most {} MiB",
+                    bytes >> 20,
+                    limits.max_buffer_size >> 20
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// Waits until the device is idle.

@@ -401,6 +401,28 @@ impl GpuPrecomputer {
                 ),
             ));
         }
+        // The scattering density is one storage buffer of 24 bytes a
+        // texel (a 128 MiB binding on many devices).
+        let limits = self.device.limits();
+        let density_bytes = 24 * settings.resolution.scattering_texels() as u64;
+        let max = limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size);
+        if density_bytes > max {
+            let r = &settings.resolution;
+            return Err(Error::input(
+                "--resolution",
+                format!(
+                    "{}×{}×{}×{}: the GPU's scattering density needs a {} MiB storage buffer; this GPU binds at most {} MiB",
+                    r.scattering_r,
+                    r.scattering_mu,
+                    r.scattering_mu_s,
+                    r.scattering_nu,
+                    density_bytes >> 20,
+                    max >> 20
+                ),
+            ));
+        }
         Ok(())
     }
 
