@@ -14,7 +14,7 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 /// The target names, in the order of `seeds/`.
-pub const NAMES: [&str; 8] = [
+pub const NAMES: [&str; 9] = [
     "atmosphere_toml",
     "phase_table",
     "scene_toml",
@@ -23,6 +23,7 @@ pub const NAMES: [&str; 8] = [
     "npy_table",
     "manifest_json",
     "query_line",
+    "composite_inputs",
 ];
 
 /// Runs the target called `name` on `data`.
@@ -36,6 +37,7 @@ pub fn run(name: &str, data: &[u8]) {
         "npy_table" => npy_table(data),
         "manifest_json" => manifest_json(data),
         "query_line" => query_line(data),
+        "composite_inputs" => composite_inputs(data),
         other => panic!("no fuzz target `{other}`"),
     }
 }
@@ -245,7 +247,7 @@ pub fn query_line(data: &[u8]) {
         return;
     };
     let obj = answer.as_object().expect("an answer is an object");
-    assert!(obj.contains_key("id"));
+    assert!(obj.get("id").is_none_or(|id| !id.is_null()), "a null id");
     assert_eq!(failed, obj.contains_key("error"));
     fn finite(v: &Value) -> bool {
         match v {
@@ -259,6 +261,98 @@ pub fn query_line(data: &[u8]) {
     for (k, v) in obj {
         if k != "id" {
             assert!(finite(v), "{k} = {v} in {answer}");
+        }
+    }
+}
+
+/// Splits `aresky composite`'s three EXR inputs out of one fuzz input:
+/// two little-endian u32 lengths (colour, depth), then the colour, the
+/// depth and the normals bytes. See [`composite_inputs_seed`].
+pub fn split_composite_inputs(data: &[u8]) -> Option<[&[u8]; 3]> {
+    let len = |i: usize| -> Option<usize> {
+        Some(u32::from_le_bytes(data.get(4 * i..4 * i + 4)?.try_into().ok()?) as usize)
+    };
+    let (a, b) = (len(0)?, len(1)?);
+    let rest = data.get(8..)?;
+    let color = rest.get(..a)?;
+    let depth = rest.get(a..a.checked_add(b)?)?;
+    let normals = &rest[a + b..];
+    Some([color, depth, normals])
+}
+
+/// A seed of [`composite_inputs`] from three EXR files.
+pub fn composite_inputs_seed(color: &[u8], depth: &[u8], normals: &[u8]) -> Vec<u8> {
+    let mut v = Vec::new();
+    v.extend_from_slice(&(color.len() as u32).to_le_bytes());
+    v.extend_from_slice(&(depth.len() as u32).to_le_bytes());
+    for part in [color, depth, normals] {
+        v.extend_from_slice(part);
+    }
+    v
+}
+
+/// The largest frame the composite target composites (a fuzzer's input
+/// must take milliseconds; larger ones are only decoded and checked).
+const COMPOSITE_FUZZ_MAX_PIXELS: usize = 4096;
+
+/// `aresky composite`'s colour, depth and normals EXRs together, through
+/// the command's own assembly (`CompositeBuffers::from_exr`) and the
+/// composite in both surface modes with the exported camera: each is
+/// refused with an error or gives finite pixels.
+pub fn composite_inputs(data: &[u8]) {
+    use aresky_cli::composite_cmd::CompositeBuffers;
+    use aresky_cli::image_io::ExrChannels;
+    use aresky_composite::SurfaceMode;
+    let Some([c, d, n]) = split_composite_inputs(data) else {
+        return;
+    };
+    let paths = [
+        Path::new("color.exr"),
+        Path::new("depth.exr"),
+        Path::new("normals.exr"),
+    ];
+    let (Ok(color), Ok(depth)) = (
+        ExrChannels::parse(c, paths[0]),
+        ExrChannels::parse(d, paths[1]),
+    ) else {
+        return;
+    };
+    let normals = match n.is_empty() {
+        true => None,
+        false => match ExrChannels::parse(n, paths[2]) {
+            Ok(x) => Some((x, paths[2])),
+            Err(_) => return,
+        },
+    };
+    let Ok(buffers) = CompositeBuffers::from_exr((color, paths[0]), (depth, paths[1]), normals)
+    else {
+        return;
+    };
+    let (w, h) = (buffers.color.width, buffers.color.height);
+    assert_eq!(buffers.depth.len(), w * h, "depth samples");
+    if let Some(n) = &buffers.normals {
+        assert_eq!(n.len(), w * h, "normal samples");
+    }
+    if w * h > COMPOSITE_FUZZ_MAX_PIXELS {
+        return;
+    }
+    let (camera, planet) = aresky_cli::camera_file::parse_camera(
+        include_str!("../seeds/camera_toml/reversed-z.toml"),
+        Path::new("camera.toml"),
+    )
+    .expect("the seed camera parses");
+    for surface in [SurfaceMode::LitColor, SurfaceMode::Albedo] {
+        let settings = CompositeSettings {
+            surface,
+            ..CompositeSettings::new(DVec3::new(0.3, 0.2, 0.9))
+        };
+        if let Ok(img) = composite(model(), &camera, &planet, &settings, &buffers.inputs()) {
+            for px in &img.data {
+                assert!(
+                    px.iter().all(|v| v.is_finite()),
+                    "pixel {px:?} ({surface:?})"
+                );
+            }
         }
     }
 }

@@ -114,3 +114,8 @@ fn manifest_json() {
 fn query_line() {
     short_run("query_line");
 }
+
+#[test]
+fn composite_inputs() {
+    short_run("composite_inputs");
+}

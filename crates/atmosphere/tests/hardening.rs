@@ -106,7 +106,13 @@ fn out_of_range_parameters_are_refused_naming_the_key() {
 fn dust_too_thick_for_the_coefficient_limit_is_refused() {
     let p = preset("mars").unwrap().with_dust_optical_depth(1e9);
     let e = aresky_atmosphere::params::file::validate_parameters(&p).unwrap_err();
-    assert!(e.to_string().contains("mars: mie."), "{e}");
+    assert!(
+        e.to_string().contains("mars: dust.optical_depth") && e.to_string().contains("[0, 20]"),
+        "{e}"
+    );
+    // The largest accepted τ passes.
+    let storm = preset("mars").unwrap().with_dust_optical_depth(20.0);
+    aresky_atmosphere::params::file::validate_parameters(&storm).unwrap();
 }
 
 #[test]

@@ -62,7 +62,16 @@ pub fn parse_camera(text: &str, path: &Path) -> Result<(CameraFrame, PlanetFrame
     }
     let orientation = match f.planet_orientation.as_deref() {
         None => DQuat::IDENTITY,
-        Some([x, y, z, w]) => DQuat::from_xyzw(*x, *y, *z, *w).normalize(),
+        Some([x, y, z, w]) => {
+            let q = DQuat::from_xyzw(*x, *y, *z, *w);
+            if q.is_finite() && q.length() == 0.0 {
+                bail!(
+                    "`{}`: planet_orientation: must be a non-zero quaternion (x, y, z, w)",
+                    path.display()
+                );
+            }
+            q.normalize()
+        }
         Some(_) => bail!(
             "`{}`: planet_orientation: expected x, y, z, w",
             path.display()

@@ -9,11 +9,13 @@ use crate::options::AtmosphereArgs;
 use crate::options::OutputColorArgs;
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::io::output::{check_outputs_spare_inputs, write_output};
-use aresky_composite::{check_colour_range, composite, CompositeSettings, Inputs, SurfaceMode};
+use aresky_composite::{
+    check_colour_range, composite, validate_inputs, CompositeSettings, Inputs, SurfaceMode,
+};
 use aresky_frame::tonemap::{to_srgb8_quantised, ToneMapper};
 use clap::Args;
 use glam::DVec3;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Args, Debug)]
@@ -70,7 +72,7 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
     // Checked in f64, before the conversion can make 1e308 infinite.
     if !(args.exposure.is_finite() && args.exposure > 0.0 && args.exposure <= f32::MAX as f64) {
         bail!(
-            "--exposure {}: must be finite, > 0 and at most {:e}",
+            "--exposure {:e}: must be finite, > 0 and at most {:e}",
             args.exposure,
             f32::MAX
         );
@@ -105,74 +107,31 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
         bail!("--sun `{}`: expected 3 numbers X,Y,Z", args.sun);
     };
     let (camera, planet) = load_camera(&args.camera)?;
-    let color_exr = ExrChannels::read(&args.color)?;
-    let color = color_exr.rgb(&args.color)?;
-    let depth_exr = ExrChannels::read(&args.depth)?;
-    let depth = match depth_exr.channel(&args.depth, "Z") {
-        Ok(z) => z.to_vec(),
-        Err(e) if depth_exr.channels.len() == 1 => {
-            let _ = e;
-            depth_exr.channels[0].1.clone()
-        }
-        Err(e) => return Err(e),
-    };
-    if (depth_exr.width, depth_exr.height) != (color.width, color.height) {
-        bail!(
-            "--depth `{}` is {}×{}, --color `{}` is {}×{}",
-            args.depth.display(),
-            depth_exr.width,
-            depth_exr.height,
-            args.color.display(),
-            color.width,
-            color.height
-        );
-    }
-    let normals = match &args.normals {
+    let normals_exr = match &args.normals {
+        Some(p) => Some((ExrChannels::read(p)?, p.as_path())),
         None => None,
-        Some(p) => {
-            let n = ExrChannels::read(p)?;
-            if (n.width, n.height) != (color.width, color.height) {
-                bail!(
-                    "--normals `{}` is {}×{}, --color is {}×{}",
-                    p.display(),
-                    n.width,
-                    n.height,
-                    color.width,
-                    color.height
-                );
-            }
-            // A, if present: the sun's visibility past the terrain.
-            let visibility = n.channel(p, "A").ok().map(<[f32]>::to_vec);
-            Some((n.rgb(p)?.data, visibility))
-        }
     };
-    let (normals, sun_visibility) = match normals {
-        Some((n, v)) => (Some(n), v),
-        None => (None, None),
-    };
-    let clamped = check_colour_range(&color, surface == SurfaceMode::Albedo)
+    let buffers = CompositeBuffers::from_exr(
+        (ExrChannels::read(&args.color)?, &args.color),
+        (ExrChannels::read(&args.depth)?, &args.depth),
+        normals_exr,
+    )?;
+    let color = &buffers.color;
+    let clamped = check_colour_range(color, surface == SurfaceMode::Albedo)
         .with_context(|| format!("--color `{}`", args.color.display()))?;
     if clamped > 0 {
         eprintln!(
             "aresky: --color: {clamped} slightly negative values (a filter's ringing) read as 0"
         );
     }
+    let settings = CompositeSettings {
+        surface,
+        ..CompositeSettings::new(DVec3::new(x, y, z))
+    };
+    // Before the tables, which may take minutes to compute.
+    validate_inputs(&camera, &planet, &settings, &buffers.inputs())?;
     let model = args.atmosphere.model(params)?;
-    let out = composite(
-        &model,
-        &camera,
-        &planet,
-        &CompositeSettings {
-            surface,
-            ..CompositeSettings::new(DVec3::new(x, y, z))
-        },
-        &Inputs {
-            color: &color,
-            depth: &depth,
-            normals: normals.as_deref(),
-            sun_visibility: sun_visibility.as_deref(),
-        },
-    )?;
+    let out = composite(&model, &camera, &planet, &settings, &buffers.inputs())?;
     let bytes = if png {
         let quantise = args.output_color.quantise();
         let srgb = to_srgb8_quantised(&out, png_exposure, tone, quantise);
@@ -183,4 +142,70 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
     write_output(&args.output, &bytes).context("--output")?;
     eprintln!("aresky: wrote {}", args.output.display());
     Ok(ExitCode::SUCCESS)
+}
+
+/// The renderer's buffers that `composite` reads, from its EXR files.
+pub struct CompositeBuffers {
+    pub color: aresky_composite::LinearImage,
+    pub depth: Vec<f32>,
+    pub normals: Option<Vec<[f32; 3]>>,
+    /// The normals' A channel, if present: the sun's visibility.
+    pub sun_visibility: Option<Vec<f32>>,
+}
+
+impl CompositeBuffers {
+    /// The colour's R, G, B; the depth's Z channel, or its only channel;
+    /// the normals' R, G, B and A; each image the colour's size. Each
+    /// decoded EXR comes with the path that names it in errors.
+    pub fn from_exr(
+        (color_exr, color_path): (ExrChannels, &Path),
+        (depth_exr, depth_path): (ExrChannels, &Path),
+        normals: Option<(ExrChannels, &Path)>,
+    ) -> Result<Self> {
+        let color = color_exr.rgb(color_path)?;
+        let depth = match depth_exr.channel(depth_path, "Z") {
+            Ok(z) => z.to_vec(),
+            Err(_) if depth_exr.channels.len() == 1 => depth_exr.channels[0].1.clone(),
+            Err(e) => return Err(e),
+        };
+        let size = |exr: &ExrChannels, option: &str, path: &Path| -> Result<()> {
+            if (exr.width, exr.height) != (color.width, color.height) {
+                bail!(
+                    "{option} `{}` is {}×{}, --color `{}` is {}×{}",
+                    path.display(),
+                    exr.width,
+                    exr.height,
+                    color_path.display(),
+                    color.width,
+                    color.height
+                );
+            }
+            Ok(())
+        };
+        size(&depth_exr, "--depth", depth_path)?;
+        let (normals, sun_visibility) = match normals {
+            None => (None, None),
+            Some((n, path)) => {
+                size(&n, "--normals", path)?;
+                let visibility = n.channel(path, "A").ok().map(<[f32]>::to_vec);
+                (Some(n.rgb(path)?.data), visibility)
+            }
+        };
+        Ok(CompositeBuffers {
+            color,
+            depth,
+            normals,
+            sun_visibility,
+        })
+    }
+
+    /// The buffers as the composite takes them.
+    pub fn inputs(&self) -> Inputs<'_> {
+        Inputs {
+            color: &self.color,
+            depth: &self.depth,
+            normals: self.normals.as_deref(),
+            sun_visibility: self.sun_visibility.as_deref(),
+        }
+    }
 }

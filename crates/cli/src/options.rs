@@ -422,12 +422,23 @@ impl AtmosphereArgs {
                 1 => String::new(),
                 n => format!(", {} of {n} wavelength groups", computed.len()),
             };
+            // The GPU measures the orders' shares only when it tests
+            // convergence (`auto`); with fixed orders it has none to say.
+            let orders = match c.last() {
+                Some(last) => format!(
+                    "{} orders, the last added {:.3} %, extrapolated tail {:.3} %",
+                    c.len(),
+                    100.0 * last,
+                    100.0 * tables.extrapolated_tail
+                ),
+                None => format!(
+                    "{} orders (their shares are not measured on the GPU with fixed orders)",
+                    settings.scattering_orders
+                ),
+            };
             eprintln!(
-                "aresky: computed tables for `{}` ({reason}{what}); {} orders, the last added {:.3} %, extrapolated tail {:.3} %",
+                "aresky: computed tables for `{}` ({reason}{what}); {orders}",
                 groups[0].name,
-                c.len(),
-                100.0 * c.last().copied().unwrap_or(0.0),
-                100.0 * tables.extrapolated_tail
             );
         }
         Ok(sets.into_iter().map(|(t, _)| t).collect())

@@ -593,6 +593,8 @@ pub fn load_model(
             );
         }
         params = params.with_dust_optical_depth(tau);
+        aresky_atmosphere::params::file::validate_parameters(&params)
+            .with_context(|| format!("scene `{}`: dust_optical_depth = {tau}", scene.name))?;
     }
     // Resolved, so that an exported composite command reproduces it.
     atmosphere.wavelengths = Some(match atmosphere.wavelengths_for(&params) {

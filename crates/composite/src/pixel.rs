@@ -131,7 +131,10 @@ pub fn check_colour_range(color: &LinearImage, albedo: bool) -> Result<usize> {
     Ok(clamped)
 }
 
-fn validate(
+/// Checks the renderer's buffers, the planet frame and the settings before
+/// any work ([`composite`] calls it too): sizes, finite values, depth in
+/// [0, 1], colour sign and (albedo) range, surface normals.
+pub fn validate_inputs(
     camera: &CameraFrame,
     planet: &PlanetFrame,
     settings: &CompositeSettings,
@@ -310,7 +313,7 @@ pub fn composite(
     settings: &CompositeSettings,
     inputs: &Inputs,
 ) -> Result<LinearImage> {
-    validate(camera, planet, settings, inputs)?;
+    validate_inputs(camera, planet, settings, inputs)?;
     let un = Unprojector::new(camera)?;
     let (w, h) = (inputs.color.width, inputs.color.height);
     let cam = planet.point_to_planet_m(un.camera_world);

@@ -183,6 +183,10 @@ pub const LOCAL_VIEW_RADIUS_M: f64 = 15_000.0;
 /// Largest image side accepted.
 pub const MAX_SIDE: usize = 65536;
 
+/// The most relief an elevation map may span, metres (Olympus Mons to
+/// Hellas is 30 km).
+pub const MAX_MAP_RELIEF_M: f64 = 100_000.0;
+
 /// Highest camera accepted, metres above the datum or the terrain (a
 /// million kilometres; past it the camera's f64 matrices lose the planet).
 pub const MAX_CAMERA_ALTITUDE_M: f64 = 1.0e9;
@@ -491,16 +495,26 @@ impl Scene {
             }
             Some(e) => {
                 let mpu = t.metres_per_unit.unwrap_or(1.0);
-                if !(mpu.is_finite() && mpu > 0.0) {
+                // A 16-bit map's heights reach 65535 × metres_per_unit:
+                // beyond any relief, the terrain's heights overflow f32.
+                let max_mpu = MAX_MAP_RELIEF_M / 65535.0;
+                if !(mpu.is_finite() && mpu > 0.0 && mpu <= max_mpu) {
                     return Err(bad(
                         "terrain.metres_per_unit",
-                        format!("must be finite and > 0, got {mpu}"),
+                        format!("must be in (0, {max_mpu:.3}] (65535 units ≤ {MAX_MAP_RELIEF_M} m of relief), got {mpu}"),
+                    ));
+                }
+                let offset_m = finite("terrain.offset_m", t.offset_m.unwrap_or(0.0))?;
+                if offset_m.abs() > MAX_MAP_RELIEF_M {
+                    return Err(bad(
+                        "terrain.offset_m",
+                        format!("must lie within ±{MAX_MAP_RELIEF_M} m, got {offset_m}"),
                     ));
                 }
                 Some(TerrainMaps {
                     elevation: e.into(),
                     metres_per_unit: mpu,
-                    offset_m: finite("terrain.offset_m", t.offset_m.unwrap_or(0.0))?,
+                    offset_m,
                     colour: t.colour_map.as_ref().map(Into::into),
                 })
             }

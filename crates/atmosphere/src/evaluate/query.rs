@@ -275,7 +275,7 @@ pub fn answer_line_with(
     };
     // An answer has an id only where its query had one (never `null`).
     let mut obj = Map::new();
-    if let Some(id) = id {
+    if let Some(id) = id.filter(|id| !id.is_null()) {
         obj.insert("id".into(), id);
     }
     let failed = result.is_err();

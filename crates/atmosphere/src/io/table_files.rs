@@ -53,6 +53,10 @@ pub struct Manifest {
     pub order_contributions: Vec<f64>,
     /// Geometric tail added for the orders not computed.
     pub extrapolated_tail: f64,
+    /// What the three channels hold when they are not `wavelengths_nm`:
+    /// `precompute --wavelengths N`'s folded luminance (linear sRGB).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub channels: Option<String>,
     pub tables: BTreeMap<String, TableEntry>,
 }
 
@@ -133,10 +137,26 @@ pub fn write_tables(
     settings: &PrecomputeSettings,
     tables: &TableSet,
 ) -> Result<Manifest> {
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     // Staged together, the manifest last: a file that cannot be written
     // leaves none of the set behind, and a folder with a manifest is whole.
     let mut outputs = OutputSet::default();
+    let manifest = stage_tables(&mut outputs, dir, params, settings, tables, None)?;
+    outputs.commit()?;
+    Ok(manifest)
+}
+
+/// Stages the table set's files for `dir` (created if missing) in
+/// `outputs`, the manifest last; `channels` says what the three channels
+/// are when they are not `params`' wavelengths (folded luminance).
+pub fn stage_tables(
+    outputs: &mut OutputSet,
+    dir: &Path,
+    params: &AtmosphereParameters,
+    settings: &PrecomputeSettings,
+    tables: &TableSet,
+    channels: Option<String>,
+) -> Result<Manifest> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let mut entries = BTreeMap::new();
     for s in specs(tables) {
         let bytes = encode_f32(&s.shape, s.data);
@@ -167,11 +187,11 @@ pub fn write_tables(
         atmosphere_toml: to_toml_string(params),
         order_contributions: tables.order_contributions.clone(),
         extrapolated_tail: tables.extrapolated_tail,
+        channels,
         tables: entries,
     };
     let json = serde_json::to_string_pretty(&manifest).expect("manifest serialises");
     outputs.stage(&dir.join(MANIFEST), json.as_bytes())?;
-    outputs.commit()?;
     Ok(manifest)
 }
 

@@ -551,10 +551,10 @@ fn tabulated_phase(angles: &[f64], values: &[Vec<f64>]) -> Result<PhaseFunction>
 
 fn dust_component(d: &DustFile, wavelengths: DVec3, thickness_m: f64) -> Result<DustComponent> {
     let tau = finite("dust.optical_depth", d.optical_depth)?;
-    if tau < 0.0 {
+    if !(0.0..=MAX_DUST_OPTICAL_DEPTH).contains(&tau) {
         return Err(Error::invalid(
             "dust.optical_depth",
-            format!("must be ≥ 0, got {tau}"),
+            format!("must lie in [0, {MAX_DUST_OPTICAL_DEPTH}], got {tau}"),
         ));
     }
     let reference = finite("dust.reference_wavelength", d.reference_wavelength)?;
@@ -669,10 +669,13 @@ fn dust_component(d: &DustFile, wavelengths: DVec3, thickness_m: f64) -> Result<
 pub fn validate_parameters(p: &AtmosphereParameters) -> Result<()> {
     let mut q = p.clone();
     if let Some(d) = q.dust.take() {
-        if d.optical_depth.is_nan() || d.optical_depth < 0.0 {
+        if !(0.0..=MAX_DUST_OPTICAL_DEPTH).contains(&d.optical_depth) {
             return Err(Error::invalid(
                 format!("{}: dust.optical_depth", p.name),
-                format!("must be ≥ 0, got {}", d.optical_depth),
+                format!(
+                    "must lie in [0, {MAX_DUST_OPTICAL_DEPTH}], got {}",
+                    d.optical_depth
+                ),
             ));
         }
     }

@@ -30,3 +30,7 @@ pub const MAX_IMAGINARY_INDEX: f64 = 10.0;
 /// is 4.6e-6): the sun disc's radiance, irradiance / (π α²), stays finite
 /// in f32.
 pub const MIN_SUN_ANGULAR_RADIUS_RAD: f64 = 1.0e-6;
+/// Largest dust optical depth (the 2018 global storm peaked near 11 at
+/// Opportunity's site; beyond 20 the scattering orders converge too
+/// slowly for the tables to be trusted).
+pub const MAX_DUST_OPTICAL_DEPTH: f64 = 20.0;

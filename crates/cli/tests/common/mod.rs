@@ -1,5 +1,7 @@
 //! Helpers shared by the end-to-end tests.
 
+pub mod run;
+
 use std::io::{BufRead, BufReader, Write};
 use std::process::{Command, Stdio};
 
