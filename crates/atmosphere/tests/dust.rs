@@ -195,12 +195,15 @@ fn dust_files_parse_round_trip_and_reject_bad_values() {
         None
     );
     for (text, needles) in [
-        (DUSTY.replace("optical_depth = 0.5", "optical_depth = -1.0"), vec!["dust.optical_depth", "≥ 0"]),
+        (DUSTY.replace("optical_depth = 0.5", "optical_depth = -1.0"), vec!["dust.optical_depth", "[0, 20]"]),
+        (DUSTY.replace("optical_depth = 0.5", "optical_depth = 21.0"), vec!["dust.optical_depth", "[0, 20]"]),
+        (table.replace("k = [0.005, 0.001]", "k = [0.005, 11.0]"), vec!["dust.refractive_index.k[1]", "[0, 10]"]),
+        (table.replace("n = [1.5, 1.5]", "n = [1.5, 10.5]"), vec!["dust.refractive_index.n[1]", "(0, 10]"]),
         (DUSTY.replace("optical_depth = 0.5", "optical_depth = nan"), vec!["dust.optical_depth", "finite"]),
         (DUSTY.replace("r_eff = 1.5e-6", "r_eff = 0.0"), vec!["dust.size_distribution.r_eff"]),
         (DUSTY.replace("v_eff = 0.3", "v_eff = 0.7"), vec!["dust.size_distribution.v_eff"]),
         (DUSTY.replace("\"wolff-2009\"", "\"martian-fudge\""), vec!["dust.refractive_index", "wolff-2009"]),
-        (table.replace("k = [0.005, 0.001]", "k = [-0.005, 0.001]"), vec!["dust.refractive_index.k[0]", "≥ 0"]),
+        (table.replace("k = [0.005, 0.001]", "k = [-0.005, 0.001]"), vec!["dust.refractive_index.k[0]", "[0, 10]"]),
         (table.replace("n = [1.5, 1.5]", "n = [1.5, -1.5]"), vec!["dust.refractive_index.n[1]"]),
         (table.replace("wavelengths = [400.0, 700.0]", "wavelengths = [450.0, 700.0]"), vec!["does not cover 440 nm"]),
         (

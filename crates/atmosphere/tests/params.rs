@@ -251,8 +251,8 @@ fn bad_resolutions_and_settings_are_refused() {
     };
     assert!(r.validate().unwrap_err().to_string().contains("even"));
     let r = TableResolution {
-        scattering_r: 4096,
-        scattering_mu: 4096,
+        scattering_r: 256,
+        scattering_mu: 1024,
         ..base
     };
     let e = r.validate().unwrap_err().to_string();

@@ -4,7 +4,7 @@
 //! (temp + rename for files, write-through for devices and FIFOs).
 
 use anyhow::{bail, Context, Result};
-use aresky_atmosphere::io::output::{classify, same_path, OutputKind};
+use aresky_atmosphere::io::output::{classify, same_file, same_path, OutputKind};
 use aresky_composite::LinearImage;
 use std::path::Path;
 
@@ -36,7 +36,8 @@ pub fn check_output(option: &str, path: &Path, extensions: &[&str]) -> Result<Ou
 pub fn check_distinct(outputs: &[(&str, &Path)]) -> Result<()> {
     for (i, (a, pa)) in outputs.iter().enumerate() {
         for (b, pb) in &outputs[..i] {
-            if same_path(pa, pb) && classify(pa).is_ok_and(|k| k.is_file()) {
+            let same = same_path(pa, pb) || same_file(pa, pb);
+            if same && classify(pa).is_ok_and(|k| k.is_file()) {
                 bail!(
                     "{a} `{}` and {b} `{}` are the same file; give two different paths",
                     pa.display(),
@@ -217,10 +218,11 @@ fn read_exr_bytes(reader: impl std::io::Read, path: &Path) -> Result<Vec<u8>> {
     };
     let meta =
         exr::meta::MetaData::read_from_buffered(&mut recorded, false).with_context(unreadable)?;
-    let bound = declared_pixel_bytes(&meta)
+    let need = declared_pixel_bytes(&meta);
+    aresky_atmosphere::memory::check(&format!("`{}`", path.display()), need)?;
+    let bound = need
         .and_then(|b| b.checked_mul(7))
         .and_then(|b| b.checked_add(1 << 20));
-    aresky_atmosphere::memory::check(&format!("`{}`", path.display()), bound)?;
     let rest = bound
         .unwrap_or(0)
         .saturating_sub(recorded.seen.len() as u64);

@@ -259,22 +259,6 @@ fn far_datum_cameras_are_refused() {
     assert_refused(&o, &["camera.altitude_m", "1e9"]);
 }
 
-fn export(dir: &Path) -> PathBuf {
-    let scene = scene_file(dir, |t| t);
-    let inputs = dir.join("inputs");
-    let o = render(
-        &scene,
-        &[
-            "-o",
-            dir.join("r.png").to_str().unwrap(),
-            "--export-inputs",
-            inputs.to_str().unwrap(),
-        ],
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
-    inputs
-}
-
 fn composite(inputs: &Path, camera: &str, extra: &[&str], out: &Path) -> Output {
     let mut args = vec![
         "composite".to_string(),

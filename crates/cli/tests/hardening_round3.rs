@@ -9,21 +9,19 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-/// The scene's exported inputs (colour, depth, normals, camera) in `dir`.
-fn export(dir: &Path) -> PathBuf {
-    let scene = scene_file(dir, |t| t);
-    let inputs = dir.join("inputs");
-    let o = render(
-        &scene,
-        &[
-            "-o",
-            dir.join("r.png").to_str().unwrap(),
-            "--export-inputs",
-            inputs.to_str().unwrap(),
-        ],
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
-    inputs
+/// `aresky precompute` of `atmosphere`'s small tables with 1 order.
+fn precompute_small(atmosphere: &str, out: &str) -> Output {
+    aresky(&[
+        "precompute",
+        "--atmosphere",
+        atmosphere,
+        "--resolution",
+        "small",
+        "--orders",
+        "1",
+        "--out",
+        out,
+    ])
 }
 
 /// `aresky composite` over `inputs` with the small mars tables.
@@ -160,7 +158,31 @@ fn an_output_never_overwrites_an_input() {
         ],
     );
     assert_refused(&o, &["--export-inputs", "the input SCENE"]);
+    // A view script's screenshot onto the scene it views.
+    let script = dir.path().join("shot.toml");
+    std::fs::write(
+        &script,
+        "width = 64\nheight = 36\n[[step]]\nframes = 1\nscreenshot = \"scene.png\"\n",
+    )
+    .unwrap();
+    let o = aresky(&[
+        "view",
+        as_png.to_str().unwrap(),
+        "--script",
+        script.to_str().unwrap(),
+    ]);
+    assert_refused(&o, &["screenshot", "the input the view's target"]);
     assert_eq!(std::fs::read(&as_png).unwrap(), text, "the scene survives");
+    // Two outputs that are one file through a hard link.
+    let (a, b) = (dir.path().join("one.png"), dir.path().join("one.exr"));
+    std::fs::write(&a, b"old").unwrap();
+    std::fs::hard_link(&a, &b).unwrap();
+    let o = render(
+        &seq,
+        &["-o", a.to_str().unwrap(), "--exr", b.to_str().unwrap()],
+    );
+    assert_refused(&o, &["same file"]);
+    assert_eq!(std::fs::read(&a).unwrap(), b"old");
 
     // precompute's table files against its atmosphere file.
     let tables = dir.path().join("t");
@@ -171,17 +193,7 @@ fn an_output_never_overwrites_an_input() {
         include_str!("../../../atmospheres/mars-collienne.toml"),
     )
     .unwrap();
-    let o = aresky(&[
-        "precompute",
-        "--atmosphere",
-        atm.to_str().unwrap(),
-        "--resolution",
-        "small",
-        "--orders",
-        "1",
-        "--out",
-        tables.to_str().unwrap(),
-    ]);
+    let o = precompute_small(atm.to_str().unwrap(), tables.to_str().unwrap());
     assert_refused(&o, &["--out", "the input --atmosphere"]);
     assert_eq!(files_in(&tables), ["manifest.json"]);
 }
@@ -205,62 +217,38 @@ fn gpu_limits_are_errors_or_a_fallback() {
     let dir = tempfile::tempdir().unwrap();
     let scene = scene_file(dir.path(), |t| t);
     let png = dir.path().join("a.png");
+    let frame = |device: &str, width: &str, height: &str| {
+        aresky(&[
+            "render",
+            scene.to_str().unwrap(),
+            "--resolution",
+            "small",
+            "--device",
+            device,
+            "--width",
+            width,
+            "--height",
+            height,
+            "-o",
+            png.to_str().unwrap(),
+        ])
+    };
     let wide = (max + 1).to_string();
-    let o = aresky(&[
-        "render",
-        scene.to_str().unwrap(),
-        "--resolution",
-        "small",
-        "--device",
-        "gpu",
-        "--width",
-        &wide,
-        "--height",
-        "1",
-        "-o",
-        png.to_str().unwrap(),
-    ]);
+    let o = frame("gpu", &wide, "1");
     assert_refused(&o, &["--device gpu", &format!("--width {wide}"), "at most"]);
     // A frame whose read-back buffer is too large (rows of 16 bytes a
     // pixel): as many rows as make it exceed the largest buffer.
     let limits = aresky_gpu::test_context().unwrap().device.limits();
     let rows = limits.max_buffer_size / (u64::from(max) * 16) + 1;
-    let o = aresky(&[
-        "render",
-        scene.to_str().unwrap(),
-        "--resolution",
-        "small",
-        "--device",
-        "gpu",
-        "--width",
-        &max.to_string(),
-        "--height",
-        &rows.to_string(),
-        "-o",
-        png.to_str().unwrap(),
-    ]);
+    let o = frame("gpu", &max.to_string(), &rows.to_string());
     assert_refused(&o, &["--device gpu", "read-back", "MiB"]);
     assert!(!png.exists());
-    let o = aresky(&[
-        "render",
-        scene.to_str().unwrap(),
-        "--resolution",
-        "small",
-        "--device",
-        "auto",
-        "--width",
-        &wide,
-        "--height",
-        "1",
-        "-o",
-        png.to_str().unwrap(),
-    ]);
+    let o = frame("auto", &wide, "1");
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("on the CPU") && stderr(&o).contains("beyond the GPU's limits"));
     assert!(png.exists());
     // The GPU's scattering density binding (128 MiB on lavapipe): 24 bytes
     // a texel of 32×128×32×64.
-    let limits = aresky_gpu::test_context().unwrap().device.limits();
     if 24 * 32 * 128 * 32 * 64 <= limits.max_storage_buffer_binding_size {
         return;
     }
@@ -279,23 +267,30 @@ fn gpu_limits_are_errors_or_a_fallback() {
     assert_refused(&o, &["--resolution", "storage buffer", "at most"]);
 }
 
-/// The cache entry folder of the small mars-collienne tables with 1 order
-/// in `cache` (computing it first).
-fn cache_entry(cache: &Path) -> PathBuf {
-    let o = aresky_in(
-        &[
-            "query",
-            "--atmosphere",
-            "mars-collienne",
-            "--resolution",
-            "small",
-            "--orders",
-            "1",
-        ],
-        cache,
-        Path::new("."),
-    );
+const SMALL_QUERY: [&str; 7] = [
+    "query",
+    "--atmosphere",
+    "mars-collienne",
+    "--resolution",
+    "small",
+    "--orders",
+    "1",
+];
+
+/// Runs a query of the small mars-collienne tables with 1 order in
+/// `cache` and returns its stderr; it must finish within `limit`.
+fn query_with_cache(cache: &Path, limit: Duration) -> String {
+    let started = Instant::now();
+    let o = aresky_in(&SMALL_QUERY, cache, Path::new("."));
     assert!(o.status.success(), "{}", stderr(&o));
+    assert!(started.elapsed() < limit, "took {:?}", started.elapsed());
+    stderr(&o)
+}
+
+/// The cache entry folder of [`query_with_cache`]'s tables in `cache`
+/// (computing it first).
+fn cache_entry(cache: &Path) -> PathBuf {
+    query_with_cache(cache, Duration::from_secs(600));
     let entries: Vec<PathBuf> = std::fs::read_dir(cache)
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -303,28 +298,6 @@ fn cache_entry(cache: &Path) -> PathBuf {
         .collect();
     assert_eq!(entries.len(), 1, "{entries:?}");
     entries[0].clone()
-}
-
-/// Runs the query of [`cache_entry`] and returns its stderr; it must
-/// finish within `limit`.
-fn query_with_cache(cache: &Path, limit: Duration) -> String {
-    let started = Instant::now();
-    let o = aresky_in(
-        &[
-            "query",
-            "--atmosphere",
-            "mars-collienne",
-            "--resolution",
-            "small",
-            "--orders",
-            "1",
-        ],
-        cache,
-        Path::new("."),
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(started.elapsed() < limit, "took {:?}", started.elapsed());
-    stderr(&o)
 }
 
 /// Case 3 and 23: a cache file that is a device or a FIFO is rejected
@@ -508,19 +481,7 @@ fn fifos_without_a_reader_fail_after_a_bounded_wait() {
     let started = Instant::now();
     let precompute = {
         let tables = tables.clone();
-        std::thread::spawn(move || {
-            aresky(&[
-                "precompute",
-                "--atmosphere",
-                "mars-collienne",
-                "--resolution",
-                "small",
-                "--orders",
-                "1",
-                "--out",
-                tables.to_str().unwrap(),
-            ])
-        })
+        std::thread::spawn(move || precompute_small("mars-collienne", tables.to_str().unwrap()))
     };
     let o = composite(&inputs, EXPORTED, &[], &fifo);
     assert_refused(&o, &["fifo.exr", "no process read within 10 s"]);
@@ -537,17 +498,7 @@ fn a_table_set_is_written_whole_or_not_at_all() {
     let dir = tempfile::tempdir().unwrap();
     let tables = dir.path().join("t");
     std::fs::create_dir_all(tables.join("manifest.json")).unwrap();
-    let o = aresky(&[
-        "precompute",
-        "--atmosphere",
-        "mars-collienne",
-        "--resolution",
-        "small",
-        "--orders",
-        "1",
-        "--out",
-        tables.to_str().unwrap(),
-    ]);
+    let o = precompute_small("mars-collienne", tables.to_str().unwrap());
     assert_refused(&o, &["manifest.json", "folder"]);
     assert_eq!(files_in(&tables), ["manifest.json"]);
 }

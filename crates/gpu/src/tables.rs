@@ -157,7 +157,22 @@ fn check_texture_limits(device: &wgpu::Device, r: &TableResolution) -> Result<()
         "irradiance",
         irradiance_texture_size(r),
         limits.max_texture_dimension_2d,
-    )
+    )?;
+    // The scattering table is read back (the GPU's precomputation) through
+    // one buffer of 16 bytes a texel, rows padded to 256 bytes.
+    let [w, h, d] = scattering_texture_size(r).map(u64::from);
+    let bytes = (w * 16).div_ceil(256) * 256 * h * d;
+    if bytes > limits.max_buffer_size {
+        return Err(crate::Error::input(
+            "table resolution",
+            format!(
+                "the scattering table's read-back needs a {} MiB buffer; this GPU's buffers are at most {} MiB",
+                bytes >> 20,
+                limits.max_buffer_size >> 20
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// An rgba32float table texture, sampled and written by shaders and

@@ -183,9 +183,13 @@ pub const LOCAL_VIEW_RADIUS_M: f64 = 15_000.0;
 /// Largest image side accepted.
 pub const MAX_SIDE: usize = 65536;
 
-/// The most relief an elevation map may span, metres (Olympus Mons to
-/// Hellas is 30 km).
-pub const MAX_MAP_RELIEF_M: f64 = 100_000.0;
+/// The most relief a 16-bit elevation map's full range may span, metres
+/// (Olympus Mons to Hellas is 30 km; a map uses part of its range): its
+/// heights then stay far from the planet's centre and finite in f32.
+pub const MAX_MAP_RELIEF_M: f64 = 1_000_000.0;
+
+/// The farthest an elevation map's offset may move its heights, metres.
+pub const MAX_MAP_OFFSET_M: f64 = 100_000.0;
 
 /// Highest camera accepted, metres above the datum or the terrain (a
 /// million kilometres; past it the camera's f64 matrices lose the planet).
@@ -501,14 +505,14 @@ impl Scene {
                 if !(mpu.is_finite() && mpu > 0.0 && mpu <= max_mpu) {
                     return Err(bad(
                         "terrain.metres_per_unit",
-                        format!("must be in (0, {max_mpu:.3}] (65535 units ≤ {MAX_MAP_RELIEF_M} m of relief), got {mpu}"),
+                        format!("must be in (0, {max_mpu:.2}] (65535 units ≤ {MAX_MAP_RELIEF_M} m of relief), got {mpu}"),
                     ));
                 }
                 let offset_m = finite("terrain.offset_m", t.offset_m.unwrap_or(0.0))?;
-                if offset_m.abs() > MAX_MAP_RELIEF_M {
+                if offset_m.abs() > MAX_MAP_OFFSET_M {
                     return Err(bad(
                         "terrain.offset_m",
-                        format!("must lie within ±{MAX_MAP_RELIEF_M} m, got {offset_m}"),
+                        format!("must lie within ±{MAX_MAP_OFFSET_M} m, got {offset_m}"),
                     ));
                 }
                 Some(TerrainMaps {

@@ -158,6 +158,32 @@ fn check_display() -> Result<()> {
     Ok(())
 }
 
+/// Refuses a script whose screenshots (PNG, and EXR beside it) would
+/// overwrite the script, the scene file or a file the scene reads.
+fn check_screenshots_spare_inputs(script: &Script, args: &ViewArgs, scene: &Scene) -> Result<()> {
+    let mut inputs = scene.input_files(aresky_atmosphere::params::presets::PRESET_NAMES);
+    if std::path::Path::new(&args.target).exists() {
+        inputs.push(("the view's target", PathBuf::from(&args.target)));
+    }
+    inputs.extend(args.script.clone().map(|p| ("--script", p)));
+    let shots: Vec<PathBuf> = script
+        .steps
+        .iter()
+        .filter_map(|s| s.screenshot.as_ref().map(|p| (p, s.exr)))
+        .flat_map(|(p, exr)| {
+            let exr = exr.then(|| p.with_extension("exr"));
+            std::iter::once(p.clone()).chain(exr)
+        })
+        .collect();
+    let outputs: Vec<(&str, &std::path::Path)> =
+        shots.iter().map(|p| ("screenshot", p.as_path())).collect();
+    let inputs: Vec<(&str, &std::path::Path)> =
+        inputs.iter().map(|(n, p)| (*n, p.as_path())).collect();
+    Ok(aresky_atmosphere::io::output::check_outputs_spare_inputs(
+        &outputs, &inputs,
+    )?)
+}
+
 pub fn run(args: ViewArgs) -> Result<ExitCode> {
     // Everything that can be checked without a window is checked first.
     let script = args.script.as_deref().map(Script::load).transpose()?;
@@ -171,6 +197,9 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
         }
     }
     let scene = resolve_target(&args.target)?;
+    if let Some(s) = &script {
+        check_screenshots_spare_inputs(s, &args, &scene)?;
+    }
     check_display()?;
 
     let (base, base_params, model) = crate::render::load_model(

@@ -71,3 +71,20 @@ pub fn files_in(dir: &Path) -> Vec<String> {
     v.sort();
     v
 }
+
+/// The scene's exported inputs (colour, depth, normals, camera) in `dir`.
+pub fn export(dir: &Path) -> PathBuf {
+    let scene = scene_file(dir, |t| t);
+    let inputs = dir.join("inputs");
+    let o = render(
+        &scene,
+        &[
+            "-o",
+            dir.join("r.png").to_str().unwrap(),
+            "--export-inputs",
+            inputs.to_str().unwrap(),
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    inputs
+}
