@@ -11,6 +11,7 @@
 //! ```text
 //! cargo run --release -p aresky-reference --example validate -- \
 //!     [--rel-error 0.01] [--max-seconds 3] [--atmospheres earth,mars] [--gpu]
+//!     [--resolution R,MU,MUS,NU --report other.md --images other/]
 //! ```
 
 mod plot;
@@ -54,6 +55,9 @@ struct Args {
     report: PathBuf,
     images: PathBuf,
     gpu: bool,
+    /// Scattering texels (r, μ, μs, ν) instead of the default: a
+    /// resolution study (write its report elsewhere with `--report`).
+    scattering: Option<[usize; 4]>,
 }
 
 fn parse_args() -> Result<Args> {
@@ -68,6 +72,7 @@ fn parse_args() -> Result<Args> {
         report: "docs/validation.md".into(),
         images: "docs/images/validation".into(),
         gpu: false,
+        scattering: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
@@ -82,6 +87,16 @@ fn parse_args() -> Result<Args> {
             "--report" => a.report = value()?.into(),
             "--images" => a.images = value()?.into(),
             "--gpu" => a.gpu = true,
+            "--resolution" => {
+                let v: Vec<usize> = value()?
+                    .split(',')
+                    .map(|x| x.trim().parse().context("--resolution: R,MU,MUS,NU"))
+                    .collect::<Result<_>>()?;
+                a.scattering =
+                    Some(v.try_into().map_err(|_| {
+                        anyhow::anyhow!("--resolution: expected 4 sizes R,MU,MUS,NU")
+                    })?);
+            }
             _ => bail!("unknown argument `{k}`"),
         }
     }
@@ -251,7 +266,13 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
     cache.save()?;
     eprintln!("{name}: truth in {:.0} s", started.elapsed().as_secs_f64());
 
-    let settings = PrecomputeSettings::converged_orders();
+    let mut settings = PrecomputeSettings::converged_orders();
+    if let Some([r, mu, mu_s, nu]) = args.scattering {
+        let res = &mut settings.resolution;
+        (res.scattering_r, res.scattering_mu) = (r, mu);
+        (res.scattering_mu_s, res.scattering_nu) = (mu_s, nu);
+        res.validate()?;
+    }
     let t0 = Instant::now();
     let tables = precompute(&params, &settings, &|_| {})?;
     let precompute_s = t0.elapsed().as_secs_f64();
