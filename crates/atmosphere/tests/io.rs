@@ -78,6 +78,12 @@ fn table_folder_round_trip_and_damage() {
         "temporary files left: {names:?}"
     );
     assert_eq!(names.len(), 5, "{names:?}");
+    // The files `precompute` checks against its inputs before writing.
+    let mut sorted = names.clone();
+    sorted.sort();
+    let mut listed = aresky_atmosphere::io::table_files::TABLE_FOLDER_FILES.to_vec();
+    listed.sort();
+    assert_eq!(sorted, listed);
     assert_eq!(read_manifest(dir.path()).unwrap(), m);
     assert_eq!(m.tables["scattering"].shape, vec![16, 64, 16, 8, 3]);
     assert_eq!(read_tables(dir.path(), &p, &s).unwrap(), tables);

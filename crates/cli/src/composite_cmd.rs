@@ -9,9 +9,7 @@ use crate::options::AtmosphereArgs;
 use crate::options::OutputColorArgs;
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::io::output::{check_outputs_spare_inputs, write_output};
-use aresky_composite::{
-    check_colour_range, composite, validate_inputs, CompositeSettings, Inputs, SurfaceMode,
-};
+use aresky_composite::{composite, validate_inputs, CompositeSettings, Inputs, SurfaceMode};
 use aresky_frame::tonemap::{to_srgb8_quantised, ToneMapper};
 use clap::Args;
 use glam::DVec3;
@@ -116,20 +114,18 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
         (ExrChannels::read(&args.depth)?, &args.depth),
         normals_exr,
     )?;
-    let color = &buffers.color;
-    let clamped = check_colour_range(color, surface == SurfaceMode::Albedo)
-        .with_context(|| format!("--color `{}`", args.color.display()))?;
-    if clamped > 0 {
-        eprintln!(
-            "aresky: --color: {clamped} slightly negative values (a filter's ringing) read as 0"
-        );
-    }
     let settings = CompositeSettings {
         surface,
         ..CompositeSettings::new(DVec3::new(x, y, z))
     };
     // Before the tables, which may take minutes to compute.
-    validate_inputs(&camera, &planet, &settings, &buffers.inputs())?;
+    let clamped = validate_inputs(&camera, &planet, &settings, &buffers.inputs())
+        .map_err(|e| name_the_file(e, &args))?;
+    if clamped > 0 {
+        eprintln!(
+            "aresky: --color: {clamped} slightly negative values (a filter's ringing) read as 0"
+        );
+    }
     let model = args.atmosphere.model(params)?;
     let out = composite(&model, &camera, &planet, &settings, &buffers.inputs())?;
     let bytes = if png {
@@ -142,6 +138,26 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
     write_output(&args.output, &bytes).context("--output")?;
     eprintln!("aresky: wrote {}", args.output.display());
     Ok(ExitCode::SUCCESS)
+}
+
+/// A buffer's error with the option and file it came from (the composite
+/// names its buffers `color`, `depth`, `normals`, `sun_visibility`).
+fn name_the_file(e: aresky_composite::Error, args: &CompositeArgs) -> anyhow::Error {
+    let file = match &e {
+        aresky_composite::Error::Input { what, .. } => match what.as_str() {
+            "color" => Some(("--color", args.color.as_path())),
+            "depth" => Some(("--depth", args.depth.as_path())),
+            "normals" | "sun_visibility" => args.normals.as_deref().map(|p| ("--normals", p)),
+            _ => None,
+        },
+        _ => None,
+    };
+    match file {
+        Some((option, path)) => {
+            anyhow::Error::new(e).context(format!("{option} `{}`", path.display()))
+        }
+        None => e.into(),
+    }
 }
 
 /// The renderer's buffers that `composite` reads, from its EXR files.

@@ -64,7 +64,7 @@ pub fn run(args: PrecomputeArgs) -> Result<ExitCode> {
         anyhow::bail!("--groups: needs a spectral atmosphere (--wavelengths N)");
     }
     let group_count = match (args.groups, spectral) {
-        (true, Some(n)) => n.div_ceil(3),
+        (true, Some(n)) => aresky_atmosphere::spectral::group_channels(n).len(),
         _ => 0,
     };
     check_spares_input(&args, group_count)?;

@@ -108,21 +108,22 @@ fn export_inputs(
     std::fs::create_dir_all(dir)
         .with_context(|| format!("--export-inputs `{}`: cannot create it", dir.display()))?;
     let (w, h) = (frame.color.width, frame.color.height);
+    let [color, depth, normals, camera_file, command] = EXPORTED_FILES;
     let mut stage = |name: &str, bytes: Vec<u8>| -> Result<()> {
         outputs
             .stage(&dir.join(name), &bytes)
             .with_context(|| format!("--export-inputs `{}`", dir.display()))
     };
-    stage("color.exr", encode_exr(&frame.color, None)?)?;
+    stage(color, encode_exr(&frame.color, None)?)?;
     stage(
-        "depth.exr",
+        depth,
         encode_exr_channels(w, h, "depth", vec![("Z", frame.depth.clone())])?,
     )?;
     // Normals in R, G, B and the sun's visibility past the terrain in A,
     // as `composite --normals` reads them.
     let channel = |c: usize| frame.normals.iter().map(|n| n[c]).collect::<Vec<f32>>();
     stage(
-        "normals.exr",
+        normals,
         encode_exr_channels(
             w,
             h,
@@ -148,14 +149,14 @@ fn export_inputs(
         list(camera.frame.view),
         list(camera.frame.projection)
     );
-    stage("camera.toml", toml.into_bytes())?;
+    stage(camera_file, toml.into_bytes())?;
     let d = dir.display();
     stage(
-        "composite-command.txt",
+        command,
         format!(
-            "aresky composite --color {d}/color.exr --depth {d}/depth.exr --camera {d}/camera.toml{} --atmosphere {} --orders {} --resolution {}{}{} --sun {:e},{:e},{:e} -o out.exr\n",
+            "aresky composite --color {d}/{color} --depth {d}/{depth} --camera {d}/{camera_file}{} --atmosphere {} --orders {} --resolution {}{}{} --sun {:e},{:e},{:e} -o out.exr\n",
             match albedo_mode {
-                true => format!(" --surface albedo --normals {d}/normals.exr"),
+                true => format!(" --surface albedo --normals {d}/{normals}"),
                 false => String::new(),
             },
             atmosphere.atmosphere,
@@ -198,11 +199,7 @@ fn check_spares_inputs(
     png_kind: &OutputKind,
     exr_kind: Option<&OutputKind>,
 ) -> Result<()> {
-    let presets = aresky_atmosphere::params::presets::PRESET_NAMES;
-    let mut inputs: Vec<(&'static str, PathBuf)> = scene.input_files(presets);
-    if Path::new(&args.scene).exists() {
-        inputs.push(("SCENE", PathBuf::from(&args.scene)));
-    }
+    let inputs = scene_inputs(scene, &args.scene, "SCENE");
     let mut outputs: Vec<(&'static str, PathBuf)> = Vec::new();
     for &i in frame_indices {
         let name = |p: &Path, k: &OutputKind| match frames {
@@ -223,7 +220,21 @@ fn check_spares_inputs(
     )?)
 }
 
-fn as_refs<'a>(v: &'a [(&'static str, PathBuf)]) -> Vec<(&'static str, &'a Path)> {
+/// The files a scene given as `target` reads: the scene file itself (as
+/// `option`, when `target` is a file) and its atmosphere file and maps.
+pub(crate) fn scene_inputs(
+    scene: &Scene,
+    target: &str,
+    option: &'static str,
+) -> Vec<(&'static str, PathBuf)> {
+    let mut inputs = scene.input_files(aresky_atmosphere::params::presets::PRESET_NAMES);
+    if Path::new(target).exists() {
+        inputs.push((option, PathBuf::from(target)));
+    }
+    inputs
+}
+
+pub(crate) fn as_refs<'a>(v: &'a [(&'static str, PathBuf)]) -> Vec<(&'static str, &'a Path)> {
     v.iter().map(|(n, p)| (*n, p.as_path())).collect()
 }
 

@@ -22,8 +22,8 @@ pub use aresky_frame::{
     pixel_ndc_x, pixel_ndc_y, CameraFrame, DepthConvention, LinearImage, PlanetFrame, Unprojector,
 };
 pub use pixel::{
-    check_colour_range, composite, validate_frame, validate_inputs, CompositeSettings, Inputs,
-    SurfaceMode, NEGATIVE_COLOUR_TOLERANCE,
+    composite, validate_frame, validate_inputs, CompositeSettings, Inputs, SurfaceMode,
+    NEGATIVE_COLOUR_TOLERANCE,
 };
 
 #[derive(Debug, thiserror::Error, PartialEq)]

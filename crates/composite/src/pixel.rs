@@ -133,13 +133,15 @@ pub fn check_colour_range(color: &LinearImage, albedo: bool) -> Result<usize> {
 
 /// Checks the renderer's buffers, the planet frame and the settings before
 /// any work ([`composite`] calls it too): sizes, finite values, depth in
-/// [0, 1], colour sign and (albedo) range, surface normals.
+/// [0, 1], colour sign and (albedo) range, surface normals. Returns how
+/// many colour values are slightly negative and read as 0
+/// ([`check_colour_range`]).
 pub fn validate_inputs(
     camera: &CameraFrame,
     planet: &PlanetFrame,
     settings: &CompositeSettings,
     inputs: &Inputs,
-) -> Result<()> {
+) -> Result<usize> {
     let (w, h) = (inputs.color.width, inputs.color.height);
     validate_frame(
         planet,
@@ -200,7 +202,7 @@ pub fn validate_inputs(
         ));
     }
     let albedo = settings.surface == SurfaceMode::Albedo;
-    check_colour_range(inputs.color, albedo)?;
+    let clamped = check_colour_range(inputs.color, albedo)?;
     match (settings.surface, inputs.normals) {
         (SurfaceMode::Albedo, Some(n)) if n.len() != w * h => {
             return Err(Error::input(
@@ -248,7 +250,7 @@ pub fn validate_inputs(
             ));
         }
     }
-    Ok(())
+    Ok(clamped)
 }
 
 /// Checks the planet frame and the settings (shared with the GPU pass);

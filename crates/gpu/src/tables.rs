@@ -160,8 +160,7 @@ fn check_texture_limits(device: &wgpu::Device, r: &TableResolution) -> Result<()
     )?;
     // The scattering table is read back (the GPU's precomputation) through
     // one buffer of 16 bytes a texel, rows padded to 256 bytes.
-    let [w, h, d] = scattering_texture_size(r).map(u64::from);
-    let bytes = (w * 16).div_ceil(256) * 256 * h * d;
+    let bytes = aresky_frame::gpu::transfer::readback_bytes(scattering_texture_size(r), 16);
     if bytes > limits.max_buffer_size {
         return Err(crate::Error::input(
             "table resolution",

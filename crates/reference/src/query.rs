@@ -89,7 +89,7 @@ pub fn answer(
             let t = reference.transmittance(position("from")?, position("to")?);
             out.insert("transmittance".into(), arr(t));
         }
-        other => return Err(format!("unknown kind `{other}` ({KINDS})")),
+        other => unreachable!("`{other}`: refused above"),
     }
     Ok(out)
 }

@@ -228,7 +228,7 @@ pub fn answer(model: &AtmosphereModel, q: &Fields) -> Result<Fields, String> {
             out.insert("ground_albedo".into(), arr(p.ground_albedo));
             out.insert("sun_angular_radius".into(), json!(p.sun_angular_radius_rad));
         }
-        other => return Err(format!("unknown kind `{other}` ({KINDS})")),
+        other => unreachable!("`{other}`: query_keys knows only the kinds above"),
     }
     Ok(out)
 }

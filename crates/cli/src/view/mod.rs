@@ -161,10 +161,7 @@ fn check_display() -> Result<()> {
 /// Refuses a script whose screenshots (PNG, and EXR beside it) would
 /// overwrite the script, the scene file or a file the scene reads.
 fn check_screenshots_spare_inputs(script: &Script, args: &ViewArgs, scene: &Scene) -> Result<()> {
-    let mut inputs = scene.input_files(aresky_atmosphere::params::presets::PRESET_NAMES);
-    if std::path::Path::new(&args.target).exists() {
-        inputs.push(("the view's target", PathBuf::from(&args.target)));
-    }
+    let mut inputs = crate::render::scene_inputs(scene, &args.target, "the view's target");
     inputs.extend(args.script.clone().map(|p| ("--script", p)));
     let shots: Vec<PathBuf> = script
         .steps
@@ -177,10 +174,9 @@ fn check_screenshots_spare_inputs(script: &Script, args: &ViewArgs, scene: &Scen
         .collect();
     let outputs: Vec<(&str, &std::path::Path)> =
         shots.iter().map(|p| ("screenshot", p.as_path())).collect();
-    let inputs: Vec<(&str, &std::path::Path)> =
-        inputs.iter().map(|(n, p)| (*n, p.as_path())).collect();
     Ok(aresky_atmosphere::io::output::check_outputs_spare_inputs(
-        &outputs, &inputs,
+        &outputs,
+        &crate::render::as_refs(&inputs),
     )?)
 }
 

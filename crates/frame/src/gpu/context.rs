@@ -91,8 +91,7 @@ impl GpuContext {
                 ));
             }
         }
-        let row = (width as u64 * 16).div_ceil(256) * 256;
-        let bytes = row * height as u64;
+        let bytes = super::transfer::readback_bytes([width as u32, height as u32, 1], 16);
         if bytes > limits.max_buffer_size {
             return Err(Error::input(
                 format!("--width {width} --height {height}"),

@@ -43,6 +43,14 @@ pub fn read_depth(
     Ok(bytemuck::pod_collect_to_vec(&bytes))
 }
 
+/// Bytes of the buffer that reads back a texture of `size` (width, height,
+/// depth) with `bytes_per_texel`: rows padded to wgpu's 256-byte copy
+/// alignment. Callers check it against `max_buffer_size` first.
+pub fn readback_bytes(size: [u32; 3], bytes_per_texel: u64) -> u64 {
+    let [w, h, d] = size.map(u64::from);
+    (w * bytes_per_texel).div_ceil(256) * 256 * h * d
+}
+
 /// The texels of a whole texture, rows without padding.
 fn read_texture_bytes(
     device: &wgpu::Device,
@@ -57,7 +65,10 @@ fn read_texture_bytes(
     let rows = size.height as u64 * size.depth_or_array_layers as u64;
     let buffer = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("aresky readback"),
-        size: padded * rows,
+        size: readback_bytes(
+            [size.width, size.height, size.depth_or_array_layers],
+            bytes_per_texel,
+        ),
         usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
         mapped_at_creation: false,
     });
