@@ -128,15 +128,15 @@ impl AtmosphereModel {
         let sn = self.sgrid.mu_s_nu_weights(mu, mu_s, nu);
         let sample = |t: &crate::tables::Table4D| {
             if ground || rm.fr == 0.0 {
-                return t.sample_geometric_in_mu_s(&rm, &sn, LOG_FLOOR);
+                return t.sample_geometric_in_mu_s_nu(&rm, &sn, LOG_FLOOR);
             }
             // Sky rays: radiance falls about exponentially with altitude.
-            let lo = t.sample_geometric_in_mu_s(
+            let lo = t.sample_geometric_in_mu_s_nu(
                 &crate::tables::grid::RMuWeights { fr: 0.0, ..rm },
                 &sn,
                 LOG_FLOOR,
             );
-            let hi = t.sample_geometric_in_mu_s(
+            let hi = t.sample_geometric_in_mu_s_nu(
                 &crate::tables::grid::RMuWeights {
                     ir: rm.ir + 1,
                     fr: 0.0,

@@ -13,6 +13,7 @@
 use super::medium::{compute_rows, CpuMedium};
 use super::path::{trace_path, PathNode};
 use super::scattering_density::ScatteringDensity;
+use crate::evaluate::LOG_FLOOR;
 use crate::tables::grid::{MuSNuWeights, RMuWeights};
 use crate::tables::parameterization::ScatteringGrid;
 use crate::tables::Table4D;
@@ -104,9 +105,10 @@ pub fn compute_multiple_scattering(
                 *m = ((r * mu_s + n.t * nu) * inv_r).clamp(-1.0, 1.0);
             }
             grid.units_from_mu_s_nu(n.mu, &mu_s_t, &nu_values, &mut x_mu_s, &mut x_nu);
+            to_log(&mut slice);
             for (l, (&xs, &xn)) in l.chunks_exact_mut(3 * groups).zip(x_mu_s.iter().zip(&x_nu)) {
                 let sn = grid.mu_s_nu_weights_from_units(xs, xn);
-                add_bilinear(&slice, n_nu, &sn, l);
+                add_geometric(&slice, n_nu, &sn, l);
             }
         }
         // [texel][group][channel] → rows [group][texel][channel]
@@ -165,27 +167,75 @@ fn weighted_slice_into(
     }
 }
 
-/// Adds the bilinear (μs, ν) lookup of a [`weighted_slice_into`] slice
-/// (`acc.len()` channels per texel, `n_nu` texels per μs) to `acc`.
+/// ln(J + floor) of a [`weighted_slice_into`] slice, in place: the
+/// lookups in it are geometric in (μs, ν) (the floor is `LOG_FLOOR`).
+fn to_log(slice: &mut [f32]) {
+    let floor = LOG_FLOOR as f32;
+    for v in slice.iter_mut() {
+        *v = (v.max(0.0) + floor).ln();
+    }
+}
+
+/// Adds the geometric (μs, ν) lookup of a [`to_log`] slice (`acc.len()`
+/// channels per texel, `n_nu` texels per μs) to `acc`: exp of the
+/// bilinear ln J, less the floor (as
+/// `Table4D::sample_geometric_in_mu_s_nu`: the density falls about
+/// exponentially with both across the terminator).
 #[inline]
-fn add_bilinear(slice: &[f32], n_nu: usize, sn: &MuSNuWeights, acc: &mut [f32]) {
+fn add_geometric(ln_slice: &[f32], n_nu: usize, sn: &MuSNuWeights, acc: &mut [f32]) {
     let k = acc.len();
     let (fmus, fnu) = (sn.fmus as f32, sn.fnu as f32);
+    let mut ln = [0.0f32; 3 * MAX_GROUPS_ON_STACK];
+    let ln = &mut ln[..k.min(3 * MAX_GROUPS_ON_STACK)];
+    if ln.len() < k {
+        // More wavelength groups than the stack buffer holds.
+        let mut heap = vec![0.0f32; k];
+        add_ln(ln_slice, n_nu, sn.imus, sn.inu, fmus, fnu, &mut heap);
+        finish(&heap, acc);
+        return;
+    }
+    add_ln(ln_slice, n_nu, sn.imus, sn.inu, fmus, fnu, ln);
+    finish(ln, acc);
+}
+
+/// Wavelength groups whose lookup needs no allocation (15 wavelengths).
+const MAX_GROUPS_ON_STACK: usize = 8;
+
+/// ln += the bilinear (μs, ν) weights times the slice's ln values.
+#[inline]
+fn add_ln(
+    ln_slice: &[f32],
+    n_nu: usize,
+    imus: usize,
+    inu: usize,
+    fmus: f32,
+    fnu: f32,
+    ln: &mut [f32],
+) {
+    let k = ln.len();
     for (ds, ws) in [(0, 1.0 - fmus), (1, fmus)] {
         if ws.is_nan() || ws == 0.0 {
             continue;
         }
-        let t0 = ((sn.imus + ds) * n_nu + sn.inu) * k;
+        let t0 = ((imus + ds) * n_nu + inu) * k;
         if fnu == 0.0 {
-            for (a, v) in acc.iter_mut().zip(&slice[t0..t0 + k]) {
+            for (a, v) in ln.iter_mut().zip(&ln_slice[t0..t0 + k]) {
                 *a += ws * v;
             }
         } else {
-            let (v0, v1) = slice[t0..t0 + 2 * k].split_at(k);
+            let (v0, v1) = ln_slice[t0..t0 + 2 * k].split_at(k);
             let (w0, w1) = (ws * (1.0 - fnu), ws * fnu);
-            for ((a, v0), v1) in acc.iter_mut().zip(v0).zip(v1) {
+            for ((a, v0), v1) in ln.iter_mut().zip(v0).zip(v1) {
                 *a += w0 * v0 + w1 * v1;
             }
         }
+    }
+}
+
+#[inline]
+fn finish(ln: &[f32], acc: &mut [f32]) {
+    let floor = LOG_FLOOR as f32;
+    for (a, l) in acc.iter_mut().zip(ln) {
+        *a += (l.exp() - floor).max(0.0);
     }
 }

@@ -1,6 +1,7 @@
 //! The radiance of the previous scattering order, as seen along a ray: the
 //! source of the next order's scattering density and irradiance.
 
+use crate::evaluate::LOG_FLOOR;
 use crate::params::AtmosphereParameters;
 use crate::physics::phase::rayleigh_phase;
 use crate::tables::grid::{MuSNuWeights, RMuWeights};
@@ -47,12 +48,16 @@ impl PreviousOrder<'_> {
         sn: &MuSNuWeights,
         nu: f64,
     ) -> DVec3 {
+        // Geometric in μs and ν, as the render-time lookups: the light of
+        // a low sun's sunlit air falls steeply with both in the planet's
+        // shadow, where linear interpolation would over-light the next
+        // order (`Table4D::sample_geometric_in_mu_s_nu`).
+        let sample = |t: &Table4D| t.sample_geometric_in_mu_s_nu(rm, sn, LOG_FLOOR);
         match self {
             PreviousOrder::Single { rayleigh, mie } => {
-                rayleigh.sample(rm, sn) * rayleigh_phase(nu)
-                    + mie.sample(rm, sn) * params.mie_phase(nu)
+                sample(rayleigh) * rayleigh_phase(nu) + sample(mie) * params.mie_phase(nu)
             }
-            PreviousOrder::Multiple(t) => t.sample(rm, sn),
+            PreviousOrder::Multiple(t) => sample(t),
         }
     }
 }

@@ -143,36 +143,47 @@ impl Table4D {
         read(&self.data, self.texel_index(ir, imu, imus, inu))
     }
 
-    /// Interpolation that is linear in r, μ and ν but geometric (linear in
-    /// ln(L + floor)) in μs: radiance decays about exponentially with the
-    /// sun's depression at twilight, so linear interpolation between μs
-    /// texels makes bands, while geometric interpolation is exact for an
-    /// exponential. (Geometric in r or μ would be wrong: ground rays at the
-    /// ground have zero length, and zero texels would pull neighbours to 0.)
+    /// Interpolation that is linear in r and μ but geometric (linear in
+    /// ln(L + floor)) in μs and ν: across the terminator the radiance
+    /// falls about exponentially with the sun's depression (μs) and with
+    /// its azimuth away from the view (ν; at twilight by e every 10° of
+    /// azimuth), where linear interpolation between texels overshoots
+    /// (+100 % for Earth's twilight horizon against `aresky truth`) and
+    /// geometric interpolation is exact for an exponential. (Geometric in
+    /// r or μ would be wrong: ground rays at the ground have zero length,
+    /// and zero texels would pull neighbours to 0.)
     #[inline]
-    pub fn sample_geometric_in_mu_s(
+    pub fn sample_geometric_in_mu_s_nu(
         &self,
         rm: &RMuWeights,
         sn: &MuSNuWeights,
         floor: f64,
     ) -> DVec3 {
-        if sn.fmus == 0.0 {
+        if sn.fmus == 0.0 && sn.fnu == 0.0 {
             return self.sample(rm, sn);
         }
-        let at = |imus: usize| {
-            self.sample(
-                rm,
-                &MuSNuWeights {
-                    imus,
-                    fmus: 0.0,
-                    ..*sn
-                },
-            )
+        let corner = |imus: usize, inu: usize| {
+            let w = MuSNuWeights {
+                imus,
+                fmus: 0.0,
+                inu,
+                fnu: 0.0,
+            };
+            self.sample(rm, &w)
         };
-        let (a, b) = (at(sn.imus) + floor, at(sn.imus + 1) + floor);
-        let f = sn.fmus;
-        let g = |x: f64, y: f64| (x.ln() * (1.0 - f) + y.ln() * f).exp() - floor;
-        DVec3::new(g(a.x, b.x), g(a.y, b.y), g(a.z, b.z)).max(DVec3::ZERO)
+        let mut ln = DVec3::ZERO;
+        for (ds, ws) in [(0, 1.0 - sn.fmus), (1, sn.fmus)] {
+            for (dn, wn) in [(0, 1.0 - sn.fnu), (1, sn.fnu)] {
+                let w = ws * wn;
+                // Also skips NaN weights: never a tap past the edge.
+                if w.is_nan() || w == 0.0 {
+                    continue;
+                }
+                let v = corner(sn.imus + ds, sn.inu + dn).max(DVec3::ZERO) + floor;
+                ln += DVec3::new(v.x.ln(), v.y.ln(), v.z.ln()) * w;
+            }
+        }
+        (DVec3::new(ln.x.exp(), ln.y.exp(), ln.z.exp()) - floor).max(DVec3::ZERO)
     }
 
     /// Quadrilinear interpolation with precomputed weights.

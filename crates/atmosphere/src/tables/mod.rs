@@ -35,15 +35,17 @@ impl Default for TableResolution {
             transmittance_r: 128,
             irradiance_mu_s: 64,
             irradiance_r: 16,
-            scattering_r: 32,
+            // 24 radii × 14 sun azimuths, not 32 × 10 (+5 % memory): with
+            // the tables interpolated geometrically in ν, the azimuth axis
+            // decides twilight and low-sun horizon views (docs/validation/
+            // resolution-study.md: Earth's twilight maximum 62 → 52 %, the
+            // paper's Mars 17.8 → 14.8 %, every day band no worse), while
+            // 24 radii keep single scattering at 500 m–1 km within 1 % of
+            // a direct integral (16 or 20 radii: 2.0–2.3 %).
+            scattering_r: 24,
             scattering_mu: 128,
             scattering_mu_s: 32,
-            // 10 sun azimuths, not 8 (+25 % memory): the multiply
-            // scattered light's azimuth dependence decides horizon views
-            // at a low sun (mars, 2° up and 150° from a sun 5° up: +25 % →
-            // +14 % against the truth; 16 azimuths give +13 %, but only
-            // with 20 radii, which cost single scattering 2.3 % at 1 km).
-            scattering_nu: 10,
+            scattering_nu: 14,
         }
     }
 }

@@ -5,8 +5,8 @@
 // in metres, angles as cosines, radiance in W m⁻² sr⁻¹ nm⁻¹.
 //
 // Tables are read with textureLoad and interpolated here, not by the
-// sampler: the CPU's interpolation (geometric in μs, and in r for rays that
-// miss the ground) is reproduced exactly and no filterable-float feature is
+// sampler: the CPU's interpolation (geometric in μs and ν, and in r for rays
+// that miss the ground) is reproduced exactly and no filterable-float feature is
 // needed.
 
 struct Atmosphere {
@@ -216,14 +216,25 @@ fn sample_table_4d_fast(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights
     return acc;
 }
 
-// Table4D::sample_geometric_in_mu_s: linear in r, μ, ν, geometric in μs.
-fn sample_geometric_in_mu_s(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights) -> vec3<f32> {
-    if sn.fmus == 0.0 {
+// Table4D::sample_geometric_in_mu_s_nu: linear in r and μ, geometric
+// (linear in ln(L + floor)) in μs and ν.
+fn sample_geometric_in_mu_s_nu(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights) -> vec3<f32> {
+    if sn.fmus == 0.0 && sn.fnu == 0.0 {
         return sample_table_4d_fast(table, rm, sn);
     }
-    let a = sample_table_4d_fast(table, rm, MuSNuWeights(sn.imus, 0.0, sn.inu, sn.fnu)) + LOG_FLOOR;
-    let b = sample_table_4d_fast(table, rm, MuSNuWeights(sn.imus + 1u, 0.0, sn.inu, sn.fnu)) + LOG_FLOOR;
-    return max(exp(mix(log(a), log(b), sn.fmus)) - LOG_FLOOR, vec3<f32>(0.0));
+    var ln = vec3<f32>(0.0);
+    for (var ds = 0u; ds < 2u; ds++) {
+        let ws = select(1.0 - sn.fmus, sn.fmus, ds == 1u);
+        for (var dn = 0u; dn < 2u; dn++) {
+            let w = ws * select(1.0 - sn.fnu, sn.fnu, dn == 1u);
+            if w == 0.0 {
+                continue;
+            }
+            let v = sample_table_4d_fast(table, rm, MuSNuWeights(sn.imus + ds, 0.0, sn.inu + dn, 0.0));
+            ln += log(max(v, vec3<f32>(0.0)) + LOG_FLOOR) * w;
+        }
+    }
+    return max(exp(ln) - LOG_FLOOR, vec3<f32>(0.0));
 }
 
 // ---- tables::parameterization ---------------------------------------------
@@ -549,11 +560,11 @@ fn geometric_mix(a: vec3<f32>, b: vec3<f32>, f: f32) -> vec3<f32> {
 
 fn sample_scattering_table(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights, ground: bool) -> vec3<f32> {
     if ground || rm.fr == 0.0 {
-        return sample_geometric_in_mu_s(table, rm, sn);
+        return sample_geometric_in_mu_s_nu(table, rm, sn);
     }
     // Sky rays: radiance falls about exponentially with altitude.
-    let lo = sample_geometric_in_mu_s(table, RMuWeights(rm.ir, 0.0, rm.imu, rm.fmu), sn);
-    let hi = sample_geometric_in_mu_s(table, RMuWeights(rm.ir + 1u, 0.0, rm.imu, rm.fmu), sn);
+    let lo = sample_geometric_in_mu_s_nu(table, RMuWeights(rm.ir, 0.0, rm.imu, rm.fmu), sn);
+    let hi = sample_geometric_in_mu_s_nu(table, RMuWeights(rm.ir + 1u, 0.0, rm.imu, rm.fmu), sn);
     return geometric_mix(lo, hi, rm.fr);
 }
 
