@@ -234,8 +234,14 @@ fn add_ln(
 
 #[inline]
 fn finish(ln: &[f32], acc: &mut [f32]) {
+    // As in `Table4D::sample_geometric_in_mu_s_nu`: a lookup of zeros
+    // is 0, not exp(ln floor) − floor's rounding (it would add a
+    // vanishing but never-converging order to a vacuum).
     let floor = LOG_FLOOR as f32;
     for (a, l) in acc.iter_mut().zip(ln) {
-        *a += (l.exp() - floor).max(0.0);
+        let v = l.exp();
+        if v > floor * 1.0001 {
+            *a += v - floor;
+        }
     }
 }

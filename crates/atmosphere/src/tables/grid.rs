@@ -183,7 +183,17 @@ impl Table4D {
                 ln += DVec3::new(v.x.ln(), v.y.ln(), v.z.ln()) * w;
             }
         }
-        (DVec3::new(ln.x.exp(), ln.y.exp(), ln.z.exp()) - floor).max(DVec3::ZERO)
+        // exp(ln floor) − floor is rounding, not light: where every tap is
+        // 0 (the planet's shadow, a vacuum) the result must be 0 too.
+        let unfloor = |l: f64| {
+            let v = l.exp();
+            if v <= floor * (1.0 + 1e-6) {
+                0.0
+            } else {
+                v - floor
+            }
+        };
+        DVec3::new(unfloor(ln.x), unfloor(ln.y), unfloor(ln.z))
     }
 
     /// Quadrilinear interpolation with precomputed weights.

@@ -216,6 +216,12 @@ fn sample_table_4d_fast(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights
     return acc;
 }
 
+// exp(ln L) back to L: 0 where every tap was 0 (exp(ln floor) − floor is
+// rounding), as in Table4D::sample_geometric_in_mu_s_nu.
+fn unfloor(v: vec3<f32>) -> vec3<f32> {
+    return select(v - LOG_FLOOR, vec3<f32>(0.0), v <= vec3<f32>(LOG_FLOOR * 1.0001));
+}
+
 // Table4D::sample_geometric_in_mu_s_nu: linear in r and μ, geometric
 // (linear in ln(L + floor)) in μs and ν.
 fn sample_geometric_in_mu_s_nu(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights) -> vec3<f32> {
@@ -234,7 +240,7 @@ fn sample_geometric_in_mu_s_nu(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNu
             ln += log(max(v, vec3<f32>(0.0)) + LOG_FLOOR) * w;
         }
     }
-    return max(exp(ln) - LOG_FLOOR, vec3<f32>(0.0));
+    return unfloor(exp(ln));
 }
 
 // ---- tables::parameterization ---------------------------------------------

@@ -403,7 +403,7 @@ fn sample_loaded_geometric_in_mu_s_nu(table: texture_3d<f32>, rm: RMuWeights, sn
             ln += log(max(v, vec3<f32>(0.0)) + LOG_FLOOR) * w;
         }
     }
-    return max(exp(ln) - LOG_FLOOR, vec3<f32>(0.0));
+    return unfloor(exp(ln));
 }
 
 // PreviousOrder::radiance: order 1 from the single tables (in_3d_a Rayleigh,
@@ -613,7 +613,7 @@ fn weighted_density_geometric(rm: RMuWeights, sn: MuSNuWeights, c_r: vec3<f32>, 
             ln += log(max(j, vec3<f32>(0.0)) + LOG_FLOOR) * wn;
         }
     }
-    return max(exp(ln) - LOG_FLOOR, vec3<f32>(0.0));
+    return unfloor(exp(ln));
 }
 
 // multiple_scattering::compute_multiple_scattering → out_3d_a.
