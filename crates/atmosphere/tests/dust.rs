@@ -303,27 +303,20 @@ fn non_absorbing_dust_balance(tau: f64) -> DVec3 {
 
 #[test]
 fn non_absorbing_dust_conserves_energy_at_typical_optical_depth() {
-    // Issue 9's target: 0.995–1.005. 1.000–1.003 with small tables while
-    // the chain's lookups were linear; geometric in μs and ν (for the
-    // planet's shadow, issue 25) they lose energy by day: 0.984–0.988 with
-    // small tables, 0.992–0.996 with the default ones. A regression, held
-    // here so it cannot grow: the open fix is to read linearly where the sun
-    // is well up (docs/validation.md, "Where the targets are missed").
+    // Issue 9's target: 0.995–1.005 (1.000–1.003 with small tables).
     let balance = non_absorbing_dust_balance(0.5);
     println!("non-absorbing dust τ=0.5: out / in = {balance:?}");
     for c in balance.to_array() {
-        assert!((c - 1.0).abs() < 0.02, "{balance:?}");
+        assert!((c - 1.0).abs() < 0.005, "{balance:?}");
     }
 }
 
 #[test]
 fn non_absorbing_dust_energy_at_storm_optical_depths() {
-    // Issue 9's target is 0.995–1.005; measured with small tables
-    // 0.965–0.968 at τ = 2 (1.009–1.013 with linear lookups in the chain,
-    // see above; 0.983–0.985 with the default tables) and 0.903–0.950 at
-    // τ = 5 (0.943–0.995 with linear lookups; 1.16–1.22 before issue 9's
-    // changes): these bounds hold what is reached.
-    for (tau, bound) in [(2.0, 0.045), (5.0, 0.12)] {
+    // Issue 9's target is 0.995–1.005; measured 1.009–1.013 at τ = 2 and
+    // 0.943–0.995 at τ = 5 (1.16–1.22 before issue 9's changes): these
+    // bounds hold what is reached.
+    for (tau, bound) in [(2.0, 0.02), (5.0, 0.07)] {
         let balance = non_absorbing_dust_balance(tau);
         println!("non-absorbing dust τ={tau}: out / in = {balance:?}");
         for c in balance.to_array() {

@@ -18,8 +18,8 @@ pub const LOG_FLOOR: f64 = 1e-30;
 
 /// An atmosphere with its tables, ready to answer queries.
 ///
-/// The 4D tables are interpolated geometrically in μs and ν (see
-/// [`crate::tables::Table4D::sample_geometric_in_mu_s_nu`]): no banding in
+/// The 4D tables are interpolated geometrically in μs and ν under a low
+/// sun (see [`crate::tables::Table4D::sample_in_mu_s_nu`]): no banding in
 /// twilight skies, where radiance falls by about e per μs texel, and no
 /// overshoot where it falls steeply with the sun's azimuth.
 #[derive(Debug, Clone)]

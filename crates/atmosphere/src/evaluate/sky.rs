@@ -126,17 +126,19 @@ impl AtmosphereModel {
     ) -> (DVec3, DVec3) {
         let rm = self.sgrid.r_mu_weights(r, mu, ground);
         let sn = self.sgrid.mu_s_nu_weights(mu, mu_s, nu);
+        let geometric = crate::tables::grid::shadow_weight(mu_s);
         let sample = |t: &crate::tables::Table4D| {
             if ground || rm.fr == 0.0 {
-                return t.sample_geometric_in_mu_s_nu(&rm, &sn, LOG_FLOOR);
+                return t.sample_in_mu_s_nu(&rm, &sn, LOG_FLOOR, geometric);
             }
             // Sky rays: radiance falls about exponentially with altitude.
-            let lo = t.sample_geometric_in_mu_s_nu(
+            let lo = t.sample_in_mu_s_nu(
                 &crate::tables::grid::RMuWeights { fr: 0.0, ..rm },
                 &sn,
                 LOG_FLOOR,
+                geometric,
             );
-            let hi = t.sample_geometric_in_mu_s_nu(
+            let hi = t.sample_in_mu_s_nu(
                 &crate::tables::grid::RMuWeights {
                     ir: rm.ir + 1,
                     fr: 0.0,
@@ -144,6 +146,7 @@ impl AtmosphereModel {
                 },
                 &sn,
                 LOG_FLOOR,
+                geometric,
             );
             let g = |a: f64, b: f64| {
                 ((a + LOG_FLOOR).ln() * (1.0 - rm.fr) + (b + LOG_FLOOR).ln() * rm.fr).exp()

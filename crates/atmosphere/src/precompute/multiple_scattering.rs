@@ -14,7 +14,7 @@ use super::medium::{compute_rows, CpuMedium};
 use super::path::{trace_path, PathNode};
 use super::scattering_density::ScatteringDensity;
 use crate::evaluate::LOG_FLOOR;
-use crate::tables::grid::{MuSNuWeights, RMuWeights};
+use crate::tables::grid::{shadow_weight, MuSNuWeights, RMuWeights};
 use crate::tables::parameterization::ScatteringGrid;
 use crate::tables::Table4D;
 
@@ -85,6 +85,7 @@ pub fn compute_multiple_scattering(
             .collect();
         let texels = n_mus * n_nu;
         let mut slice = vec![0.0f32; texels * 3 * groups];
+        let mut ln_slice = vec![0.0f32; texels * 3 * groups];
         let mut scratch = vec![0.0f32; 6 * groups];
         let mut l = vec![0.0f32; texels * 3 * groups];
         // The sun zenith cosine at the node, and the (μs, ν) units there.
@@ -105,10 +106,29 @@ pub fn compute_multiple_scattering(
                 *m = ((r * mu_s + n.t * nu) * inv_r).clamp(-1.0, 1.0);
             }
             grid.units_from_mu_s_nu(n.mu, &mu_s_t, &nu_values, &mut x_mu_s, &mut x_nu);
-            to_log(&mut slice);
-            for (l, (&xs, &xn)) in l.chunks_exact_mut(3 * groups).zip(x_mu_s.iter().zip(&x_nu)) {
+            // Each texel's lookup blends linear and geometric (μs, ν)
+            // interpolation by the sun's height there
+            // (`Table4D::sample_in_mu_s_nu`); ln J only if some need it.
+            let mut logged = false;
+            for (((l, &xs), &xn), &mu_s) in l
+                .chunks_exact_mut(3 * groups)
+                .zip(&x_mu_s)
+                .zip(&x_nu)
+                .zip(&mu_s_t)
+            {
                 let sn = grid.mu_s_nu_weights_from_units(xs, xn);
-                add_geometric(&slice, n_nu, &sn, l);
+                let g = shadow_weight(mu_s) as f32;
+                if g < 1.0 {
+                    add_bilinear(&slice, n_nu, &sn, 1.0 - g, l);
+                }
+                if g > 0.0 {
+                    if !logged {
+                        ln_slice.copy_from_slice(&slice);
+                        to_log(&mut ln_slice);
+                        logged = true;
+                    }
+                    add_geometric(&ln_slice, n_nu, &sn, g, l);
+                }
             }
         }
         // [texel][group][channel] → rows [group][texel][channel]
@@ -176,13 +196,13 @@ fn to_log(slice: &mut [f32]) {
     }
 }
 
-/// Adds the geometric (μs, ν) lookup of a [`to_log`] slice (`acc.len()`
+/// Adds `scale` times the geometric (μs, ν) lookup of a [`to_log`] slice (`acc.len()`
 /// channels per texel, `n_nu` texels per μs) to `acc`: exp of the
 /// bilinear ln J, less the floor (as
-/// `Table4D::sample_geometric_in_mu_s_nu`: the density falls about
+/// `Table4D::sample_in_mu_s_nu`: the density falls about
 /// exponentially with both across the terminator).
 #[inline]
-fn add_geometric(ln_slice: &[f32], n_nu: usize, sn: &MuSNuWeights, acc: &mut [f32]) {
+fn add_geometric(ln_slice: &[f32], n_nu: usize, sn: &MuSNuWeights, scale: f32, acc: &mut [f32]) {
     let k = acc.len();
     let (fmus, fnu) = (sn.fmus as f32, sn.fnu as f32);
     let mut ln = [0.0f32; 3 * MAX_GROUPS_ON_STACK];
@@ -191,11 +211,11 @@ fn add_geometric(ln_slice: &[f32], n_nu: usize, sn: &MuSNuWeights, acc: &mut [f3
         // More wavelength groups than the stack buffer holds.
         let mut heap = vec![0.0f32; k];
         add_ln(ln_slice, n_nu, sn.imus, sn.inu, fmus, fnu, &mut heap);
-        finish(&heap, acc);
+        finish(&heap, scale, acc);
         return;
     }
     add_ln(ln_slice, n_nu, sn.imus, sn.inu, fmus, fnu, ln);
-    finish(ln, acc);
+    finish(ln, scale, acc);
 }
 
 /// Wavelength groups whose lookup needs no allocation (15 wavelengths).
@@ -233,15 +253,42 @@ fn add_ln(
 }
 
 #[inline]
-fn finish(ln: &[f32], acc: &mut [f32]) {
-    // As in `Table4D::sample_geometric_in_mu_s_nu`: a lookup of zeros
+fn finish(ln: &[f32], scale: f32, acc: &mut [f32]) {
+    // As in `Table4D::sample_in_mu_s_nu`: a lookup of zeros
     // is 0, not exp(ln floor) − floor's rounding (it would add a
     // vanishing but never-converging order to a vacuum).
     let floor = LOG_FLOOR as f32;
     for (a, l) in acc.iter_mut().zip(ln) {
         let v = l.exp();
         if v > floor * 1.0001 {
-            *a += v - floor;
+            *a += scale * (v - floor);
+        }
+    }
+}
+
+/// Adds `scale` times the bilinear (μs, ν) lookup of a
+/// [`weighted_slice_into`] slice (`acc.len()` channels per texel, `n_nu`
+/// texels per μs) to `acc`.
+#[inline]
+fn add_bilinear(slice: &[f32], n_nu: usize, sn: &MuSNuWeights, scale: f32, acc: &mut [f32]) {
+    let k = acc.len();
+    let (fmus, fnu) = (sn.fmus as f32, sn.fnu as f32);
+    for (ds, ws) in [(0, 1.0 - fmus), (1, fmus)] {
+        if ws.is_nan() || ws == 0.0 {
+            continue;
+        }
+        let ws = ws * scale;
+        let t0 = ((sn.imus + ds) * n_nu + sn.inu) * k;
+        if fnu == 0.0 {
+            for (a, v) in acc.iter_mut().zip(&slice[t0..t0 + k]) {
+                *a += ws * v;
+            }
+        } else {
+            let (v0, v1) = slice[t0..t0 + 2 * k].split_at(k);
+            let (w0, w1) = (ws * (1.0 - fnu), ws * fnu);
+            for ((a, v0), v1) in acc.iter_mut().zip(v0).zip(v1) {
+                *a += w0 * v0 + w1 * v1;
+            }
         }
     }
 }

@@ -4,7 +4,7 @@
 use crate::evaluate::LOG_FLOOR;
 use crate::params::AtmosphereParameters;
 use crate::physics::phase::rayleigh_phase;
-use crate::tables::grid::{MuSNuWeights, RMuWeights};
+use crate::tables::grid::{shadow_weight, MuSNuWeights, RMuWeights};
 use crate::tables::parameterization::ScatteringGrid;
 use crate::tables::Table4D;
 use glam::DVec3;
@@ -35,7 +35,7 @@ impl PreviousOrder<'_> {
     ) -> DVec3 {
         let rm = grid.r_mu_weights(r, mu, intersects_ground);
         let sn = grid.mu_s_nu_weights(mu, mu_s, nu);
-        self.radiance_at(params, &rm, &sn, nu)
+        self.radiance_at(params, &rm, &sn, mu_s, nu)
     }
 
     /// [`Self::radiance`] with the lookup's weights already computed (they
@@ -46,13 +46,15 @@ impl PreviousOrder<'_> {
         params: &AtmosphereParameters,
         rm: &RMuWeights,
         sn: &MuSNuWeights,
+        mu_s: f64,
         nu: f64,
     ) -> DVec3 {
-        // Geometric in μs and ν, as the render-time lookups: the light of
-        // a low sun's sunlit air falls steeply with both in the planet's
-        // shadow, where linear interpolation would over-light the next
-        // order (`Table4D::sample_geometric_in_mu_s_nu`).
-        let sample = |t: &Table4D| t.sample_geometric_in_mu_s_nu(rm, sn, LOG_FLOOR);
+        // Geometric in μs and ν under a low sun, as the render-time
+        // lookups: the light of a low sun's sunlit air falls steeply with
+        // both in the planet's shadow, where linear interpolation would
+        // over-light the next order (`Table4D::sample_in_mu_s_nu`).
+        let geometric = shadow_weight(mu_s);
+        let sample = |t: &Table4D| t.sample_in_mu_s_nu(rm, sn, LOG_FLOOR, geometric);
         match self {
             PreviousOrder::Single { rayleigh, mie } => {
                 sample(rayleigh) * rayleigh_phase(nu) + sample(mie) * params.mie_phase(nu)

@@ -371,7 +371,9 @@ pub fn compute_scattering_density(
                     for (g, grp) in groups.iter().enumerate() {
                         a64.fill(DVec3::ZERO);
                         for (l, &(nu_i, sn, mu_s_g)) in azimuths.iter().enumerate() {
-                            let mut li = grp.previous.radiance_at(grp.params, &cell.rm, &sn, nu_i);
+                            let mut li = grp
+                                .previous
+                                .radiance_at(grp.params, &cell.rm, &sn, mu_s, nu_i);
                             if let Some((_, t)) = &cell.ground {
                                 let e = match grp.ground {
                                     GroundIrradiance::Direct => compute_direct_irradiance(

@@ -143,23 +143,30 @@ impl Table4D {
         read(&self.data, self.texel_index(ir, imu, imus, inu))
     }
 
-    /// Interpolation that is linear in r and μ but geometric (linear in
-    /// ln(L + floor)) in μs and ν: across the terminator the radiance
-    /// falls about exponentially with the sun's depression (μs) and with
-    /// its azimuth away from the view (ν; at twilight by e every 10° of
-    /// azimuth), where linear interpolation between texels overshoots
-    /// (+100 % for Earth's twilight horizon against `aresky truth`) and
-    /// geometric interpolation is exact for an exponential. (Geometric in
-    /// r or μ would be wrong: ground rays at the ground have zero length,
-    /// and zero texels would pull neighbours to 0.)
+    /// Interpolation linear in r and μ, and in (μs, ν) a blend, by
+    /// `geometric` ∈ [0, 1] ([`shadow_weight`] of the lookup's μs), of
+    /// linear and geometric (linear in ln(L + floor)) interpolation.
+    ///
+    /// Across the terminator the radiance falls about exponentially with
+    /// the sun's depression (μs) and with its azimuth away from the view (ν;
+    /// at twilight by e every 10° of azimuth). There linear interpolation
+    /// between texels overshoots (+100 % for Earth's twilight horizon
+    /// against `aresky truth`), and geometric interpolation is exact for an
+    /// exponential. Where the sun is well up the light is not exponential
+    /// in either, and a geometric mean would lose energy (the geometric mean
+    /// is at most the arithmetic one: non-absorbing dust lost 1–3 %), so
+    /// the lookup is linear there. (Geometric in r or μ would be wrong:
+    /// ground rays at the ground have zero length, and zero texels would
+    /// pull neighbours to 0.)
     #[inline]
-    pub fn sample_geometric_in_mu_s_nu(
+    pub fn sample_in_mu_s_nu(
         &self,
         rm: &RMuWeights,
         sn: &MuSNuWeights,
         floor: f64,
+        geometric: f64,
     ) -> DVec3 {
-        if sn.fmus == 0.0 && sn.fnu == 0.0 {
+        if geometric == 0.0 || (sn.fmus == 0.0 && sn.fnu == 0.0) {
             return self.sample(rm, sn);
         }
         let corner = |imus: usize, inu: usize| {
@@ -171,7 +178,7 @@ impl Table4D {
             };
             self.sample(rm, &w)
         };
-        let mut ln = DVec3::ZERO;
+        let (mut ln, mut lin) = (DVec3::ZERO, DVec3::ZERO);
         for (ds, ws) in [(0, 1.0 - sn.fmus), (1, sn.fmus)] {
             for (dn, wn) in [(0, 1.0 - sn.fnu), (1, sn.fnu)] {
                 let w = ws * wn;
@@ -179,21 +186,18 @@ impl Table4D {
                 if w.is_nan() || w == 0.0 {
                     continue;
                 }
-                let v = corner(sn.imus + ds, sn.inu + dn).max(DVec3::ZERO) + floor;
+                let c = corner(sn.imus + ds, sn.inu + dn);
+                lin += c * w;
+                let v = c.max(DVec3::ZERO) + floor;
                 ln += DVec3::new(v.x.ln(), v.y.ln(), v.z.ln()) * w;
             }
         }
-        // exp(ln floor) − floor is rounding, not light: where every tap is
-        // 0 (the planet's shadow, a vacuum) the result must be 0 too.
-        let unfloor = |l: f64| {
-            let v = l.exp();
-            if v <= floor * (1.0 + 1e-6) {
-                0.0
-            } else {
-                v - floor
-            }
-        };
-        DVec3::new(unfloor(ln.x), unfloor(ln.y), unfloor(ln.z))
+        let geo = DVec3::new(
+            unfloor(ln.x, floor),
+            unfloor(ln.y, floor),
+            unfloor(ln.z, floor),
+        );
+        lin + (geo - lin) * geometric
     }
 
     /// Quadrilinear interpolation with precomputed weights.
@@ -245,3 +249,28 @@ impl Table4DChannels {
         }
     }
 }
+
+/// exp(ln_v) − floor: 0 where it is only rounding (every tap was 0, as in
+/// the planet's shadow or a vacuum).
+#[inline]
+pub fn unfloor(ln_v: f64, floor: f64) -> f64 {
+    let v = ln_v.exp();
+    if v <= floor * (1.0 + 1e-6) {
+        0.0
+    } else {
+        v - floor
+    }
+}
+
+/// The weight of geometric interpolation in (μs, ν) for a lookup at the
+/// sun zenith cosine μs: 1 with the sun at or below the horizon, 0 from
+/// μs = 0.1 (the sun 84° from the zenith) up, smoothstep between (see
+/// [`Table4D::sample_in_mu_s_nu`]).
+#[inline]
+pub fn shadow_weight(mu_s: f64) -> f64 {
+    let t = ((SHADOW_WEIGHT_MU_S - mu_s) / SHADOW_WEIGHT_MU_S).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// μs above which the (μs, ν) lookups are linear.
+pub const SHADOW_WEIGHT_MU_S: f64 = 0.1;

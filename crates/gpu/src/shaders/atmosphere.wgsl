@@ -5,8 +5,8 @@
 // in metres, angles as cosines, radiance in W m⁻² sr⁻¹ nm⁻¹.
 //
 // Tables are read with textureLoad and interpolated here, not by the
-// sampler: the CPU's interpolation (geometric in μs and ν, and in r for rays
-// that miss the ground) is reproduced exactly and no filterable-float feature is
+// sampler: the CPU's interpolation (geometric in μs and ν under a low sun,
+// and in r for rays that miss the ground) is reproduced exactly and no filterable-float feature is
 // needed.
 
 struct Atmosphere {
@@ -216,19 +216,29 @@ fn sample_table_4d_fast(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights
     return acc;
 }
 
-// exp(ln L) back to L: 0 where every tap was 0 (exp(ln floor) − floor is
-// rounding), as in Table4D::sample_geometric_in_mu_s_nu.
+// grid::unfloor: exp(ln L) back to L, 0 where every tap was 0 (exp(ln floor)
+// − floor is rounding).
 fn unfloor(v: vec3<f32>) -> vec3<f32> {
     return select(v - LOG_FLOOR, vec3<f32>(0.0), v <= vec3<f32>(LOG_FLOOR * 1.0001));
 }
 
-// Table4D::sample_geometric_in_mu_s_nu: linear in r and μ, geometric
-// (linear in ln(L + floor)) in μs and ν.
-fn sample_geometric_in_mu_s_nu(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights) -> vec3<f32> {
-    if sn.fmus == 0.0 && sn.fnu == 0.0 {
+// grid::SHADOW_WEIGHT_MU_S
+const SHADOW_WEIGHT_MU_S: f32 = 0.1;
+
+// grid::shadow_weight: the weight of geometric (μs, ν) interpolation.
+fn shadow_weight(mu_s: f32) -> f32 {
+    let t = clamp((SHADOW_WEIGHT_MU_S - mu_s) / SHADOW_WEIGHT_MU_S, 0.0, 1.0);
+    return t * t * (3.0 - 2.0 * t);
+}
+
+// Table4D::sample_in_mu_s_nu: linear in r and μ; in (μs, ν) linear blended
+// with geometric (linear in ln(L + floor)) by `geometric`.
+fn sample_in_mu_s_nu(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights, geometric: f32) -> vec3<f32> {
+    if geometric == 0.0 || (sn.fmus == 0.0 && sn.fnu == 0.0) {
         return sample_table_4d_fast(table, rm, sn);
     }
     var ln = vec3<f32>(0.0);
+    var lin = vec3<f32>(0.0);
     for (var ds = 0u; ds < 2u; ds++) {
         let ws = select(1.0 - sn.fmus, sn.fmus, ds == 1u);
         for (var dn = 0u; dn < 2u; dn++) {
@@ -237,10 +247,11 @@ fn sample_geometric_in_mu_s_nu(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNu
                 continue;
             }
             let v = sample_table_4d_fast(table, rm, MuSNuWeights(sn.imus + ds, 0.0, sn.inu + dn, 0.0));
+            lin += v * w;
             ln += log(max(v, vec3<f32>(0.0)) + LOG_FLOOR) * w;
         }
     }
-    return unfloor(exp(ln));
+    return mix(lin, unfloor(exp(ln)), geometric);
 }
 
 // ---- tables::parameterization ---------------------------------------------
@@ -564,13 +575,13 @@ fn geometric_mix(a: vec3<f32>, b: vec3<f32>, f: f32) -> vec3<f32> {
     return max(exp(mix(log(a + LOG_FLOOR), log(b + LOG_FLOOR), f)) - LOG_FLOOR, vec3<f32>(0.0));
 }
 
-fn sample_scattering_table(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights, ground: bool) -> vec3<f32> {
+fn sample_scattering_table(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights, ground: bool, geometric: f32) -> vec3<f32> {
     if ground || rm.fr == 0.0 {
-        return sample_geometric_in_mu_s_nu(table, rm, sn);
+        return sample_in_mu_s_nu(table, rm, sn, geometric);
     }
     // Sky rays: radiance falls about exponentially with altitude.
-    let lo = sample_geometric_in_mu_s_nu(table, RMuWeights(rm.ir, 0.0, rm.imu, rm.fmu), sn);
-    let hi = sample_geometric_in_mu_s_nu(table, RMuWeights(rm.ir + 1u, 0.0, rm.imu, rm.fmu), sn);
+    let lo = sample_in_mu_s_nu(table, RMuWeights(rm.ir, 0.0, rm.imu, rm.fmu), sn, geometric);
+    let hi = sample_in_mu_s_nu(table, RMuWeights(rm.ir + 1u, 0.0, rm.imu, rm.fmu), sn, geometric);
     return geometric_mix(lo, hi, rm.fr);
 }
 
@@ -578,9 +589,10 @@ fn sample_scattering_table(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeig
 fn combined_scattering(r: f32, mu: f32, mu_s: f32, nu: f32, ground: bool) -> ScatteringPair {
     let rm = r_mu_weights(r, mu, ground);
     let sn = mu_s_nu_weights(mu, mu_s, nu);
+    let geometric = shadow_weight(mu_s);
     return ScatteringPair(
-        sample_scattering_table(scattering_texture, rm, sn, ground),
-        sample_scattering_table(single_mie_scattering_texture, rm, sn, ground)
+        sample_scattering_table(scattering_texture, rm, sn, ground, geometric),
+        sample_scattering_table(single_mie_scattering_texture, rm, sn, ground, geometric)
     );
 }
 

@@ -384,14 +384,15 @@ fn compute_single_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
 
 // ---- the previous order and the ground --------------------------------------
 
-// Table4D::sample_geometric_in_mu_s_nu with textureLoad only (the chain's
-// textures are not filterable, and a shader that names the sampler with them
-// does not validate): atmosphere.wgsl's twin without sample_table_4d_fast.
-fn sample_loaded_geometric_in_mu_s_nu(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights) -> vec3<f32> {
-    if sn.fmus == 0.0 && sn.fnu == 0.0 {
+// Table4D::sample_in_mu_s_nu with textureLoad only (the chain's textures are
+// not filterable, and a shader that names the sampler with them does not
+// validate): atmosphere.wgsl's twin without sample_table_4d_fast.
+fn sample_loaded_in_mu_s_nu(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights, geometric: f32) -> vec3<f32> {
+    if geometric == 0.0 || (sn.fmus == 0.0 && sn.fnu == 0.0) {
         return sample_table_4d(table, rm, sn);
     }
     var ln = vec3<f32>(0.0);
+    var lin = vec3<f32>(0.0);
     for (var ds = 0u; ds < 2u; ds++) {
         let ws = select(1.0 - sn.fmus, sn.fmus, ds == 1u);
         for (var dn = 0u; dn < 2u; dn++) {
@@ -400,10 +401,11 @@ fn sample_loaded_geometric_in_mu_s_nu(table: texture_3d<f32>, rm: RMuWeights, sn
                 continue;
             }
             let v = sample_table_4d(table, rm, MuSNuWeights(sn.imus + ds, 0.0, sn.inu + dn, 0.0));
+            lin += v * w;
             ln += log(max(v, vec3<f32>(0.0)) + LOG_FLOOR) * w;
         }
     }
-    return unfloor(exp(ln));
+    return mix(lin, unfloor(exp(ln)), geometric);
 }
 
 // PreviousOrder::radiance: order 1 from the single tables (in_3d_a Rayleigh,
@@ -411,11 +413,12 @@ fn sample_loaded_geometric_in_mu_s_nu(table: texture_3d<f32>, rm: RMuWeights, sn
 fn previous_radiance(r: f32, mu: f32, mu_s: f32, nu: f32, ground: bool) -> vec3<f32> {
     let rm = r_mu_weights(r, mu, ground);
     let sn = mu_s_nu_weights(mu, mu_s, nu);
+    let g = shadow_weight(mu_s);
     if pc.order == 2u {
-        return sample_loaded_geometric_in_mu_s_nu(in_3d_a, rm, sn) * rayleigh_phase(nu)
-            + sample_loaded_geometric_in_mu_s_nu(in_3d_b, rm, sn) * mie_phase(nu);
+        return sample_loaded_in_mu_s_nu(in_3d_a, rm, sn, g) * rayleigh_phase(nu)
+            + sample_loaded_in_mu_s_nu(in_3d_b, rm, sn, g) * mie_phase(nu);
     }
-    return sample_loaded_geometric_in_mu_s_nu(in_3d_a, rm, sn);
+    return sample_loaded_in_mu_s_nu(in_3d_a, rm, sn, g);
 }
 
 // irradiance::compute_direct_irradiance, W m⁻² nm⁻¹.
@@ -583,11 +586,13 @@ fn load_density(ir: u32, imu: u32, imus: u32, inu: u32) -> array<f32, 6> {
     return array<f32, 6>(density[o], density[o + 1u], density[o + 2u], density[o + 3u], density[o + 4u], density[o + 5u]);
 }
 
-// multiple_scattering's weighted_slice_into, to_log and add_geometric at
-// one lookup: the density weighted by the node's factors, c_r ⊙ F_R +
-// c_m ⊙ F_M, linear in (r, μ) and geometric in (μs, ν).
-fn weighted_density_geometric(rm: RMuWeights, sn: MuSNuWeights, c_r: vec3<f32>, c_m: vec3<f32>) -> vec3<f32> {
+// multiple_scattering's weighted_slice_into, add_bilinear, to_log and
+// add_geometric at one lookup: the density weighted by the node's factors,
+// c_r ⊙ F_R + c_m ⊙ F_M, linear in (r, μ) and in (μs, ν) linear blended with
+// geometric by `geometric`.
+fn weighted_density_in_mu_s_nu(rm: RMuWeights, sn: MuSNuWeights, c_r: vec3<f32>, c_m: vec3<f32>, geometric: f32) -> vec3<f32> {
     var ln = vec3<f32>(0.0);
+    var lin = vec3<f32>(0.0);
     for (var ds = 0u; ds < 2u; ds++) {
         let ws = select(1.0 - sn.fmus, sn.fmus, ds == 1u);
         if ws == 0.0 {
@@ -610,10 +615,16 @@ fn weighted_density_geometric(rm: RMuWeights, sn: MuSNuWeights, c_r: vec3<f32>, 
                     j += (c_r * vec3<f32>(v[0], v[1], v[2]) + c_m * vec3<f32>(v[3], v[4], v[5])) * w;
                 }
             }
-            ln += log(max(j, vec3<f32>(0.0)) + LOG_FLOOR) * wn;
+            lin += j * wn;
+            if geometric > 0.0 {
+                ln += log(max(j, vec3<f32>(0.0)) + LOG_FLOOR) * wn;
+            }
         }
     }
-    return unfloor(exp(ln));
+    if geometric == 0.0 {
+        return lin;
+    }
+    return mix(lin, unfloor(exp(ln)), geometric);
 }
 
 // multiple_scattering::compute_multiple_scattering → out_3d_a.
@@ -653,11 +664,12 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
                 }
                 let w = exp(-tau) * (half * pc.rule[j].y);
                 let mu_s_t = clamp((x.r * x.mu_s + t * x.nu) / r_c, -1.0, 1.0);
-                l += weighted_density_geometric(
+                l += weighted_density_in_mu_s_nu(
                     r_mu_weights(r_c, mu_t, x.ground),
                     mu_s_nu_weights(mu_t, mu_s_t, x.nu),
                     w * pc.rayleigh_scattering.xyz * profile_density(0u, h),
                     w * pc.mie_scattering.xyz * profile_density(1u, h),
+                    shadow_weight(mu_s_t),
                 );
             }
             depth_before += segment_optical_depth(x.r, x.mu, x.rho2, t0, t1);
