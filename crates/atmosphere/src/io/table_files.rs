@@ -15,8 +15,9 @@ use std::path::{Path, PathBuf};
 
 /// Version of the table folder layout; bump when files change meaning
 /// (2: the scattering tables' 4th axis is the sun's azimuth, not ν; 3: the
-/// sky half of μ is remapped by `unit_from_sky_distance`; 4: the tables are
-/// read geometrically in ν as well as μs, and the orders were computed so).
+/// sky half of μ is remapped by `unit_from_sky_distance`; 4: under a low sun
+/// the tables are read geometrically in ν as well as μs, and the orders were
+/// computed so).
 pub const FORMAT_VERSION: u32 = 4;
 pub const MANIFEST: &str = "manifest.json";
 

@@ -36,12 +36,12 @@ impl Default for TableResolution {
             irradiance_mu_s: 64,
             irradiance_r: 16,
             // 24 radii × 14 sun azimuths, not 32 × 10 (+5 % memory): with
-            // the tables interpolated geometrically in ν, the azimuth axis
-            // decides twilight and low-sun horizon views (docs/validation/
-            // resolution-study.md: Earth's twilight maximum 62 → 52 %, the
-            // paper's Mars 17.8 → 14.8 %, every day band no worse), while
-            // 24 radii keep single scattering at 500 m–1 km within 1 % of
-            // a direct integral (16 or 20 radii: 2.0–2.3 %).
+            // the tables read geometrically in ν under a low sun, the
+            // azimuth axis decides twilight and low-sun horizon views
+            // (docs/validation/resolution-study.md: Earth's twilight
+            // maximum 62 → 52 %, the paper's Mars 17.8 → 14.8 %, no day band
+            // worse), while 24 radii keep single scattering at 500 m–1 km
+            // within 1 % of a direct integral (16 or 20 radii: 2.0–2.3 %).
             scattering_r: 24,
             scattering_mu: 128,
             scattering_mu_s: 32,

@@ -232,13 +232,20 @@ fn shadow_weight(mu_s: f32) -> f32 {
 }
 
 // Table4D::sample_in_mu_s_nu: linear in r and μ; in (μs, ν) linear blended
-// with geometric (linear in ln(L + floor)) by `geometric`.
+// with geometric (linear in ln(L + floor)) by `geometric`. Written as the
+// quadrilinear lookup and geometric_in_mu_s_nu: lavapipe's shader compiler
+// (LLVM) took over 10 minutes on this pass with the blend inside one loop.
 fn sample_in_mu_s_nu(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights, geometric: f32) -> vec3<f32> {
+    let lin = sample_table_4d_fast(table, rm, sn);
     if geometric == 0.0 || (sn.fmus == 0.0 && sn.fnu == 0.0) {
-        return sample_table_4d_fast(table, rm, sn);
+        return lin;
     }
+    return mix(lin, geometric_in_mu_s_nu(table, rm, sn), geometric);
+}
+
+// The geometric part of Table4D::sample_in_mu_s_nu.
+fn geometric_in_mu_s_nu(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights) -> vec3<f32> {
     var ln = vec3<f32>(0.0);
-    var lin = vec3<f32>(0.0);
     for (var ds = 0u; ds < 2u; ds++) {
         let ws = select(1.0 - sn.fmus, sn.fmus, ds == 1u);
         for (var dn = 0u; dn < 2u; dn++) {
@@ -247,11 +254,10 @@ fn sample_in_mu_s_nu(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights, g
                 continue;
             }
             let v = sample_table_4d_fast(table, rm, MuSNuWeights(sn.imus + ds, 0.0, sn.inu + dn, 0.0));
-            lin += v * w;
             ln += log(max(v, vec3<f32>(0.0)) + LOG_FLOOR) * w;
         }
     }
-    return mix(lin, unfloor(exp(ln)), geometric);
+    return max(exp(ln) - LOG_FLOOR, vec3<f32>(0.0));
 }
 
 // ---- tables::parameterization ---------------------------------------------

@@ -388,22 +388,23 @@ fn compute_single_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
 // not filterable, and a shader that names the sampler with them does not
 // validate): atmosphere.wgsl's twin without sample_table_4d_fast.
 fn sample_loaded_in_mu_s_nu(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights, geometric: f32) -> vec3<f32> {
-    if geometric == 0.0 || (sn.fmus == 0.0 && sn.fnu == 0.0) {
-        return sample_table_4d(table, rm, sn);
-    }
     var ln = vec3<f32>(0.0);
     var lin = vec3<f32>(0.0);
-    for (var ds = 0u; ds < 2u; ds++) {
-        let ws = select(1.0 - sn.fmus, sn.fmus, ds == 1u);
-        for (var dn = 0u; dn < 2u; dn++) {
-            let w = ws * select(1.0 - sn.fnu, sn.fnu, dn == 1u);
-            if w == 0.0 {
-                continue;
-            }
-            let v = sample_table_4d(table, rm, MuSNuWeights(sn.imus + ds, 0.0, sn.inu + dn, 0.0));
-            lin += v * w;
+    for (var c = 0u; c < 4u; c++) {
+        let ds = c / 2u;
+        let dn = c % 2u;
+        let w = select(1.0 - sn.fmus, sn.fmus, ds == 1u) * select(1.0 - sn.fnu, sn.fnu, dn == 1u);
+        if w == 0.0 {
+            continue;
+        }
+        let v = sample_table_4d(table, rm, MuSNuWeights(sn.imus + ds, 0.0, sn.inu + dn, 0.0));
+        lin += v * w;
+        if geometric > 0.0 {
             ln += log(max(v, vec3<f32>(0.0)) + LOG_FLOOR) * w;
         }
+    }
+    if geometric == 0.0 {
+        return lin;
     }
     return mix(lin, unfloor(exp(ln)), geometric);
 }
