@@ -86,6 +86,8 @@ pub fn compute_multiple_scattering(
         let texels = n_mus * n_nu;
         let mut slice = vec![0.0f32; texels * 3 * groups];
         let mut ln_slice = vec![0.0f32; texels * 3 * groups];
+        // One lookup's ln J, every group's channels.
+        let mut ln_acc = vec![0.0f32; 3 * groups];
         let mut scratch = vec![0.0f32; 6 * groups];
         let mut l = vec![0.0f32; texels * 3 * groups];
         // The sun zenith cosine at the node, and the (μs, ν) units there.
@@ -123,11 +125,10 @@ pub fn compute_multiple_scattering(
                 }
                 if g > 0.0 {
                     if !logged {
-                        ln_slice.copy_from_slice(&slice);
-                        to_log(&mut ln_slice);
+                        to_log(&slice, &mut ln_slice);
                         logged = true;
                     }
-                    add_geometric(&ln_slice, n_nu, &sn, g, l);
+                    add_geometric(&ln_slice, n_nu, &sn, g, &mut ln_acc, l);
                 }
             }
         }
@@ -187,78 +188,37 @@ fn weighted_slice_into(
     }
 }
 
-/// ln(J + floor) of a [`weighted_slice_into`] slice, in place: the
+/// ln(J + floor) of a [`weighted_slice_into`] slice into `ln_slice`: the
 /// lookups in it are geometric in (μs, ν) (the floor is `LOG_FLOOR`).
-fn to_log(slice: &mut [f32]) {
+fn to_log(slice: &[f32], ln_slice: &mut [f32]) {
     let floor = LOG_FLOOR as f32;
-    for v in slice.iter_mut() {
-        *v = (v.max(0.0) + floor).ln();
+    for (l, v) in ln_slice.iter_mut().zip(slice) {
+        *l = (v.max(0.0) + floor).ln();
     }
 }
 
-/// Adds `scale` times the geometric (μs, ν) lookup of a [`to_log`] slice (`acc.len()`
-/// channels per texel, `n_nu` texels per μs) to `acc`: exp of the
-/// bilinear ln J, less the floor (as
-/// `Table4D::sample_in_mu_s_nu`: the density falls about
-/// exponentially with both across the terminator).
+/// Adds `scale` times the geometric (μs, ν) lookup of a [`to_log`] slice
+/// (`acc.len()` channels per texel, `n_nu` texels per μs) to `acc`: exp of
+/// the bilinear ln J ([`add_bilinear`] of the logarithms into `ln`, the
+/// caller's scratch of `acc.len()` values), less the floor (as
+/// `Table4D::sample_in_mu_s_nu`: the density falls about exponentially
+/// with both across the terminator).
 #[inline]
-fn add_geometric(ln_slice: &[f32], n_nu: usize, sn: &MuSNuWeights, scale: f32, acc: &mut [f32]) {
-    let k = acc.len();
-    let (fmus, fnu) = (sn.fmus as f32, sn.fnu as f32);
-    let mut ln = [0.0f32; 3 * MAX_GROUPS_ON_STACK];
-    let ln = &mut ln[..k.min(3 * MAX_GROUPS_ON_STACK)];
-    if ln.len() < k {
-        // More wavelength groups than the stack buffer holds.
-        let mut heap = vec![0.0f32; k];
-        add_ln(ln_slice, n_nu, sn.imus, sn.inu, fmus, fnu, &mut heap);
-        finish(&heap, scale, acc);
-        return;
-    }
-    add_ln(ln_slice, n_nu, sn.imus, sn.inu, fmus, fnu, ln);
-    finish(ln, scale, acc);
-}
-
-/// Wavelength groups whose lookup needs no allocation (15 wavelengths).
-const MAX_GROUPS_ON_STACK: usize = 8;
-
-/// ln += the bilinear (μs, ν) weights times the slice's ln values.
-#[inline]
-fn add_ln(
+fn add_geometric(
     ln_slice: &[f32],
     n_nu: usize,
-    imus: usize,
-    inu: usize,
-    fmus: f32,
-    fnu: f32,
+    sn: &MuSNuWeights,
+    scale: f32,
     ln: &mut [f32],
+    acc: &mut [f32],
 ) {
-    let k = ln.len();
-    for (ds, ws) in [(0, 1.0 - fmus), (1, fmus)] {
-        if ws.is_nan() || ws == 0.0 {
-            continue;
-        }
-        let t0 = ((imus + ds) * n_nu + inu) * k;
-        if fnu == 0.0 {
-            for (a, v) in ln.iter_mut().zip(&ln_slice[t0..t0 + k]) {
-                *a += ws * v;
-            }
-        } else {
-            let (v0, v1) = ln_slice[t0..t0 + 2 * k].split_at(k);
-            let (w0, w1) = (ws * (1.0 - fnu), ws * fnu);
-            for ((a, v0), v1) in ln.iter_mut().zip(v0).zip(v1) {
-                *a += w0 * v0 + w1 * v1;
-            }
-        }
-    }
-}
-
-#[inline]
-fn finish(ln: &[f32], scale: f32, acc: &mut [f32]) {
-    // As in `Table4D::sample_in_mu_s_nu`: a lookup of zeros
-    // is 0, not exp(ln floor) − floor's rounding (it would add a
-    // vanishing but never-converging order to a vacuum).
+    ln.fill(0.0);
+    add_bilinear(ln_slice, n_nu, sn, 1.0, ln);
+    // As in `Table4D::sample_in_mu_s_nu`: a lookup of zeros is 0, not
+    // exp(ln floor) − floor's rounding (it would add a vanishing but
+    // never-converging order to a vacuum).
     let floor = LOG_FLOOR as f32;
-    for (a, l) in acc.iter_mut().zip(ln) {
+    for (a, l) in acc.iter_mut().zip(ln.iter()) {
         let v = l.exp();
         if v > floor * 1.0001 {
             *a += scale * (v - floor);

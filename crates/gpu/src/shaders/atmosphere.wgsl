@@ -6,8 +6,8 @@
 //
 // Tables are read with textureLoad and interpolated here, not by the
 // sampler: the CPU's interpolation (geometric in μs and ν under a low sun,
-// and in r for rays that miss the ground) is reproduced exactly and no filterable-float feature is
-// needed.
+// and in r for rays that miss the ground) is reproduced exactly and no
+// filterable-float feature is needed.
 
 struct Atmosphere {
     solar_irradiance: vec4<f32>,
