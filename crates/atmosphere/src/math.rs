@@ -1,4 +1,4 @@
-//! Branch-free, call-free polynomial acos and exp for the precomputation's
+//! Branch-free, call-free polynomial acos, atan and exp for the precomputation's
 //! hot loops: a loop over them vectorises, where a loop over the library
 //! functions makes one call per element. Both are far more accurate than
 //! the f32 tables they feed.
@@ -26,6 +26,48 @@ pub fn acos_poly(x: f64) -> f64 {
         std::f64::consts::PI - r
     } else {
         r
+    }
+}
+
+/// atan z (radians) for |z| ≤ 1 by Abramowitz & Stegun's 4.4.49, z times
+/// a degree-8 polynomial in z² (|error| ≤ 2·10⁻⁸).
+#[inline]
+pub fn atan_poly(z: f64) -> f64 {
+    const A: [f64; 9] = [
+        1.0,
+        -0.333_331_452_8,
+        0.199_935_508_5,
+        -0.142_088_994_4,
+        0.106_562_639_3,
+        -0.075_289_640_0,
+        0.042_909_613_8,
+        -0.016_165_736_7,
+        0.002_866_225_7,
+    ];
+    let z2 = z * z;
+    z * A.iter().rev().fold(0.0, |p, &c| p * z2 + c)
+}
+
+/// The angle in [0, π] whose cosine and sine are proportional to `c` and
+/// `s` ≥ 0 (atan2(s, c) by [`atan_poly`], |error| ≤ 2·10⁻⁸; 0 for c = s =
+/// 0). Unlike acos of a rounded cosine it keeps its precision at 0 and π.
+#[inline]
+pub fn angle_from_cos_sin(c: f64, s: f64) -> f64 {
+    let (ac, s) = (c.abs(), s.max(0.0));
+    // The angle from the ±c axis, in [0, π/2].
+    let a = if ac >= s {
+        if ac > 0.0 {
+            atan_poly(s / ac)
+        } else {
+            0.0
+        }
+    } else {
+        std::f64::consts::FRAC_PI_2 - atan_poly(ac / s)
+    };
+    if c < 0.0 {
+        std::f64::consts::PI - a
+    } else {
+        a
     }
 }
 

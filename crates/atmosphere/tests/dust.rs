@@ -250,20 +250,28 @@ fn optical_depth_sets_the_dust_column() {
 
 #[test]
 fn delta_m_truncation_keeps_smooth_phase_functions_and_cuts_the_dust_peak() {
+    use aresky_atmosphere::precompute::delta_scaling::delta_scaled;
+    use aresky_atmosphere::precompute::scattering_density::DensityQuadrature;
+    let theta_c = DensityQuadrature::default().truncation_angle();
     let iso = PhaseFunction::HenyeyGreenstein { g: DVec3::ZERO };
-    let (_, f) = truncate_phase(&iso, PI / 32.0);
+    let (_, f) = truncate_phase(&iso, theta_c);
     assert!(f.max_element() < 1e-4, "isotropic: f = {f:?}");
     let dust = preset("mars").unwrap().mie.unwrap().phase;
-    let (flat, f) = truncate_phase(&dust, PI / 32.0);
+    let (flat, f) = truncate_phase(&dust, theta_c);
     assert!(
         f.min_element() > 0.05 && f.max_element() < 0.4,
         "dust: f = {f:?}"
     );
-    let cap = dust.evaluate((PI / 32.0).cos());
+    let cap = dust.evaluate(theta_c.cos());
     let top = flat.evaluate(1.0);
     for c in 0..3 {
         // Flat top at the cap, renormalised by 1/(1 − f).
         assert!((top[c] * (1.0 - f[c]) / cap[c] - 1.0).abs() < 0.01);
+    }
+    // The smooth Cornette–Shanks aerosols keep their orders; dust does not.
+    for (name, truncated) in [("earth", false), ("mars-collienne", false), ("mars", true)] {
+        let p = preset(name).unwrap();
+        assert_eq!(delta_scaled(&p, theta_c).is_some(), truncated, "{name}");
     }
 }
 
@@ -367,26 +375,15 @@ fn mars_sky_colours_match_observations() {
 #[test]
 fn phase_kernels_integrate_each_phase_function_to_one() {
     use aresky_atmosphere::precompute::scattering_density::{DensityQuadrature, PhaseKernels};
-    use aresky_atmosphere::tables::parameterization::ScatteringGrid;
     for name in ["earth", "mars"] {
         let p = preset(name).unwrap();
-        let grid = ScatteringGrid {
-            shell: p.shell(),
-            mu_s_min: p.mu_s_min(),
-            dims: [8, 32, 4, 4],
-        };
-        let k = PhaseKernels::compute(&p, &grid, &DensityQuadrature::default());
-        for ir in 0..8 {
-            for imu in 0..32 {
-                for (c, e) in k.energy(ir, imu).iter().enumerate() {
-                    // Rayleigh and Cornette–Shanks to 0.2 %; Martian dust's
-                    // diffraction peak (untruncated here) to 2 %.
-                    let tol = if name == "mars" && c > 0 { 0.02 } else { 0.002 };
-                    assert!(
-                        (e - 1.0).abs() < tol,
-                        "{name} ({ir},{imu}) channel {c}: {e}"
-                    );
-                }
+        let k = PhaseKernels::compute(&p, &DensityQuadrature::default());
+        for i in 0..k.shape().2 {
+            for (c, e) in k.energy(i).iter().enumerate() {
+                // Rayleigh and Cornette–Shanks to 0.2 %; Martian dust's
+                // diffraction peak (untruncated here) to 2 %.
+                let tol = if name == "mars" && c > 0 { 0.02 } else { 0.002 };
+                assert!((e - 1.0).abs() < tol, "{name} view {i} channel {c}: {e}");
             }
         }
     }

@@ -3,10 +3,12 @@
 //! map every lookup uses, and the polynomial acos and exp of the hot loops
 //! against the library's.
 
-use aresky_atmosphere::math::{acos_poly, exp_poly};
+use aresky_atmosphere::math::{acos_poly, angle_from_cos_sin, atan_poly, exp_poly};
 use aresky_atmosphere::params::presets::preset;
 use aresky_atmosphere::precompute::scattering_grid;
-use aresky_atmosphere::tables::parameterization::ScatteringGrid;
+use aresky_atmosphere::tables::parameterization::{
+    cos_sun_azimuth, sun_azimuth, unit_from_azimuth_angle, ScatteringGrid,
+};
 use aresky_atmosphere::tables::TableResolution;
 
 #[test]
@@ -65,6 +67,8 @@ fn batch_coordinates_match_the_scalar_map() {
             // including the vertical sun and the azimuths 0 and π.
             let mut mu_s = Vec::new();
             let mut nu = Vec::new();
+            let mut across = Vec::new();
+            let mut x_exact = Vec::new();
             for ims in 0..=50 {
                 let ms = -1.0 + ims as f64 / 25.0;
                 let s = ((1.0 - mu * mu) * (1.0 - ms * ms)).max(0.0).sqrt();
@@ -72,23 +76,58 @@ fn batch_coordinates_match_the_scalar_map() {
                     let phi = std::f64::consts::PI * (iphi as f64 / 36.0).powi(2);
                     mu_s.push(ms);
                     nu.push(mu * ms + s * phi.cos());
+                    across.push(phi.sin() * (1.0 - ms * ms).max(0.0).sqrt());
+                    // Where the view or the sun is vertical, φ is any: 0.
+                    x_exact.push(if s > 1e-9 {
+                        unit_from_azimuth_angle(phi)
+                    } else {
+                        1.0
+                    });
                 }
             }
             let (mut x_mu_s, mut x_nu) = (vec![0.0; nu.len()], vec![0.0; nu.len()]);
-            grid.units_from_mu_s_nu(mu, &mu_s, &nu, &mut x_mu_s, &mut x_nu);
+            grid.units_from_mu_s_nu(mu, &mu_s, &nu, &across, &mut x_mu_s, &mut x_nu);
             for i in 0..nu.len() {
                 let a = grid.unit_from_mu_s(mu_s[i]);
-                let b = ScatteringGrid::unit_from_nu(mu, mu_s[i], nu[i]);
                 worst.0 = worst.0.max((x_mu_s[i] - a).abs());
-                worst.1 = worst.1.max((x_nu[i] - b).abs());
+                worst.1 = worst.1.max((x_nu[i] - x_exact[i]).abs());
             }
         }
         // μs: the same arithmetic with constants hoisted (rounding only).
         assert!(worst.0 <= 1e-12, "{name}: x_μs off by {:e}", worst.0);
-        // ν: acos to 2·10⁻⁸ rad, then √(φ/π): 10⁻⁶ of a unit is 10⁻⁵ of
-        // the default grid's ν texel.
+        // ν: the angle to 2·10⁻⁸ rad, then √(φ/π): 10⁻⁶ of a unit is 10⁻⁵
+        // of the default grid's ν texel, even at φ = 0 (where acos of the
+        // cosine was 10⁻⁴ off in f64).
         assert!(worst.1 <= 1e-6, "{name}: x_ν off by {:e}", worst.1);
     }
+}
+
+/// The sun's azimuth from a ν rounded to f32 (the GPU's): with the sun's
+/// component across the view's plane it keeps φ to 10⁻⁵ rad, where acos
+/// of the rounded cosine loses 10⁻³ near φ = 0 (a sixth of a default ν
+/// texel there).
+#[test]
+fn sun_azimuth_keeps_its_precision_from_a_rounded_nu() {
+    let (mut worst, mut worst_acos) = (0.0f64, 0.0f64);
+    for imu in 1..40 {
+        let mu = -1.0 + imu as f64 / 20.0;
+        for ims in 1..50 {
+            let ms = -1.0 + ims as f64 / 25.0;
+            let s = ((1.0 - mu * mu) * (1.0 - ms * ms)).sqrt();
+            for iphi in 0..=36 {
+                let phi = std::f64::consts::PI * (iphi as f64 / 36.0).powi(2);
+                let nu = (mu * ms + s * phi.cos()) as f32 as f64;
+                let across = phi.sin() * (1.0 - ms * ms).sqrt();
+                worst = worst.max((sun_azimuth(mu, ms, nu, across) - phi).abs());
+                worst_acos = worst_acos.max((cos_sun_azimuth(mu, ms, nu).acos() - phi).abs());
+            }
+        }
+    }
+    assert!(worst < 1e-5, "sun_azimuth off by {worst:e} rad");
+    assert!(
+        worst_acos > 1e-4,
+        "acos of the cosine loses {worst_acos:e} rad"
+    );
 }
 
 #[test]
@@ -100,7 +139,8 @@ fn weights_from_batch_units_equal_the_scalar_weights() {
             // the batch map's rounding.
             let nu = grid.texel_nu(inu, mu, ms);
             let (mut xs, mut xn) = ([0.0], [0.0]);
-            grid.units_from_mu_s_nu(mu, &[ms], &[nu], &mut xs, &mut xn);
+            let across = grid.texel_sun_across(inu, ms);
+            grid.units_from_mu_s_nu(mu, &[ms], &[nu], &[across], &mut xs, &mut xn);
             let a = grid.mu_s_nu_weights_from_units(xs[0], xn[0]);
             let b = grid.mu_s_nu_weights(mu, ms, nu);
             assert_eq!((a.imus, a.inu), (b.imus, b.inu), "{name}: ν texel {inu}");
@@ -108,4 +148,24 @@ fn weights_from_batch_units_equal_the_scalar_weights() {
             assert_eq!(a.fnu, 0.0, "{name}: ν texel {inu} reads one slice");
         }
     }
+}
+
+#[test]
+fn polynomial_atan_and_the_angle_from_cos_and_sin_match_the_library() {
+    let mut worst = 0.0f64;
+    for i in -1000..=1000 {
+        let z = i as f64 / 1000.0;
+        worst = worst.max((atan_poly(z) - z.atan()).abs());
+    }
+    assert!(worst < 2e-8, "atan off by {worst:e}");
+    let mut worst = 0.0f64;
+    for i in 0..=3600 {
+        let a = std::f64::consts::PI * i as f64 / 3600.0;
+        for scale in [1e-3, 1.0, 7.0] {
+            let got = angle_from_cos_sin(scale * a.cos(), scale * a.sin());
+            worst = worst.max((got - a).abs());
+        }
+    }
+    assert!(worst < 2e-8, "angle off by {worst:e}");
+    assert_eq!(angle_from_cos_sin(0.0, 0.0), 0.0);
 }

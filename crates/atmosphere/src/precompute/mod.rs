@@ -272,28 +272,18 @@ pub fn precompute_groups(
     Precomputer::default().precompute_groups(groups, settings, progress)
 }
 
-/// What the phase kernels depend on: the grid, the sphere quadrature and the
-/// phase functions — not the amounts of gas and dust. (Also the GPU's cache
-/// key.)
+/// What the phase kernels depend on: the sphere quadrature and the phase
+/// functions — not the table grid nor the amounts of gas and dust. (Also
+/// the GPU's cache key.)
 #[derive(Debug, Clone, PartialEq)]
 pub struct KernelKey {
-    dims: [usize; 4],
-    radii_m: (f64, f64),
-    mu_s_min: f64,
     density: DensityQuadrature,
     mie_phase: Option<crate::physics::phase::PhaseFunction>,
 }
 
 impl KernelKey {
-    pub fn new(
-        params: &AtmosphereParameters,
-        grid: &ScatteringGrid,
-        q: &DensityQuadrature,
-    ) -> Self {
+    pub fn new(params: &AtmosphereParameters, q: &DensityQuadrature) -> Self {
         KernelKey {
-            dims: grid.dims,
-            radii_m: (params.bottom_radius_m, params.top_radius_m),
-            mu_s_min: grid.mu_s_min,
             density: *q,
             mie_phase: params.mie.as_ref().map(|m| m.phase.clone()),
         }
@@ -316,20 +306,16 @@ impl Precomputer {
     fn kernels(
         &self,
         groups: &[&AtmosphereParameters],
-        grid: &ScatteringGrid,
         q: &DensityQuadrature,
     ) -> Vec<std::sync::Arc<PhaseKernels>> {
-        let keys: Vec<KernelKey> = groups.iter().map(|p| KernelKey::new(p, grid, q)).collect();
+        let keys: Vec<KernelKey> = groups.iter().map(|p| KernelKey::new(p, q)).collect();
         let mut slot = self.kernels.lock().expect("kernel cache lock");
         let cached = |k: &KernelKey| slot.iter().find(|(c, _)| c == k).map(|(_, v)| v.clone());
         let mut found: Vec<Option<std::sync::Arc<PhaseKernels>>> =
             keys.iter().map(cached).collect();
         let missing: Vec<usize> = (0..groups.len()).filter(|&g| found[g].is_none()).collect();
         let params: Vec<&AtmosphereParameters> = missing.iter().map(|&g| groups[g]).collect();
-        for (g, k) in missing
-            .iter()
-            .zip(PhaseKernels::compute_groups(&params, grid, q))
-        {
+        for (g, k) in missing.iter().zip(PhaseKernels::compute_groups(&params, q)) {
             found[*g] = Some(std::sync::Arc::new(k));
         }
         let kernels: Vec<_> = found.into_iter().map(|k| k.expect("computed")).collect();

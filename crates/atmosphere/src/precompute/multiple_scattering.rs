@@ -83,6 +83,12 @@ pub fn compute_multiple_scattering(
             .iter()
             .flat_map(|&mu_s| (0..n_nu).map(move |inu| grid.texel_nu(inu, mu, mu_s)))
             .collect();
+        // The sun's component across the ray's vertical plane, the same
+        // at every node (`parameterization::sun_azimuth`).
+        let across_values: Vec<f64> = mu_s_values
+            .iter()
+            .flat_map(|&mu_s| (0..n_nu).map(move |inu| grid.texel_sun_across(inu, mu_s)))
+            .collect();
         let texels = n_mus * n_nu;
         let mut slice = vec![0.0f32; texels * 3 * groups];
         let mut ln_slice = vec![0.0f32; texels * 3 * groups];
@@ -107,7 +113,14 @@ pub fn compute_multiple_scattering(
             for ((m, &mu_s), &nu) in mu_s_t.iter_mut().zip(&mu_s_row).zip(&nu_values) {
                 *m = ((r * mu_s + n.t * nu) * inv_r).clamp(-1.0, 1.0);
             }
-            grid.units_from_mu_s_nu(n.mu, &mu_s_t, &nu_values, &mut x_mu_s, &mut x_nu);
+            grid.units_from_mu_s_nu(
+                n.mu,
+                &mu_s_t,
+                &nu_values,
+                &across_values,
+                &mut x_mu_s,
+                &mut x_nu,
+            );
             // Each texel's lookup blends linear and geometric (μs, ν)
             // interpolation by the sun's height there
             // (`Table4D::sample_in_mu_s_nu`); ln J only if some need it.

@@ -247,7 +247,7 @@ pub fn compute_orders<B: OrderBackend>(
     let medium = b.medium(params)?;
     // Orders ≥ 2 in the δ-M scaled atmosphere if the aerosol peak is
     // narrower than the density's polar cells.
-    let theta_c = std::f64::consts::PI / settings.density.polar as f64;
+    let theta_c = settings.density.truncation_angle();
     let scaled = match params.delta_scaled(theta_c) {
         Some(sp) if settings.scattering_orders >= 2 => Some(b.medium(&sp)?),
         _ => None,

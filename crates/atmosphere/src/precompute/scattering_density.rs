@@ -33,7 +33,7 @@ use crate::physics::phase::{rayleigh_phase, PhaseArgument};
 use crate::tables::grid::RMuWeights;
 use crate::tables::lookup::{irradiance, transmittance_along_ray};
 use crate::tables::parameterization::{
-    cos_sun_azimuth, IrradianceGrid, ScatteringGrid, TransmittanceGrid,
+    cos_azimuth_from_unit, IrradianceGrid, ScatteringGrid, TransmittanceGrid,
 };
 use crate::tables::{Table2D, Table4DChannels};
 use glam::{DVec3, Vec4};
@@ -44,55 +44,86 @@ use std::f64::consts::PI;
 /// Sampling of the sphere integral of the scattering density.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct DensityQuadrature {
-    /// Zenith-angle cells of the incoming field (Bruneton: 16; 32 here, which
-    /// resolves the bright horizon band at low sun, see the tests).
+    /// Zenith-angle cells of the incoming field (Bruneton: 16). 64 here:
+    /// the cells must be as narrow as the δ-M truncation angle, and at 32
+    /// (5.6°) the truncated part of Martian dust's forward peak (8–22 %) left
+    /// the aureole of a low sun 6–17 % dark in blue (the validation report).
     pub polar: usize,
-    /// Azimuths of the incoming field over 2π, even (Bruneton: 32).
+    /// Azimuths of the incoming field over 2π, even (Bruneton: 32); as many
+    /// as polar cells (see [`DensityQuadrature::truncation_angle`]).
     pub azimuth: usize,
     /// Sub-samples per polar cell when integrating the phase kernels.
     pub kernel_polar_subsamples: usize,
-    /// Trapezoid intervals over ψ ∈ [0, π] when integrating the kernels.
+    /// Trapezoid intervals over ψ ∈ [0, π] when integrating the kernels
+    /// (at least 4 per azimuthal mode).
     pub kernel_azimuth_samples: usize,
 }
 
 impl Default for DensityQuadrature {
     fn default() -> Self {
         DensityQuadrature {
-            polar: 32,
-            azimuth: 32,
+            polar: 64,
+            azimuth: 64,
             kernel_polar_subsamples: 4,
-            kernel_azimuth_samples: 128,
+            kernel_azimuth_samples: 256,
         }
     }
 }
 
-/// Phase kernels B_km for every (r, μ) of the scattering grid: per k, m,
-/// four values (Rayleigh, Mie per channel).
+impl DensityQuadrature {
+    /// The δ-M truncation angle θ_c (radians) for this quadrature: 1.25
+    /// polar cells (π / polar), the angle below which the grid does not
+    /// resolve a phase function's peak. The factor is measured on `mars`
+    /// against the truth (64 × 64; `docs/validation/resolution-study.md`,
+    /// third round): 0.75, 1, 1.25, 1.5 and 2 cells gave p95 / max by day
+    /// 4.7 / 7.7, 3.9 / 9.1, 3.6 / 7.6, 4.5 / 6.1 and 9.5 / 11.2 %, and
+    /// under a sun 85–90° from the zenith 7.3 / 8.1, 0.8 / 9.3, 1.9 / 8.9,
+    /// 4.5 / 7.1 and 13.9 / 14.0 %. The azimuths must be as many as the
+    /// polar cells: 64 × 32 left 13 / 19 % by day.
+    pub fn truncation_angle(&self) -> f64 {
+        1.25 * PI / self.polar as f64
+    }
+}
+
+/// Nodes of the kernels' view zenith angle per polar cell: the kernels are
+/// tabulated on θ_v = π i / (n − 1) and interpolated linearly, which keeps
+/// their memory independent of the table's size. At 8 per cell a kernel
+/// is within 0.26 % of its view's largest one (the tests), and the
+/// validation report is the same as with kernels computed at every texel's
+/// view (`mars` 3.9 / 9.1 % by day either way).
+pub const KERNEL_VIEWS_PER_CELL: usize = 8;
+
+/// Phase kernels B_km(μ_v) on a grid of view zenith angles: per k, m, four
+/// values (Rayleigh, Mie per channel).
 pub struct PhaseKernels {
     polar: usize,
     modes: usize,
-    mu_count: usize,
+    views: usize,
     data: Vec<[f32; 4]>,
 }
 
 impl PhaseKernels {
-    pub fn compute(
-        params: &AtmosphereParameters,
-        grid: &ScatteringGrid,
-        q: &DensityQuadrature,
-    ) -> Self {
-        Self::compute_groups(&[params], grid, q)
-            .pop()
-            .expect("one group")
+    pub fn compute(params: &AtmosphereParameters, q: &DensityQuadrature) -> Self {
+        Self::compute_groups(&[params], q).pop().expect("one group")
     }
 
-    /// The kernels of each wavelength group (same grid; only the aerosol
-    /// phase functions differ), sharing the quadrature's angles and the
+    /// The number of view nodes for `q`.
+    pub fn view_count(q: &DensityQuadrature) -> usize {
+        KERNEL_VIEWS_PER_CELL * q.polar + 1
+    }
+
+    /// The kernels of each wavelength group (only the aerosol phase
+    /// functions differ), sharing the quadrature's angles and the
     /// phase-table positions between groups.
-    pub fn compute_groups(
+    pub fn compute_groups(groups: &[&AtmosphereParameters], q: &DensityQuadrature) -> Vec<Self> {
+        Self::compute_on_views(groups, q, Self::view_count(q))
+    }
+
+    /// [`Self::compute_groups`] on `views` view nodes.
+    fn compute_on_views(
         groups: &[&AtmosphereParameters],
-        grid: &ScatteringGrid,
         q: &DensityQuadrature,
+        views: usize,
     ) -> Vec<Self> {
         if groups.is_empty() {
             return Vec::new(); // (every group's kernels were cached)
@@ -115,7 +146,6 @@ impl PhaseKernels {
                 (0..modes).map(move |m| (m as f64 * p).cos())
             })
             .collect();
-        let [n_r, n_mu, _, _] = grid.dims;
         let per_view = polar * modes;
         let n_groups = groups.len();
         // The same phase function in every channel needs one Mie kernel.
@@ -136,13 +166,12 @@ impl PhaseKernels {
             columns += if grey { 1 } else { 3 };
         }
         // [view][group][k · modes + m]
-        let mut data = vec![[0.0f32; 4]; n_r * n_mu * n_groups * per_view];
+        let mut data = vec![[0.0f32; 4]; views * n_groups * per_view];
         data.par_chunks_mut(n_groups * per_view)
             .enumerate()
             .for_each(|(i, out)| {
-                let r = grid.texel_r(i / n_mu);
-                let (mu_v, _) = grid.texel_mu(r, i % n_mu);
-                let sin_v = (1.0 - mu_v * mu_v).max(0.0).sqrt();
+                let theta_v = PI * i as f64 / (views - 1) as f64;
+                let (mu_v, sin_v) = (theta_v.cos(), theta_v.sin().max(0.0));
                 // The weighted integrand at every ψ summed over the cell's
                 // sub-samples, then its cosine transform (linear, so one
                 // transform per cell serves all sub-samples):
@@ -203,7 +232,7 @@ impl PhaseKernels {
             .map(|g| PhaseKernels {
                 polar,
                 modes,
-                mu_count: n_mu,
+                views,
                 data: view_blocks
                     .iter()
                     .skip(g)
@@ -214,12 +243,18 @@ impl PhaseKernels {
             .collect()
     }
 
-    /// ∫ p dω as the kernels integrate it (Σ_k B_k0) for the view (ir, imu):
+    /// The view node below the zenith cosine `mu_v` and the weight of the
+    /// next one (linear in θ_v).
+    pub fn view_weights(&self, mu_v: f64) -> (usize, f32) {
+        view_weights(self.views, mu_v)
+    }
+
+    /// ∫ p dω as the kernels integrate it (Σ_k B_k0) at view node `i`:
     /// (Rayleigh, Mie per channel); 1 for an exact integration.
-    pub fn energy(&self, ir: usize, imu: usize) -> [f64; 4] {
+    pub fn energy(&self, i: usize) -> [f64; 4] {
         let mut e = [0.0; 4];
         for k in 0..self.polar {
-            let b = self.view(ir, imu)[k * self.modes];
+            let b = self.view(i)[k * self.modes];
             for c in 0..4 {
                 e[c] += b[c] as f64;
             }
@@ -227,22 +262,30 @@ impl PhaseKernels {
         e
     }
 
-    /// All kernels, indexed [(ir · n_μ + imu) · polar + k] · modes + m:
+    /// All kernels, indexed [(i · polar + k) · modes + m] for view node i:
     /// (Rayleigh, Mie per channel) (what the GPU uploads).
     pub fn data(&self) -> &[[f32; 4]] {
         &self.data
     }
 
-    /// (polar cells, azimuthal modes).
-    pub fn shape(&self) -> (usize, usize) {
-        (self.polar, self.modes)
+    /// (polar cells, azimuthal modes, view nodes).
+    pub fn shape(&self) -> (usize, usize, usize) {
+        (self.polar, self.modes, self.views)
     }
 
-    fn view(&self, ir: usize, imu: usize) -> &[[f32; 4]] {
+    fn view(&self, i: usize) -> &[[f32; 4]] {
         let n = self.polar * self.modes;
-        let o = (ir * self.mu_count + imu) * n;
-        &self.data[o..o + n]
+        &self.data[i * n..(i + 1) * n]
     }
+}
+
+/// The kernels' view node below `mu_v` of `views` nodes uniform in θ_v, and
+/// the weight of the next (`PhaseKernels::view_weights`; WGSL twin
+/// `kernel_view_weights`).
+pub fn view_weights(views: usize, mu_v: f64) -> (usize, f32) {
+    let x = mu_v.clamp(-1.0, 1.0).acos() / PI * (views - 1) as f64;
+    let i = (x.floor() as usize).min(views - 2);
+    (i, (x - i as f64) as f32)
 }
 
 /// Where the ground's irradiance of order n−2 comes from.
@@ -405,8 +448,9 @@ pub fn compute_scattering_density(
                 for imu in 0..n_mu {
                     let (mu_v, _) = grid.texel_mu(r, imu);
                     for (inu, cos_m) in cos_m.chunks_exact_mut(modes).enumerate() {
-                        let nu = grid.texel_nu(inu, mu_v, mu_s);
-                        let cos_phi = cos_sun_azimuth(mu_v, mu_s, nu);
+                        // The texel's own azimuth (not recovered from its
+                        // ν, which loses it near 0 and π in f32).
+                        let cos_phi = cos_azimuth_from_unit(inu as f64 / (n_nu - 1) as f64);
                         // cos(mφ) by the Chebyshev recurrence.
                         let (mut c0, mut c1) = (1.0, cos_phi);
                         for c in cos_m.iter_mut() {
@@ -415,16 +459,24 @@ pub fn compute_scattering_density(
                         }
                     }
                     for (g, grp) in groups.iter().enumerate() {
-                        let kern = grp.kernels.view(ir, imu);
+                        // The kernels of the two view nodes about μ_v.
+                        let (iv, w) = grp.kernels.view_weights(mu_v);
+                        let (k0, k1) = (grp.kernels.view(iv), grp.kernels.view(iv + 1));
                         let a = &a[g * polar * modes..(g + 1) * polar * modes];
                         g_r.fill(Vec4::ZERO);
                         g_m.fill(Vec4::ZERO);
                         // Lanes 1–3 carry the channels: (0, a) · B_R
                         // and (0, a) ⊙ (B_R, B_M rgb).
-                        for (kern, a) in kern.chunks_exact(modes).zip(a.chunks_exact(modes)) {
-                            for (((gr, gm), b), a) in g_r.iter_mut().zip(&mut g_m).zip(kern).zip(a)
+                        for ((k0, k1), a) in k0
+                            .chunks_exact(modes)
+                            .zip(k1.chunks_exact(modes))
+                            .zip(a.chunks_exact(modes))
+                        {
+                            for ((((gr, gm), b0), b1), a) in
+                                g_r.iter_mut().zip(&mut g_m).zip(k0).zip(k1).zip(a)
                             {
-                                let b = Vec4::from_array(*b);
+                                let b0 = Vec4::from_array(*b0);
+                                let b = b0 + (Vec4::from_array(*b1) - b0) * w;
                                 *gr += *a * b.x;
                                 *gm += *a * b;
                             }
@@ -447,4 +499,58 @@ pub fn compute_scattering_density(
             }
         });
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::presets::preset;
+
+    /// The kernels interpolated between their view nodes against kernels
+    /// computed at the midpoints (the odd nodes of a grid twice as fine),
+    /// for the δ-M-truncated Martian dust the chain uses: within 0.3 % of
+    /// the largest kernel of the view (0.26 % measured).
+    #[test]
+    fn interpolated_kernels_match_kernels_computed_between_the_nodes() {
+        let q = DensityQuadrature::default();
+        let mars = preset("mars").unwrap();
+        let chain = crate::precompute::delta_scaling::delta_scaled(&mars, q.truncation_angle())
+            .expect("Martian dust is truncated");
+        let n = PhaseKernels::view_count(&q);
+        let coarse = PhaseKernels::compute_on_views(&[&chain], &q, n)
+            .pop()
+            .unwrap();
+        let fine = PhaseKernels::compute_on_views(&[&chain], &q, 2 * n - 1)
+            .pop()
+            .unwrap();
+        // The largest |B − B_ref| over a view, relative to its largest |B_ref|.
+        let error = |b: &dyn Fn(usize, usize) -> f64, reference: &[[f32; 4]]| {
+            let peak = reference
+                .iter()
+                .flat_map(|v| v.iter().map(|x| x.abs() as f64))
+                .fold(0.0, f64::max);
+            (0..reference.len())
+                .flat_map(|j| (0..4).map(move |c| (j, c)))
+                .map(|(j, c)| (b(j, c) - reference[j][c] as f64).abs() / peak)
+                .fold(0.0, f64::max)
+        };
+        let mut worst = 0.0f64;
+        let mut shifted = 0.0f64;
+        for i in 0..n - 1 {
+            let mid = fine.view(2 * i + 1);
+            let (a, b) = (coarse.view(i), coarse.view(i + 1));
+            let lerp = |j: usize, c: usize| 0.5 * (a[j][c] as f64 + b[j][c] as f64);
+            worst = worst.max(error(&lerp, mid));
+            // Half a node off: what the comparison must be able to see.
+            shifted = shifted.max(error(&|j, c| a[j][c] as f64, mid));
+        }
+        assert!(
+            worst < 3e-3,
+            "worst interpolation error {worst:.2e} of the peak"
+        );
+        assert!(
+            shifted > 10.0 * worst,
+            "the test resolves a half-node shift"
+        );
+    }
 }

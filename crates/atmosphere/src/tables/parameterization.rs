@@ -18,7 +18,6 @@
 //!   ([`unit_from_azimuth`]).
 
 use super::grid::{lerp_index, MuSNuWeights, RMuWeights};
-use crate::math::acos_poly;
 use crate::physics::geometry::{clamp_cosine, safe_sqrt, Shell};
 
 /// The sky half's unit coordinate x of y, the distance to the top
@@ -195,15 +194,18 @@ impl ScatteringGrid {
 
     /// The unit coordinates (x_μs, x_ν) of many (μs, ν) pairs at one view
     /// zenith cosine μ, into `x_mu_s` and `x_nu`: [`Self::unit_from_mu_s`]
-    /// and [`Self::unit_from_nu`] with the constants hoisted and acos by
-    /// [`crate::math::acos_poly`], so the loop has no call and vectorises (the
-    /// multiple-scattering integral evaluates it at every texel of every
-    /// ray node).
+    /// and [`unit_from_azimuth_angle`] of [`sun_azimuth`] (with `across`,
+    /// the sun's component across the view's vertical plane, per pair), the
+    /// constants hoisted and the angle by
+    /// [`crate::math::angle_from_cos_sin`], so the loop has no call and
+    /// vectorises (the multiple-scattering integral evaluates it at every
+    /// texel of every ray node).
     pub fn units_from_mu_s_nu(
         &self,
         mu: f64,
         mu_s: &[f64],
         nu: &[f64],
+        across: &[f64],
         x_mu_s: &mut [f64],
         x_nu: &mut [f64],
     ) {
@@ -215,7 +217,8 @@ impl ScatteringGrid {
         let big_a = (big_d - d_min) / (d_max - d_min);
         let sin2_mu = 1.0 - mu * mu;
         let n = mu_s.len();
-        let (nu, x_mu_s, x_nu) = (&nu[..n], &mut x_mu_s[..n], &mut x_nu[..n]);
+        let (nu, across) = (&nu[..n], &across[..n]);
+        let (x_mu_s, x_nu) = (&mut x_mu_s[..n], &mut x_nu[..n]);
         for i in 0..n {
             let ms = mu_s[i];
             // unit_from_mu_s
@@ -223,14 +226,17 @@ impl ScatteringGrid {
             let d = (-bottom * ms + disc.max(0.0).sqrt()).max(0.0);
             let a = (d - d_min) / (d_max - d_min);
             x_mu_s[i] = ((1.0 - a / big_a).max(0.0) / (1.0 + a)).clamp(0.0, 1.0);
-            // unit_from_nu (cos_sun_azimuth, then unit_from_azimuth)
-            let s = (sin2_mu * (1.0 - ms * ms)).max(0.0).sqrt();
-            let cos_phi = if s > 1e-9 {
-                ((nu[i] - mu * ms) / s).clamp(-1.0, 1.0)
+            // sun_azimuth, then unit_from_azimuth_angle
+            let sin2_s = (1.0 - ms * ms).max(0.0);
+            let s = (sin2_mu * sin2_s).max(0.0).sqrt();
+            let (cos_phi, sin_phi) = if s > 1e-9 {
+                let c = ((nu[i] - mu * ms) / s).clamp(-1.0, 1.0);
+                (c, (across[i].abs() / sin2_s.sqrt()).min(1.0))
             } else {
-                1.0
+                (1.0, 0.0)
             };
-            x_nu[i] = 1.0 - (acos_poly(cos_phi) * std::f64::consts::FRAC_1_PI).sqrt();
+            let phi = crate::math::angle_from_cos_sin(cos_phi, sin_phi);
+            x_nu[i] = 1.0 - (phi * std::f64::consts::FRAC_1_PI).sqrt();
         }
     }
 
@@ -296,6 +302,14 @@ impl ScatteringGrid {
         let s = safe_sqrt((1.0 - mu * mu) * (1.0 - mu_s * mu_s));
         clamp_nu(mu * mu_s + s * cos_phi, mu, mu_s)
     }
+
+    /// The sun's component across the view's vertical plane, sin φ √(1 −
+    /// μs²), at the ν index `inu` (the argument `across` of
+    /// [`sun_azimuth`]).
+    pub fn texel_sun_across(&self, inu: usize, mu_s: f64) -> f64 {
+        let y = 1.0 - inu as f64 / (self.dims[3] - 1) as f64;
+        (std::f64::consts::PI * y * y).sin() * safe_sqrt(1.0 - mu_s * mu_s)
+    }
 }
 
 /// Clamps ν = cos(view, sun) to [μμs − √((1−μ²)(1−μs²)), μμs + √(…)].
@@ -317,6 +331,31 @@ pub fn cos_sun_azimuth(mu: f64, mu_s: f64, nu: f64) -> f64 {
     } else {
         1.0
     }
+}
+
+/// The sun's azimuth φ ∈ [0, π] about the view's vertical (radians), from
+/// cos φ ([`cos_sun_azimuth`]) and `across` = sin φ √(1 − μs²), the sun's
+/// component across the view's vertical plane. Along a ray that plane holds
+/// the ray and the planet's centre at every point, so `across` is the same
+/// at every point: a ray's texel gives it exactly, where acos of a cosine
+/// rounded in f32 would lose φ near 0 and π (10⁻³ rad at φ = 0, a sixth of
+/// a ν texel, enough to misread the forward peak by 1 %).
+#[inline]
+pub fn sun_azimuth(mu: f64, mu_s: f64, nu: f64, across: f64) -> f64 {
+    let sin_s = safe_sqrt(1.0 - mu_s * mu_s);
+    let sin_phi = if sin_s > 1e-9 {
+        (across.abs() / sin_s).min(1.0)
+    } else {
+        0.0
+    };
+    crate::math::angle_from_cos_sin(cos_sun_azimuth(mu, mu_s, nu), sin_phi)
+}
+
+/// The 4th coordinate of the sun's azimuth angle φ (radians), 1 − √(φ/π)
+/// ([`unit_from_azimuth`] of cos φ).
+#[inline]
+pub fn unit_from_azimuth_angle(phi: f64) -> f64 {
+    1.0 - (phi.clamp(0.0, std::f64::consts::PI) * std::f64::consts::FRAC_1_PI).sqrt()
 }
 
 /// The 4th coordinate, u = 1 − √(φ/π): the sun's azimuth φ about the

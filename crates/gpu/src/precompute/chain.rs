@@ -5,7 +5,7 @@
 //! per table row back.
 
 use super::uniforms::PrecomputeUniform;
-use super::{irradiance_groups, scattering_groups, texture, texture_3d, workgroups};
+use super::{field_bytes, irradiance_groups, scattering_groups, texture, texture_3d, workgroups};
 use super::{GpuPrecomputer, Step};
 use crate::tables::{irradiance_texture_size, scattering_texture_size, GpuAtmosphere};
 use crate::timing::GpuTimer;
@@ -260,18 +260,40 @@ impl OrderBackend for GpuChain<'_> {
             usage: wgpu::BufferUsages::STORAGE,
             mapped_at_creation: false,
         });
+        let q = &self.settings.density;
+        let field = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("aresky density field"),
+            size: field_bytes(res, q),
+            usage: wgpu::BufferUsages::STORAGE,
+            mapped_at_creation: false,
+        });
         let u = self.uniform(m, order)?;
         let (a, b) = Self::inputs(gpu, source);
         self.dispatch(
-            &gpu.pipelines.density,
+            &gpu.pipelines.density_field,
             &m.group,
             &Step {
                 uniform: Some(&u),
                 in_3d_a: Some(a),
                 in_3d_b: Some(b),
                 in_2d: ground,
+                field: Some(&field),
+                ..Default::default()
+            },
+            [
+                (q.polar as u32).div_ceil(64),
+                res.scattering_mu_s as u32,
+                res.scattering_r as u32,
+            ],
+        );
+        self.dispatch(
+            &gpu.pipelines.density,
+            &m.group,
+            &Step {
+                uniform: Some(&u),
                 kernels: Some(kernels),
                 density: Some(&density),
+                field: Some(&field),
                 ..Default::default()
             },
             [res.scattering_mu_s as u32, res.scattering_r as u32, 1],

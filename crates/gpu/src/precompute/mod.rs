@@ -7,8 +7,8 @@
 //!
 //! The chain of orders is the CPU's own (`order_chain::compute_orders`,
 //! with `chain::GpuChain` as its backend): the same δ-M branch, the same
-//! convergence test and tail. Differences: f32 geometry, and at most 32
-//! polar cells × 32 azimuths for the density and 4 layers per density
+//! convergence test and tail. Differences: f32 geometry, and at most 64
+//! polar cells × 64 azimuths for the density and 4 layers per density
 //! profile.
 
 mod chain;
@@ -24,7 +24,7 @@ use aresky_atmosphere::params::file::validate_parameters;
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::order_chain::compute_orders;
 use aresky_atmosphere::precompute::scattering_density::PhaseKernels;
-use aresky_atmosphere::precompute::{scattering_grid, KernelKey, PrecomputeSettings};
+use aresky_atmosphere::precompute::{KernelKey, PrecomputeSettings};
 use std::sync::{Arc, Mutex};
 use uniforms::{PrecomputeUniform, MAX_MODES, MAX_POLAR};
 use wgpu::util::DeviceExt;
@@ -32,6 +32,7 @@ use wgpu::util::DeviceExt;
 struct Pipelines {
     optical_depth: wgpu::ComputePipeline,
     single: wgpu::ComputePipeline,
+    density_field: wgpu::ComputePipeline,
     density: wgpu::ComputePipeline,
     irradiance: wgpu::ComputePipeline,
     multiple: wgpu::ComputePipeline,
@@ -51,6 +52,7 @@ struct Dummies {
     storage_3d_b: wgpu::Texture,
     kernels: wgpu::Buffer,
     density: wgpu::Buffer,
+    field: wgpu::Buffer,
 }
 
 /// The resources of one dispatch's group 1; `None` binds a placeholder.
@@ -66,6 +68,8 @@ struct Step<'a> {
     in_2d_b: Option<&'a wgpu::Texture>,
     kernels: Option<&'a wgpu::Buffer>,
     density: Option<&'a wgpu::Buffer>,
+    /// The density's incoming field (cosine series).
+    field: Option<&'a wgpu::Buffer>,
 }
 
 /// Compiled pipelines and cached phase kernels; one per device.
@@ -140,8 +144,18 @@ fn step_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
             buffer(7, wgpu::BufferBindingType::Storage { read_only: true }),
             buffer(8, wgpu::BufferBindingType::Storage { read_only: false }),
             tex(9, D2),
+            buffer(10, wgpu::BufferBindingType::Storage { read_only: false }),
         ],
     })
+}
+
+/// Bytes of the scattering density's incoming field: a vec4 per (r, μs,
+/// polar cell, azimuthal mode).
+fn field_bytes(
+    r: &aresky_atmosphere::tables::TableResolution,
+    q: &aresky_atmosphere::precompute::scattering_density::DensityQuadrature,
+) -> u64 {
+    (16 * r.scattering_r * r.scattering_mu_s * q.polar * (q.azimuth / 2)) as u64
 }
 
 fn workgroups(n: u32, size: u32) -> u32 {
@@ -180,6 +194,7 @@ impl GpuPrecomputer {
         let pipelines = Pipelines {
             optical_depth: pipeline("compute_optical_depth_table"),
             single: pipeline("compute_single_scattering"),
+            density_field: pipeline("compute_density_field"),
             density: pipeline("compute_scattering_density"),
             irradiance: pipeline("compute_indirect_irradiance"),
             multiple: pipeline("compute_multiple_scattering"),
@@ -204,6 +219,7 @@ impl GpuPrecomputer {
             storage_3d_b: texture_3d(device, "aresky placeholder", [1, 1, 1]),
             kernels: small(wgpu::BufferUsages::STORAGE),
             density: small(wgpu::BufferUsages::STORAGE),
+            field: small(wgpu::BufferUsages::STORAGE),
         };
         GpuPrecomputer {
             device: device.clone(),
@@ -325,6 +341,10 @@ impl GpuPrecomputer {
                     resource: s.density.unwrap_or(&d.density).as_entire_binding(),
                 },
                 tv(9, &in_2d_b),
+                wgpu::BindGroupEntry {
+                    binding: 10,
+                    resource: s.field.unwrap_or(&d.field).as_entire_binding(),
+                },
             ],
         })
     }
@@ -359,8 +379,7 @@ impl GpuPrecomputer {
         chain: &AtmosphereParameters,
         settings: &PrecomputeSettings,
     ) -> Arc<wgpu::Buffer> {
-        let grid = scattering_grid(chain, &settings.resolution);
-        let key = KernelKey::new(chain, &grid, &settings.density);
+        let key = KernelKey::new(chain, &settings.density);
         let mut kept = self.kernels.lock().expect("kernel cache lock");
         if let Some(i) = kept.iter().position(|(k, _)| *k == key) {
             let entry = kept.remove(i);
@@ -368,7 +387,7 @@ impl GpuPrecomputer {
             kept.push(entry);
             return buffer;
         }
-        let kernels = PhaseKernels::compute(chain, &grid, &settings.density);
+        let kernels = PhaseKernels::compute(chain, &settings.density);
         let buffer = Arc::new(
             self.device
                 .create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -402,26 +421,36 @@ impl GpuPrecomputer {
             ));
         }
         // The scattering density is one storage buffer of 24 bytes a
-        // texel (a 128 MiB binding on many devices).
+        // texel (a 128 MiB binding on many devices); its incoming field and
+        // the phase kernels are two more.
         let limits = self.device.limits();
-        let density_bytes = 24 * settings.resolution.scattering_texels() as u64;
         let max = limits
             .max_storage_buffer_binding_size
             .min(limits.max_buffer_size);
-        if density_bytes > max {
-            let r = &settings.resolution;
-            return Err(Error::input(
-                "--resolution",
-                format!(
-                    "{}×{}×{}×{}: the GPU's scattering density needs a {} MiB storage buffer; this GPU binds at most {} MiB",
-                    r.scattering_r,
-                    r.scattering_mu,
-                    r.scattering_mu_s,
-                    r.scattering_nu,
-                    density_bytes >> 20,
-                    max >> 20
-                ),
-            ));
+        let r = &settings.resolution;
+        let buffers = [
+            ("scattering density", 24 * r.scattering_texels() as u64),
+            ("density field", field_bytes(r, q)),
+            (
+                "phase kernels",
+                (16 * PhaseKernels::view_count(q) * q.polar * (q.azimuth / 2)) as u64,
+            ),
+        ];
+        for (what, bytes) in buffers {
+            if bytes > max {
+                return Err(Error::input(
+                    "--resolution",
+                    format!(
+                        "{}×{}×{}×{}: the GPU's {what} needs a {} MiB storage buffer; this GPU binds at most {} MiB",
+                        r.scattering_r,
+                        r.scattering_mu,
+                        r.scattering_mu_s,
+                        r.scattering_nu,
+                        bytes >> 20,
+                        max >> 20
+                    ),
+                ));
+            }
         }
         Ok(())
     }

@@ -6,14 +6,15 @@ use crate::{Error, Result};
 use aresky_atmosphere::params::density::DensityProfile;
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::quadrature::RayQuadrature;
+use aresky_atmosphere::precompute::scattering_density::PhaseKernels;
 use aresky_atmosphere::precompute::PrecomputeSettings;
 use bytemuck::{Pod, Zeroable};
 
 const MAX_LAYERS: usize = 4;
 const MAX_LEVELS: usize = 32;
 const MAX_RULE: usize = 16;
-pub(super) const MAX_POLAR: usize = 32;
-pub(super) const MAX_MODES: usize = 16;
+pub(super) const MAX_POLAR: usize = 64;
+pub(super) const MAX_MODES: usize = 32;
 
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
@@ -55,7 +56,9 @@ pub(super) struct PrecomputeUniform {
     irradiance_azimuth: u32,
     /// The factor of an accumulation (1, or a geometric tail's).
     scale: f32,
-    _pad: [u32; 3],
+    /// View nodes of the phase kernels (`PhaseKernels::view_count`).
+    kernel_views: u32,
+    _pad: [u32; 2],
 }
 
 fn v4(v: glam::DVec3) -> [f32; 4] {
@@ -156,6 +159,7 @@ impl PrecomputeUniform {
         u.irradiance_polar = settings.irradiance_polar as u32;
         u.irradiance_azimuth = settings.irradiance_azimuth as u32;
         u.scale = 1.0;
+        u.kernel_views = PhaseKernels::view_count(&settings.density) as u32;
         Ok(u)
     }
 }

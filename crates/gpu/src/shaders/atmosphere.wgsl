@@ -362,11 +362,33 @@ fn r_mu_weights(r: f32, mu: f32, intersects_ground: bool) -> RMuWeights {
     return RMuWeights(lr.i, lr.f, lm.i + half, lm.f);
 }
 
+// parameterization::sun_azimuth: φ ∈ [0, π] from cos φ and the sun's
+// component across the view's vertical plane (exact where acos of a
+// rounded cos φ is not: near 0 and π).
+fn sun_azimuth(mu: f32, mu_s: f32, nu: f32, across: f32) -> f32 {
+    let sin_s = safe_sqrt(1.0 - mu_s * mu_s);
+    var sin_phi = 0.0;
+    if sin_s > 1e-6 {
+        sin_phi = min(abs(across) / sin_s, 1.0);
+    }
+    return atan2(sin_phi, cos_sun_azimuth(mu, mu_s, nu));
+}
+
+// parameterization::unit_from_azimuth_angle
+fn unit_from_azimuth_angle(phi: f32) -> f32 {
+    return 1.0 - sqrt(clamp(phi, 0.0, PI) / PI);
+}
+
 // ScatteringGrid::mu_s_nu_weights
 fn mu_s_nu_weights(mu: f32, mu_s: f32, nu: f32) -> MuSNuWeights {
+    return mu_s_nu_weights_from_units(unit_from_mu_s(mu_s), unit_from_nu(mu, mu_s, nu));
+}
+
+// ScatteringGrid::mu_s_nu_weights_from_units
+fn mu_s_nu_weights_from_units(x_mu_s: f32, x_nu: f32) -> MuSNuWeights {
     let n_nu = atmosphere.scattering_dims.w;
-    let ls = lerp_index(unit_from_mu_s(mu_s), atmosphere.scattering_dims.z);
-    let ln = lerp_index(unit_from_nu(mu, mu_s, nu), n_nu);
+    let ls = lerp_index(x_mu_s, atmosphere.scattering_dims.z);
+    let ln = lerp_index(x_nu, n_nu);
     var inu = ln.i;
     var fnu = ln.f;
     if fnu < 1e-6 {

@@ -44,6 +44,8 @@ struct Precompute {
     irradiance_azimuth: u32,
     // The factor of an accumulation (1, or a geometric tail's).
     scale: f32,
+    // View nodes of the phase kernels (PhaseKernels::view_count).
+    kernel_views: u32,
 }
 
 @group(1) @binding(0) var<uniform> pc: Precompute;
@@ -59,11 +61,14 @@ struct Precompute {
 // Scattering density F_R, F_M: 6 floats per texel (Table4DInterleaved<6>).
 @group(1) @binding(8) var<storage, read_write> density: array<f32>;
 @group(1) @binding(9) var in_2d_b: texture_2d<f32>;
+// The incoming field's cosine series per (r, μs, polar cell, mode), rgb:
+// written by compute_density_field, read by compute_scattering_density.
+@group(1) @binding(10) var<storage, read_write> field_modes: array<vec4<f32>>;
 
 const MAX_CUTS: u32 = 80u;
 // Largest density quadrature on the GPU: polar cells × azimuthal modes.
-const MAX_POLAR: u32 = 32u;
-const MAX_MODES: u32 = 16u;
+const MAX_POLAR: u32 = 64u;
+const MAX_MODES: u32 = 32u;
 
 // ---- params: densities and extinction --------------------------------------
 
@@ -267,6 +272,12 @@ fn texel_nu(inu: u32, mu: f32, mu_s: f32) -> f32 {
     return clamp_nu(mu * mu_s + s * cos_phi, mu, mu_s);
 }
 
+// ScatteringGrid::texel_sun_across
+fn texel_sun_across(inu: u32, mu_s: f32) -> f32 {
+    let y = 1.0 - f32(inu) / f32(atmosphere.scattering_dims.w - 1u);
+    return sin(PI * y * y) * safe_sqrt(1.0 - mu_s * mu_s);
+}
+
 // The texel (r, μ, μs, ν) of a 3D-texture coordinate.
 struct Texel {
     // ρ² = r² − bottom², exact.
@@ -436,12 +447,69 @@ fn compute_direct_irradiance(r: f32, mu_s: f32) -> vec3<f32> {
 
 // ---- scattering density -----------------------------------------------------
 
-// Cosine series of the incoming field per (polar cell, mode).
-var<workgroup> field_modes: array<vec4<f32>, 512>;
+// scattering_density::view_weights: the kernels' view node below μ_v
+// (nodes uniform in θ_v) and the weight of the next.
+fn kernel_view_weights(views: u32, mu_v: f32) -> vec2<f32> {
+    let x = acos(clamp(mu_v, -1.0, 1.0)) / PI * f32(views - 1u);
+    let i = min(floor(x), f32(views - 2u));
+    return vec2<f32>(i, x - i);
+}
 
-// scattering_density::compute_scattering_density for one (r, μs): the
-// workgroup expands the incoming field (one polar cell per invocation),
-// then convolves it with the phase kernels for every (μ, ν).
+// The first part of scattering_density::compute_scattering_density: the
+// incoming field of the table point (r, μs) = (id.z, id.y) in polar cell
+// k = id.x, as a cosine series in azimuth.
+@compute @workgroup_size(64, 1, 1)
+fn compute_density_field(@builtin(global_invocation_id) id: vec3<u32>) {
+    let polar = pc.density_polar;
+    let k = id.x;
+    let imus = id.y;
+    let ir = id.z;
+    if k >= polar {
+        return;
+    }
+    let modes = pc.density_azimuth / 2u;
+    let half_az = pc.density_azimuth / 2u;
+    let dphi = 2.0 * PI / f32(pc.density_azimuth);
+    let r = texel_r(ir);
+    let mu_s = texel_mu_s(imus);
+    let sin_s = safe_sqrt(1.0 - mu_s * mu_s);
+    let bottom = atmosphere.bottom_radius;
+    let th = PI * (f32(k) + 0.5) / f32(polar);
+    let mu_i = cos(th);
+    let sin_i = sin(th);
+    let hits_ground = ray_intersects_ground(r, mu_i);
+    var a: array<vec3<f32>, MAX_MODES>;
+    let base = 2.0 / f32(pc.density_azimuth);
+    for (var l = 0u; l < half_az; l++) {
+        let phi = (f32(l) + 0.5) * dphi;
+        let nu_i = sin_i * cos(phi) * sin_s + mu_i * mu_s;
+        var li = previous_radiance(r, mu_i, mu_s, nu_i, hits_ground);
+        if hits_ground {
+            let d = distance_to_bottom_boundary(r, mu_i);
+            let t = transmittance_along_ray(r, mu_i, d, true);
+            let mu_s_g = clamp((r * mu_s + d * nu_i) / bottom, -1.0, 1.0);
+            var e: vec3<f32>;
+            if pc.order == 2u {
+                e = compute_direct_irradiance(bottom, mu_s_g);
+            } else {
+                let uv = irradiance_unit_from_r_mu_s(bottom, mu_s_g);
+                e = sample_table_2d(in_2d, uv.x, uv.y, atmosphere.table_dims.zw);
+            }
+            li += t * atmosphere.ground_albedo.xyz / PI * e;
+        }
+        a[0] += li * base;
+        for (var m = 1u; m < modes; m++) {
+            a[m] += li * (2.0 * base * cos(f32(m) * phi));
+        }
+    }
+    let o = ((ir * atmosphere.scattering_dims.z + imus) * polar + k) * modes;
+    for (var m = 0u; m < modes; m++) {
+        field_modes[o + m] = vec4<f32>(a[m], 0.0);
+    }
+}
+
+// The second part of scattering_density::compute_scattering_density for
+// one (r, μs): the field convolved with the phase kernels for every (μ, ν).
 @compute @workgroup_size(64, 1, 1)
 fn compute_scattering_density(
     @builtin(workgroup_id) wg: vec3<u32>,
@@ -452,64 +520,32 @@ fn compute_scattering_density(
     let dims = atmosphere.scattering_dims;
     let polar = pc.density_polar;
     let modes = pc.density_azimuth / 2u;
-    let half_az = pc.density_azimuth / 2u;
-    let dphi = 2.0 * PI / f32(pc.density_azimuth);
     let r = texel_r(ir);
     let mu_s = texel_mu_s(imus);
-    let sin_s = safe_sqrt(1.0 - mu_s * mu_s);
-    let bottom = atmosphere.bottom_radius;
-    if lid < polar {
-        let k = lid;
-        let th = PI * (f32(k) + 0.5) / f32(polar);
-        let mu_i = cos(th);
-        let sin_i = sin(th);
-        let hits_ground = ray_intersects_ground(r, mu_i);
-        var a: array<vec3<f32>, MAX_MODES>;
-        let base = 2.0 / f32(pc.density_azimuth);
-        for (var l = 0u; l < half_az; l++) {
-            let phi = (f32(l) + 0.5) * dphi;
-            let nu_i = sin_i * cos(phi) * sin_s + mu_i * mu_s;
-            var li = previous_radiance(r, mu_i, mu_s, nu_i, hits_ground);
-            if hits_ground {
-                let d = distance_to_bottom_boundary(r, mu_i);
-                let t = transmittance_along_ray(r, mu_i, d, true);
-                let mu_s_g = clamp((r * mu_s + d * nu_i) / bottom, -1.0, 1.0);
-                var e: vec3<f32>;
-                if pc.order == 2u {
-                    e = compute_direct_irradiance(bottom, mu_s_g);
-                } else {
-                    let uv = irradiance_unit_from_r_mu_s(bottom, mu_s_g);
-                    e = sample_table_2d(in_2d, uv.x, uv.y, atmosphere.table_dims.zw);
-                }
-                li += t * atmosphere.ground_albedo.xyz / PI * e;
-            }
-            a[0] += li * base;
-            for (var m = 1u; m < modes; m++) {
-                a[m] += li * (2.0 * base * cos(f32(m) * phi));
-            }
-        }
-        for (var m = 0u; m < modes; m++) {
-            field_modes[k * modes + m] = vec4<f32>(a[m], 0.0);
-        }
-    }
-    workgroupBarrier();
+    let field = (ir * dims.z + imus) * polar * modes;
     let n_mu = dims.y;
     let n_nu = dims.w;
     for (var imu = lid; imu < n_mu; imu += 64u) {
         let mu_v = texel_mu(r, imu).mu;
-        let kbase = (ir * n_mu + imu) * polar * modes;
+        // The kernels of the two view nodes about μ_v.
+        let vw = kernel_view_weights(pc.kernel_views, mu_v);
+        let k0 = u32(vw.x) * polar * modes;
+        let k1 = k0 + polar * modes;
         var g_r: array<vec3<f32>, MAX_MODES>;
         var g_m: array<vec3<f32>, MAX_MODES>;
         for (var k = 0u; k < polar; k++) {
             for (var m = 0u; m < modes; m++) {
-                let b = kernels[kbase + k * modes + m];
-                let ak = field_modes[k * modes + m].xyz;
+                let b0 = kernels[k0 + k * modes + m];
+                let b = b0 + (kernels[k1 + k * modes + m] - b0) * vw.y;
+                let ak = field_modes[field + k * modes + m].xyz;
                 g_r[m] += ak * b.x;
                 g_m[m] += ak * b.yzw;
             }
         }
         for (var inu = 0u; inu < n_nu; inu++) {
-            let cos_phi = cos_sun_azimuth(mu_v, mu_s, texel_nu(inu, mu_v, mu_s));
+            // The texel's own azimuth (not recovered from its ν, which
+            // loses it near 0 and π in f32).
+            let cos_phi = cos_azimuth_from_unit(f32(inu) / f32(n_nu - 1u));
             // cos(mφ) by the Chebyshev recurrence.
             var c_prev = 1.0;
             var c = cos_phi;
@@ -637,6 +673,9 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
     let x = texel_of(id);
     let d = distance_to_nearest_boundary(x.r, x.mu, x.ground);
     let cuts = ray_cuts(x.r, x.mu, d);
+    // The sun's component across the ray's vertical plane: the same at
+    // every node (parameterization::sun_azimuth).
+    let across = texel_sun_across(x.inu, x.mu_s);
     var l = vec3<f32>(0.0);
     var depth_before = vec3<f32>(0.0);
     for (var c = 0u; c + 1u < cuts.count; c++) {
@@ -667,7 +706,10 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
                 let mu_s_t = clamp((x.r * x.mu_s + t * x.nu) / r_c, -1.0, 1.0);
                 l += weighted_density_in_mu_s_nu(
                     r_mu_weights(r_c, mu_t, x.ground),
-                    mu_s_nu_weights(mu_t, mu_s_t, x.nu),
+                    mu_s_nu_weights_from_units(
+                        unit_from_mu_s(mu_s_t),
+                        unit_from_azimuth_angle(sun_azimuth(mu_t, mu_s_t, x.nu, across)),
+                    ),
                     w * pc.rayleigh_scattering.xyz * profile_density(0u, h),
                     w * pc.mie_scattering.xyz * profile_density(1u, h),
                     shadow_weight(mu_s_t),

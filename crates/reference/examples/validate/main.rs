@@ -58,6 +58,9 @@ struct Args {
     /// Scattering texels (r, μ, μs, ν) instead of the default: a
     /// resolution study (write its report elsewhere with `--report`).
     scattering: Option<[usize; 4]>,
+    /// `--density POLAR,AZIMUTH`: the density's sphere quadrature (the
+    /// kernels' ψ samples at 4 per azimuth).
+    density: Option<[usize; 2]>,
 }
 
 fn parse_args() -> Result<Args> {
@@ -73,6 +76,7 @@ fn parse_args() -> Result<Args> {
         images: "docs/images/validation".into(),
         gpu: false,
         scattering: None,
+        density: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
@@ -95,6 +99,16 @@ fn parse_args() -> Result<Args> {
                 a.scattering =
                     Some(v.try_into().map_err(|_| {
                         anyhow::anyhow!("--resolution: expected 4 sizes R,MU,MUS,NU")
+                    })?);
+            }
+            "--density" => {
+                let v: Vec<usize> = value()?
+                    .split(',')
+                    .map(|x| x.trim().parse().context("--density: POLAR,AZIMUTH"))
+                    .collect::<Result<_>>()?;
+                a.density =
+                    Some(v.try_into().map_err(|_| {
+                        anyhow::anyhow!("--density: expected 2 sizes POLAR,AZIMUTH")
                     })?);
             }
             _ => bail!("unknown argument `{k}`"),
@@ -272,6 +286,11 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
         (res.scattering_r, res.scattering_mu) = (r, mu);
         (res.scattering_mu_s, res.scattering_nu) = (mu_s, nu);
         res.validate()?;
+    }
+    if let Some([polar, azimuth]) = args.density {
+        let q = &mut settings.density;
+        (q.polar, q.azimuth, q.kernel_azimuth_samples) = (polar, azimuth, 4 * azimuth);
+        settings.validate()?;
     }
     let t0 = Instant::now();
     let tables = precompute(&params, &settings, &|_| {})?;
