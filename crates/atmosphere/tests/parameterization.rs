@@ -93,8 +93,9 @@ fn batch_coordinates_match_the_scalar_map() {
                 worst.1 = worst.1.max((x_nu[i] - x_exact[i]).abs());
             }
         }
-        // μs: the same arithmetic with constants hoisted (rounding only).
-        assert!(worst.0 <= 1e-12, "{name}: x_μs off by {:e}", worst.0);
+        // μs: the same arithmetic with constants hoisted, and the angle-
+        // uniform part's acos to 2·10⁻⁸ rad (a quarter of it, over 2 rad).
+        assert!(worst.0 <= 1e-8, "{name}: x_μs off by {:e}", worst.0);
         // ν: the angle to 2·10⁻⁸ rad, then √(φ/π): 10⁻⁶ of a unit is 10⁻⁵
         // of the default grid's ν texel, even at φ = 0 (where acos of the
         // cosine was 10⁻⁴ off in f64).
@@ -144,7 +145,7 @@ fn weights_from_batch_units_equal_the_scalar_weights() {
             let a = grid.mu_s_nu_weights_from_units(xs[0], xn[0]);
             let b = grid.mu_s_nu_weights(mu, ms, nu);
             assert_eq!((a.imus, a.inu), (b.imus, b.inu), "{name}: ν texel {inu}");
-            assert!((a.fmus - b.fmus).abs() < 1e-12 && (a.fnu - b.fnu).abs() < 1e-6);
+            assert!((a.fmus - b.fmus).abs() < 1e-6 && (a.fnu - b.fnu).abs() < 1e-6);
             assert_eq!(a.fnu, 0.0, "{name}: ν texel {inu} reads one slice");
         }
     }
@@ -168,4 +169,37 @@ fn polynomial_atan_and_the_angle_from_cos_and_sin_match_the_library() {
     }
     assert!(worst < 2e-8, "angle off by {worst:e}");
     assert_eq!(angle_from_cos_sin(0.0, 0.0), 0.0);
+}
+
+/// The μs texels are the map's inverse, and the blended map resolves a high
+/// sun: no interval near the zenith wider than 13° (Bruneton's alone left
+/// the sun's first 36°, on Mars, in one interval), while the band where the
+/// terminator crosses the atmosphere (sun 85–100°) keeps texels 2° apart.
+#[test]
+fn mu_s_texels_invert_the_map_and_resolve_a_high_sun() {
+    for (name, grid) in grids() {
+        let n = grid.dims[2];
+        let angles: Vec<f64> = (0..n)
+            .map(|i| {
+                let mu_s = grid.texel_mu_s(i);
+                let x = i as f64 / (n - 1) as f64;
+                let back = grid.unit_from_mu_s(mu_s);
+                assert!(
+                    (back - x).abs() < 1e-9,
+                    "{name}: texel {i} maps back to {back}"
+                );
+                mu_s.acos().to_degrees()
+            })
+            .collect();
+        for w in angles.windows(2) {
+            let (hi, lo) = (w[0], w[1]);
+            let width = hi - lo;
+            if lo < 45.0 {
+                assert!(width < 13.0, "{name}: {lo:.1}–{hi:.1}° in one interval");
+            }
+            if (85.0..100.0).contains(&lo) {
+                assert!(width < 2.0, "{name}: {lo:.1}–{hi:.1}° in one interval");
+            }
+        }
+    }
 }

@@ -171,3 +171,22 @@ fn gpu_spectral_groups_match_the_cpu() {
     }
     assert!(failures.is_empty(), "GPU vs CPU above 0.5 %: {failures:#?}");
 }
+
+/// The μs map's blend weight is written in WGSL and in Rust: the two must
+/// agree (a drift would shift every μs texel between the GPU's tables and
+/// the CPU's lookups).
+#[test]
+fn the_wgsl_mu_s_blend_weight_is_the_rust_one() {
+    use aresky_atmosphere::tables::parameterization::MU_S_ANGLE_WEIGHT;
+    let src = aresky_gpu::tables::GpuAtmosphere::wgsl();
+    let line = src
+        .lines()
+        .find(|l| l.starts_with("const MU_S_ANGLE_WEIGHT: f32 = "))
+        .expect("atmosphere.wgsl declares MU_S_ANGLE_WEIGHT");
+    let value: f64 = line
+        .trim_start_matches("const MU_S_ANGLE_WEIGHT: f32 = ")
+        .trim_end_matches(';')
+        .parse()
+        .expect("a number");
+    assert_eq!(value, MU_S_ANGLE_WEIGHT);
+}

@@ -17,8 +17,9 @@ use std::path::{Path, PathBuf};
 /// (2: the scattering tables' 4th axis is the sun's azimuth, not ν; 3: the
 /// sky half of μ is remapped by `unit_from_sky_distance`; 4: under a low sun
 /// the tables are read geometrically in ν as well as μs, and the orders were
-/// computed so).
-pub const FORMAT_VERSION: u32 = 4;
+/// computed so; 5: the μs map is blended with one uniform in the sun's
+/// zenith angle, `parameterization::MU_S_ANGLE_WEIGHT`).
+pub const FORMAT_VERSION: u32 = 5;
 pub const MANIFEST: &str = "manifest.json";
 
 /// The most a `.npy` header may add to its data (the format pads it to

@@ -90,7 +90,7 @@ pub struct DustComponent {
 pub const MIE_RADII: usize = 600;
 
 /// ∫ ρ(h) dh from the ground to `thickness_m`, m (fine trapezoid).
-fn column_length_m(density: &DensityProfile, thickness_m: f64) -> f64 {
+pub(crate) fn column_length_m(density: &DensityProfile, thickness_m: f64) -> f64 {
     let n = 20_000;
     (0..=n)
         .map(|i| {

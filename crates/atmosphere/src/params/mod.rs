@@ -136,6 +136,16 @@ impl AtmosphereParameters {
         self.max_sun_zenith_angle_deg.to_radians().cos()
     }
 
+    /// The aerosols' vertical scattering optical depth per channel, from
+    /// the ground to the top (0 without aerosols).
+    pub fn aerosol_scattering_optical_depth(&self) -> DVec3 {
+        self.mie.as_ref().map_or(DVec3::ZERO, |m| {
+            let column =
+                dust::column_length_m(&m.density, self.top_radius_m - self.bottom_radius_m);
+            m.scattering_per_m * column
+        })
+    }
+
     /// Rayleigh scattering coefficient (m⁻¹) at altitude `h_m`.
     pub fn rayleigh_scattering_at(&self, h_m: f64) -> DVec3 {
         self.rayleigh

@@ -7,9 +7,9 @@
 //! aureole it makes in the incoming field mis-counts its energy, and over the
 //! ten to twenty orders a dusty Mars needs the error compounds (diffuse light
 //! exceeding the incoming sunlight). So for orders ≥ 2 the part of the
-//! phase function above its value at θ_c (1.25 cells,
-//! `DensityQuadrature::truncation_angle`) is treated as not scattered at
-//! all — a fraction f of scattering that continues forward:
+//! phase function above its value at θ_c (1.25–2 cells by the column's
+//! optical depth, `DensityQuadrature::truncation_angle`) is treated as not
+//! scattered at all — a fraction f of scattering that continues forward:
 //!
 //! p* = min(p, p(θ_c)) / (1 − f),  β_s* = (1 − f) β_s,  β_e* = β_e − f β_s,
 //!
@@ -25,8 +25,8 @@ use std::sync::Arc;
 /// Truncations smaller than this (per channel) are left alone, so that the
 /// orders keep their classic meaning where the grid resolves the phase
 /// function: at the default 3.5° Earth's Cornette–Shanks g = 0.8 has f =
-/// 0.24 %, the paper's Mars g = 0.76 0.12 %; Martian dust is above 5 % in
-/// every channel (the `dust.rs` tests).
+/// 0.24 %, the paper's Mars g = 0.76 0.12 %, Martian dust 2.3–9.1 %
+/// (truncated: one channel is above this).
 pub const MIN_TRUNCATION: f64 = 0.05;
 
 /// The flat-topped phase function and the truncated fraction f per channel.

@@ -134,11 +134,18 @@ pub trait ChainParams: Sized {
     /// The atmosphere orders ≥ 2 are computed in (`delta_scaling::delta_scaled`),
     /// or None if no aerosol peak is narrower than `theta_c`.
     fn delta_scaled(&self, theta_c: f64) -> Option<Self>;
+    /// The largest vertical scattering optical depth of the aerosols, over
+    /// channels (and groups): it sets the truncation angle.
+    fn aerosol_optical_depth(&self) -> f64;
 }
 
 impl ChainParams for AtmosphereParameters {
     fn delta_scaled(&self, theta_c: f64) -> Option<Self> {
         delta_scaling::delta_scaled(self, theta_c)
+    }
+
+    fn aerosol_optical_depth(&self) -> f64 {
+        self.aerosol_scattering_optical_depth().max_element()
     }
 }
 
@@ -158,6 +165,12 @@ impl ChainParams for Vec<AtmosphereParameters> {
                 .map(|(s, p)| s.unwrap_or_else(|| p.clone()))
                 .collect(),
         )
+    }
+
+    fn aerosol_optical_depth(&self) -> f64 {
+        self.iter()
+            .map(ChainParams::aerosol_optical_depth)
+            .fold(0.0, f64::max)
     }
 }
 
@@ -247,7 +260,9 @@ pub fn compute_orders<B: OrderBackend>(
     let medium = b.medium(params)?;
     // Orders ≥ 2 in the δ-M scaled atmosphere if the aerosol peak is
     // narrower than the density's polar cells.
-    let theta_c = settings.density.truncation_angle();
+    let theta_c = settings
+        .density
+        .truncation_angle(params.aerosol_optical_depth());
     let scaled = match params.delta_scaled(theta_c) {
         Some(sp) if settings.scattering_orders >= 2 => Some(b.medium(&sp)?),
         _ => None,

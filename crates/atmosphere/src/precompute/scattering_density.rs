@@ -71,17 +71,22 @@ impl Default for DensityQuadrature {
 }
 
 impl DensityQuadrature {
-    /// The δ-M truncation angle θ_c (radians) for this quadrature: 1.25
-    /// polar cells (π / polar), the angle below which the grid does not
-    /// resolve a phase function's peak. The factor is measured on `mars`
-    /// against the truth (64 × 64; `docs/validation/resolution-study.md`,
-    /// third round): 0.75, 1, 1.25, 1.5 and 2 cells gave p95 / max by day
-    /// 4.7 / 7.7, 3.9 / 9.1, 3.6 / 7.6, 4.5 / 6.1 and 9.5 / 11.2 %, and
-    /// under a sun 85–90° from the zenith 7.3 / 8.1, 0.8 / 9.3, 1.9 / 8.9,
-    /// 4.5 / 7.1 and 13.9 / 14.0 %. The azimuths must be as many as the
-    /// polar cells: 64 × 32 left 13 / 19 % by day.
-    pub fn truncation_angle(&self) -> f64 {
-        1.25 * PI / self.polar as f64
+    /// The δ-M truncation angle θ_c (radians) for this quadrature and an
+    /// aerosol column of vertical scattering optical depth `tau`: 1.25
+    /// polar cells (π / polar) up to τ = 1, growing to 2 cells at τ = 2 and
+    /// beyond. The grid does not resolve a phase function's peak below a
+    /// cell; over the many orders of a thick column a wider truncation is
+    /// the more robust. Measured against the truth at 64 × 64
+    /// (`docs/validation/resolution-study.md`, third round): on `mars` (τ
+    /// 0.5) 0.75, 1, 1.25, 1.5 and 2 cells gave p95 / max by day 4.7 / 7.7,
+    /// 3.9 / 9.1, 3.6 / 7.6, 4.5 / 6.1 and 9.5 / 11.2 %; at τ 2 and 5, 2
+    /// cells beat 1.25 under a low sun (3.6 / 10.5 against 11.8 / 14.7 %)
+    /// and by day in the storm (25.0 / 32.0 against 28.9 / 35.9 %). The
+    /// azimuths must be as many as the polar cells: 64 × 32 left 13 / 19 %
+    /// by day.
+    pub fn truncation_angle(&self, tau: f64) -> f64 {
+        let cells = 1.25 + 0.75 * (tau - 1.0).clamp(0.0, 1.0);
+        cells * PI / self.polar as f64
     }
 }
 
@@ -514,7 +519,7 @@ mod tests {
     fn interpolated_kernels_match_kernels_computed_between_the_nodes() {
         let q = DensityQuadrature::default();
         let mars = preset("mars").unwrap();
-        let chain = crate::precompute::delta_scaling::delta_scaled(&mars, q.truncation_angle())
+        let chain = crate::precompute::delta_scaling::delta_scaled(&mars, q.truncation_angle(0.5))
             .expect("Martian dust is truncated");
         let n = PhaseKernels::view_count(&q);
         let coarse = PhaseKernels::compute_on_views(&[&chain], &q, n)

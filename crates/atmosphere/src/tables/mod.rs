@@ -42,9 +42,13 @@ impl Default for TableResolution {
             // maximum 62 → 52 %, the paper's Mars 17.8 → 14.8 %, no day band
             // worse), while 24 radii keep single scattering at 500 m–1 km
             // within 1 % of a direct integral (16 or 20 radii: 2.0–2.3 %).
+            // 38 sun zenith angles (not 32): a quarter of the μs map is
+            // uniform in the angle (`parameterization::MU_S_ANGLE_WEIGHT`),
+            // and 38 keep the horizon band's texels (+25 % memory in all
+            // against 32 × 128 × 32 × 10).
             scattering_r: 24,
             scattering_mu: 128,
-            scattering_mu_s: 32,
+            scattering_mu_s: 38,
             scattering_nu: 14,
         }
     }
@@ -54,8 +58,8 @@ impl Default for TableResolution {
 /// f32 RGB table; precomputation holds about six such tables).
 pub const MAX_SCATTERING_TEXELS: usize = 1 << 24;
 
-/// The largest scattering table per axis (r, μ, μs, ν): 8×, 8×, 16× and
-/// 12.8× the default sizes.
+/// The largest scattering table per axis (r, μ, μs, ν): 10.7×, 8×, 13.5×
+/// and 9.1× the default sizes.
 pub const MAX_SCATTERING_AXES: [usize; 4] = [256, 1024, 512, 128];
 /// Largest 2D table accepted, in texels.
 pub const MAX_2D_TEXELS: usize = 1 << 22;

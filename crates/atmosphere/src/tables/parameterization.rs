@@ -18,6 +18,7 @@
 //!   ([`unit_from_azimuth`]).
 
 use super::grid::{lerp_index, MuSNuWeights, RMuWeights};
+use crate::math::acos_poly;
 use crate::physics::geometry::{clamp_cosine, safe_sqrt, Shell};
 
 /// The sky half's unit coordinate x of y, the distance to the top
@@ -126,7 +127,9 @@ impl ScatteringGrid {
         }
     }
 
-    /// Unit coordinate of μs (Bruneton 2017's map, independent of r).
+    /// Unit coordinate of μs, independent of r: Bruneton 2017's map blended
+    /// with one uniform in the sun's zenith angle, by
+    /// [`MU_S_ANGLE_WEIGHT`] (see there for why).
     #[inline]
     pub fn unit_from_mu_s(&self, mu_s: f64) -> f64 {
         let bottom = self.shell.bottom_radius_m;
@@ -136,7 +139,9 @@ impl ScatteringGrid {
         let a = (d - d_min) / (d_max - d_min);
         let big_d = self.shell.distance_to_top_boundary(bottom, self.mu_s_min);
         let big_a = (big_d - d_min) / (d_max - d_min);
-        ((1.0 - a / big_a).max(0.0) / (1.0 + a)).clamp(0.0, 1.0)
+        let x_bruneton = ((1.0 - a / big_a).max(0.0) / (1.0 + a)).clamp(0.0, 1.0);
+        let x_angle = 1.0 - mu_s.clamp(-1.0, 1.0).acos() / self.mu_s_min.acos();
+        blend_mu_s_units(x_bruneton, x_angle)
     }
 
     /// Unit coordinate of the sun's azimuth about the view's vertical,
@@ -216,6 +221,7 @@ impl ScatteringGrid {
         let big_d = self.shell.distance_to_top_boundary(bottom, self.mu_s_min);
         let big_a = (big_d - d_min) / (d_max - d_min);
         let sin2_mu = 1.0 - mu * mu;
+        let inv_max_angle = 1.0 / self.mu_s_min.acos();
         let n = mu_s.len();
         let (nu, across) = (&nu[..n], &across[..n]);
         let (x_mu_s, x_nu) = (&mut x_mu_s[..n], &mut x_nu[..n]);
@@ -225,7 +231,9 @@ impl ScatteringGrid {
             let disc = bottom * bottom * (ms * ms - 1.0) + top2;
             let d = (-bottom * ms + disc.max(0.0).sqrt()).max(0.0);
             let a = (d - d_min) / (d_max - d_min);
-            x_mu_s[i] = ((1.0 - a / big_a).max(0.0) / (1.0 + a)).clamp(0.0, 1.0);
+            let x_bruneton = ((1.0 - a / big_a).max(0.0) / (1.0 + a)).clamp(0.0, 1.0);
+            let x_angle = 1.0 - acos_poly(ms) * inv_max_angle;
+            x_mu_s[i] = blend_mu_s_units(x_bruneton, x_angle);
             // sun_azimuth, then unit_from_azimuth_angle
             let sin2_s = (1.0 - ms * ms).max(0.0);
             let s = (sin2_mu * sin2_s).max(0.0).sqrt();
@@ -258,7 +266,9 @@ impl ScatteringGrid {
             let d_min = r - bottom;
             let d_max = rho;
             let d = d_min + (d_max - d_min) * x;
-            let mu = if d == 0.0 {
+            // The nadir exactly at x = 0 (as the GPU, where f32 would
+            // tilt it and its sun azimuth with it).
+            let mu = if d == 0.0 || x == 0.0 {
                 -1.0
             } else {
                 clamp_cosine(-(rho * rho + d * d) / (2.0 * r * d))
@@ -269,7 +279,8 @@ impl ScatteringGrid {
             let d_min = self.shell.top_radius_m - r;
             let d_max = rho + h;
             let d = d_min + (d_max - d_min) * sky_distance_from_unit(x);
-            let mu = if d == 0.0 {
+            // The zenith exactly at x = 0 (see the nadir).
+            let mu = if d == 0.0 || x == 0.0 {
                 1.0
             } else {
                 clamp_cosine((h * h - rho * rho - d * d) / (2.0 * r * d))
@@ -281,18 +292,18 @@ impl ScatteringGrid {
     /// μs of the μs index.
     pub fn texel_mu_s(&self, imus: usize) -> f64 {
         let x = imus as f64 / (self.dims[2] - 1) as f64;
-        let bottom = self.shell.bottom_radius_m;
-        let d_min = self.shell.top_radius_m - bottom;
-        let d_max = self.shell.horizon_length_m();
-        let big_d = self.shell.distance_to_top_boundary(bottom, self.mu_s_min);
-        let big_a = (big_d - d_min) / (d_max - d_min);
-        let a = (big_a - x * big_a) / (1.0 + x * big_a);
-        let d = d_min + a.min(big_a) * (d_max - d_min);
-        if d == 0.0 {
-            1.0
-        } else {
-            clamp_cosine((d_max * d_max - d * d) / (2.0 * bottom * d))
+        // The blended map has no closed inverse: bisect the sun's zenith
+        // angle (x falls with it), to f64 precision.
+        let (mut lo, mut hi) = (0.0f64, self.mu_s_min.acos());
+        for _ in 0..MU_S_BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            if self.unit_from_mu_s(mid.cos()) > x {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
         }
+        clamp_cosine((0.5 * (lo + hi)).cos())
     }
 
     /// ν of the ν index at (μ, μs): the sun's azimuth of that index about
@@ -310,6 +321,30 @@ impl ScatteringGrid {
         let y = 1.0 - inu as f64 / (self.dims[3] - 1) as f64;
         (std::f64::consts::PI * y * y).sin() * safe_sqrt(1.0 - mu_s * mu_s)
     }
+}
+
+/// The weight of the map uniform in the sun's zenith angle in the μs
+/// coordinate, beside Bruneton 2017's (`ScatteringGrid::unit_from_mu_s`).
+/// Bruneton's map spends its texels near the horizon: with 32 of them the
+/// last interval spans sun zenith angles 0–36° on Mars (0–45° on Earth). A
+/// view near the zenith sees the sun at an angle that is the sun's zenith
+/// angle, so there the forward peak of dust's higher orders lies along μs
+/// alone, and linear interpolation across that interval made the zenith
+/// under a sun 20° up 53 % too bright in red and 175 % in blue (`mars`
+/// against `aresky truth`). With a quarter of the uniform map and 38 μs
+/// texels the top intervals are 10–12° wide, the horizon band keeps its
+/// texels, and that zenith is within 4 % (`docs/validation/
+/// resolution-study.md`, third round).
+pub const MU_S_ANGLE_WEIGHT: f64 = 0.25;
+
+/// Bisection steps of `ScatteringGrid::texel_mu_s` (the angle to 2⁻⁶⁰ of
+/// its range).
+const MU_S_BISECTIONS: usize = 60;
+
+/// The μs coordinate from Bruneton's and the angle-uniform one.
+#[inline]
+pub fn blend_mu_s_units(x_bruneton: f64, x_angle: f64) -> f64 {
+    ((1.0 - MU_S_ANGLE_WEIGHT) * x_bruneton + MU_S_ANGLE_WEIGHT * x_angle).clamp(0.0, 1.0)
 }
 
 /// Clamps ν = cos(view, sun) to [μμs − √((1−μ²)(1−μs²)), μμs + √(…)].

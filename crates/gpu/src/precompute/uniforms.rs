@@ -7,7 +7,7 @@ use aresky_atmosphere::params::density::DensityProfile;
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::quadrature::RayQuadrature;
 use aresky_atmosphere::precompute::scattering_density::PhaseKernels;
-use aresky_atmosphere::precompute::PrecomputeSettings;
+use aresky_atmosphere::precompute::{scattering_grid, PrecomputeSettings};
 use bytemuck::{Pod, Zeroable};
 
 const MAX_LAYERS: usize = 4;
@@ -15,6 +15,8 @@ const MAX_LEVELS: usize = 32;
 const MAX_RULE: usize = 16;
 pub(super) const MAX_POLAR: usize = 64;
 pub(super) const MAX_MODES: usize = 32;
+/// μs texels the constants hold (`tables::MAX_SCATTERING_AXES`).
+const MAX_MU_S: usize = aresky_atmosphere::tables::MAX_SCATTERING_AXES[2];
 
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
@@ -59,6 +61,8 @@ pub(super) struct PrecomputeUniform {
     /// View nodes of the phase kernels (`PhaseKernels::view_count`).
     kernel_views: u32,
     _pad: [u32; 2],
+    /// `ScatteringGrid::texel_mu_s` of every μs index, 4 per entry.
+    mu_s_texels: [[f32; 4]; MAX_MU_S / 4],
 }
 
 fn v4(v: glam::DVec3) -> [f32; 4] {
@@ -160,6 +164,10 @@ impl PrecomputeUniform {
         u.irradiance_azimuth = settings.irradiance_azimuth as u32;
         u.scale = 1.0;
         u.kernel_views = PhaseKernels::view_count(&settings.density) as u32;
+        let grid = scattering_grid(p, &settings.resolution);
+        for i in 0..settings.resolution.scattering_mu_s.min(MAX_MU_S) {
+            u.mu_s_texels[i / 4][i % 4] = grid.texel_mu_s(i) as f32;
+        }
         Ok(u)
     }
 }

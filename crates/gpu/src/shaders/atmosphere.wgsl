@@ -327,7 +327,63 @@ fn unit_from_mu_s(mu_s: f32) -> f32 {
     let a = (d - d_min) / (d_max - d_min);
     let big_d = distance_to_top_boundary(b, atmosphere.mu_s_min);
     let big_a = (big_d - d_min) / (d_max - d_min);
-    return clamp(max(1.0 - a / big_a, 0.0) / (1.0 + a), 0.0, 1.0);
+    let x_bruneton = clamp(max(1.0 - a / big_a, 0.0) / (1.0 + a), 0.0, 1.0);
+    // acos by the CPU's polynomial: a GPU's acos may be 10⁻⁴ rad off.
+    let x_angle = 1.0 - acos_poly(mu_s) / acos_poly(atmosphere.mu_s_min);
+    return blend_mu_s_units(x_bruneton, x_angle);
+}
+
+// math::acos_poly (Abramowitz & Stegun 4.4.46).
+fn acos_poly(x: f32) -> f32 {
+    let a = min(abs(x), 1.0);
+    var p = -0.0012624911;
+    p = p * a + 0.0066700901;
+    p = p * a - 0.0170881256;
+    p = p * a + 0.0308918810;
+    p = p * a - 0.0501743046;
+    p = p * a + 0.0889789874;
+    p = p * a - 0.2145988016;
+    p = p * a + 1.5707963050;
+    let r = sqrt(1.0 - a) * p;
+    return select(r, PI - r, x < 0.0);
+}
+
+// math::atan_poly (Abramowitz & Stegun 4.4.49), |z| ≤ 1.
+fn atan_poly(z: f32) -> f32 {
+    let z2 = z * z;
+    var p = 0.0028662257;
+    p = p * z2 - 0.0161657367;
+    p = p * z2 + 0.0429096138;
+    p = p * z2 - 0.0752896400;
+    p = p * z2 + 0.1065626393;
+    p = p * z2 - 0.1420889944;
+    p = p * z2 + 0.1999355085;
+    p = p * z2 - 0.3333314528;
+    p = p * z2 + 1.0;
+    return z * p;
+}
+
+// math::angle_from_cos_sin: the angle in [0, π] of cosine ∝ c, sine ∝ s ≥ 0.
+fn angle_from_cos_sin(c: f32, s_in: f32) -> f32 {
+    let ac = abs(c);
+    let s = max(s_in, 0.0);
+    var a = 0.0;
+    if ac >= s {
+        if ac > 0.0 {
+            a = atan_poly(s / ac);
+        }
+    } else {
+        a = 0.5 * PI - atan_poly(ac / s);
+    }
+    return select(a, PI - a, c < 0.0);
+}
+
+// parameterization::MU_S_ANGLE_WEIGHT
+const MU_S_ANGLE_WEIGHT: f32 = 0.25;
+
+// parameterization::blend_mu_s_units
+fn blend_mu_s_units(x_bruneton: f32, x_angle: f32) -> f32 {
+    return clamp((1.0 - MU_S_ANGLE_WEIGHT) * x_bruneton + MU_S_ANGLE_WEIGHT * x_angle, 0.0, 1.0);
 }
 
 // parameterization::cos_sun_azimuth
@@ -371,7 +427,7 @@ fn sun_azimuth(mu: f32, mu_s: f32, nu: f32, across: f32) -> f32 {
     if sin_s > 1e-6 {
         sin_phi = min(abs(across) / sin_s, 1.0);
     }
-    return atan2(sin_phi, cos_sun_azimuth(mu, mu_s, nu));
+    return angle_from_cos_sin(cos_sun_azimuth(mu, mu_s, nu), sin_phi);
 }
 
 // parameterization::unit_from_azimuth_angle

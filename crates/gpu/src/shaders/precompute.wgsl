@@ -46,6 +46,8 @@ struct Precompute {
     scale: f32,
     // View nodes of the phase kernels (PhaseKernels::view_count).
     kernel_views: u32,
+    // ScatteringGrid::texel_mu_s of every μs index, 4 per entry.
+    mu_s_texels: array<vec4<f32>, 128>,
 }
 
 @group(1) @binding(0) var<uniform> pc: Precompute;
@@ -224,7 +226,8 @@ fn texel_mu(r: f32, imu: u32) -> TexelMu {
         let x = f32(half - 1u - imu) / f32(half - 1u);
         let d_min = r - b;
         let d = d_min + (rho - d_min) * x;
-        if d == 0.0 {
+        // The nadir exactly (f32 would tilt it, and its sun azimuth with it).
+        if d == 0.0 || x == 0.0 {
             return TexelMu(-1.0, true);
         }
         return TexelMu(clamp_cosine(-(rho * rho + d * d) / (2.0 * r * d)), true);
@@ -232,25 +235,17 @@ fn texel_mu(r: f32, imu: u32) -> TexelMu {
     let x = f32(imu - half) / f32(half - 1u);
     let d_min = atmosphere.top_radius - r;
     let d = d_min + (rho + h - d_min) * sky_distance_from_unit(x);
-    if d == 0.0 {
+    // The zenith exactly (f32 would tilt it, and its sun azimuth with it).
+    if d == 0.0 || x == 0.0 {
         return TexelMu(1.0, false);
     }
     return TexelMu(clamp_cosine((h * h - rho * rho - d * d) / (2.0 * r * d)), false);
 }
 
 fn texel_mu_s(imus: u32) -> f32 {
-    let x = f32(imus) / f32(atmosphere.scattering_dims.z - 1u);
-    let b = atmosphere.bottom_radius;
-    let d_min = atmosphere.top_radius - b;
-    let d_max = horizon_length_m();
-    let big_d = distance_to_top_boundary(b, atmosphere.mu_s_min);
-    let big_a = (big_d - d_min) / (d_max - d_min);
-    let a = (big_a - x * big_a) / (1.0 + x * big_a);
-    let d = d_min + min(a, big_a) * (d_max - d_min);
-    if d == 0.0 {
-        return 1.0;
-    }
-    return clamp_cosine((d_max * d_max - d * d) / (2.0 * b * d));
+    // From the CPU (the map's inverse is a bisection, and a GPU's cos may
+    // be 5·10⁻⁴ off): exactly the CPU's texels.
+    return pc.mu_s_texels[imus / 4u][imus % 4u];
 }
 
 // parameterization::clamp_nu

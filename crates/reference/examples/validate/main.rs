@@ -91,30 +91,22 @@ fn parse_args() -> Result<Args> {
             "--report" => a.report = value()?.into(),
             "--images" => a.images = value()?.into(),
             "--gpu" => a.gpu = true,
-            "--resolution" => {
-                let v: Vec<usize> = value()?
-                    .split(',')
-                    .map(|x| x.trim().parse().context("--resolution: R,MU,MUS,NU"))
-                    .collect::<Result<_>>()?;
-                a.scattering =
-                    Some(v.try_into().map_err(|_| {
-                        anyhow::anyhow!("--resolution: expected 4 sizes R,MU,MUS,NU")
-                    })?);
-            }
-            "--density" => {
-                let v: Vec<usize> = value()?
-                    .split(',')
-                    .map(|x| x.trim().parse().context("--density: POLAR,AZIMUTH"))
-                    .collect::<Result<_>>()?;
-                a.density =
-                    Some(v.try_into().map_err(|_| {
-                        anyhow::anyhow!("--density: expected 2 sizes POLAR,AZIMUTH")
-                    })?);
-            }
+            "--resolution" => a.scattering = Some(sizes(&value()?, "--resolution: R,MU,MUS,NU")?),
+            "--density" => a.density = Some(sizes(&value()?, "--density: POLAR,AZIMUTH")?),
             _ => bail!("unknown argument `{k}`"),
         }
     }
     Ok(a)
+}
+
+/// N comma-separated sizes (`what` names the flag and its form).
+fn sizes<const N: usize>(v: &str, what: &str) -> Result<[usize; N]> {
+    let v: Vec<usize> = v
+        .split(',')
+        .map(|x| x.trim().parse().context(what.to_string()))
+        .collect::<Result<_>>()?;
+    v.try_into()
+        .map_err(|_| anyhow::anyhow!("{what}: expected {N} sizes"))
 }
 
 /// FNV-1a: a stable stream number and fingerprint.
