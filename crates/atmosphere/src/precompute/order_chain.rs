@@ -15,6 +15,7 @@
 //!    exact single scattering: it holds the aureole); radiance of order n;
 //! 4. with a tolerance, the orders still missing as a geometric tail.
 
+use super::scattering_density::DensityQuadrature;
 use super::{delta_scaling, PrecomputeSettings, Stage};
 use crate::params::AtmosphereParameters;
 
@@ -131,30 +132,27 @@ pub trait OrderBackend {
 
 /// The atmospheres a chain runs on: one, or the wavelength groups of one.
 pub trait ChainParams: Sized {
-    /// The atmosphere orders ≥ 2 are computed in (`delta_scaling::delta_scaled`),
-    /// or None if no aerosol peak is narrower than `theta_c`.
-    fn delta_scaled(&self, theta_c: f64) -> Option<Self>;
-    /// The largest vertical scattering optical depth of the aerosols, over
-    /// channels (and groups): it sets the truncation angle.
-    fn aerosol_optical_depth(&self) -> f64;
+    /// The atmosphere orders ≥ 2 are computed in (`delta_scaling::delta_scaled`
+    /// at the quadrature's truncation angle for the aerosols' own optical
+    /// depth), or None if no aerosol peak is narrower than that.
+    fn delta_scaled(&self, q: &DensityQuadrature) -> Option<Self>;
 }
 
 impl ChainParams for AtmosphereParameters {
-    fn delta_scaled(&self, theta_c: f64) -> Option<Self> {
-        delta_scaling::delta_scaled(self, theta_c)
-    }
-
-    fn aerosol_optical_depth(&self) -> f64 {
-        self.aerosol_scattering_optical_depth().max_element()
+    fn delta_scaled(&self, q: &DensityQuadrature) -> Option<Self> {
+        // Each atmosphere (each wavelength group) by its own column: the
+        // GPU computes the groups one by one, and must truncate alike.
+        let tau = self.aerosol_scattering_optical_depth().max_element();
+        delta_scaling::delta_scaled(self, q.truncation_angle(tau))
     }
 }
 
 /// Wavelength groups: scaled together if any group needs it, the others
 /// as they are (their correction is then zero).
 impl ChainParams for Vec<AtmosphereParameters> {
-    fn delta_scaled(&self, theta_c: f64) -> Option<Self> {
+    fn delta_scaled(&self, q: &DensityQuadrature) -> Option<Self> {
         let scaled: Vec<Option<AtmosphereParameters>> =
-            self.iter().map(|p| p.delta_scaled(theta_c)).collect();
+            self.iter().map(|p| p.delta_scaled(q)).collect();
         if scaled.iter().all(Option::is_none) {
             return None;
         }
@@ -165,12 +163,6 @@ impl ChainParams for Vec<AtmosphereParameters> {
                 .map(|(s, p)| s.unwrap_or_else(|| p.clone()))
                 .collect(),
         )
-    }
-
-    fn aerosol_optical_depth(&self) -> f64 {
-        self.iter()
-            .map(ChainParams::aerosol_optical_depth)
-            .fold(0.0, f64::max)
     }
 }
 
@@ -259,11 +251,8 @@ pub fn compute_orders<B: OrderBackend>(
     progress(Stage::Transmittance);
     let medium = b.medium(params)?;
     // Orders ≥ 2 in the δ-M scaled atmosphere if the aerosol peak is
-    // narrower than the density's polar cells.
-    let theta_c = settings
-        .density
-        .truncation_angle(params.aerosol_optical_depth());
-    let scaled = match params.delta_scaled(theta_c) {
+    // narrower than the density's cells.
+    let scaled = match params.delta_scaled(&settings.density) {
         Some(sp) if settings.scattering_orders >= 2 => Some(b.medium(&sp)?),
         _ => None,
     };
