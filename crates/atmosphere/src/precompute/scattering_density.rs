@@ -358,6 +358,18 @@ pub fn compute_scattering_density(
     let cos_phi_in: Vec<f64> = (0..half_az)
         .map(|l| ((l as f64 + 0.5) * dphi).cos())
         .collect();
+    // cos(mφ) of each ν texel, [inu][m], the same at every table point:
+    // each texel's own azimuth (not recovered from its ν, which loses it
+    // near 0 and π in f32), by the Chebyshev recurrence.
+    let mut cos_m = vec![0.0f32; n_nu * modes];
+    for (inu, cos_m) in cos_m.chunks_exact_mut(modes).enumerate() {
+        let cos_phi = cos_azimuth_from_unit(inu as f64 / (n_nu - 1) as f64);
+        let (mut c0, mut c1) = (1.0, cos_phi);
+        for c in cos_m.iter_mut() {
+            *c = c0 as f32;
+            (c0, c1) = (c1, 2.0 * cos_phi * c1 - c0);
+        }
+    }
     let block = channels * n_mu * n_mus * n_nu;
     out.table
         .data
@@ -398,8 +410,6 @@ pub fn compute_scattering_density(
             let mut g_r = vec![Vec4::ZERO; modes];
             let mut g_m = vec![Vec4::ZERO; modes];
             let mut azimuths = vec![(0.0, grid.mu_s_nu_weights(1.0, 1.0, 1.0), 0.0); half_az];
-            // cos(mφ) of each ν texel of a view, [inu][m].
-            let mut cos_m = vec![0.0f32; n_nu * modes];
             for imus in 0..n_mus {
                 let mu_s = grid.texel_mu_s(imus);
                 let sin_s = (1.0 - mu_s * mu_s).max(0.0).sqrt();
@@ -452,20 +462,10 @@ pub fn compute_scattering_density(
                 }
                 for imu in 0..n_mu {
                     let (mu_v, _) = grid.texel_mu(r, imu);
-                    for (inu, cos_m) in cos_m.chunks_exact_mut(modes).enumerate() {
-                        // The texel's own azimuth (not recovered from its
-                        // ν, which loses it near 0 and π in f32).
-                        let cos_phi = cos_azimuth_from_unit(inu as f64 / (n_nu - 1) as f64);
-                        // cos(mφ) by the Chebyshev recurrence.
-                        let (mut c0, mut c1) = (1.0, cos_phi);
-                        for c in cos_m.iter_mut() {
-                            *c = c0 as f32;
-                            (c0, c1) = (c1, 2.0 * cos_phi * c1 - c0);
-                        }
-                    }
+                    // The two kernel view nodes about μ_v (every group's
+                    // kernels have the same nodes).
+                    let (iv, w) = groups[0].kernels.view_weights(mu_v);
                     for (g, grp) in groups.iter().enumerate() {
-                        // The kernels of the two view nodes about μ_v.
-                        let (iv, w) = grp.kernels.view_weights(mu_v);
                         let (k0, k1) = (grp.kernels.view(iv), grp.kernels.view(iv + 1));
                         let a = &a[g * polar * modes..(g + 1) * polar * modes];
                         g_r.fill(Vec4::ZERO);
