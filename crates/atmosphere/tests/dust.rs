@@ -252,19 +252,19 @@ fn optical_depth_sets_the_dust_column() {
 fn delta_m_truncation_keeps_smooth_phase_functions_and_cuts_the_dust_peak() {
     use aresky_atmosphere::precompute::delta_scaling::delta_scaled;
     use aresky_atmosphere::precompute::scattering_density::DensityQuadrature;
-    let theta_c = DensityQuadrature::default().truncation_angle(0.5);
+    let theta_c = DVec3::splat(DensityQuadrature::default().truncation_angle(0.5));
     let iso = PhaseFunction::HenyeyGreenstein { g: DVec3::ZERO };
     let (_, f) = truncate_phase(&iso, theta_c);
     assert!(f.max_element() < 1e-4, "isotropic: f = {f:?}");
     let dust = preset("mars").unwrap().mie.unwrap().phase;
     let (flat, f) = truncate_phase(&dust, theta_c);
     // 2.3, 4.5 and 9.1 % at 680, 550 and 440 nm (the peak is narrower in
-    // blue): truncated, since one channel is above MIN_TRUNCATION.
+    // blue): every channel truncated, each being above MIN_TRUNCATION.
     assert!(
         f.min_element() > 0.01 && f.max_element() > 0.05 && f.max_element() < 0.4,
         "dust: f = {f:?}"
     );
-    let cap = dust.evaluate(theta_c.cos());
+    let cap = dust.evaluate(theta_c.x.cos());
     let top = flat.evaluate(1.0);
     for c in 0..3 {
         // Flat top at the cap, renormalised by 1/(1 − f).
@@ -274,6 +274,29 @@ fn delta_m_truncation_keeps_smooth_phase_functions_and_cuts_the_dust_peak() {
     for (name, truncated) in [("earth", false), ("mars-collienne", false), ("mars", true)] {
         let p = preset(name).unwrap();
         assert_eq!(delta_scaled(&p, theta_c).is_some(), truncated, "{name}");
+    }
+    // Per channel: a channel cut at 0 keeps its phase and its coefficient,
+    // the others are as when cut alone.
+    let mars = preset("mars").unwrap();
+    let only_blue = delta_scaled(&mars, DVec3::new(0.0, 0.0, theta_c.z)).unwrap();
+    let all = delta_scaled(&mars, theta_c).unwrap();
+    let (m, b, a) = (
+        mars.mie_scattering_per_m(),
+        only_blue.mie_scattering_per_m(),
+        all.mie_scattering_per_m(),
+    );
+    assert_eq!((b.x, b.y), (m.x, m.y), "red and green untouched");
+    assert!(
+        (b.z / a.z - 1.0).abs() < 1e-12 && b.z < m.z,
+        "blue cut alike"
+    );
+    let (pb, pm) = (only_blue.mie.unwrap().phase, dust);
+    for nu in [1.0, 0.999, 0.99, 0.9, 0.0, -1.0] {
+        let (x, y) = (pb.evaluate(nu), pm.evaluate(nu));
+        assert!(
+            (x.x / y.x - 1.0).abs() < 0.01,
+            "red phase at ν {nu}: {x} vs {y}"
+        );
     }
 }
 

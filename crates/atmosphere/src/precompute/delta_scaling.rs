@@ -22,17 +22,26 @@ use glam::DVec3;
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-/// Truncations smaller than this (per channel) are left alone, so that the
-/// orders keep their classic meaning where the grid resolves the phase
-/// function: at the default 3.5° Earth's Cornette–Shanks g = 0.8 has f =
-/// 0.24 %, the paper's Mars g = 0.76 0.12 %, Martian dust 2.3–9.1 %
-/// (truncated: one channel is above this).
-pub const MIN_TRUNCATION: f64 = 0.05;
+/// A channel whose truncation would be smaller than this is left alone, so
+/// that the orders keep their classic meaning where the grid resolves the
+/// phase function: at the default 3.5° Earth's Cornette–Shanks g = 0.8 has
+/// f = 0.24 %, the paper's Mars g = 0.76 0.12 %, Martian dust 2.3–9.1 %
+/// (every channel truncated). The choice is per channel, so that it does
+/// not depend on how the wavelengths are grouped in threes.
+pub const MIN_TRUNCATION: f64 = 0.01;
 
-/// The flat-topped phase function and the truncated fraction f per channel.
-pub fn truncate_phase(phase: &PhaseFunction, theta_c: f64) -> (PhaseFunction, DVec3) {
+/// The flat-topped phase function and the truncated fraction f per
+/// channel, each channel cut at its own angle `theta_c` (radians; 0 leaves
+/// the channel whole).
+pub fn truncate_phase(phase: &PhaseFunction, theta_c: DVec3) -> (PhaseFunction, DVec3) {
     let n = TABULATED_PHASE_POINTS;
-    let cap = phase.evaluate(theta_c.cos());
+    let cap = DVec3::from_array(std::array::from_fn(|c| {
+        if theta_c[c] > 0.0 {
+            phase.evaluate(theta_c[c].cos())[c]
+        } else {
+            f64::INFINITY
+        }
+    }));
     let mut values = Vec::with_capacity(n);
     let mut angles = Vec::with_capacity(n);
     let mut kept = DVec3::ZERO;
@@ -46,7 +55,10 @@ pub fn truncate_phase(phase: &PhaseFunction, theta_c: f64) -> (PhaseFunction, DV
         angles.push((2.0 * u.asin()).to_degrees());
         values.push(p.to_array());
     }
-    let f = (DVec3::ONE - kept).max(DVec3::ZERO);
+    // A whole channel keeps its coefficient exactly, whatever the
+    // trapezoid's error.
+    let cut = theta_c.cmpgt(DVec3::ZERO);
+    let f = DVec3::select(cut, (DVec3::ONE - kept).max(DVec3::ZERO), DVec3::ZERO);
     (
         PhaseFunction::Tabulated(Arc::new(TabulatedPhase::new(angles, values))),
         f,
@@ -54,13 +66,16 @@ pub fn truncate_phase(phase: &PhaseFunction, theta_c: f64) -> (PhaseFunction, DV
 }
 
 /// The atmosphere the orders ≥ 2 are computed in, or None if its aerosols
-/// have no peak narrower than `theta_c` worth truncating.
-pub fn delta_scaled(params: &AtmosphereParameters, theta_c: f64) -> Option<AtmosphereParameters> {
+/// have no peak narrower than `theta_c` (radians, per channel) worth
+/// truncating in any channel.
+pub fn delta_scaled(params: &AtmosphereParameters, theta_c: DVec3) -> Option<AtmosphereParameters> {
     let mie = params.mie.as_ref()?;
-    let (phase, f) = truncate_phase(&mie.phase, theta_c);
-    if f.max_element() < MIN_TRUNCATION {
+    let (_, f) = truncate_phase(&mie.phase, theta_c);
+    let worth = f.cmpge(DVec3::splat(MIN_TRUNCATION));
+    if !worth.any() {
         return None;
     }
+    let (phase, f) = truncate_phase(&mie.phase, DVec3::select(worth, theta_c, DVec3::ZERO));
     let mut scaled = params.clone();
     scaled.dust = None;
     scaled.mie = Some(MieComponent {

@@ -18,6 +18,7 @@
 use super::scattering_density::DensityQuadrature;
 use super::{delta_scaling, PrecomputeSettings, Stage};
 use crate::params::AtmosphereParameters;
+use glam::DVec3;
 
 /// The radiance an order's scattering density and irradiance are computed
 /// from.
@@ -133,17 +134,19 @@ pub trait OrderBackend {
 /// The atmospheres a chain runs on: one, or the wavelength groups of one.
 pub trait ChainParams: Sized {
     /// The atmosphere orders ≥ 2 are computed in (`delta_scaling::delta_scaled`
-    /// at the quadrature's truncation angle for the aerosols' own optical
-    /// depth), or None if no aerosol peak is narrower than that.
+    /// at the quadrature's truncation angle for each channel's aerosol
+    /// optical depth), or None if no aerosol peak is narrower than that.
     fn delta_scaled(&self, q: &DensityQuadrature) -> Option<Self>;
 }
 
 impl ChainParams for AtmosphereParameters {
     fn delta_scaled(&self, q: &DensityQuadrature) -> Option<Self> {
-        // Each atmosphere (each wavelength group) by its own column: the
-        // GPU computes the groups one by one, and must truncate alike.
-        let tau = self.aerosol_scattering_optical_depth().max_element();
-        delta_scaling::delta_scaled(self, q.truncation_angle(tau))
+        // Each channel by its own column, so that neither the grouping of
+        // the wavelengths nor the GPU, which computes the groups one by
+        // one, changes a wavelength's truncation.
+        let tau = self.aerosol_scattering_optical_depth();
+        let theta_c = DVec3::from_array(tau.to_array().map(|t| q.truncation_angle(t)));
+        delta_scaling::delta_scaled(self, theta_c)
     }
 }
 

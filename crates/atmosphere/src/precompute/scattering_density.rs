@@ -519,7 +519,8 @@ mod tests {
     fn interpolated_kernels_match_kernels_computed_between_the_nodes() {
         let q = DensityQuadrature::default();
         let mars = preset("mars").unwrap();
-        let chain = crate::precompute::delta_scaling::delta_scaled(&mars, q.truncation_angle(0.5))
+        let theta_c = glam::DVec3::splat(q.truncation_angle(0.5));
+        let chain = crate::precompute::delta_scaling::delta_scaled(&mars, theta_c)
             .expect("Martian dust is truncated");
         let n = PhaseKernels::view_count(&q);
         let coarse = PhaseKernels::compute_on_views(&[&chain], &q, n)
