@@ -18,8 +18,10 @@ use std::path::{Path, PathBuf};
 /// sky half of μ is remapped by `unit_from_sky_distance`; 4: under a low sun
 /// the tables are read geometrically in ν as well as μs, and the orders were
 /// computed so; 5: the μs map is blended with one uniform in the sun's
-/// zenith angle, `parameterization::MU_S_ANGLE_WEIGHT`).
-pub const FORMAT_VERSION: u32 = 5;
+/// zenith angle, `parameterization::MU_S_ANGLE_WEIGHT`; 6: with δ-M, the
+/// single tables hold the single scattering of the chain's stronger beam
+/// too, phaseless, `precompute::delta_m_single`, not the scattering table).
+pub const FORMAT_VERSION: u32 = 6;
 pub const MANIFEST: &str = "manifest.json";
 
 /// The most a `.npy` header may add to its data (the format pads it to

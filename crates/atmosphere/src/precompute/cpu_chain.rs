@@ -8,8 +8,8 @@ use super::radiance::PreviousOrder;
 use super::scattering_density::{DensityGroup, GroundIrradiance, PhaseKernels, ScatteringDensity};
 use super::single_scattering::SingleScattering;
 use super::{
-    delta_m_single_correction, irradiance, multiple_scattering, scattering_density,
-    single_scattering, PrecomputeSettings, Precomputer,
+    delta_m_single, irradiance, multiple_scattering, scattering_density, single_scattering,
+    PrecomputeSettings, Precomputer,
 };
 use crate::error::Error;
 use crate::params::AtmosphereParameters;
@@ -92,19 +92,21 @@ impl OrderBackend for CpuChain<'_> {
         Ok(self.cache.kernels(&params, &self.settings.density))
     }
 
-    fn delta_m_single_correction(
+    fn delta_m_single(
         &mut self,
-        exact: (&Vec<CpuMedium>, &Vec<SingleScattering>),
+        exact: (&Vec<CpuMedium>, Vec<SingleScattering>),
         chain: (&Vec<CpuMedium>, &Vec<SingleScattering>),
-    ) -> Result<Vec<Table4D>, Error> {
-        Ok((0..exact.0.len())
-            .map(|g| {
-                delta_m_single_correction(
+    ) -> Result<Vec<SingleScattering>, Error> {
+        Ok(exact
+            .1
+            .into_iter()
+            .enumerate()
+            .map(|(g, s)| {
+                delta_m_single(
                     &exact.0[g].params,
                     &chain.0[g].params,
-                    &exact.1[g],
+                    s,
                     &chain.1[g],
-                    &self.grid,
                     &self.texel_nus,
                 )
             })

@@ -22,9 +22,8 @@ pub mod transmittance;
 use crate::error::{Error, Result};
 use crate::params::file::validate_parameters;
 use crate::params::AtmosphereParameters;
-use crate::physics::phase::rayleigh_phase;
 use crate::tables::parameterization::{IrradianceGrid, ScatteringGrid};
-use crate::tables::{Table4D, TableResolution, TableSet};
+use crate::tables::{TableResolution, TableSet};
 use rayon::prelude::*;
 use scattering_density::{DensityQuadrature, PhaseKernels};
 use serde::{Deserialize, Serialize};
@@ -210,45 +209,52 @@ fn texel_nus(grid: &ScatteringGrid) -> Vec<f64> {
     out
 }
 
-/// The single scattering of the δ-M chain's stronger direct beam that the
-/// exact single scattering lacks (radiance, W m⁻² sr⁻¹ nm⁻¹):
+/// The exact single scattering with the single scattering of the δ-M
+/// chain's stronger direct beam folded in, still without phase functions:
 ///
-/// ΔL = (S*_R − S_R) p_R + (S*_M − (1 − f) S_M) p*,
+/// S'_R = S*_R,  S'_M = S_M + (S*_M − (1 − f) S_M) min(p, c) / ((1 − f) p),
 ///
-/// with S the tables without phase (exact, and * of the chain) and
-/// (1 − f) = β*_s / β_s. With it the sum is L*_all + L_peak: the chain's
-/// every order plus the exact single scattering of the truncated peak
-/// (light scattered once forward into the peak and then out of it is
-/// otherwise in neither; 8 % of the blue sky 14° from a sun 53° up).
-fn delta_m_single_correction(
+/// with S the tables without phase (exact, and * of the chain), (1 − f) =
+/// β*_s / β_s, p the exact Mie phase function at the texel's ν and c =
+/// (1 − f) p*(0°) the truncation's cap. Times p at lookup this is S_M p +
+/// (S*_M − (1 − f) S_M) p*: the chain's every order plus the exact single
+/// scattering of the truncated peak (light scattered once forward into
+/// the peak and then out of it is otherwise in neither; 8 % of the blue sky
+/// 14° from a sun 53° up). The Mie part is kept apart from its phase
+/// function, as the exact one is, so the scattering table (summed with
+/// the orders ≥ 2) holds no aureole that its ν texels would have to
+/// resolve: with the correction as a radiance there, the horizon 120–180°
+/// from a low sun was 8–23 % off between texels.
+fn delta_m_single(
     params: &AtmosphereParameters,
     chain: &AtmosphereParameters,
-    exact: &single_scattering::SingleScattering,
+    exact: single_scattering::SingleScattering,
     scaled: &single_scattering::SingleScattering,
-    grid: &ScatteringGrid,
     nus: &[f64],
-) -> Table4D {
+) -> single_scattering::SingleScattering {
     let kept = delta_scaling::kept_fraction(params, chain);
-    let mut out = Table4D::new(grid.dims);
-    // Whole (μs, ν) rows per task.
-    let row = grid.dims[2] * grid.dims[3];
-    out.data
-        .par_chunks_mut(3 * row)
-        .zip(nus.par_chunks(row))
-        .enumerate()
-        .for_each(|(i, (out, nus))| {
-            for (j, (out, &nu)) in out.chunks_exact_mut(3).zip(nus).enumerate() {
-                let (p_r, p_m) = (rayleigh_phase(nu), chain.mie_phase(nu));
-                let o = 3 * (i * row + j);
-                for c in 0..3 {
-                    let d_r = (scaled.rayleigh.data[o + c] - exact.rayleigh.data[o + c]) as f64;
-                    let d_m =
-                        scaled.mie.data[o + c] as f64 - kept[c] * exact.mie.data[o + c] as f64;
-                    out[c] = (d_r * p_r + d_m * p_m[c]) as f32;
-                }
+    let cap = kept * chain.mie_phase(1.0);
+    let mut mie = exact.mie;
+    mie.data
+        .par_chunks_mut(3)
+        .zip(scaled.mie.data.par_chunks(3))
+        .zip(nus.par_iter())
+        .for_each(|((out, s_star), &nu)| {
+            let p = params.mie_phase(nu);
+            for c in 0..3 {
+                let share = if p[c] > 0.0 {
+                    p[c].min(cap[c]) / (kept[c] * p[c])
+                } else {
+                    0.0
+                };
+                let s = out[c] as f64;
+                out[c] = (s + (s_star[c] as f64 - kept[c] * s) * share) as f32;
             }
         });
-    out
+    single_scattering::SingleScattering {
+        rayleigh: scaled.rayleigh.clone(),
+        mie,
+    }
 }
 
 /// Computes the table set. `progress` is told each stage as it starts.

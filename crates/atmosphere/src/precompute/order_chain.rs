@@ -8,8 +8,8 @@
 //! 1. transmittance and single scattering of the atmosphere;
 //! 2. if the aerosol peak is narrower than the density's polar cells, the
 //!    δ-M scaled atmosphere (`delta_scaling`) carries orders ≥ 2, and the
-//!    sums get the single scattering of its stronger direct beam
-//!    (`delta_m_single_correction`);
+//!    single-scattering tables get the single scattering of its stronger
+//!    direct beam (`delta_m_single`);
 //! 3. for each order n ≥ 2: scattering density from order n − 1 and ground
 //!    light of order n − 2; sky irradiance of order n − 1 (order 1 from the
 //!    exact single scattering: it holds the aureole); radiance of order n;
@@ -81,13 +81,14 @@ pub trait OrderBackend {
         Ok((self.single_scattering(a)?, self.single_scattering(b)?))
     }
     fn phase_kernels(&mut self, chain: &Self::Medium) -> Result<Self::Kernels, Self::Error>;
-    /// `precompute::delta_m_single_correction`: ΔL of the chain's stronger
-    /// direct beam, radiance.
-    fn delta_m_single_correction(
+    /// `precompute::delta_m_single`: the exact single scattering with the
+    /// single scattering of the chain's stronger direct beam folded in,
+    /// still without its phase function.
+    fn delta_m_single(
         &mut self,
-        exact: (&Self::Medium, &Self::Single),
+        exact: (&Self::Medium, Self::Single),
         chain: (&Self::Medium, &Self::Single),
-    ) -> Result<Self::Radiance, Self::Error>;
+    ) -> Result<Self::Single, Self::Error>;
     fn scattering_density(
         &mut self,
         m: &Self::Medium,
@@ -263,7 +264,10 @@ pub fn compute_orders<B: OrderBackend>(
     let (single, mut scaled_single) = match &scaled {
         Some(m) => {
             let (s, s_scaled) = b.single_scattering_pair(&medium, m)?;
-            (s, Some(s_scaled))
+            (
+                b.delta_m_single((&medium, s), (m, &s_scaled))?,
+                Some(s_scaled),
+            )
         }
         None => (b.single_scattering(&medium)?, None),
     };
@@ -286,12 +290,6 @@ pub fn compute_orders<B: OrderBackend>(
     let mut order_contributions = if track { vec![1.0] } else { Vec::new() };
     let mut extrapolated_tail = 0.0;
     if settings.scattering_orders >= 2 {
-        if let (Some(m), Some(s)) = (&scaled, &scaled_single) {
-            let corr = b.delta_m_single_correction((&medium, &single), (m, s))?;
-            let e = b.indirect_irradiance(&medium, Source::Multiple(&corr))?;
-            b.accumulate_scattering(&mut scattering, &corr, &[1.0])?;
-            b.accumulate_irradiance(&mut irradiance, &e, &[1.0])?;
-        }
         let chain = scaled.as_ref().unwrap_or(&medium);
         progress(Stage::PhaseKernels);
         let kernels = b.phase_kernels(chain)?;

@@ -29,8 +29,8 @@ pub(super) struct GpuMedium {
 }
 
 /// Single scattering: the medium's own `scattering` (Rayleigh) and
-/// `single_mie_scattering` textures, which the δ-M correction also reads
-/// through the chain's group 0.
+/// `single_mie_scattering` textures (which the δ-M single scattering also
+/// reads through the exact group 0, and overwrites).
 pub(super) struct GpuSingle {
     rayleigh: wgpu::Texture,
     mie: wgpu::Texture,
@@ -199,38 +199,48 @@ impl OrderBackend for GpuChain<'_> {
         Ok(self.gpu.kernels(&chain.atmosphere.params, self.settings))
     }
 
-    fn delta_m_single_correction(
+    fn delta_m_single(
         &mut self,
-        (exact, exact_single): (&GpuMedium, &GpuSingle),
-        (chain, _): (&GpuMedium, &GpuSingle),
-    ) -> Result<wgpu::Texture> {
+        (exact, exact_single): (&GpuMedium, GpuSingle),
+        (chain, chain_single): (&GpuMedium, &GpuSingle),
+    ) -> Result<GpuSingle> {
         let gpu = self.gpu;
         let kept = kept_fraction(&exact.atmosphere.params, &chain.atmosphere.params);
-        let kept = gpu
+        let cap = kept * chain.atmosphere.params.mie_phase(1.0);
+        let constants = [kept, cap].map(|v| [v.x as f32, v.y as f32, v.z as f32, 0.0]);
+        let constants = gpu
             .device
             .create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("aresky δ-M kept fraction"),
-                contents: bytemuck::cast_slice(&[kept.x as f32, kept.y as f32, kept.z as f32, 0.0]),
+                label: Some("aresky δ-M kept fraction and cap"),
+                contents: bytemuck::cast_slice(&constants),
                 usage: wgpu::BufferUsages::STORAGE,
             });
-        let corr = texture_3d(&gpu.device, "aresky δ-M correction", self.scattering_size());
+        let mie = texture_3d(&gpu.device, "aresky δ-M single Mie", self.scattering_size());
         let u = self.uniform(exact, 3)?;
-        // The chain's group with its own single tables bound (S*, p*).
-        let chain_group = gpu.atmosphere_group_with(&chain.atmosphere, true, true);
+        // The exact group, with its single tables bound (S, p).
+        let exact_group = gpu.atmosphere_group_with(&exact.atmosphere, true, true);
         self.dispatch(
-            &gpu.pipelines.delta_m_correction,
-            &chain_group,
+            &gpu.pipelines.delta_m_single,
+            &exact_group,
             &Step {
                 uniform: Some(&u),
-                in_3d_a: Some(&exact_single.rayleigh),
-                in_3d_b: Some(&exact_single.mie),
-                out_3d_a: Some(&corr),
-                kernels: Some(&kept),
+                in_3d_b: Some(&chain_single.mie),
+                out_3d_a: Some(&mie),
+                kernels: Some(&constants),
                 ..Default::default()
             },
             scattering_groups(&self.settings.resolution),
         );
-        Ok(corr)
+        // Into the medium's own texture: the final tables are its.
+        self.encoder.copy_texture_to_texture(
+            mie.as_image_copy(),
+            exact_single.mie.as_image_copy(),
+            mie.size(),
+        );
+        Ok(GpuSingle {
+            rayleigh: chain_single.rayleigh.clone(),
+            mie: exact_single.mie,
+        })
     }
 
     fn scattering_density(

@@ -38,7 +38,7 @@ struct Pipelines {
     multiple: wgpu::ComputePipeline,
     accumulate_scattering: wgpu::ComputePipeline,
     accumulate_irradiance: wgpu::ComputePipeline,
-    delta_m_correction: wgpu::ComputePipeline,
+    delta_m_single: wgpu::ComputePipeline,
     table_total: wgpu::ComputePipeline,
 }
 
@@ -200,7 +200,7 @@ impl GpuPrecomputer {
             multiple: pipeline("compute_multiple_scattering"),
             accumulate_scattering: pipeline("accumulate_scattering"),
             accumulate_irradiance: pipeline("accumulate_irradiance"),
-            delta_m_correction: pipeline("delta_m_single_correction"),
+            delta_m_single: pipeline("delta_m_single"),
             table_total: pipeline("table_total"),
         };
         let small = |usage| {

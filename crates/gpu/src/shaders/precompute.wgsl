@@ -718,20 +718,22 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
 
 // ---- accumulation -----------------------------------------------------------
 
-// precompute::delta_m_single_correction, bound to the δ-M chain's group
-// (its single tables S* and its phase p*): out_3d_a =
-// (S*_R − S_R) p_R + (S*_M − (1 − f) S_M) p*, with the exact S_R in
-// in_3d_a, S_M in in_3d_b and 1 − f in kernels[0].
+// precompute::delta_m_single, bound to the exact atmosphere's group (its
+// single Mie table S_M and its phase p): out_3d_a = S_M + (S*_M − (1 − f)
+// S_M) min(p, c) / ((1 − f) p), with the δ-M chain's S*_M in in_3d_b,
+// 1 − f in kernels[0] and the truncation's cap c in kernels[1].
 @compute @workgroup_size(8, 8, 1)
-fn delta_m_single_correction(@builtin(global_invocation_id) id: vec3<u32>) {
+fn delta_m_single(@builtin(global_invocation_id) id: vec3<u32>) {
     if !in_scattering_table(id) {
         return;
     }
     let x = texel_of(id);
-    let d_r = textureLoad(scattering_texture, id, 0).rgb - textureLoad(in_3d_a, id, 0).rgb;
-    let d_m = textureLoad(single_mie_scattering_texture, id, 0).rgb
-        - kernels[0].xyz * textureLoad(in_3d_b, id, 0).rgb;
-    textureStore(out_3d_a, id, vec4<f32>(d_r * rayleigh_phase(x.nu) + d_m * mie_phase(x.nu), 1.0));
+    let kept = kernels[0].xyz;
+    let s = textureLoad(single_mie_scattering_texture, id, 0).rgb;
+    let p = mie_phase(x.nu);
+    let share = select(vec3<f32>(0.0), min(p, kernels[1].xyz) / (kept * p), p > vec3<f32>(0.0));
+    let d = textureLoad(in_3d_b, id, 0).rgb - kept * s;
+    textureStore(out_3d_a, id, vec4<f32>(s + d * share, 1.0));
 }
 
 // OrderBackend::accumulate_scattering: out_3d_a = in_3d_a + scale in_3d_b / p_R(ν).
