@@ -172,7 +172,10 @@ fn sky_pixels_equal_the_cpu_probe() {
             }
             println!("{name} (filtering {filtering}): {n} sky pixels, worst relative difference {worst:.2e}");
             assert!(n >= 5, "{name}: too few sky pixels ({n})");
-            assert!(worst <= 0.01, "{name}: {worst}");
+            // f32 against f64: 3e-6–3e-5 with the sun's azimuth from the
+            // ray's vectors (`sun_across`); 6e-5–1.8e-4 when it came from
+            // acos of a rounded cosine.
+            assert!(worst <= 1e-4, "{name}: {worst}");
         }
     }
 }

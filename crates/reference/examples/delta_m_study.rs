@@ -12,8 +12,11 @@
 //! cargo run --release -p aresky-reference --example delta_m_study -- mars 0.01
 //! ```
 //!
-//! Prints a Markdown table (errors in %, R G B; `docs/validation/
-//! resolution-study.md`, fourth round).
+//! Prints Markdown tables (errors in %, R G B; `docs/validation/
+//! resolution-study.md`, fourth round): sky radiance, then the sky
+//! irradiance of level ground, where the scaled twin's truth is given both
+//! as its sky alone and with its stronger direct beam's excess counted as
+//! sky (the light δ-M keeps in the beam reaches the ground either way).
 
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::presets::preset;
@@ -89,12 +92,31 @@ fn main() {
         let (l1, l12) = (at(&twin_1), at(&twin_2));
         println!(
             "| {} | {:.1} % | {} | {} | {} | {} |",
-            case.id(),
+            case.id().replace(" | ", ", "),
             100.0 * truth.rel_error(),
             percent(at(&model), truth.mean),
             percent(twin_truth.mean, truth.mean),
             percent(l1, twin_truth.orders[0]),
             percent(l12 - l1, twin_truth.orders[1]),
+        );
+    }
+    println!();
+    println!("| sun zenith | truth σ | tables vs truth | twin's sky vs truth | twin's sky + its beam's excess vs truth |");
+    println!("|---|---:|---|---|---|");
+    let ground = DVec3::Z * params.bottom_radius_m;
+    for (i, zenith_deg) in [45.0f64, 75.0, 85.0, 89.0].into_iter().enumerate() {
+        let z = zenith_deg.to_radians();
+        let sun = DVec3::new(z.sin(), 0.0, z.cos());
+        let stream = 1000 + i as u64;
+        let (direct, sky) = exact.irradiance(ground, DVec3::Z, sun, &rule, stream);
+        let (twin_direct, twin_sky) = scaled.irradiance(ground, DVec3::Z, sun, &rule, stream);
+        let tables = model.sun_and_sky_irradiance(ground, DVec3::Z, sun).1;
+        println!(
+            "| {zenith_deg}° | {:.1} % | {} | {} | {} |",
+            100.0 * sky.rel_error(),
+            percent(tables, sky.mean),
+            percent(twin_sky.mean, sky.mean),
+            percent(twin_sky.mean + twin_direct - direct, sky.mean),
         );
     }
 }

@@ -116,9 +116,10 @@ fn the_dusty_mars_tables_stay_near_the_truth_under_a_low_sun_and_at_twilight() {
     // from a sun 85° and 89° from the zenith), the aureole 3° from a low
     // sun, and twilight 2° up 60° from a sun 5° below the horizon at
     // 10 km. Targets: 3 % / 6 % at 85–90°, 5 % / 15 % at twilight.
-    // Today (24 × 14 tables, geometric in μs and ν), net of 3σ at 2 %: the
-    // aureole in blue is the worst, 4.5 % (the δ-M chain's missing
-    // in-peak light), so the bound is 8 %.
+    // Net of 3σ at 2 %: 4.5 % (the aureole in blue) with the 32 × 32
+    // density; 2.2 % since (64 × 64, δ-M per channel, its beam's single
+    // scattering phaseless), the horizon 150° from a sun 85° in blue. The
+    // bound is the 85–90° band's p95 target, which every case must meet.
     let (s85, s89, s95) = (
         direction(85.0, 0.0),
         direction(89.0, 0.0),
@@ -136,5 +137,5 @@ fn the_dusty_mars_tables_stay_near_the_truth_under_a_low_sun_and_at_twilight() {
         "mars, low sun and twilight: worst {:.2} % at {at}",
         100.0 * e
     );
-    assert!(e < 0.08, "worst {:.2} % at {at}", 100.0 * e);
+    assert!(e < 0.03, "worst {:.2} % at {at}", 100.0 * e);
 }

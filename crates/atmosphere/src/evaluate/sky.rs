@@ -8,6 +8,7 @@ use crate::tables::lookup::{
     irradiance, transmittance_along_ray, transmittance_to_sun,
     transmittance_to_top_atmosphere_boundary,
 };
+use crate::tables::parameterization::sun_across;
 use glam::DVec3;
 
 /// In-scattered radiance (W m⁻² sr⁻¹ nm⁻¹) and transmittance of a segment.
@@ -39,6 +40,9 @@ struct RayInAtmosphere {
     mu: f64,
     mu_s: f64,
     nu: f64,
+    /// The sun's component across the ray's vertical plane
+    /// (`parameterization::sun_across`), the same all along the ray.
+    across: f64,
     /// Distance the camera was moved forward to enter the atmosphere, m.
     entry_m: f64,
 }
@@ -110,6 +114,7 @@ impl AtmosphereModel {
             mu: (rmu / r).clamp(-1.0, 1.0),
             mu_s: (cam.dot(sun) / r).clamp(-1.0, 1.0),
             nu: view.dot(sun).clamp(-1.0, 1.0),
+            across: sun_across(cam / r, view, sun),
             entry_m,
         })
     }
@@ -122,10 +127,11 @@ impl AtmosphereModel {
         mu: f64,
         mu_s: f64,
         nu: f64,
+        across: f64,
         ground: bool,
     ) -> (DVec3, DVec3) {
         let rm = self.sgrid.r_mu_weights(r, mu, ground);
-        let sn = self.sgrid.mu_s_nu_weights(mu, mu_s, nu);
+        let sn = self.sgrid.mu_s_nu_weights_across(mu, mu_s, nu, across);
         let geometric = crate::tables::grid::shadow_weight(mu_s);
         let sample = |t: &crate::tables::Table4D| {
             if ground || rm.fr == 0.0 {
@@ -184,7 +190,7 @@ impl AtmosphereModel {
         } else {
             self.transmittance_to_top(ray.r, ray.mu)
         };
-        let s = self.combined_scattering(ray.r, ray.mu, ray.mu_s, ray.nu, ground);
+        let s = self.combined_scattering(ray.r, ray.mu, ray.mu_s, ray.nu, ray.across, ground);
         SkySample {
             radiance: self.apply_phases(s, ray.nu),
             transmittance,
@@ -200,6 +206,7 @@ impl AtmosphereModel {
         mu: f64,
         mu_s: f64,
         nu: f64,
+        across: f64,
         d: f64,
     ) -> (DVec3, DVec3) {
         let shell = self.params.shell();
@@ -211,11 +218,11 @@ impl AtmosphereModel {
             d
         };
         let t = transmittance_along_ray(&self.tables.optical_depth, &self.tgrid, r, mu, d, ground);
-        let (s0, m0) = self.combined_scattering(r, mu, mu_s, nu, ground);
+        let (s0, m0) = self.combined_scattering(r, mu, mu_s, nu, across, ground);
         let (r_p, mu_p) = shell.point_along_ray(r, mu, d);
         let r_p = shell.clamp_radius(r_p);
         let mu_s_p = ((r * mu_s + d * nu) / r_p).clamp(-1.0, 1.0);
-        let (s1, m1) = self.combined_scattering(r_p, mu_p, mu_s_p, nu, ground);
+        let (s1, m1) = self.combined_scattering(r_p, mu_p, mu_s_p, nu, across, ground);
         let s = (s0 - t * s1).max(DVec3::ZERO);
         let m = (m0 - t * m1).max(DVec3::ZERO);
         (self.apply_phases((s, m), nu), t)
@@ -226,9 +233,14 @@ impl AtmosphereModel {
     fn segment(&self, camera: DVec3, view: DVec3, dist: f64, sun: DVec3) -> (DVec3, DVec3) {
         let camera = self.lift_above_ground(camera, view, dist);
         match self.enter(camera, view, sun) {
-            Some(ray) if dist > ray.entry_m => {
-                self.scattering_to_distance(ray.r, ray.mu, ray.mu_s, ray.nu, dist - ray.entry_m)
-            }
+            Some(ray) if dist > ray.entry_m => self.scattering_to_distance(
+                ray.r,
+                ray.mu,
+                ray.mu_s,
+                ray.nu,
+                ray.across,
+                dist - ray.entry_m,
+            ),
             _ => (DVec3::ZERO, DVec3::ONE),
         }
     }
@@ -273,7 +285,7 @@ impl AtmosphereModel {
             let f = (ray.mu - mu_lo) / (mu_hi - mu_lo);
             (l0.lerp(l1, f), t0.lerp(t1, f))
         } else {
-            self.scattering_to_distance(ray.r, ray.mu, ray.mu_s, ray.nu, d)
+            self.scattering_to_distance(ray.r, ray.mu, ray.mu_s, ray.nu, ray.across, d)
         };
         SkySample {
             radiance,

@@ -393,3 +393,61 @@ impl Precomputer {
         Ok(sets)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::order_chain::ChainParams;
+    use super::*;
+    use crate::params::presets::preset;
+
+    /// The δ-M single tables times the exact phase function are the exact
+    /// single scattering plus that of the chain's stronger beam, S p + (S*
+    /// − (1 − f) S) p* (the radiance the scattering table held before), at
+    /// every texel of the small tables; the Rayleigh part is the chain's.
+    #[test]
+    fn delta_m_single_is_the_beam_correction_without_its_phase() {
+        let mars = preset("mars").unwrap();
+        let settings = PrecomputeSettings {
+            resolution: TableResolution::small(),
+            ..PrecomputeSettings::with_orders(2)
+        };
+        let chain = mars.delta_scaled(&settings.density).unwrap();
+        let grid = scattering_grid(&mars, &settings.resolution);
+        let media = [
+            medium::CpuMedium::new(&mars, &settings),
+            medium::CpuMedium::new(&chain, &settings),
+        ];
+        let single =
+            || single_scattering::compute_single_scattering(&[&media[0], &media[1]], &grid);
+        let (mut s, mut exact) = (single(), single());
+        let (scaled, exact) = (s.pop().unwrap(), exact.remove(0));
+        let nus = texel_nus(&grid);
+        let kept = delta_scaling::kept_fraction(&mars, &chain);
+        let out = delta_m_single(&mars, &chain, single().remove(0), &scaled, &nus);
+        assert_eq!(out.rayleigh.data, scaled.rayleigh.data);
+        let (mut worst, mut largest) = (0.0f64, 0.0f64);
+        for (i, &nu) in nus.iter().enumerate() {
+            let (p, p_star) = (mars.mie_phase(nu), chain.mie_phase(nu));
+            for c in 0..3 {
+                let (s, s_star) = (
+                    exact.mie.data[3 * i + c] as f64,
+                    scaled.mie.data[3 * i + c] as f64,
+                );
+                let expected = s * p[c] + (s_star - kept[c] * s) * p_star[c];
+                let got = out.mie.data[3 * i + c] as f64 * p[c];
+                if expected > 1e-12 {
+                    worst = worst.max((got / expected - 1.0).abs());
+                    largest = largest.max(got / (s * p[c]) - 1.0);
+                }
+            }
+        }
+        println!(
+            "worst {:.2e}, largest correction {:.1} %",
+            worst,
+            100.0 * largest
+        );
+        assert!(worst < 2e-3, "worst {worst}");
+        // Not a trivial identity: the stronger beam adds that much.
+        assert!(largest > 0.05, "largest correction {largest}");
+    }
+}

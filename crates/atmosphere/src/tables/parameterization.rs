@@ -173,6 +173,15 @@ impl ScatteringGrid {
         self.mu_s_nu_weights_from_units(self.unit_from_mu_s(mu_s), Self::unit_from_nu(mu, mu_s, nu))
     }
 
+    /// [`Self::mu_s_nu_weights`] with the sun's azimuth from `across` as
+    /// well ([`sun_azimuth`]): what a lookup that knows the ray's vectors
+    /// uses, exact near φ = 0 and π in f32 too.
+    #[inline]
+    pub fn mu_s_nu_weights_across(&self, mu: f64, mu_s: f64, nu: f64, across: f64) -> MuSNuWeights {
+        let x_nu = unit_from_azimuth_angle(sun_azimuth(mu, mu_s, nu, across));
+        self.mu_s_nu_weights_from_units(self.unit_from_mu_s(mu_s), x_nu)
+    }
+
     /// Interpolation weights for the (μs, ν) part of a lookup at the unit
     /// coordinates (x_μs, x_ν).
     #[inline]
@@ -384,6 +393,21 @@ pub fn sun_azimuth(mu: f64, mu_s: f64, nu: f64, across: f64) -> f64 {
         0.0
     };
     crate::math::angle_from_cos_sin(cos_sun_azimuth(mu, mu_s, nu), sin_phi)
+}
+
+/// The sun's component across the vertical plane of a ray at `up` (the
+/// unit vector from the planet's centre) along `view`, sin φ √(1 − μs²):
+/// `sun` · (up × view) / |up × view|, 0 for a vertical ray (the argument
+/// `across` of [`sun_azimuth`]).
+#[inline]
+pub fn sun_across(up: glam::DVec3, view: glam::DVec3, sun: glam::DVec3) -> f64 {
+    let n = up.cross(view);
+    let l = n.length();
+    if l > 1e-9 {
+        sun.dot(n) / l
+    } else {
+        0.0
+    }
 }
 
 /// The 4th coordinate of the sun's azimuth angle φ (radians), 1 − √(φ/π)

@@ -440,6 +440,23 @@ fn mu_s_nu_weights(mu: f32, mu_s: f32, nu: f32) -> MuSNuWeights {
     return mu_s_nu_weights_from_units(unit_from_mu_s(mu_s), unit_from_nu(mu, mu_s, nu));
 }
 
+// ScatteringGrid::mu_s_nu_weights_across
+fn mu_s_nu_weights_across(mu: f32, mu_s: f32, nu: f32, across: f32) -> MuSNuWeights {
+    let x_nu = unit_from_azimuth_angle(sun_azimuth(mu, mu_s, nu, across));
+    return mu_s_nu_weights_from_units(unit_from_mu_s(mu_s), x_nu);
+}
+
+// parameterization::sun_across: sun · (up × view) / |up × view|, 0 for a
+// vertical ray.
+fn sun_across(up: vec3<f32>, view: vec3<f32>, sun: vec3<f32>) -> f32 {
+    let n = cross(up, view);
+    let l = length(n);
+    if l > 1e-6 {
+        return dot(sun, n) / l;
+    }
+    return 0.0;
+}
+
 // ScatteringGrid::mu_s_nu_weights_from_units
 fn mu_s_nu_weights_from_units(x_mu_s: f32, x_nu: f32) -> MuSNuWeights {
     let n_nu = atmosphere.scattering_dims.w;
@@ -603,6 +620,9 @@ struct RayInAtmosphere {
     mu: f32,
     mu_s: f32,
     nu: f32,
+    // The sun's component across the ray's vertical plane (sun_across), the
+    // same all along the ray.
+    across: f32,
     // Distance the camera was moved forward to enter the atmosphere, m.
     entry_m: f32,
     hits: bool,
@@ -627,11 +647,11 @@ fn enter(camera_in: vec3<f32>, view: vec3<f32>, sun: vec3<f32>) -> RayInAtmosphe
         let perp = cross(camera, view);
         let disc = top * top - dot(perp, perp);
         if disc < 0.0 || rmu >= 0.0 {
-            return RayInAtmosphere(r, 0.0, 0.0, 0.0, 0.0, false);
+            return RayInAtmosphere(r, 0.0, 0.0, 0.0, 0.0, 0.0, false);
         }
         let d = -rmu - sqrt(disc);
         if d <= 0.0 {
-            return RayInAtmosphere(r, 0.0, 0.0, 0.0, 0.0, false);
+            return RayInAtmosphere(r, 0.0, 0.0, 0.0, 0.0, 0.0, false);
         }
         r = top;
         rmu = -sqrt(disc);
@@ -643,6 +663,7 @@ fn enter(camera_in: vec3<f32>, view: vec3<f32>, sun: vec3<f32>) -> RayInAtmosphe
         clamp(rmu / r, -1.0, 1.0),
         clamp(dot(cam, sun) / r, -1.0, 1.0),
         clamp(dot(view, sun), -1.0, 1.0),
+        sun_across(cam / r, view, sun),
         entry_m,
         true
     );
@@ -670,9 +691,9 @@ fn sample_scattering_table(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeig
 }
 
 // AtmosphereModel::combined_scattering
-fn combined_scattering(r: f32, mu: f32, mu_s: f32, nu: f32, ground: bool) -> ScatteringPair {
+fn combined_scattering(r: f32, mu: f32, mu_s: f32, nu: f32, across: f32, ground: bool) -> ScatteringPair {
     let rm = r_mu_weights(r, mu, ground);
-    let sn = mu_s_nu_weights(mu, mu_s, nu);
+    let sn = mu_s_nu_weights_across(mu, mu_s, nu, across);
     let geometric = shadow_weight(mu_s);
     return ScatteringPair(
         sample_scattering_table(scattering_texture, rm, sn, ground, geometric),
@@ -698,24 +719,24 @@ fn sky_radiance(camera: vec3<f32>, view_in: vec3<f32>, sun_in: vec3<f32>) -> Sky
     if !ground {
         transmittance = transmittance_to_top(ray.r, ray.mu);
     }
-    let s = combined_scattering(ray.r, ray.mu, ray.mu_s, ray.nu, ground);
+    let s = combined_scattering(ray.r, ray.mu, ray.mu_s, ray.nu, ray.across, ground);
     return SkySample(apply_phases(s, ray.nu), transmittance);
 }
 
 // AtmosphereModel::scattering_to_distance: the paper's rough-terrain
 // correction (section 5.2), L(x) − T(x, p) L(p).
-fn scattering_to_distance(r: f32, mu: f32, mu_s: f32, nu: f32, d_in: f32) -> SkySample {
+fn scattering_to_distance(r: f32, mu: f32, mu_s: f32, nu: f32, across: f32, d_in: f32) -> SkySample {
     let ground = ray_intersects_ground(r, mu);
     var d = d_in;
     if ground {
         d = min(d, distance_to_bottom_boundary(r, mu));
     }
     let t = transmittance_along_ray(r, mu, d, ground);
-    let s0 = combined_scattering(r, mu, mu_s, nu, ground);
+    let s0 = combined_scattering(r, mu, mu_s, nu, across, ground);
     let p = point_along_ray(r, mu, d);
     let r_p = clamp_radius(p.x);
     let mu_s_p = clamp((r * mu_s + d * nu) / r_p, -1.0, 1.0);
-    let s1 = combined_scattering(r_p, p.y, mu_s_p, nu, ground);
+    let s1 = combined_scattering(r_p, p.y, mu_s_p, nu, across, ground);
     let s = ScatteringPair(
         max(s0.rayleigh - t * s1.rayleigh, vec3<f32>(0.0)),
         max(s0.mie - t * s1.mie, vec3<f32>(0.0))
@@ -742,7 +763,7 @@ fn segment(camera_in: vec3<f32>, view: vec3<f32>, dist: f32, sun: vec3<f32>) -> 
     let camera = lift_above_ground(camera_in, view, dist);
     let ray = enter(camera, view, sun);
     if ray.hits && dist > ray.entry_m {
-        return scattering_to_distance(ray.r, ray.mu, ray.mu_s, ray.nu, dist - ray.entry_m);
+        return scattering_to_distance(ray.r, ray.mu, ray.mu_s, ray.nu, ray.across, dist - ray.entry_m);
     }
     return SkySample(vec3<f32>(0.0), vec3<f32>(1.0));
 }
@@ -767,7 +788,7 @@ fn sky_radiance_to_point(camera: vec3<f32>, point: vec3<f32>, sun_in: vec3<f32>)
     let d = dist - ray.entry_m;
     let mu_h = mu_horizon(ray.r);
     if abs(ray.mu - mu_h) >= HORIZON_BAND_MU {
-        return scattering_to_distance(ray.r, ray.mu, ray.mu_s, ray.nu, d);
+        return scattering_to_distance(ray.r, ray.mu, ray.mu_s, ray.nu, ray.across, d);
     }
     // Inside the band around the horizon: interpolate between the rays at
     // its edges, in the vertical plane of the view.

@@ -199,6 +199,8 @@ const SEGMENT_AZIMUTHS: [f64; 2] = [0.0, 180.0];
 
 /// Ground irradiance (normal up) cases: sun zenith angles.
 const IRRADIANCE_SUNS: [f64; 5] = [0.0, 45.0, 75.0, 85.0, 89.0];
+/// The truth's time limit for an irradiance query (seconds).
+const IRRADIANCE_SECONDS: f64 = 30.0;
 
 struct AtmosphereResult {
     name: String,
@@ -239,14 +241,20 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
         .collect();
     let bottom = DVec3::Z * params.bottom_radius_m;
     let mut irr_truth = Vec::new();
+    // Few queries, and under a low sun in dust the slowest to converge:
+    // at 3 s the storm's truth at 89° had σ 14 %.
+    let irr_rule = StopRule {
+        max_seconds: rule.max_seconds.max(IRRADIANCE_SECONDS),
+        ..*rule
+    };
     for &z in &IRRADIANCE_SUNS {
         let sun = DVec3::new(z.to_radians().sin(), 0.0, z.to_radians().cos());
         let key = format!(
-            "{name} | {fingerprint} | irradiance up, sun {z}° | {}",
-            rule.rel_error
+            "{name} | {fingerprint} | irradiance up, sun {z}° | {} | {} s",
+            irr_rule.rel_error, irr_rule.max_seconds
         );
         let (m, s) = cache.get_or(&key, || {
-            let (_, e) = reference.irradiance(bottom, DVec3::Z, sun, rule, fnv(&key));
+            let (_, e) = reference.irradiance(bottom, DVec3::Z, sun, &irr_rule, fnv(&key));
             (e.mean, e.standard_error, e.paths)
         });
         irr_truth.push((z, sun, m, s));
@@ -557,7 +565,7 @@ fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
     writeln!(md, "## Sky irradiance on level ground\n")?;
     writeln!(
         md,
-        "Target ≤ 2 %. Per sun zenith angle: tables vs truth (largest channel error).\n"
+        "Target ≤ 2 %. Per sun zenith angle: tables vs truth (largest channel error, raw), and in brackets the truth's largest relative σ (its limit here is {IRRADIANCE_SECONDS} s a query): an error under 2σ is the truth's noise.\n"
     )?;
     writeln!(
         md,
@@ -569,14 +577,15 @@ fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
         let cells: Vec<String> = a
             .irradiance
             .iter()
-            .map(|(_, m, _, t)| {
+            .map(|(_, m, s, t)| {
                 format!(
-                    "{:+.1} %",
+                    "{:+.1} % (± {:.1})",
                     100.0
                         * ((*t - *m) / *m)
                             .to_array()
                             .into_iter()
-                            .fold(0.0f64, |w, e| if e.abs() > w.abs() { e } else { w })
+                            .fold(0.0f64, |w, e| if e.abs() > w.abs() { e } else { w }),
+                    100.0 * (*s / *m).max_element()
                 )
             })
             .collect();
