@@ -152,8 +152,16 @@ impl Case {
     }
 }
 
-/// Sun zenith angles of the report (degrees).
-pub const SUN_ZENITHS_DEG: [f64; 8] = [0.0, 45.0, 75.0, 85.0, 89.0, 91.0, 95.0, 100.0];
+/// Sun zenith angles of the report (degrees). 20°: for a view near the
+/// zenith the forward peak then lies along μs, which Bruneton's μs map put
+/// in one 36° interval (the zenith was 40–100 % too bright with dust).
+pub const SUN_ZENITHS_DEG: [f64; 9] = [0.0, 20.0, 45.0, 75.0, 85.0, 89.0, 91.0, 95.0, 100.0];
+
+/// [`SUN_ZENITHS_DEG`] as text: "0, 20, …, 95 and 100°".
+pub fn sun_zeniths_text() -> String {
+    let n: Vec<String> = SUN_ZENITHS_DEG.iter().map(|z| format!("{z}")).collect();
+    format!("{} and {}°", n[..n.len() - 1].join(", "), n[n.len() - 1])
+}
 
 /// The report's views for a camera: near the ground the zenith, the
 /// horizon ring every 30° (to 180°: the sky is mirror-symmetric about the

@@ -477,13 +477,14 @@ fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
          0–180°, the sky being mirror-symmetric; 1, 3, 10 and 30° from the sun \
          above it and beside it; views below 0.5° elevation left out) and orbit \
          at 400 km (the limb, the ray grazing 10 km, every 30°); sun zenith \
-         0, 45, 75, 85, 89, 91, 95 and 100°. The error of a case is the largest \
+         {}. The error of a case is the largest \
          |tables − truth| / truth over the three channels less twice the \
          truth's relative standard error (at least 0): only what the truth's \
          noise cannot explain (at 95 %) counts against a target. The worst \
          cases below show the raw error and the truth's σ. Twilight counts cases where the truth exceeds 1e-4 of \
          the noon zenith radiance (2 m). ✗ marks a missed target. Cells: p95 / \
-         max (cases).\n"
+         max (cases).\n",
+        aresky_reference::validation::sun_zeniths_text()
     )?;
     writeln!(md, "## Sky radiance, all cameras\n")?;
     writeln!(
@@ -660,7 +661,7 @@ fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
     writeln!(md)?;
     md.push_str(include_str!("missed.md"));
     writeln!(md, "\n## Plots\n")?;
-    writeln!(md, "Error against the angle from the sun: x degrees (0–180), y error in % of the green channel (−20 to 20); one colour per sun zenith angle in the order 0, 45, 75, 85, 89, 91, 95, 100° (blue, orange, green, red, purple, brown, pink, cyan). Almucantar: radiance (green channel, log₁₀ W m⁻² sr⁻¹ nm⁻¹) against azimuth from the sun, from 2 m at the sun's elevation; lines aresky, dots the truth; blue sun zenith 75°, orange 85°.\n")?;
+    writeln!(md, "Error against the angle from the sun: x degrees (0–180), y error in % of the green channel (−20 to 20); one colour per sun zenith angle in the order {} (blue, orange, green, red, purple, brown, pink, cyan, olive). Almucantar: radiance (green channel, log₁₀ W m⁻² sr⁻¹ nm⁻¹) against azimuth from the sun, from 2 m at the sun's elevation; lines aresky, dots the truth; blue sun zenith 75°, orange 85°.\n", aresky_reference::validation::sun_zeniths_text())?;
     std::fs::create_dir_all(&args.images)?;
     for a in results {
         let f = format!("{}-error.png", a.name);

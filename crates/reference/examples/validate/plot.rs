@@ -159,7 +159,7 @@ impl Canvas {
 
 /// A colour per series index.
 pub fn colour(i: usize) -> [u8; 3] {
-    const C: [[u8; 3]; 8] = [
+    const C: [[u8; 3]; 9] = [
         [31, 119, 180],
         [255, 127, 14],
         [44, 160, 44],
@@ -168,6 +168,7 @@ pub fn colour(i: usize) -> [u8; 3] {
         [140, 86, 75],
         [227, 119, 194],
         [23, 190, 207],
+        [188, 189, 34],
     ];
     C[i % C.len()]
 }
