@@ -70,12 +70,17 @@ pub fn truncate_phase(phase: &PhaseFunction, theta_c: DVec3) -> (PhaseFunction, 
 /// truncating in any channel.
 pub fn delta_scaled(params: &AtmosphereParameters, theta_c: DVec3) -> Option<AtmosphereParameters> {
     let mie = params.mie.as_ref()?;
-    let (_, f) = truncate_phase(&mie.phase, theta_c);
+    let (phase, f) = truncate_phase(&mie.phase, theta_c);
     let worth = f.cmpge(DVec3::splat(MIN_TRUNCATION));
     if !worth.any() {
         return None;
     }
-    let (phase, f) = truncate_phase(&mie.phase, DVec3::select(worth, theta_c, DVec3::ZERO));
+    // Again only if some channel is to be left whole (dust: none is).
+    let (phase, f) = if worth.all() {
+        (phase, f)
+    } else {
+        truncate_phase(&mie.phase, DVec3::select(worth, theta_c, DVec3::ZERO))
+    };
     let mut scaled = params.clone();
     scaled.dust = None;
     scaled.mie = Some(MieComponent {

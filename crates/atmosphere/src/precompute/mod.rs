@@ -417,13 +417,12 @@ mod tests {
             medium::CpuMedium::new(&mars, &settings),
             medium::CpuMedium::new(&chain, &settings),
         ];
-        let single =
-            || single_scattering::compute_single_scattering(&[&media[0], &media[1]], &grid);
-        let (mut s, mut exact) = (single(), single());
-        let (scaled, exact) = (s.pop().unwrap(), exact.remove(0));
+        let mut single =
+            single_scattering::compute_single_scattering(&[&media[0], &media[1]], &grid);
+        let (scaled, exact) = (single.pop().unwrap(), single.pop().unwrap());
         let nus = texel_nus(&grid);
         let kept = delta_scaling::kept_fraction(&mars, &chain);
-        let out = delta_m_single(&mars, &chain, single().remove(0), &scaled, &nus);
+        let out = delta_m_single(&mars, &chain, exact.clone(), &scaled, &nus);
         assert_eq!(out.rayleigh.data, scaled.rayleigh.data);
         let (mut worst, mut largest) = (0.0f64, 0.0f64);
         for (i, &nu) in nus.iter().enumerate() {

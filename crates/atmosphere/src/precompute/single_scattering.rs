@@ -17,6 +17,7 @@ use crate::tables::Table4D;
 use glam::DVec3;
 
 /// Single Rayleigh and Mie scattering tables (no phase function).
+#[derive(Clone)]
 pub struct SingleScattering {
     pub rayleigh: Table4D,
     pub mie: Table4D,
