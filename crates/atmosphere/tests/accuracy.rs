@@ -260,3 +260,39 @@ fn single_scattering_from_inside_the_atmosphere() {
         assert!(worst < 0.0075, "{name}: {worst}");
     }
 }
+
+#[test]
+fn single_scattering_of_an_optically_thick_horizon() {
+    // A τ 5 storm seen from 2–286 m (the first radius texel), 2–4° above
+    // the horizon: the ray holds an optical depth of ~28 below its first
+    // altitude cut, which one 4-point rule integrated 25–27 % too low
+    // (path::scattering_segments now splits it by optical depth; 0.4–2.2 %
+    // after). Suns up to 20° from the zenith: under a sun 45° away the
+    // sunlight's e^−7 across the μs texels costs another 4–6 % (measured at
+    // every height alike), which is the table's resolution, not this
+    // quadrature.
+    let m = single_model("mars-dust-storm");
+    let p = &m.params;
+    let mut worst = 0.0f64;
+    for h in [2.0, 50.0, 150.0, 286.0] {
+        for (vz, sz, az) in [(88.0, 0.0, 0.0), (88.0, 20.0, 0.0), (86.0, 20.0, 180.0)] {
+            let cam = camera_at(p, h);
+            let reference =
+                single_scattering(p, cam, direction(vz, 0.0), direction(sz, az), 8000, 1500);
+            let ours = m
+                .sky_radiance(cam, direction(vz, 0.0), direction(sz, az))
+                .radiance;
+            let e = max_rel_err(ours, reference);
+            worst = worst.max(e);
+            assert!(
+                e < 0.03,
+                "h={h} view {vz}° sun {sz}° az {az}°: {:.2}% ({ours:?} vs {reference:?})",
+                e * 100.0
+            );
+        }
+    }
+    println!(
+        "storm horizon: worst single-scattering error {:.3}%",
+        worst * 100.0
+    );
+}

@@ -58,9 +58,18 @@ fn gpu_tables_match_cpu_tables_per_order() {
     let Some(ctx) = test_context() else { return };
     let gpu = GpuPrecomputer::new(&ctx.device, &ctx.queue);
     let mut failures = Vec::new();
-    for name in ["earth", "mars-collienne", "mars"] {
+    // The storm (τ 5) for the rays its optical depth cuts finer
+    // (path::scattering_segments). Its order 2 differs by 1.6 % at one
+    // texel, as it did before those cuts (not yet located).
+    let cases = [
+        ("earth", &[1, 2, 4][..]),
+        ("mars-collienne", &[1, 2, 4]),
+        ("mars", &[1, 2, 4]),
+        ("mars-dust-storm", &[1]),
+    ];
+    for (name, order_list) in cases {
         let params = preset(name).unwrap();
-        for orders in [1, 2, 4] {
+        for &orders in order_list {
             let settings = PrecomputeSettings {
                 resolution: TableResolution::small(),
                 ..PrecomputeSettings::with_orders(orders)

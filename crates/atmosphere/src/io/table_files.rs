@@ -20,8 +20,11 @@ use std::path::{Path, PathBuf};
 /// computed so; 5: the μs map is blended with one uniform in the sun's
 /// zenith angle, `parameterization::MU_S_ANGLE_WEIGHT`; 6: with δ-M, the
 /// single tables hold the single scattering of the chain's stronger beam
-/// too, phaseless, `precompute::delta_m_single`, not the scattering table).
-pub const FORMAT_VERSION: u32 = 6;
+/// too, phaseless, `precompute::delta_m_single`, not the scattering table;
+/// 7: the same layout, but the scattering integrals cut their rays by
+/// optical depth, `precompute::path::scattering_segments`, so the tables of
+/// thick atmospheres differ and caches of 6 must not serve them).
+pub const FORMAT_VERSION: u32 = 7;
 pub const MANIFEST: &str = "manifest.json";
 
 /// The most a `.npy` header may add to its data (the format pads it to

@@ -4,6 +4,7 @@
 
 use super::medium::CpuMedium;
 use super::order_chain::{Ground, OrderBackend, Source};
+use super::path::ExtinctionEnvelope;
 use super::radiance::PreviousOrder;
 use super::scattering_density::{DensityGroup, GroundIrradiance, PhaseKernels, ScatteringDensity};
 use super::single_scattering::SingleScattering;
@@ -28,6 +29,8 @@ pub(super) struct CpuChain<'a> {
     pub igrid: IrradianceGrid,
     /// Number of wavelength groups.
     pub groups: usize,
+    /// What the scattering integrals cut their rays by (every group's).
+    pub envelope: ExtinctionEnvelope,
 }
 
 /// Group g's radiance of an order.
@@ -71,7 +74,9 @@ impl OrderBackend for CpuChain<'_> {
     fn single_scattering(&mut self, m: &Vec<CpuMedium>) -> Result<Vec<SingleScattering>, Error> {
         let media: Vec<&CpuMedium> = m.iter().collect();
         Ok(single_scattering::compute_single_scattering(
-            &media, &self.grid,
+            &media,
+            &self.grid,
+            &self.envelope,
         ))
     }
 
@@ -82,7 +87,8 @@ impl OrderBackend for CpuChain<'_> {
     ) -> Result<(Vec<SingleScattering>, Vec<SingleScattering>), Error> {
         // One pass: the δ-M twin has the atmosphere's geometry.
         let media: Vec<&CpuMedium> = a.iter().chain(b).collect();
-        let mut s = single_scattering::compute_single_scattering(&media, &self.grid);
+        let mut s =
+            single_scattering::compute_single_scattering(&media, &self.grid, &self.envelope);
         let s_b = s.split_off(a.len());
         Ok((s, s_b))
     }
@@ -170,7 +176,10 @@ impl OrderBackend for CpuChain<'_> {
         density: &ScatteringDensity,
     ) -> Result<Vec<Table4D>, Error> {
         Ok(multiple_scattering::compute_multiple_scattering(
-            m, &self.grid, density,
+            m,
+            &self.grid,
+            density,
+            &self.envelope,
         ))
     }
 

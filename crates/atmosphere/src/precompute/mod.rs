@@ -368,6 +368,7 @@ impl Precomputer {
                 shell: groups[0].shell(),
             },
             groups: groups.len(),
+            envelope: path::ExtinctionEnvelope::of(&groups.iter().collect::<Vec<_>>()),
         };
         let c = order_chain::compute_orders(&mut backend, &groups.to_vec(), settings, progress)?;
         let mut sets = Vec::with_capacity(groups.len());
@@ -417,8 +418,11 @@ mod tests {
             medium::CpuMedium::new(&mars, &settings),
             medium::CpuMedium::new(&chain, &settings),
         ];
-        let mut single =
-            single_scattering::compute_single_scattering(&[&media[0], &media[1]], &grid);
+        let mut single = single_scattering::compute_single_scattering(
+            &[&media[0], &media[1]],
+            &grid,
+            &path::ExtinctionEnvelope::of(&[&mars]),
+        );
         let (scaled, exact) = (single.pop().unwrap(), single.pop().unwrap());
         let nus = texel_nus(&grid);
         let kept = delta_scaling::kept_fraction(&mars, &chain);

@@ -11,7 +11,7 @@
 //! for all wavelength groups: they lie side by side).
 
 use super::medium::{compute_rows, CpuMedium};
-use super::path::{trace_path, PathNode};
+use super::path::{scattering_segments, trace_path, ExtinctionEnvelope, PathNode};
 use super::scattering_density::ScatteringDensity;
 use crate::evaluate::LOG_FLOOR;
 use crate::tables::grid::{shadow_weight, MuSNuWeights, RMuWeights};
@@ -26,11 +26,13 @@ struct Node {
 }
 
 /// Radiance of order n on the scattering grid for each wavelength group,
-/// W m⁻² sr⁻¹ nm⁻¹.
+/// W m⁻² sr⁻¹ nm⁻¹. Rays are cut by `envelope`
+/// (`path::scattering_segments`).
 pub fn compute_multiple_scattering(
     media: &[CpuMedium],
     grid: &ScatteringGrid,
     density: &ScatteringDensity,
+    envelope: &ExtinctionEnvelope,
 ) -> Vec<Table4D> {
     let groups = media.len();
     let [_, n_mu, n_mus, n_nu] = grid.dims;
@@ -46,13 +48,23 @@ pub fn compute_multiple_scattering(
         let (mu, ground) = grid.texel_mu(r, i % n_mu);
         let d = grid.shell.distance_to_nearest_boundary(r, mu, ground);
         let mut path: Vec<PathNode> = Vec::new();
+        let mut segs = Vec::new();
+        scattering_segments(
+            envelope,
+            &media[0].params,
+            &media[0].quad,
+            r,
+            mu,
+            d,
+            &mut segs,
+        );
         // Per node: T(x, y) w β_R ρ_R and T(x, y) w β_M ρ_M of each
         // group's channels, [node][group · 3 + channel].
         let mut c_r: Vec<f32> = Vec::new();
         let mut c_m: Vec<f32> = Vec::new();
         let mut nodes: Vec<Node> = Vec::new();
         for (g, m) in media.iter().enumerate() {
-            trace_path(&m.params, &m.quad, r, mu, d, &mut path);
+            trace_path(&m.params, &m.quad, r, mu, &segs, &mut path);
             if g == 0 {
                 nodes = path
                     .iter()

@@ -125,8 +125,35 @@ impl RayQuadrature {
         self.max_segment_m
     }
 
-    /// The pieces of the ray (r, μ) over [0, d].
+    /// The pieces of the ray (r, μ) over [0, d]: each interval between two
+    /// cuts in [`RayQuadrature::geometric_pieces`] equal pieces.
     pub fn segments(&self, r: f64, mu: f64, d: f64, out: &mut Vec<Segment>) {
+        let mut intervals = Vec::new();
+        self.intervals(r, mu, d, &mut intervals);
+        out.clear();
+        for s in intervals {
+            let n = self.geometric_pieces(s);
+            let step = (s.t1 - s.t0) / n as f64;
+            out.extend((0..n).map(|k| Segment {
+                t0: s.t0 + k as f64 * step,
+                t1: if k + 1 == n {
+                    s.t1
+                } else {
+                    s.t0 + (k + 1) as f64 * step
+                },
+            }));
+        }
+    }
+
+    /// Pieces an interval is split into so that none is longer than
+    /// `max_segment_m`.
+    pub fn geometric_pieces(&self, s: Segment) -> usize {
+        ((s.t1 - s.t0) / self.max_segment_m).ceil().max(1.0) as usize
+    }
+
+    /// The intervals of the ray (r, μ) over [0, d] between its cuts (the
+    /// tangent point and the levels), in order, none shorter than 1e-9 d.
+    pub fn intervals(&self, r: f64, mu: f64, d: f64, out: &mut Vec<Segment>) {
         out.clear();
         if d <= 0.0 {
             return;
@@ -153,24 +180,11 @@ impl RayQuadrature {
             }
         }
         cuts.sort_by(f64::total_cmp);
-        for w in cuts.windows(2) {
-            let (a, b) = (w[0], w[1]);
-            if b - a <= 1e-9 * d {
-                continue;
-            }
-            let pieces = ((b - a) / self.max_segment_m).ceil().max(1.0) as usize;
-            let step = (b - a) / pieces as f64;
-            for k in 0..pieces {
-                out.push(Segment {
-                    t0: a + k as f64 * step,
-                    t1: if k + 1 == pieces {
-                        b
-                    } else {
-                        a + (k + 1) as f64 * step
-                    },
-                });
-            }
-        }
+        out.extend(
+            cuts.windows(2)
+                .filter(|w| w[1] - w[0] > 1e-9 * d)
+                .map(|w| Segment { t0: w[0], t1: w[1] }),
+        );
     }
 
     /// Gauss–Legendre nodes (t, weight) of one piece.

@@ -9,7 +9,7 @@
 //! set of table weights for every wavelength group.
 
 use super::medium::{compute_rows, CpuMedium};
-use super::path::{trace_path, PathNode};
+use super::path::{scattering_segments, trace_path, ExtinctionEnvelope, PathNode};
 use crate::math::exp_poly;
 use crate::tables::lookup::SunLookup;
 use crate::tables::parameterization::{ScatteringGrid, TransmittanceGrid};
@@ -30,9 +30,11 @@ pub struct SingleScattering {
 /// Per texel and node, one sun lookup's weights serve every medium, and
 /// the transmittance e^−(τ_view + τ_sun) of all media's channels is one
 /// loop of [`exp_poly`] (it vectorises; the library exp is a call each).
+/// Rays are cut by `envelope` (`path::scattering_segments`).
 pub fn compute_single_scattering(
     media: &[&CpuMedium],
     grid: &ScatteringGrid,
+    envelope: &ExtinctionEnvelope,
 ) -> Vec<SingleScattering> {
     let groups = media.len();
     let channels = 3 * groups;
@@ -71,17 +73,27 @@ pub fn compute_single_scattering(
         let (mu, ground) = grid.texel_mu(r, i % n_mu);
         let d = grid.shell.distance_to_nearest_boundary(r, mu, ground);
         let mut path = Vec::new();
+        let mut segs = Vec::new();
+        scattering_segments(
+            envelope,
+            &media[0].params,
+            &media[0].quad,
+            r,
+            mu,
+            d,
+            &mut segs,
+        );
         let mut nodes: Vec<PathNode> = Vec::new();
         // Per node: the optical depth from the camera of every medium's
         // channels, [node][group · 3 + channel].
         let mut tau_view: Vec<f64> = Vec::new();
         for (g, m) in media.iter().enumerate() {
-            trace_path(&m.params, &m.quad, r, mu, d, &mut path);
+            trace_path(&m.params, &m.quad, r, mu, &segs, &mut path);
             if g == 0 {
                 nodes = path.clone();
                 tau_view = vec![0.0; nodes.len() * channels];
             }
-            // (The same profiles cut every medium's rays alike.)
+            // (Every medium is traced on the same pieces.)
             debug_assert_eq!(path.len(), nodes.len());
             for (j, n) in path.iter().enumerate() {
                 let o = j * channels + 3 * g;

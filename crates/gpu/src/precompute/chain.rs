@@ -14,6 +14,7 @@ use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::delta_scaling::kept_fraction;
 use aresky_atmosphere::precompute::irradiance::order_one_phase_weights;
 use aresky_atmosphere::precompute::order_chain::{Ground, OrderBackend, Source};
+use aresky_atmosphere::precompute::path::ExtinctionEnvelope;
 use aresky_atmosphere::precompute::quadrature::RayQuadrature;
 use aresky_atmosphere::precompute::PrecomputeSettings;
 use aresky_atmosphere::tables::parameterization::IrradianceGrid;
@@ -39,6 +40,9 @@ pub(super) struct GpuSingle {
 pub(super) struct GpuChain<'a> {
     gpu: &'a GpuPrecomputer,
     settings: &'a PrecomputeSettings,
+    /// What the scattering integrals cut their rays by: every wavelength
+    /// group's, as the CPU's chain of all groups at once.
+    envelope: ExtinctionEnvelope,
     pub(super) encoder: wgpu::CommandEncoder,
     /// Group 0 and constants of the first medium (the atmosphere), for the
     /// steps that need only the table sizes.
@@ -52,6 +56,7 @@ impl<'a> GpuChain<'a> {
     pub(super) fn new(
         gpu: &'a GpuPrecomputer,
         settings: &'a PrecomputeSettings,
+        envelope: ExtinctionEnvelope,
         timer: Option<&GpuTimer>,
     ) -> Self {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
@@ -61,6 +66,7 @@ impl<'a> GpuChain<'a> {
         GpuChain {
             gpu,
             settings,
+            envelope,
             encoder,
             first: None,
             spare_scattering: None,
@@ -69,7 +75,13 @@ impl<'a> GpuChain<'a> {
     }
 
     fn constants(&self, m: &GpuMedium, order: u32) -> Result<PrecomputeUniform> {
-        PrecomputeUniform::new(&m.atmosphere.params, &m.quad, self.settings, order)
+        PrecomputeUniform::new(
+            &m.atmosphere.params,
+            &m.quad,
+            &self.envelope,
+            self.settings,
+            order,
+        )
     }
 
     fn uniform(&self, m: &GpuMedium, order: u32) -> Result<wgpu::Buffer> {
@@ -149,7 +161,13 @@ impl OrderBackend for GpuChain<'_> {
         let res = &self.settings.resolution;
         let atmosphere = GpuAtmosphere::new(&gpu.device, params, res)?;
         let t_quad = RayQuadrature::new(params, self.settings.transmittance_gauss_order);
-        let t_uniform = gpu.uniform(&PrecomputeUniform::new(params, &t_quad, self.settings, 1)?);
+        let t_uniform = gpu.uniform(&PrecomputeUniform::new(
+            params,
+            &t_quad,
+            &self.envelope,
+            self.settings,
+            1,
+        )?);
         self.dispatch(
             &gpu.pipelines.optical_depth,
             &gpu.atmosphere_group(&atmosphere, false),

@@ -158,6 +158,19 @@ fn field_bytes(
     (16 * r.scattering_r * r.scattering_mu_s * q.polar * (q.azimuth / 2)) as u64
 }
 
+/// The ray quadrature's constants for precompute.wgsl, from their one
+/// source (`precompute::path`).
+fn quadrature_prelude() -> String {
+    use aresky_atmosphere::precompute::path::{
+        FIRST_PIECE_OPTICAL_DEPTH, MAX_OPTICAL_PIECES, NEGLIGIBLE_OPTICAL_DEPTH,
+    };
+    format!(
+        "const FIRST_PIECE_OPTICAL_DEPTH: f32 = {FIRST_PIECE_OPTICAL_DEPTH:?};\n\
+         const NEGLIGIBLE_OPTICAL_DEPTH: f32 = {NEGLIGIBLE_OPTICAL_DEPTH:?};\n\
+         const MAX_OPTICAL_PIECES: u32 = {MAX_OPTICAL_PIECES}u;\n"
+    )
+}
+
 fn workgroups(n: u32, size: u32) -> u32 {
     n.div_ceil(size)
 }
@@ -166,8 +179,9 @@ impl GpuPrecomputer {
     /// Compiles the precomputation's pipelines for `device`.
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
         let source = format!(
-            "{}\n{}",
+            "{}\n{}\n{}",
             GpuAtmosphere::wgsl(),
+            quadrature_prelude(),
             include_str!("../shaders/precompute.wgsl")
         );
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -475,8 +489,22 @@ impl GpuPrecomputer {
         settings: &PrecomputeSettings,
         timer: Option<&GpuTimer>,
     ) -> Result<GpuAtmosphere> {
+        self.precompute_group(params, &[params], settings, timer)
+    }
+
+    /// [`Self::precompute_timed`] of one wavelength group of `groups`: its
+    /// rays are cut as the CPU cuts those of all groups at once
+    /// (`path::ExtinctionEnvelope`).
+    pub(crate) fn precompute_group(
+        &self,
+        params: &AtmosphereParameters,
+        groups: &[&AtmosphereParameters],
+        settings: &PrecomputeSettings,
+        timer: Option<&GpuTimer>,
+    ) -> Result<GpuAtmosphere> {
         self.check(params, settings)?;
-        let mut backend = chain::GpuChain::new(self, settings, timer);
+        let envelope = aresky_atmosphere::precompute::path::ExtinctionEnvelope::of(groups);
+        let mut backend = chain::GpuChain::new(self, settings, envelope, timer);
         let c = compute_orders(&mut backend, params, settings, &|_| {})?;
         let mut a = c.medium.atmosphere;
         let encoder = &mut backend.encoder;

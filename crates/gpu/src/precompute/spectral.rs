@@ -11,6 +11,7 @@
 use super::GpuPrecomputer;
 use crate::Result;
 use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::PrecomputeSettings;
 use aresky_atmosphere::spectral::{SpectralAtmosphere, SpectralModel};
 
@@ -21,12 +22,13 @@ impl GpuPrecomputer {
         atmosphere: SpectralAtmosphere,
         settings: &PrecomputeSettings,
     ) -> Result<SpectralModel> {
+        let all: Vec<&AtmosphereParameters> = atmosphere.groups.iter().collect();
         let groups = atmosphere
             .groups
             .iter()
             .map(|p| {
                 let tables = self
-                    .precompute(p, settings)?
+                    .precompute_group(p, &all, settings, None)?
                     .read_tables(&self.device, &self.queue)?;
                 Ok(AtmosphereModel::new(p.clone(), tables))
             })

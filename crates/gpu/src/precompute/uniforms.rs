@@ -5,6 +5,7 @@
 use crate::{Error, Result};
 use aresky_atmosphere::params::density::DensityProfile;
 use aresky_atmosphere::params::AtmosphereParameters;
+use aresky_atmosphere::precompute::path::ExtinctionEnvelope;
 use aresky_atmosphere::precompute::quadrature::RayQuadrature;
 use aresky_atmosphere::precompute::scattering_density::PhaseKernels;
 use aresky_atmosphere::precompute::{scattering_grid, PrecomputeSettings};
@@ -45,6 +46,8 @@ pub(super) struct PrecomputeUniform {
     mie_scattering: [f32; 4],
     mie_extinction: [f32; 4],
     absorption_extinction: [f32; 4],
+    ladder_largest: [f32; 4],
+    ladder_smallest: [f32; 4],
     profiles: [ProfileUniform; 3],
     levels: [[f32; 4]; MAX_LEVELS / 4],
     rule: [[f32; 4]; MAX_RULE],
@@ -112,6 +115,7 @@ impl PrecomputeUniform {
     pub(super) fn new(
         p: &AtmosphereParameters,
         quad: &RayQuadrature,
+        envelope: &ExtinctionEnvelope,
         settings: &PrecomputeSettings,
         order: u32,
     ) -> Result<Self> {
@@ -143,6 +147,8 @@ impl PrecomputeUniform {
             .absorption
             .as_ref()
             .map_or(glam::DVec3::ZERO, |a| a.extinction_per_m));
+        u.ladder_largest = v4(envelope.largest_per_m);
+        u.ladder_smallest = v4(envelope.smallest_per_m);
         u.profiles = [
             profile_uniform(p.rayleigh.as_ref().map(|c| &c.density), "rayleigh")?,
             profile_uniform(p.mie.as_ref().map(|c| &c.density), "mie")?,

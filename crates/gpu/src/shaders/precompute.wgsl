@@ -27,6 +27,9 @@ struct Precompute {
     mie_scattering: vec4<f32>,
     mie_extinction: vec4<f32>,
     absorption_extinction: vec4<f32>,
+    // path::ExtinctionEnvelope: Rayleigh, Mie, absorption coefficients.
+    ladder_largest: vec4<f32>,
+    ladder_smallest: vec4<f32>,
     // Rayleigh, Mie, absorption (no layers: absent).
     profiles: array<DensityProfile, 3>,
     // RayQuadrature::levels_m, 4 per entry.
@@ -167,6 +170,34 @@ fn ray_cuts(r: f32, mu: f32, d: f32) -> Cuts {
 // Number of pieces [a, b] is split into (RayQuadrature: ≤ max_segment_m).
 fn piece_count(a: f32, b: f32) -> u32 {
     return max(u32(ceil((b - a) / pc.max_segment_m)), 1u);
+}
+
+// path::ladder_piece_end (its constants come from Rust, in the prelude):
+// the end of piece k of [a, b] that starts at t0, entered at optical depth
+// `depth` of the interval's deepest channel, `tau` over [a, b].
+fn ladder_piece_end(t0: f32, a: f32, b: f32, k: u32, max_len: f32, tau: f32, depth: f32) -> f32 {
+    let len = b - a;
+    var step = max_len;
+    if tau > 0.0 {
+        step = min(max(depth, FIRST_PIECE_OPTICAL_DEPTH) / tau * len, max_len);
+    }
+    if k + 1u >= MAX_OPTICAL_PIECES || t0 + step >= b - 1e-9 * len {
+        return b;
+    }
+    return t0 + step;
+}
+
+// path::segment_density_integrals: ∫ ρ dt over [t0, t1] of the Rayleigh,
+// Mie and absorption profiles, m.
+fn segment_density_integrals(r: f32, mu: f32, rho2: f32, t0: f32, t1: f32) -> vec3<f32> {
+    let half = 0.5 * (t1 - t0);
+    let mid = 0.5 * (t1 + t0);
+    var sum = vec3<f32>(0.0);
+    for (var j = 0u; j < pc.rule_order; j++) {
+        let h = point_at(r, mu, rho2, mid + half * pc.rule[j].x).h;
+        sum += vec3<f32>(profile_density(0u, h), profile_density(1u, h), profile_density(2u, h)) * (half * pc.rule[j].y);
+    }
+    return sum;
 }
 
 // ∫ β_e dt over [t0, t1] along (r, μ) with the rule; ρ₀² = r² − bottom².
@@ -355,17 +386,27 @@ fn compute_single_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
     var ray = vec3<f32>(0.0);
     var mie = vec3<f32>(0.0);
     var depth_before = vec3<f32>(0.0);
+    // The ladder's optical depths (ExtinctionEnvelope's largest, smallest).
+    var deepest = 0.0;
+    var shallowest = 0.0;
     for (var c = 0u; c + 1u < cuts.count; c++) {
         let a = cuts.t[c];
         let b = cuts.t[c + 1u];
         if b - a <= 1e-7 * d {
             continue;
         }
-        let n = piece_count(a, b);
-        let step = (b - a) / f32(n);
-        for (var k = 0u; k < n; k++) {
-            let t0 = a + f32(k) * step;
-            let t1 = select(a + f32(k + 1u) * step, b, k + 1u == n);
+        // path::scattering_segments: the interval on the ladder, up to
+        // NEGLIGIBLE_OPTICAL_DEPTH.
+        if shallowest >= NEGLIGIBLE_OPTICAL_DEPTH {
+            break;
+        }
+        let integrals = segment_density_integrals(x.r, x.mu, x.rho2, a, b);
+        let tau = dot(pc.ladder_largest.xyz, integrals);
+        shallowest += dot(pc.ladder_smallest.xyz, integrals);
+        let max_len = (b - a) / f32(piece_count(a, b));
+        var t0 = a;
+        for (var k = 0u; k < MAX_OPTICAL_PIECES; k++) {
+            let t1 = ladder_piece_end(t0, a, b, k, max_len, tau, deepest);
             let half = 0.5 * (t1 - t0);
             let mid = 0.5 * (t1 + t0);
             for (var j = 0u; j < pc.rule_order; j++) {
@@ -381,6 +422,11 @@ fn compute_single_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
                 mie += w * profile_density(1u, h);
             }
             depth_before += segment_optical_depth(x.r, x.mu, x.rho2, t0, t1);
+            deepest += tau * (t1 - t0) / (b - a);
+            if t1 >= b {
+                break;
+            }
+            t0 = t1;
         }
     }
     let e = atmosphere.solar_irradiance.xyz;
@@ -673,17 +719,27 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
     let across = texel_sun_across(x.inu, x.mu_s);
     var l = vec3<f32>(0.0);
     var depth_before = vec3<f32>(0.0);
+    // The ladder's optical depths (ExtinctionEnvelope's largest, smallest).
+    var deepest = 0.0;
+    var shallowest = 0.0;
     for (var c = 0u; c + 1u < cuts.count; c++) {
         let a = cuts.t[c];
         let b = cuts.t[c + 1u];
         if b - a <= 1e-7 * d {
             continue;
         }
-        let n = piece_count(a, b);
-        let step = (b - a) / f32(n);
-        for (var k = 0u; k < n; k++) {
-            let t0 = a + f32(k) * step;
-            let t1 = select(a + f32(k + 1u) * step, b, k + 1u == n);
+        // path::scattering_segments: the interval on the ladder, up to
+        // NEGLIGIBLE_OPTICAL_DEPTH.
+        if shallowest >= NEGLIGIBLE_OPTICAL_DEPTH {
+            break;
+        }
+        let integrals = segment_density_integrals(x.r, x.mu, x.rho2, a, b);
+        let tau = dot(pc.ladder_largest.xyz, integrals);
+        shallowest += dot(pc.ladder_smallest.xyz, integrals);
+        let max_len = (b - a) / f32(piece_count(a, b));
+        var t0 = a;
+        for (var k = 0u; k < MAX_OPTICAL_PIECES; k++) {
+            let t1 = ladder_piece_end(t0, a, b, k, max_len, tau, deepest);
             let half = 0.5 * (t1 - t0);
             let mid = 0.5 * (t1 + t0);
             for (var j = 0u; j < pc.rule_order; j++) {
@@ -711,6 +767,11 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
                 );
             }
             depth_before += segment_optical_depth(x.r, x.mu, x.rho2, t0, t1);
+            deepest += tau * (t1 - t0) / (b - a);
+            if t1 >= b {
+                break;
+            }
+            t0 = t1;
         }
     }
     textureStore(out_3d_a, id, vec4<f32>(l, 1.0));
