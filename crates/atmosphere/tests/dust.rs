@@ -346,11 +346,12 @@ fn non_absorbing_dust_conserves_energy_at_typical_optical_depth() {
 
 #[test]
 fn non_absorbing_dust_energy_at_storm_optical_depths() {
-    // Issue 9's target is 0.995–1.005. Measured (small tables): 0.982–0.985
-    // at τ = 2 and 0.908–0.956 at τ = 5 since the 64 × 64 density and the
-    // blended μs map (1.009–1.013 and 0.943–0.995 before; 1.16–1.22 before
-    // issue 9's changes): these bounds hold what is reached.
-    for (tau, bound) in [(2.0, 0.02), (5.0, 0.10)] {
+    // Issue 9's target is 0.995–1.005. Measured (small tables): 0.983–0.991
+    // at τ = 2 and 0.927–0.974 at τ = 5 since the rays are cut by optical
+    // depth (0.982–0.985 and 0.908–0.956 before; 1.009–1.013 and
+    // 0.943–0.995 before the 64 × 64 density and the blended μs map;
+    // 1.16–1.22 before issue 9's changes): these bounds hold what is reached.
+    for (tau, bound) in [(2.0, 0.02), (5.0, 0.08)] {
         let balance = non_absorbing_dust_balance(tau);
         println!("non-absorbing dust τ={tau}: out / in = {balance:?}");
         for c in balance.to_array() {

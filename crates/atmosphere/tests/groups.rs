@@ -1,7 +1,9 @@
 //! Wavelength groups precomputed together share their geometry but must
-//! give each group exactly the tables it gets alone: bit for bit, for the
-//! spectral Mars (every group δ-M scaled) and for groups of which only
-//! some need the scaling; groups of different atmospheres are refused.
+//! give each group the tables it gets alone: bit for bit where their rays
+//! are cut alike (groups of which only some need the δ-M scaling, a warm
+//! precomputer against a cold one), within the ray quadrature's error
+//! where all groups' extinction cuts them (the spectral Mars); groups of
+//! different atmospheres are refused.
 
 use aresky_atmosphere::params::presets::preset;
 use aresky_atmosphere::params::AtmosphereParameters;
@@ -25,6 +27,54 @@ fn groups_of(params: &AtmosphereParameters, n: usize) -> Vec<AtmosphereParameter
     SpectralAtmosphere::of(params, visible_wavelengths_nm(n))
         .unwrap()
         .groups
+}
+
+/// Largest relative difference of two tables' values (over a floor of
+/// 1e-4 of the largest, as in the GPU's comparison with the CPU).
+fn worst_difference(a: &[f32], b: &[f32]) -> f64 {
+    let peak = b.iter().fold(0.0f32, |m, v| m.max(v.abs())) as f64;
+    a.iter()
+        .zip(b)
+        .map(|(&x, &y)| (x as f64 - y as f64).abs() / (y.abs() as f64).max(1e-4 * peak))
+        .fold(0.0, f64::max)
+}
+
+/// Groups computed together cut their rays by the extinction of all of
+/// them (`path::ExtinctionEnvelope`: they share their nodes), so a group
+/// alone, cut by its own, has its nodes elsewhere. Measured (spectral Mars
+/// at 6 and 15 wavelengths, small tables): up to 0.41 %, at rays that meet
+/// the ground, toward the sun's azimuth, where a piece holds the view's and
+/// the sun's transmittance at once and the two node sets sample them
+/// differently: the ray quadrature's own error, which the bound, 0.5 %, the
+/// GPU's against the CPU's, covers. Light copied from one group into
+/// another would be tens of %. The transmittance does not depend on cuts.
+fn assert_tables_of_the_same_light(together: &TableSet, alone: &TableSet, what: &str) {
+    let pairs = [
+        (
+            "scattering",
+            &together.scattering.data,
+            &alone.scattering.data,
+        ),
+        (
+            "irradiance",
+            &together.irradiance.data,
+            &alone.irradiance.data,
+        ),
+        (
+            "single Mie",
+            &together.single_mie_scattering.data,
+            &alone.single_mie_scattering.data,
+        ),
+    ];
+    for (name, a, b) in pairs {
+        let w = worst_difference(a, b);
+        println!("{what}: {name} together vs alone {w:.2e}");
+        assert!(w < 5e-3, "{what}: {name} {w:.2e}");
+    }
+    assert!(
+        together.optical_depth == alone.optical_depth,
+        "{what}: optical depth"
+    );
 }
 
 fn assert_same_tables(together: &TableSet, alone: &TableSet, what: &str) {
@@ -54,7 +104,7 @@ fn spectral_groups_computed_together_equal_each_group_alone() {
     assert_eq!(together.len(), 2);
     for (i, (g, t)) in atm.groups.iter().zip(&together).enumerate() {
         let alone = precompute(g, &s, &|_| {}).unwrap();
-        assert_same_tables(t, &alone, &format!("group {i}"));
+        assert_tables_of_the_same_light(t, &alone, &format!("group {i}"));
     }
     // The groups differ: sharing did not copy one group's light into another.
     assert!(together[0].scattering != together[1].scattering);
@@ -149,7 +199,7 @@ fn groups_together_converge_as_each_does_alone() {
     let mut matched = 0;
     for (g, (t, a)) in together.iter().zip(&alone).enumerate() {
         if orders[g] == slowest {
-            assert_same_tables(t, a, &format!("group {g}"));
+            assert_tables_of_the_same_light(t, a, &format!("group {g}"));
             matched += 1;
         }
     }

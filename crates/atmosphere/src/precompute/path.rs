@@ -114,9 +114,12 @@ pub fn ladder_piece_end(t0: f64, s: Segment, k: usize, max_len: f64, tau: f64, d
 /// The extinction coefficients (m⁻¹ at density 1) the ladder of
 /// [`scattering_segments`] reads, per component (Rayleigh scattering, Mie
 /// extinction, absorption): the largest and the smallest over every channel
-/// of every medium of one chain. The wavelength groups of a CPU chain share
-/// their nodes, and a GPU chain, one group at a time, cuts its rays from
-/// the same envelope, so both cut alike.
+/// of every wavelength group of one chain, of the atmosphere itself (a δ-M
+/// twin's Mie extinction is smaller by 1 − ω f, so its rays are cut a
+/// little finer than it needs, and stop where its own optical depth is
+/// about 20 rather than 30: e^−20 ≈ 2e-9). The wavelength groups of a CPU
+/// chain share their nodes, and a GPU chain, one group at a time, cuts its
+/// rays from the same envelope, so both cut alike.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExtinctionEnvelope {
     pub largest_per_m: DVec3,

@@ -11,6 +11,8 @@
 //! Gauss–Legendre rule. Pieces longer than `max_segment_m` (twice the
 //! thickness, at least an eighth of the horizon length) are split so that
 //! factors that vary along the ray (sunlight transmittance) are resolved too.
+//! The scattering integrals cut these intervals further where their optical
+//! depth is large (`path::scattering_segments`).
 //! The convergence is tested against brute-force integrals in `tests/`.
 
 use crate::params::AtmosphereParameters;
