@@ -47,7 +47,8 @@ fn worst_difference(a: &[f32], b: &[f32]) -> f64 {
 /// the sun's transmittance at once and the two node sets sample them
 /// differently: the ray quadrature's own error, which the bound, 0.5 %, the
 /// GPU's against the CPU's, covers. Light copied from one group into
-/// another would be tens of %. The transmittance does not depend on cuts.
+/// another would move them by the groups' own difference instead. The
+/// transmittance does not depend on the cuts.
 fn assert_tables_of_the_same_light(together: &TableSet, alone: &TableSet, what: &str) {
     let pairs = [
         (

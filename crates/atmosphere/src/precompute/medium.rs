@@ -5,7 +5,8 @@
 //! arguments): a 15-wavelength precomputation costs much less than five
 //! 3-wavelength ones.
 
-use super::quadrature::RayQuadrature;
+use super::path::{scattering_segments, ExtinctionEnvelope};
+use super::quadrature::{RayQuadrature, Segment};
 use super::{transmittance, PrecomputeSettings};
 use crate::error::{Error, Result};
 use crate::params::AtmosphereParameters;
@@ -32,6 +33,20 @@ impl CpuMedium {
             ),
             quad: RayQuadrature::new(params, settings.scattering_gauss_order),
         }
+    }
+
+    /// The pieces of a scattering integral along (r, μ) over [0, d] that
+    /// every medium of a chain shares (`path::scattering_segments`).
+    pub fn scattering_segments(
+        &self,
+        envelope: &ExtinctionEnvelope,
+        r: f64,
+        mu: f64,
+        d: f64,
+    ) -> Vec<Segment> {
+        let mut segs = Vec::new();
+        scattering_segments(envelope, &self.params, &self.quad, r, mu, d, &mut segs);
+        segs
     }
 }
 

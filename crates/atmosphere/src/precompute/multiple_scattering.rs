@@ -11,7 +11,7 @@
 //! for all wavelength groups: they lie side by side).
 
 use super::medium::{compute_rows, CpuMedium};
-use super::path::{scattering_segments, trace_path, ExtinctionEnvelope, PathNode};
+use super::path::{trace_path, ExtinctionEnvelope, PathNode};
 use super::scattering_density::ScatteringDensity;
 use crate::evaluate::LOG_FLOOR;
 use crate::tables::grid::{shadow_weight, MuSNuWeights, RMuWeights};
@@ -48,16 +48,7 @@ pub fn compute_multiple_scattering(
         let (mu, ground) = grid.texel_mu(r, i % n_mu);
         let d = grid.shell.distance_to_nearest_boundary(r, mu, ground);
         let mut path: Vec<PathNode> = Vec::new();
-        let mut segs = Vec::new();
-        scattering_segments(
-            envelope,
-            &media[0].params,
-            &media[0].quad,
-            r,
-            mu,
-            d,
-            &mut segs,
-        );
+        let segs = media[0].scattering_segments(envelope, r, mu, d);
         // Per node: T(x, y) w β_R ρ_R and T(x, y) w β_M ρ_M of each
         // group's channels, [node][group · 3 + channel].
         let mut c_r: Vec<f32> = Vec::new();

@@ -9,7 +9,7 @@
 //! set of table weights for every wavelength group.
 
 use super::medium::{compute_rows, CpuMedium};
-use super::path::{scattering_segments, trace_path, ExtinctionEnvelope, PathNode};
+use super::path::{trace_path, ExtinctionEnvelope, PathNode};
 use crate::math::exp_poly;
 use crate::tables::lookup::SunLookup;
 use crate::tables::parameterization::{ScatteringGrid, TransmittanceGrid};
@@ -73,16 +73,7 @@ pub fn compute_single_scattering(
         let (mu, ground) = grid.texel_mu(r, i % n_mu);
         let d = grid.shell.distance_to_nearest_boundary(r, mu, ground);
         let mut path = Vec::new();
-        let mut segs = Vec::new();
-        scattering_segments(
-            envelope,
-            &media[0].params,
-            &media[0].quad,
-            r,
-            mu,
-            d,
-            &mut segs,
-        );
+        let segs = media[0].scattering_segments(envelope, r, mu, d);
         let mut nodes: Vec<PathNode> = Vec::new();
         // Per node: the optical depth from the camera of every medium's
         // channels, [node][group · 3 + channel].

@@ -187,6 +187,37 @@ fn ladder_piece_end(t0: f32, a: f32, b: f32, k: u32, max_len: f32, tau: f32, dep
     return t0 + step;
 }
 
+// path::scattering_segments, walked interval by interval: the optical
+// depths so far in ExtinctionEnvelope's largest and smallest coefficients,
+// and the interval's own (largest) with its longest piece, m.
+struct Ladder {
+    deepest: f32,
+    shallowest: f32,
+    tau: f32,
+    max_len: f32,
+}
+
+// Enters the interval [a, b] of the ray (r, μ); false where the ray's
+// integral stops (NEGLIGIBLE_OPTICAL_DEPTH in the smallest coefficients).
+fn ladder_enter(l: ptr<function, Ladder>, r: f32, mu: f32, rho2: f32, a: f32, b: f32) -> bool {
+    if (*l).shallowest >= NEGLIGIBLE_OPTICAL_DEPTH {
+        return false;
+    }
+    let integrals = segment_density_integrals(r, mu, rho2, a, b);
+    (*l).tau = dot(pc.ladder_largest.xyz, integrals);
+    (*l).shallowest += dot(pc.ladder_smallest.xyz, integrals);
+    (*l).max_len = (b - a) / f32(piece_count(a, b));
+    return true;
+}
+
+// The end of piece k of [a, b], which starts at t0; the ladder's depth
+// moves past it.
+fn ladder_next(l: ptr<function, Ladder>, t0: f32, a: f32, b: f32, k: u32) -> f32 {
+    let t1 = ladder_piece_end(t0, a, b, k, (*l).max_len, (*l).tau, (*l).deepest);
+    (*l).deepest += (*l).tau * (t1 - t0) / (b - a);
+    return t1;
+}
+
 // path::segment_density_integrals: ∫ ρ dt over [t0, t1] of the Rayleigh,
 // Mie and absorption profiles, m.
 fn segment_density_integrals(r: f32, mu: f32, rho2: f32, t0: f32, t1: f32) -> vec3<f32> {
@@ -386,27 +417,19 @@ fn compute_single_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
     var ray = vec3<f32>(0.0);
     var mie = vec3<f32>(0.0);
     var depth_before = vec3<f32>(0.0);
-    // The ladder's optical depths (ExtinctionEnvelope's largest, smallest).
-    var deepest = 0.0;
-    var shallowest = 0.0;
+    var ladder = Ladder(0.0, 0.0, 0.0, 0.0);
     for (var c = 0u; c + 1u < cuts.count; c++) {
         let a = cuts.t[c];
         let b = cuts.t[c + 1u];
         if b - a <= 1e-7 * d {
             continue;
         }
-        // path::scattering_segments: the interval on the ladder, up to
-        // NEGLIGIBLE_OPTICAL_DEPTH.
-        if shallowest >= NEGLIGIBLE_OPTICAL_DEPTH {
+        if !ladder_enter(&ladder, x.r, x.mu, x.rho2, a, b) {
             break;
         }
-        let integrals = segment_density_integrals(x.r, x.mu, x.rho2, a, b);
-        let tau = dot(pc.ladder_largest.xyz, integrals);
-        shallowest += dot(pc.ladder_smallest.xyz, integrals);
-        let max_len = (b - a) / f32(piece_count(a, b));
         var t0 = a;
         for (var k = 0u; k < MAX_OPTICAL_PIECES; k++) {
-            let t1 = ladder_piece_end(t0, a, b, k, max_len, tau, deepest);
+            let t1 = ladder_next(&ladder, t0, a, b, k);
             let half = 0.5 * (t1 - t0);
             let mid = 0.5 * (t1 + t0);
             for (var j = 0u; j < pc.rule_order; j++) {
@@ -422,7 +445,6 @@ fn compute_single_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
                 mie += w * profile_density(1u, h);
             }
             depth_before += segment_optical_depth(x.r, x.mu, x.rho2, t0, t1);
-            deepest += tau * (t1 - t0) / (b - a);
             if t1 >= b {
                 break;
             }
@@ -719,27 +741,19 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
     let across = texel_sun_across(x.inu, x.mu_s);
     var l = vec3<f32>(0.0);
     var depth_before = vec3<f32>(0.0);
-    // The ladder's optical depths (ExtinctionEnvelope's largest, smallest).
-    var deepest = 0.0;
-    var shallowest = 0.0;
+    var ladder = Ladder(0.0, 0.0, 0.0, 0.0);
     for (var c = 0u; c + 1u < cuts.count; c++) {
         let a = cuts.t[c];
         let b = cuts.t[c + 1u];
         if b - a <= 1e-7 * d {
             continue;
         }
-        // path::scattering_segments: the interval on the ladder, up to
-        // NEGLIGIBLE_OPTICAL_DEPTH.
-        if shallowest >= NEGLIGIBLE_OPTICAL_DEPTH {
+        if !ladder_enter(&ladder, x.r, x.mu, x.rho2, a, b) {
             break;
         }
-        let integrals = segment_density_integrals(x.r, x.mu, x.rho2, a, b);
-        let tau = dot(pc.ladder_largest.xyz, integrals);
-        shallowest += dot(pc.ladder_smallest.xyz, integrals);
-        let max_len = (b - a) / f32(piece_count(a, b));
         var t0 = a;
         for (var k = 0u; k < MAX_OPTICAL_PIECES; k++) {
-            let t1 = ladder_piece_end(t0, a, b, k, max_len, tau, deepest);
+            let t1 = ladder_next(&ladder, t0, a, b, k);
             let half = 0.5 * (t1 - t0);
             let mid = 0.5 * (t1 + t0);
             for (var j = 0u; j < pc.rule_order; j++) {
@@ -767,7 +781,6 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
                 );
             }
             depth_before += segment_optical_depth(x.r, x.mu, x.rho2, t0, t1);
-            deepest += tau * (t1 - t0) / (b - a);
             if t1 >= b {
                 break;
             }
