@@ -268,9 +268,9 @@ fn single_scattering_of_an_optically_thick_horizon() {
     // altitude cut, which one 4-point rule integrated 25–27 % too low
     // (path::scattering_segments now splits it by optical depth; 0.4–2.2 %
     // after). Suns up to 20° from the zenith: under a sun 45° away the
-    // sunlight's e^−7 across the μs texels costs another 4–6 % (measured at
-    // every height alike), which is the table's resolution, not this
-    // quadrature.
+    // tables are another 4–6 % off at every height alike (suspected: the
+    // sunlight's e^−7 across the μs texels, read linearly by day), which
+    // this quadrature does not decide.
     let m = single_model("mars-dust-storm");
     let p = &m.params;
     let mut worst = 0.0f64;
