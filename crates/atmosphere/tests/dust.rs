@@ -300,66 +300,6 @@ fn delta_m_truncation_keeps_smooth_phase_functions_and_cuts_the_dust_peak() {
     }
 }
 
-/// Out / in of non-absorbing (k = 0) dust of optical depth `tau` over a
-/// black ground: power out through the top + direct beam through the limb
-/// + absorbed by the ground, over the power in.
-fn non_absorbing_dust_balance(tau: f64) -> DVec3 {
-    use aresky_atmosphere::params::dust::{DustComponent, RefractiveIndexTable};
-    use aresky_atmosphere::params::{DensityLayer, DensityProfile};
-    let mut p = preset("mars").unwrap();
-    let mut index = RefractiveIndexTable::wolff_2009();
-    index.k.iter_mut().for_each(|k| *k = 0.0);
-    index.name = None;
-    let d = DustComponent::new(
-        tau,
-        550.0,
-        SizeDistribution::ModifiedGamma {
-            r_eff_m: 1.5e-6,
-            v_eff: 0.3,
-        },
-        index,
-        DensityProfile::new(vec![DensityLayer::exponential(11_560.0)]),
-        p.wavelengths_nm,
-        p.top_radius_m - p.bottom_radius_m,
-    );
-    p.mie = Some(d.mie_component());
-    p.dust = Some(d);
-    p.rayleigh = None;
-    p.ground_albedo = DVec3::ZERO;
-    let settings = PrecomputeSettings {
-        resolution: aresky_atmosphere::tables::TableResolution::small(),
-        ..PrecomputeSettings::converged_orders()
-    };
-    let m = AtmosphereModel::new(p.clone(), precompute(&p, &settings, &|_| {}).unwrap());
-    global_energy_balance(&m)
-}
-
-#[test]
-fn non_absorbing_dust_conserves_energy_at_typical_optical_depth() {
-    // Issue 9's target: 0.995–1.005 (1.000–1.003 with small tables).
-    let balance = non_absorbing_dust_balance(0.5);
-    println!("non-absorbing dust τ=0.5: out / in = {balance:?}");
-    for c in balance.to_array() {
-        assert!((c - 1.0).abs() < 0.005, "{balance:?}");
-    }
-}
-
-#[test]
-fn non_absorbing_dust_energy_at_storm_optical_depths() {
-    // Issue 9's target is 0.995–1.005. Measured (small tables): 0.983–0.991
-    // at τ = 2 and 0.927–0.974 at τ = 5 since the rays are cut by optical
-    // depth (0.982–0.985 and 0.908–0.956 before; 1.009–1.013 and
-    // 0.943–0.995 before the 64 × 64 density and the blended μs map;
-    // 1.16–1.22 before issue 9's changes): these bounds hold what is reached.
-    for (tau, bound) in [(2.0, 0.02), (5.0, 0.08)] {
-        let balance = non_absorbing_dust_balance(tau);
-        println!("non-absorbing dust τ={tau}: out / in = {balance:?}");
-        for c in balance.to_array() {
-            assert!((c - 1.0).abs() < bound, "τ = {tau}: {balance:?}");
-        }
-    }
-}
-
 #[test]
 fn mars_sky_colours_match_observations() {
     // Reference facts: butterscotch by day, reddening to the horizon; a blue

@@ -40,6 +40,10 @@ pub struct Estimate {
     pub standard_error: DVec3,
     /// Mean of each order 1 … [`REPORTED_ORDERS`].
     pub orders: [DVec3; REPORTED_ORDERS],
+    /// The standard error of each order's mean.
+    pub orders_standard_error: [DVec3; REPORTED_ORDERS],
+    /// Mean of the peak-only light ([`PathSample::peak`]).
+    pub peak: DVec3,
     pub paths: u64,
 }
 
@@ -71,6 +75,8 @@ struct Sums {
     sum: DVec3,
     sum_sq: DVec3,
     orders: [DVec3; REPORTED_ORDERS],
+    orders_sq: [DVec3; REPORTED_ORDERS],
+    peak: DVec3,
 }
 
 impl Sums {
@@ -81,6 +87,10 @@ impl Sums {
         for (a, b) in self.orders.iter_mut().zip(&s.orders) {
             *a += *b;
         }
+        for (a, b) in self.orders_sq.iter_mut().zip(&s.orders) {
+            *a += *b * *b;
+        }
+        self.peak += s.peak;
     }
 
     fn merge(mut self, o: Sums) -> Sums {
@@ -90,21 +100,36 @@ impl Sums {
         for (a, b) in self.orders.iter_mut().zip(&o.orders) {
             *a += *b;
         }
+        for (a, b) in self.orders_sq.iter_mut().zip(&o.orders_sq) {
+            *a += *b;
+        }
+        self.peak += o.peak;
         self
+    }
+
+    /// The standard error of the mean of samples with this sum and sum of
+    /// squares.
+    fn standard_error(&self, sum: DVec3, sum_sq: DVec3) -> DVec3 {
+        let n = self.n.max(1) as f64;
+        let mean = sum / n;
+        let var = if self.n > 1 {
+            ((sum_sq / n - mean * mean) * (n / (n - 1.0))).max(DVec3::ZERO)
+        } else {
+            DVec3::ZERO
+        };
+        (var / n).map(f64::sqrt)
     }
 
     fn estimate(&self) -> Estimate {
         let n = self.n.max(1) as f64;
-        let mean = self.sum / n;
-        let var = if self.n > 1 {
-            ((self.sum_sq / n - mean * mean) * (n / (n - 1.0))).max(DVec3::ZERO)
-        } else {
-            DVec3::ZERO
-        };
         Estimate {
-            mean,
-            standard_error: (var / n).map(f64::sqrt),
+            mean: self.sum / n,
+            standard_error: self.standard_error(self.sum, self.sum_sq),
             orders: self.orders.map(|o| o / n),
+            orders_standard_error: std::array::from_fn(|k| {
+                self.standard_error(self.orders[k], self.orders_sq[k])
+            }),
+            peak: self.peak / n,
             paths: self.n,
         }
     }

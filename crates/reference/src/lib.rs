@@ -16,6 +16,7 @@
 //! limit ([`estimate`]). Path i of query q uses a generator seeded by
 //! (seed, q, i): answers do not depend on the number of threads.
 
+pub mod energy;
 pub mod estimate;
 pub mod medium;
 pub mod paths;
@@ -26,6 +27,8 @@ pub mod validation;
 pub use estimate::{Estimate, StopRule};
 
 use aresky_atmosphere::params::AtmosphereParameters;
+use aresky_atmosphere::precompute::delta_scaling::truncation_angles;
+use aresky_atmosphere::precompute::scattering_density::DensityQuadrature;
 use glam::DVec3;
 use medium::Medium;
 use paths::{PathSample, Start, Tracer, REPORTED_ORDERS};
@@ -35,20 +38,47 @@ pub struct Reference {
     tracer: Tracer,
 }
 
+/// The estimator's version: answers cached under another version (the
+/// validation report's truths) are run again. 2: peak-only light and the
+/// orders' standard errors.
+pub const METHOD_VERSION: u32 = 2;
+
 fn nothing() -> Estimate {
     Estimate {
         mean: DVec3::ZERO,
         standard_error: DVec3::ZERO,
         orders: [DVec3::ZERO; REPORTED_ORDERS],
+        orders_standard_error: [DVec3::ZERO; REPORTED_ORDERS],
+        peak: DVec3::ZERO,
         paths: 0,
     }
 }
 
 impl Reference {
+    /// The reference of `params`, its forward peak (for
+    /// [`Estimate::peak`]) where default tables truncate it.
     pub fn new(params: AtmosphereParameters) -> Self {
-        Reference {
-            tracer: Tracer::new(Medium::new(params)),
-        }
+        let theta_c = truncation_angles(&params, &DensityQuadrature::default());
+        Self::with_peak_angles(params, theta_c)
+    }
+
+    /// … with the forward peak θ < `theta_c` (radians, per channel; 0: no
+    /// peak), as tables of another density quadrature truncate it.
+    pub fn with_peak_angles(params: AtmosphereParameters, theta_c: DVec3) -> Self {
+        let mut tracer = Tracer::new(Medium::new(params));
+        tracer.peak_cos = DVec3::select(
+            theta_c.cmpgt(DVec3::ZERO),
+            theta_c.map(f64::cos),
+            DVec3::ONE,
+        );
+        Reference { tracer }
+    }
+
+    /// The forward peak's angle per channel (radians; 0: no peak).
+    pub fn peak_angles(&self) -> DVec3 {
+        self.tracer
+            .peak_cos
+            .map(|c| if c < 1.0 { c.acos() } else { 0.0 })
     }
 
     pub fn params(&self) -> &AtmosphereParameters {

@@ -11,7 +11,7 @@
 use crate::medium::{Flight, Medium};
 use crate::sampling::{around, cosine_hemisphere, BinnedPhase, Rng};
 use aresky_atmosphere::physics::phase::rayleigh_phase;
-use glam::DVec3;
+use glam::{BVec3, DVec3};
 use std::f64::consts::PI;
 
 /// Orders reported separately (1 … this).
@@ -29,6 +29,11 @@ const ROULETTE_AFTER: usize = 6;
 pub struct PathSample {
     pub total: DVec3,
     pub orders: [DVec3; REPORTED_ORDERS],
+    /// Orders ≥ 2 of light that was only ever scattered inside the forward
+    /// peak: every deflection, the last toward the sun included, within the
+    /// channel's peak angle ([`Tracer::peak_cos`]), and no ground. δ-M
+    /// counts this light as the unscattered beam.
+    pub peak: DVec3,
 }
 
 impl PathSample {
@@ -36,21 +41,28 @@ impl PathSample {
         PathSample {
             total: DVec3::ZERO,
             orders: [DVec3::ZERO; REPORTED_ORDERS],
+            peak: DVec3::ZERO,
         }
     }
 
     pub fn scale(&mut self, k: f64) {
         self.total *= k;
         self.orders.iter_mut().for_each(|o| *o *= k);
+        self.peak *= k;
     }
 
-    fn add(&mut self, order: usize, v: DVec3) {
+    /// Adds an event's light `v`; `peak` marks the channels where it
+    /// counts as peak-only light.
+    fn add(&mut self, order: usize, v: DVec3, peak: BVec3) {
         if !v.is_finite() {
             return;
         }
         self.total += v;
         if (1..=REPORTED_ORDERS).contains(&order) {
             self.orders[order - 1] += v;
+        }
+        if order >= 2 {
+            self.peak += DVec3::select(peak, v, DVec3::ZERO);
         }
     }
 }
@@ -60,6 +72,9 @@ pub struct Tracer {
     pub medium: Medium,
     rayleigh: BinnedPhase,
     mie: Option<BinnedPhase>,
+    /// cos θ_c per channel: a deflection by less than θ_c is inside the
+    /// forward peak (1: nothing is; see [`PathSample::peak`]).
+    pub peak_cos: DVec3,
 }
 
 /// How the first flight of a path is sampled.
@@ -83,6 +98,7 @@ impl Tracer {
             rayleigh: BinnedPhase::new(rayleigh_phase),
             mie,
             medium,
+            peak_cos: DVec3::ONE,
         }
     }
 
@@ -127,6 +143,9 @@ impl Tracer {
         let (mut x, mut d) = (origin, dir);
         let mut beta = DVec3::ONE;
         let mut first = true;
+        // The cosine of the largest deflection so far (−1 once grounded).
+        let mut widest = 1.0f64;
+        let none = BVec3::FALSE;
         for event in 1..=MAX_EVENTS {
             let (t_end, ground) = match (first, start) {
                 (true, Start::ViewSegment { length_m }) => {
@@ -149,8 +168,10 @@ impl Tracer {
                     // Next event: the sun.
                     let t_sun = m.sun_transmittance(x, sun);
                     if t_sun.max_element() > 0.0 {
-                        let f = m.scattering_phase(&c, d.dot(sun));
-                        out.add(event, beta * f * e_sun * t_sun);
+                        let nu = d.dot(sun);
+                        let f = m.scattering_phase(&c, nu);
+                        let peak = DVec3::splat(widest.min(nu)).cmpgt(self.peak_cos);
+                        out.add(event, beta * f * e_sun * t_sun, peak);
                     }
                     // Continue.
                     let (sr, sm) = (
@@ -164,6 +185,7 @@ impl Tracer {
                     let next = self.sample_direction(rng, d, w_mie);
                     let mu = d.dot(next);
                     beta *= m.scattering_phase(&c, mu) / self.direction_pdf(w_mie, mu);
+                    widest = widest.min(mu);
                     d = next;
                 }
                 Flight::Through { weight } => {
@@ -178,8 +200,9 @@ impl Tracer {
                     let cos_sun = n.dot(sun);
                     if cos_sun > 0.0 {
                         let t_sun = m.sun_transmittance(x, sun);
-                        out.add(event, beta * albedo / PI * cos_sun * e_sun * t_sun);
+                        out.add(event, beta * albedo / PI * cos_sun * e_sun * t_sun, none);
                     }
+                    widest = -1.0;
                     // Lambertian bounce: ρ/π · cos / (cos/π) = ρ.
                     beta *= albedo;
                     d = cosine_hemisphere(rng, n);

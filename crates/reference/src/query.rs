@@ -1,7 +1,11 @@
 //! `aresky truth`'s protocol: the JSON-Lines queries of `aresky query`
 //! (`sky`, `sky_to_point`, `irradiance`, `transmittance`), answered by
 //! Monte Carlo with, per channel, `radiance` (all orders; paths cut at 60
-//! events), `standard_error`, `orders` (orders 1–10) and `paths`.
+//! events), `standard_error`, `orders` (orders 1–10) and
+//! `orders_standard_error`, `peak_only` (orders ≥ 2 of light scattered
+//! only inside the forward peak, θ < `peak_angle_deg`, the angle at which
+//! default tables truncate it: the light δ-M counts as the direct beam)
+//! and `paths`.
 
 use crate::{Estimate, Reference, StopRule};
 use aresky_atmosphere::evaluate::query::{
@@ -15,13 +19,17 @@ fn arr(v: DVec3) -> Value {
     json!(v.to_array())
 }
 
-fn put_estimate(out: &mut Fields, key: &str, e: &Estimate) {
+fn put_estimate(out: &mut Fields, key: &str, e: &Estimate, peak_deg: DVec3) {
+    let list = |v: &[DVec3]| Value::Array(v.iter().map(|o| arr(*o)).collect());
     out.insert(key.into(), arr(e.mean));
     out.insert("standard_error".into(), arr(e.standard_error));
+    out.insert("orders".into(), list(&e.orders));
     out.insert(
-        "orders".into(),
-        Value::Array(e.orders.iter().map(|o| arr(*o)).collect()),
+        "orders_standard_error".into(),
+        list(&e.orders_standard_error),
     );
+    out.insert("peak_only".into(), arr(e.peak));
+    out.insert("peak_angle_deg".into(), arr(peak_deg));
     out.insert("paths".into(), json!(e.paths));
 }
 
@@ -50,6 +58,7 @@ pub fn answer(
     let datum = reference.params().bottom_radius_m;
     let camera = |name| not_underground(off_centre_position(q, name)?, name, datum);
     let position = |name| position_above_floor(q, name, datum);
+    let peak_deg = reference.peak_angles().map(f64::to_degrees);
     let mut out = Fields::new();
     match kind {
         "sky" => {
@@ -60,7 +69,7 @@ pub fn answer(
                 rule,
                 stream,
             );
-            put_estimate(&mut out, "radiance", &e);
+            put_estimate(&mut out, "radiance", &e, peak_deg);
             out.insert("transmittance".into(), arr(t));
         }
         "sky_to_point" => {
@@ -71,7 +80,7 @@ pub fn answer(
                 rule,
                 stream,
             );
-            put_estimate(&mut out, "radiance", &e);
+            put_estimate(&mut out, "radiance", &e, peak_deg);
             out.insert("transmittance".into(), arr(t));
         }
         "irradiance" => {
@@ -83,7 +92,7 @@ pub fn answer(
                 stream,
             );
             out.insert("sun".into(), arr(sun));
-            put_estimate(&mut out, "sky", &sky);
+            put_estimate(&mut out, "sky", &sky, peak_deg);
         }
         "transmittance" => {
             let t = reference.transmittance(position("from")?, position("to")?);

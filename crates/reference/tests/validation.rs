@@ -375,3 +375,53 @@ fn answers_are_reproducible_on_any_number_of_threads() {
     );
     assert_ne!(a.0.mean, c.0.mean, "another seed, other paths");
 }
+
+#[test]
+fn peak_only_light_is_the_part_of_orders_two_and_up_within_the_peak() {
+    // Transmitted light in a slab of forward-scattering aerosol over a
+    // black ground, 10° from the sun: the same 8192 paths for every peak
+    // angle, so the shares compare path by path.
+    let p = slab(1.0, 0.8);
+    let sun = sun_at(0.7);
+    let camera = DVec3::Z * (p.bottom_radius_m + 1.0);
+    let view = (sun + DVec3::new(-0.18, 0.0, 0.0)).normalize();
+    let rule = StopRule {
+        rel_error: 1e-9,
+        min_paths: 8192,
+        max_paths: 8192,
+        max_seconds: 600.0,
+        ..StopRule::default()
+    };
+    let peak = |deg: f64| {
+        let r = Reference::with_peak_angles(p.clone(), DVec3::splat(deg.to_radians()));
+        r.sky(camera, view, sun, &rule, 7).0
+    };
+    let whole = peak(180.0);
+    // Every deflection is within 180°: all of orders ≥ 2.
+    let higher = whole.mean - whole.orders[0];
+    assert!(
+        ((whole.peak - higher) / higher).abs().max_element() < 1e-9,
+        "{:?} vs {higher:?}",
+        whole.peak
+    );
+    assert_eq!(peak(0.0).peak, DVec3::ZERO, "no peak, no peak light");
+    // Wider peaks hold more: 20° holds most of g 0.8's light, while 1°
+    // holds almost none (deflections of < 1° reach a view 10° from the
+    // sun only after ten of them).
+    let shares: Vec<f64> = [1.0, 5.0, 20.0, 60.0]
+        .iter()
+        .map(|&d| {
+            let e = peak(d);
+            assert_eq!(e.mean, whole.mean, "the same paths");
+            e.peak.x / higher.x
+        })
+        .collect();
+    eprintln!("peak shares of orders ≥ 2 at 1, 5, 20, 60°: {shares:?}");
+    assert!(shares.windows(2).all(|w| w[0] <= w[1]), "{shares:?}");
+    assert!(shares[0] < 0.01 && shares[2] > 0.2, "{shares:?}");
+    // The orders' standard errors are those of their own means.
+    for k in 0..3 {
+        let (m, s) = (whole.orders[k].x, whole.orders_standard_error[k].x);
+        assert!(s > 0.0 && s < m, "order {}: {m} ± {s}", k + 1);
+    }
+}

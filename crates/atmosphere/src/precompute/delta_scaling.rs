@@ -16,6 +16,7 @@
 //! while single scattering, the sun's aureole and the direct sun use the
 //! true phase function and extinction.
 
+use super::scattering_density::DensityQuadrature;
 use crate::params::{AtmosphereParameters, MieComponent};
 use crate::physics::phase::{PhaseFunction, TabulatedPhase, TABULATED_PHASE_POINTS};
 use glam::DVec3;
@@ -90,6 +91,27 @@ pub fn delta_scaled(params: &AtmosphereParameters, theta_c: DVec3) -> Option<Atm
         density: mie.density.clone(),
     });
     Some(scaled)
+}
+
+/// θ_c per channel (radians) by the channel's own aerosol column, so that
+/// neither the grouping of the wavelengths nor the GPU, which computes the
+/// groups one by one, changes a wavelength's truncation.
+pub fn column_angles(params: &AtmosphereParameters, q: &DensityQuadrature) -> DVec3 {
+    let tau = params.aerosol_scattering_optical_depth();
+    DVec3::from_array(tau.to_array().map(|t| q.truncation_angle(t)))
+}
+
+/// The angle θ_c (radians) at which the order chain truncates each
+/// channel's aerosol peak for density quadrature `q` (its column's optical
+/// depth decides, `DensityQuadrature::truncation_angle`), 0 where it
+/// leaves the channel whole: the forward peak as the tables see it.
+pub fn truncation_angles(params: &AtmosphereParameters, q: &DensityQuadrature) -> DVec3 {
+    let Some(mie) = params.mie.as_ref() else {
+        return DVec3::ZERO;
+    };
+    let theta_c = column_angles(params, q);
+    let (_, f) = truncate_phase(&mie.phase, theta_c);
+    DVec3::select(f.cmpge(DVec3::splat(MIN_TRUNCATION)), theta_c, DVec3::ZERO)
 }
 
 /// 1 − f per channel: the share of the aerosol scattering coefficient the

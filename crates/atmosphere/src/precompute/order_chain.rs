@@ -18,7 +18,6 @@
 use super::scattering_density::DensityQuadrature;
 use super::{delta_scaling, PrecomputeSettings, Stage};
 use crate::params::AtmosphereParameters;
-use glam::DVec3;
 
 /// The radiance an order's scattering density and irradiance are computed
 /// from.
@@ -142,12 +141,7 @@ pub trait ChainParams: Sized {
 
 impl ChainParams for AtmosphereParameters {
     fn delta_scaled(&self, q: &DensityQuadrature) -> Option<Self> {
-        // Each channel by its own column, so that neither the grouping of
-        // the wavelengths nor the GPU, which computes the groups one by
-        // one, changes a wavelength's truncation.
-        let tau = self.aerosol_scattering_optical_depth();
-        let theta_c = DVec3::from_array(tau.to_array().map(|t| q.truncation_angle(t)));
-        delta_scaling::delta_scaled(self, theta_c)
+        delta_scaling::delta_scaled(self, delta_scaling::column_angles(self, q))
     }
 }
 
