@@ -4,16 +4,19 @@
 //! `docs/validation.md` with plots in `docs/images/validation/`.
 //!
 //! The truth does not depend on the tables, so its answers are kept in a
-//! cache (`docs/validation/truth.json`, keyed by atmosphere, parameters,
-//! case and precision): after a change to the tables the report reruns in
-//! minutes.
+//! cache ([`cache`]): after a change to the tables the report reruns in
+//! minutes. It also breaks the worst cases down by order ([`orders`]) and
+//! measures energy conservation ([`energy`]).
 //!
 //! ```text
 //! cargo run --release -p aresky-reference --example validate -- \
 //!     [--rel-error 0.01] [--max-seconds 3] [--atmospheres earth,mars] [--gpu]
-//!     [--resolution R,MU,MUS,NU --report other.md --images other/]
+//!     [--resolution R,MU,MUS,NU --report other.md --images other/] [--no-energy]
 //! ```
 
+mod cache;
+mod energy;
+mod orders;
 mod plot;
 
 use anyhow::{bail, Context, Result};
@@ -21,13 +24,14 @@ use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::file::to_toml_string;
 use aresky_atmosphere::params::presets::{mars_with_dust, preset};
 use aresky_atmosphere::params::AtmosphereParameters;
+use aresky_atmosphere::precompute::delta_scaling::truncation_angles;
 use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
 use aresky_reference::validation::{
     band_statistics, grid, truth_of, Camera, Case, Compared, SunBand, View,
 };
 use aresky_reference::{Reference, StopRule};
+use cache::TruthCache;
 use glam::DVec3;
-use serde_json::{json, Map, Value};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -61,6 +65,8 @@ struct Args {
     /// `--density POLAR,AZIMUTH`: the density's sphere quadrature (the
     /// kernels' ψ samples at 4 per azimuth).
     density: Option<[usize; 2]>,
+    /// The energy table (`--no-energy` leaves it out).
+    energy: bool,
 }
 
 fn parse_args() -> Result<Args> {
@@ -77,6 +83,7 @@ fn parse_args() -> Result<Args> {
         gpu: false,
         scattering: None,
         density: None,
+        energy: true,
     };
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
@@ -91,6 +98,7 @@ fn parse_args() -> Result<Args> {
             "--report" => a.report = value()?.into(),
             "--images" => a.images = value()?.into(),
             "--gpu" => a.gpu = true,
+            "--no-energy" => a.energy = false,
             "--resolution" => a.scattering = Some(sizes(&value()?, "--resolution: R,MU,MUS,NU")?),
             "--density" => a.density = Some(sizes(&value()?, "--density: POLAR,AZIMUTH")?),
             _ => bail!("unknown argument `{k}`"),
@@ -114,59 +122,6 @@ fn fnv(s: &str) -> u64 {
     s.bytes().fold(0xcbf29ce484222325, |h, b| {
         (h ^ b as u64).wrapping_mul(0x100000001b3)
     })
-}
-
-fn vec3(v: &Value) -> Option<DVec3> {
-    let a = v.as_array()?;
-    Some(DVec3::new(
-        a.first()?.as_f64()?,
-        a.get(1)?.as_f64()?,
-        a.get(2)?.as_f64()?,
-    ))
-}
-
-/// The truth's answers, cached by key.
-struct TruthCache {
-    path: PathBuf,
-    entries: Map<String, Value>,
-}
-
-impl TruthCache {
-    fn load(path: &Path) -> Result<Self> {
-        let entries = match std::fs::read_to_string(path) {
-            Ok(s) => serde_json::from_str::<Map<String, Value>>(&s)
-                .with_context(|| format!("{}: not a truth cache", path.display()))?,
-            Err(_) => Map::new(),
-        };
-        Ok(TruthCache {
-            path: path.into(),
-            entries,
-        })
-    }
-
-    fn get_or(&mut self, key: &str, run: impl FnOnce() -> (DVec3, DVec3, u64)) -> (DVec3, DVec3) {
-        if let Some(e) = self.entries.get(key) {
-            if let (Some(m), Some(s)) = (vec3(&e["mean"]), vec3(&e["standard_error"])) {
-                return (m, s);
-            }
-        }
-        let (m, s, paths) = run();
-        self.entries.insert(
-            key.into(),
-            json!({"mean": m.to_array(), "standard_error": s.to_array(), "paths": paths}),
-        );
-        (m, s)
-    }
-
-    fn save(&self) -> Result<()> {
-        if let Some(dir) = self.path.parent() {
-            std::fs::create_dir_all(dir)?;
-        }
-        let tmp = self.path.with_extension("json.tmp");
-        std::fs::write(&tmp, serde_json::to_string_pretty(&self.entries)?)?;
-        std::fs::rename(&tmp, &self.path)?;
-        Ok(())
-    }
 }
 
 /// The almucantar of the sun from 2 m: azimuths from the sun's (degrees).
@@ -211,24 +166,44 @@ struct AtmosphereResult {
     irradiance: Vec<(f64, DVec3, DVec3, DVec3)>,
     /// `sky_to_point`: (case label, truth, its σ, tables).
     segments: Vec<(String, DVec3, DVec3, DVec3)>,
+    /// The worst cases order by order.
+    by_order: Vec<orders::OrderBreakdown>,
+    /// The forward peak's angle per channel (radians; 0: no δ-M).
+    peak_angles: DVec3,
     floor: f64,
     orders: usize,
     precompute_s: f64,
 }
 
+/// The tables' settings: `--orders auto`, and the study's sizes if given.
+fn table_settings(args: &Args) -> Result<PrecomputeSettings> {
+    let mut settings = PrecomputeSettings::converged_orders();
+    if let Some([r, mu, mu_s, nu]) = args.scattering {
+        let res = &mut settings.resolution;
+        (res.scattering_r, res.scattering_mu) = (r, mu);
+        (res.scattering_mu_s, res.scattering_nu) = (mu_s, nu);
+        res.validate()?;
+    }
+    if let Some([polar, azimuth]) = args.density {
+        let q = &mut settings.density;
+        (q.polar, q.azimuth, q.kernel_azimuth_samples) = (polar, azimuth, 4 * azimuth);
+        settings.validate()?;
+    }
+    Ok(settings)
+}
+
 fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<AtmosphereResult> {
     let params = atmosphere(name)?;
     let fingerprint = format!("{:016x}", fnv(&to_toml_string(&params)));
-    let reference = Reference::new(params.clone());
+    let settings = table_settings(args)?;
+    // The peak as these tables truncate it.
+    let peak_angles = truncation_angles(&params, &settings.density);
+    let reference = Reference::with_peak_angles(params.clone(), peak_angles);
     let rule = &args.rule;
     let cases = grid(&params);
     let started = Instant::now();
     let truth = |case: &Case, cache: &mut TruthCache| {
-        let key = format!(
-            "{name} | {fingerprint} | {} | {}",
-            case.id(),
-            rule.rel_error
-        );
+        let key = truth_key(name, &fingerprint, case, rule);
         cache.get_or(&key, || {
             let e = truth_of(&reference, case, rule, fnv(&key));
             (e.mean, e.standard_error, e.paths)
@@ -280,18 +255,6 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
     cache.save()?;
     eprintln!("{name}: truth in {:.0} s", started.elapsed().as_secs_f64());
 
-    let mut settings = PrecomputeSettings::converged_orders();
-    if let Some([r, mu, mu_s, nu]) = args.scattering {
-        let res = &mut settings.resolution;
-        (res.scattering_r, res.scattering_mu) = (r, mu);
-        (res.scattering_mu_s, res.scattering_nu) = (mu_s, nu);
-        res.validate()?;
-    }
-    if let Some([polar, azimuth]) = args.density {
-        let q = &mut settings.density;
-        (q.polar, q.azimuth, q.kernel_azimuth_samples) = (polar, azimuth, 4 * azimuth);
-        settings.validate()?;
-    }
     let t0 = Instant::now();
     let tables = precompute(&params, &settings, &|_| {})?;
     let precompute_s = t0.elapsed().as_secs_f64();
@@ -306,7 +269,7 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
             tables: m.sky_radiance(g.camera, g.view, g.sun).radiance,
         }
     };
-    let rows: Vec<Compared> = cases
+    let mut rows: Vec<Compared> = cases
         .iter()
         .zip(&truths)
         .map(|(c, t)| answer(&model, c, *t))
@@ -368,6 +331,21 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
             .find(|r| r.case == noon)
             .map(|r| r.truth.min_element())
             .unwrap_or(0.0);
+    // The worst cases order by order, their truths rerun in detail.
+    let started = Instant::now();
+    let cut = orders::truncated_models(&params, &settings)?;
+    let worst = orders::worst_rows(&rows, floor, WORST_CASES);
+    let by_order = orders::breakdown(&worst, &mut rows, &params, &cut, |case| {
+        let key = truth_key(name, &fingerprint, case, rule);
+        cache.detailed_or(&key, peak_angles, || {
+            truth_of(&reference, case, rule, fnv(&key))
+        })
+    });
+    cache.save()?;
+    eprintln!(
+        "{name}: orders of the worst cases in {:.0} s",
+        started.elapsed().as_secs_f64()
+    );
     Ok(AtmosphereResult {
         name: name.into(),
         rows,
@@ -375,10 +353,24 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
         almucantar: almucantar_rows,
         irradiance,
         segments,
+        by_order,
+        peak_angles,
         floor,
         orders,
         precompute_s,
     })
+}
+
+/// The worst cases shown (and broken down by order) per atmosphere.
+const WORST_CASES: usize = 5;
+
+/// A sky case's key in the truth cache.
+fn truth_key(name: &str, fingerprint: &str, case: &Case, rule: &StopRule) -> String {
+    format!(
+        "{name} | {fingerprint} | {} | {}",
+        case.id(),
+        rule.rel_error
+    )
 }
 
 /// The GPU's tables of `settings`, read back, or None without an adapter.
@@ -456,7 +448,11 @@ fn band_cells(rows: &[Compared], floor: f64, camera: Option<fn(&Camera) -> bool>
         .join(" | ")
 }
 
-fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
+fn write_report(
+    args: &Args,
+    results: &[AtmosphereResult],
+    energy: Option<&[energy::EnergyRow]>,
+) -> Result<()> {
     let mut md = String::new();
     let r = &args.rule;
     writeln!(md, "# Validation: the tables against `aresky truth`\n")?;
@@ -650,15 +646,23 @@ fn write_report(args: &Args, results: &[AtmosphereResult]) -> Result<()> {
             .filter(|r| r.truth.min_element() > a.floor)
             .collect();
         worst.sort_by(|x, y| y.worst_error().total_cmp(&x.worst_error()));
-        for w in worst.iter().take(5) {
+        for w in worst.iter().take(WORST_CASES) {
             let e = w.relative_error() * 100.0;
             writeln!(md, "| {} | {} | {:.3e} {:.3e} {:.3e} | {:.3e} {:.3e} {:.3e} ± {:.1} % | {:+.1} {:+.1} {:+.1} % |",
                 a.name, w.case.id(), w.tables.x, w.tables.y, w.tables.z, w.truth.x, w.truth.y, w.truth.z,
                 100.0 * w.truth_rel_error(), e.x, e.y, e.z)?;
         }
     }
-    // Why the misses happen: measured diagnostics, kept beside the generator.
     writeln!(md)?;
+    let by_order: Vec<(&str, &[orders::OrderBreakdown], DVec3)> = results
+        .iter()
+        .map(|a| (a.name.as_str(), a.by_order.as_slice(), a.peak_angles))
+        .collect();
+    orders::write_section(&mut md, &by_order)?;
+    if let Some(rows) = energy {
+        energy::write_section(&mut md, rows)?;
+    }
+    // Why the misses happen: measured diagnostics, kept beside the generator.
     md.push_str(include_str!("missed.md"));
     writeln!(md, "\n## Plots\n")?;
     writeln!(md, "Error against the angle from the sun: x degrees (0–180), y error in % of the green channel (−20 to 20); one colour per sun zenith angle in the order {} (blue, orange, green, red, purple, brown, pink, cyan, olive). Almucantar: radiance (green channel, log₁₀ W m⁻² sr⁻¹ nm⁻¹) against azimuth from the sun, from 2 m at the sun's elevation; lines aresky, dots the truth; blue sun zenith 75°, orange 85°.\n", aresky_reference::validation::sun_zeniths_text())?;
@@ -771,7 +775,11 @@ fn main() -> Result<()> {
     for name in &args.atmospheres {
         results.push(run_atmosphere(name, &args, &mut cache)?);
     }
-    write_report(&args, &results)?;
+    let energy = match args.energy {
+        true => Some(energy::energy_rows(&table_settings(&args)?)?),
+        false => None,
+    };
+    write_report(&args, &results, energy.as_deref())?;
     eprintln!("wrote {}", args.report.display());
     Ok(())
 }
