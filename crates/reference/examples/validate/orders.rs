@@ -46,7 +46,7 @@ pub fn truncated_models(
             let cut = PrecomputeSettings {
                 scattering_orders: n,
                 order_tolerance: None,
-                ..settings.clone()
+                ..*settings
             };
             let tables = precompute(params, &cut, &|_| {})?;
             Ok(AtmosphereModel::new(params.clone(), tables))
