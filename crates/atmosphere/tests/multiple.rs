@@ -214,11 +214,12 @@ fn table_error(a: &[f32], reference: &[f32]) -> (f64, f64) {
     (diff / sum, worst)
 }
 
-/// `--orders auto` against a direct sum of 40 orders (no tail): the
-/// geometric tail it adds must bring the tables closer to the sum than the
-/// same orders without it. Measured (mars, small tables, 8 orders): mean
-/// 0.06 %, worst texel 7.2 % (twilight texels, where the high orders decay
-/// slowest); without the tail 0.40 % and 15.7 %.
+/// `--orders auto` against a direct sum of 40 orders (no tail): the tail
+/// it adds must bring the tables closer to the sum than the same orders
+/// without it. Measured (mars, small tables, 9 orders): mean 0.014 %,
+/// worst texel 2.9 % (twilight texels, where the high orders decay
+/// slowest); without the tail 0.34 % and 8.3 % (with one tail per group
+/// held at its last ratio, 8 orders: 0.06 % and 7.2 %).
 #[test]
 fn the_extrapolated_tail_brings_the_tables_to_a_direct_sum_of_orders() {
     let p = preset("mars").unwrap();

@@ -20,7 +20,7 @@ fn balance(tau: f64) -> DVec3 {
 
 #[test]
 fn non_absorbing_dust_conserves_energy_at_typical_optical_depth() {
-    // Issue 9's target: 0.995–1.005 (1.000–1.003 with small tables).
+    // Issue 9's target: 0.995–1.005 (0.999–1.001 with small tables).
     let b = balance(0.5);
     println!("non-absorbing dust τ=0.5: out / in = {b:?}");
     for c in b.to_array() {
@@ -31,12 +31,13 @@ fn non_absorbing_dust_conserves_energy_at_typical_optical_depth() {
 #[test]
 fn non_absorbing_dust_energy_at_storm_optical_depths() {
     // Issue 25's targets: within 0.5 % at τ 2 and 1 % at τ 5. Measured
-    // (small tables): 0.983–0.991 at τ = 2 and 0.927–0.974 at τ = 5 since
-    // the rays are cut by optical depth (0.982–0.985 and 0.908–0.956
-    // before; 1.009–1.013 and 0.943–0.995 before the 64 × 64 density and
-    // the blended μs map; 1.16–1.22 before issue 9's changes): these
-    // bounds hold what is reached.
-    for (tau, bound) in [(2.0, 0.02), (5.0, 0.08)] {
+    // (small tables): 0.987–0.990 at τ = 2 and 0.960–0.967 at τ = 5 with
+    // each channel's tail extrapolated (0.983–0.991 and 0.927–0.974 with
+    // one tail per group held at its last ratio; 0.982–0.985 and
+    // 0.908–0.956 before the rays were cut by optical depth; 1.16–1.22
+    // before issue 9's changes). Default tables: 0.993–0.994 and
+    // 0.985–0.987 (the report). These bounds hold what is reached.
+    for (tau, bound) in [(2.0, 0.015), (5.0, 0.05)] {
         let b = balance(tau);
         println!("non-absorbing dust τ={tau}: out / in = {b:?}");
         for c in b.to_array() {

@@ -23,8 +23,11 @@ use std::path::{Path, PathBuf};
 /// too, phaseless, `precompute::delta_m_single`, not the scattering table;
 /// 7: the same layout, but the scattering integrals cut their rays by
 /// optical depth, `precompute::path::scattering_segments`, so the tables of
-/// thick atmospheres differ and caches of 6 must not serve them).
-pub const FORMAT_VERSION: u32 = 7;
+/// thick atmospheres differ and caches of 6 must not serve them; 8: the
+/// same layout, but `--orders auto` adds each channel's own tail with its
+/// ratios extrapolated, `order_chain::tail_factor`, so dusty tables
+/// differ).
+pub const FORMAT_VERSION: u32 = 8;
 pub const MANIFEST: &str = "manifest.json";
 
 /// The most a `.npy` header may add to its data (the format pads it to

@@ -17,6 +17,7 @@ use crate::params::AtmosphereParameters;
 use crate::physics::phase::rayleigh_phase;
 use crate::tables::parameterization::{IrradianceGrid, ScatteringGrid};
 use crate::tables::{Table2D, Table4D};
+use glam::DVec3;
 use rayon::prelude::*;
 use std::sync::Arc;
 
@@ -45,12 +46,22 @@ fn previous<'t>(s: Source<'t, CpuChain<'_>>, g: usize) -> PreviousOrder<'t> {
 }
 
 /// Group `g`'s factor of `scale` (one per group, or one for all).
-fn group_scale(scale: &[f32], g: usize) -> f32 {
-    scale[g.min(scale.len() - 1)]
+/// Group g's per-channel factors of an accumulation (3 per group, or 3
+/// for all).
+fn group_scale(scale: &[f32], g: usize) -> [f32; 3] {
+    let g = g.min(scale.len() / 3 - 1);
+    [scale[3 * g], scale[3 * g + 1], scale[3 * g + 2]]
 }
 
-fn total_of(t: &Table4D) -> f64 {
-    t.data.iter().map(|&v| v as f64).sum()
+/// A table's sum per channel.
+fn total_of(t: &Table4D) -> DVec3 {
+    let mut sum = [0.0f64; 3];
+    for texel in t.data.chunks_exact(3) {
+        for c in 0..3 {
+            sum[c] += texel[c] as f64;
+        }
+    }
+    DVec3::from_array(sum)
 }
 
 impl OrderBackend for CpuChain<'_> {
@@ -183,7 +194,7 @@ impl OrderBackend for CpuChain<'_> {
         ))
     }
 
-    fn total(&mut self, t: Source<'_, Self>) -> Result<Vec<f64>, Error> {
+    fn total(&mut self, t: Source<'_, Self>) -> Result<Vec<DVec3>, Error> {
         Ok(match t {
             Source::Single(s) => s
                 .iter()
@@ -222,9 +233,9 @@ impl OrderBackend for CpuChain<'_> {
                     for ((sum, delta), &nu) in
                         sum.chunks_exact_mut(3).zip(delta.chunks_exact(3)).zip(nus)
                     {
-                        let f = scale / rayleigh_phase(nu) as f32;
+                        let f = 1.0 / rayleigh_phase(nu) as f32;
                         for c in 0..3 {
-                            sum[c] += delta[c] * f;
+                            sum[c] += delta[c] * (scale[c] * f);
                         }
                     }
                 });
@@ -240,8 +251,10 @@ impl OrderBackend for CpuChain<'_> {
     ) -> Result<(), Error> {
         for (g, (sum, e)) in sum.iter_mut().zip(e).enumerate() {
             let scale = group_scale(scale, g);
-            for (a, b) in sum.data.iter_mut().zip(&e.data) {
-                *a += *b * scale;
+            for (texel, e) in sum.data.chunks_exact_mut(3).zip(e.data.chunks_exact(3)) {
+                for c in 0..3 {
+                    texel[c] += e[c] * scale[c];
+                }
             }
         }
         Ok(())

@@ -18,6 +18,7 @@
 use super::scattering_density::DensityQuadrature;
 use super::{delta_scaling, PrecomputeSettings, Stage};
 use crate::params::AtmosphereParameters;
+use glam::DVec3;
 
 /// The radiance an order's scattering density and irradiance are computed
 /// from.
@@ -105,17 +106,18 @@ pub trait OrderBackend {
         m: &Self::Medium,
         density: &Self::Density,
     ) -> Result<Self::Radiance, Self::Error>;
-    /// The sum over a table's texels and channels (single: Rayleigh plus
+    /// The sum over a table's texels per channel (single: Rayleigh plus
     /// Mie, without phase), the convergence test's measure of an order:
     /// one per wavelength group.
-    fn total(&mut self, t: Source<'_, Self>) -> Result<Vec<f64>, Self::Error>;
+    fn total(&mut self, t: Source<'_, Self>) -> Result<Vec<DVec3>, Self::Error>;
     /// The scattering sum's start: the single Rayleigh scattering.
     fn scattering_sum(&mut self, single: &Self::Single) -> Result<Self::Radiance, Self::Error>;
     /// An irradiance sum's start: zero.
     fn irradiance_sum(&mut self) -> Result<Self::Irradiance, Self::Error>;
     /// sum += scale · delta / p_R(ν) (`accumulate_scattering`: the sum is
     /// stored divided by the Rayleigh phase, Bruneton's convention).
-    /// `scale`: one per wavelength group, or one for all.
+    /// `scale`: one per channel of every wavelength group (3 per group),
+    /// or three for all.
     fn accumulate_scattering(
         &mut self,
         sum: &mut Self::Radiance,
@@ -182,19 +184,27 @@ pub struct ChainTables<B: OrderBackend> {
     pub extrapolated_tail: f64,
 }
 
-/// Tracks the series of scattering orders to decide when it has converged:
-/// with r the ratio of the last two orders' radiance (summed over the
-/// table), the orders still missing are ≈ Δ_N r / (1 − r).
+/// Tracks the series of scattering orders to decide when it has converged
+/// (one series per channel: δ-M leaves a different optical depth to each,
+/// and their ratios differ). The ratio r_n of order n's radiance to order
+/// n − 1's (summed over the table) rises toward the largest eigenvalue of
+/// the scattering operator, its steps shrinking about geometrically
+/// (non-absorbing dust at τ 5: 0.862, 0.868, 0.871, 0.874 … 0.878 in red
+/// from order 10). The orders still missing are Δ_N Σ_k Π_{j ≤ k} r_{N+j},
+/// with the ratios extrapolated by Aitken's Δ² from the last three (the
+/// last ratio held, r/(1 − r), where they do not converge so): taking
+/// r_N for all of them left 3 % of that atmosphere's energy out in red.
 struct Convergence {
     accumulated: f64,
     previous_added: f64,
-    previous_ratio: f64,
+    /// The last three ratios, the newest last.
+    ratios: [f64; 3],
 }
 
 struct OrderStep {
     /// This order's share of the radiance accumulated so far.
     fraction: f64,
-    /// r / (1 − r): the remaining orders in units of this one (∞ if r ≥ 1).
+    /// The remaining orders in units of this one (∞ if they diverge).
     tail: f64,
     /// The ratio has settled (to 0.5 %, from order 8, r < 0.99): the tail
     /// estimate can be trusted.
@@ -206,7 +216,7 @@ impl Convergence {
         Convergence {
             accumulated: single_scattering_total,
             previous_added: 0.0,
-            previous_ratio: f64::INFINITY,
+            ratios: [f64::INFINITY; 3],
         }
     }
 
@@ -222,20 +232,53 @@ impl Convergence {
         } else {
             f64::INFINITY
         };
-        let steady =
-            (ratio - self.previous_ratio).abs() < 0.005 * ratio && order >= 8 && ratio < 0.99;
-        self.previous_ratio = ratio;
+        let steady = (ratio - self.ratios[2]).abs() < 0.005 * ratio && order >= 8 && ratio < 0.99;
+        self.ratios = [self.ratios[1], self.ratios[2], ratio];
         self.previous_added = added;
         OrderStep {
             fraction,
-            tail: if ratio < 1.0 {
-                ratio / (1.0 - ratio)
-            } else {
-                f64::INFINITY
-            },
+            tail: tail_factor(self.ratios),
             steady,
         }
     }
+}
+
+/// Every channel of every group's totals, in order.
+fn channels(totals: &[DVec3]) -> impl Iterator<Item = f64> + '_ {
+    totals.iter().flat_map(|t| t.to_array())
+}
+
+/// Σ_k Π_{j ≤ k} r_j of the ratios to come, from the last three (see
+/// [`Convergence`]): r_j = r∞ − (r∞ − r_N) q^j with q the ratio of the last
+/// two steps and r∞ = r_N + Δr_N q / (1 − q); r_N / (1 − r_N) where the
+/// steps do not shrink; ∞ if the ratios reach 1.
+fn tail_factor([r0, r1, r2]: [f64; 3]) -> f64 {
+    // NaN or ≥ 1: the orders do not fall.
+    if r2.is_nan() || r2 >= 1.0 {
+        return f64::INFINITY;
+    }
+    let (d1, d2) = (r1 - r0, r2 - r1);
+    let q = if d1.is_finite() && d1 > 0.0 && d2 > 0.0 && d2 < d1 {
+        d2 / d1
+    } else {
+        return r2 / (1.0 - r2);
+    };
+    let limit = r2 + d2 * q / (1.0 - q);
+    if limit >= 1.0 {
+        return f64::INFINITY;
+    }
+    let (mut sum, mut product, mut step) = (0.0, 1.0, limit - r2);
+    // Terms fall at least like r_N^k: 1e-12 of the sum within a few
+    // thousand terms for r < 0.99.
+    for _ in 0..100_000 {
+        step *= q;
+        product *= limit - step;
+        sum += product;
+        if product < 1e-12 * sum {
+            break;
+        }
+    }
+    sum
 }
 
 /// Runs the chain of orders on backend `b`. `progress` is told each stage
@@ -268,15 +311,16 @@ pub fn compute_orders<B: OrderBackend>(
     let mut scattering = b.scattering_sum(&single)?;
     let mut irradiance = b.irradiance_sum()?;
     let track = B::CHEAP_TOTALS || settings.order_tolerance.is_some();
-    // The whole series (the order shares reported) and each group's: the
-    // groups stop together once every one has converged, each with its
-    // own tail (their ratios differ: dust absorbs more in the blue).
+    // The whole series (the order shares reported) and each channel's of
+    // each group: they stop together once every one has converged, each
+    // with its own tail (their ratios differ: dust absorbs more in the
+    // blue, and δ-M truncates each channel's peak by its own share).
     let mut convergence = match track {
         true => {
             let totals = b.total(Source::Single(&single))?;
             Some((
-                Convergence::new(totals.iter().sum()),
-                totals.into_iter().map(Convergence::new).collect::<Vec<_>>(),
+                Convergence::new(totals.iter().map(|t| t.element_sum()).sum()),
+                channels(&totals).map(Convergence::new).collect::<Vec<_>>(),
             ))
         }
         false => None,
@@ -308,10 +352,10 @@ pub fn compute_orders<B: OrderBackend>(
                 2 => b.indirect_irradiance(&medium, Source::Single(&single))?,
                 _ => b.indirect_irradiance(chain, source)?,
             };
-            b.accumulate_irradiance(&mut irradiance, &e, &[1.0])?;
+            b.accumulate_irradiance(&mut irradiance, &e, &[1.0; 3])?;
             let delta = b.multiple_scattering(chain, &density)?;
             drop(density);
-            b.accumulate_scattering(&mut scattering, &delta, &[1.0])?;
+            b.accumulate_scattering(&mut scattering, &delta, &[1.0; 3])?;
             // The ground of the scaled chain is lit by its own sun.
             let e = match (n, &scaled) {
                 (2, Some(_)) => b.indirect_irradiance(chain, Source::Single(chain_single))?,
@@ -320,11 +364,12 @@ pub fn compute_orders<B: OrderBackend>(
             scaled_single = None;
             if let Some((whole, groups)) = convergence.as_mut() {
                 let added = b.total(Source::Multiple(&delta))?;
-                order_contributions.push(whole.add(n, added.iter().sum()).fraction);
+                let sum = added.iter().map(|t| t.element_sum()).sum();
+                order_contributions.push(whole.add(n, sum).fraction);
                 let steps: Vec<OrderStep> = groups
                     .iter_mut()
-                    .zip(&added)
-                    .map(|(c, a)| c.add(n, *a))
+                    .zip(channels(&added))
+                    .map(|(c, a)| c.add(n, a))
                     .collect();
                 if let Some(tol) = settings.order_tolerance {
                     if steps.iter().all(|s| s.fraction == 0.0) {
@@ -333,8 +378,8 @@ pub fn compute_orders<B: OrderBackend>(
                     let done =
                         |s: &OrderStep| s.fraction == 0.0 || s.fraction * s.tail < tol || s.steady;
                     if steps.iter().all(done) {
-                        // Each group's remaining orders as a geometric
-                        // series of this one.
+                        // Each channel's remaining orders in units of
+                        // this one.
                         let scales: Vec<f32> = steps
                             .iter()
                             .map(|s| {
@@ -371,4 +416,43 @@ pub fn compute_orders<B: OrderBackend>(
         order_contributions,
         extrapolated_tail,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tail_factor;
+
+    /// Σ_{k ≥ 1} Π_{j ≤ k} r(j), summed directly.
+    fn direct(r: impl Fn(usize) -> f64) -> f64 {
+        let (mut sum, mut product) = (0.0, 1.0);
+        for j in 1..100_000 {
+            product *= r(j);
+            sum += product;
+        }
+        sum
+    }
+
+    #[test]
+    fn steady_ratios_give_the_geometric_tail() {
+        let r = 0.8;
+        assert!((tail_factor([r, r, r]) - r / (1.0 - r)).abs() < 1e-12);
+        assert!((tail_factor([f64::INFINITY, f64::INFINITY, r]) - 4.0).abs() < 1e-12);
+        assert_eq!(tail_factor([0.9, 0.95, 1.0]), f64::INFINITY);
+    }
+
+    #[test]
+    fn ratios_rising_geometrically_are_extrapolated_to_their_limit() {
+        // r_j = r∞ − d q^j, the last three known (j = −2, −1, 0): about
+        // non-absorbing dust at τ 5 in red, stopped at order 12.
+        let (limit, d, q) = (0.878_f64, 0.007, 0.7_f64);
+        let r = |j: i32| limit - d * q.powi(j);
+        let got = tail_factor([r(-2), r(-1), r(0)]);
+        let want = direct(|j| r(j as i32));
+        assert!((got / want - 1.0).abs() < 1e-9, "{got} vs {want}");
+        // The last ratio held would be 5 % short here.
+        let held = r(0) / (1.0 - r(0));
+        assert!(held < 0.96 * want, "{held} vs {want}");
+        // Ratios that rise toward 1 or beyond: no tail to trust.
+        assert_eq!(tail_factor([0.96, 0.98, 0.995]), f64::INFINITY);
+    }
 }

@@ -18,6 +18,7 @@ use aresky_atmosphere::precompute::path::ExtinctionEnvelope;
 use aresky_atmosphere::precompute::quadrature::RayQuadrature;
 use aresky_atmosphere::precompute::PrecomputeSettings;
 use aresky_atmosphere::tables::parameterization::IrradianceGrid;
+use glam::DVec3;
 use std::sync::Arc;
 use wgpu::util::DeviceExt;
 
@@ -120,7 +121,7 @@ impl<'a> GpuChain<'a> {
 
     /// The first medium's group and constants of `order` with factor
     /// `scale`: for the steps that need only the table sizes.
-    fn sizes_step(&self, order: u32, scale: f32) -> Result<(wgpu::BindGroup, wgpu::Buffer)> {
+    fn sizes_step(&self, order: u32, scale: [f32; 3]) -> Result<(wgpu::BindGroup, wgpu::Buffer)> {
         let (group, u) = self
             .first
             .as_ref()
@@ -400,10 +401,11 @@ impl OrderBackend for GpuChain<'_> {
         Ok(out)
     }
 
-    fn total(&mut self, t: Source<'_, Self>) -> Result<Vec<f64>> {
+    fn total(&mut self, t: Source<'_, Self>) -> Result<Vec<DVec3>> {
         let gpu = self.gpu;
         let res = &self.settings.resolution;
-        let rows = (res.scattering_mu * res.scattering_r) as u64;
+        // Three channels per (r, μ) row.
+        let rows = 3 * (res.scattering_mu * res.scattering_r) as u64;
         let storage = |usage| {
             gpu.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("aresky table total"),
@@ -414,7 +416,7 @@ impl OrderBackend for GpuChain<'_> {
         };
         let sums = storage(wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC);
         let read = storage(wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST);
-        let (group, u) = self.sizes_step(Self::order_of(t), 1.0)?;
+        let (group, u) = self.sizes_step(Self::order_of(t), [1.0; 3])?;
         let (a, b) = Self::inputs(gpu, t);
         self.dispatch(
             &gpu.pipelines.table_total,
@@ -437,7 +439,11 @@ impl OrderBackend for GpuChain<'_> {
         self.submit();
         let bytes = crate::transfer::map_read(&gpu.device, &read)?;
         let values: &[f32] = bytemuck::cast_slice(&bytes);
-        Ok(vec![values.iter().map(|&v| v as f64).sum()])
+        let mut sum = DVec3::ZERO;
+        for row in values.chunks_exact(3) {
+            sum += DVec3::new(row[0] as f64, row[1] as f64, row[2] as f64);
+        }
+        Ok(vec![sum])
     }
 
     fn scattering_sum(&mut self, single: &GpuSingle) -> Result<wgpu::Texture> {
@@ -469,7 +475,7 @@ impl OrderBackend for GpuChain<'_> {
         delta: &wgpu::Texture,
         scale: &[f32],
     ) -> Result<()> {
-        let (group, u) = self.sizes_step(3, scale[0])?;
+        let (group, u) = self.sizes_step(3, [scale[0], scale[1], scale[2]])?;
         let out = match self.spare_scattering.take() {
             Some(t) => t,
             None => texture_3d(
@@ -500,7 +506,7 @@ impl OrderBackend for GpuChain<'_> {
         e: &wgpu::Texture,
         scale: &[f32],
     ) -> Result<()> {
-        let (group, u) = self.sizes_step(3, scale[0])?;
+        let (group, u) = self.sizes_step(3, [scale[0], scale[1], scale[2]])?;
         let out = match self.spare_irradiance.take() {
             Some(t) => t,
             None => texture(

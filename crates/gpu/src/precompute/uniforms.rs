@@ -48,6 +48,8 @@ pub(super) struct PrecomputeUniform {
     absorption_extinction: [f32; 4],
     ladder_largest: [f32; 4],
     ladder_smallest: [f32; 4],
+    /// The per-channel factors of an accumulation (1, or the tail's).
+    scale: [f32; 4],
     profiles: [ProfileUniform; 3],
     levels: [[f32; 4]; MAX_LEVELS / 4],
     rule: [[f32; 4]; MAX_RULE],
@@ -59,11 +61,9 @@ pub(super) struct PrecomputeUniform {
     density_azimuth: u32,
     irradiance_polar: u32,
     irradiance_azimuth: u32,
-    /// The factor of an accumulation (1, or a geometric tail's).
-    scale: f32,
     /// View nodes of the phase kernels (`PhaseKernels::view_count`).
     kernel_views: u32,
-    _pad: [u32; 2],
+    _pad: [u32; 3],
     /// `ScatteringGrid::texel_mu_s` of every μs index, 4 per entry.
     mu_s_texels: [[f32; 4]; MAX_MU_S / 4],
 }
@@ -106,9 +106,9 @@ impl PrecomputeUniform {
         self
     }
 
-    /// The same constants with another accumulation factor.
-    pub(super) fn with_scale(mut self, scale: f32) -> Self {
-        self.scale = scale;
+    /// The same constants with other per-channel accumulation factors.
+    pub(super) fn with_scale(mut self, scale: [f32; 3]) -> Self {
+        self.scale = [scale[0], scale[1], scale[2], 0.0];
         self
     }
 
@@ -168,7 +168,7 @@ impl PrecomputeUniform {
         u.density_azimuth = settings.density.azimuth as u32;
         u.irradiance_polar = settings.irradiance_polar as u32;
         u.irradiance_azimuth = settings.irradiance_azimuth as u32;
-        u.scale = 1.0;
+        u.scale = [1.0; 4];
         u.kernel_views = PhaseKernels::view_count(&settings.density) as u32;
         let grid = scattering_grid(p, &settings.resolution);
         for i in 0..settings.resolution.scattering_mu_s.min(MAX_MU_S) {

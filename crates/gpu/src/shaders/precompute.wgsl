@@ -30,6 +30,8 @@ struct Precompute {
     // path::ExtinctionEnvelope: Rayleigh, Mie, absorption coefficients.
     ladder_largest: vec4<f32>,
     ladder_smallest: vec4<f32>,
+    // The per-channel factors of an accumulation (1, or the tail's).
+    scale: vec4<f32>,
     // Rayleigh, Mie, absorption (no layers: absent).
     profiles: array<DensityProfile, 3>,
     // RayQuadrature::levels_m, 4 per entry.
@@ -45,8 +47,6 @@ struct Precompute {
     density_azimuth: u32,
     irradiance_polar: u32,
     irradiance_azimuth: u32,
-    // The factor of an accumulation (1, or a geometric tail's).
-    scale: f32,
     // View nodes of the phase kernels (PhaseKernels::view_count).
     kernel_views: u32,
     // ScatteringGrid::texel_mu_s of every μs index, 4 per entry.
@@ -817,7 +817,7 @@ fn accumulate_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
         return;
     }
     let x = texel_of(id);
-    let sum = textureLoad(in_3d_a, id, 0).rgb + textureLoad(in_3d_b, id, 0).rgb * (pc.scale / rayleigh_phase(x.nu));
+    let sum = textureLoad(in_3d_a, id, 0).rgb + textureLoad(in_3d_b, id, 0).rgb * (pc.scale.rgb / rayleigh_phase(x.nu));
     textureStore(out_3d_a, id, vec4<f32>(sum, 1.0));
 }
 
@@ -828,13 +828,14 @@ fn accumulate_irradiance(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= dims.x || id.y >= dims.y {
         return;
     }
-    let sum = textureLoad(in_2d, id.xy, 0).rgb + textureLoad(in_2d_b, id.xy, 0).rgb * pc.scale;
+    let sum = textureLoad(in_2d, id.xy, 0).rgb + textureLoad(in_2d_b, id.xy, 0).rgb * pc.scale.rgb;
     textureStore(out_2d, id.xy, vec4<f32>(sum, 1.0));
 }
 
 // OrderBackend::total, per (μ, r) row of the scattering table: the sum of
-// in_3d_a's texels and channels (plus in_3d_b's, order 2: the single
-// tables) into density[ir · n_μ + iμ]; the CPU adds the rows up.
+// in_3d_a's texels per channel (plus in_3d_b's, order 2: the single
+// tables) into density[3 (ir · n_μ + iμ) + channel]; the CPU adds the
+// rows up.
 @compute @workgroup_size(8, 8, 1)
 fn table_total(@builtin(global_invocation_id) id: vec3<u32>) {
     let d = atmosphere.scattering_dims;
@@ -849,5 +850,8 @@ fn table_total(@builtin(global_invocation_id) id: vec3<u32>) {
             s += textureLoad(in_3d_b, p, 0).rgb;
         }
     }
-    density[id.y * d.y + id.x] = s.x + s.y + s.z;
+    let row = 3u * (id.y * d.y + id.x);
+    density[row] = s.x;
+    density[row + 1u] = s.y;
+    density[row + 2u] = s.z;
 }
