@@ -4,7 +4,10 @@
 //! shares only the atmosphere parameters and the physics functions
 //! (densities, phase functions, Mie) with the rest of aresky — nothing of
 //! the tables, their parameterisation or their evaluation — so it can judge
-//! them.
+//! them. Two diagnostics look at the tables' side without entering the
+//! estimate: the angle at which the tables truncate the forward peak, to
+//! sort out the light scattered only inside it ([`Estimate::peak`]), and
+//! the energy balance of a set of tables ([`energy`]).
 //!
 //! Model: a spherical planet (the ground sphere, Lambertian with the
 //! atmosphere's albedo), the atmosphere's Rayleigh, Mie (every phase model)

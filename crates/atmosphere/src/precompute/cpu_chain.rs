@@ -45,8 +45,7 @@ fn previous<'t>(s: Source<'t, CpuChain<'_>>, g: usize) -> PreviousOrder<'t> {
     }
 }
 
-/// Group `g`'s factor of `scale` (one per group, or one for all).
-/// Group g's per-channel factors of an accumulation (3 per group, or 3
+/// Group `g`'s per-channel factors of an accumulation (3 per group, or 3
 /// for all).
 fn group_scale(scale: &[f32], g: usize) -> [f32; 3] {
     let g = g.min(scale.len() / 3 - 1);

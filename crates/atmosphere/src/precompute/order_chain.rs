@@ -189,7 +189,7 @@ pub struct ChainTables<B: OrderBackend> {
 /// and their ratios differ). The ratio r_n of order n's radiance to order
 /// n − 1's (summed over the table) rises toward the largest eigenvalue of
 /// the scattering operator, its steps shrinking about geometrically
-/// (non-absorbing dust at τ 5: 0.862, 0.868, 0.871, 0.874 … 0.878 in red
+/// (non-absorbing dust at τ 5: 0.863, 0.868, 0.871, 0.874 … 0.878 in red
 /// from order 10). The orders still missing are Δ_N Σ_k Π_{j ≤ k} r_{N+j},
 /// with the ratios extrapolated by Aitken's Δ² from the last three (the
 /// last ratio held, r/(1 − r), where they do not converge so): taking
