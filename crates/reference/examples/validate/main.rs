@@ -640,13 +640,8 @@ fn write_report(
     writeln!(md, "| atmosphere | case | tables (R G B) | truth | error |")?;
     writeln!(md, "|---|---|---|---|---|")?;
     for a in results {
-        let mut worst: Vec<&Compared> = a
-            .rows
-            .iter()
-            .filter(|r| r.truth.min_element() > a.floor)
-            .collect();
-        worst.sort_by(|x, y| y.worst_error().total_cmp(&x.worst_error()));
-        for w in worst.iter().take(WORST_CASES) {
+        for i in orders::worst_rows(&a.rows, a.floor, WORST_CASES) {
+            let w = &a.rows[i];
             let e = w.relative_error() * 100.0;
             writeln!(md, "| {} | {} | {:.3e} {:.3e} {:.3e} | {:.3e} {:.3e} {:.3e} ± {:.1} % | {:+.1} {:+.1} {:+.1} % |",
                 a.name, w.case.id(), w.tables.x, w.tables.y, w.tables.z, w.truth.x, w.truth.y, w.truth.z,
