@@ -66,22 +66,30 @@ pub fn truncate_phase(phase: &PhaseFunction, theta_c: DVec3) -> (PhaseFunction, 
     )
 }
 
+/// The channels worth truncating at `theta_c` (radians, per channel): their
+/// angles (0 for a channel left whole, f < [`MIN_TRUNCATION`]), the
+/// flat-topped phase function and f, as [`truncate_phase`] gives them.
+fn truncation(phase: &PhaseFunction, theta_c: DVec3) -> (DVec3, PhaseFunction, DVec3) {
+    let (cut, f) = truncate_phase(phase, theta_c);
+    let worth = f.cmpge(DVec3::splat(MIN_TRUNCATION));
+    let angles = DVec3::select(worth, theta_c, DVec3::ZERO);
+    // Again only if some channel is to be left whole (dust: none is).
+    if worth.all() || !worth.any() {
+        return (angles, cut, f);
+    }
+    let (cut, f) = truncate_phase(phase, angles);
+    (angles, cut, f)
+}
+
 /// The atmosphere the orders ≥ 2 are computed in, or None if its aerosols
 /// have no peak narrower than `theta_c` (radians, per channel) worth
 /// truncating in any channel.
 pub fn delta_scaled(params: &AtmosphereParameters, theta_c: DVec3) -> Option<AtmosphereParameters> {
     let mie = params.mie.as_ref()?;
-    let (phase, f) = truncate_phase(&mie.phase, theta_c);
-    let worth = f.cmpge(DVec3::splat(MIN_TRUNCATION));
-    if !worth.any() {
+    let (angles, phase, f) = truncation(&mie.phase, theta_c);
+    if angles == DVec3::ZERO {
         return None;
     }
-    // Again only if some channel is to be left whole (dust: none is).
-    let (phase, f) = if worth.all() {
-        (phase, f)
-    } else {
-        truncate_phase(&mie.phase, DVec3::select(worth, theta_c, DVec3::ZERO))
-    };
     let mut scaled = params.clone();
     scaled.dust = None;
     scaled.mie = Some(MieComponent {
@@ -109,9 +117,7 @@ pub fn truncation_angles(params: &AtmosphereParameters, q: &DensityQuadrature) -
     let Some(mie) = params.mie.as_ref() else {
         return DVec3::ZERO;
     };
-    let theta_c = column_angles(params, q);
-    let (_, f) = truncate_phase(&mie.phase, theta_c);
-    DVec3::select(f.cmpge(DVec3::splat(MIN_TRUNCATION)), theta_c, DVec3::ZERO)
+    truncation(&mie.phase, column_angles(params, q)).0
 }
 
 /// 1 − f per channel: the share of the aerosol scattering coefficient the
