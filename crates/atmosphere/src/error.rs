@@ -23,6 +23,10 @@ pub enum Error {
     /// A table file exists but is not what the manifest says it is.
     #[error("table file {}: {reason}", path.display())]
     TableFile { path: PathBuf, reason: String },
+    /// The caller's progress callback asked the precomputation to stop
+    /// (`precompute::Progress`).
+    #[error("precomputation cancelled")]
+    Cancelled,
 }
 
 impl Error {

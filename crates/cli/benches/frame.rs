@@ -4,8 +4,8 @@
 //! built anew each frame, the CPU ray marcher and the CPU atmosphere pass
 //! (PNG encoding left out). The stages' mean times are printed after.
 
-use aresky_cli::options::PrecomputeDevice;
-use aresky_cli::render::{load_model, load_scene};
+use aresky_cli::options::{Device, TableArgs};
+use aresky_cli::render::{load_scene, scene_model};
 use aresky_pipeline::{Backend, FramePipeline};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::cell::RefCell;
@@ -13,8 +13,16 @@ use std::cell::RefCell;
 fn frame(c: &mut Criterion) {
     let mut scene = load_scene("mars-noon").expect("built-in scene");
     (scene.camera.width, scene.camera.height) = (1920, 1080);
-    let (_, _, model, _) = load_model(&scene, "default", false, PrecomputeDevice::Cpu, None, true)
-        .expect("the scene's atmosphere");
+    let tables = TableArgs {
+        resolution: "default".into(),
+        no_cache: false,
+        wavelengths: None,
+        precompute_device: Device::Cpu,
+    };
+    let model = scene_model(&scene, &tables, true)
+        .expect("the scene's atmosphere")
+        .1
+        .model;
     let (camera, sun) = scene.at_frame(0, 1).expect("the scene's sun");
     let mut pipeline = FramePipeline::new(model, Backend::Cpu);
     let stages = RefCell::new(Vec::new());

@@ -2,15 +2,12 @@
 //! the cache, and the progress bar.
 
 use anyhow::{bail, Context, Result};
-use aresky_atmosphere::evaluate::AtmosphereModel;
-use aresky_atmosphere::io::cache::{cache_dir, load_or_compute_groups_with, CacheOutcome};
-use aresky_atmosphere::params::presets::preset_or_file;
 use aresky_atmosphere::params::AtmosphereParameters;
-use aresky_atmosphere::precompute::{precompute_groups, PrecomputeSettings, Stage};
-use aresky_atmosphere::spectral::luminance::luminance_model;
-use aresky_atmosphere::spectral::{visible_wavelengths_nm, SpectralAtmosphere, SpectralModel};
-use aresky_atmosphere::tables::{TableResolution, TableSet};
+use aresky_atmosphere::precompute::{PrecomputeSettings, Stage};
+use aresky_atmosphere::spectral::visible_wavelengths_nm;
+use aresky_atmosphere::tables::TableResolution;
 use aresky_frame::tonemap::Quantise;
+use aresky_model::{AtmosphereRecipe, Built, CacheMode, Field, Source};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -105,57 +102,13 @@ impl OutputColorArgs {
     }
 }
 
-/// The most wavelengths `--wavelengths` takes (each 3 cost one table set).
-pub const MAX_WAVELENGTHS: usize = 96;
+pub use aresky_model::recipe::MAX_WAVELENGTHS;
+pub use aresky_model::{Device, Wavelengths};
 
-/// The wavelengths of atmospheres with a spectral form when none are asked
-/// for (Bruneton 2017's and CosmoScout VR's 15, 360–830 nm).
-pub const DEFAULT_WAVELENGTHS: usize = aresky_atmosphere::spectral::SPECTRAL_WAVELENGTHS;
-
-/// `--wavelengths`: N wavelengths from 360 to 830 nm in CIE colour, or
-/// `rgb`: the atmosphere's own three, written out as R, G, B.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Wavelengths {
-    Rgb,
-    Spectral(usize),
-}
-
-impl std::str::FromStr for Wavelengths {
-    type Err = String;
-    fn from_str(s: &str) -> std::result::Result<Self, String> {
-        if s.eq_ignore_ascii_case("rgb") {
-            return Ok(Wavelengths::Rgb);
-        }
-        match s.parse::<i64>() {
-            Ok(n) if (3..=MAX_WAVELENGTHS as i64).contains(&n) => {
-                Ok(Wavelengths::Spectral(n as usize))
-            }
-            Ok(n) => Err(format!("{n}: expected 3 to {MAX_WAVELENGTHS}, or rgb")),
-            Err(_) => Err(format!("`{s}`: expected a number of wavelengths or rgb")),
-        }
-    }
-}
-
-impl std::fmt::Display for Wavelengths {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Wavelengths::Rgb => write!(f, "rgb"),
-            Wavelengths::Spectral(n) => write!(f, "{n}"),
-        }
-    }
-}
-
-/// The wavelength count for `params`: as asked, or by default
-/// [`DEFAULT_WAVELENGTHS`] for the atmospheres with a spectral form and
-/// their own three (None) for the others.
+/// The wavelength count for `params` of `--wavelengths` (None: the
+/// atmosphere's own three; [`Wavelengths::count_for`]).
 pub fn wavelengths_for(asked: Option<Wavelengths>, params: &AtmosphereParameters) -> Option<usize> {
-    match asked {
-        Some(Wavelengths::Rgb) => None,
-        Some(Wavelengths::Spectral(n)) => Some(n),
-        None => {
-            aresky_atmosphere::spectral::has_spectral_form(params).then_some(DEFAULT_WAVELENGTHS)
-        }
-    }
+    asked.unwrap_or_default().count_for(params)
 }
 
 /// Parses a whole number ≥ 0 for an option that takes hyphen values (so
@@ -170,6 +123,51 @@ pub fn whole_number<T: std::str::FromStr>(s: &str) -> std::result::Result<T, Str
         .map_err(|_| format!("`{s}`: expected a whole number ≥ 0"))
 }
 
+/// How the tables are made, for every command that has them: the part of
+/// a recipe that a scene does not say.
+#[derive(Args, Debug, Clone)]
+pub struct TableArgs {
+    /// Table sizes: `default`, `small`, or R,MU,MUS,NU for the scattering
+    /// table (2D tables keep their default sizes).
+    #[arg(long, default_value = "default", allow_hyphen_values = true)]
+    pub resolution: String,
+    /// Recompute the tables even if the cache has them (and store them).
+    #[arg(long)]
+    pub no_cache: bool,
+    /// N wavelengths (360–830 nm) in CIE colour, linear sRGB out
+    /// (Bruneton's precomputed luminance), or `rgb`: the atmosphere's own
+    /// three as R, G, B. Default: 15 for earth and the Mars presets, rgb otherwise.
+    #[arg(long, allow_hyphen_values = true)]
+    pub wavelengths: Option<Wavelengths>,
+    /// Where tables missing from the cache are computed: `auto` (a GPU
+    /// that is not a CPU driver if there is one, else the CPU), `cpu`, or
+    /// `gpu` (any Vulkan adapter, a CPU driver too). GPU tables agree with
+    /// the CPU's to 0.5 % and are cached alike.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub precompute_device: Device,
+}
+
+impl TableArgs {
+    /// The recipe of `source` with these tables and `orders`' orders.
+    pub fn recipe(&self, source: Source, orders: PrecomputeSettings) -> Result<AtmosphereRecipe> {
+        let settings = PrecomputeSettings {
+            resolution: parse_resolution(&self.resolution)?,
+            ..orders
+        };
+        settings.validate()?;
+        Ok(AtmosphereRecipe {
+            wavelengths: self.wavelengths.unwrap_or_default(),
+            settings,
+            device: self.precompute_device,
+            cache: match self.no_cache {
+                true => CacheMode::Refresh,
+                false => CacheMode::Use,
+            },
+            ..AtmosphereRecipe::new(source)
+        })
+    }
+}
+
 #[derive(Args, Debug, Clone)]
 pub struct AtmosphereArgs {
     /// A preset (earth, earth-rgb, mars, mars-clear, mars-dusty,
@@ -181,18 +179,6 @@ pub struct AtmosphereArgs {
     /// as a geometric tail (dusty Mars needs eight or more).
     #[arg(long, default_value = "4", allow_hyphen_values = true)]
     pub orders: String,
-    /// Table sizes: `default`, `small`, or R,MU,MUS,NU for the scattering
-    /// table (2D tables keep their default sizes).
-    #[arg(long, default_value = "default", allow_hyphen_values = true)]
-    pub resolution: String,
-    /// Recompute even if the cache has the tables.
-    #[arg(long)]
-    pub no_cache: bool,
-    /// N wavelengths (360–830 nm) in CIE colour, linear sRGB out
-    /// (Bruneton's precomputed luminance), or `rgb`: the atmosphere's own
-    /// three as R, G, B. Default: 15 for earth and the Mars presets, rgb otherwise.
-    #[arg(long, allow_hyphen_values = true)]
-    pub wavelengths: Option<Wavelengths>,
     /// Start the tables at this altitude above the atmosphere's bottom
     /// (the datum), m: a site's real altitude. The density profiles keep
     /// their absolute altitudes, so the air column above the new ground is
@@ -200,54 +186,19 @@ pub struct AtmosphereArgs {
     /// datum's). Positions stay in the planet frame.
     #[arg(long, allow_negative_numbers = true)]
     pub ground_elevation_m: Option<f64>,
-    /// Where tables missing from the cache are computed: `auto` (a GPU
-    /// that is not a CPU driver if there is one, else the CPU), `cpu`, or
-    /// `gpu` (any Vulkan adapter, a CPU driver too). GPU tables agree with
-    /// the CPU's to 0.5 % and are cached alike.
-    #[arg(long, value_enum, default_value = "auto")]
-    pub precompute_device: PrecomputeDevice,
+    #[command(flatten)]
+    pub tables: TableArgs,
 }
 
-/// Where tables are precomputed (`--precompute-device`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum PrecomputeDevice {
-    Auto,
-    Cpu,
-    Gpu,
-}
-
-/// The tables of `groups` on the GPU for `--precompute-device` (each
-/// group's order chain on the GPU backend, read back), or None where the
-/// CPU should compute them: `auto` without a GPU, or with only a CPU
-/// driver (slower than the CPU's own kernels).
-fn gpu_tables(
-    device: PrecomputeDevice,
-    groups: &[AtmosphereParameters],
-    settings: &PrecomputeSettings,
-) -> Result<Option<Vec<TableSet>>> {
-    use aresky_gpu::{GpuContext, GpuPrecomputer};
-    if device == PrecomputeDevice::Cpu {
-        return Ok(None);
+/// `--orders`: a count or `auto`.
+pub fn parse_orders(orders: &str) -> Result<PrecomputeSettings> {
+    if orders == "auto" {
+        return Ok(PrecomputeSettings::converged_orders());
     }
-    let ctx = match GpuContext::new() {
-        Ok(ctx) => ctx,
-        Err(_) if device == PrecomputeDevice::Auto => return Ok(None),
-        Err(e) => bail!("--precompute-device gpu: {e}"),
-    };
-    if device == PrecomputeDevice::Auto && ctx.is_cpu_driver() {
-        return Ok(None);
-    }
-    eprintln!("aresky: precomputing on the GPU: {}", ctx.describe());
-    let gpu = GpuPrecomputer::new(&ctx.device, &ctx.queue);
-    let sets = groups
-        .iter()
-        .map(|p| {
-            gpu.precompute(p, settings)?
-                .read_tables(&ctx.device, &ctx.queue)
-        })
-        .collect::<aresky_gpu::Result<Vec<_>>>()
-        .context("GPU precomputation")?;
-    Ok(Some(sets))
+    let n = orders
+        .parse::<usize>()
+        .with_context(|| format!("--orders `{orders}`: expected a number or `auto`"))?;
+    Ok(PrecomputeSettings::with_orders(n))
 }
 
 fn parse_resolution(s: &str) -> Result<TableResolution> {
@@ -282,165 +233,80 @@ fn parse_resolution(s: &str) -> Result<TableResolution> {
 }
 
 impl AtmosphereArgs {
+    /// The recipe the flags describe.
+    pub fn recipe(&self) -> Result<AtmosphereRecipe> {
+        let source = Source::Named(self.atmosphere.clone());
+        let recipe = self.tables.recipe(source, parse_orders(&self.orders)?)?;
+        Ok(AtmosphereRecipe {
+            ground_elevation_m: self.ground_elevation_m,
+            ..recipe
+        })
+    }
+
+    /// The atmosphere's parameters as its preset or file gives them.
     pub fn params(&self) -> Result<AtmosphereParameters> {
-        Ok(preset_or_file(&self.atmosphere)?)
+        Ok(aresky_atmosphere::params::presets::preset_or_file(
+            &self.atmosphere,
+        )?)
     }
 
     /// The atmosphere file read (`--atmosphere` when it is not a preset).
     pub fn input_file(&self) -> Option<(&'static str, &std::path::Path)> {
-        let presets = aresky_atmosphere::params::presets::PRESET_NAMES;
-        (!presets.contains(&self.atmosphere.as_str()))
-            .then(|| ("--atmosphere", std::path::Path::new(&self.atmosphere)))
-    }
-
-    pub fn settings(&self) -> Result<PrecomputeSettings> {
-        let base = if self.orders == "auto" {
-            PrecomputeSettings::converged_orders()
-        } else {
-            let n = self.orders.parse::<usize>().with_context(|| {
-                format!("--orders `{}`: expected a number or `auto`", self.orders)
-            })?;
-            PrecomputeSettings::with_orders(n)
-        };
-        let s = PrecomputeSettings {
-            resolution: parse_resolution(&self.resolution)?,
-            ..base
-        };
-        s.validate()?;
-        Ok(s)
-    }
-
-    /// The model of `params`: its tables, or with `--wavelengths N` the
-    /// precomputed-luminance model of its spectral form (each group's
-    /// tables from the cache or computed).
-    pub fn model(&self, params: AtmosphereParameters) -> Result<AtmosphereModel> {
-        let datum = params.bottom_radius_m;
-        match self.spectral_model(&params)? {
-            Some(m) => Ok(luminance_model(&m).with_datum_radius(datum)),
-            None => {
-                let params = self.at_ground(&params)?;
-                let tables = self.tables(&params, &self.settings()?)?;
-                Ok(AtmosphereModel::new(params, tables).with_datum_radius(datum))
-            }
-        }
-    }
-
-    /// `params` over `--ground-elevation-m`, if given.
-    pub fn at_ground(&self, params: &AtmosphereParameters) -> Result<AtmosphereParameters> {
-        match self.ground_elevation_m {
-            None => Ok(params.clone()),
-            Some(h) => params
-                .with_ground_elevation(h)
-                .with_context(|| format!("--ground-elevation-m {h}")),
-        }
+        Source::Named(self.atmosphere.clone())
+            .input_file()
+            .map(|_| ("--atmosphere", std::path::Path::new(&self.atmosphere)))
     }
 
     /// The wavelength count for `params` ([`wavelengths_for`]).
     pub fn wavelengths_for(&self, params: &AtmosphereParameters) -> Option<usize> {
-        wavelengths_for(self.wavelengths, params)
+        wavelengths_for(self.tables.wavelengths, params)
     }
 
-    /// With `--wavelengths N`, the spectral form of `params` with its
-    /// groups' tables (from the cache or computed); None without it.
-    pub fn spectral_model(&self, params: &AtmosphereParameters) -> Result<Option<SpectralModel>> {
-        let settings = self.settings()?;
-        let Some(n) = self.wavelengths_for(params) else {
-            return Ok(None);
-        };
-        let mut atm = SpectralAtmosphere::of(params, visible_wavelengths_nm(n))
-            .with_context(|| format!("--wavelengths {n}"))?;
-        if let Some(h) = self.ground_elevation_m {
-            atm = atm
-                .with_ground_elevation(h)
-                .with_context(|| format!("--ground-elevation-m {h}"))?;
-        }
-        let groups = self
-            .group_tables(&atm.groups, &settings)?
-            .into_iter()
-            .zip(&atm.groups)
-            .map(|(t, p)| AtmosphereModel::new(p.clone(), t))
-            .collect();
-        Ok(Some(SpectralModel::from_groups(atm, groups)))
-    }
-
-    /// The tables, from the cache or computed, with a progress bar on a terminal.
-    pub fn tables(
-        &self,
-        params: &AtmosphereParameters,
-        settings: &PrecomputeSettings,
-    ) -> Result<TableSet> {
-        let mut sets = self.group_tables(std::slice::from_ref(params), settings)?;
-        Ok(sets.pop().expect("one group"))
-    }
-
-    /// The tables of wavelength groups of one atmosphere, from the cache or
-    /// computed together, with a progress bar on a terminal.
-    pub fn group_tables(
-        &self,
-        groups: &[AtmosphereParameters],
-        settings: &PrecomputeSettings,
-    ) -> Result<Vec<TableSet>> {
-        let bar = ProgressBar::new(Stage::total_steps(settings.scattering_orders) as u64);
-        bar.set_style(
-            ProgressStyle::with_template(
-                "{spinner} precompute [{bar:30}] {pos}/{len} {msg} ({elapsed})",
-            )
-            .expect("valid template")
-            .progress_chars("=> "),
-        );
-        let progress = |s: Stage| {
-            if s == Stage::Done {
-                bar.finish_and_clear();
-            } else {
-                bar.set_position(s.step() as u64);
-                bar.set_message(format!("{s:?}"));
+    /// The recipe built ([`build`]), its errors in the flags' names.
+    pub fn build(&self) -> Result<Built> {
+        build(&self.recipe()?).map_err(|e| match e.downcast::<aresky_model::Error>() {
+            Ok(aresky_model::Error::Field {
+                field,
+                value,
+                reason,
+            }) => {
+                let flag = match field {
+                    Field::GroundElevation => "--ground-elevation-m",
+                    Field::Wavelengths => "--wavelengths",
+                    Field::DustOpticalDepth => "dust_optical_depth",
+                };
+                anyhow::anyhow!("{flag} {value}: {reason}")
             }
-        };
-        let sets = load_or_compute_groups_with(
-            &cache_dir(),
-            groups,
-            settings,
-            !self.no_cache,
-            |missing| -> Result<Vec<TableSet>> {
-                match gpu_tables(self.precompute_device, missing, settings)? {
-                    Some(sets) => Ok(sets),
-                    None => Ok(precompute_groups(missing, settings, &progress)?),
-                }
-            },
-        )?;
-        bar.finish_and_clear();
-        let computed: Vec<(&TableSet, &String)> = sets
-            .iter()
-            .filter_map(|(t, o)| match o {
-                CacheOutcome::Computed { reason } => Some((t, reason)),
-                CacheOutcome::Loaded => None,
-            })
-            .collect();
-        if let Some((tables, reason)) = computed.first() {
-            let c = &tables.order_contributions;
-            let what = match groups.len() {
-                1 => String::new(),
-                n => format!(", {} of {n} wavelength groups", computed.len()),
-            };
-            // The GPU measures the orders' shares only when it tests
-            // convergence (`auto`); with fixed orders it has none to say.
-            let orders = match c.last() {
-                Some(last) => format!(
-                    "{} orders, the last added {:.3} %, extrapolated tail {:.3} %",
-                    c.len(),
-                    100.0 * last,
-                    100.0 * tables.extrapolated_tail
-                ),
-                None => format!(
-                    "{} orders (their shares are not measured on the GPU with fixed orders)",
-                    settings.scattering_orders
-                ),
-            };
-            eprintln!(
-                "aresky: computed tables for `{}` ({reason}{what}); {orders}",
-                groups[0].name,
-            );
-        }
-        Ok(sets.into_iter().map(|(t, _)| t).collect())
+            Ok(e) => e.into(),
+            Err(e) => e,
+        })
     }
+}
+
+/// Builds `recipe` (`aresky_model`), with a progress bar on a terminal,
+/// and says on stderr what was computed rather than loaded.
+pub fn build(recipe: &AtmosphereRecipe) -> Result<Built> {
+    let bar = ProgressBar::new(Stage::total_steps(recipe.settings.scattering_orders) as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} precompute [{bar:30}] {pos}/{len} {msg} ({elapsed})",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    let progress = |s: Stage| {
+        if s == Stage::Done {
+            bar.finish_and_clear();
+        } else {
+            bar.set_position(s.step() as u64);
+            bar.set_message(format!("{s:?}"));
+        }
+    };
+    let built = recipe.build(&progress);
+    bar.finish_and_clear();
+    let built = built?;
+    if let Some(c) = &built.computed {
+        eprintln!("aresky: {c}");
+    }
+    Ok(built)
 }

@@ -58,7 +58,8 @@ fn check_spares_input(args: &PrecomputeArgs, groups: usize) -> Result<()> {
 
 pub fn run(args: PrecomputeArgs) -> Result<ExitCode> {
     let base = args.atmosphere.params()?;
-    let settings = args.atmosphere.settings()?;
+    let recipe = args.atmosphere.recipe()?;
+    let settings = recipe.settings;
     let spectral = args.atmosphere.wavelengths_for(&base);
     if args.groups && spectral.is_none() {
         anyhow::bail!("--groups: needs a spectral atmosphere (--wavelengths N)");
@@ -71,12 +72,12 @@ pub fn run(args: PrecomputeArgs) -> Result<ExitCode> {
     check_writable(&args.out)?;
     // Every folder's files are staged and put in place together.
     let mut outputs = OutputSet::default();
-    let (manifest, name): (Manifest, String) = match args.atmosphere.spectral_model(&base)? {
+    let built = args.atmosphere.build()?;
+    let (manifest, name): (Manifest, String) = match built.spectral {
         None => {
-            let params = args.atmosphere.at_ground(&base)?;
-            let tables = args.atmosphere.tables(&params, &settings)?;
-            let m = stage_tables(&mut outputs, &args.out, &params, &settings, &tables, None)?;
-            (m, params.name)
+            let (params, tables) = (&built.model.params, &built.model.tables);
+            let m = stage_tables(&mut outputs, &args.out, params, &settings, tables, None)?;
+            (m, params.name.clone())
         }
         Some(model) => {
             let n = model.atmosphere.wavelengths_nm.len();

@@ -18,15 +18,14 @@ pub struct QueryArgs {
 }
 
 pub fn run(args: QueryArgs) -> Result<ExitCode> {
-    let params = args.atmosphere.params()?;
+    let built = args.atmosphere.build()?;
     // Spectral: one value per wavelength, with luminance, XYZ and lux.
-    if let Some(model) = args.atmosphere.spectral_model(&params)? {
+    if let Some(model) = built.spectral {
         return serve_lines("query", |line, n| {
             answer_line_with(line, n, |q| spectral_answer(&model, q))
         });
     }
-    let model = args.atmosphere.model(params)?;
-    serve_lines("query", |line, n| answer_line(&model, line, n))
+    serve_lines("query", |line, n| answer_line(&built.model, line, n))
 }
 
 /// Reads JSON Lines from stdin and writes `answer(line, number)` for each

@@ -6,31 +6,21 @@
 use crate::image_io::{
     check_distinct, check_output, encode_exr, encode_exr_channels, encode_exr_with, encode_png,
 };
-use crate::options::{whole_number, AtmosphereArgs, PrecomputeDevice, Wavelengths};
+use crate::options::{whole_number, Device, TableArgs, Wavelengths};
 use anyhow::{bail, Context, Result};
-use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::io::output::{check_outputs_spare_inputs, classify, OutputKind, OutputSet};
-use aresky_atmosphere::params::AtmosphereParameters;
-use aresky_atmosphere::spectral::luminance::luminance_model;
+use aresky_atmosphere::precompute::PrecomputeSettings;
 use aresky_atmosphere::spectral::SpectralModel;
 use aresky_composite::spectral::composite_spectral;
 use aresky_frame::tonemap::{to_srgb8_quantised, ToneMapper};
-use aresky_pipeline::{Backend, DeviceChoice, FramePipeline};
-use aresky_scene::{Orders, PlacedCamera, Scene};
-use clap::{Args, ValueEnum};
+use aresky_model::{AtmosphereRecipe, Built, Source};
+use aresky_pipeline::{Backend, FramePipeline};
+use aresky_scene::{PlacedCamera, Scene};
+use clap::Args;
 use glam::DVec3;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-
-#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Device {
-    /// A GPU adapter if there is one (not a CPU driver such as lavapipe),
-    /// else the CPU.
-    Auto,
-    Gpu,
-    Cpu,
-}
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -64,21 +54,8 @@ pub struct RenderArgs {
     /// task `--shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT`.
     #[arg(long, allow_hyphen_values = true)]
     pub shard: Option<String>,
-    /// Table sizes (default, small, or R,MU,MUS,NU).
-    #[arg(long, default_value = "default", allow_hyphen_values = true)]
-    pub resolution: String,
-    /// Recompute the tables even if the cache has them.
-    #[arg(long)]
-    pub no_cache: bool,
-    /// Where tables missing from the cache are computed (auto: a GPU that
-    /// is not a CPU driver if there is one, else the CPU; cpu; gpu).
-    #[arg(long, value_enum, default_value = "auto")]
-    pub precompute_device: PrecomputeDevice,
-    /// Render spectrally from N wavelengths (360–830 nm) in CIE colour:
-    /// linear sRGB out, from Bruneton's precomputed luminance (the Mars
-    /// presets; each 3 wavelengths cost one table set).
-    #[arg(long, allow_hyphen_values = true)]
-    pub wavelengths: Option<Wavelengths>,
+    #[command(flatten)]
+    pub tables: TableArgs,
     #[command(flatten)]
     pub output_color: crate::options::OutputColorArgs,
     /// Also write one EXR channel per wavelength (`spectral.<nm>`, W m⁻²
@@ -102,7 +79,7 @@ fn export_inputs(
     frame: &aresky_scene::RenderedFrame,
     camera: &PlacedCamera,
     sun: DVec3,
-    atmosphere: &AtmosphereArgs,
+    atmosphere: &AtmosphereFlags,
     albedo_mode: bool,
 ) -> Result<()> {
     std::fs::create_dir_all(dir)
@@ -163,8 +140,8 @@ fn export_inputs(
             atmosphere.orders,
             atmosphere.resolution,
             match atmosphere.wavelengths {
-                Some(w) => format!(" --wavelengths {w}"),
-                None => String::new(),
+                Some(n) => format!(" --wavelengths {n}"),
+                None => " --wavelengths rgb".to_string(),
             },
             match atmosphere.ground_elevation_m {
                 Some(h) => format!(" --ground-elevation-m {h}"),
@@ -177,6 +154,38 @@ fn export_inputs(
         .into_bytes(),
     )?;
     Ok(())
+}
+
+/// The `aresky composite` flags that reproduce a render's atmosphere.
+pub struct AtmosphereFlags {
+    pub atmosphere: String,
+    pub orders: String,
+    pub resolution: String,
+    /// The spectral wavelength count (None: `rgb`).
+    pub wavelengths: Option<usize>,
+    pub ground_elevation_m: Option<f64>,
+}
+
+impl AtmosphereFlags {
+    /// The flags of `recipe` (tables of `resolution`, as given), built
+    /// with `wavelengths` (resolved, so the command does not depend on
+    /// defaults).
+    fn of(recipe: &AtmosphereRecipe, resolution: &str, wavelengths: Option<usize>) -> Self {
+        let s = &recipe.settings;
+        AtmosphereFlags {
+            atmosphere: match &recipe.source {
+                Source::Named(name) => name.clone(),
+                Source::Parameters(p) => p.name.clone(),
+            },
+            orders: match s.order_tolerance {
+                Some(_) => "auto".into(),
+                None => s.scattering_orders.to_string(),
+            },
+            resolution: resolution.to_string(),
+            wavelengths,
+            ground_elevation_m: recipe.ground_elevation_m,
+        }
+    }
 }
 
 /// The files `--export-inputs` writes into its folder.
@@ -316,7 +325,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     check_size(w, h)?;
     // Outputs are checked before minutes of rendering.
     let png_kind = check_output("--output", &args.output, &["png"])?;
-    let wavelengths = scene_wavelengths(&scene, args.wavelengths)?;
+    let wavelengths = scene_wavelengths(&scene, args.tables.wavelengths)?;
     let exr_color = args.output_color.exr_color(wavelengths)?;
     let png_exposure = args
         .output_color
@@ -395,21 +404,14 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     )?;
     let tone = ToneMapper::parse(&scene.tone_mapper).expect("validated");
 
-    let (atmosphere, _, model, spectral) = load_model(
-        &scene,
-        &args.resolution,
-        args.no_cache,
-        args.precompute_device,
-        args.wavelengths,
-        true,
-    )?;
+    let (recipe, built) = scene_model(&scene, &args.tables, true)?;
+    let atmosphere = AtmosphereFlags::of(&recipe, &args.tables.resolution, wavelengths);
+    let Built {
+        model, spectral, ..
+    } = built;
     let spectral = spectral.filter(|_| args.spectral);
-    let choice = match args.device {
-        Device::Auto => DeviceChoice::Auto,
-        Device::Gpu => DeviceChoice::Gpu,
-        Device::Cpu => DeviceChoice::Cpu,
-    };
-    let (backend, chosen) = Backend::choose(choice, &model, rayon::current_num_threads(), (w, h))?;
+    let (backend, chosen) =
+        Backend::choose(args.device, &model, rayon::current_num_threads(), (w, h))?;
     eprintln!("aresky: {chosen}");
     let luminance_sun = model.params.solar_irradiance;
     let mut pipeline = FramePipeline::new(model, backend);
@@ -531,8 +533,6 @@ fn spectral_channels(
         .collect())
 }
 
-/// The atmosphere's options, its parameters as the file or preset gives
-/// them, and its model (the scene's dust override applied, the tables).
 /// The wavelength count a scene renders with (`options::wavelengths_for`
 /// of its atmosphere).
 pub(crate) fn scene_wavelengths(
@@ -544,78 +544,23 @@ pub(crate) fn scene_wavelengths(
     Ok(crate::options::wavelengths_for(asked, &params))
 }
 
-/// Where the tables of `scene` start, m above the datum: the file's
-/// value, else found from its terrain on a planet of `datum_radius_m`
-/// ([`Scene::ground_elevation_m`]; the terrain is only built then).
-fn scene_ground_elevation_m(scene: &Scene, datum_radius_m: f64) -> Result<f64> {
-    if let Some(h) = scene.ground_elevation_m {
-        return Ok(h);
-    }
-    let site =
-        aresky_scene::terrain::direction(scene.camera.latitude_deg, scene.camera.longitude_deg);
-    let terrain = scene.terrain(datum_radius_m, site)?;
-    Ok(scene.ground_elevation_m(&terrain))
-}
-
-/// The scene's atmosphere and its model. `at_site`: its tables start at
-/// the site's ground ([`scene_ground_elevation_m`]), else at the datum.
-pub fn load_model(
+/// The recipe of `scene`'s atmosphere (`aresky_pipeline::scene_recipe`
+/// with `tables`' settings; at the site's ground when `at_site`) and the
+/// model built from it.
+pub fn scene_model(
     scene: &Scene,
-    resolution: &str,
-    no_cache: bool,
-    precompute_device: PrecomputeDevice,
-    wavelengths: Option<Wavelengths>,
+    tables: &TableArgs,
     at_site: bool,
-) -> Result<(
-    AtmosphereArgs,
-    AtmosphereParameters,
-    AtmosphereModel,
-    Option<SpectralModel>,
-)> {
-    let mut atmosphere = AtmosphereArgs {
-        wavelengths,
-        atmosphere: scene.atmosphere.clone(),
-        orders: match scene.orders {
-            Orders::Auto => "auto".into(),
-            Orders::Fixed(n) => n.to_string(),
-        },
-        resolution: resolution.to_string(),
-        no_cache,
-        ground_elevation_m: None,
-        precompute_device,
-    };
-    let base = atmosphere
-        .params()
-        .with_context(|| format!("scene `{}`: atmosphere", scene.name))?;
-    if at_site {
-        let ground_m = scene_ground_elevation_m(scene, base.bottom_radius_m)?;
-        if ground_m != 0.0 {
-            eprintln!("aresky: the atmosphere's tables start at the site's ground, {ground_m:+.0} m from the datum");
-            atmosphere.ground_elevation_m = Some(ground_m);
-        }
+) -> Result<(AtmosphereRecipe, Built)> {
+    let context = || format!("scene `{}`", scene.name);
+    let source = Source::Named(scene.atmosphere.clone());
+    let template = tables.recipe(source, PrecomputeSettings::default())?;
+    let recipe = aresky_pipeline::scene_recipe(scene, &template, at_site).with_context(context)?;
+    if let Some(h) = recipe.ground_elevation_m {
+        eprintln!(
+            "aresky: the atmosphere's tables start at the site's ground, {h:+.0} m from the datum"
+        );
     }
-    let mut params = base.clone();
-    if let Some(tau) = scene.dust_optical_depth {
-        if params.dust.is_none() {
-            bail!(
-                "scene `{}`: dust_optical_depth is set but atmosphere `{}` has no [dust]",
-                scene.name,
-                scene.atmosphere
-            );
-        }
-        params = params.with_dust_optical_depth(tau);
-        aresky_atmosphere::params::file::validate_parameters(&params)
-            .with_context(|| format!("scene `{}`: dust_optical_depth = {tau}", scene.name))?;
-    }
-    // Resolved, so that an exported composite command reproduces it.
-    atmosphere.wavelengths = Some(match atmosphere.wavelengths_for(&params) {
-        Some(n) => Wavelengths::Spectral(n),
-        None => Wavelengths::Rgb,
-    });
-    let spectral = atmosphere.spectral_model(&params)?;
-    let model = match &spectral {
-        Some(m) => luminance_model(m).with_datum_radius(base.bottom_radius_m),
-        None => atmosphere.model(params)?,
-    };
-    Ok((atmosphere, base, model, spectral))
+    let built = crate::options::build(&recipe).with_context(context)?;
+    Ok((recipe, built))
 }

@@ -5,7 +5,6 @@
 
 use crate::query::serve_lines;
 use anyhow::{bail, Result};
-use aresky_atmosphere::params::presets::preset_or_file;
 use aresky_reference::query::answer_line;
 use aresky_reference::{Reference, StopRule};
 use clap::Args;
@@ -34,7 +33,9 @@ pub fn run(args: TruthArgs) -> Result<ExitCode> {
     if !(args.max_seconds > 0.0 && args.max_seconds <= 1e6) {
         bail!("--max-seconds {}: must lie in (0, 1e6]", args.max_seconds);
     }
-    let reference = Reference::new(preset_or_file(&args.atmosphere)?);
+    // The recipe's parameters, as the tables of `query` get them.
+    let params = aresky_model::AtmosphereRecipe::named(&args.atmosphere).parameters()?;
+    let reference = Reference::new(params);
     let rule = StopRule {
         rel_error: args.rel_error,
         max_seconds: args.max_seconds,

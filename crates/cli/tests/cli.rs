@@ -415,22 +415,18 @@ fn tables_missing_from_the_cache_are_computed_on_the_gpu_when_asked() {
     };
     let (gpu_dir, cpu_dir) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
     let (gpu, said) = answers("gpu", gpu_dir.path());
-    assert!(said.contains("precomputing on the GPU"), "{said}");
+    assert!(said.contains(") on the GPU: "), "{said}");
     let (cpu, said) = answers("cpu", cpu_dir.path());
-    assert!(!said.contains("on the GPU"), "{said}");
+    assert!(said.contains(") on the CPU; "), "{said}");
     for (g, c) in gpu.iter().flatten().zip(cpu.iter().flatten()) {
         assert!((g / c - 1.0).abs() < 5e-3, "GPU {gpu:?} vs CPU {cpu:?}");
     }
     // The GPU's tables were cached: a second run reads them.
     let (again, said) = answers("gpu", gpu_dir.path());
-    assert!(!said.contains("precomputing"), "{said}");
+    assert!(!said.contains("computed tables"), "{said}");
     assert_eq!(again, gpu);
     // `auto` takes the GPU only where it is not a CPU driver.
     let auto_dir = tempfile::tempdir().unwrap();
     let (_, said) = answers("auto", auto_dir.path());
-    assert_eq!(
-        said.contains("precomputing on the GPU"),
-        !cpu_driver,
-        "{said}"
-    );
+    assert_eq!(said.contains(") on the GPU: "), !cpu_driver, "{said}");
 }

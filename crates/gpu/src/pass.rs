@@ -31,6 +31,15 @@ struct FrameUniform {
     _pad: [u32; 3],
 }
 
+/// The pass's shader: the atmosphere's functions and the pass.
+fn pass_wgsl() -> String {
+    format!(
+        "{}\n{}",
+        GpuAtmosphere::wgsl(),
+        include_str!("shaders/pass.wgsl")
+    )
+}
+
 /// How the pass is built.
 #[derive(Debug, Clone, Copy)]
 pub struct PassConfig {
@@ -135,11 +144,7 @@ impl AtmospherePass {
                 ),
             ));
         }
-        let source = format!(
-            "{}\n{}",
-            GpuAtmosphere::wgsl(),
-            include_str!("shaders/pass.wgsl")
-        );
+        let source = pass_wgsl();
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("aresky atmosphere pass"),
             source: wgpu::ShaderSource::Wgsl(source.into()),
@@ -366,5 +371,27 @@ impl AtmospherePass {
         pass.set_bind_group(1, &group, &[]);
         pass.draw(0..3, 0..1);
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The uniform's Rust layout is the shader's (naga's reflection).
+    #[test]
+    fn frame_uniform_matches_the_shader() {
+        let rust = aresky_frame::layout_of!(FrameUniform {
+            ndc_to_planet,
+            world_to_planet,
+            camera,
+            sun_direction,
+            solar_scale,
+            exposure,
+            far_depth,
+            surface_mode,
+            sun_disc_scale,
+        });
+        aresky_frame::gpu::reflect::check_layout(&rust, &pass_wgsl(), "Frame");
     }
 }

@@ -464,3 +464,33 @@ impl GpuAtmosphere {
         &self.bind_group
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The uniform's Rust layout is the shader's (naga's reflection).
+    #[test]
+    fn atmosphere_uniform_matches_the_shader() {
+        let rust = aresky_frame::layout_of!(AtmosphereUniform {
+            solar_irradiance,
+            solar_radiance,
+            ground_albedo,
+            mie_phase_g,
+            bottom_radius,
+            top_radius,
+            mu_s_min,
+            sun_angular_radius,
+            mie_phase_model,
+            phase_points,
+            scattering_dims,
+            table_dims,
+        });
+        // Bound by every atmosphere shader: the pass's source holds it.
+        let source = format!(
+            "{}\n@group(0) @binding(9) var<uniform> u: Atmosphere;",
+            GpuAtmosphere::wgsl()
+        );
+        aresky_frame::gpu::reflect::check_layout(&rust, &source, "Atmosphere");
+    }
+}

@@ -8,19 +8,10 @@ use aresky_frame::gpu::timing::GpuTimer;
 use aresky_frame::wgpu;
 use aresky_frame::GpuContext;
 use aresky_gpu::{AtmospherePass, GpuAtmosphere, PassConfig, PassInputs};
+use aresky_model::Device;
 use aresky_scene::clipmap::gpu::TerrainDraw;
 use aresky_scene::raster::GpuTerrainFrame;
 use aresky_scene::PlacedCamera;
-
-/// What the user asked for.
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
-pub enum DeviceChoice {
-    /// A GPU adapter if there is one that is not a CPU driver (lavapipe is
-    /// slower than the CPU path), else the CPU.
-    Auto,
-    Gpu,
-    Cpu,
-}
 
 /// The GPU side: the device, the atmosphere's tables in textures and the
 /// pass built for them.
@@ -124,7 +115,7 @@ impl Backend {
     /// render; a GPU that cannot hold it is an error for `Gpu` and passed
     /// over for `Auto`.
     pub fn choose(
-        choice: DeviceChoice,
+        choice: Device,
         model: &AtmosphereModel,
         cpu_threads: usize,
         frame: (usize, usize),
@@ -135,13 +126,13 @@ impl Backend {
                 format!("atmosphere pass on the CPU ({cpu_threads} threads){why}"),
             )
         };
-        if choice == DeviceChoice::Cpu {
+        if choice == Device::Cpu {
             return Ok(cpu(String::new()));
         }
         match GpuContext::new() {
             Ok(ctx) => {
                 if let Err(e) = ctx.check_frame_size(frame.0, frame.1) {
-                    if choice == DeviceChoice::Auto {
+                    if choice == Device::Auto {
                         return Ok(cpu(format!(
                             "; the frame is beyond the GPU's limits ({e}), {}",
                             ctx.describe()
@@ -150,7 +141,7 @@ impl Backend {
                     return Err(crate::Error::Input(format!("--device gpu: {e}")));
                 }
                 let is_cpu_driver = ctx.is_cpu_driver();
-                if choice == DeviceChoice::Auto && is_cpu_driver {
+                if choice == Device::Auto && is_cpu_driver {
                     return Ok(cpu(format!(
                         "; the only adapter, {}, is a CPU driver (slower than the CPU path)",
                         ctx.describe()
@@ -159,7 +150,7 @@ impl Backend {
                 let line = format!("atmosphere pass on the GPU: {}", ctx.describe());
                 Ok((Backend::Gpu(Box::new(GpuBackend::new(ctx, model)?)), line))
             }
-            Err(e) if choice == DeviceChoice::Auto => Ok(cpu(format!(": {e}"))),
+            Err(e) if choice == Device::Auto => Ok(cpu(format!(": {e}"))),
             Err(e) => Err(crate::Error::Input(format!("--device gpu: {e}"))),
         }
     }

@@ -7,17 +7,23 @@
 //! [`aresky_composite::composite`] or the GPU [`aresky_gpu::AtmospherePass`]).
 //! Tone mapping ([`aresky_frame::tonemap`]) and files are the caller's.
 //!
-//! The arrows: `frame` ← `atmosphere` ← `composite` ← `gpu`, `frame` ←
-//! `scene`, and this crate on top of them all.
+//! A scene's atmosphere is an [`aresky_model::AtmosphereRecipe`]
+//! ([`scene_recipe`]), built by `aresky-model`.
+//!
+//! The arrows: `frame` ← `atmosphere` ← `composite` ← `gpu` ← `model`,
+//! `frame` ← `scene`, and this crate on top of them all.
 
 pub mod backend;
 pub mod frame;
+pub mod recipe;
 pub mod timing;
 
-pub use backend::{Backend, DeviceChoice, GpuBackend};
+pub use aresky_model::Device;
+pub use backend::{Backend, GpuBackend};
 pub use frame::{
     heightfield_around, scene_light, terrain_spacing_m, Frame, FramePipeline, FrameTimings, PLANET,
 };
+pub use recipe::{scene_ground_elevation_m, scene_recipe};
 
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
@@ -33,6 +39,8 @@ pub enum Error {
     Gpu(#[from] aresky_gpu::Error),
     #[error(transparent)]
     Frame(#[from] aresky_frame::Error),
+    #[error(transparent)]
+    Model(#[from] aresky_model::Error),
 }
 
 pub type Result<T> = std::result::Result<T, Error>;

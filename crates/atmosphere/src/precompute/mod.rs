@@ -177,6 +177,23 @@ impl Stage {
     }
 }
 
+/// What a precomputation tells its caller, and how the caller stops it:
+/// each [`Stage`] is reported as it starts, and a `false` answer ends the
+/// run there with [`crate::error::Error::Cancelled`] (Ctrl-C in a binding,
+/// a newer request in a viewer). Any `Fn(Stage)` is a progress that never
+/// cancels.
+pub trait Progress: Sync {
+    /// Told `stage` as it starts; `false` cancels the run.
+    fn stage(&self, stage: Stage) -> bool;
+}
+
+impl<F: Fn(Stage) + Sync> Progress for F {
+    fn stage(&self, stage: Stage) -> bool {
+        self(stage);
+        true
+    }
+}
+
 /// The scattering table's grid for an atmosphere and a resolution.
 pub fn scattering_grid(params: &AtmosphereParameters, res: &TableResolution) -> ScatteringGrid {
     ScatteringGrid {
@@ -347,6 +364,16 @@ impl Precomputer {
         groups: &[AtmosphereParameters],
         settings: &PrecomputeSettings,
         progress: &(dyn Fn(Stage) + Sync),
+    ) -> Result<Vec<TableSet>> {
+        self.precompute_groups_with(groups, settings, &progress)
+    }
+
+    /// As [`Self::precompute_groups`], with a [`Progress`] that can cancel.
+    pub fn precompute_groups_with(
+        &self,
+        groups: &[AtmosphereParameters],
+        settings: &PrecomputeSettings,
+        progress: &dyn Progress,
     ) -> Result<Vec<TableSet>> {
         for p in groups {
             validate_parameters(p)?;

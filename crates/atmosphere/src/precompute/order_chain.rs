@@ -16,7 +16,7 @@
 //! 4. with a tolerance, the orders still missing as a geometric tail.
 
 use super::scattering_density::DensityQuadrature;
-use super::{delta_scaling, PrecomputeSettings, Stage};
+use super::{delta_scaling, PrecomputeSettings, Progress, Stage};
 use crate::params::AtmosphereParameters;
 use glam::DVec3;
 
@@ -282,14 +282,19 @@ fn tail_factor([r0, r1, r2]: [f64; 3]) -> f64 {
 }
 
 /// Runs the chain of orders on backend `b`. `progress` is told each stage
-/// as it starts. The parameters and settings must have been validated.
+/// as it starts, and may stop the chain there (`Error::Cancelled`). The
+/// parameters and settings must have been validated.
 pub fn compute_orders<B: OrderBackend>(
     b: &mut B,
     params: &B::Params,
     settings: &PrecomputeSettings,
-    progress: &(dyn Fn(Stage) + Sync),
+    progress: &dyn Progress,
 ) -> Result<ChainTables<B>, B::Error> {
-    progress(Stage::Transmittance);
+    let tell = |stage: Stage| match progress.stage(stage) {
+        true => Ok(()),
+        false => Err(crate::error::Error::Cancelled),
+    };
+    tell(Stage::Transmittance)?;
     let medium = b.medium(params)?;
     // Orders ≥ 2 in the δ-M scaled atmosphere if the aerosol peak is
     // narrower than the density's cells.
@@ -297,7 +302,7 @@ pub fn compute_orders<B: OrderBackend>(
         Some(sp) if settings.scattering_orders >= 2 => Some(b.medium(&sp)?),
         _ => None,
     };
-    progress(Stage::SingleScattering);
+    tell(Stage::SingleScattering)?;
     let (single, mut scaled_single) = match &scaled {
         Some(m) => {
             let (s, s_scaled) = b.single_scattering_pair(&medium, m)?;
@@ -329,16 +334,16 @@ pub fn compute_orders<B: OrderBackend>(
     let mut extrapolated_tail = 0.0;
     if settings.scattering_orders >= 2 {
         let chain = scaled.as_ref().unwrap_or(&medium);
-        progress(Stage::PhaseKernels);
+        tell(Stage::PhaseKernels)?;
         let kernels = b.phase_kernels(chain)?;
         // The previous order's radiance and the ground light of the one
         // before it.
         let mut previous: Option<(B::Radiance, B::Irradiance)> = None;
         for n in 2..=settings.scattering_orders {
-            progress(Stage::Order {
+            tell(Stage::Order {
                 n,
                 total: settings.scattering_orders,
-            });
+            })?;
             // The chain's single scattering serves order 2 only.
             let chain_single = scaled_single.as_ref().unwrap_or(&single);
             let (source, ground) = match &previous {
@@ -407,7 +412,8 @@ pub fn compute_orders<B: OrderBackend>(
             previous = Some((delta, e));
         }
     }
-    progress(Stage::Done);
+    // Finished: nothing is left to cancel.
+    progress.stage(Stage::Done);
     Ok(ChainTables {
         medium,
         single,

@@ -476,19 +476,11 @@ impl Viewer {
             self.controls.dust_optical_depth,
         );
         if self.tables_job.is_none() && key != self.tables_key {
-            let recipe = jobs::TableRecipe {
-                on: match &self.precomputer {
-                    Some(p) => jobs::TableDevice::Gpu(p.clone()),
-                    None => jobs::TableDevice::Cpu,
-                },
-                settings: session.settings,
-                wavelengths: session.wavelengths(),
-                ground_elevation_m: session.base.ground_elevation_m,
-            };
+            let recipe = session.recipe_for(&key);
+            let precomputer = self.precomputer.clone();
             let (device, queue) = (self.gpu.ctx.device.clone(), self.gpu.ctx.queue.clone());
-            let make = session.params_maker(&key);
             self.tables_job = Some(Job::spawn(move || {
-                jobs::tables(recipe, device, queue, key, make)
+                jobs::tables(recipe, precomputer, device, queue, key)
             }));
         }
         if self.terrain_job.is_some() {

@@ -6,8 +6,9 @@
 //! job's result is ready.
 
 use aresky_atmosphere::params::AtmosphereParameters;
-use aresky_atmosphere::precompute::PrecomputeSettings;
+use aresky_atmosphere::precompute::Stage;
 use aresky_gpu::{GpuAtmosphere, GpuPrecomputer};
+use aresky_model::{AtmosphereRecipe, Precomputer};
 use aresky_scene::clipmap::{self, Clipmap, Layout, Patch, Relight, Sources};
 use aresky_scene::shadows::SunShadows;
 use aresky_scene::terrain::{direction, ProceduralTerrain};
@@ -187,98 +188,31 @@ pub struct TablesUpdate {
     pub seconds: f64,
 }
 
-/// Where new tables are computed.
-pub enum TableDevice {
-    /// The GPU order chain on the view's device.
-    Gpu(Arc<GpuPrecomputer>),
-    /// The CPU order chain (rayon), then an upload: on a CPU driver, where
-    /// it is faster (mars, `--orders auto`: ~15 s against ~84 s on 2 cores).
-    Cpu,
-}
-
-/// How the view's tables are made: on which device, with which settings,
-/// at which wavelengths, from which ground.
-pub struct TableRecipe {
-    pub on: TableDevice,
-    pub settings: PrecomputeSettings,
-    /// The spectral wavelength count (None: the parameters' three).
-    pub wavelengths: Option<usize>,
-    /// Where the tables start, m above the datum (the site's ground, as
-    /// `render` has it); None: at the datum.
-    pub ground_elevation_m: Option<f64>,
-}
-
-/// The parameters `make` gives (Mie theory may run there), then the order
-/// chain for them on `recipe.on`, over the recipe's ground, the tables
-/// ending on `device`. With `wavelengths`, the parameters' spectral form
-/// instead: every group on `recipe.on`, folded into precomputed luminance
-/// on the CPU.
-/// The update carries the parameters as `make` gave them (with their dust
-/// and its τ, which the raised ground drops).
+/// New tables of `recipe` (the view's own, another atmosphere or dust
+/// load; not cached: a slider would fill the cache) on the view's GPU
+/// (`precomputer`), or with none (a CPU driver, where the CPU chain is
+/// faster: mars, `--orders auto`, ~15 s against ~84 s on 2 cores) on the
+/// CPU, then uploaded to `device`. The update carries the parameters as
+/// the recipe made them (with their dust and its τ, which the raised
+/// ground drops).
 pub fn tables(
-    recipe: TableRecipe,
+    recipe: AtmosphereRecipe,
+    precomputer: Option<Arc<GpuPrecomputer>>,
     device: aresky_frame::wgpu::Device,
     queue: aresky_frame::wgpu::Queue,
     key: TablesKey,
-    make: impl FnOnce() -> anyhow::Result<AtmosphereParameters>,
 ) -> TablesUpdate {
     let started = Instant::now();
-    let TableRecipe {
-        on,
-        settings,
-        wavelengths,
-        ground_elevation_m,
-    } = recipe;
-    let result = make().and_then(|params| {
-        let upload = |model: &aresky_atmosphere::evaluate::AtmosphereModel| {
-            GpuAtmosphere::upload(&device, &queue, model)
+    let result = (|| {
+        let on = match &precomputer {
+            Some(p) => Precomputer::Gpu(p),
+            None => Precomputer::Cpu,
         };
-        let atmosphere = match wavelengths {
-            Some(n) => {
-                let mut spectral = aresky_atmosphere::spectral::SpectralAtmosphere::of(
-                    &params,
-                    aresky_atmosphere::spectral::visible_wavelengths_nm(n),
-                )?;
-                if let Some(h) = ground_elevation_m {
-                    spectral = spectral.with_ground_elevation(h)?;
-                }
-                let model = match on {
-                    TableDevice::Gpu(precomputer) => {
-                        precomputer.precompute_spectral(spectral, &settings)?
-                    }
-                    TableDevice::Cpu => {
-                        aresky_atmosphere::spectral::SpectralModel::precompute(spectral, &settings)?
-                    }
-                };
-                upload(&aresky_atmosphere::spectral::luminance::luminance_model(
-                    &model,
-                ))?
-            }
-            None => {
-                let at_ground = match ground_elevation_m {
-                    Some(h) => params.with_ground_elevation(h)?,
-                    None => params.clone(),
-                };
-                match on {
-                    TableDevice::Gpu(precomputer) => {
-                        precomputer.precompute(&at_ground, &settings)?
-                    }
-                    TableDevice::Cpu => {
-                        let tables = aresky_atmosphere::precompute::precompute(
-                            &at_ground,
-                            &settings,
-                            &|_| {},
-                        )?;
-                        upload(&aresky_atmosphere::evaluate::AtmosphereModel::new(
-                            at_ground, tables,
-                        ))?
-                    }
-                }
-            }
-        };
+        let built = recipe.build_on(on, &|_: Stage| {})?;
+        let atmosphere = GpuAtmosphere::upload(&device, &queue, &built.model)?;
         aresky_frame::gpu::context::wait(&device)?;
-        Ok((params, atmosphere))
-    });
+        Ok((built.params, atmosphere))
+    })();
     TablesUpdate {
         key,
         result,

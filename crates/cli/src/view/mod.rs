@@ -11,13 +11,11 @@ mod jobs;
 pub mod script;
 mod ui;
 
-use crate::options::AtmosphereArgs;
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
-use aresky_atmosphere::params::presets::preset_or_file;
 use aresky_atmosphere::params::AtmosphereParameters;
-use aresky_atmosphere::precompute::PrecomputeSettings;
 use aresky_frame::tonemap::ToneMapper;
+use aresky_model::{AtmosphereRecipe, CacheMode, Source};
 use aresky_scene::terrain::{direction, ProceduralTerrain};
 use aresky_scene::{Heightfield, Lighting, Scene, SunSpec};
 use clap::Args;
@@ -43,30 +41,21 @@ pub struct ViewArgs {
     pub width: u32,
     #[arg(long, default_value_t = 720, allow_hyphen_values = true, value_parser = crate::options::whole_number::<u32>)]
     pub height: u32,
-    /// Table sizes (default, small, or R,MU,MUS,NU).
-    #[arg(long, default_value = "default", allow_hyphen_values = true)]
-    pub resolution: String,
-    /// Recompute the first tables even if the cache has them.
-    #[arg(long)]
-    pub no_cache: bool,
-    /// Where the first tables are computed if the cache lacks them (as
-    /// `render`; a τ change is computed on the GPU unless it is a CPU driver).
-    #[arg(long, value_enum, default_value = "auto")]
-    pub precompute_device: crate::options::PrecomputeDevice,
-    /// N wavelengths in CIE colour or `rgb` (as `render`; earth and the Mars presets
-    /// default to 15).
-    #[arg(long, allow_hyphen_values = true)]
-    pub wavelengths: Option<crate::options::Wavelengths>,
+    /// The first tables as `render` makes them (from the cache); a change
+    /// of atmosphere or τ is computed anew on the GPU, unless it is a CPU
+    /// driver, and not cached.
+    #[command(flatten)]
+    pub tables: crate::options::TableArgs,
 }
 
 /// What the view starts from, resolved before the window opens.
 pub struct Session {
     scene: Scene,
     model: AtmosphereModel,
-    /// The atmosphere as its file or preset gives it (before the scene's τ).
-    base: AtmosphereArgs,
+    /// The scene's atmosphere as `render` builds it.
+    recipe: AtmosphereRecipe,
+    /// Its parameters, with the scene's τ (`Built::params`).
     base_params: AtmosphereParameters,
-    settings: PrecomputeSettings,
     terrain: Arc<ProceduralTerrain>,
     /// The heightfield under the scene's camera (the first frame's).
     heightfield: Arc<Heightfield>,
@@ -93,28 +82,20 @@ impl Session {
         )
     }
 
-    /// The spectral wavelength count (None: three wavelengths).
-    fn wavelengths(&self) -> Option<usize> {
-        self.base.wavelengths_for(&self.base_params)
-    }
-
-    /// How to make the parameters of `key` on a worker: the starting
-    /// atmosphere with another τ (no Mie run), or another atmosphere.
-    fn params_maker(
-        &self,
-        key: &jobs::TablesKey,
-    ) -> impl FnOnce() -> Result<AtmosphereParameters> + Send + 'static {
+    /// The recipe of the tables for `key`: the scene's, with another
+    /// atmosphere or τ, never cached. The scene's own atmosphere keeps its
+    /// parameters (no second Mie run).
+    fn recipe_for(&self, key: &jobs::TablesKey) -> AtmosphereRecipe {
         let (name, tau) = key.clone();
-        let base = (name == self.base.atmosphere).then(|| self.base_params.clone());
-        move || {
-            let p = match base {
-                Some(p) => p,
-                None => preset_or_file(&name).with_context(|| format!("atmosphere `{name}`"))?,
-            };
-            Ok(match tau {
-                Some(t) => p.with_dust_optical_depth(t),
-                None => p,
-            })
+        let own = self.recipe.source == Source::Named(name.clone());
+        AtmosphereRecipe {
+            source: match own {
+                true => Source::Parameters(Box::new(self.base_params.clone())),
+                false => Source::Named(name),
+            },
+            dust_optical_depth: tau,
+            cache: CacheMode::Off,
+            ..self.recipe.clone()
         }
     }
 }
@@ -125,7 +106,7 @@ fn resolve_target(target: &str) -> Result<Scene> {
         Ok(s) => return Ok(s),
         Err(e) => e,
     };
-    match preset_or_file(target) {
+    match aresky_atmosphere::params::presets::preset_or_file(target) {
         Ok(p) => {
             // Earth-sized planets get the Earth scene.
             let mut scene = Scene::builtin(if p.bottom_radius_m > 5.0e6 {
@@ -198,16 +179,8 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
     }
     check_display()?;
 
-    let (base, base_params, model) = crate::render::load_model(
-        &scene,
-        &args.resolution,
-        args.no_cache,
-        args.precompute_device,
-        args.wavelengths,
-        true,
-    )
-    .map(|(a, b, c, _)| (a, b, c))?;
-    let settings = base.settings()?;
+    let (recipe, built) = crate::render::scene_model(&scene, &args.tables, true)?;
+    let (model, base_params) = (built.model, built.params);
     let radius = model.datum_radius_m;
     let site_dir = direction(scene.camera.latitude_deg, scene.camera.longitude_deg);
     let terrain = Arc::new(scene.terrain(radius, site_dir)?);
@@ -240,11 +213,9 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
         playing: false,
         time_lapse: 600.0,
         atmosphere: scene.atmosphere.clone(),
-        // From the parameters before the site's ground drops their dust.
-        dust_optical_depth: base_params
-            .dust
-            .as_ref()
-            .map(|d| scene.dust_optical_depth.unwrap_or(d.optical_depth)),
+        // From the parameters before the site's ground drops their dust
+        // (the scene's τ applied).
+        dust_optical_depth: base_params.dust.as_ref().map(|d| d.optical_depth),
         exposure: scene.exposure,
         auto_exposure: false,
         mapper: ToneMapper::parse(&scene.tone_mapper).expect("validated"),
@@ -253,9 +224,8 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
         flight: Flight::from_scene(&scene.camera, ground),
         scene,
         model,
-        base,
+        recipe,
         base_params,
-        settings,
         terrain,
         heightfield,
         site,

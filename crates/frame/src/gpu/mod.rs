@@ -4,6 +4,7 @@
 pub mod context;
 pub mod display;
 pub mod readback;
+pub mod reflect;
 pub mod timing;
 pub mod transfer;
 

@@ -24,7 +24,7 @@ use aresky_atmosphere::params::file::validate_parameters;
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::order_chain::compute_orders;
 use aresky_atmosphere::precompute::scattering_density::PhaseKernels;
-use aresky_atmosphere::precompute::{KernelKey, PrecomputeSettings};
+use aresky_atmosphere::precompute::{KernelKey, PrecomputeSettings, Stage};
 use std::sync::{Arc, Mutex};
 use uniforms::{PrecomputeUniform, MAX_MODES, MAX_POLAR};
 use wgpu::util::DeviceExt;
@@ -175,15 +175,21 @@ fn workgroups(n: u32, size: u32) -> u32 {
     n.div_ceil(size)
 }
 
+/// The precomputation's shader: the atmosphere's functions, the
+/// quadrature's constants, the steps.
+pub(crate) fn precompute_wgsl() -> String {
+    format!(
+        "{}\n{}\n{}",
+        GpuAtmosphere::wgsl(),
+        quadrature_prelude(),
+        include_str!("../shaders/precompute.wgsl")
+    )
+}
+
 impl GpuPrecomputer {
     /// Compiles the precomputation's pipelines for `device`.
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
-        let source = format!(
-            "{}\n{}\n{}",
-            GpuAtmosphere::wgsl(),
-            quadrature_prelude(),
-            include_str!("../shaders/precompute.wgsl")
-        );
+        let source = precompute_wgsl();
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("aresky precompute"),
             source: wgpu::ShaderSource::Wgsl(source.into()),
@@ -505,7 +511,7 @@ impl GpuPrecomputer {
         self.check(params, settings)?;
         let envelope = aresky_atmosphere::precompute::path::ExtinctionEnvelope::of(groups);
         let mut backend = chain::GpuChain::new(self, settings, envelope, timer);
-        let c = compute_orders(&mut backend, params, settings, &|_| {})?;
+        let c = compute_orders(&mut backend, params, settings, &|_: Stage| {})?;
         let mut a = c.medium.atmosphere;
         let encoder = &mut backend.encoder;
         encoder.copy_texture_to_texture(

@@ -14,6 +14,7 @@ use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::PrecomputeSettings;
 use aresky_atmosphere::spectral::{SpectralAtmosphere, SpectralModel};
+use aresky_atmosphere::tables::TableSet;
 
 impl GpuPrecomputer {
     /// Every group of `atmosphere` on the GPU, in group order, read back.
@@ -22,17 +23,28 @@ impl GpuPrecomputer {
         atmosphere: SpectralAtmosphere,
         settings: &PrecomputeSettings,
     ) -> Result<SpectralModel> {
-        let all: Vec<&AtmosphereParameters> = atmosphere.groups.iter().collect();
         let groups = atmosphere
             .groups
             .iter()
             .map(|p| {
-                let tables = self
-                    .precompute_group(p, &all, settings, None)?
-                    .read_tables(&self.device, &self.queue)?;
+                let tables = self.precompute_read_back(p, &atmosphere.groups, settings)?;
                 Ok(AtmosphereModel::new(p.clone(), tables))
             })
             .collect::<Result<Vec<_>>>()?;
         Ok(SpectralModel::from_groups(atmosphere, groups))
+    }
+
+    /// The tables of `params`, one of the wavelength groups `groups` of an
+    /// atmosphere (its rays cut as the CPU cuts those of all groups at
+    /// once), computed on the GPU and read back.
+    pub fn precompute_read_back(
+        &self,
+        params: &AtmosphereParameters,
+        groups: &[AtmosphereParameters],
+        settings: &PrecomputeSettings,
+    ) -> Result<TableSet> {
+        let all: Vec<&AtmosphereParameters> = groups.iter().collect();
+        self.precompute_group(params, &all, settings, None)?
+            .read_tables(&self.device, &self.queue)
     }
 }

@@ -177,3 +177,53 @@ impl PrecomputeUniform {
         Ok(u)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use aresky_frame::gpu::reflect::check_layout;
+    use aresky_frame::layout_of;
+
+    /// The precomputation's uniforms have the shader's layout (naga's
+    /// reflection of the composed shader).
+    #[test]
+    fn precompute_uniforms_match_the_shader() {
+        let source = super::super::precompute_wgsl();
+        let layer = layout_of!(LayerUniform {
+            width_m,
+            exp_term,
+            exp_scale_per_m,
+            linear_term_per_m,
+            constant_term,
+        });
+        check_layout(&layer, &source, "DensityLayer");
+        let profile = layout_of!(ProfileUniform {
+            layers,
+            layer_count
+        });
+        check_layout(&profile, &source, "DensityProfile");
+        let precompute = layout_of!(PrecomputeUniform {
+            rayleigh_scattering,
+            mie_scattering,
+            mie_extinction,
+            absorption_extinction,
+            ladder_largest,
+            ladder_smallest,
+            scale,
+            profiles,
+            levels,
+            rule,
+            level_count,
+            rule_order,
+            max_segment_m,
+            order,
+            density_polar,
+            density_azimuth,
+            irradiance_polar,
+            irradiance_azimuth,
+            kernel_views,
+            mu_s_texels,
+        });
+        check_layout(&precompute, &source, "Precompute");
+    }
+}

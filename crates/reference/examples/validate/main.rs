@@ -25,7 +25,8 @@ use aresky_atmosphere::params::file::to_toml_string;
 use aresky_atmosphere::params::presets::{mars_with_dust, preset};
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::delta_scaling::truncation_angles;
-use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
+use aresky_atmosphere::precompute::{PrecomputeSettings, Stage};
+use aresky_model::{AtmosphereRecipe, CacheMode, Device, Source, Wavelengths};
 use aresky_reference::validation::{
     band_statistics, grid, truth_of, Camera, Case, Compared, SunBand, View,
 };
@@ -256,10 +257,11 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
     eprintln!("{name}: truth in {:.0} s", started.elapsed().as_secs_f64());
 
     let t0 = Instant::now();
-    let tables = precompute(&params, &settings, &|_| {})?;
+    let model = recipe(&params, &settings, Device::Cpu)
+        .build(&|_: Stage| {})?
+        .model;
     let precompute_s = t0.elapsed().as_secs_f64();
-    let orders = tables.order_contributions.len();
-    let model = AtmosphereModel::new(params.clone(), tables);
+    let orders = model.tables.order_contributions.len();
     let answer = |m: &AtmosphereModel, case: &Case, t: (DVec3, DVec3)| {
         let g = case.geometry(&params);
         Compared {
@@ -373,19 +375,35 @@ fn truth_key(name: &str, fingerprint: &str, case: &Case, rule: &StopRule) -> Str
     )
 }
 
+/// The recipe of the report's tables: `params` at their own three
+/// wavelengths, computed on `device`, not cached.
+fn recipe(
+    params: &AtmosphereParameters,
+    settings: &PrecomputeSettings,
+    device: Device,
+) -> AtmosphereRecipe {
+    AtmosphereRecipe {
+        wavelengths: Wavelengths::Own,
+        settings: *settings,
+        device,
+        cache: CacheMode::Off,
+        ..AtmosphereRecipe::new(Source::Parameters(Box::new(params.clone())))
+    }
+}
+
 /// The GPU's tables of `settings`, read back, or None without an adapter.
 fn gpu_tables(
     params: &AtmosphereParameters,
     settings: &PrecomputeSettings,
 ) -> Result<Option<AtmosphereModel>> {
-    let Ok(ctx) = aresky_gpu::GpuContext::new() else {
-        eprintln!("no GPU adapter: the report has no GPU column");
-        return Ok(None);
-    };
-    let gpu = aresky_gpu::GpuPrecomputer::new(&ctx.device, &ctx.queue);
-    let a = gpu.precompute(params, settings)?;
-    let tables = a.read_tables(&ctx.device, &ctx.queue)?;
-    Ok(Some(AtmosphereModel::new(params.clone(), tables)))
+    match recipe(params, settings, Device::Gpu).build(&|_: Stage| {}) {
+        Ok(built) => Ok(Some(built.model)),
+        Err(aresky_model::Error::Device(e)) => {
+            eprintln!("{e}: the report has no GPU column");
+            Ok(None)
+        }
+        Err(e) => Err(e.into()),
+    }
 }
 
 /// Camera 50 m up at the north pole, a point 50 m up `length_m` along the

@@ -613,3 +613,34 @@ impl TerrainDraw<'_> {
             .encode(queue, encoder, self.map, camera, self.lighting, targets);
     }
 }
+
+#[cfg(test)]
+mod layout_tests {
+    use super::*;
+    use aresky_frame::gpu::reflect::check_layout;
+    use aresky_frame::layout_of;
+
+    /// The terrain's uniforms have the shader's layout (naga's reflection).
+    #[test]
+    fn clipmap_uniforms_match_the_shader() {
+        let level = layout_of!(LevelUniform {
+            centre,
+            plane,
+            centre_dir,
+            centre_from_eye
+        });
+        check_layout(&level, WGSL, "Level");
+        let frame = layout_of!(FrameUniform {
+            view_projection,
+            east,
+            north,
+            up,
+            eye,
+            sun,
+            sun_irradiance,
+            counts,
+            levels,
+        });
+        check_layout(&frame, WGSL, "Frame");
+    }
+}
