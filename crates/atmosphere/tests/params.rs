@@ -125,6 +125,42 @@ fn the_issue_example_parses() {
     );
 }
 
+/// The issue's example: `phase = { model = "two-term-henyey-greenstein",
+/// g1 = 0.8, g2 = -0.3, alpha = 0.9 }`, each key one number or one per
+/// channel; it survives the round trip through TOML, and bad values are
+/// named.
+#[test]
+fn the_two_term_henyey_greenstein_phase_parses() {
+    let two = GOOD.replace(
+        r#"phase = { model = "cornette-shanks", g = 0.8 }"#,
+        r#"phase = { model = "two-term-henyey-greenstein", g1 = 0.8, g2 = -0.3, alpha = [0.9, 0.85, 0.8] }"#,
+    );
+    assert_ne!(two, GOOD, "the example's phase line");
+    let p = parse_atmosphere_toml(&two, "two").unwrap();
+    let phase = &p.mie.as_ref().unwrap().phase;
+    assert_eq!(phase.model_name(), "two-term-henyey-greenstein");
+    assert!(!phase.is_channel_independent());
+    let v = phase.evaluate(-1.0);
+    let want = |a: f64| {
+        aresky_atmosphere::physics::phase::two_term_henyey_greenstein_phase(0.8, -0.3, a, -1.0)
+    };
+    assert_eq!(v.to_array(), [want(0.9), want(0.85), want(0.8)]);
+    let back = parse_atmosphere_toml(&to_toml_string(&p), "back").unwrap();
+    assert_eq!(back, p);
+    for (bad, field) in [
+        ("alpha = [0.9, 0.85, 0.8]", "alpha = 1.5"),
+        ("g1 = 0.8", "g1 = 1.0"),
+        ("g2 = -0.3", "g2 = -1.2"),
+    ] {
+        let text = two.replace(bad, field);
+        let key = field.split(' ').next().unwrap();
+        let e = err(&text);
+        assert!(e.contains(&format!("mie.phase.{key}")), "{e}");
+    }
+    let missing = two.replace("g2 = -0.3, ", "");
+    assert!(err(&missing).contains("g2"), "{}", err(&missing));
+}
+
 #[test]
 fn bad_files_name_the_field_and_the_reason() {
     let cases: Vec<(String, &[&str])> = vec![

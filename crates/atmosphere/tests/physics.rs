@@ -164,3 +164,36 @@ fn air_refractive_index_and_optical_depth_match_the_published_values() {
     let exponent = (sigma(440.0) / sigma(680.0)).ln() / (680.0f64 / 440.0).ln();
     assert!((4.0..4.2).contains(&exponent), "exponent {exponent}");
 }
+
+/// Two-term Henyey–Greenstein: normalised, its mean cosine the lobes'
+/// weighted g (each HG lobe's is its g), and one lobe where α is 0 or 1.
+#[test]
+fn two_term_henyey_greenstein_is_normalised_with_the_lobes_mean_cosine() {
+    for (g1, g2, alpha) in [
+        (0.8, -0.3, 0.9),
+        (0.6, -0.5, 0.5),
+        (0.9, 0.2, 0.7),
+        (0.5, -0.2, 0.0),
+    ] {
+        let (m0, m1) = moments(|nu| two_term_henyey_greenstein_phase(g1, g2, alpha, nu));
+        assert!(
+            (m0 - 1.0).abs() < 1e-6,
+            "({g1}, {g2}, {alpha}): ∫p dω = {m0}"
+        );
+        let mean = alpha * g1 + (1.0 - alpha) * g2;
+        assert!(
+            (m1 - mean).abs() < 1e-5,
+            "({g1}, {g2}, {alpha}): ⟨cos⟩ {m1}, want {mean}"
+        );
+    }
+    for nu in [-1.0, -0.4, 0.0, 0.7, 0.99] {
+        let one = two_term_henyey_greenstein_phase(0.8, -0.3, 1.0, nu);
+        assert_eq!(one, henyey_greenstein_phase(0.8, nu));
+        let other = two_term_henyey_greenstein_phase(0.8, -0.3, 0.0, nu);
+        assert_eq!(other, henyey_greenstein_phase(-0.3, nu));
+    }
+    // A backward lobe lifts the back half above one HG of the same mean g.
+    let two = two_term_henyey_greenstein_phase(0.8, -0.3, 0.9, -1.0);
+    let one = henyey_greenstein_phase(0.9 * 0.8 - 0.1 * 0.3, -1.0);
+    assert!(two > 1.5 * one, "{two} vs {one}");
+}

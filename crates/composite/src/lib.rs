@@ -2,8 +2,9 @@
 //!
 //! The atmosphere as a post-process (Collienne et al., section 5) over any
 //! renderer, from its colour image, depth buffer and camera matrices only.
-//! This is the CPU implementation; the GPU pass will use the same frame
-//! types and the same per-pixel steps:
+//! This is the CPU implementation; the GPU pass (`aresky-gpu`'s
+//! `AtmospherePass`, `shaders/pass.wgsl`) takes the same frame types and
+//! does the same per-pixel steps:
 //!
 //! 1. the view ray from the inverse projection of the far plane,
 //! 2. sky pixels (depth at the far plane): sky radiance plus the sun disc, or

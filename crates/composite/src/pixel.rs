@@ -8,7 +8,9 @@ use glam::DVec3;
 use rayon::prelude::*;
 use std::f64::consts::PI;
 
-/// What the renderer's colour means on surface pixels.
+/// What the renderer's colour means on surface pixels. The discriminant is
+/// the GPU pass's `SURFACE_*` code.
+#[repr(u32)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SurfaceMode {
     /// The paper's mode: the colour is the surface radiance the renderer
@@ -16,11 +18,11 @@ pub enum SurfaceMode {
     /// solar irradiance). The pass attenuates it twice — by the sun's
     /// transmittance to the point and by the point-to-camera transmittance —
     /// and adds no sky light (the albedo is unknown).
-    LitColor,
+    LitColor = 0,
     /// A G-buffer: the colour is the Lambertian albedo and `Inputs::normals`
     /// the world-space normal; the pass lights it with sun and sky
     /// irradiance from the tables (Bruneton 2017).
-    Albedo,
+    Albedo = 1,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]

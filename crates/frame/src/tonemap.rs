@@ -4,17 +4,19 @@
 
 use crate::image::LinearImage;
 
-/// The curve that compresses exposed radiance into [0, 1].
+/// The curve that compresses exposed radiance into [0, 1]. The
+/// discriminant is the display shader's `TONE_*` code.
+#[repr(u32)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ToneMapper {
     /// Clamp to [0, 1].
-    Clamp,
+    Clamp = 0,
     /// x / (1 + x) per channel.
-    Reinhard,
+    Reinhard = 1,
     /// 1 − exp(−x) per channel (Bruneton's demo), keeps hues.
-    Exponential,
+    Exponential = 2,
     /// Narkowicz's fit of the ACES filmic curve.
-    Aces,
+    Aces = 3,
 }
 
 impl ToneMapper {
@@ -29,6 +31,14 @@ impl ToneMapper {
     }
 
     pub const NAMES: [&'static str; 4] = ["clamp", "reinhard", "exponential", "aces"];
+
+    /// Every mapper, in the order of [`Self::NAMES`].
+    pub const ALL: [ToneMapper; 4] = [
+        ToneMapper::Clamp,
+        ToneMapper::Reinhard,
+        ToneMapper::Exponential,
+        ToneMapper::Aces,
+    ];
 
     /// The curve at x ≥ 0.
     pub fn apply(&self, x: f32) -> f32 {

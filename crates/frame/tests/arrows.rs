@@ -1,5 +1,5 @@
 //! The crate arrows point down: each crate's `[dependencies]` names only
-//! aresky crates below it in the pipeline (the README's layout). Dev
+//! aresky crates below it in the pipeline (docs/layout.md). Dev
 //! dependencies are free (tests put the atmosphere over the renderer).
 
 use std::path::Path;
@@ -16,6 +16,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
         &["aresky-frame", "aresky-atmosphere", "aresky-composite"],
     ),
     ("scene", &["aresky-frame", "aresky-ephemeris"]),
+    ("model", &["aresky-atmosphere", "aresky-gpu"]),
     (
         "pipeline",
         &[
@@ -23,6 +24,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "aresky-atmosphere",
             "aresky-composite",
             "aresky-gpu",
+            "aresky-model",
             "aresky-scene",
             "aresky-ephemeris",
         ],

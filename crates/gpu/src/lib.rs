@@ -15,6 +15,7 @@
 pub mod pass;
 pub mod precompute;
 pub mod tables;
+pub mod twin;
 
 // The device, transfers and timestamps live below the atmosphere, in
 // `aresky-frame`; re-exported for users of the pass.

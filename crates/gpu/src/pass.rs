@@ -31,12 +31,18 @@ struct FrameUniform {
     _pad: [u32; 3],
 }
 
-/// The pass's shader: the atmosphere's functions and the pass.
+/// The pass's shader: the atmosphere's functions, the surface modes'
+/// codes and the pass.
 fn pass_wgsl() -> String {
+    let codes = [
+        ("LIT_COLOR", SurfaceMode::LitColor as u32),
+        ("ALBEDO", SurfaceMode::Albedo as u32),
+    ];
+    let prelude = aresky_frame::gpu::prelude::Prelude::new().codes("SURFACE", &codes);
     format!(
         "{}\n{}",
         GpuAtmosphere::wgsl(),
-        include_str!("shaders/pass.wgsl")
+        prelude.then(include_str!("shaders/pass.wgsl"))
     )
 }
 
@@ -289,10 +295,7 @@ impl AtmospherePass {
             solar_scale: inputs.settings.solar_scale as f32,
             exposure: inputs.settings.exposure as f32,
             far_depth: un.far_depth() as f32,
-            surface_mode: match inputs.settings.surface {
-                SurfaceMode::LitColor => 0,
-                SurfaceMode::Albedo => 1,
-            },
+            surface_mode: inputs.settings.surface as u32,
             sun_disc_scale: disc_scale as f32,
             _pad: [0; 3],
         })

@@ -11,6 +11,66 @@ use aresky_atmosphere::tables::{Table2D, Table4D, TableResolution, TableSet};
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
+/// The aerosol phase function a shader evaluates (`Atmosphere::mie_phase_model`;
+/// `PHASE_*` in the WGSL).
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PhaseCode {
+    None = 0,
+    CornetteShanks = 1,
+    HenyeyGreenstein = 2,
+    Tabulated = 3,
+    TwoTermHenyeyGreenstein = 4,
+}
+
+impl PhaseCode {
+    const ALL: [(&'static str, PhaseCode); 5] = [
+        ("NONE", PhaseCode::None),
+        ("CORNETTE_SHANKS", PhaseCode::CornetteShanks),
+        ("HENYEY_GREENSTEIN", PhaseCode::HenyeyGreenstein),
+        ("TABULATED", PhaseCode::Tabulated),
+        (
+            "TWO_TERM_HENYEY_GREENSTEIN",
+            PhaseCode::TwoTermHenyeyGreenstein,
+        ),
+    ];
+
+    /// The code of `params`' aerosol phase function and its parameters per
+    /// channel: (g or g₁, g₂, α), 0 where it has none.
+    fn of(params: &AtmosphereParameters) -> (Self, [glam::DVec3; 3]) {
+        use glam::DVec3;
+        let z = DVec3::ZERO;
+        match params.mie.as_ref().map(|m| &m.phase) {
+            None => (PhaseCode::None, [z; 3]),
+            Some(PhaseFunction::CornetteShanks { g }) => (PhaseCode::CornetteShanks, [*g, z, z]),
+            Some(PhaseFunction::HenyeyGreenstein { g }) => {
+                (PhaseCode::HenyeyGreenstein, [*g, z, z])
+            }
+            Some(PhaseFunction::TwoTermHenyeyGreenstein { g1, g2, alpha }) => {
+                (PhaseCode::TwoTermHenyeyGreenstein, [*g1, *g2, *alpha])
+            }
+            Some(PhaseFunction::Tabulated(_)) => (PhaseCode::Tabulated, [z; 3]),
+        }
+    }
+}
+
+/// The constants of `shaders/atmosphere.wgsl`, from their Rust twins.
+pub fn atmosphere_prelude() -> aresky_frame::gpu::prelude::Prelude {
+    use aresky_atmosphere::evaluate::{sky, LOG_FLOOR};
+    use aresky_atmosphere::tables::{grid, parameterization};
+    let codes = PhaseCode::ALL.map(|(n, c)| (n, c as u32));
+    aresky_frame::gpu::prelude::Prelude::new()
+        .f32("PI", std::f64::consts::PI)
+        .f32("LOG_FLOOR", LOG_FLOOR)
+        .f32("HORIZON_BAND_MU", sky::HORIZON_BAND_MU)
+        .f32("LIFT_MARGIN_M", sky::LIFT_MARGIN_M)
+        .f32("MAX_LIFT_FRACTION", sky::MAX_LIFT_FRACTION)
+        .f32("IRRADIANCE_MU_S_MIN", parameterization::IRRADIANCE_MU_S_MIN)
+        .f32("SHADOW_WEIGHT_MU_S", grid::SHADOW_WEIGHT_MU_S)
+        .f32("MU_S_ANGLE_WEIGHT", parameterization::MU_S_ANGLE_WEIGHT)
+        .codes("PHASE", &codes)
+}
+
 /// The WGSL `Atmosphere` struct.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
@@ -19,6 +79,10 @@ pub(crate) struct AtmosphereUniform {
     solar_radiance: [f32; 4],
     ground_albedo: [f32; 4],
     mie_phase_g: [f32; 4],
+    /// The two-term phase function's second asymmetry parameter and the
+    /// first lobe's weight.
+    mie_phase_g2: [f32; 4],
+    mie_phase_alpha: [f32; 4],
     bottom_radius: f32,
     top_radius: f32,
     mu_s_min: f32,
@@ -36,22 +100,19 @@ fn v4(v: glam::DVec3) -> [f32; 4] {
 
 impl AtmosphereUniform {
     fn new(p: &AtmosphereParameters, res: &TableResolution, phase_points: u32) -> Self {
-        let (model, g) = match p.mie.as_ref().map(|m| &m.phase) {
-            None => (0, glam::DVec3::ZERO),
-            Some(PhaseFunction::CornetteShanks { g }) => (1, *g),
-            Some(PhaseFunction::HenyeyGreenstein { g }) => (2, *g),
-            Some(PhaseFunction::Tabulated(_)) => (3, glam::DVec3::ZERO),
-        };
+        let (model, [g, g2, alpha]) = PhaseCode::of(p);
         AtmosphereUniform {
             solar_irradiance: v4(p.solar_irradiance),
             solar_radiance: v4(p.solar_radiance()),
             ground_albedo: v4(p.ground_albedo),
             mie_phase_g: v4(g),
+            mie_phase_g2: v4(g2),
+            mie_phase_alpha: v4(alpha),
             bottom_radius: p.bottom_radius_m as f32,
             top_radius: p.top_radius_m as f32,
             mu_s_min: p.mu_s_min() as f32,
             sun_angular_radius: p.sun_angular_radius_rad as f32,
-            mie_phase_model: model,
+            mie_phase_model: model as u32,
             phase_points,
             _pad: [0; 2],
             scattering_dims: [
@@ -448,10 +509,11 @@ impl GpuAtmosphere {
         })
     }
 
-    /// WGSL of the evaluation functions (`shaders/atmosphere.wgsl`), to
-    /// prepend to a shader that uses them with this bind group as group 0.
-    pub fn wgsl() -> &'static str {
-        include_str!("shaders/atmosphere.wgsl")
+    /// WGSL of the evaluation functions (`shaders/atmosphere.wgsl` after
+    /// [`atmosphere_prelude`]), to prepend to a shader that uses them with
+    /// this bind group as group 0.
+    pub fn wgsl() -> String {
+        atmosphere_prelude().then(include_str!("shaders/atmosphere.wgsl"))
     }
 
     /// The bind group layout of group 0.
@@ -477,6 +539,8 @@ mod tests {
             solar_radiance,
             ground_albedo,
             mie_phase_g,
+            mie_phase_g2,
+            mie_phase_alpha,
             bottom_radius,
             top_radius,
             mu_s_min,

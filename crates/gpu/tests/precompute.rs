@@ -66,9 +66,14 @@ fn gpu_tables_match_cpu_tables_per_order() {
         ("mars-collienne", &[1, 2, 4]),
         ("mars", &[1, 2, 4]),
         ("mars-dust-storm", &[1]),
+        ("two-term", &[1, 2]),
     ];
     for (name, order_list) in cases {
-        let params = preset(name).unwrap();
+        // Two-term Henyey–Greenstein aerosols: its phase code on the GPU.
+        let params = match name {
+            "two-term" => common::two_term_params(),
+            _ => preset(name).unwrap(),
+        };
         for &orders in order_list {
             let settings = PrecomputeSettings {
                 resolution: TableResolution::small(),
@@ -179,23 +184,4 @@ fn gpu_spectral_groups_match_the_cpu() {
         }
     }
     assert!(failures.is_empty(), "GPU vs CPU above 0.5 %: {failures:#?}");
-}
-
-/// The μs map's blend weight is written in WGSL and in Rust: the two must
-/// agree (a drift would shift every μs texel between the GPU's tables and
-/// the CPU's lookups).
-#[test]
-fn the_wgsl_mu_s_blend_weight_is_the_rust_one() {
-    use aresky_atmosphere::tables::parameterization::MU_S_ANGLE_WEIGHT;
-    let src = aresky_gpu::tables::GpuAtmosphere::wgsl();
-    let line = src
-        .lines()
-        .find(|l| l.starts_with("const MU_S_ANGLE_WEIGHT: f32 = "))
-        .expect("atmosphere.wgsl declares MU_S_ANGLE_WEIGHT");
-    let value: f64 = line
-        .trim_start_matches("const MU_S_ANGLE_WEIGHT: f32 = ")
-        .trim_end_matches(';')
-        .parse()
-        .expect("a number");
-    assert_eq!(value, MU_S_ANGLE_WEIGHT);
 }

@@ -71,7 +71,7 @@ impl GpuBackend {
                 depth: &targets.depth,
                 normals: Some(&targets.normals),
                 camera: camera.frame,
-                planet: crate::frame::PLANET,
+                planet: crate::planet::PLANET,
                 settings: *settings,
             },
             output,

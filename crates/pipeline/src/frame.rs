@@ -6,7 +6,7 @@ use crate::{Error, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_composite::{composite, CompositeSettings, Inputs, SurfaceMode};
 use aresky_frame::gpu::transfer::{output_texture, read_image};
-use aresky_frame::{LinearImage, PlanetFrame};
+use aresky_frame::LinearImage;
 use aresky_scene::clipmap::gpu::{GpuClipmap, TerrainDraw};
 use aresky_scene::clipmap::{Clipmap, Sources};
 use aresky_scene::raster::GpuTerrainFrame;
@@ -16,7 +16,7 @@ use aresky_scene::{
     AltitudeReference, Heightfield, Lighting, PlacedCamera, RenderedFrame, Scene, SceneCamera,
     Shading, SunSpec,
 };
-use glam::{DQuat, DVec3};
+use glam::DVec3;
 use std::time::Instant;
 
 /// Where the time of a frame went (CPU clock, seconds).
@@ -45,13 +45,6 @@ pub struct Frame {
     pub solar_scale: f64,
     pub timings: FrameTimings,
 }
-
-/// The planet frame of the scenes: the planet at the world origin, metres.
-pub const PLANET: PlanetFrame = PlanetFrame {
-    center: DVec3::ZERO,
-    orientation: DQuat::IDENTITY,
-    metres_per_unit: 1.0,
-};
 
 /// The heightfield's finest spacing for `camera`, m: a quarter of its
 /// clearance (finer is invisible, coarser shows facets at grazing angles).
@@ -201,7 +194,7 @@ impl FramePipeline {
                 let image = composite(
                     &self.model,
                     &placed.frame,
-                    &PLANET,
+                    &crate::planet::PLANET,
                     &settings,
                     &Inputs {
                         color: &frame.color,

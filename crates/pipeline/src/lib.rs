@@ -15,15 +15,21 @@
 
 pub mod backend;
 pub mod frame;
+pub mod planet;
 pub mod recipe;
+pub mod scene_file;
+pub mod spectral;
 pub mod timing;
 
 pub use aresky_model::Device;
 pub use backend::{Backend, GpuBackend};
 pub use frame::{
-    heightfield_around, scene_light, terrain_spacing_m, Frame, FramePipeline, FrameTimings, PLANET,
+    heightfield_around, scene_light, terrain_spacing_m, Frame, FramePipeline, FrameTimings,
 };
+pub use planet::PLANET;
 pub use recipe::{scene_ground_elevation_m, scene_recipe};
+pub use scene_file::load_scene;
+pub use spectral::spectral_images;
 
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
@@ -33,6 +39,8 @@ pub enum Error {
     Time(#[from] aresky_ephemeris::Error),
     #[error(transparent)]
     Map(#[from] aresky_scene::maps::MapError),
+    #[error(transparent)]
+    Scene(#[from] aresky_scene::SceneError),
     #[error(transparent)]
     Composite(#[from] aresky_composite::Error),
     #[error(transparent)]

@@ -6,7 +6,9 @@
 //! The bounds are today's errors with a margin.
 
 use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_atmosphere::params::file::load_atmosphere_file;
 use aresky_atmosphere::params::presets::preset;
+use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
 use aresky_reference::{Reference, StopRule};
 use glam::DVec3;
@@ -16,15 +18,34 @@ use std::sync::OnceLock;
 /// once per test binary for `mars`, which two tests share.
 fn model(name: &str) -> AtmosphereModel {
     static MARS: OnceLock<AtmosphereModel> = OnceLock::new();
-    let build = || {
-        let p = preset(name).unwrap();
-        let tables = precompute(&p, &PrecomputeSettings::converged_orders(), &|_| {}).unwrap();
-        AtmosphereModel::new(p, tables)
-    };
+    let build = || model_of(atmosphere(name));
     match name {
         "mars" => MARS.get_or_init(build).clone(),
         _ => build(),
     }
+}
+
+fn model_of(p: AtmosphereParameters) -> AtmosphereModel {
+    let tables = precompute(&p, &PrecomputeSettings::converged_orders(), &|_| {}).unwrap();
+    AtmosphereModel::new(p, tables)
+}
+
+/// A preset, or `two-term`: `atmospheres/examples/mars-two-term-hg.toml`,
+/// the paper's Mars with two-term Henyey–Greenstein aerosols.
+fn atmosphere(name: &str) -> AtmosphereParameters {
+    if name != "two-term" {
+        return preset(name).unwrap();
+    }
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../atmospheres/examples/mars-two-term-hg.toml"
+    );
+    let p = load_atmosphere_file(std::path::Path::new(path)).unwrap();
+    assert_eq!(
+        p.mie.as_ref().unwrap().phase.model_name(),
+        "two-term-henyey-greenstein"
+    );
+    p
 }
 
 /// A sky case: camera height (m), view and sun directions.
@@ -97,6 +118,15 @@ fn earth_tables_stay_near_the_truth() {
 fn the_papers_mars_tables_stay_near_the_truth() {
     let (e, at) = worst_error("mars-collienne");
     eprintln!("mars-collienne: worst {:.2} % at {at}", 100.0 * e);
+    assert!(e < 0.02, "worst {:.2} % at {at}", 100.0 * e);
+}
+
+/// The two-term Henyey–Greenstein phase function, on the tables (its
+/// function of `physics::phase`) and in the truth (sampled from its values).
+#[test]
+fn two_term_henyey_greenstein_tables_stay_near_the_truth() {
+    let (e, at) = worst_error("two-term");
+    eprintln!("two-term: worst {:.2} % at {at}", 100.0 * e);
     assert!(e < 0.02, "worst {:.2} % at {at}", 100.0 * e);
 }
 

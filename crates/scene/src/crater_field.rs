@@ -7,8 +7,8 @@
 //! it). Deterministic from the seed; a height sample looks at 8 cells per
 //! class, and classes below the sample's level of detail are skipped.
 
+use crate::crater::{crater_shape, CraterShape};
 use crate::noise::hash;
-use crate::terrain::{crater_shape, CraterShape};
 use glam::DVec3;
 
 /// The field's parameters.

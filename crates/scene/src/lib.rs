@@ -9,6 +9,7 @@
 
 pub mod camera;
 pub mod clipmap;
+mod crater;
 pub mod crater_field;
 pub mod heightfield;
 pub mod intersect;

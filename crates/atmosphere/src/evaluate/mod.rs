@@ -4,7 +4,7 @@
 //! centre at the origin; directions need not be normalised.
 
 pub mod query;
-mod sky;
+pub mod sky;
 
 pub use sky::SkySample;
 
@@ -36,6 +36,19 @@ pub struct AtmosphereModel {
 }
 
 impl AtmosphereModel {
+    /// The grids the tables are read on (shared with the GPU's twins).
+    pub fn transmittance_grid(&self) -> &TransmittanceGrid {
+        &self.tgrid
+    }
+
+    pub fn scattering_grid(&self) -> &ScatteringGrid {
+        &self.sgrid
+    }
+
+    pub fn irradiance_grid(&self) -> &IrradianceGrid {
+        &self.igrid
+    }
+
     pub fn new(params: AtmosphereParameters, tables: TableSet) -> Self {
         let sgrid = crate::precompute::scattering_grid(&params, &tables.resolution);
         let shell = params.shell();

@@ -26,7 +26,7 @@ pub struct SkySample {
 pub const HORIZON_BAND_MU: f64 = 0.004;
 
 /// Extra height (m) given to segments lifted above the ground sphere.
-const LIFT_MARGIN_M: f64 = 1.0;
+pub const LIFT_MARGIN_M: f64 = 1.0;
 
 /// Deepest dip below the ground sphere that is treated as terrain, as a
 /// fraction of the atmosphere's thickness (30 km on Earth, 40 km on Mars:

@@ -126,6 +126,12 @@ enum PhaseFile {
     HenyeyGreenstein {
         g: OneOrMany,
     },
+    /// α HG(g1) + (1 − α) HG(g2).
+    TwoTermHenyeyGreenstein {
+        g1: OneOrMany,
+        g2: OneOrMany,
+        alpha: OneOrMany,
+    },
     /// `angles` in degrees from 0 to 180, `values` one [r, g, b] per angle.
     Tabulated {
         angles: Vec<f64>,
@@ -203,6 +209,13 @@ pub fn to_toml_string(p: &AtmosphereParameters) -> String {
                     }
                     PhaseFunction::HenyeyGreenstein { g } => {
                         PhaseFile::HenyeyGreenstein { g: g_file(*g) }
+                    }
+                    PhaseFunction::TwoTermHenyeyGreenstein { g1, g2, alpha } => {
+                        PhaseFile::TwoTermHenyeyGreenstein {
+                            g1: g_file(*g1),
+                            g2: g_file(*g2),
+                            alpha: g_file(*alpha),
+                        }
                     }
                     PhaseFunction::Tabulated(t) => PhaseFile::Tabulated {
                         angles: t.angles_deg.clone(),
@@ -353,6 +366,24 @@ fn asymmetry(field: &str, g: &OneOrMany) -> Result<DVec3> {
     Ok(g)
 }
 
+/// The first lobe's weight α of a two-term phase function, in [0, 1] (a
+/// weight outside it can make the phase function negative).
+fn lobe_weight(field: &str, alpha: &OneOrMany) -> Result<DVec3> {
+    let a = match alpha {
+        OneOrMany::One(x) => DVec3::splat(finite(field, *x)?),
+        OneOrMany::Many(v) => channels(field, v)?,
+    };
+    for x in a.to_array() {
+        if !(0.0..=1.0).contains(&x) {
+            return Err(Error::invalid(
+                field,
+                format!("lobe weight must lie in [0, 1], got {x}"),
+            ));
+        }
+    }
+    Ok(a)
+}
+
 fn validate(f: AtmosphereFile) -> Result<AtmosphereParameters> {
     let bottom = finite("bottom_radius", f.bottom_radius)?;
     if !(MIN_RADIUS_M..=MAX_RADIUS_M).contains(&bottom) {
@@ -442,6 +473,13 @@ fn validate(f: AtmosphereFile) -> Result<AtmosphereParameters> {
                 PhaseFile::HenyeyGreenstein { g } => PhaseFunction::HenyeyGreenstein {
                     g: asymmetry("mie.phase.g", g)?,
                 },
+                PhaseFile::TwoTermHenyeyGreenstein { g1, g2, alpha } => {
+                    PhaseFunction::TwoTermHenyeyGreenstein {
+                        g1: asymmetry("mie.phase.g1", g1)?,
+                        g2: asymmetry("mie.phase.g2", g2)?,
+                        alpha: lobe_weight("mie.phase.alpha", alpha)?,
+                    }
+                }
                 PhaseFile::Tabulated { angles, values } => tabulated_phase(angles, values)?,
             };
             Some(MieComponent {

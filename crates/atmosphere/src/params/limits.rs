@@ -1,7 +1,7 @@
 //! The ranges of atmosphere parameters that are accepted. Outside them the
 //! tables' parameterisation, the quadratures or f32 storage break down, so
-//! a file or preset there is refused with the key named (README, "Known
-//! limits", lists them).
+//! a file or preset there is refused with the key named (`docs/limits.md`
+//! lists them).
 
 /// Smallest ground radius, metres (a 1 km body).
 pub const MIN_RADIUS_M: f64 = 1.0e3;

@@ -24,6 +24,13 @@ pub fn henyey_greenstein_phase(g: f64, nu: f64) -> f64 {
     (1.0 - g * g) / (4.0 * PI * denom * denom.sqrt())
 }
 
+/// Two-term Henyey–Greenstein, sr⁻¹: p = α HG(g₁) + (1 − α) HG(g₂), a
+/// forward lobe and (g₂ < 0) a backward one (the fits of Martian dust,
+/// e.g. Tomasko et al. 1999 for Pathfinder). Normalised for α in [0, 1].
+pub fn two_term_henyey_greenstein_phase(g1: f64, g2: f64, alpha: f64, nu: f64) -> f64 {
+    alpha * henyey_greenstein_phase(g1, nu) + (1.0 - alpha) * henyey_greenstein_phase(g2, nu)
+}
+
 /// Points of the resampled tabulated phase function, uniform in
 /// u = sin(θ/2) (Δθ ≈ 0.06° at the forward peak, 0.1° at 90°).
 pub const TABULATED_PHASE_POINTS: usize = 2049;
@@ -152,6 +159,9 @@ pub enum PhaseFunction {
     CornetteShanks { g: DVec3 },
     /// Henyey–Greenstein with an asymmetry parameter per channel.
     HenyeyGreenstein { g: DVec3 },
+    /// Two-term Henyey–Greenstein ([`two_term_henyey_greenstein_phase`]),
+    /// each parameter per channel.
+    TwoTermHenyeyGreenstein { g1: DVec3, g2: DVec3, alpha: DVec3 },
     /// A table per channel (e.g. from Mie theory).
     Tabulated(Arc<TabulatedPhase>),
 }
@@ -180,6 +190,11 @@ impl PhaseFunction {
                 henyey_greenstein_phase(g.y, nu),
                 henyey_greenstein_phase(g.z, nu),
             ),
+            PhaseFunction::TwoTermHenyeyGreenstein { g1, g2, alpha } => {
+                DVec3::from_array(std::array::from_fn(|c| {
+                    two_term_henyey_greenstein_phase(g1[c], g2[c], alpha[c], nu)
+                }))
+            }
             PhaseFunction::Tabulated(t) => t.evaluate_at(arg),
         }
     }
@@ -200,6 +215,9 @@ impl PhaseFunction {
             PhaseFunction::CornetteShanks { g } | PhaseFunction::HenyeyGreenstein { g } => {
                 g.x == g.y && g.y == g.z
             }
+            PhaseFunction::TwoTermHenyeyGreenstein { g1, g2, alpha } => {
+                [g1, g2, alpha].iter().all(|v| v.x == v.y && v.y == v.z)
+            }
             PhaseFunction::Tabulated(t) => t.ln_p.iter().all(|v| v[0] == v[1] && v[1] == v[2]),
         }
     }
@@ -209,6 +227,7 @@ impl PhaseFunction {
         match self {
             PhaseFunction::CornetteShanks { .. } => "cornette-shanks",
             PhaseFunction::HenyeyGreenstein { .. } => "henyey-greenstein",
+            PhaseFunction::TwoTermHenyeyGreenstein { .. } => "two-term-henyey-greenstein",
             PhaseFunction::Tabulated(_) => "tabulated",
         }
     }

@@ -142,7 +142,7 @@ fn check_display() -> Result<()> {
 /// Refuses a script whose screenshots (PNG, and EXR beside it) would
 /// overwrite the script, the scene file or a file the scene reads.
 fn check_screenshots_spare_inputs(script: &Script, args: &ViewArgs, scene: &Scene) -> Result<()> {
-    let mut inputs = crate::render::scene_inputs(scene, &args.target, "the view's target");
+    let mut inputs = crate::render::outputs::scene_inputs(scene, &args.target, "the view's target");
     inputs.extend(args.script.clone().map(|p| ("--script", p)));
     let shots: Vec<PathBuf> = script
         .steps
@@ -157,7 +157,7 @@ fn check_screenshots_spare_inputs(script: &Script, args: &ViewArgs, scene: &Scen
         shots.iter().map(|p| ("screenshot", p.as_path())).collect();
     Ok(aresky_atmosphere::io::output::check_outputs_spare_inputs(
         &outputs,
-        &crate::render::as_refs(&inputs),
+        &crate::render::outputs::as_refs(&inputs),
     )?)
 }
 

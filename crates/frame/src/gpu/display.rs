@@ -5,16 +5,34 @@
 //! resolution).
 
 use crate::tonemap::{Quantise, ToneMapper};
+use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
-/// The shader's index of a tone mapper (its `apply`).
-fn mapper_index(m: ToneMapper) -> u32 {
-    match m {
-        ToneMapper::Clamp => 0,
-        ToneMapper::Reinhard => 1,
-        ToneMapper::Exponential => 2,
-        ToneMapper::Aces => 3,
-    }
+/// The WGSL `Display` struct.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct DisplayUniform {
+    input_size: [f32; 2],
+    output_size: [f32; 2],
+    exposure: f32,
+    /// A `TONE_*` code (`ToneMapper as u32`).
+    mapper: u32,
+    /// 1: triangular dither before the 8-bit target rounds.
+    dither: u32,
+    _pad: f32,
+}
+
+/// The display shader: the tone mappers' codes, then `display.wgsl`.
+fn display_wgsl() -> String {
+    let codes = ToneMapper::NAMES.map(|n| n.to_ascii_uppercase());
+    let codes: Vec<(&str, u32)> = codes
+        .iter()
+        .zip(ToneMapper::ALL)
+        .map(|(n, m)| (n.as_str(), m as u32))
+        .collect();
+    crate::gpu::prelude::Prelude::new()
+        .codes("TONE", &codes)
+        .then(include_str!("display.wgsl"))
 }
 
 /// What a display pass does.
@@ -44,7 +62,7 @@ impl DisplayPass {
     pub fn new(device: &wgpu::Device, output_format: wgpu::TextureFormat) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("aresky display"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("display.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(display_wgsl().into()),
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("aresky display"),
@@ -124,24 +142,22 @@ impl DisplayPass {
                 quantise,
             } => {
                 let dither = u32::from(quantise == Quantise::Triangular);
-                (exposure, mapper_index(mapper), dither, &self.tone_map)
+                (exposure, mapper as u32, dither, &self.tone_map)
             }
             DisplayOp::Blit => (1.0, 0, 0, &self.blit),
         };
         let size = input.size();
-        let uniform: [f32; 8] = [
-            size.width as f32,
-            size.height as f32,
-            output_size.0 as f32,
-            output_size.1 as f32,
+        let uniform = DisplayUniform {
+            input_size: [size.width as f32, size.height as f32],
+            output_size: [output_size.0 as f32, output_size.1 as f32],
             exposure,
-            f32::from_bits(mapper),
-            f32::from_bits(dither),
-            0.0,
-        ];
+            mapper,
+            dither,
+            _pad: 0.0,
+        };
         let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("aresky display"),
-            contents: bytemuck::cast_slice(&uniform),
+            contents: bytemuck::bytes_of(&uniform),
             usage: wgpu::BufferUsages::UNIFORM,
         });
         let view = input.create_view(&Default::default());
@@ -192,4 +208,22 @@ pub fn display_texture(device: &wgpu::Device, width: u32, height: u32) -> wgpu::
         wgpu::TextureUsages::empty(),
         "aresky display image",
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The uniform's Rust layout is the shader's (naga's reflection).
+    #[test]
+    fn display_uniform_matches_the_shader() {
+        let rust = crate::layout_of!(DisplayUniform {
+            input_size,
+            output_size,
+            exposure,
+            mapper,
+            dither
+        });
+        crate::gpu::reflect::check_layout(&rust, &display_wgsl(), "Display");
+    }
 }

@@ -6,7 +6,7 @@ struct Display {
     input_size: vec2<f32>,
     output_size: vec2<f32>,
     exposure: f32,
-    // 0 clamp, 1 reinhard, 2 exponential, 3 aces (ToneMapper's order).
+    // A TONE_* code (ToneMapper as u32, from the prelude).
     mapper: u32,
     // 1: triangular dither before the 8-bit target rounds (Quantise).
     dither: u32,
@@ -25,9 +25,9 @@ fn vs_fullscreen(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> 
 fn apply(mapper: u32, x_in: f32) -> f32 {
     let x = max(x_in, 0.0);
     switch mapper {
-        case 1u: { return x / (1.0 + x); }
-        case 2u: { return 1.0 - exp(-x); }
-        case 3u: {
+        case TONE_REINHARD: { return x / (1.0 + x); }
+        case TONE_EXPONENTIAL: { return 1.0 - exp(-x); }
+        case TONE_ACES: {
             return clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
         }
         default: { return min(x, 1.0); }

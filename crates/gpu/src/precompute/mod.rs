@@ -160,15 +160,14 @@ fn field_bytes(
 
 /// The ray quadrature's constants for precompute.wgsl, from their one
 /// source (`precompute::path`).
-fn quadrature_prelude() -> String {
+fn precompute_prelude() -> aresky_frame::gpu::prelude::Prelude {
     use aresky_atmosphere::precompute::path::{
         FIRST_PIECE_OPTICAL_DEPTH, MAX_OPTICAL_PIECES, NEGLIGIBLE_OPTICAL_DEPTH,
     };
-    format!(
-        "const FIRST_PIECE_OPTICAL_DEPTH: f32 = {FIRST_PIECE_OPTICAL_DEPTH:?};\n\
-         const NEGLIGIBLE_OPTICAL_DEPTH: f32 = {NEGLIGIBLE_OPTICAL_DEPTH:?};\n\
-         const MAX_OPTICAL_PIECES: u32 = {MAX_OPTICAL_PIECES}u;\n"
-    )
+    uniforms::array_sizes()
+        .f32("FIRST_PIECE_OPTICAL_DEPTH", FIRST_PIECE_OPTICAL_DEPTH)
+        .f32("NEGLIGIBLE_OPTICAL_DEPTH", NEGLIGIBLE_OPTICAL_DEPTH)
+        .u32("MAX_OPTICAL_PIECES", MAX_OPTICAL_PIECES as u32)
 }
 
 fn workgroups(n: u32, size: u32) -> u32 {
@@ -176,13 +175,12 @@ fn workgroups(n: u32, size: u32) -> u32 {
 }
 
 /// The precomputation's shader: the atmosphere's functions, the
-/// quadrature's constants, the steps.
+/// constants of the quadrature and of the uniforms' arrays, the steps.
 pub(crate) fn precompute_wgsl() -> String {
     format!(
-        "{}\n{}\n{}",
+        "{}\n{}",
         GpuAtmosphere::wgsl(),
-        quadrature_prelude(),
-        include_str!("../shaders/precompute.wgsl")
+        precompute_prelude().then(include_str!("../shaders/precompute.wgsl"))
     )
 }
 

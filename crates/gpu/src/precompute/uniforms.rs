@@ -19,6 +19,18 @@ pub(super) const MAX_MODES: usize = 32;
 /// μs texels the constants hold (`tables::MAX_SCATTERING_AXES`).
 const MAX_MU_S: usize = aresky_atmosphere::tables::MAX_SCATTERING_AXES[2];
 
+/// The uniforms' array sizes and the density's largest quadrature, as the
+/// shader's constants.
+pub(super) fn array_sizes() -> aresky_frame::gpu::prelude::Prelude {
+    aresky_frame::gpu::prelude::Prelude::new()
+        .u32("MAX_LAYERS", MAX_LAYERS as u32)
+        .u32("LEVEL_VEC4S", (MAX_LEVELS / 4) as u32)
+        .u32("MAX_RULE", MAX_RULE as u32)
+        .u32("MU_S_VEC4S", (MAX_MU_S / 4) as u32)
+        .u32("MAX_POLAR", MAX_POLAR as u32)
+        .u32("MAX_MODES", MAX_MODES as u32)
+}
+
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 struct LayerUniform {

@@ -13,13 +13,17 @@ struct Atmosphere {
     solar_irradiance: vec4<f32>,
     solar_radiance: vec4<f32>,
     ground_albedo: vec4<f32>,
-    // Asymmetry parameter per channel (Cornette–Shanks, Henyey–Greenstein).
+    // Asymmetry parameter per channel (Cornette–Shanks, Henyey–Greenstein;
+    // the two-term phase function's g1).
     mie_phase_g: vec4<f32>,
+    // The two-term phase function's g2 and first lobe's weight α.
+    mie_phase_g2: vec4<f32>,
+    mie_phase_alpha: vec4<f32>,
     bottom_radius: f32,
     top_radius: f32,
     mu_s_min: f32,
     sun_angular_radius: f32,
-    // 0: no aerosols, 1: Cornette–Shanks, 2: Henyey–Greenstein, 3: tabulated.
+    // A PHASE_* code (tables::PhaseCode).
     mie_phase_model: u32,
     phase_points: u32,
     _pad0: u32,
@@ -43,20 +47,16 @@ struct Atmosphere {
 // Bilinear where the device filters rgba32float (HARDWARE_FILTERING).
 @group(0) @binding(6) var table_sampler: sampler;
 
+// The constants PI, LOG_FLOOR, HORIZON_BAND_MU, LIFT_MARGIN_M,
+// MAX_LIFT_FRACTION, IRRADIANCE_MU_S_MIN, SHADOW_WEIGHT_MU_S,
+// MU_S_ANGLE_WEIGHT and the PHASE_* codes come from their Rust definitions
+// (aresky_gpu::tables::atmosphere_prelude).
+
 // Set by the pass: read the scattering tables with one bilinear sample in
 // (μ, ν) per (r, μs) texel pair instead of four loads. The precomputation
 // keeps exact texel loads.
 override HARDWARE_FILTERING: bool = false;
 
-const PI: f32 = 3.14159265358979;
-// evaluate::LOG_FLOOR
-const LOG_FLOOR: f32 = 1e-30;
-// evaluate::sky::HORIZON_BAND_MU, LIFT_MARGIN_M, MAX_LIFT_FRACTION
-const HORIZON_BAND_MU: f32 = 0.004;
-const LIFT_MARGIN_M: f32 = 1.0;
-const MAX_LIFT_FRACTION: f32 = 0.5;
-// tables::parameterization::IRRADIANCE_MU_S_MIN
-const IRRADIANCE_MU_S_MIN: f32 = -0.2;
 
 // ---- physics::geometry ----------------------------------------------------
 
@@ -222,9 +222,6 @@ fn unfloor(v: vec3<f32>) -> vec3<f32> {
     return select(v - LOG_FLOOR, vec3<f32>(0.0), v <= vec3<f32>(LOG_FLOOR * 1.0001));
 }
 
-// grid::SHADOW_WEIGHT_MU_S
-const SHADOW_WEIGHT_MU_S: f32 = 0.1;
-
 // grid::shadow_weight: the weight of geometric (μs, ν) interpolation.
 fn shadow_weight(mu_s: f32) -> f32 {
     let t = clamp((SHADOW_WEIGHT_MU_S - mu_s) / SHADOW_WEIGHT_MU_S, 0.0, 1.0);
@@ -378,9 +375,6 @@ fn angle_from_cos_sin(c: f32, s_in: f32) -> f32 {
     return select(a, PI - a, c < 0.0);
 }
 
-// parameterization::MU_S_ANGLE_WEIGHT
-const MU_S_ANGLE_WEIGHT: f32 = 0.25;
-
 // parameterization::blend_mu_s_units
 fn blend_mu_s_units(x_bruneton: f32, x_angle: f32) -> f32 {
     return clamp((1.0 - MU_S_ANGLE_WEIGHT) * x_bruneton + MU_S_ANGLE_WEIGHT * x_angle, 0.0, 1.0);
@@ -395,9 +389,11 @@ fn cos_sun_azimuth(mu: f32, mu_s: f32, nu: f32) -> f32 {
     return 1.0;
 }
 
-// parameterization::unit_from_azimuth
+// parameterization::unit_from_azimuth. acos_poly, not the built-in acos:
+// Vulkan lets acos err by thousands of ulps (lavapipe: 3e-5 rad at
+// cos φ = −0.98), the polynomial by 2e-8 rad on every driver.
 fn unit_from_azimuth(cos_phi: f32) -> f32 {
-    return 1.0 - sqrt(acos(clamp(cos_phi, -1.0, 1.0)) / PI);
+    return 1.0 - sqrt(acos_poly(clamp(cos_phi, -1.0, 1.0)) / PI);
 }
 
 // ScatteringGrid::unit_from_nu
@@ -580,6 +576,11 @@ fn henyey_greenstein_phase(g: vec3<f32>, nu: f32) -> vec3<f32> {
     return (1.0 - g * g) / (4.0 * PI * denom * sqrt(denom));
 }
 
+// two_term_henyey_greenstein_phase: α HG(g1) + (1 − α) HG(g2).
+fn two_term_henyey_greenstein_phase(g1: vec3<f32>, g2: vec3<f32>, alpha: vec3<f32>, nu: f32) -> vec3<f32> {
+    return alpha * henyey_greenstein_phase(g1, nu) + (1.0 - alpha) * henyey_greenstein_phase(g2, nu);
+}
+
 // TabulatedPhase::evaluate: ln p linear in u = sin(θ/2).
 fn tabulated_phase(nu: f32) -> vec3<f32> {
     let n = atmosphere.phase_points;
@@ -593,14 +594,18 @@ fn tabulated_phase(nu: f32) -> vec3<f32> {
 // AtmosphereParameters::mie_phase
 fn mie_phase(nu: f32) -> vec3<f32> {
     switch atmosphere.mie_phase_model {
-        case 1u: {
+        case PHASE_CORNETTE_SHANKS: {
             return cornette_shanks_phase(atmosphere.mie_phase_g.xyz, nu);
         }
-        case 2u: {
+        case PHASE_HENYEY_GREENSTEIN: {
             return henyey_greenstein_phase(atmosphere.mie_phase_g.xyz, nu);
         }
-        case 3u: {
+        case PHASE_TABULATED: {
             return tabulated_phase(nu);
+        }
+        case PHASE_TWO_TERM_HENYEY_GREENSTEIN: {
+            let a = atmosphere;
+            return two_term_henyey_greenstein_phase(a.mie_phase_g.xyz, a.mie_phase_g2.xyz, a.mie_phase_alpha.xyz, nu);
         }
         default: {
             return vec3<f32>(0.0);

@@ -18,7 +18,8 @@ struct Frame {
     exposure: f32,
     // Depth of the far plane: 1 (standard) or 0 (reversed-Z).
     far_depth: f32,
-    // 0: lit colour (the paper's), 1: albedo + normals (G-buffer).
+    // A SURFACE_* code (SurfaceMode as u32): lit colour (the paper's), or
+    // albedo + normals (G-buffer).
     surface_mode: u32,
     // Factor on the tables' sun-disc radiance (0: no disc); the disc's
     // radiance does not change with distance, its size does.
@@ -96,7 +97,7 @@ fn composite_pixel(pixel: vec2<u32>, ndc: vec2<f32>) -> vec3<f32> {
     let seg = sky_radiance_to_point(cam, point, sun);
     let colour = textureLoad(color_texture, pixel, 0).rgb;
     var surface: vec3<f32>;
-    if frame.surface_mode == 0u {
+    if frame.surface_mode == SURFACE_LIT_COLOR {
         // The renderer lit the surface with the unattenuated sun.
         let r = length(point);
         surface = colour * transmittance_to_sun(r, dot(point, sun) / r);

@@ -14,7 +14,7 @@ struct DensityLayer {
 }
 
 struct DensityProfile {
-    layers: array<DensityLayer, 4>,
+    layers: array<DensityLayer, MAX_LAYERS>,
     layer_count: u32,
     _pad0: u32,
     _pad1: u32,
@@ -35,9 +35,9 @@ struct Precompute {
     // Rayleigh, Mie, absorption (no layers: absent).
     profiles: array<DensityProfile, 3>,
     // RayQuadrature::levels_m, 4 per entry.
-    levels: array<vec4<f32>, 8>,
+    levels: array<vec4<f32>, LEVEL_VEC4S>,
     // Gauss–Legendre rule: x = node on [−1, 1], y = weight.
-    rule: array<vec4<f32>, 16>,
+    rule: array<vec4<f32>, MAX_RULE>,
     level_count: u32,
     rule_order: u32,
     max_segment_m: f32,
@@ -50,7 +50,7 @@ struct Precompute {
     // View nodes of the phase kernels (PhaseKernels::view_count).
     kernel_views: u32,
     // ScatteringGrid::texel_mu_s of every μs index, 4 per entry.
-    mu_s_texels: array<vec4<f32>, 128>,
+    mu_s_texels: array<vec4<f32>, MU_S_VEC4S>,
 }
 
 @group(1) @binding(0) var<uniform> pc: Precompute;
@@ -71,9 +71,9 @@ struct Precompute {
 @group(1) @binding(10) var<storage, read_write> field_modes: array<vec4<f32>>;
 
 const MAX_CUTS: u32 = 80u;
-// Largest density quadrature on the GPU: polar cells × azimuthal modes.
-const MAX_POLAR: u32 = 64u;
-const MAX_MODES: u32 = 32u;
+// MAX_POLAR, MAX_MODES (the largest density quadrature on the GPU: polar
+// cells × azimuthal modes) and the uniforms' array sizes come from
+// precompute::uniforms::array_sizes.
 
 // ---- params: densities and extinction --------------------------------------
 

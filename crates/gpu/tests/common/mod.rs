@@ -16,6 +16,16 @@ use aresky_gpu::{AtmospherePass, GpuAtmosphere, GpuContext, PassConfig, PassInpu
 use std::collections::HashMap;
 use std::sync::{Mutex, OnceLock};
 
+/// `atmospheres/examples/mars-two-term-hg.toml`: the paper's Mars with
+/// two-term Henyey–Greenstein aerosols.
+pub fn two_term_params() -> aresky_atmosphere::params::AtmosphereParameters {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../atmospheres/examples/mars-two-term-hg.toml"
+    );
+    aresky_atmosphere::params::file::load_atmosphere_file(std::path::Path::new(path)).unwrap()
+}
+
 /// A preset precomputed at the reduced resolution with `orders` orders.
 pub fn small_model(name: &str, orders: usize) -> &'static AtmosphereModel {
     static MODELS: OnceLock<Mutex<HashMap<(String, usize), &'static AtmosphereModel>>> =

@@ -5,14 +5,11 @@
 // eye (the CPU gives centre − eye in f64), so f32 keeps centimetres next
 // to the camera anywhere on the planet.
 
-const SIZE: i32 = 257;
-const HALF: i32 = 128;
-const RATIO: i32 = 4;
+// SIZE, HALF, RATIO and PI come from clipmap::gpu::clipmap_wgsl.
 // A level blends into the next coarser one over these cells from its
 // centre (Chebyshev), to reach it exactly at its edge: no cracks.
 const MORPH_START: f32 = 96.0;
 const MORPH_END: f32 = 120.0;
-const PI: f32 = 3.14159265358979;
 
 struct Level {
     // Lattice centre (x, y); kept (1/0); the next finer level kept (1/0).

@@ -15,7 +15,16 @@ use aresky_frame::wgpu::util::DeviceExt;
 use glam::{DMat4, DVec3, DVec4, Vec2, Vec3};
 use std::ops::Range;
 
-const WGSL: &str = include_str!("clipmap.wgsl");
+/// The terrain shader: the lattice's sizes (`SIZE`, `HALF`, `RATIO`, PI)
+/// from their Rust definitions, then `clipmap.wgsl`.
+fn clipmap_wgsl() -> String {
+    aresky_frame::gpu::prelude::Prelude::new()
+        .i32("SIZE", SIZE as i32)
+        .i32("HALF", HALF as i32)
+        .i32("RATIO", super::RATIO as i32)
+        .f32("PI", std::f64::consts::PI)
+        .then(include_str!("clipmap.wgsl"))
+}
 /// Levels' ring meshes leave out the cells this close to their centre,
 /// which the finer level always covers (its window is ±32 of these cells
 /// around a centre at most 2 cells away).
@@ -152,7 +161,7 @@ impl GpuClipmap {
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, map: &Clipmap) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("clipmap"),
-            source: wgpu::ShaderSource::Wgsl(WGSL.into()),
+            source: wgpu::ShaderSource::Wgsl(clipmap_wgsl().into()),
         });
         let layers = map.levels.len();
         let level_a = texture(device, (SIZE, SIZE, layers), "clipmap heights, albedo");
@@ -629,7 +638,8 @@ mod layout_tests {
             centre_dir,
             centre_from_eye
         });
-        check_layout(&level, WGSL, "Level");
+        let wgsl = clipmap_wgsl();
+        check_layout(&level, &wgsl, "Level");
         let frame = layout_of!(FrameUniform {
             view_projection,
             east,
@@ -641,6 +651,6 @@ mod layout_tests {
             counts,
             levels,
         });
-        check_layout(&frame, WGSL, "Frame");
+        check_layout(&frame, &wgsl, "Frame");
     }
 }

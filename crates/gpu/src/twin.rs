@@ -1,0 +1,119 @@
+//! The twin harness (Bruneton's discipline: each function written once per
+//! language and tested against its other self): one WGSL function of
+//! `shaders/atmosphere.wgsl`, called from a compute shader over a grid of
+//! inputs on the GPU, its results read back for the test to compare with
+//! the Rust function of the same name.
+//!
+//! A twin is a WGSL body `fn twin(x: vec4<f32>) -> vec4<f32> { … }` that
+//! maps one input row to one output row; the atmosphere's bind group
+//! (group 0) is bound, so functions that read the tables or the
+//! atmosphere's constants work as they do in the pass.
+
+use crate::tables::GpuAtmosphere;
+use crate::transfer::map_read;
+use crate::Result;
+use wgpu::util::DeviceExt;
+
+/// The compute shader around a twin body.
+fn shader(body: &str) -> String {
+    format!(
+        "{}\n\
+         @group(1) @binding(0) var<storage, read> twin_in: array<vec4<f32>>;\n\
+         @group(1) @binding(1) var<storage, read_write> twin_out: array<vec4<f32>>;\n\
+         fn twin(x: vec4<f32>) -> vec4<f32> {{\n{body}\n}}\n\
+         @compute @workgroup_size(64, 1, 1)\n\
+         fn twin_main(@builtin(global_invocation_id) id: vec3<u32>) {{\n\
+             if id.x < arrayLength(&twin_in) {{ twin_out[id.x] = twin(twin_in[id.x]); }}\n\
+         }}\n",
+        GpuAtmosphere::wgsl()
+    )
+}
+
+/// Runs the twin `body` over `inputs` on `atmosphere`'s device; one output
+/// row per input row.
+pub fn run_twin(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    atmosphere: &GpuAtmosphere,
+    body: &str,
+    inputs: &[[f32; 4]],
+) -> Result<Vec<[f32; 4]>> {
+    let n = inputs.len().max(1);
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("aresky twin"),
+        source: wgpu::ShaderSource::Wgsl(shader(body).into()),
+    });
+    let storage = |binding: u32, read_only: bool| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    };
+    let io_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("aresky twin io"),
+        entries: &[storage(0, true), storage(1, false)],
+    });
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("aresky twin"),
+        bind_group_layouts: &[Some(atmosphere.bind_group_layout()), Some(&io_layout)],
+        immediate_size: 0,
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("aresky twin"),
+        layout: Some(&layout),
+        module: &module,
+        entry_point: Some("twin_main"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let mut rows = inputs.to_vec();
+    rows.resize(n, [0.0; 4]);
+    let input = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("aresky twin in"),
+        contents: bytemuck::cast_slice(&rows),
+        usage: wgpu::BufferUsages::STORAGE,
+    });
+    let bytes = (n * 16) as u64;
+    let output = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("aresky twin out"),
+        size: bytes,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let read = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("aresky twin read"),
+        size: bytes,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let io = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("aresky twin io"),
+        layout: &io_layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: input.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: output.as_entire_binding(),
+            },
+        ],
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, atmosphere.bind_group(), &[]);
+        pass.set_bind_group(1, &io, &[]);
+        pass.dispatch_workgroups((n as u32).div_ceil(64), 1, 1);
+    }
+    encoder.copy_buffer_to_buffer(&output, 0, &read, 0, bytes);
+    queue.submit([encoder.finish()]);
+    let out: Vec<[f32; 4]> = bytemuck::cast_slice(&map_read(device, &read)?).to_vec();
+    Ok(out[..inputs.len()].to_vec())
+}

@@ -1,0 +1,608 @@
+//! Each WGSL function of `shaders/atmosphere.wgsl` against its Rust twin of
+//! the same name (`aresky_gpu::twin`): the function over a grid of inputs
+//! on the GPU (lavapipe in CI), compared with the Rust function in f64.
+//!
+//! The bound is a relative error of 1e-5 where the function is well
+//! conditioned in f32. Where it is not, the bound says why: distances along
+//! rays are differences of radii (~3.4e6 m on Mars, f32 steps of 0.25 m),
+//! so they are held to 1e-5 of the radius; polynomial fits are compared in
+//! absolute terms on their unit range.
+
+mod common;
+
+use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_atmosphere::math;
+use aresky_atmosphere::physics::phase;
+use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
+use aresky_atmosphere::tables::parameterization as param;
+use aresky_atmosphere::tables::TableResolution;
+use aresky_gpu::twin::run_twin;
+use aresky_gpu::{GpuAtmosphere, GpuContext};
+use common::small_model;
+use glam::DVec3;
+
+/// How close a GPU row must be to the CPU's, per output component.
+#[derive(Clone, Copy)]
+struct Bound {
+    rel: f64,
+    abs: f64,
+}
+
+const F32: Bound = Bound {
+    rel: 1e-5,
+    abs: 0.0,
+};
+
+/// Runs `body` on the GPU over `inputs` and checks each output component
+/// `k < outputs` against `cpu` within `bound` (|Δ| ≤ rel |cpu| + abs).
+fn check(
+    (ctx, atmosphere): (&GpuContext, &GpuAtmosphere),
+    name: &str,
+    body: &str,
+    inputs: &[[f64; 4]],
+    outputs: usize,
+    bound: Bound,
+    cpu: impl Fn([f64; 4]) -> [f64; 4],
+) {
+    let rows: Vec<[f32; 4]> = inputs.iter().map(|r| r.map(|v| v as f32)).collect();
+    let gpu = run_twin(&ctx.device, &ctx.queue, atmosphere, body, &rows)
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let mut worst = 0.0f64;
+    for (row, (g, x)) in rows.iter().zip(gpu.iter().zip(inputs)) {
+        // The CPU gets the inputs the GPU saw (rounded to f32).
+        let want = cpu(row.map(|v| v as f64));
+        for k in 0..outputs {
+            let (g, w) = (g[k] as f64, want[k]);
+            let err = (g - w).abs();
+            let allowed = bound.rel * w.abs() + bound.abs;
+            assert!(
+                err <= allowed,
+                "{name}({x:?})[{k}]: GPU {g:e}, Rust {w:e} (|Δ| {err:e} > {allowed:e})"
+            );
+            if w != 0.0 {
+                worst = worst.max(err / w.abs());
+            }
+        }
+    }
+    println!(
+        "{name}: {} inputs, worst relative error {worst:.1e}",
+        inputs.len()
+    );
+}
+
+/// (a, b) on an n × n grid, a from `a` and b from `b` (inclusive).
+fn grid2(n: usize, a: (f64, f64), b: (f64, f64)) -> Vec<[f64; 4]> {
+    let at = |(lo, hi): (f64, f64), i: usize| lo + (hi - lo) * i as f64 / (n - 1) as f64;
+    (0..n * n)
+        .map(|i| [at(a, i / n), at(b, i % n), 0.0, 0.0])
+        .collect()
+}
+
+fn v3(v: DVec3) -> [f64; 4] {
+    [v.x, v.y, v.z, 0.0]
+}
+
+/// `atmospheres/examples/mars-two-term-hg.toml` (two-term Henyey–Greenstein
+/// aerosols), small tables.
+fn two_term_model() -> AtmosphereModel {
+    let params = common::two_term_params();
+    let settings = PrecomputeSettings {
+        resolution: TableResolution::small(),
+        ..PrecomputeSettings::with_orders(2)
+    };
+    let tables = precompute(&params, &settings, &|_| {}).unwrap();
+    AtmosphereModel::new(params, tables)
+}
+
+#[test]
+fn phase_functions_match_their_rust_twins() {
+    let Some(ctx) = aresky_gpu::test_context() else {
+        return;
+    };
+    let model = small_model("mars", 2);
+    let atm = GpuAtmosphere::upload(&ctx.device, &ctx.queue, model).unwrap();
+    // (g, ν) away from |g| → 1 at ν = 1, where HG is 1/(1 − g)² and f32's
+    // 1 − 2gν + g² cancels.
+    let g_nu = grid2(12, (-0.8, 0.85), (-1.0, 0.99));
+    check(
+        (&ctx, &atm),
+        "rayleigh_phase",
+        "return vec4<f32>(rayleigh_phase(x.y), 0.0, 0.0, 0.0);",
+        &g_nu,
+        1,
+        F32,
+        |x| [phase::rayleigh_phase(x[1]), 0.0, 0.0, 0.0],
+    );
+    check(
+        (&ctx, &atm),
+        "cornette_shanks_phase",
+        "return vec4<f32>(cornette_shanks_phase(vec3<f32>(x.x), x.y), 0.0);",
+        &g_nu,
+        3,
+        F32,
+        |x| [phase::cornette_shanks_phase(x[0], x[1]); 4],
+    );
+    check(
+        (&ctx, &atm),
+        "henyey_greenstein_phase",
+        "return vec4<f32>(henyey_greenstein_phase(vec3<f32>(x.x), x.y), 0.0);",
+        &g_nu,
+        3,
+        F32,
+        |x| [phase::henyey_greenstein_phase(x[0], x[1]); 4],
+    );
+    // (g1, g2, α, ν): a forward and a backward lobe.
+    let two: Vec<[f64; 4]> = grid2(12, (0.2, 0.85), (-1.0, 0.99))
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| {
+            [
+                r[0],
+                -0.6 + 0.1 * (i % 7) as f64,
+                (i % 11) as f64 / 10.0,
+                r[1],
+            ]
+        })
+        .collect();
+    check(
+        (&ctx, &atm),
+        "two_term_henyey_greenstein_phase",
+        "return vec4<f32>(two_term_henyey_greenstein_phase(vec3<f32>(x.x), vec3<f32>(x.y), vec3<f32>(x.z), x.w), 0.0);",
+        &two,
+        3,
+        F32,
+        |x| [phase::two_term_henyey_greenstein_phase(x[0], x[1], x[2], x[3]); 4],
+    );
+    // `mars`'s Mie dust: a tabulated phase function, through the switch.
+    let nus: Vec<[f64; 4]> = (0..200)
+        .map(|i| [1.0 - 2.0 * (i as f64 / 199.0).powi(2), 0.0, 0.0, 0.0])
+        .collect();
+    check(
+        (&ctx, &atm),
+        "mie_phase (tabulated)",
+        "return vec4<f32>(mie_phase(x.x), 0.0);",
+        &nus,
+        3,
+        F32,
+        |x| v3(model.params.mie_phase(x[0])),
+    );
+    // The two-term phase function through the atmosphere's constants.
+    let two_model = two_term_model();
+    let two_atm = GpuAtmosphere::upload(&ctx.device, &ctx.queue, &two_model).unwrap();
+    check(
+        (&ctx, &two_atm),
+        "mie_phase (two-term Henyey–Greenstein)",
+        "return vec4<f32>(mie_phase(x.x), 0.0);",
+        &nus,
+        3,
+        F32,
+        |x| v3(two_model.params.mie_phase(x[0])),
+    );
+}
+
+#[test]
+fn math_and_geometry_match_their_rust_twins() {
+    let Some(ctx) = aresky_gpu::test_context() else {
+        return;
+    };
+    let model = small_model("mars", 2);
+    let atm = GpuAtmosphere::upload(&ctx.device, &ctx.queue, model).unwrap();
+    let unit: Vec<[f64; 4]> = (0..101)
+        .map(|i| [-1.0 + 0.02 * i as f64, 0.0, 0.0, 0.0])
+        .collect();
+    // Polynomial fits of |error| ~1e-7 rad: compared in absolute terms.
+    let angle = Bound {
+        rel: 0.0,
+        abs: 2e-6,
+    };
+    check(
+        (&ctx, &atm),
+        "acos_poly",
+        "return vec4<f32>(acos_poly(x.x), 0.0, 0.0, 0.0);",
+        &unit,
+        1,
+        angle,
+        |x| [math::acos_poly(x[0]), 0.0, 0.0, 0.0],
+    );
+    check(
+        (&ctx, &atm),
+        "atan_poly",
+        "return vec4<f32>(atan_poly(x.x), 0.0, 0.0, 0.0);",
+        &unit,
+        1,
+        angle,
+        |x| [math::atan_poly(x[0]), 0.0, 0.0, 0.0],
+    );
+    let cs = grid2(11, (-1.0, 1.0), (0.0, 1.0));
+    check(
+        (&ctx, &atm),
+        "angle_from_cos_sin",
+        "return vec4<f32>(angle_from_cos_sin(x.x, x.y), 0.0, 0.0, 0.0);",
+        &cs,
+        1,
+        angle,
+        |x| [math::angle_from_cos_sin(x[0], x[1]), 0.0, 0.0, 0.0],
+    );
+    let shell = model.params.shell();
+    let (bottom, top) = (model.params.bottom_radius_m, model.params.top_radius_m);
+    // (r, μ) from the ground to the top, away from grazing rays (there the
+    // distance's condition number grows without bound).
+    let r_mu: Vec<[f64; 4]> = grid2(12, (bottom + 10.0, top - 10.0), (-1.0, 1.0))
+        .into_iter()
+        .filter(|x| (x[1] - shell.mu_horizon(x[0])).abs() > 0.02)
+        .collect();
+    let metres = Bound {
+        rel: 1e-5,
+        abs: 1e-5 * bottom,
+    };
+    check(
+        (&ctx, &atm),
+        "distance_to_top_boundary",
+        "return vec4<f32>(distance_to_top_boundary(x.x, x.y), 0.0, 0.0, 0.0);",
+        &r_mu,
+        1,
+        metres,
+        |x| [shell.distance_to_top_boundary(x[0], x[1]), 0.0, 0.0, 0.0],
+    );
+    let down: Vec<[f64; 4]> = r_mu
+        .iter()
+        .copied()
+        .filter(|x| shell.ray_intersects_ground(x[0], x[1]))
+        .collect();
+    assert!(down.len() > 10);
+    check(
+        (&ctx, &atm),
+        "distance_to_bottom_boundary",
+        "return vec4<f32>(distance_to_bottom_boundary(x.x, x.y), 0.0, 0.0, 0.0);",
+        &down,
+        1,
+        metres,
+        |x| [shell.distance_to_bottom_boundary(x[0], x[1]), 0.0, 0.0, 0.0],
+    );
+    check(
+        (&ctx, &atm),
+        "ray_intersects_ground",
+        "return vec4<f32>(select(0.0, 1.0, ray_intersects_ground(x.x, x.y)), 0.0, 0.0, 0.0);",
+        &r_mu,
+        1,
+        Bound { rel: 0.0, abs: 0.0 },
+        |x| {
+            let hit = shell.ray_intersects_ground(x[0], x[1]);
+            [if hit { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0]
+        },
+    );
+    let radii: Vec<[f64; 4]> = (0..50)
+        .map(|i| {
+            [
+                bottom + 1.0 + (top - bottom - 2.0) * i as f64 / 49.0,
+                0.0,
+                0.0,
+                0.0,
+            ]
+        })
+        .collect();
+    check(
+        (&ctx, &atm),
+        "mu_horizon",
+        "return vec4<f32>(mu_horizon(x.x), 0.0, 0.0, 0.0);",
+        &radii,
+        1,
+        Bound {
+            rel: 1e-4,
+            abs: 1e-6,
+        },
+        |x| [shell.mu_horizon(x[0]), 0.0, 0.0, 0.0],
+    );
+    // (r, μ, d): the point 0–100 km along the ray.
+    let along: Vec<[f64; 4]> = r_mu
+        .iter()
+        .enumerate()
+        .map(|(i, x)| [x[0], x[1], 1000.0 * (i % 100) as f64, 0.0])
+        .collect();
+    check(
+        (&ctx, &atm),
+        "point_along_ray",
+        "return vec4<f32>(point_along_ray(x.x, x.y, x.z), 0.0, 0.0);",
+        &along,
+        2,
+        Bound {
+            rel: 1e-5,
+            abs: 1e-5,
+        },
+        |x| {
+            let (r, mu) = shell.point_along_ray(x[0], x[1], x[2]);
+            [r, mu, 0.0, 0.0]
+        },
+    );
+}
+
+#[test]
+fn parameterisations_match_their_rust_twins() {
+    let Some(ctx) = aresky_gpu::test_context() else {
+        return;
+    };
+    let model = small_model("mars", 2);
+    let atm = GpuAtmosphere::upload(&ctx.device, &ctx.queue, model).unwrap();
+    let unit: Vec<[f64; 4]> = (0..101).map(|i| [0.01 * i as f64, 0.0, 0.0, 0.0]).collect();
+    check(
+        (&ctx, &atm),
+        "unit_from_sky_distance",
+        "return vec4<f32>(unit_from_sky_distance(x.x), 0.0, 0.0, 0.0);",
+        &unit,
+        1,
+        Bound {
+            rel: 1e-5,
+            abs: 1e-6,
+        },
+        |x| [param::unit_from_sky_distance(x[0]), 0.0, 0.0, 0.0],
+    );
+    check(
+        (&ctx, &atm),
+        "sky_distance_from_unit",
+        "return vec4<f32>(sky_distance_from_unit(x.x), 0.0, 0.0, 0.0);",
+        &unit,
+        1,
+        Bound {
+            rel: 1e-5,
+            abs: 1e-6,
+        },
+        |x| [param::sky_distance_from_unit(x[0]), 0.0, 0.0, 0.0],
+    );
+    check(
+        (&ctx, &atm),
+        "blend_mu_s_units",
+        "return vec4<f32>(blend_mu_s_units(x.x, 1.0 - x.x), 0.0, 0.0, 0.0);",
+        &unit,
+        1,
+        Bound {
+            rel: 1e-5,
+            abs: 1e-6,
+        },
+        |x| [param::blend_mu_s_units(x[0], 1.0 - x[0]), 0.0, 0.0, 0.0],
+    );
+    check(
+        (&ctx, &atm),
+        "unit_from_azimuth",
+        "return vec4<f32>(unit_from_azimuth(2.0 * x.x - 1.0), 0.0, 0.0, 0.0);",
+        &unit,
+        1,
+        Bound {
+            rel: 0.0,
+            abs: 2e-6,
+        },
+        |x| [param::unit_from_azimuth(2.0 * x[0] - 1.0), 0.0, 0.0, 0.0],
+    );
+    // (μ, μs, ν) of real geometries: view and sun at zenith angles a and
+    // b, azimuth c apart.
+    let geometries: Vec<[f64; 4]> = (0..343)
+        .map(|i| {
+            let (a, b, c) = (i % 7, (i / 7) % 7, i / 49);
+            let (ta, tb) = (0.1 + 0.45 * a as f64, 0.1 + 0.45 * b as f64);
+            let phi = 0.2 + 0.45 * c as f64;
+            let nu = ta.cos() * tb.cos() + ta.sin() * tb.sin() * phi.cos();
+            [ta.cos(), tb.cos(), nu, 0.0]
+        })
+        .collect();
+    check(
+        (&ctx, &atm),
+        "cos_sun_azimuth",
+        "return vec4<f32>(cos_sun_azimuth(x.x, x.y, x.z), 0.0, 0.0, 0.0);",
+        &geometries,
+        1,
+        Bound {
+            rel: 1e-4,
+            abs: 1e-5,
+        },
+        |x| [param::cos_sun_azimuth(x[0], x[1], x[2]), 0.0, 0.0, 0.0],
+    );
+    let tgrid = model.transmittance_grid();
+    let shell = model.params.shell();
+    let (bottom, top) = (model.params.bottom_radius_m, model.params.top_radius_m);
+    let r_mu: Vec<[f64; 4]> = grid2(12, (bottom + 10.0, top - 10.0), (-1.0, 1.0))
+        .into_iter()
+        .filter(|x| !shell.ray_intersects_ground(x[0], x[1]))
+        .collect();
+    check(
+        (&ctx, &atm),
+        "transmittance_unit_from_r_mu",
+        "return vec4<f32>(transmittance_unit_from_r_mu(x.x, x.y), 0.0, 0.0);",
+        &r_mu,
+        2,
+        Bound {
+            rel: 1e-4,
+            abs: 1e-5,
+        },
+        |x| {
+            let (u, v) = tgrid.unit_from_r_mu(x[0], x[1]);
+            [u, v, 0.0, 0.0]
+        },
+    );
+    let sgrid = model.scattering_grid();
+    check(
+        (&ctx, &atm),
+        "unit_from_r",
+        "return vec4<f32>(unit_from_r(x.x), 0.0, 0.0, 0.0);",
+        &r_mu,
+        1,
+        Bound {
+            rel: 1e-4,
+            abs: 1e-5,
+        },
+        |x| [sgrid.unit_from_r(x[0]), 0.0, 0.0, 0.0],
+    );
+    let mu_s: Vec<[f64; 4]> = (0..60)
+        .map(|i| {
+            [
+                model.params.mu_s_min() + (1.0 - model.params.mu_s_min()) * i as f64 / 59.0,
+                0.0,
+                0.0,
+                0.0,
+            ]
+        })
+        .collect();
+    check(
+        (&ctx, &atm),
+        "unit_from_mu_s",
+        "return vec4<f32>(unit_from_mu_s(x.x), 0.0, 0.0, 0.0);",
+        &mu_s,
+        1,
+        Bound {
+            rel: 1e-4,
+            abs: 1e-5,
+        },
+        |x| [sgrid.unit_from_mu_s(x[0]), 0.0, 0.0, 0.0],
+    );
+    check(
+        (&ctx, &atm),
+        "shadow_weight",
+        "return vec4<f32>(shadow_weight(x.x), 0.0, 0.0, 0.0);",
+        &mu_s,
+        1,
+        Bound {
+            rel: 1e-5,
+            abs: 1e-6,
+        },
+        |x| {
+            [
+                aresky_atmosphere::tables::grid::shadow_weight(x[0]),
+                0.0,
+                0.0,
+                0.0,
+            ]
+        },
+    );
+    let igrid = model.irradiance_grid();
+    let r_mu_s: Vec<[f64; 4]> = grid2(10, (bottom, top), (-0.2, 1.0));
+    check(
+        (&ctx, &atm),
+        "irradiance_unit_from_r_mu_s",
+        "return vec4<f32>(irradiance_unit_from_r_mu_s(x.x, x.y), 0.0, 0.0);",
+        &r_mu_s,
+        2,
+        Bound {
+            rel: 1e-4,
+            abs: 1e-5,
+        },
+        |x| {
+            let (u, v) = igrid.unit_from_r_mu_s(x[0], x[1]);
+            [u, v, 0.0, 0.0]
+        },
+    );
+}
+
+#[test]
+fn table_lookups_match_their_rust_twins() {
+    let Some(ctx) = aresky_gpu::test_context() else {
+        return;
+    };
+    let model = small_model("mars", 2);
+    let atm = GpuAtmosphere::upload(&ctx.device, &ctx.queue, model).unwrap();
+    let (bottom, top) = (model.params.bottom_radius_m, model.params.top_radius_m);
+    let shell = model.params.shell();
+    let r_mu: Vec<[f64; 4]> = grid2(12, (bottom + 10.0, top - 10.0), (-1.0, 1.0))
+        .into_iter()
+        .filter(|x| (x[1] - shell.mu_horizon(x[0])).abs() > 0.02)
+        .collect();
+    // The tables are f32 on both sides; the GPU interpolates in f32.
+    let table = Bound {
+        rel: 1e-4,
+        abs: 1e-7,
+    };
+    check(
+        (&ctx, &atm),
+        "transmittance_to_top",
+        "return vec4<f32>(transmittance_to_top(x.x, x.y), 0.0);",
+        &r_mu,
+        3,
+        table,
+        |x| v3(model.transmittance_to_top(x[0], x[1])),
+    );
+    check(
+        (&ctx, &atm),
+        "transmittance_to_sun",
+        "return vec4<f32>(transmittance_to_sun(x.x, x.y), 0.0);",
+        &r_mu,
+        3,
+        table,
+        |x| v3(model.transmittance_to_sun(x[0], x[1])),
+    );
+    // Sky irradiance on a horizontal surface: (r, μs).
+    let r_mu_s = grid2(10, (bottom, top), (-0.2, 1.0));
+    check(
+        (&ctx, &atm),
+        "irradiance",
+        "return vec4<f32>(irradiance(x.x, x.y), 0.0);",
+        &r_mu_s,
+        3,
+        Bound {
+            rel: 1e-4,
+            abs: 1e-9,
+        },
+        |x| {
+            v3(aresky_atmosphere::tables::lookup::irradiance(
+                &model.tables.irradiance,
+                model.irradiance_grid(),
+                x[0],
+                x[1],
+            ))
+        },
+    );
+}
+
+/// The sky's radiance, the tables' 4D lookup with its (μs, ν) blend: a
+/// camera at altitude x (m), a view at zenith angle y, the sun at zenith
+/// angle z and azimuth w from the view (radians).
+const SKY_BODY: &str = "
+    let camera = vec3<f32>(0.0, 0.0, atmosphere.bottom_radius + x.x);
+    let view = vec3<f32>(sin(x.y), 0.0, cos(x.y));
+    let sun = vec3<f32>(sin(x.z) * cos(x.w), sin(x.z) * sin(x.w), cos(x.z));
+    return vec4<f32>(sky_radiance(camera, view, sun).radiance, 0.0);";
+
+fn sky_geometry(model: &AtmosphereModel, x: [f64; 4]) -> (DVec3, DVec3, DVec3) {
+    // The GPU builds the camera in f32 from the f32 bottom radius.
+    let bottom = model.params.bottom_radius_m as f32 as f64;
+    let camera = DVec3::new(0.0, 0.0, bottom + x[0]);
+    let view = DVec3::new(x[1].sin(), 0.0, x[1].cos());
+    let sun = DVec3::new(x[2].sin() * x[3].cos(), x[2].sin() * x[3].sin(), x[2].cos());
+    (camera, view, sun)
+}
+
+#[test]
+fn the_sky_radiance_matches_its_rust_twin() {
+    let Some(ctx) = aresky_gpu::test_context() else {
+        return;
+    };
+    let model = small_model("mars", 2);
+    let atm = GpuAtmosphere::upload(&ctx.device, &ctx.queue, model).unwrap();
+    // Views from 2 m and 10 km, 10–80° from the zenith (away from the
+    // horizon's split), suns 20–95° from the zenith, every azimuth.
+    let cases: Vec<[f64; 4]> = (0..2 * 4 * 5 * 7)
+        .map(|i| {
+            let alt = [2.0, 10_000.0][i % 2];
+            let view = [10.0f64, 35.0, 60.0, 80.0][(i / 2) % 4].to_radians();
+            let sun = [20.0f64, 45.0, 70.0, 85.0, 95.0][(i / 8) % 5].to_radians();
+            let az = (5.0 + 29.0 * (i / 40) as f64).to_radians();
+            [alt, view, sun, az]
+        })
+        .collect();
+    // f32 texel weights, and geometric means of radiances that span 10⁶
+    // between texels at twilight: 1e-4 (measured on lavapipe: 1.2e-5), and
+    // 1e-12 of the noon zenith's radiance where the sky is dark.
+    let noon = model.sky_radiance(DVec3::Z * model.params.bottom_radius_m, DVec3::Z, DVec3::Z);
+    let bound = Bound {
+        rel: 1e-4,
+        abs: 1e-12 * noon.radiance.max_element(),
+    };
+    check(
+        (&ctx, &atm),
+        "sky_radiance",
+        SKY_BODY,
+        &cases,
+        3,
+        bound,
+        |x| {
+            let (c, v, s) = sky_geometry(model, x);
+            v3(model.sky_radiance(c, v, s).radiance)
+        },
+    );
+}
