@@ -11,24 +11,22 @@ use crate::{Error, Result};
 use aresky_composite::{
     validate_frame, CameraFrame, CompositeSettings, PlanetFrame, SurfaceMode, Unprojector,
 };
-use bytemuck::{Pod, Zeroable};
+use aresky_frame::gpu::layout::{uniform_bytes, Mat4f, ShaderType, Vec4f};
 use glam::{DMat4, Mat4};
 use wgpu::util::DeviceExt;
 
 /// The WGSL `Frame` struct.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+#[derive(Debug, Clone, Copy, ShaderType)]
 struct FrameUniform {
-    ndc_to_planet: [f32; 16],
-    world_to_planet: [f32; 16],
-    camera: [f32; 4],
-    sun_direction: [f32; 4],
+    ndc_to_planet: Mat4f,
+    world_to_planet: Mat4f,
+    camera: Vec4f,
+    sun_direction: Vec4f,
     solar_scale: f32,
     exposure: f32,
     far_depth: f32,
     surface_mode: u32,
     sun_disc_scale: f32,
-    _pad: [u32; 3],
 }
 
 /// The pass's shader: the atmosphere's functions, the surface modes'
@@ -280,24 +278,24 @@ impl AtmospherePass {
                 "is near the planet's centre (check the planet frame and the length unit)",
             ));
         }
-        let m = |m: DMat4| m.as_mat4().to_cols_array();
+        let m = |m: DMat4| Mat4f(m.as_mat4().to_cols_array_2d());
         Ok(FrameUniform {
             ndc_to_planet: m(ndc_to_planet),
-            world_to_planet: Mat4::from_quat(planet.orientation.inverse().as_quat())
-                .to_cols_array(),
-            camera: [
+            world_to_planet: Mat4f(
+                Mat4::from_quat(planet.orientation.inverse().as_quat()).to_cols_array_2d(),
+            ),
+            camera: Vec4f([
                 cam.x as f32,
                 cam.y as f32,
                 cam.z as f32,
                 planet.metres_per_unit as f32,
-            ],
-            sun_direction: [sun.x as f32, sun.y as f32, sun.z as f32, cos_radius as f32],
+            ]),
+            sun_direction: Vec4f([sun.x as f32, sun.y as f32, sun.z as f32, cos_radius as f32]),
             solar_scale: inputs.settings.solar_scale as f32,
             exposure: inputs.settings.exposure as f32,
             far_depth: un.far_depth() as f32,
             surface_mode: inputs.settings.surface as u32,
             sun_disc_scale: disc_scale as f32,
-            _pad: [0; 3],
         })
     }
 
@@ -326,7 +324,7 @@ impl AtmospherePass {
             .device
             .create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("aresky frame"),
-                contents: bytemuck::bytes_of(&uniform),
+                contents: &uniform_bytes(&uniform),
                 usage: wgpu::BufferUsages::UNIFORM,
             });
         let view = |t: &wgpu::Texture| t.create_view(&Default::default());

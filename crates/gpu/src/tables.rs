@@ -8,7 +8,7 @@ use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::physics::phase::PhaseFunction;
 use aresky_atmosphere::tables::{Table2D, Table4D, TableResolution, TableSet};
-use bytemuck::{Pod, Zeroable};
+use aresky_frame::gpu::layout::{uniform_bytes, ShaderType, Vec4f, Vec4u};
 use wgpu::util::DeviceExt;
 
 /// The aerosol phase function a shader evaluates (`Atmosphere::mie_phase_model`;
@@ -72,30 +72,28 @@ pub fn atmosphere_prelude() -> aresky_frame::gpu::prelude::Prelude {
 }
 
 /// The WGSL `Atmosphere` struct.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+#[derive(Debug, Clone, Copy, ShaderType)]
 pub(crate) struct AtmosphereUniform {
-    solar_irradiance: [f32; 4],
-    solar_radiance: [f32; 4],
-    ground_albedo: [f32; 4],
-    mie_phase_g: [f32; 4],
+    solar_irradiance: Vec4f,
+    solar_radiance: Vec4f,
+    ground_albedo: Vec4f,
+    mie_phase_g: Vec4f,
     /// The two-term phase function's second asymmetry parameter and the
     /// first lobe's weight.
-    mie_phase_g2: [f32; 4],
-    mie_phase_alpha: [f32; 4],
+    mie_phase_g2: Vec4f,
+    mie_phase_alpha: Vec4f,
     bottom_radius: f32,
     top_radius: f32,
     mu_s_min: f32,
     sun_angular_radius: f32,
     mie_phase_model: u32,
     phase_points: u32,
-    _pad: [u32; 2],
-    scattering_dims: [u32; 4],
-    table_dims: [u32; 4],
+    scattering_dims: Vec4u,
+    table_dims: Vec4u,
 }
 
-fn v4(v: glam::DVec3) -> [f32; 4] {
-    [v.x as f32, v.y as f32, v.z as f32, 0.0]
+fn v4(v: glam::DVec3) -> Vec4f {
+    Vec4f([v.x as f32, v.y as f32, v.z as f32, 0.0])
 }
 
 impl AtmosphereUniform {
@@ -114,19 +112,18 @@ impl AtmosphereUniform {
             sun_angular_radius: p.sun_angular_radius_rad as f32,
             mie_phase_model: model as u32,
             phase_points,
-            _pad: [0; 2],
-            scattering_dims: [
+            scattering_dims: Vec4u([
                 res.scattering_r as u32,
                 res.scattering_mu as u32,
                 res.scattering_mu_s as u32,
                 res.scattering_nu as u32,
-            ],
-            table_dims: [
+            ]),
+            table_dims: Vec4u([
                 res.transmittance_mu as u32,
                 res.transmittance_r as u32,
                 res.irradiance_mu_s as u32,
                 res.irradiance_r as u32,
-            ],
+            ]),
         }
     }
 }
@@ -377,7 +374,7 @@ impl GpuAtmosphere {
         let uniform_data = AtmosphereUniform::new(params, resolution, phase_data.len() as u32);
         let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("aresky atmosphere constants"),
-            contents: bytemuck::bytes_of(&uniform_data),
+            contents: &uniform_bytes(&uniform_data),
             usage: wgpu::BufferUsages::UNIFORM,
         });
         let layout = atmosphere_layout(device);

@@ -4,22 +4,20 @@
 //! (the swapchain). Both resample when the sizes differ (dynamic
 //! resolution).
 
+use crate::gpu::layout::{uniform_bytes, ShaderType, Vec2f};
 use crate::tonemap::{Quantise, ToneMapper};
-use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
 /// The WGSL `Display` struct.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+#[derive(Debug, Clone, Copy, ShaderType)]
 struct DisplayUniform {
-    input_size: [f32; 2],
-    output_size: [f32; 2],
+    input_size: Vec2f,
+    output_size: Vec2f,
     exposure: f32,
     /// A `TONE_*` code (`ToneMapper as u32`).
     mapper: u32,
     /// 1: triangular dither before the 8-bit target rounds.
     dither: u32,
-    _pad: f32,
 }
 
 /// The display shader: the tone mappers' codes, then `display.wgsl`.
@@ -148,16 +146,15 @@ impl DisplayPass {
         };
         let size = input.size();
         let uniform = DisplayUniform {
-            input_size: [size.width as f32, size.height as f32],
-            output_size: [output_size.0 as f32, output_size.1 as f32],
+            input_size: Vec2f([size.width as f32, size.height as f32]),
+            output_size: Vec2f([output_size.0 as f32, output_size.1 as f32]),
             exposure,
             mapper,
             dither,
-            _pad: 0.0,
         };
         let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("aresky display"),
-            contents: bytemuck::bytes_of(&uniform),
+            contents: &uniform_bytes(&uniform),
             usage: wgpu::BufferUsages::UNIFORM,
         });
         let view = input.create_view(&Default::default());

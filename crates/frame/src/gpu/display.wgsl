@@ -10,7 +10,6 @@ struct Display {
     mapper: u32,
     // 1: triangular dither before the 8-bit target rounds (Quantise).
     dither: u32,
-    _pad: f32,
 }
 @group(0) @binding(0) var<uniform> display: Display;
 @group(0) @binding(1) var source: texture_2d<f32>;

@@ -3,6 +3,7 @@
 
 pub mod context;
 pub mod display;
+pub mod layout;
 pub mod prelude;
 pub mod readback;
 pub mod reflect;

@@ -1,7 +1,8 @@
 //! The layout naga gives a WGSL struct, against its Rust mirror's: the
-//! reflection tests of every `#[repr(C)]` uniform (`layout_of!` for the
-//! Rust side, [`wgsl_layout`] for the shader's, [`check_layout`] between).
-//! Members whose names start with `_` are padding on either side.
+//! reflection tests of every uniform (`layout_of!` for the Rust side, as
+//! encase lays out its [`crate::gpu::layout::ShaderType`], [`wgsl_layout`]
+//! for the shader's, [`check_layout`] between). Members whose names start
+//! with `_` are padding on either side (none is left in the uniforms).
 
 use crate::wgpu::naga;
 
@@ -12,25 +13,57 @@ pub struct StructLayout {
     pub members: Vec<(String, u32)>,
 }
 
-/// The Rust side: `layout_of!(Type { field, … })` with every field that
-/// is not padding.
+/// The Rust side: `layout_of!(Type { field, … })` of a uniform deriving
+/// [`crate::gpu::layout::ShaderType`], every field in declaration order:
+/// the size and offsets encase writes it with (its own layout of WGSL's
+/// rules, which the reflection test holds against naga's).
 #[macro_export]
 macro_rules! layout_of {
-    ($ty:ty { $($field:ident),* $(,)? }) => {
+    ($ty:ty { $($field:ident),* $(,)? }) => {{
+        use $crate::gpu::layout::ShaderType as _;
+        let names = [$(stringify!($field)),*];
+        // Each field must exist (a typo does not compile).
+        let _ = |v: &$ty| { $(let _ = &v.$field;)* };
         $crate::gpu::reflect::StructLayout {
-            size: std::mem::size_of::<$ty>() as u32,
-            members: vec![$((
-                stringify!($field).to_string(),
-                std::mem::offset_of!($ty, $field) as u32,
-            )),*],
+            size: <$ty>::min_size().get() as u32,
+            members: names
+                .iter()
+                .enumerate()
+                .map(|(i, n)| {
+                    let offset = <$ty as $crate::gpu::reflect::Reflect>::offset(i);
+                    (n.to_string(), offset as u32)
+                })
+                .collect(),
         }
-    };
+    }};
+}
+
+/// A member's offset as encase lays the struct out (its metadata, pinned
+/// to encase 0.13 by the workspace).
+pub trait Reflect {
+    fn offset(i: usize) -> u64;
+}
+
+impl<T, const N: usize> Reflect for T
+where
+    T: encase::ShaderType<ExtraMetadata = encase::private::StructMetadata<N>>,
+{
+    fn offset(i: usize) -> u64 {
+        T::METADATA.offset(i)
+    }
 }
 
 /// The layout of struct `name` in the WGSL `source`, as naga lays it out
 /// for a uniform or storage buffer.
 pub fn wgsl_layout(source: &str, name: &str) -> Result<StructLayout, String> {
     let module = naga::front::wgsl::parse_str(source).map_err(|e| e.emit_to_string(source))?;
+    // Validated as the device will (the address spaces' layout rules too).
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&module)
+    .map_err(|e| e.emit_to_string(source))?;
     let ty = module
         .types
         .iter()
@@ -108,22 +141,46 @@ mod tests {
         "struct S { a: vec4<f32>, b: f32, _pad0: f32, c: vec2<f32>, d: vec3<f32> }\n\
                           @group(0) @binding(0) var<uniform> s: S;\n";
 
-    #[repr(C)]
+    use crate::gpu::layout::{Vec2f, Vec4f};
+
+    #[derive(crate::gpu::layout::ShaderType)]
     struct S {
-        a: [f32; 4],
+        a: Vec4f,
         b: f32,
         _pad: f32,
-        c: [f32; 2],
-        d: [f32; 3],
-        _end: f32,
+        c: Vec2f,
+        d: glam_free::Vec3f,
     }
 
-    #[repr(C)]
-    struct Shifted {
-        a: [f32; 4],
+    /// The members of `S` in another order (a mirror that drifted).
+    #[derive(crate::gpu::layout::ShaderType)]
+    struct Reordered {
+        a: Vec4f,
+        c: Vec2f,
         b: f32,
-        c: [f32; 2],
-        d: [f32; 3],
+        d: glam_free::Vec3f,
+    }
+
+    mod glam_free {
+        /// A vec3 for the test only (the uniforms use none).
+        #[derive(Debug, Clone, Copy, Default)]
+        pub struct Vec3f(pub [f32; 3]);
+        impl AsRef<[f32; 3]> for Vec3f {
+            fn as_ref(&self) -> &[f32; 3] {
+                &self.0
+            }
+        }
+        impl AsMut<[f32; 3]> for Vec3f {
+            fn as_mut(&mut self) -> &mut [f32; 3] {
+                &mut self.0
+            }
+        }
+        impl From<[f32; 3]> for Vec3f {
+            fn from(v: [f32; 3]) -> Self {
+                Vec3f(v)
+            }
+        }
+        encase::impl_vector!(3, Vec3f, f32; using AsRef AsMut From);
     }
 
     /// naga's offsets follow WGSL's alignment rules (vec3 aligned to 16,
@@ -138,14 +195,19 @@ mod tests {
     }
 
     #[test]
-    fn a_matching_mirror_passes_and_a_shifted_one_is_named() {
+    fn a_matching_mirror_passes_and_a_reordered_one_is_named() {
         let wgsl = wgsl_layout(SHADER, "S").unwrap();
-        let good = crate::layout_of!(S { a, b, c, d });
+        let good = crate::layout_of!(S { a, b, _pad, c, d });
         assert_eq!(layout_differences(&good, &wgsl), Vec::<String>::new());
-        let bad = crate::layout_of!(Shifted { a, b, c, d });
+        let bad = crate::layout_of!(Reordered { a, c, b, d });
         let diff = layout_differences(&bad, &wgsl);
-        assert!(diff.iter().any(|d| d.starts_with("size")), "{diff:?}");
         assert!(diff.iter().any(|d| d.starts_with("`c`")), "{diff:?}");
+        assert!(diff.iter().any(|d| d.starts_with("`b`")), "{diff:?}");
         assert!(!diff.iter().any(|d| d.starts_with("`a`")), "{diff:?}");
+        // A member the shader lacks is named too.
+        let mut extra = good.clone();
+        extra.members.push(("e".into(), 44));
+        let diff = layout_differences(&extra, &wgsl);
+        assert!(diff.iter().any(|d| d.starts_with("`e`")), "{diff:?}");
     }
 }

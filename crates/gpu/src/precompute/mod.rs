@@ -387,7 +387,7 @@ impl GpuPrecomputer {
         self.device
             .create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("aresky precompute constants"),
-                contents: bytemuck::bytes_of(u),
+                contents: &aresky_frame::gpu::layout::uniform_bytes(u),
                 usage: wgpu::BufferUsages::UNIFORM,
             })
     }

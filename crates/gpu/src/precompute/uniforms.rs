@@ -9,7 +9,8 @@ use aresky_atmosphere::precompute::path::ExtinctionEnvelope;
 use aresky_atmosphere::precompute::quadrature::RayQuadrature;
 use aresky_atmosphere::precompute::scattering_density::PhaseKernels;
 use aresky_atmosphere::precompute::{scattering_grid, PrecomputeSettings};
-use bytemuck::{Pod, Zeroable};
+use aresky_frame::gpu::layout::{ShaderType, Vec4f};
+use bytemuck::Zeroable;
 
 const MAX_LAYERS: usize = 4;
 const MAX_LEVELS: usize = 32;
@@ -31,40 +32,42 @@ pub(super) fn array_sizes() -> aresky_frame::gpu::prelude::Prelude {
         .u32("MAX_MODES", MAX_MODES as u32)
 }
 
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+/// The WGSL `DensityLayer`.
+#[derive(Debug, Clone, Copy, Zeroable, ShaderType)]
 struct LayerUniform {
     width_m: f32,
     exp_term: f32,
     exp_scale_per_m: f32,
     linear_term_per_m: f32,
+    /// Sized as the WGSL's `@size(16)`, so that a uniform array of layers
+    /// has a stride that is a multiple of 16 (32 bytes).
+    #[shader(size(16))]
     constant_term: f32,
-    _pad: [f32; 3],
 }
 
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+/// The WGSL `DensityProfile`.
+#[derive(Debug, Clone, Copy, Zeroable, ShaderType)]
 struct ProfileUniform {
     layers: [LayerUniform; MAX_LAYERS],
+    /// Sized as the WGSL's `@size(16)` (the profiles' stride: 144 bytes).
+    #[shader(size(16))]
     layer_count: u32,
-    _pad: [u32; 3],
 }
 
 /// The WGSL `Precompute` struct.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+#[derive(Debug, Clone, Copy, Zeroable, ShaderType)]
 pub(super) struct PrecomputeUniform {
-    rayleigh_scattering: [f32; 4],
-    mie_scattering: [f32; 4],
-    mie_extinction: [f32; 4],
-    absorption_extinction: [f32; 4],
-    ladder_largest: [f32; 4],
-    ladder_smallest: [f32; 4],
+    rayleigh_scattering: Vec4f,
+    mie_scattering: Vec4f,
+    mie_extinction: Vec4f,
+    absorption_extinction: Vec4f,
+    ladder_largest: Vec4f,
+    ladder_smallest: Vec4f,
     /// The per-channel factors of an accumulation (1, or the tail's).
-    scale: [f32; 4],
+    scale: Vec4f,
     profiles: [ProfileUniform; 3],
-    levels: [[f32; 4]; MAX_LEVELS / 4],
-    rule: [[f32; 4]; MAX_RULE],
+    levels: [Vec4f; MAX_LEVELS / 4],
+    rule: [Vec4f; MAX_RULE],
     level_count: u32,
     rule_order: u32,
     max_segment_m: f32,
@@ -75,13 +78,12 @@ pub(super) struct PrecomputeUniform {
     irradiance_azimuth: u32,
     /// View nodes of the phase kernels (`PhaseKernels::view_count`).
     kernel_views: u32,
-    _pad: [u32; 3],
     /// `ScatteringGrid::texel_mu_s` of every μs index, 4 per entry.
-    mu_s_texels: [[f32; 4]; MAX_MU_S / 4],
+    mu_s_texels: [Vec4f; MAX_MU_S / 4],
 }
 
-fn v4(v: glam::DVec3) -> [f32; 4] {
-    [v.x as f32, v.y as f32, v.z as f32, 0.0]
+fn v4(v: glam::DVec3) -> Vec4f {
+    Vec4f([v.x as f32, v.y as f32, v.z as f32, 0.0])
 }
 
 fn profile_uniform(p: Option<&DensityProfile>, what: &str) -> Result<ProfileUniform> {
@@ -103,7 +105,6 @@ fn profile_uniform(p: Option<&DensityProfile>, what: &str) -> Result<ProfileUnif
             exp_scale_per_m: l.exp_scale_per_m as f32,
             linear_term_per_m: l.linear_term_per_m as f32,
             constant_term: l.constant_term as f32,
-            _pad: [0.0; 3],
         };
     }
     u.layer_count = p.layers.len() as u32;
@@ -120,7 +121,7 @@ impl PrecomputeUniform {
 
     /// The same constants with other per-channel accumulation factors.
     pub(super) fn with_scale(mut self, scale: [f32; 3]) -> Self {
-        self.scale = [scale[0], scale[1], scale[2], 0.0];
+        self.scale = Vec4f([scale[0], scale[1], scale[2], 0.0]);
         self
     }
 
@@ -170,7 +171,7 @@ impl PrecomputeUniform {
             u.levels[i / 4][i % 4] = *l as f32;
         }
         for (i, (x, w)) in x.iter().zip(w).enumerate() {
-            u.rule[i] = [*x as f32, *w as f32, 0.0, 0.0];
+            u.rule[i] = Vec4f([*x as f32, *w as f32, 0.0, 0.0]);
         }
         u.level_count = levels.len() as u32;
         u.rule_order = x.len() as u32;
@@ -180,7 +181,7 @@ impl PrecomputeUniform {
         u.density_azimuth = settings.density.azimuth as u32;
         u.irradiance_polar = settings.irradiance_polar as u32;
         u.irradiance_azimuth = settings.irradiance_azimuth as u32;
-        u.scale = [1.0; 4];
+        u.scale = Vec4f([1.0; 4]);
         u.kernel_views = PhaseKernels::view_count(&settings.density) as u32;
         let grid = scattering_grid(p, &settings.resolution);
         for i in 0..settings.resolution.scattering_mu_s.min(MAX_MU_S) {

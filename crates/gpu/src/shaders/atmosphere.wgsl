@@ -26,8 +26,6 @@ struct Atmosphere {
     // A PHASE_* code (tables::PhaseCode).
     mie_phase_model: u32,
     phase_points: u32,
-    _pad0: u32,
-    _pad1: u32,
     // Scattering table sizes (r, μ, μs, ν).
     scattering_dims: vec4<u32>,
     // Transmittance (μ, r) and irradiance (μs, r) table sizes.

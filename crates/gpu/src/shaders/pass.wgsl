@@ -24,9 +24,6 @@ struct Frame {
     // Factor on the tables' sun-disc radiance (0: no disc); the disc's
     // radiance does not change with distance, its size does.
     sun_disc_scale: f32,
-    _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
 }
 
 @group(1) @binding(0) var<uniform> frame: Frame;

@@ -2,23 +2,19 @@
 // aresky_atmosphere::precompute (same names, same quadratures). Prepended:
 // atmosphere.wgsl (group 0: constants, optical depth, phase table).
 
+// The last members are sized to 16 bytes so that uniform arrays of layers
+// and of profiles have strides that are multiples of 16 (32 and 144 bytes).
 struct DensityLayer {
     width_m: f32,
     exp_term: f32,
     exp_scale_per_m: f32,
     linear_term_per_m: f32,
-    constant_term: f32,
-    _pad0: f32,
-    _pad1: f32,
-    _pad2: f32,
+    @size(16) constant_term: f32,
 }
 
 struct DensityProfile {
     layers: array<DensityLayer, MAX_LAYERS>,
-    layer_count: u32,
-    _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
+    @size(16) layer_count: u32,
 }
 
 struct Precompute {

@@ -10,6 +10,7 @@ use super::{Clipmap, PlaneFrame, Rect, Samples, GLOBAL_H, GLOBAL_W, HALF, SIZE};
 use crate::camera::PlacedCamera;
 use crate::raster::GpuTerrainFrame;
 use crate::raymarch::{Lighting, Shading};
+use aresky_frame::gpu::layout::{uniform_bytes, Mat4f, ShaderType, Vec4f, Vec4i};
 use aresky_frame::wgpu;
 use aresky_frame::wgpu::util::DeviceExt;
 use glam::{DMat4, DVec3, DVec4, Vec2, Vec3};
@@ -170,7 +171,7 @@ impl GpuClipmap {
         let global_b = texture(device, (GLOBAL_W, GLOBAL_H, 1), "global normals, lit");
         let uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("clipmap frame"),
-            size: std::mem::size_of::<FrameUniform>() as u64,
+            size: FrameUniform::min_size().get(),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
@@ -409,7 +410,7 @@ impl GpuClipmap {
         targets: &GpuTerrainFrame,
     ) {
         let uniform = FrameUniform::new(map, camera, lighting);
-        queue.write_buffer(&self.uniform, 0, bytemuck::bytes_of(&uniform));
+        queue.write_buffer(&self.uniform, 0, &uniform_bytes(&uniform));
         let views = [
             targets.color.create_view(&Default::default()),
             targets.normals.create_view(&Default::default()),
@@ -479,41 +480,39 @@ impl GpuClipmap {
 }
 
 /// The shader's `Level`.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Default, bytemuck::Pod, bytemuck::Zeroable)]
+#[derive(Debug, Clone, Copy, Default, ShaderType)]
 pub struct LevelUniform {
     /// Lattice centre (x, y); kept (1/0); the next finer level kept (1/0).
-    pub centre: [i32; 4],
+    pub centre: Vec4i,
     /// The centre's plane point x, y (m), spacing (m), |R up + x e + y n| (m).
-    pub plane: [f32; 4],
+    pub plane: Vec4f,
     /// Unit direction of the centre.
-    pub centre_dir: [f32; 4],
+    pub centre_dir: Vec4f,
     /// The centre's datum point − the eye (m).
-    pub centre_from_eye: [f32; 4],
+    pub centre_from_eye: Vec4f,
 }
 
 /// The shader's `Frame`.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+#[derive(Debug, Clone, Copy, ShaderType)]
 pub struct FrameUniform {
-    pub view_projection: [f32; 16],
+    pub view_projection: Mat4f,
     /// The plane's axes; `east[3]`: the datum radius (m).
-    pub east: [f32; 4],
-    pub north: [f32; 4],
-    pub up: [f32; 4],
+    pub east: Vec4f,
+    pub north: Vec4f,
+    pub up: Vec4f,
     /// The eye, planet frame (m).
-    pub eye: [f32; 4],
+    pub eye: Vec4f,
     /// Unit direction to the sun; `[3]`: 1 for albedo shading.
-    pub sun: [f32; 4],
+    pub sun: Vec4f,
     /// W m⁻² nm⁻¹ per channel.
-    pub sun_irradiance: [f32; 4],
+    pub sun_irradiance: Vec4f,
     /// Level count, coarsest kept level (−1: none).
-    pub counts: [i32; 4],
+    pub counts: Vec4i,
     pub levels: [LevelUniform; super::MAX_LEVELS],
 }
 
-fn v4(v: DVec3, w: f64) -> [f32; 4] {
-    [v.x as f32, v.y as f32, v.z as f32, w as f32]
+fn v4(v: DVec3, w: f64) -> Vec4f {
+    Vec4f([v.x as f32, v.y as f32, v.z as f32, w as f32])
 }
 
 impl FrameUniform {
@@ -537,8 +536,8 @@ impl FrameUniform {
             let q = f.up * f.radius_m + f.east * x + f.north * y;
             let dir = q.normalize();
             *lv = LevelUniform {
-                centre: [c[0] as i32, c[1] as i32, 1, i32::from(finer)],
-                plane: [x as f32, y as f32, s as f32, q.length() as f32],
+                centre: Vec4i([c[0] as i32, c[1] as i32, 1, i32::from(finer)]),
+                plane: Vec4f([x as f32, y as f32, s as f32, q.length() as f32]),
                 centre_dir: v4(dir, 0.0),
                 // In f64: the centre and the eye are millions of metres
                 // from the planet's centre, and metres from each other.
@@ -546,19 +545,19 @@ impl FrameUniform {
             };
         }
         FrameUniform {
-            view_projection: vp.as_mat4().to_cols_array(),
+            view_projection: Mat4f(vp.as_mat4().to_cols_array_2d()),
             east: v4(f.east, f.radius_m),
             north: v4(f.north, 0.0),
             up: v4(f.up, 0.0),
             eye: v4(camera.eye, 0.0),
             sun: v4(lighting.sun.normalize(), albedo),
             sun_irradiance: v4(lighting.sun_irradiance, 0.0),
-            counts: [
+            counts: Vec4i([
                 centres.len() as i32,
                 coarsest.map_or(-1, |k| k as i32),
                 0,
                 0,
-            ],
+            ]),
             levels,
         }
     }
