@@ -117,7 +117,7 @@ pub fn to_srgb8_quantised(
 
 /// Triangular noise in (−1, 1) (the sum of two uniform variables minus 1)
 /// for pixel (x, y), channel c, from an integer hash.
-fn triangular_noise(x: u32, y: u32, c: u32) -> f32 {
+pub fn triangular_noise(x: u32, y: u32, c: u32) -> f32 {
     let h = hash(x ^ hash(y ^ hash(c)));
     let u1 = (h & 0xffff) as f32 / 65536.0;
     let u2 = (h >> 16) as f32 / 65536.0;
@@ -125,7 +125,7 @@ fn triangular_noise(x: u32, y: u32, c: u32) -> f32 {
 }
 
 /// A 32-bit integer hash with good avalanche (the "lowbias32" constants).
-fn hash(mut x: u32) -> u32 {
+pub fn hash(mut x: u32) -> u32 {
     x ^= x >> 16;
     x = x.wrapping_mul(0x7feb_352d);
     x ^= x >> 15;

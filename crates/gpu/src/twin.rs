@@ -5,32 +5,33 @@
 //! the Rust function of the same name.
 //!
 //! A twin is a WGSL body `fn twin(x: vec4<f32>) -> vec4<f32> { … }` that
-//! maps one input row to one output row; the atmosphere's bind group
-//! (group 0) is bound, so functions that read the tables or the
-//! atmosphere's constants work as they do in the pass.
+//! maps one input row to one output row. [`run_twin`] puts it after the
+//! atmosphere's functions with their bind group (group 0) bound, so those
+//! that read the tables or the atmosphere's constants work as in the pass;
+//! [`run_twin_in`] after any other shader's functions (the display's) that
+//! bind nothing the twin uses.
 
 use crate::tables::GpuAtmosphere;
 use crate::transfer::map_read;
 use crate::Result;
 use wgpu::util::DeviceExt;
 
-/// The compute shader around a twin body.
-fn shader(body: &str) -> String {
+/// The compute shader around a twin body, after `functions`.
+fn shader(functions: &str, body: &str) -> String {
     format!(
-        "{}\n\
+        "{functions}\n\
          @group(1) @binding(0) var<storage, read> twin_in: array<vec4<f32>>;\n\
          @group(1) @binding(1) var<storage, read_write> twin_out: array<vec4<f32>>;\n\
          fn twin(x: vec4<f32>) -> vec4<f32> {{\n{body}\n}}\n\
          @compute @workgroup_size(64, 1, 1)\n\
          fn twin_main(@builtin(global_invocation_id) id: vec3<u32>) {{\n\
              if id.x < arrayLength(&twin_in) {{ twin_out[id.x] = twin(twin_in[id.x]); }}\n\
-         }}\n",
-        GpuAtmosphere::wgsl()
+         }}\n"
     )
 }
 
-/// Runs the twin `body` over `inputs` on `atmosphere`'s device; one output
-/// row per input row.
+/// Runs the twin `body` of an atmosphere function over `inputs` on
+/// `atmosphere`'s device; one output row per input row.
 pub fn run_twin(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
@@ -38,10 +39,43 @@ pub fn run_twin(
     body: &str,
     inputs: &[[f32; 4]],
 ) -> Result<Vec<[f32; 4]>> {
+    let group = (atmosphere.bind_group_layout(), atmosphere.bind_group());
+    run(device, queue, &GpuAtmosphere::wgsl(), group, body, inputs)
+}
+
+/// Runs the twin `body` after the WGSL `functions` (a shader whose
+/// bindings the twin does not use: group 0 is left empty).
+pub fn run_twin_in(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    functions: &str,
+    body: &str,
+    inputs: &[[f32; 4]],
+) -> Result<Vec<[f32; 4]>> {
+    let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("aresky twin, nothing bound"),
+        entries: &[],
+    });
+    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("aresky twin, nothing bound"),
+        layout: &layout,
+        entries: &[],
+    });
+    run(device, queue, functions, (&layout, &group), body, inputs)
+}
+
+fn run(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    functions: &str,
+    (group0_layout, group0): (&wgpu::BindGroupLayout, &wgpu::BindGroup),
+    body: &str,
+    inputs: &[[f32; 4]],
+) -> Result<Vec<[f32; 4]>> {
     let n = inputs.len().max(1);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("aresky twin"),
-        source: wgpu::ShaderSource::Wgsl(shader(body).into()),
+        source: wgpu::ShaderSource::Wgsl(shader(functions, body).into()),
     });
     let storage = |binding: u32, read_only: bool| wgpu::BindGroupLayoutEntry {
         binding,
@@ -59,7 +93,7 @@ pub fn run_twin(
     });
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("aresky twin"),
-        bind_group_layouts: &[Some(atmosphere.bind_group_layout()), Some(&io_layout)],
+        bind_group_layouts: &[Some(group0_layout), Some(&io_layout)],
         immediate_size: 0,
     });
     let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
@@ -108,7 +142,7 @@ pub fn run_twin(
     {
         let mut pass = encoder.begin_compute_pass(&Default::default());
         pass.set_pipeline(&pipeline);
-        pass.set_bind_group(0, atmosphere.bind_group(), &[]);
+        pass.set_bind_group(0, group0, &[]);
         pass.set_bind_group(1, &io, &[]);
         pass.dispatch_workgroups((n as u32).div_ceil(64), 1, 1);
     }

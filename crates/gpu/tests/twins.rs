@@ -1,6 +1,7 @@
-//! Each WGSL function of `shaders/atmosphere.wgsl` against its Rust twin of
-//! the same name (`aresky_gpu::twin`): the function over a grid of inputs
-//! on the GPU (lavapipe in CI), compared with the Rust function in f64.
+//! The WGSL functions of `shaders/atmosphere.wgsl` and of the display
+//! (`aresky_frame`'s `display.wgsl`) against their Rust twins of the same
+//! names (`aresky_gpu::twin`): each function over a grid of inputs on the
+//! GPU (lavapipe in CI), compared with the Rust function in f64.
 //!
 //! The bound is a relative error of 1e-5 where the function is well
 //! conditioned in f32. Where it is not, the bound says why: distances along
@@ -605,4 +606,77 @@ fn the_sky_radiance_matches_its_rust_twin() {
             v3(model.sky_radiance(c, v, s).radiance)
         },
     );
+}
+
+/// The display's tone curves, sRGB encoding and dither noise
+/// (`display.wgsl`, `aresky_frame::tonemap`).
+#[test]
+fn display_functions_match_their_rust_twins() {
+    use aresky_frame::tonemap::{hash, srgb_encode, triangular_noise, ToneMapper};
+    let Some(ctx) = aresky_gpu::test_context() else {
+        return;
+    };
+    let source = aresky_frame::gpu::display::display_wgsl();
+    let run = |name: &str, body: &str, inputs: &[[f32; 4]]| {
+        let out = aresky_gpu::twin::run_twin_in(&ctx.device, &ctx.queue, &source, body, inputs)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        println!("{name}: {} inputs", inputs.len());
+        out
+    };
+    // (mapper code, exposed radiance) for each curve, 0 to 20.
+    let curves: Vec<[f32; 4]> = (0..4 * 201)
+        .map(|i| [(i / 201) as f32, 0.1 * (i % 201) as f32, 0.0, 0.0])
+        .collect();
+    let out = run(
+        "apply",
+        "return vec4<f32>(apply(u32(x.x), x.y), 0.0, 0.0, 0.0);",
+        &curves,
+    );
+    for (x, g) in curves.iter().zip(&out) {
+        let want = ToneMapper::ALL[x[0] as usize].apply(x[1]);
+        assert!(
+            (g[0] - want).abs() <= 1e-6 + 1e-5 * want.abs(),
+            "apply({x:?}): GPU {}, Rust {want}",
+            g[0]
+        );
+    }
+    let unit: Vec<[f32; 4]> = (0..=1000)
+        .map(|i| [i as f32 / 1000.0, 0.0, 0.0, 0.0])
+        .collect();
+    let out = run(
+        "srgb_encode",
+        "return vec4<f32>(srgb_encode(x.x), 0.0, 0.0, 0.0);",
+        &unit,
+    );
+    for (x, g) in unit.iter().zip(&out) {
+        let want = srgb_encode(x[0]);
+        // pow in f32 on the GPU: 2e-6 of the unit range.
+        assert!(
+            (g[0] - want).abs() <= 2e-6,
+            "srgb_encode({}): GPU {}, Rust {want}",
+            x[0],
+            g[0]
+        );
+    }
+    // Integer hashes: exactly equal (as bits, carried in a float's bits;
+    // from 0x40000000 up, normal floats that no GPU flushes to zero).
+    let bits = |v: u32| f32::from_bits(0x4000_0000 + v);
+    let pixels: Vec<[f32; 4]> = (0..500u32)
+        .map(|i| [bits(i * 7919), bits(i % 37), bits(i % 3), 0.0])
+        .collect();
+    let out = run(
+        "hash, triangular_noise",
+        "let v = bitcast<vec4<u32>>(x);
+         return vec4<f32>(bitcast<f32>(hash(v.x)), triangular_noise(v.x, v.y, v.z), 0.0, 0.0);",
+        &pixels,
+    );
+    for (x, g) in pixels.iter().zip(&out) {
+        let (a, b, c) = (x[0].to_bits(), x[1].to_bits(), x[2].to_bits());
+        assert_eq!(g[0].to_bits(), hash(a), "hash({a})");
+        assert_eq!(
+            g[1],
+            triangular_noise(a, b, c),
+            "triangular_noise({a}, {b}, {c})"
+        );
+    }
 }

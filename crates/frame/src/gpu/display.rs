@@ -20,8 +20,9 @@ struct DisplayUniform {
     dither: u32,
 }
 
-/// The display shader: the tone mappers' codes, then `display.wgsl`.
-fn display_wgsl() -> String {
+/// The display shader: the tone mappers' codes, then `display.wgsl` (its
+/// functions are tested against their Rust twins in `aresky-gpu`).
+pub fn display_wgsl() -> String {
     let codes = ToneMapper::NAMES.map(|n| n.to_ascii_uppercase());
     let codes: Vec<(&str, u32)> = codes
         .iter()
