@@ -9,7 +9,9 @@
 //! - [`image`]: the linear image ([`LinearImage`]);
 //! - [`tonemap`]: from linear radiance to 8-bit sRGB;
 //! - [`gpu`]: the wgpu device ([`GpuContext`]), moving images and tables
-//!   between the CPU and the GPU, and GPU timestamps.
+//!   between the CPU and the GPU, GPU timestamps, and the CPU↔GPU contract
+//!   every shader keeps: derived uniform layouts (`gpu::layout`), constants
+//!   from Rust (`gpu::prelude`) and their reflection test (`gpu::reflect`).
 
 pub mod camera;
 pub mod gpu;

@@ -10,7 +10,11 @@
 //!   `aresky_composite::composite` with the same inputs and steps.
 //!
 //! The WGSL in `src/shaders/` mirrors the Rust functions of the same names
-//! (see the comments there); the tests compare the two.
+//! (see the comments there); [`twin`] runs one of them over a grid of
+//! inputs, and `tests/twins.rs` compares it with its Rust twin. The
+//! shaders' constants and enum codes are written from Rust (a prelude),
+//! their uniforms derive their layouts, and each uniform's reflection test
+//! holds it against naga's layout of the shader.
 
 pub mod pass;
 pub mod precompute;
