@@ -32,7 +32,7 @@ pub struct Computed {
     pub of: usize,
     /// Why the cache was not used (the first computed group's reason).
     pub reason: String,
-    /// The device, in words (`cpu`, or the GPU adapter).
+    /// The device, in words ("the CPU", or "the GPU: " and the adapter).
     pub on: String,
     /// Each order's share of the sum (empty where the GPU ran fixed orders:
     /// it measures them only to test convergence).
