@@ -5,7 +5,7 @@
 //! (PNG encoding left out). The stages' mean times are printed after.
 
 use aresky_cli::options::{Device, TableArgs};
-use aresky_cli::render::{load_scene, scene_model};
+use aresky_cli::render::{load_scene, scene_model, scene_params};
 use aresky_pipeline::{Backend, FramePipeline};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::cell::RefCell;
@@ -19,7 +19,8 @@ fn frame(c: &mut Criterion) {
         wavelengths: None,
         precompute_device: Device::Cpu,
     };
-    let model = scene_model(&scene, &tables, true)
+    let params = scene_params(&scene).expect("the scene's atmosphere");
+    let model = scene_model(&scene, &tables, params, true)
         .expect("the scene's atmosphere")
         .1
         .model;

@@ -126,7 +126,7 @@ pub fn run(args: CompositeArgs) -> Result<ExitCode> {
             "aresky: --color: {clamped} slightly negative values (a filter's ringing) read as 0"
         );
     }
-    let model = args.atmosphere.build()?.model;
+    let model = args.atmosphere.build_from(params)?.model;
     let out = composite(&model, &camera, &planet, &settings, &buffers.inputs())?;
     let bytes = if png {
         let quantise = args.output_color.quantise();

@@ -264,7 +264,13 @@ impl AtmosphereArgs {
 
     /// The recipe built ([`build`]), its errors in the flags' names.
     pub fn build(&self) -> Result<Built> {
-        build(&self.recipe()?).map_err(|e| match e.downcast::<aresky_model::Error>() {
+        self.build_from(self.params()?)
+    }
+
+    /// [`Self::build`] from the atmosphere's parameters as [`Self::params`]
+    /// gave them (loaded once: a Mie-dust preset runs Mie theory).
+    pub fn build_from(&self, params: AtmosphereParameters) -> Result<Built> {
+        build(&self.recipe()?, params).map_err(|e| match e.downcast::<aresky_model::Error>() {
             Ok(aresky_model::Error::Field {
                 field,
                 value,
@@ -283,9 +289,11 @@ impl AtmosphereArgs {
     }
 }
 
-/// Builds `recipe` (`aresky_model`), with a progress bar on a terminal,
-/// and says on stderr what was computed rather than loaded.
-pub fn build(recipe: &AtmosphereRecipe) -> Result<Built> {
+/// Builds `recipe` (`aresky_model`) from its source's parameters
+/// (`Source::parameters`, loaded by the caller), with a progress bar on a
+/// terminal, and says on stderr what was computed rather than loaded.
+pub fn build(recipe: &AtmosphereRecipe, source_params: AtmosphereParameters) -> Result<Built> {
+    let resolved = recipe.resolve_from(source_params)?;
     let bar = ProgressBar::new(Stage::total_steps(recipe.settings.scattering_orders) as u64);
     bar.set_style(
         ProgressStyle::with_template(
@@ -302,7 +310,7 @@ pub fn build(recipe: &AtmosphereRecipe) -> Result<Built> {
             bar.set_message(format!("{s:?}"));
         }
     };
-    let built = recipe.build(&progress);
+    let built = recipe.build_resolved(resolved, &progress);
     bar.finish_and_clear();
     let built = built?;
     if let Some(c) = &built.computed {

@@ -72,7 +72,7 @@ pub fn run(args: PrecomputeArgs) -> Result<ExitCode> {
     check_writable(&args.out)?;
     // Every folder's files are staged and put in place together.
     let mut outputs = OutputSet::default();
-    let built = args.atmosphere.build()?;
+    let built = args.atmosphere.build_from(base)?;
     let (manifest, name): (Manifest, String) = match built.spectral {
         None => {
             let (params, tables) = (&built.model.params, &built.model.tables);

@@ -47,7 +47,10 @@ fn a_recipe_from_flags_equals_the_same_recipe_from_a_scene() {
         .tables
         .recipe(Source::Named("ignored".into()), Default::default())
         .unwrap();
-    let from_scene = aresky_pipeline::scene_recipe(&scene, &template, true).unwrap();
+    let datum = aresky_atmosphere::params::presets::preset(&scene.atmosphere)
+        .unwrap()
+        .bottom_radius_m;
+    let from_scene = aresky_pipeline::scene_recipe(&scene, &template, Some(datum)).unwrap();
     assert_eq!(from_flags, from_scene);
     assert_eq!(from_flags.wavelengths, Wavelengths::Spectral(9));
     assert_eq!(from_flags.device, Device::Cpu);
@@ -55,7 +58,7 @@ fn a_recipe_from_flags_equals_the_same_recipe_from_a_scene() {
     assert_eq!(from_flags.settings.resolution.scattering_mu, 64);
     // Another ground is another recipe.
     scene.ground_elevation_m = Some(-4000.0);
-    let other = aresky_pipeline::scene_recipe(&scene, &template, true).unwrap();
+    let other = aresky_pipeline::scene_recipe(&scene, &template, Some(datum)).unwrap();
     assert_ne!(from_flags, other);
 }
 

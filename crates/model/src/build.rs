@@ -87,15 +87,21 @@ impl AtmosphereRecipe {
     /// computed on the recipe's [`Device`]. `progress` is told the CPU
     /// chain's stages (the GPU's, one per group) and may cancel.
     pub fn build(&self, progress: &dyn Progress) -> Result<Built> {
-        self.build_resolved(self.resolve()?, None, progress)
+        self.build_resolved(self.resolve()?, progress)
     }
 
     /// [`Self::build`] computing on `on` instead of the recipe's device.
     pub fn build_on(&self, on: Precomputer<'_>, progress: &dyn Progress) -> Result<Built> {
-        self.build_resolved(self.resolve()?, Some(on), progress)
+        self.build_resolved_on(self.resolve()?, Some(on), progress)
     }
 
-    fn build_resolved(
+    /// [`Self::build`] of the recipe resolved already
+    /// ([`AtmosphereRecipe::resolve_from`]).
+    pub fn build_resolved(&self, resolved: Resolved, progress: &dyn Progress) -> Result<Built> {
+        self.build_resolved_on(resolved, None, progress)
+    }
+
+    fn build_resolved_on(
         &self,
         resolved: Resolved,
         on: Option<Precomputer<'_>>,

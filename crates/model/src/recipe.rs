@@ -183,7 +183,12 @@ impl AtmosphereRecipe {
     /// The source's parameters with the recipe's dust optical depth (the
     /// atmosphere at the datum, before the ground elevation).
     pub fn parameters(&self) -> Result<AtmosphereParameters> {
-        let params = self.source.parameters()?;
+        self.parameters_from(self.source.parameters()?)
+    }
+
+    /// [`Self::parameters`] from the source's parameters already loaded
+    /// (`Source::parameters`: a file read, a preset's Mie run).
+    fn parameters_from(&self, params: AtmosphereParameters) -> Result<AtmosphereParameters> {
         let Some(tau) = self.dust_optical_depth else {
             return Ok(params);
         };
@@ -203,8 +208,15 @@ impl AtmosphereRecipe {
     /// The parameters and what the tables are computed for; every input
     /// checked, nothing computed.
     pub fn resolve(&self) -> Result<Resolved> {
+        self.resolve_from(self.source.parameters()?)
+    }
+
+    /// [`Self::resolve`] from the source's parameters, which the caller has
+    /// loaded already (`Source::parameters`; loading a Mie-dust preset runs
+    /// Mie theory, 0.16 s for `mars` on 2 cores).
+    pub fn resolve_from(&self, source_params: AtmosphereParameters) -> Result<Resolved> {
         self.settings.validate()?;
-        let params = self.parameters()?;
+        let params = self.parameters_from(source_params)?;
         let ground = |reason: String| Error::Field {
             field: Field::GroundElevation,
             value: format!("{}", self.ground_elevation_m.unwrap_or(0.0)),

@@ -9,13 +9,14 @@ use aresky_scene::{Orders, Scene};
 
 /// The recipe of `scene`'s atmosphere: its atmosphere, orders and dust
 /// optical depth, with `template`'s table sizes, quadratures, wavelengths,
-/// device and cache. `at_site`: the tables start at the site's ground
+/// device and cache. With `site_datum_radius_m` (the atmosphere's bottom
+/// radius, m) the tables start at the site's ground
 /// ([`scene_ground_elevation_m`]; None where that is the datum), else at
 /// the datum.
 pub fn scene_recipe(
     scene: &Scene,
     template: &AtmosphereRecipe,
-    at_site: bool,
+    site_datum_radius_m: Option<f64>,
 ) -> Result<AtmosphereRecipe> {
     let orders = match scene.orders {
         Orders::Auto => PrecomputeSettings::converged_orders(),
@@ -34,8 +35,7 @@ pub fn scene_recipe(
             ..template.clone()
         }
     };
-    if at_site {
-        let datum = recipe.source.parameters()?.bottom_radius_m;
+    if let Some(datum) = site_datum_radius_m {
         let ground_m = scene_ground_elevation_m(scene, datum)?;
         recipe.ground_elevation_m = (ground_m != 0.0).then_some(ground_m);
     }

@@ -24,7 +24,10 @@ fn template() -> AtmosphereRecipe {
 fn the_scene_says_what_the_template_says_how() {
     let mut scene = Scene::builtin("mars-dust-storm").unwrap();
     scene.ground_elevation_m = Some(-1500.0);
-    let r = scene_recipe(&scene, &template(), true).unwrap();
+    let datum = aresky_atmosphere::params::presets::preset(&scene.atmosphere)
+        .unwrap()
+        .bottom_radius_m;
+    let r = scene_recipe(&scene, &template(), Some(datum)).unwrap();
     assert_eq!(r.source, Source::Named(scene.atmosphere.clone()));
     assert_eq!(r.dust_optical_depth, scene.dust_optical_depth);
     assert_eq!(r.ground_elevation_m, Some(-1500.0));
@@ -41,7 +44,7 @@ fn the_scene_says_what_the_template_says_how() {
         (Device::Cpu, CacheMode::Off, Wavelengths::Own)
     );
     // At the datum: no ground elevation.
-    let at_datum = scene_recipe(&scene, &template(), false).unwrap();
+    let at_datum = scene_recipe(&scene, &template(), None).unwrap();
     assert_eq!(at_datum.ground_elevation_m, None);
 }
 
@@ -54,7 +57,7 @@ fn the_ground_is_found_from_the_terrain() {
         .unwrap()
         .bottom_radius_m;
     let h = scene_ground_elevation_m(&scene, radius).unwrap();
-    let r = scene_recipe(&scene, &template(), true).unwrap();
+    let r = scene_recipe(&scene, &template(), Some(radius)).unwrap();
     assert_eq!(r.ground_elevation_m, (h != 0.0).then_some(h));
     assert!(
         h < -1000.0,

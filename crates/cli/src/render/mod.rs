@@ -4,9 +4,10 @@
 //! tone-mapped PNG and optionally a linear EXR; sequences and shards.
 
 use crate::image_io::{check_distinct, check_output, encode_exr_with, encode_png};
-use crate::options::{whole_number, Device, TableArgs, Wavelengths};
+use crate::options::{whole_number, Device, TableArgs};
 use anyhow::{bail, Context, Result};
 use aresky_atmosphere::io::output::OutputSet;
+use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::PrecomputeSettings;
 use aresky_frame::tonemap::{to_srgb8_quantised, ToneMapper};
 use aresky_model::{AtmosphereRecipe, Built, Source};
@@ -87,7 +88,8 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     frames::check_size(w, h)?;
     // Outputs are checked before minutes of rendering.
     let png_kind = check_output("--output", &args.output, &["png"])?;
-    let wavelengths = scene_wavelengths(&scene, args.tables.wavelengths)?;
+    let params = scene_params(&scene)?;
+    let wavelengths = crate::options::wavelengths_for(args.tables.wavelengths, &params);
     let exr_color = args.output_color.exr_color(wavelengths)?;
     let png_exposure = args
         .output_color
@@ -133,7 +135,7 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     )?;
     let tone = ToneMapper::parse(&scene.tone_mapper).expect("validated");
 
-    let (recipe, built) = scene_model(&scene, &args.tables, true)?;
+    let (recipe, built) = scene_model(&scene, &args.tables, params, true)?;
     let atmosphere = export::AtmosphereFlags::of(&recipe, &args.tables.resolution, wavelengths);
     let Built {
         model, spectral, ..
@@ -237,34 +239,33 @@ pub fn run(args: RenderArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The wavelength count a scene renders with (`options::wavelengths_for`
-/// of its atmosphere).
-pub(crate) fn scene_wavelengths(
-    scene: &Scene,
-    asked: Option<Wavelengths>,
-) -> Result<Option<usize>> {
-    let params = aresky_atmosphere::params::presets::preset_or_file(&scene.atmosphere)
-        .with_context(|| format!("scene `{}`: atmosphere", scene.name))?;
-    Ok(crate::options::wavelengths_for(asked, &params))
+/// The parameters of `scene`'s atmosphere as its preset or file gives
+/// them (before the scene's τ).
+pub fn scene_params(scene: &Scene) -> Result<AtmosphereParameters> {
+    Source::Named(scene.atmosphere.clone())
+        .parameters()
+        .with_context(|| format!("scene `{}`: atmosphere", scene.name))
 }
 
 /// The recipe of `scene`'s atmosphere (`aresky_pipeline::scene_recipe`
 /// with `tables`' settings; at the site's ground when `at_site`) and the
-/// model built from it.
+/// model built from it; `params`: [`scene_params`], loaded once.
 pub fn scene_model(
     scene: &Scene,
     tables: &TableArgs,
+    params: AtmosphereParameters,
     at_site: bool,
 ) -> Result<(AtmosphereRecipe, Built)> {
     let context = || format!("scene `{}`", scene.name);
     let source = Source::Named(scene.atmosphere.clone());
     let template = tables.recipe(source, PrecomputeSettings::default())?;
-    let recipe = aresky_pipeline::scene_recipe(scene, &template, at_site).with_context(context)?;
+    let datum = at_site.then_some(params.bottom_radius_m);
+    let recipe = aresky_pipeline::scene_recipe(scene, &template, datum).with_context(context)?;
     if let Some(h) = recipe.ground_elevation_m {
         eprintln!(
             "aresky: the atmosphere's tables start at the site's ground, {h:+.0} m from the datum"
         );
     }
-    let built = crate::options::build(&recipe).with_context(context)?;
+    let built = crate::options::build(&recipe, params).with_context(context)?;
     Ok((recipe, built))
 }

@@ -179,7 +179,8 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
     }
     check_display()?;
 
-    let (recipe, built) = crate::render::scene_model(&scene, &args.tables, true)?;
+    let params = crate::render::scene_params(&scene)?;
+    let (recipe, built) = crate::render::scene_model(&scene, &args.tables, params, true)?;
     let (model, base_params) = (built.model, built.params);
     let radius = model.datum_radius_m;
     let site_dir = direction(scene.camera.latitude_deg, scene.camera.longitude_deg);
