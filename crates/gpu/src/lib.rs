@@ -18,6 +18,7 @@
 
 pub mod pass;
 pub mod precompute;
+pub mod shaders;
 pub mod tables;
 pub mod twin;
 

@@ -40,7 +40,7 @@ fn pass_wgsl() -> String {
     format!(
         "{}\n{}",
         GpuAtmosphere::wgsl(),
-        prelude.then(include_str!("shaders/pass.wgsl"))
+        prelude.then(&crate::shaders::join(crate::shaders::PASS))
     )
 }
 

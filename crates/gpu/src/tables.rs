@@ -1,6 +1,6 @@
 //! The table set in wgpu textures, with the atmosphere's constants in a
 //! uniform buffer: bind group 0 of every atmosphere shader
-//! (`shaders/atmosphere.wgsl`).
+//! (`shaders/atmosphere/`).
 
 use crate::transfer::{read_texture_rgba32f, to_rgba};
 use crate::Result;
@@ -54,7 +54,7 @@ impl PhaseCode {
     }
 }
 
-/// The constants of `shaders/atmosphere.wgsl`, from their Rust twins.
+/// The constants of `shaders/atmosphere/`, from their Rust twins.
 pub fn atmosphere_prelude() -> aresky_frame::gpu::prelude::Prelude {
     use aresky_atmosphere::evaluate::{sky, LOG_FLOOR};
     use aresky_atmosphere::tables::{grid, parameterization};
@@ -268,7 +268,7 @@ pub fn hardware_filtering(device: &wgpu::Device) -> bool {
         .contains(wgpu::Features::FLOAT32_FILTERABLE)
 }
 
-/// Layout of bind group 0 (the atmosphere), as `atmosphere.wgsl` declares it.
+/// Layout of bind group 0 (the atmosphere), as `shaders/atmosphere/bindings.wgsl` declares it.
 pub(crate) fn atmosphere_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
     let vis = wgpu::ShaderStages::COMPUTE | wgpu::ShaderStages::FRAGMENT;
     let filtering = hardware_filtering(device);
@@ -506,11 +506,11 @@ impl GpuAtmosphere {
         })
     }
 
-    /// WGSL of the evaluation functions (`shaders/atmosphere.wgsl` after
+    /// WGSL of the evaluation functions (`shaders/atmosphere/` after
     /// [`atmosphere_prelude`]), to prepend to a shader that uses them with
     /// this bind group as group 0.
     pub fn wgsl() -> String {
-        atmosphere_prelude().then(include_str!("shaders/atmosphere.wgsl"))
+        atmosphere_prelude().then(&crate::shaders::join(crate::shaders::ATMOSPHERE))
     }
 
     /// The bind group layout of group 0.

@@ -1,4 +1,4 @@
-//! The WGSL functions of `shaders/atmosphere.wgsl` and of the display
+//! The WGSL functions of `shaders/atmosphere/` and of the display
 //! (`aresky_frame`'s `display.wgsl`) against their Rust twins of the same
 //! names (`aresky_gpu::twin`): each function over a grid of inputs on the
 //! GPU (lavapipe in CI), compared with the Rust function in f64.

@@ -1,4 +1,4 @@
-//! The precomputation on the GPU (`shaders/precompute.wgsl`), step for step
+//! The precomputation on the GPU (`shaders/precompute/`), step for step
 //! the CPU's (`aresky_atmosphere::precompute`): the same quadratures along
 //! rays (pieces cut at the same altitude levels, the same Gauss–Legendre
 //! rules), the same Fourier-in-azimuth scattering density with the phase
@@ -158,7 +158,7 @@ fn field_bytes(
     (16 * r.scattering_r * r.scattering_mu_s * q.polar * (q.azimuth / 2)) as u64
 }
 
-/// The ray quadrature's constants for precompute.wgsl, from their one
+/// The ray quadrature's constants for `shaders/precompute/path.wgsl`, from their one
 /// source (`precompute::path`).
 fn precompute_prelude() -> aresky_frame::gpu::prelude::Prelude {
     use aresky_atmosphere::precompute::path::{
@@ -176,11 +176,11 @@ fn workgroups(n: u32, size: u32) -> u32 {
 
 /// The precomputation's shader: the atmosphere's functions, the
 /// constants of the quadrature and of the uniforms' arrays, the steps.
-pub(crate) fn precompute_wgsl() -> String {
+pub fn precompute_wgsl() -> String {
     format!(
         "{}\n{}",
         GpuAtmosphere::wgsl(),
-        precompute_prelude().then(include_str!("../shaders/precompute.wgsl"))
+        precompute_prelude().then(&crate::shaders::join(crate::shaders::PRECOMPUTE))
     )
 }
 
@@ -419,6 +419,43 @@ impl GpuPrecomputer {
         }
         kept.push((key, buffer.clone()));
         buffer
+    }
+
+    pub(crate) fn device_queue(&self) -> (&wgpu::Device, &wgpu::Queue) {
+        (&self.device, &self.queue)
+    }
+
+    /// The bind groups a twin of a precomputation function reads
+    /// (`twin::run_precompute_twin`): `atmosphere`'s whole group 0, and a
+    /// step of order `order` of `atmosphere.params` alone in group 1 (its
+    /// rays cut by its own extinction), with no textures of its own.
+    pub(crate) fn twin_groups(
+        &self,
+        atmosphere: &GpuAtmosphere,
+        settings: &PrecomputeSettings,
+        order: u32,
+    ) -> Result<[(&wgpu::BindGroupLayout, wgpu::BindGroup); 2]> {
+        let params = &atmosphere.params;
+        self.check(params, settings)?;
+        let quad = aresky_atmosphere::precompute::quadrature::RayQuadrature::new(
+            params,
+            settings.scattering_gauss_order,
+        );
+        let envelope = aresky_atmosphere::precompute::path::ExtinctionEnvelope::of(&[params]);
+        let u = self.uniform(&PrecomputeUniform::new(
+            params, &quad, &envelope, settings, order,
+        )?);
+        let step = self.step_group(&Step {
+            uniform: Some(&u),
+            ..Default::default()
+        });
+        Ok([
+            (
+                &self.atmosphere_layout,
+                self.atmosphere_group_with(atmosphere, true, true),
+            ),
+            (&self.step_layout, step),
+        ])
     }
 
     fn check(&self, params: &AtmosphereParameters, settings: &PrecomputeSettings) -> Result<()> {

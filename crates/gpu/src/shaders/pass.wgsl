@@ -1,6 +1,6 @@
 // The atmosphere post-process (Collienne et al., section 5): a full-screen
 // triangle; per pixel the steps of aresky_composite::pixel::composite.
-// Prepended: atmosphere.wgsl.
+// Prepended: shaders/atmosphere/.
 
 struct Frame {
     // NDC (x, y, depth, 1) → homogeneous offset from the camera in the
