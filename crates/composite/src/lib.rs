@@ -17,15 +17,14 @@ pub mod pixel;
 pub mod spectral;
 pub mod synthetic;
 
-// The frame types are the pass's inputs: re-exported so that a renderer
-// needs one import (they live in `aresky-frame`, below the atmosphere).
+// The frame types and the pass's settings are the pass's inputs:
+// re-exported so that a renderer needs one import (they live in
+// `aresky-frame`, below the atmosphere and below the GPU pass).
+pub use aresky_frame::pass::{validate_frame, CompositeSettings, SurfaceMode};
 pub use aresky_frame::{
     pixel_ndc_x, pixel_ndc_y, CameraFrame, DepthConvention, LinearImage, PlanetFrame, Unprojector,
 };
-pub use pixel::{
-    composite, validate_frame, validate_inputs, CompositeSettings, Inputs, SurfaceMode,
-    NEGATIVE_COLOUR_TOLERANCE,
-};
+pub use pixel::{composite, validate_inputs, Inputs, NEGATIVE_COLOUR_TOLERANCE};
 
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum Error {

@@ -10,9 +10,10 @@
 //! albedo itself in albedo mode, and in lit mode the colour divided by the
 //! sun it was lit with, times the sun at each wavelength.
 
-use crate::pixel::{composite, CompositeSettings, Inputs, SurfaceMode};
+use crate::pixel::{composite, Inputs};
 use crate::{CameraFrame, LinearImage, PlanetFrame, Result};
 use aresky_atmosphere::spectral::{group_channels, SpectralModel};
+use aresky_frame::pass::{CompositeSettings, SurfaceMode};
 
 /// Linear interpolation of the samples `v` at `at` (ascending wavelengths,
 /// nm) at `nm`, constant beyond the ends.

@@ -2,7 +2,7 @@
 
 /// A linear RGB image, row-major, top row first. Channels follow the
 /// atmosphere's wavelengths; values are radiance (W m⁻² sr⁻¹ nm⁻¹) or, for
-/// `aresky_composite::SurfaceMode::Albedo`, reflectance.
+/// `crate::pass::SurfaceMode::Albedo`, reflectance.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinearImage {
     pub width: usize,

@@ -7,6 +7,8 @@
 //!   ([`CameraFrame`], [`PlanetFrame`], the depth convention and the
 //!   inverse projection of a pixel);
 //! - [`image`]: the linear image ([`LinearImage`]);
+//! - [`pass`]: the atmosphere pass's settings and their validation, which
+//!   the CPU composite and the GPU pass share;
 //! - [`tonemap`]: from linear radiance to 8-bit sRGB;
 //! - [`gpu`]: the wgpu device ([`GpuContext`]), moving images and tables
 //!   between the CPU and the GPU, GPU timestamps, and the CPU↔GPU contract
@@ -16,6 +18,7 @@
 pub mod camera;
 pub mod gpu;
 pub mod image;
+pub mod pass;
 pub mod tonemap;
 
 pub use camera::{

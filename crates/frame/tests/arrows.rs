@@ -11,10 +11,9 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("ephemeris", &[]),
     ("reference", &["aresky-atmosphere"]),
     ("composite", &["aresky-frame", "aresky-atmosphere"]),
-    (
-        "gpu",
-        &["aresky-frame", "aresky-atmosphere", "aresky-composite"],
-    ),
+    // The GPU pass and the CPU composite are siblings: both take the
+    // frame's pass settings.
+    ("gpu", &["aresky-frame", "aresky-atmosphere"]),
     ("scene", &["aresky-frame", "aresky-ephemeris"]),
     ("model", &["aresky-atmosphere", "aresky-gpu"]),
     (

@@ -40,8 +40,6 @@ pub enum Error {
     #[error(transparent)]
     Frame(#[from] aresky_frame::Error),
     #[error(transparent)]
-    Composite(#[from] aresky_composite::Error),
-    #[error(transparent)]
     Atmosphere(#[from] aresky_atmosphere::Error),
 }
 

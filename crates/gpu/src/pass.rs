@@ -8,10 +8,9 @@
 
 use crate::tables::GpuAtmosphere;
 use crate::{Error, Result};
-use aresky_composite::{
-    validate_frame, CameraFrame, CompositeSettings, PlanetFrame, SurfaceMode, Unprojector,
-};
 use aresky_frame::gpu::layout::{uniform_bytes, Mat4f, ShaderType, Vec4f};
+use aresky_frame::pass::{validate_frame, CompositeSettings, SurfaceMode};
+use aresky_frame::{CameraFrame, PlanetFrame, Unprojector};
 use glam::{DMat4, Mat4};
 use wgpu::util::DeviceExt;
 
