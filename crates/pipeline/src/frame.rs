@@ -1,22 +1,23 @@
 //! One frame: the scene's terrain around the camera, the renderer's
 //! buffers, then the atmosphere over them.
 
-use crate::backend::Backend;
+use crate::backend::{Backend, GpuBackend};
+use crate::terrain::{heightfield_around, place_camera, terrain_spacing_m, TerrainSources};
 use crate::{Error, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_composite::{composite, CompositeSettings, Inputs, SurfaceMode};
+use aresky_frame::gpu::timing::GpuTimer;
 use aresky_frame::gpu::transfer::{output_texture, read_image};
+use aresky_frame::wgpu;
 use aresky_frame::LinearImage;
 use aresky_scene::clipmap::gpu::{GpuClipmap, TerrainDraw};
-use aresky_scene::clipmap::{Clipmap, Sources};
 use aresky_scene::raster::GpuTerrainFrame;
-use aresky_scene::shadows::SunShadows;
 use aresky_scene::terrain::{direction, ProceduralTerrain};
 use aresky_scene::{
-    AltitudeReference, Heightfield, Lighting, PlacedCamera, RenderedFrame, Scene, SceneCamera,
-    Shading, SunSpec,
+    Heightfield, Lighting, PlacedCamera, RenderedFrame, Scene, SceneCamera, Shading, SunSpec,
 };
 use glam::DVec3;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Where the time of a frame went (CPU clock, seconds).
@@ -44,42 +45,6 @@ pub struct Frame {
     /// The solar irradiance factor of the date (1 for a local sun).
     pub solar_scale: f64,
     pub timings: FrameTimings,
-}
-
-/// The heightfield's finest spacing for `camera`, m: a quarter of its
-/// clearance (finer is invisible, coarser shows facets at grazing angles).
-pub fn terrain_spacing_m(camera: &SceneCamera) -> f64 {
-    let clearance = match camera.altitude_reference {
-        AltitudeReference::Terrain => camera.altitude_m,
-        AltitudeReference::Datum => camera.altitude_m.abs().max(1.0),
-    };
-    (clearance * 0.25).max(0.25)
-}
-
-/// The heightfield of `terrain` centred under `camera`, levels out to
-/// 3,000 km.
-pub fn heightfield_around(terrain: &ProceduralTerrain, camera: &SceneCamera) -> Heightfield {
-    let site = direction(camera.latitude_deg, camera.longitude_deg);
-    Heightfield::new(terrain, site, terrain_spacing_m(camera), 3.0e6)
-}
-
-/// The clipmap `render` draws for `camera` (placed over ground `ground_m`
-/// high) under `lighting`: heights and albedo from `terrain`, shadows from
-/// `render`'s [`SunShadows`] on `hf` (in the lit colour, or as the sun's
-/// visibility for the pass to light albedo with).
-pub fn clipmap_for(
-    hf: &Heightfield,
-    terrain: &ProceduralTerrain,
-    camera: &PlacedCamera,
-    lighting: &Lighting,
-    ground_m: f64,
-) -> Clipmap {
-    let shadows = SunShadows::new(hf, lighting.sun);
-    let src = Sources {
-        terrain,
-        shadows: Some((hf, &shadows)),
-    };
-    Clipmap::for_camera(camera, ground_m, src)
 }
 
 /// The terrain's light and the pass's settings for a frame of `scene`: the
@@ -114,13 +79,19 @@ pub fn scene_light(
 }
 
 /// Renders frames of scenes over one atmosphere on one backend, keeping the
-/// terrain around the camera while the camera stays put.
+/// terrain around the camera while the camera stays put. `render` draws
+/// whole frames with [`Self::render`]; the view keeps its terrain on the
+/// GPU between frames, updated as the camera moves, and records each frame
+/// with [`Self::encode_gpu_frame`], which `render`'s GPU frames go through
+/// too.
 pub struct FramePipeline {
     pub model: AtmosphereModel,
     pub backend: Backend,
     /// (site, spacing) → the terrain and its heightfield.
-    terrain: Option<(([f64; 3], f64), ProceduralTerrain, Heightfield)>,
+    terrain: Option<TerrainKept>,
 }
+
+type TerrainKept = (([f64; 3], f64), Arc<ProceduralTerrain>, Arc<Heightfield>);
 
 impl FramePipeline {
     pub fn new(model: AtmosphereModel, backend: Backend) -> Self {
@@ -128,6 +99,21 @@ impl FramePipeline {
             model,
             backend,
             terrain: None,
+        }
+    }
+
+    /// The GPU backend, if this is one.
+    pub fn gpu(&self) -> Option<&GpuBackend> {
+        match &self.backend {
+            Backend::Gpu(g) => Some(g),
+            Backend::Cpu => None,
+        }
+    }
+
+    pub fn gpu_mut(&mut self) -> Option<&mut GpuBackend> {
+        match &mut self.backend {
+            Backend::Gpu(g) => Some(g),
+            Backend::Cpu => None,
         }
     }
 
@@ -148,8 +134,45 @@ impl FramePipeline {
         }
         let terrain = scene.terrain(self.model.datum_radius_m, site)?;
         let hf = heightfield_around(&terrain, camera);
-        self.terrain = Some((key, terrain, hf));
+        self.terrain = Some((key, Arc::new(terrain), Arc::new(hf)));
         Ok(())
+    }
+
+    /// The terrain's light and the pass's settings for a frame of `scene`
+    /// under `sun` (unit, planet frame) at the date's `solar_scale`.
+    pub fn light(
+        &self,
+        scene: &Scene,
+        sun: DVec3,
+        solar_scale: f64,
+    ) -> (Lighting, CompositeSettings) {
+        scene_light(scene, sun, solar_scale, self.model.params.solar_irradiance)
+    }
+
+    /// Records a frame of `scene` on the GPU: `terrain` drawn into
+    /// `targets` as `camera` sees it under `sun`, then the atmosphere over
+    /// it into `output` (an rgba32float view of the targets' size), with
+    /// GPU timestamps around both parts where `timers` are given. An error
+    /// on the CPU backend.
+    #[allow(clippy::too_many_arguments)]
+    pub fn encode_gpu_frame(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        scene: &Scene,
+        terrain: &TerrainDraw,
+        camera: &PlacedCamera,
+        (sun, solar_scale): (DVec3, f64),
+        targets: &GpuTerrainFrame,
+        output: &wgpu::TextureView,
+        timers: Option<(&GpuTimer, &GpuTimer)>,
+    ) -> Result<()> {
+        let Backend::Gpu(g) = &self.backend else {
+            return Err(Error::Input(
+                "a GPU frame needs the GPU backend".to_string(),
+            ));
+        };
+        let settings = self.light(scene, sun, solar_scale).1;
+        g.encode_frame_timed(encoder, terrain, camera, &settings, targets, output, timers)
     }
 
     /// Frame of `scene` seen from `camera` under `sun`. `wants_buffers`: also
@@ -165,23 +188,15 @@ impl FramePipeline {
     ) -> Result<Frame> {
         let started = Instant::now();
         self.terrain_for(scene, camera)?;
-        let (_, terrain, hf) = self.terrain.as_ref().expect("just built");
+        let (_, terrain, hf) = self.terrain.clone().expect("just built");
         let heightfield_s = started.elapsed().as_secs_f64();
-        let ground = hf.height(direction(camera.latitude_deg, camera.longitude_deg));
-        if camera.altitude_reference == AltitudeReference::Datum && camera.altitude_m <= ground {
-            return Err(Error::Input(format!(
-                "scene `{}`: camera.altitude_m {} m (above the datum) is below the terrain there ({ground:.1} m)",
-                scene.name, camera.altitude_m
-            )));
-        }
-        let placed = camera.place(self.model.datum_radius_m, ground);
+        let (placed, ground) = place_camera(&hf, camera, self.model.datum_radius_m, &scene.name)?;
         let (sun, solar_scale) = sun.direction(&placed)?;
-        let (lighting, settings) =
-            scene_light(scene, sun, solar_scale, self.model.params.solar_irradiance);
+        let (lighting, settings) = self.light(scene, sun, solar_scale);
         let terrain_started = Instant::now();
         let (image, buffers, terrain_s) = match &self.backend {
             Backend::Cpu => {
-                let frame = aresky_scene::render(hf, terrain, &placed, &lighting, on_line);
+                let frame = aresky_scene::render(&hf, &terrain, &placed, &lighting, on_line);
                 if let Some(i) = frame.depth.iter().position(|d| !d.is_finite()) {
                     return Err(Error::Input(format!(
                         "the camera ({:.2} m above the datum) is inside the terrain: the view ray of pixel ({}, {}) starts below the surface",
@@ -207,24 +222,27 @@ impl FramePipeline {
             }
             Backend::Gpu(g) => {
                 let (device, queue) = (&g.ctx.device, &g.ctx.queue);
-                let map = clipmap_for(hf, terrain, &placed, &lighting, ground);
+                let src = TerrainSources::new(terrain, hf, *camera, lighting);
+                let map = src.clipmap(&placed, ground);
                 let gpu_map = GpuClipmap::new(device, queue, &map);
                 let terrain_s = terrain_started.elapsed().as_secs_f64();
                 let targets =
                     GpuTerrainFrame::new(device, placed.width as u32, placed.height as u32);
                 let out = output_texture(device, placed.width as u32, placed.height as u32);
                 let mut encoder = device.create_command_encoder(&Default::default());
-                g.encode_frame(
+                self.encode_gpu_frame(
                     &mut encoder,
+                    scene,
                     &TerrainDraw {
                         gpu: &gpu_map,
                         map: &map,
-                        lighting: &lighting,
+                        lighting: &src.lighting,
                     },
                     &placed,
-                    &settings,
+                    (sun, solar_scale),
                     &targets,
                     &out.create_view(&Default::default()),
+                    None,
                 )?;
                 queue.submit([encoder.finish()]);
                 let image = read_image(device, queue, &out)?;

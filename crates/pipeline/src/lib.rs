@@ -10,7 +10,8 @@
 //! A scene's atmosphere is an [`aresky_model::AtmosphereRecipe`]
 //! ([`scene_recipe`]), built by `aresky-model`.
 //!
-//! The arrows: `frame` ← `atmosphere` ← `composite` ← `gpu` ← `model`,
+//! The arrows: `frame` ← `atmosphere` ← `composite`, `frame` ←
+//! `atmosphere` ← `gpu` ← `model`,
 //! `frame` ← `scene`, and this crate on top of them all.
 
 pub mod backend;
@@ -19,17 +20,17 @@ pub mod planet;
 pub mod recipe;
 pub mod scene_file;
 pub mod spectral;
+pub mod terrain;
 pub mod timing;
 
 pub use aresky_model::Device;
 pub use backend::{Backend, GpuBackend};
-pub use frame::{
-    heightfield_around, scene_light, terrain_spacing_m, Frame, FramePipeline, FrameTimings,
-};
+pub use frame::{scene_light, Frame, FramePipeline, FrameTimings};
 pub use planet::PLANET;
 pub use recipe::{scene_ground_elevation_m, scene_recipe};
 pub use scene_file::load_scene;
 pub use spectral::spectral_images;
+pub use terrain::{heightfield_around, place_camera, terrain_spacing_m, TerrainSources};
 
 #[derive(Debug, thiserror::Error)]
 pub enum Error {

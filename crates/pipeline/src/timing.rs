@@ -16,6 +16,7 @@ use aresky_scene::clipmap::Clipmap;
 use aresky_scene::raster::GpuTerrainFrame;
 use aresky_scene::terrain::direction;
 use aresky_scene::{Scene, SceneCamera};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Milliseconds of one frame's parts (GPU timestamps; `None` where the
@@ -57,13 +58,13 @@ impl GpuScene {
     ) -> Result<Self> {
         let camera = scene.camera;
         let site = direction(camera.latitude_deg, camera.longitude_deg);
-        let terrain = scene.terrain(radius_m, site)?;
-        let hf = crate::heightfield_around(&terrain, &camera);
-        let ground_m = hf.height(site);
-        let placed = camera.place(radius_m, ground_m);
+        let terrain = Arc::new(scene.terrain(radius_m, site)?);
+        let hf = Arc::new(crate::heightfield_around(&terrain, &camera));
+        let (placed, ground_m) = crate::place_camera(&hf, &camera, radius_m, &scene.name)?;
         let (sun, solar_scale) = scene.sun.direction(&placed)?;
         let (lighting, settings) = crate::scene_light(scene, sun, solar_scale, solar_irradiance);
-        let map = crate::frame::clipmap_for(&hf, &terrain, &placed, &lighting, ground_m);
+        let map =
+            crate::TerrainSources::new(terrain, hf, camera, lighting).clipmap(&placed, ground_m);
         let ctx = &backend.ctx;
         let gpu_map = GpuClipmap::new(&ctx.device, &ctx.queue, &map);
         let timers = [GpuTimer::new(ctx), GpuTimer::new(ctx), GpuTimer::new(ctx)];

@@ -7,10 +7,11 @@
 //! sun moves, and tables (GPU) when the atmosphere or τ changes.
 
 use super::flight::{Flight, Stick};
-use super::jobs::{self, Job, TablesKey, TablesUpdate, TerrainSources, TerrainUpdate};
+use super::jobs::{self, Job, TablesKey, TablesUpdate, TerrainUpdate};
 use super::script::{Script, Step};
 use super::ui::{Controls, Hud, SunMode};
 use super::Session;
+use aresky_pipeline::TerrainSources;
 
 mod draw;
 mod meter;
@@ -20,7 +21,7 @@ use aresky_frame::gpu::timing::GpuTimer;
 use aresky_frame::gpu::transfer::output_texture;
 use aresky_frame::wgpu;
 use aresky_gpu::GpuPrecomputer;
-use aresky_pipeline::GpuBackend;
+use aresky_pipeline::{Backend, FramePipeline, GpuBackend};
 use aresky_scene::clipmap::gpu::GpuClipmap;
 use aresky_scene::clipmap::Clipmap;
 use aresky_scene::raster::GpuTerrainFrame;
@@ -76,7 +77,9 @@ struct Viewer {
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
     surface_view_format: wgpu::TextureFormat,
-    gpu: GpuBackend,
+    /// The model and the GPU backend (`render`'s frame pipeline: every
+    /// frame is recorded by `FramePipeline::encode_gpu_frame`).
+    pipeline: FramePipeline,
     /// The GPU order chain (none on a CPU driver, where the CPU's is used).
     precomputer: Option<Arc<GpuPrecomputer>>,
     to_display: DisplayPass,
@@ -211,6 +214,17 @@ impl ApplicationHandler for App {
     }
 }
 
+/// The view's GPU: its pipeline is made on one.
+fn gpu_of(pipeline: &FramePipeline) -> &GpuBackend {
+    pipeline.gpu().expect("the view's pipeline runs on a GPU")
+}
+
+fn gpu_of_mut(pipeline: &mut FramePipeline) -> &mut GpuBackend {
+    pipeline
+        .gpu_mut()
+        .expect("the view's pipeline runs on a GPU")
+}
+
 /// The sun direction (planet frame) of `mode` as seen by `camera`, and the
 /// solar irradiance factor.
 fn sun_of(mode: &SunMode, camera: &PlacedCamera, site: &str) -> Result<(DVec3, f64)> {
@@ -310,18 +324,23 @@ impl Viewer {
             wgpu::TextureFormat::Rgba8Unorm,
             egui_wgpu::RendererOptions::default(),
         );
-        let gpu = GpuBackend::new(ctx, &session.model)?;
+        let model = session
+            .model
+            .take()
+            .ok_or_else(|| anyhow!("the view's window was made twice"))?;
+        let gpu = GpuBackend::new(ctx, &model)?;
+        let pipeline = FramePipeline::new(model, Backend::Gpu(Box::new(gpu)));
 
         // The first terrain, synchronously, as `render` draws it for the
         // scene's camera (on the heightfield it builds there).
         let started = Instant::now();
         let camera = session.flight.camera(w as usize, h as usize);
         let heightfield = session.heightfield.clone();
-        let radius = session.model.datum_radius_m;
+        let radius = pipeline.model.datum_radius_m;
         let ground = heightfield.height(direction(camera.latitude_deg, camera.longitude_deg));
         let placed = camera.place(radius, ground);
         let (sun, scale) = sun_of(&session.controls.sun, &placed, &session.site)?;
-        let lighting = session.light(sun, scale).0;
+        let lighting = pipeline.light(&session.scene, sun, scale).0;
         let (src, map) = jobs::whole_over(
             session.terrain.clone(),
             heightfield,
@@ -330,7 +349,11 @@ impl Viewer {
             lighting,
         );
         let terrain = Terrain {
-            gpu: GpuClipmap::new(&gpu.ctx.device, &gpu.ctx.queue, &map),
+            gpu: GpuClipmap::new(
+                &gpu_of(&pipeline).ctx.device,
+                &gpu_of(&pipeline).ctx.queue,
+                &map,
+            ),
             map,
             src,
         };
@@ -349,7 +372,7 @@ impl Viewer {
                 session.controls.atmosphere.clone(),
                 session.controls.dust_optical_depth,
             ),
-            gpu,
+            pipeline,
             precomputer,
             to_display,
             to_surface,
@@ -387,7 +410,8 @@ impl Viewer {
         }
         self.config.width = width;
         self.config.height = height;
-        self.surface.configure(&self.gpu.ctx.device, &self.config);
+        self.surface
+            .configure(&gpu_of(&self.pipeline).ctx.device, &self.config);
         self.targets = None;
     }
 
@@ -403,7 +427,7 @@ impl Viewer {
             .as_ref()
             .is_none_or(|t| t.window != window || t.internal != internal)
         {
-            let device = &self.gpu.ctx.device;
+            let device = &gpu_of(&self.pipeline).ctx.device;
             self.targets = Some(Targets {
                 terrain: GpuTerrainFrame::new(device, internal.0, internal.1),
                 hdr: output_texture(device, internal.0, internal.1),
@@ -430,7 +454,7 @@ impl Viewer {
                 Err(e) => return Err(e.context(format!("tables of `{}`", u.key.0))),
             };
             self.problem = None;
-            self.gpu.set_atmosphere(atmosphere)?;
+            gpu_of_mut(&mut self.pipeline).set_atmosphere(atmosphere)?;
             let tau = params.dust.as_ref().map(|d| d.optical_depth);
             if self.controls.atmosphere == u.key.0
                 && (tau.is_none() || self.controls.dust_optical_depth.is_none())
@@ -444,7 +468,7 @@ impl Viewer {
         }
         if let Some((update, seconds)) = jobs::take(&mut self.terrain_job, wait, "terrain")? {
             self.last_terrain_s = Some(seconds);
-            let queue = &self.gpu.ctx.queue;
+            let queue = &gpu_of(&self.pipeline).ctx.queue;
             let t = &mut self.terrain;
             match update {
                 TerrainUpdate::Patch(patch) => {
@@ -478,7 +502,10 @@ impl Viewer {
         if self.tables_job.is_none() && key != self.tables_key {
             let recipe = session.recipe_for(&key);
             let precomputer = self.precomputer.clone();
-            let (device, queue) = (self.gpu.ctx.device.clone(), self.gpu.ctx.queue.clone());
+            let (device, queue) = (
+                gpu_of(&self.pipeline).ctx.device.clone(),
+                gpu_of(&self.pipeline).ctx.queue.clone(),
+            );
             self.tables_job = Some(Job::spawn(move || {
                 jobs::tables(recipe, precomputer, device, queue, key)
             }));
@@ -487,8 +514,8 @@ impl Viewer {
             return;
         }
         let camera = self.flight.camera(1, 1);
-        let lighting = session.light(sun, solar_scale).0;
-        let radius = session.model.datum_radius_m;
+        let lighting = self.pipeline.light(&session.scene, sun, solar_scale).0;
+        let radius = self.pipeline.model.datum_radius_m;
         let t = &self.terrain;
         let spawn = |work: Box<dyn FnOnce() -> TerrainUpdate + Send>| {
             Some(Job::spawn(move || {
@@ -545,7 +572,7 @@ impl Viewer {
         let now = Instant::now();
         let dt = (now - self.last_frame).as_secs_f64().min(0.5);
         self.last_frame = now;
-        let radius = session.model.datum_radius_m;
+        let radius = self.pipeline.model.datum_radius_m;
 
         // Input: the script's step, or the keyboard.
         let mut stick = Stick::default();

@@ -9,8 +9,8 @@ use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::Stage;
 use aresky_gpu::{GpuAtmosphere, GpuPrecomputer};
 use aresky_model::{AtmosphereRecipe, Precomputer};
-use aresky_scene::clipmap::{self, Clipmap, Layout, Patch, Relight, Sources};
-use aresky_scene::shadows::SunShadows;
+use aresky_pipeline::TerrainSources;
+use aresky_scene::clipmap::{self, Clipmap, Layout, Patch, Relight};
 use aresky_scene::terrain::{direction, ProceduralTerrain};
 use aresky_scene::{Heightfield, Lighting, SceneCamera};
 use std::sync::mpsc::{channel, Receiver, TryRecvError};
@@ -67,46 +67,6 @@ pub fn take<T: Send + 'static>(
             Ok(None)
         }
         Err(()) => Err(stopped()),
-    }
-}
-
-/// What the terrain's samples are taken from: the terrain, `render`'s
-/// heightfield under `camera` (ground heights, shadow rays) and its sun
-/// shadows for `lighting` (lit shading only).
-#[derive(Clone)]
-pub struct TerrainSources {
-    pub terrain: Arc<ProceduralTerrain>,
-    pub heightfield: Arc<Heightfield>,
-    pub shadows: Option<Arc<SunShadows>>,
-    /// The camera the heightfield is centred under.
-    pub camera: SceneCamera,
-    /// The light the lit fractions on the GPU are for.
-    pub lighting: Lighting,
-}
-
-impl TerrainSources {
-    /// Sources over `heightfield`, with shadows for `lighting` computed now.
-    pub fn new(
-        terrain: Arc<ProceduralTerrain>,
-        heightfield: Arc<Heightfield>,
-        camera: SceneCamera,
-        lighting: Lighting,
-    ) -> Self {
-        let shadows = Some(Arc::new(SunShadows::new(&heightfield, lighting.sun)));
-        TerrainSources {
-            terrain,
-            heightfield,
-            shadows,
-            camera,
-            lighting,
-        }
-    }
-
-    pub fn sources(&self) -> Sources<'_> {
-        Sources {
-            terrain: &self.terrain,
-            shadows: self.shadows.as_deref().map(|s| (&*self.heightfield, s)),
-        }
     }
 }
 
@@ -170,8 +130,7 @@ pub fn whole_over(
     let ground = heightfield.height(direction(camera.latitude_deg, camera.longitude_deg));
     let placed = camera.place(radius_m, ground);
     let src = TerrainSources::new(terrain, heightfield, camera, lighting);
-    // As `aresky_pipeline::clipmap_for` makes it for `render`.
-    let map = Clipmap::for_camera(&placed, ground, src.sources());
+    let map = src.clipmap(&placed, ground);
     (src, map)
 }
 

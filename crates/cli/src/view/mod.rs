@@ -17,10 +17,9 @@ use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_frame::tonemap::ToneMapper;
 use aresky_model::{AtmosphereRecipe, CacheMode, Source};
 use aresky_scene::terrain::{direction, ProceduralTerrain};
-use aresky_scene::{Heightfield, Lighting, Scene, SunSpec};
+use aresky_scene::{Heightfield, Scene, SunSpec};
 use clap::Args;
 use flight::Flight;
-use glam::DVec3;
 use script::Script;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -51,7 +50,8 @@ pub struct ViewArgs {
 /// What the view starts from, resolved before the window opens.
 pub struct Session {
     scene: Scene,
-    model: AtmosphereModel,
+    /// Until the window is made (then the frame pipeline's).
+    model: Option<AtmosphereModel>,
     /// The scene's atmosphere as `render` builds it.
     recipe: AtmosphereRecipe,
     /// Its parameters, with the scene's τ (`Built::params`).
@@ -68,20 +68,6 @@ pub struct Session {
 }
 
 impl Session {
-    /// The terrain's light and the pass's settings (`render`'s).
-    fn light(
-        &self,
-        sun: DVec3,
-        solar_scale: f64,
-    ) -> (Lighting, aresky_composite::CompositeSettings) {
-        aresky_pipeline::scene_light(
-            &self.scene,
-            sun,
-            solar_scale,
-            self.model.params.solar_irradiance,
-        )
-    }
-
     /// The recipe of the tables for `key`: the scene's, with another
     /// atmosphere or τ, never cached. The scene's own atmosphere keeps its
     /// parameters (no second Mie run).
@@ -224,7 +210,7 @@ pub fn run(args: ViewArgs) -> Result<ExitCode> {
     let session = Session {
         flight: Flight::from_scene(&scene.camera, ground),
         scene,
-        model,
+        model: Some(model),
         recipe,
         base_params,
         terrain,

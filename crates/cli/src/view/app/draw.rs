@@ -2,7 +2,7 @@
 //! pipeline's GPU path), the tone map, egui, the blit to the swapchain; the
 //! HUD, auto exposure, screenshots and the script's timing report.
 
-use super::{Viewer, ADAPTATION_S, MIDDLE_GREY};
+use super::{gpu_of, Viewer, ADAPTATION_S, MIDDLE_GREY};
 use crate::image_io::{encode_exr, encode_png};
 use crate::view::ui::{self, Action, SunMode};
 use crate::view::Session;
@@ -56,12 +56,13 @@ impl Viewer {
             wgpu::CurrentSurfaceTexture::Success(f)
             | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
             wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                self.surface.configure(&self.gpu.ctx.device, &self.config);
+                self.surface
+                    .configure(&gpu_of(&self.pipeline).ctx.device, &self.config);
                 return Ok(());
             }
             other => bail!("the window's swapchain: {other:?}"),
         };
-        let (lighting, settings) = session.light(sun, solar_scale);
+        let lighting = self.pipeline.light(&session.scene, sun, solar_scale).0;
         // A script reads GPU times and the exposure meter back every frame,
         // waited for; the interactive view times and meters a frame whenever
         // the last read has come back, and never waits.
@@ -84,18 +85,19 @@ impl Viewer {
         }
         self.targets();
         let t = self.targets.as_ref().expect("made");
-        let device = &self.gpu.ctx.device;
+        let device = &gpu_of(&self.pipeline).ctx.device;
         let mut encoder = device.create_command_encoder(&Default::default());
         let started = Instant::now();
-        self.gpu.encode_frame_timed(
+        self.pipeline.encode_gpu_frame(
             &mut encoder,
+            &session.scene,
             &TerrainDraw {
                 gpu: &self.terrain.gpu,
                 map: &self.terrain.map,
                 lighting: &lighting,
             },
             placed,
-            &settings,
+            (sun, solar_scale),
             &t.terrain,
             &t.hdr.create_view(&Default::default()),
             self.timers
@@ -144,13 +146,17 @@ impl Viewer {
             };
             for (id, deltas) in &output.textures_delta.set {
                 for delta in deltas {
-                    self.egui_renderer
-                        .update_texture(device, &self.gpu.ctx.queue, *id, delta);
+                    self.egui_renderer.update_texture(
+                        device,
+                        &gpu_of(&self.pipeline).ctx.queue,
+                        *id,
+                        delta,
+                    );
                 }
             }
             let extra = self.egui_renderer.update_buffers(
                 device,
-                &self.gpu.ctx.queue,
+                &gpu_of(&self.pipeline).ctx.queue,
                 &mut encoder,
                 &jobs,
                 &screen,
@@ -179,7 +185,7 @@ impl Viewer {
             for id in &output.textures_delta.free {
                 self.egui_renderer.free_texture(id);
             }
-            self.gpu.ctx.queue.submit(extra);
+            gpu_of(&self.pipeline).ctx.queue.submit(extra);
         }
         let t = self.targets.as_ref().expect("made");
         let surface_view = frame.texture.create_view(&wgpu::TextureViewDescriptor {
@@ -187,16 +193,16 @@ impl Viewer {
             ..Default::default()
         });
         self.to_surface.encode(
-            &self.gpu.ctx.device,
+            &gpu_of(&self.pipeline).ctx.device,
             &mut encoder,
             DisplayOp::Blit,
             &t.display,
             &surface_view,
             (self.config.width, self.config.height),
         );
-        self.gpu.ctx.queue.submit([encoder.finish()]);
+        gpu_of(&self.pipeline).ctx.queue.submit([encoder.finish()]);
         self.window.pre_present_notify();
-        self.gpu.ctx.queue.present(frame);
+        gpu_of(&self.pipeline).ctx.queue.present(frame);
         if scripted {
             self.measure_now(started)?;
         } else {
@@ -220,11 +226,11 @@ impl Viewer {
     /// The GPU times (or the CPU clock) and the exposure meter of the frame
     /// just submitted, waited for (scripts): into the HUD and the frame log.
     fn measure_now(&mut self, started: Instant) -> Result<()> {
-        let device = &self.gpu.ctx.device;
+        let device = &gpu_of(&self.pipeline).ctx.device;
         let gpu = match &self.timers {
             Some((terrain, pass)) => Some((terrain.read_ms(device)?, pass.read_ms(device)?)),
             None => {
-                self.gpu.ctx.wait()?;
+                gpu_of(&self.pipeline).ctx.wait()?;
                 None
             }
         };
@@ -242,7 +248,7 @@ impl Viewer {
     /// The reads that have come back (none waited for): GPU times into the
     /// HUD, the meter into the exposure. `dt_s`: this frame's interval.
     fn poll_measurements(&mut self, dt_s: f64) -> Result<()> {
-        let device = self.gpu.ctx.device.clone();
+        let device = gpu_of(&self.pipeline).ctx.device.clone();
         let device = &device;
         self.meter.since_s += dt_s;
         if let Some(m) = self.meter.readback.try_take(device)? {
@@ -358,7 +364,10 @@ impl Viewer {
     /// `exr`, the linear radiance and distance beside it.
     pub(super) fn screenshot(&self, png: &std::path::Path, exr: bool) -> Result<()> {
         let t = self.targets.as_ref().context("no frame drawn yet")?;
-        let (device, queue) = (&self.gpu.ctx.device, &self.gpu.ctx.queue);
+        let (device, queue) = (
+            &gpu_of(&self.pipeline).ctx.device,
+            &gpu_of(&self.pipeline).ctx.queue,
+        );
         let rgba = read_texture_rgba8(device, queue, &t.display)?;
         let rgb: Vec<u8> = rgba
             .chunks_exact(4)
