@@ -151,8 +151,8 @@ fn gpu_converged_orders_match_the_cpu() {
     assert!(failures.is_empty(), "GPU vs CPU above 0.5 %: {failures:#?}");
 }
 
-/// A spectral atmosphere's groups on the GPU (one order chain per group)
-/// against the CPU's (all groups together): each group's tables, and the
+/// A spectral atmosphere's groups on the GPU against the CPU's (one order
+/// chain of all groups on either device): each group's tables, and the
 /// precomputed-luminance tables folded from them, within 0.5 %.
 #[test]
 fn gpu_spectral_groups_match_the_cpu() {
@@ -184,4 +184,55 @@ fn gpu_spectral_groups_match_the_cpu() {
         }
     }
     assert!(failures.is_empty(), "GPU vs CPU above 0.5 %: {failures:#?}");
+}
+
+/// One chain of all groups on either device: with `--orders auto` the
+/// GPU's groups stop at the order the CPU's stop at (the slowest group's,
+/// the same convergence test over all of them), and a cancel at a stage
+/// stops the GPU's chain there.
+#[test]
+fn gpu_groups_converge_and_cancel_as_the_cpu_chain() {
+    use aresky_atmosphere::precompute::{precompute_groups, Stage};
+    use aresky_atmosphere::spectral::{visible_wavelengths_nm, SpectralAtmosphere};
+    let Some(ctx) = test_context() else { return };
+    let gpu = GpuPrecomputer::new(&ctx.device, &ctx.queue);
+    let groups = SpectralAtmosphere::of(&preset("mars").unwrap(), visible_wavelengths_nm(6))
+        .unwrap()
+        .groups;
+    let settings = PrecomputeSettings {
+        resolution: TableResolution::small(),
+        ..PrecomputeSettings::converged_orders()
+    };
+    let cpu = precompute_groups(&groups, &settings, &|_| {}).unwrap();
+    let on_gpu = gpu
+        .precompute_groups_read_back(&groups, &settings, &|_: Stage| {})
+        .unwrap();
+    let orders = |sets: &[TableSet]| -> Vec<usize> {
+        sets.iter().map(|t| t.order_contributions.len()).collect()
+    };
+    println!("orders: CPU {:?}, GPU {:?}", orders(&cpu), orders(&on_gpu));
+    assert_eq!(orders(&on_gpu), orders(&cpu));
+    assert!(orders(&cpu).iter().all(|&n| n == orders(&cpu)[0] && n > 4));
+
+    /// Stops the chain at single scattering, keeping the stages it saw.
+    struct CancelAtSingle(std::sync::Mutex<Vec<Stage>>);
+    impl aresky_atmosphere::precompute::Progress for CancelAtSingle {
+        fn stage(&self, s: Stage) -> bool {
+            self.0.lock().unwrap().push(s);
+            s != Stage::SingleScattering
+        }
+    }
+    let cancel = CancelAtSingle(Default::default());
+    let e = gpu
+        .precompute_groups_read_back(&groups, &settings, &cancel)
+        .err()
+        .expect("cancelled");
+    assert!(
+        matches!(
+            e,
+            aresky_gpu::Error::Atmosphere(aresky_atmosphere::Error::Cancelled)
+        ),
+        "{e}"
+    );
+    assert_eq!(cancel.0.lock().unwrap().len(), 2);
 }

@@ -7,7 +7,6 @@ use crate::{Error, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::io::cache::{cache_dir, load_or_compute_groups_with, CacheOutcome};
 use aresky_atmosphere::params::AtmosphereParameters;
-use aresky_atmosphere::precompute::Stage;
 use aresky_atmosphere::precompute::{PrecomputeSettings, Precomputer as CpuPrecomputer, Progress};
 use aresky_atmosphere::spectral::luminance::luminance_model;
 use aresky_atmosphere::spectral::SpectralModel;
@@ -230,16 +229,7 @@ fn compute_on(
             Ok((sets, "the CPU".to_string()))
         }
         Precomputer::Gpu(gpu) => {
-            // The GPU's chain reports no stages of its own: each group
-            // starts as a new chain, and a cancel takes effect between groups.
-            let mut sets = Vec::with_capacity(groups.len());
-            for group in groups {
-                if !progress.stage(Stage::Transmittance) {
-                    return Err(aresky_atmosphere::Error::Cancelled.into());
-                }
-                sets.push(gpu.precompute_read_back(group, groups, settings)?);
-            }
-            progress.stage(Stage::Done);
+            let sets = gpu.precompute_groups_read_back(groups, settings, progress)?;
             Ok((sets, "the GPU".to_string()))
         }
     }

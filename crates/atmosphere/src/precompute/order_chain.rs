@@ -44,6 +44,13 @@ pub enum Ground<'a, B: OrderBackend + ?Sized> {
     Table(&'a B::Irradiance),
 }
 
+impl<B: OrderBackend + ?Sized> Clone for Ground<'_, B> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<B: OrderBackend + ?Sized> Copy for Ground<'_, B> {}
+
 /// The steps of the precomputation on one kind of hardware. Every step
 /// computes the function of the same name in `aresky_atmosphere`'s CPU
 /// kernels (the GPU's WGSL twins carry the same names).

@@ -1,8 +1,13 @@
 //! The GPU backend of the order chain
 //! (`aresky_atmosphere::precompute::order_chain`): each step records its
-//! dispatch into one command encoder; only [`OrderBackend::total`] (the
+//! dispatches into one command encoder; only [`OrderBackend::total`] (the
 //! convergence test, with a tolerance) submits and waits, to read one sum
 //! per table row back.
+//!
+//! Its parameters are the CPU chain's: the wavelength groups of one
+//! atmosphere (one group for an RGB atmosphere), every step dispatched once
+//! per group. So a spectral atmosphere is one chain on either device, with
+//! the same convergence test over all groups at once.
 
 use super::uniforms::PrecomputeUniform;
 use super::{field_bytes, irradiance_groups, scattering_groups, texture, texture_3d, workgroups};
@@ -44,22 +49,25 @@ pub(super) struct GpuChain<'a> {
     /// What the scattering integrals cut their rays by: every wavelength
     /// group's, as the CPU's chain of all groups at once.
     envelope: ExtinctionEnvelope,
+    /// How many wavelength groups the chain runs.
+    groups: usize,
     pub(super) encoder: wgpu::CommandEncoder,
     /// Group 0 and constants of the first medium (the atmosphere), for the
     /// steps that need only the table sizes.
     first: Option<(wgpu::BindGroup, PrecomputeUniform)>,
-    /// Targets the accumulations swap with their sums.
-    spare_scattering: Option<wgpu::Texture>,
-    spare_irradiance: Option<wgpu::Texture>,
+    /// Targets the accumulations swap with their sums (one per group).
+    spare_scattering: Vec<wgpu::Texture>,
+    spare_irradiance: Vec<wgpu::Texture>,
 }
 
 impl<'a> GpuChain<'a> {
     pub(super) fn new(
         gpu: &'a GpuPrecomputer,
         settings: &'a PrecomputeSettings,
-        envelope: ExtinctionEnvelope,
+        groups: &[AtmosphereParameters],
         timer: Option<&GpuTimer>,
     ) -> Self {
+        let envelope = ExtinctionEnvelope::of(&groups.iter().collect::<Vec<_>>());
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         if let Some(t) = timer {
             t.write(&mut encoder, 0);
@@ -68,10 +76,11 @@ impl<'a> GpuChain<'a> {
             gpu,
             settings,
             envelope,
+            groups: groups.len(),
             encoder,
             first: None,
-            spare_scattering: None,
-            spare_irradiance: None,
+            spare_scattering: Vec::new(),
+            spare_irradiance: Vec::new(),
         }
     }
 
@@ -97,15 +106,28 @@ impl<'a> GpuChain<'a> {
         }
     }
 
-    /// The textures a step reads `source` from (in_3d_a, in_3d_b).
+    /// The textures a step of group `g` reads `source` from (in_3d_a,
+    /// in_3d_b).
     fn inputs<'t>(
         gpu: &'t GpuPrecomputer,
         source: Source<'t, Self>,
+        g: usize,
     ) -> (&'t wgpu::Texture, &'t wgpu::Texture) {
         match source {
-            Source::Single(s) => (&s.rayleigh, &s.mie),
-            Source::Multiple(t) => (t, &gpu.dummies.sampled_3d),
+            Source::Single(s) => (&s[g].rayleigh, &s[g].mie),
+            Source::Multiple(t) => (&t[g], &gpu.dummies.sampled_3d),
         }
+    }
+
+    /// Group `g`'s three factors of `scale` (three per group, or three
+    /// for all).
+    fn scale_of(scale: &[f32], g: usize) -> [f32; 3] {
+        let s = if scale.len() == 3 {
+            scale
+        } else {
+            &scale[3 * g..3 * g + 3]
+        };
+        [s[0], s[1], s[2]]
     }
 
     fn dispatch(
@@ -146,18 +168,10 @@ impl<'a> GpuChain<'a> {
     }
 }
 
-impl OrderBackend for GpuChain<'_> {
-    type Error = Error;
-    type Params = AtmosphereParameters;
-    type Medium = GpuMedium;
-    type Single = GpuSingle;
-    type Radiance = wgpu::Texture;
-    type Irradiance = wgpu::Texture;
-    type Density = wgpu::Buffer;
-    type Kernels = Arc<wgpu::Buffer>;
-    const CHEAP_TOTALS: bool = false;
-
-    fn medium(&mut self, params: &AtmosphereParameters) -> Result<GpuMedium> {
+/// The steps for one wavelength group (the trait's steps run them for
+/// each).
+impl GpuChain<'_> {
+    fn medium_one(&mut self, params: &AtmosphereParameters) -> Result<GpuMedium> {
         let gpu = self.gpu;
         let res = &self.settings.resolution;
         let atmosphere = GpuAtmosphere::new(&gpu.device, params, res)?;
@@ -194,7 +208,7 @@ impl OrderBackend for GpuChain<'_> {
         Ok(m)
     }
 
-    fn single_scattering(&mut self, m: &GpuMedium) -> Result<GpuSingle> {
+    fn single_scattering_one(&mut self, m: &GpuMedium) -> Result<GpuSingle> {
         let u = self.uniform(m, 1)?;
         let a = &m.atmosphere;
         self.dispatch(
@@ -214,11 +228,7 @@ impl OrderBackend for GpuChain<'_> {
         })
     }
 
-    fn phase_kernels(&mut self, chain: &GpuMedium) -> Result<Arc<wgpu::Buffer>> {
-        Ok(self.gpu.kernels(&chain.atmosphere.params, self.settings))
-    }
-
-    fn delta_m_single(
+    fn delta_m_single_one(
         &mut self,
         (exact, exact_single): (&GpuMedium, GpuSingle),
         (chain, chain_single): (&GpuMedium, &GpuSingle),
@@ -262,9 +272,9 @@ impl OrderBackend for GpuChain<'_> {
         })
     }
 
-    fn scattering_density(
+    fn scattering_density_one(
         &mut self,
-        m: &GpuMedium,
+        (m, g): (&GpuMedium, usize),
         kernels: &Arc<wgpu::Buffer>,
         source: Source<'_, Self>,
         ground: Ground<'_, Self>,
@@ -274,7 +284,7 @@ impl OrderBackend for GpuChain<'_> {
         // The shader takes direct sunlight on the ground exactly at order 2.
         let ground = match (ground, order) {
             (Ground::Direct, 2) => None,
-            (Ground::Table(t), 3) => Some(t),
+            (Ground::Table(t), 3) => Some(&t[g]),
             _ => {
                 return Err(Error::Device(
                     "the GPU's density reads single scattering with direct ground light only"
@@ -297,7 +307,7 @@ impl OrderBackend for GpuChain<'_> {
             mapped_at_creation: false,
         });
         let u = self.uniform(m, order)?;
-        let (a, b) = Self::inputs(gpu, source);
+        let (a, b) = Self::inputs(gpu, source, g);
         self.dispatch(
             &gpu.pipelines.density_field,
             &m.group,
@@ -330,9 +340,9 @@ impl OrderBackend for GpuChain<'_> {
         Ok(density)
     }
 
-    fn indirect_irradiance(
+    fn indirect_irradiance_one(
         &mut self,
-        m: &GpuMedium,
+        (m, g): (&GpuMedium, usize),
         source: Source<'_, Self>,
     ) -> Result<wgpu::Texture> {
         let gpu = self.gpu;
@@ -362,7 +372,7 @@ impl OrderBackend for GpuChain<'_> {
             self.irradiance_size(),
         );
         let u = self.uniform(m, order)?;
-        let (a, b) = Self::inputs(gpu, source);
+        let (a, b) = Self::inputs(gpu, source, g);
         self.dispatch(
             &gpu.pipelines.irradiance,
             &m.group,
@@ -379,7 +389,7 @@ impl OrderBackend for GpuChain<'_> {
         Ok(out)
     }
 
-    fn multiple_scattering(
+    fn multiple_scattering_one(
         &mut self,
         m: &GpuMedium,
         density: &wgpu::Buffer,
@@ -401,52 +411,7 @@ impl OrderBackend for GpuChain<'_> {
         Ok(out)
     }
 
-    fn total(&mut self, t: Source<'_, Self>) -> Result<Vec<DVec3>> {
-        let gpu = self.gpu;
-        let res = &self.settings.resolution;
-        // Three channels per (r, μ) row.
-        let rows = 3 * (res.scattering_mu * res.scattering_r) as u64;
-        let storage = |usage| {
-            gpu.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("aresky table total"),
-                size: 4 * rows,
-                usage,
-                mapped_at_creation: false,
-            })
-        };
-        let sums = storage(wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC);
-        let read = storage(wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST);
-        let (group, u) = self.sizes_step(Self::order_of(t), [1.0; 3])?;
-        let (a, b) = Self::inputs(gpu, t);
-        self.dispatch(
-            &gpu.pipelines.table_total,
-            &group,
-            &Step {
-                uniform: Some(&u),
-                in_3d_a: Some(a),
-                in_3d_b: Some(b),
-                density: Some(&sums),
-                ..Default::default()
-            },
-            [
-                workgroups(res.scattering_mu as u32, 8),
-                workgroups(res.scattering_r as u32, 8),
-                1,
-            ],
-        );
-        self.encoder
-            .copy_buffer_to_buffer(&sums, 0, &read, 0, 4 * rows);
-        self.submit();
-        let bytes = crate::transfer::map_read(&gpu.device, &read)?;
-        let values: &[f32] = bytemuck::cast_slice(&bytes);
-        let mut sum = DVec3::ZERO;
-        for row in values.chunks_exact(3) {
-            sum += DVec3::new(row[0] as f64, row[1] as f64, row[2] as f64);
-        }
-        Ok(vec![sum])
-    }
-
-    fn scattering_sum(&mut self, single: &GpuSingle) -> Result<wgpu::Texture> {
+    fn scattering_sum_one(&mut self, single: &GpuSingle) -> Result<wgpu::Texture> {
         let sum = texture_3d(
             &self.gpu.device,
             "aresky scattering sum",
@@ -460,7 +425,7 @@ impl OrderBackend for GpuChain<'_> {
         Ok(sum)
     }
 
-    fn irradiance_sum(&mut self) -> Result<wgpu::Texture> {
+    fn irradiance_sum_one(&mut self) -> Result<wgpu::Texture> {
         // wgpu zero-initialises textures.
         Ok(texture(
             &self.gpu.device,
@@ -469,14 +434,14 @@ impl OrderBackend for GpuChain<'_> {
         ))
     }
 
-    fn accumulate_scattering(
+    fn accumulate_scattering_one(
         &mut self,
         sum: &mut wgpu::Texture,
         delta: &wgpu::Texture,
-        scale: &[f32],
+        scale: [f32; 3],
     ) -> Result<()> {
-        let (group, u) = self.sizes_step(3, [scale[0], scale[1], scale[2]])?;
-        let out = match self.spare_scattering.take() {
+        let (group, u) = self.sizes_step(3, scale)?;
+        let out = match self.spare_scattering.pop() {
             Some(t) => t,
             None => texture_3d(
                 &self.gpu.device,
@@ -496,18 +461,18 @@ impl OrderBackend for GpuChain<'_> {
             },
             scattering_groups(&self.settings.resolution),
         );
-        self.spare_scattering = Some(std::mem::replace(sum, out));
+        self.spare_scattering.push(std::mem::replace(sum, out));
         Ok(())
     }
 
-    fn accumulate_irradiance(
+    fn accumulate_irradiance_one(
         &mut self,
         sum: &mut wgpu::Texture,
         e: &wgpu::Texture,
-        scale: &[f32],
+        scale: [f32; 3],
     ) -> Result<()> {
-        let (group, u) = self.sizes_step(3, [scale[0], scale[1], scale[2]])?;
-        let out = match self.spare_irradiance.take() {
+        let (group, u) = self.sizes_step(3, scale)?;
+        let out = match self.spare_irradiance.pop() {
             Some(t) => t,
             None => texture(
                 &self.gpu.device,
@@ -527,7 +492,176 @@ impl OrderBackend for GpuChain<'_> {
             },
             irradiance_groups(&self.settings.resolution),
         );
-        self.spare_irradiance = Some(std::mem::replace(sum, out));
+        self.spare_irradiance.push(std::mem::replace(sum, out));
+        Ok(())
+    }
+}
+
+impl OrderBackend for GpuChain<'_> {
+    type Error = Error;
+    type Params = Vec<AtmosphereParameters>;
+    type Medium = Vec<GpuMedium>;
+    type Single = Vec<GpuSingle>;
+    type Radiance = Vec<wgpu::Texture>;
+    type Irradiance = Vec<wgpu::Texture>;
+    type Density = Vec<wgpu::Buffer>;
+    type Kernels = Vec<Arc<wgpu::Buffer>>;
+    const CHEAP_TOTALS: bool = false;
+
+    fn medium(&mut self, groups: &Vec<AtmosphereParameters>) -> Result<Vec<GpuMedium>> {
+        groups.iter().map(|p| self.medium_one(p)).collect()
+    }
+
+    fn single_scattering(&mut self, m: &Vec<GpuMedium>) -> Result<Vec<GpuSingle>> {
+        m.iter().map(|m| self.single_scattering_one(m)).collect()
+    }
+
+    fn phase_kernels(&mut self, chain: &Vec<GpuMedium>) -> Result<Vec<Arc<wgpu::Buffer>>> {
+        Ok(chain
+            .iter()
+            .map(|m| self.gpu.kernels(&m.atmosphere.params, self.settings))
+            .collect())
+    }
+
+    fn delta_m_single(
+        &mut self,
+        (exact, exact_single): (&Vec<GpuMedium>, Vec<GpuSingle>),
+        (chain, chain_single): (&Vec<GpuMedium>, &Vec<GpuSingle>),
+    ) -> Result<Vec<GpuSingle>> {
+        exact_single
+            .into_iter()
+            .enumerate()
+            .map(|(g, s)| self.delta_m_single_one((&exact[g], s), (&chain[g], &chain_single[g])))
+            .collect()
+    }
+
+    fn scattering_density(
+        &mut self,
+        m: &Vec<GpuMedium>,
+        kernels: &Vec<Arc<wgpu::Buffer>>,
+        source: Source<'_, Self>,
+        ground: Ground<'_, Self>,
+    ) -> Result<Vec<wgpu::Buffer>> {
+        m.iter()
+            .enumerate()
+            .map(|(g, medium)| {
+                self.scattering_density_one((medium, g), &kernels[g], source, ground)
+            })
+            .collect()
+    }
+
+    fn indirect_irradiance(
+        &mut self,
+        m: &Vec<GpuMedium>,
+        source: Source<'_, Self>,
+    ) -> Result<Vec<wgpu::Texture>> {
+        m.iter()
+            .enumerate()
+            .map(|(g, medium)| self.indirect_irradiance_one((medium, g), source))
+            .collect()
+    }
+
+    fn multiple_scattering(
+        &mut self,
+        m: &Vec<GpuMedium>,
+        density: &Vec<wgpu::Buffer>,
+    ) -> Result<Vec<wgpu::Texture>> {
+        m.iter()
+            .zip(density)
+            .map(|(medium, d)| self.multiple_scattering_one(medium, d))
+            .collect()
+    }
+
+    /// Each group's sums recorded, then one submission and one wait for
+    /// all of them.
+    fn total(&mut self, t: Source<'_, Self>) -> Result<Vec<DVec3>> {
+        let gpu = self.gpu;
+        let res = &self.settings.resolution;
+        let groups = match t {
+            Source::Single(s) => s.len(),
+            Source::Multiple(r) => r.len(),
+        };
+        // Three channels per (r, μ) row.
+        let rows = 3 * (res.scattering_mu * res.scattering_r) as u64;
+        let storage = |usage| {
+            gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("aresky table total"),
+                size: 4 * rows,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        let (group, u) = self.sizes_step(Self::order_of(t), [1.0; 3])?;
+        let mut reads = Vec::with_capacity(groups);
+        for g in 0..groups {
+            let sums = storage(wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC);
+            let read = storage(wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST);
+            let (a, b) = Self::inputs(gpu, t, g);
+            self.dispatch(
+                &gpu.pipelines.table_total,
+                &group,
+                &Step {
+                    uniform: Some(&u),
+                    in_3d_a: Some(a),
+                    in_3d_b: Some(b),
+                    density: Some(&sums),
+                    ..Default::default()
+                },
+                [
+                    workgroups(res.scattering_mu as u32, 8),
+                    workgroups(res.scattering_r as u32, 8),
+                    1,
+                ],
+            );
+            self.encoder
+                .copy_buffer_to_buffer(&sums, 0, &read, 0, 4 * rows);
+            reads.push(read);
+        }
+        self.submit();
+        reads
+            .iter()
+            .map(|read| {
+                let bytes = crate::transfer::map_read(&gpu.device, read)?;
+                let values: &[f32] = bytemuck::cast_slice(&bytes);
+                let mut sum = DVec3::ZERO;
+                for row in values.chunks_exact(3) {
+                    sum += DVec3::new(row[0] as f64, row[1] as f64, row[2] as f64);
+                }
+                Ok(sum)
+            })
+            .collect()
+    }
+
+    fn scattering_sum(&mut self, single: &Vec<GpuSingle>) -> Result<Vec<wgpu::Texture>> {
+        single.iter().map(|s| self.scattering_sum_one(s)).collect()
+    }
+
+    fn irradiance_sum(&mut self) -> Result<Vec<wgpu::Texture>> {
+        let groups = self.groups;
+        (0..groups).map(|_| self.irradiance_sum_one()).collect()
+    }
+
+    fn accumulate_scattering(
+        &mut self,
+        sum: &mut Vec<wgpu::Texture>,
+        delta: &Vec<wgpu::Texture>,
+        scale: &[f32],
+    ) -> Result<()> {
+        for (g, (s, d)) in sum.iter_mut().zip(delta).enumerate() {
+            self.accumulate_scattering_one(s, d, Self::scale_of(scale, g))?;
+        }
+        Ok(())
+    }
+
+    fn accumulate_irradiance(
+        &mut self,
+        sum: &mut Vec<wgpu::Texture>,
+        e: &Vec<wgpu::Texture>,
+        scale: &[f32],
+    ) -> Result<()> {
+        for (g, (s, d)) in sum.iter_mut().zip(e).enumerate() {
+            self.accumulate_irradiance_one(s, d, Self::scale_of(scale, g))?;
+        }
         Ok(())
     }
 }

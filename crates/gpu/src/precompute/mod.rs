@@ -22,9 +22,10 @@ use crate::timing::GpuTimer;
 use crate::{Error, Result};
 use aresky_atmosphere::params::file::validate_parameters;
 use aresky_atmosphere::params::AtmosphereParameters;
+use aresky_atmosphere::precompute::medium::check_same_geometry;
 use aresky_atmosphere::precompute::order_chain::compute_orders;
 use aresky_atmosphere::precompute::scattering_density::PhaseKernels;
-use aresky_atmosphere::precompute::{KernelKey, PrecomputeSettings, Stage};
+use aresky_atmosphere::precompute::{KernelKey, PrecomputeSettings, Progress, Stage};
 use std::sync::{Arc, Mutex};
 use uniforms::{PrecomputeUniform, MAX_MODES, MAX_POLAR};
 use wgpu::util::DeviceExt;
@@ -530,43 +531,56 @@ impl GpuPrecomputer {
         settings: &PrecomputeSettings,
         timer: Option<&GpuTimer>,
     ) -> Result<GpuAtmosphere> {
-        self.precompute_group(params, &[params], settings, timer)
+        let groups = std::slice::from_ref(params);
+        let mut tables = self.precompute_groups(groups, settings, timer, &|_: Stage| {})?;
+        Ok(tables.pop().expect("one group"))
     }
 
-    /// [`Self::precompute_timed`] of one wavelength group of `groups`: its
-    /// rays are cut as the CPU cuts those of all groups at once
-    /// (`path::ExtinctionEnvelope`).
-    pub(crate) fn precompute_group(
+    /// The tables of an atmosphere's wavelength groups (the same geometry
+    /// and density profiles: `spectral::SpectralAtmosphere`'s groups), in
+    /// group order: one run of the CPU's order chain on the GPU backend,
+    /// as `aresky_atmosphere::precompute::precompute_groups` runs it on
+    /// the CPU, with the same convergence test over all groups at once.
+    /// `progress` is told each stage and may cancel there.
+    pub fn precompute_groups(
         &self,
-        params: &AtmosphereParameters,
-        groups: &[&AtmosphereParameters],
+        groups: &[AtmosphereParameters],
         settings: &PrecomputeSettings,
         timer: Option<&GpuTimer>,
-    ) -> Result<GpuAtmosphere> {
-        self.check(params, settings)?;
-        let envelope = aresky_atmosphere::precompute::path::ExtinctionEnvelope::of(groups);
-        let mut backend = chain::GpuChain::new(self, settings, envelope, timer);
-        let c = compute_orders(&mut backend, params, settings, &|_: Stage| {})?;
-        let mut a = c.medium.atmosphere;
+        progress: &dyn Progress,
+    ) -> Result<Vec<GpuAtmosphere>> {
+        for p in groups {
+            self.check(p, settings)?;
+        }
+        check_same_geometry(groups)?;
+        let mut backend = chain::GpuChain::new(self, settings, groups, timer);
+        let c = compute_orders(&mut backend, &groups.to_vec(), settings, progress)?;
         let encoder = &mut backend.encoder;
-        encoder.copy_texture_to_texture(
-            c.scattering.as_image_copy(),
-            a.scattering.as_image_copy(),
-            a.scattering.size(),
-        );
-        encoder.copy_texture_to_texture(
-            c.irradiance.as_image_copy(),
-            a.irradiance.as_image_copy(),
-            a.irradiance.size(),
-        );
+        let mut out = Vec::with_capacity(groups.len());
+        for ((medium, scattering), irradiance) in
+            c.medium.into_iter().zip(&c.scattering).zip(&c.irradiance)
+        {
+            let mut a = medium.atmosphere;
+            encoder.copy_texture_to_texture(
+                scattering.as_image_copy(),
+                a.scattering.as_image_copy(),
+                a.scattering.size(),
+            );
+            encoder.copy_texture_to_texture(
+                irradiance.as_image_copy(),
+                a.irradiance.as_image_copy(),
+                a.irradiance.size(),
+            );
+            a.order_contributions = c.order_contributions.clone();
+            a.extrapolated_tail = c.extrapolated_tail;
+            out.push(a);
+        }
         if let Some(t) = timer {
             t.write(encoder, 1);
             t.resolve(encoder);
         }
         backend.submit();
-        a.order_contributions = c.order_contributions;
-        a.extrapolated_tail = c.extrapolated_tail;
-        Ok(a)
+        Ok(out)
     }
 }
 
