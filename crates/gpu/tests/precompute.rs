@@ -225,8 +225,8 @@ fn gpu_groups_converge_and_cancel_as_the_cpu_chain() {
     let cancel = CancelAtSingle(Default::default());
     let e = gpu
         .precompute_groups_read_back(&groups, &settings, &cancel)
-        .err()
-        .expect("cancelled");
+        .map(|_| ())
+        .expect_err("cancelled");
     assert!(
         matches!(
             e,
