@@ -14,7 +14,9 @@
 
 use aresky_atmosphere::physics::color::{apply, chromaticity, xyz_to_lab, XYZ_TO_LINEAR_SRGB};
 use aresky_atmosphere::precompute::PrecomputeSettings;
-use aresky_atmosphere::spectral::{visible_wavelengths_nm, SpectralAtmosphere, SpectralModel};
+use aresky_atmosphere::spectral::{
+    visible_wavelengths_nm, SpectralAtmosphere, SpectralModel, Spectrum,
+};
 use aresky_atmosphere::tables::TableResolution;
 use glam::DVec3;
 use std::fmt::Write as _;
@@ -72,7 +74,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let scale = model.candela_per_unit();
         // The white card: horizontal, lit by sun and sky; its luminance is
         // the illuminance / π.
-        let (e_sun, e_sky): (Vec<f64>, Vec<f64>) = {
+        let (e_sun, e_sky): (Spectrum, Spectrum) = {
             let per: Vec<(DVec3, DVec3)> = model
                 .groups
                 .iter()
@@ -83,7 +85,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 model.atmosphere.spectrum(|g| per[g].1),
             )
         };
-        let e: Vec<f64> = e_sun.iter().zip(&e_sky).map(|(a, b)| a + b).collect();
+        let e = &e_sun + &e_sky;
         let card_y = model.xyz(&e)[1] / std::f64::consts::PI;
         let white = apply(
             &aresky_atmosphere::physics::color::LINEAR_SRGB_TO_XYZ,

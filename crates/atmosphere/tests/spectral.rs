@@ -88,8 +88,8 @@ fn the_equal_energy_spectrum_has_the_white_point_of_illuminant_e() {
         assert!((x - 1.0 / 3.0).abs() < 2e-3 && (y - 1.0 / 3.0).abs() < 2e-3);
     }
     // The groups cover each wavelength once, longest first in each.
-    let seen: Vec<f64> = atm.spectrum(|g| atm.groups[g].wavelengths_nm);
-    assert_eq!(seen, atm.wavelengths_nm);
+    let seen = atm.spectrum(|g| atm.groups[g].wavelengths_nm);
+    assert_eq!(seen.as_slice(), atm.wavelengths_nm.nm());
 }
 
 #[test]

@@ -38,8 +38,8 @@ impl Source {
 }
 
 /// The most wavelengths a spectral recipe takes (each three cost one
-/// table set).
-pub const MAX_WAVELENGTHS: usize = 96;
+/// table set): a [`aresky_atmosphere::spectral::WavelengthSet`]'s most.
+pub const MAX_WAVELENGTHS: usize = aresky_atmosphere::spectral::spectrum::MAX_WAVELENGTHS;
 
 /// At which wavelengths the tables are computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -1,8 +1,9 @@
-//! Atmospheres at N wavelengths. The tables have three channels, so an
-//! N-wavelength atmosphere is N/3 ordinary three-wavelength ones (groups,
-//! the last padded by repeating its last wavelength), each precomputed by
-//! the one order chain; the spectrum of a quantity is the groups' values
-//! side by side. Colour is the CIE 1931 2° integral of that spectrum
+//! Atmospheres at N wavelengths (a [`WavelengthSet`]; a quantity at them
+//! is a [`Spectrum`]). The tables have three channels, so an N-wavelength
+//! atmosphere is N/3 ordinary three-wavelength ones (groups, the last
+//! padded by repeating its last wavelength), all precomputed by one order
+//! chain; the spectrum of a quantity is the groups' values side by side
+//! (the set's `from_groups`). Colour is the CIE 1931 2° integral of that spectrum
 //! ([`crate::physics::spectra::xyz_weights`]), and Bruneton 2017's
 //! precomputed luminance ([`luminance`]) folds the groups' tables into one
 //! linear-sRGB table set that the renderers read as they read any other.
@@ -10,8 +11,10 @@
 pub mod luminance;
 pub mod model;
 pub mod query;
+pub mod spectrum;
 
 pub use model::SpectralModel;
+pub use spectrum::{Spectrum, WavelengthSet};
 
 use crate::error::{Error, Result};
 use crate::params::presets::{mars_at, MARS_MEAN_DISTANCE_AU};
@@ -51,7 +54,7 @@ pub fn candela_per_unit(wavelengths_nm: &[f64]) -> f64 {
 #[derive(Debug, Clone)]
 pub struct SpectralAtmosphere {
     pub name: String,
-    pub wavelengths_nm: Vec<f64>,
+    pub wavelengths_nm: WavelengthSet,
     /// Group g holds wavelengths 3g, 3g + 1, 3g + 2 (channel order: longest
     /// first, as every atmosphere); the last group repeats its last
     /// wavelength where N is not a multiple of 3.
@@ -91,28 +94,24 @@ impl SpectralAtmosphere {
         solar: impl Fn(f64, f64) -> f64 + Sync,
         make: impl Fn(DVec3, DVec3) -> AtmosphereParameters + Sync,
     ) -> Result<Self> {
+        let wavelengths_nm = WavelengthSet::new(wavelengths_nm)?;
         let n = wavelengths_nm.len();
-        if n < 3
-            || wavelengths_nm
-                .windows(2)
-                .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
-        {
-            return Err(Error::invalid(
-                "wavelengths_nm",
-                format!("need at least 3 ascending wavelengths, got {wavelengths_nm:?}"),
-            ));
-        }
         let edges = bin_edges_nm(&wavelengths_nm);
         let irradiance: Vec<f64> = (0..n).map(|i| solar(edges[i], edges[i + 1])).collect();
-        let triple = |c: [usize; 3], v: &[f64]| DVec3::new(v[c[0]], v[c[1]], v[c[2]]);
+        let irradiance = Spectrum::from(irradiance);
         // The representative wavelengths' sun, from their own 20 nm bins.
         let rep = DVec3::new(680.0, 550.0, 440.0);
         let rep_solar = rep.to_array().map(|w| solar(w - 10.0, w + 10.0));
         let (groups, representative) = rayon::join(
             || {
-                group_channels(n)
-                    .par_iter()
-                    .map(|&c| make(triple(c, &wavelengths_nm), triple(c, &irradiance)))
+                (0..wavelengths_nm.group_count())
+                    .into_par_iter()
+                    .map(|g| {
+                        make(
+                            wavelengths_nm.group_nm(g),
+                            wavelengths_nm.group_of(&irradiance, g),
+                        )
+                    })
                     .collect()
             },
             || make(rep, DVec3::from_array(rep_solar)),
@@ -233,15 +232,8 @@ impl SpectralAtmosphere {
 
     /// A per-channel quantity of each group, as a spectrum (one value per
     /// wavelength).
-    pub fn spectrum(&self, per_group: impl Fn(usize) -> DVec3) -> Vec<f64> {
-        let mut out = vec![0.0; self.wavelengths_nm.len()];
-        for (g, c) in group_channels(out.len()).iter().enumerate() {
-            let v = per_group(g);
-            for (k, &i) in c.iter().enumerate() {
-                out[i] = v[k];
-            }
-        }
-        out
+    pub fn spectrum(&self, per_group: impl Fn(usize) -> DVec3) -> Spectrum {
+        self.wavelengths_nm.from_groups(per_group)
     }
 }
 

@@ -2,7 +2,7 @@
 //! side, the spectrum of sky radiance along a ray and to a point, and its
 //! CIE XYZ.
 
-use super::{group_channels, SpectralAtmosphere};
+use super::{SpectralAtmosphere, Spectrum};
 use crate::error::Result;
 use crate::evaluate::AtmosphereModel;
 use crate::physics::spectra::xyz_weights;
@@ -13,8 +13,8 @@ use glam::DVec3;
 /// of the transmittance of its path.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpectralSample {
-    pub radiance: Vec<f64>,
-    pub transmittance: Vec<f64>,
+    pub radiance: Spectrum,
+    pub transmittance: Spectrum,
 }
 
 /// The groups' models of a [`SpectralAtmosphere`].
@@ -53,18 +53,11 @@ impl SpectralModel {
     }
 
     fn gather(&self, per_group: impl Fn(&AtmosphereModel) -> (DVec3, DVec3)) -> SpectralSample {
-        let n = self.atmosphere.wavelengths_nm.len();
-        let (mut radiance, mut transmittance) = (vec![0.0; n], vec![0.0; n]);
-        for (model, c) in self.groups.iter().zip(group_channels(n)) {
-            let (l, t) = per_group(model);
-            for (k, &i) in c.iter().enumerate() {
-                radiance[i] = l[k];
-                transmittance[i] = t[k];
-            }
-        }
+        let answers: Vec<(DVec3, DVec3)> = self.groups.iter().map(per_group).collect();
+        let set = &self.atmosphere.wavelengths_nm;
         SpectralSample {
-            radiance,
-            transmittance,
+            radiance: set.from_groups(|g| answers[g].0),
+            transmittance: set.from_groups(|g| answers[g].1),
         }
     }
 
@@ -86,7 +79,7 @@ impl SpectralModel {
 
     /// The sun's irradiance at the top of the atmosphere per wavelength,
     /// W m⁻² nm⁻¹.
-    pub fn solar_irradiance(&self) -> Vec<f64> {
+    pub fn solar_irradiance(&self) -> Spectrum {
         self.atmosphere
             .spectrum(|g| self.atmosphere.groups[g].solar_irradiance)
     }

@@ -5,7 +5,7 @@
 //! 1931 2°, Y = luminance) for radiances, `sun_illuminance` and
 //! `sky_illuminance` (lux) for irradiances.
 
-use super::{group_channels, SpectralModel};
+use super::SpectralModel;
 use crate::evaluate::query::{answer as answer_group, Fields};
 use serde_json::{json, Value};
 
@@ -25,24 +25,18 @@ pub fn answer(model: &SpectralModel, q: &Fields) -> Result<Fields, String> {
         .iter()
         .map(|g| answer_group(g, q))
         .collect::<Result<Vec<_>, _>>()?;
-    let n = model.atmosphere.wavelengths_nm.len();
-    let channels = group_channels(n);
+    let set = &model.atmosphere.wavelengths_nm;
     let mut out = answers[0].clone();
     for (key, value) in out.iter_mut() {
         if triple(value).is_none() {
             continue;
         }
-        let mut spectrum = vec![0.0; n];
-        for (a, c) in answers.iter().zip(&channels) {
-            let t = a
-                .get(key)
-                .and_then(triple)
-                .ok_or("groups answered differently")?;
-            for (k, &i) in c.iter().enumerate() {
-                spectrum[i] = t[k];
-            }
-        }
-        *value = json!(spectrum);
+        let triples = answers
+            .iter()
+            .map(|a| a.get(key).and_then(triple).map(glam::DVec3::from_array))
+            .collect::<Option<Vec<_>>>()
+            .ok_or("groups answered differently")?;
+        *value = json!(set.from_groups(|g| triples[g]));
     }
     let spectrum = |key: &str| -> Option<Vec<f64>> {
         out.get(key)?
