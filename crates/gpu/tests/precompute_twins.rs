@@ -23,19 +23,7 @@ use aresky_atmosphere::tables::parameterization::{clamp_nu, cos_azimuth_from_uni
 use aresky_atmosphere::tables::TableResolution;
 use aresky_gpu::twin::run_precompute_twin;
 use aresky_gpu::{GpuAtmosphere, GpuContext, GpuPrecomputer};
-use common::small_model;
-
-/// |Δ| ≤ rel |cpu| + abs, per output component.
-#[derive(Clone, Copy)]
-struct Bound {
-    rel: f64,
-    abs: f64,
-}
-
-const F32: Bound = Bound {
-    rel: 1e-5,
-    abs: 0.0,
-};
+use common::{small_model, Bound, F32};
 
 /// What a twin runs on: the device, its precomputer, one atmosphere's
 /// tables on the GPU and the model they came from.

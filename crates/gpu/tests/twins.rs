@@ -19,20 +19,8 @@ use aresky_atmosphere::tables::parameterization as param;
 use aresky_atmosphere::tables::TableResolution;
 use aresky_gpu::twin::run_twin;
 use aresky_gpu::{GpuAtmosphere, GpuContext};
-use common::small_model;
+use common::{small_model, Bound, F32};
 use glam::DVec3;
-
-/// How close a GPU row must be to the CPU's, per output component.
-#[derive(Clone, Copy)]
-struct Bound {
-    rel: f64,
-    abs: f64,
-}
-
-const F32: Bound = Bound {
-    rel: 1e-5,
-    abs: 0.0,
-};
 
 /// Runs `body` on the GPU over `inputs` and checks each output component
 /// `k < outputs` against `cpu` within `bound` (|Δ| ≤ rel |cpu| + abs).

@@ -16,6 +16,20 @@ use aresky_gpu::{AtmospherePass, GpuAtmosphere, GpuContext, PassConfig, PassInpu
 use std::collections::HashMap;
 use std::sync::{Mutex, OnceLock};
 
+/// How close a twin's GPU row must be to its Rust twin's, per output
+/// component: |Δ| ≤ rel |cpu| + abs.
+#[derive(Clone, Copy)]
+pub struct Bound {
+    pub rel: f64,
+    pub abs: f64,
+}
+
+/// A function well conditioned in f32.
+pub const F32: Bound = Bound {
+    rel: 1e-5,
+    abs: 0.0,
+};
+
 /// `atmospheres/examples/mars-two-term-hg.toml`: the paper's Mars with
 /// two-term Henyey–Greenstein aerosols.
 pub fn two_term_params() -> aresky_atmosphere::params::AtmosphereParameters {
