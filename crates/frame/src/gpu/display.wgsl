@@ -42,6 +42,8 @@ fn srgb_encode(v_in: f32) -> f32 {
     return 1.055 * pow(v, 1.0 / 2.4) - 0.055;
 }
 
+// A NaN or ±∞ radiance reads as 0: tonemap::to_srgb8_quantised's `is_finite`
+// test.
 fn finite_or_zero(v: vec3<f32>) -> vec3<f32> {
     // NaN fails every comparison; ±∞ exceeds the largest f32.
     let ok = (v == v) & (abs(v) <= vec3<f32>(3.4e38));
@@ -51,6 +53,8 @@ fn finite_or_zero(v: vec3<f32>) -> vec3<f32> {
 // The source at output pixel `p`: bilinear between texel centres (exact
 // texels when the sizes agree), with textureLoad (rgba32float need not be
 // filterable).
+// No Rust twin: the CPU tone-maps the image at its own size (the display's
+// resampling is GPU only).
 fn source_at(p: vec2<f32>) -> vec3<f32> {
     let s = p * display.input_size / display.output_size - 0.5;
     let hi = vec2<i32>(display.input_size) - 1;
@@ -85,6 +89,7 @@ fn triangular_noise(x: u32, y: u32, c: u32) -> f32 {
 
 // One encoded channel, dithered as to_srgb8_quantised does (never at the
 // curve's ends); the 8-bit target then rounds to the nearest step.
+// The channel step of tonemap::to_srgb8_quantised.
 fn quantised(e: f32, pixel: vec2<u32>, c: u32) -> f32 {
     if display.dither == 0u || e <= 0.0 || e >= 1.0 {
         return e;

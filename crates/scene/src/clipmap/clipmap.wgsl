@@ -53,10 +53,13 @@ struct Sample {
     b: vec4<f32>,
 }
 
+// clipmap::slot: the slot of lattice coordinate g in a toroidal level.
 fn wrap(g: i32) -> i32 {
     return ((g % SIZE) + SIZE) % SIZE;
 }
 
+// No Rust twin: one sample of level k at lattice point g, as GpuClipmap
+// uploaded the level's samples (at their clipmap::slot).
 fn level_sample(k: i32, g: vec2<i32>) -> Sample {
     let at = vec2<i32>(wrap(g.x), wrap(g.y));
     return Sample(textureLoad(level_a, at, k, 0), textureLoad(level_b, at, k, 0));
@@ -164,6 +167,7 @@ struct FragmentOut {
 
 // Radiance leaving the terrain toward the camera: Lambert under the
 // unattenuated sun, E_sun ρ/π max(n·s, 0) × lit fraction (or the albedo).
+// The colour of raymarch::render's `Shading` match, per pixel.
 fn terrain_radiance(albedo: vec3<f32>, normal: vec3<f32>, lit: f32) -> vec3<f32> {
     if frame.sun.w > 0.5 {
         return albedo;
@@ -172,6 +176,8 @@ fn terrain_radiance(albedo: vec3<f32>, normal: vec3<f32>, lit: f32) -> vec3<f32>
     return albedo * frame.sun_irradiance.xyz * (c * clamp(lit, 0.0, 1.0) / PI);
 }
 
+// The G-buffer of one fragment: raymarch::render's colour, distance, normal
+// and lit fraction per pixel.
 fn fragment(in: VertexOut) -> FragmentOut {
     let n = normalize(in.normal);
     let visible = clamp(in.lit, 0.0, 1.0);

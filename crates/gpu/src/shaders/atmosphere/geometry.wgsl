@@ -14,6 +14,8 @@ fn clamp_radius(r: f32) -> f32 {
 }
 
 // r² − bottom², as (r − b)(r + b) to keep f32 precision near the ground.
+// No Rust twin: the CPU computes r² − b² directly, in f64, which has the
+// precision this form keeps in f32.
 fn rho_squared(r: f32) -> f32 {
     let b = atmosphere.bottom_radius;
     return (r - b) * (r + b);

@@ -16,6 +16,7 @@ fn lerp_index(x: f32, n: u32) -> LerpIndex {
 }
 
 // Bilinear sample of a vertex-centred 2D table at unit coordinates.
+// Table2D::sample.
 fn sample_table_2d(table: texture_2d<f32>, x: f32, y: f32, dims: vec2<u32>) -> vec3<f32> {
     let lx = lerp_index(x, dims.x);
     let ly = lerp_index(y, dims.y);
@@ -46,6 +47,8 @@ struct MuSNuWeights {
     fnu: f32,
 }
 
+// Table4D::get: one texel of a 4D table in its 3D texture (x = μs·Nν + ν, y =
+// μ, z = r).
 fn load_4d(table: texture_3d<f32>, ir: u32, imu: u32, imus: u32, inu: u32) -> vec3<f32> {
     let n_nu = atmosphere.scattering_dims.w;
     return textureLoad(table, vec3<u32>(imus * n_nu + inu, imu, ir), 0).rgb;
@@ -77,6 +80,8 @@ fn sample_table_4d(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights) -> 
 // One (r, μs) slice of a 4D table, bilinear in (μ, ν) by the sampler: the
 // same weights as sample_table_4d's (texel centres at i + 0.5; ν stays
 // inside its μs block, μ inside its half of the table).
+// No Rust twin: the sampler's bilinear filtering, which the CPU does in
+// Table4D::sample; the pass tests hold the two together.
 fn sample_slice_filtered(table: texture_3d<f32>, ir: u32, imus: u32, rm: RMuWeights, sn: MuSNuWeights) -> vec3<f32> {
     let size = vec3<f32>(textureDimensions(table));
     let x = f32(imus * atmosphere.scattering_dims.w + sn.inu) + sn.fnu + 0.5;
@@ -86,6 +91,7 @@ fn sample_slice_filtered(table: texture_3d<f32>, ir: u32, imus: u32, rm: RMuWeig
 }
 
 // sample_table_4d, with hardware bilinear filtering in (μ, ν) if enabled.
+// Table4D::sample (see sample_slice_filtered).
 fn sample_table_4d_fast(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights) -> vec3<f32> {
     if !HARDWARE_FILTERING {
         return sample_table_4d(table, rm, sn);

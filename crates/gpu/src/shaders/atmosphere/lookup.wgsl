@@ -6,6 +6,8 @@ fn optical_depth_to_top_atmosphere_boundary(r: f32, mu: f32) -> vec3<f32> {
     return sample_table_2d(optical_depth_texture, uv.x, uv.y, atmosphere.table_dims.xy);
 }
 
+// lookup::optical_depth_to_top_atmosphere_boundary with ρ = √(r² − bottom²)
+// given (precise near the ground in f32).
 fn optical_depth_to_top_atmosphere_boundary_rho(r: f32, rho: f32, mu: f32) -> vec3<f32> {
     let uv = transmittance_unit_from_r_rho_mu(r, rho, mu);
     return sample_table_2d(optical_depth_texture, uv.x, uv.y, atmosphere.table_dims.xy);
@@ -36,6 +38,7 @@ fn sun_visible_fraction(r: f32, mu_s: f32) -> f32 {
     return sun_visible_fraction_rho(r, safe_sqrt(rho_squared(r)), mu_s);
 }
 
+// lookup::sun_visible_fraction with ρ given (see above).
 fn sun_visible_fraction_rho(r: f32, rho: f32, mu_s: f32) -> f32 {
     let sin_theta_h = atmosphere.bottom_radius / r;
     let cos_theta_h = -rho / r;
@@ -54,6 +57,7 @@ fn transmittance_to_sun(r_in: f32, mu_s: f32) -> vec3<f32> {
 }
 
 // transmittance_to_sun at radius r (in the shell) with ρ given.
+// lookup::transmittance_to_sun with ρ given (see above).
 fn transmittance_to_sun_rho(r: f32, rho: f32, mu_s: f32) -> vec3<f32> {
     let v = sun_visible_fraction_rho(r, rho, mu_s);
     if v == 0.0 {

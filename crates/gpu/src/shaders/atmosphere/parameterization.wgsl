@@ -8,6 +8,7 @@ fn transmittance_unit_from_r_mu(r: f32, mu: f32) -> vec2<f32> {
 
 // The same with ρ = √(r² − bottom²) given (precise near the ground, where
 // r − bottom is below f32 resolution).
+// TransmittanceGrid::unit_from_r_mu with ρ given.
 fn transmittance_unit_from_r_rho_mu(r: f32, rho: f32, mu: f32) -> vec2<f32> {
     let h = horizon_length_m();
     let d = distance_to_top_boundary(r, mu);

@@ -67,10 +67,14 @@ struct ScatteringPair {
     mie: vec3<f32>,
 }
 
+// The geometric blend of AtmosphereModel::combined_scattering's sample: exp
+// of the mixed logs, floored by LOG_FLOOR.
 fn geometric_mix(a: vec3<f32>, b: vec3<f32>, f: f32) -> vec3<f32> {
     return max(exp(mix(log(a + LOG_FLOOR), log(b + LOG_FLOOR), f)) - LOG_FLOOR, vec3<f32>(0.0));
 }
 
+// The `sample` closure of AtmosphereModel::combined_scattering: geometric in
+// r for sky rays.
 fn sample_scattering_table(table: texture_3d<f32>, rm: RMuWeights, sn: MuSNuWeights, ground: bool, geometric: f32) -> vec3<f32> {
     if ground || rm.fr == 0.0 {
         return sample_in_mu_s_nu(table, rm, sn, geometric);

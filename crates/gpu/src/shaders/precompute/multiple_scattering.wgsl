@@ -1,13 +1,15 @@
 // Step 5 of each order: the multiple scattering
 // (aresky_atmosphere::precompute::multiple_scattering).
 
+// One texel of ScatteringDensity::table (a Table4DChannels, 6 per texel):
+// F_R, F_M.
 fn load_density(ir: u32, imu: u32, imus: u32, inu: u32) -> array<f32, 6> {
     let d = atmosphere.scattering_dims;
     let o = 6u * (((ir * d.y + imu) * d.z + imus) * d.w + inu);
     return array<f32, 6>(density[o], density[o + 1u], density[o + 2u], density[o + 3u], density[o + 4u], density[o + 5u]);
 }
 
-// multiple_scattering's weighted_slice_into, add_bilinear, to_log and
+// multiple_scattering::weighted_slice_into, add_bilinear, to_log and
 // add_geometric at one lookup: the density weighted by the node's factors,
 // c_r ⊙ F_R + c_m ⊙ F_M, linear in (r, μ) and in (μs, ν) linear blended with
 // geometric by `geometric`.

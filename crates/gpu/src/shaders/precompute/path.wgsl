@@ -16,6 +16,7 @@ struct RayPoint {
     h: f32,
 }
 
+// path::radius_at, with ρ and the altitude.
 fn point_at(r: f32, mu: f32, rho2: f32, t: f32) -> RayPoint {
     let rho_t2 = max(t * t + 2.0 * r * mu * t + rho2, 0.0);
     let b = atmosphere.bottom_radius;
@@ -69,6 +70,7 @@ fn ray_cuts(r: f32, mu: f32, d: f32) -> Cuts {
 }
 
 // Number of pieces [a, b] is split into (RayQuadrature: ≤ max_segment_m).
+// RayQuadrature::geometric_pieces.
 fn piece_count(a: f32, b: f32) -> u32 {
     return max(u32(ceil((b - a) / pc.max_segment_m)), 1u);
 }
@@ -100,6 +102,7 @@ struct Ladder {
 
 // Enters the interval [a, b] of the walk's ray; false where the ray's
 // integral stops (NEGLIGIBLE_OPTICAL_DEPTH in the smallest coefficients).
+// The head of path::scattering_segments' loop over intervals.
 fn ladder_enter(w: ptr<function, PathWalk>, a: f32, b: f32) -> bool {
     if (*w).ladder.shallowest >= NEGLIGIBLE_OPTICAL_DEPTH {
         return false;
@@ -113,6 +116,7 @@ fn ladder_enter(w: ptr<function, PathWalk>, a: f32, b: f32) -> bool {
 
 // The end of the walk's piece number `piece` of [a, b], which starts at
 // t0; the ladder's depth moves past it.
+// The body of path::scattering_segments' loop over pieces.
 fn ladder_next(w: ptr<function, PathWalk>, t0: f32, a: f32, b: f32) -> f32 {
     let l = (*w).ladder;
     let t1 = ladder_piece_end(t0, a, b, (*w).piece, l.max_len, l.tau, l.deepest);
@@ -211,6 +215,8 @@ struct PathWalk {
     at: RayPoint,
 }
 
+// path::scattering_segments and path::trace_path begin: the walk of the ray
+// (r, μ) over [0, d].
 fn path_walk(r: f32, mu: f32, rho2: f32, d: f32) -> PathWalk {
     var w: PathWalk;
     w.r = r;
@@ -227,6 +233,7 @@ fn path_walk(r: f32, mu: f32, rho2: f32, d: f32) -> PathWalk {
 
 // Moves the walk to its next node; false after the last (the ray's end,
 // or NEGLIGIBLE_OPTICAL_DEPTH reached).
+// path::trace_path's next node.
 fn path_next(w: ptr<function, PathWalk>) -> bool {
     loop {
         if (*w).open && (*w).node < pc.rule_order {

@@ -1,6 +1,7 @@
 // The (r, μ, μs, ν) of a table texel: the twins of ScatteringGrid::texel_*
 // and parameterization::clamp_nu, cos_azimuth_from_unit.
 
+// ScatteringGrid::texel_r's ρ (exact, for ρ₀² = r² − bottom²).
 fn texel_rho(ir: u32) -> f32 {
     return horizon_length_m() * f32(ir) / f32(atmosphere.scattering_dims.x - 1u);
 }
@@ -86,6 +87,8 @@ struct Texel {
     nu: f32,
 }
 
+// No Rust twin: the CPU walks its texels by index (ScatteringGrid::texel_r,
+// texel_mu, texel_mu_s, texel_nu), which this gathers for one invocation.
 fn texel_of(id: vec3<u32>) -> Texel {
     let n_nu = atmosphere.scattering_dims.w;
     let imus = id.x / n_nu;
@@ -97,6 +100,8 @@ fn texel_of(id: vec3<u32>) -> Texel {
     return Texel(rho * rho, id.z, id.y, imus, inu, r, m.mu, m.ground, mu_s, texel_nu(inu, m.mu, mu_s));
 }
 
+// No Rust twin: whether an invocation lies in the table (a dispatch rounds up
+// to whole workgroups).
 fn in_scattering_table(id: vec3<u32>) -> bool {
     let d = atmosphere.scattering_dims;
     return id.x < d.z * d.w && id.y < d.y && id.z < d.x;
