@@ -188,8 +188,9 @@ fn gpu_spectral_groups_match_the_cpu() {
 
 /// One chain of all groups on either device: with `--orders auto` the
 /// GPU's groups stop at the order the CPU's stop at (the slowest group's,
-/// the same convergence test over all of them), and a cancel at a stage
-/// stops the GPU's chain there.
+/// the same convergence test over all of them), a cancel at a stage stops
+/// the GPU's chain there, and groups split into several chains (past the
+/// memory budget) give the same tables.
 #[test]
 fn gpu_groups_converge_and_cancel_as_the_cpu_chain() {
     use aresky_atmosphere::precompute::{precompute_groups, Stage};
@@ -235,4 +236,20 @@ fn gpu_groups_converge_and_cancel_as_the_cpu_chain() {
         "{e}"
     );
     assert_eq!(cancel.0.lock().unwrap().len(), 2);
+
+    // Split into chains of one group (a budget of 1 byte), at fixed
+    // orders: the same tables, bit for bit (each chain cuts its rays by
+    // every group's extinction).
+    let fixed = PrecomputeSettings {
+        resolution: TableResolution::small(),
+        ..PrecomputeSettings::with_orders(2)
+    };
+    let read = |budget: u64| -> Vec<TableSet> {
+        gpu.precompute_groups_within(&groups, &fixed, None, &|_: Stage| {}, budget)
+            .unwrap()
+            .iter()
+            .map(|a| a.read_tables(&ctx.device, &ctx.queue).unwrap())
+            .collect()
+    };
+    assert!(read(u64::MAX) == read(1), "chains of one group differ");
 }

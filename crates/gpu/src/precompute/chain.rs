@@ -64,10 +64,10 @@ impl<'a> GpuChain<'a> {
     pub(super) fn new(
         gpu: &'a GpuPrecomputer,
         settings: &'a PrecomputeSettings,
-        groups: &[AtmosphereParameters],
+        groups: usize,
+        envelope: ExtinctionEnvelope,
         timer: Option<&GpuTimer>,
     ) -> Self {
-        let envelope = ExtinctionEnvelope::of(&groups.iter().collect::<Vec<_>>());
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         if let Some(t) = timer {
             t.write(&mut encoder, 0);
@@ -76,7 +76,7 @@ impl<'a> GpuChain<'a> {
             gpu,
             settings,
             envelope,
-            groups: groups.len(),
+            groups,
             encoder,
             first: None,
             spare_scattering: Vec::new(),

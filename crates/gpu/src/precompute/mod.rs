@@ -24,6 +24,7 @@ use aresky_atmosphere::params::file::validate_parameters;
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::medium::check_same_geometry;
 use aresky_atmosphere::precompute::order_chain::compute_orders;
+use aresky_atmosphere::precompute::path::ExtinctionEnvelope;
 use aresky_atmosphere::precompute::scattering_density::PhaseKernels;
 use aresky_atmosphere::precompute::{KernelKey, PrecomputeSettings, Progress, Stage};
 use std::sync::{Arc, Mutex};
@@ -542,6 +543,11 @@ impl GpuPrecomputer {
     /// as `aresky_atmosphere::precompute::precompute_groups` runs it on
     /// the CPU, with the same convergence test over all groups at once.
     /// `progress` is told each stage and may cancel there.
+    ///
+    /// A chain holds every group's textures at once; past
+    /// [`CHAIN_BUDGET_BYTES`] of them the groups are split into several
+    /// chains, one after another (each with its own convergence test under
+    /// `--orders auto`, ending within the tolerance of the converged sum).
     pub fn precompute_groups(
         &self,
         groups: &[AtmosphereParameters],
@@ -549,11 +555,44 @@ impl GpuPrecomputer {
         timer: Option<&GpuTimer>,
         progress: &dyn Progress,
     ) -> Result<Vec<GpuAtmosphere>> {
+        self.precompute_groups_within(groups, settings, timer, progress, CHAIN_BUDGET_BYTES)
+    }
+
+    /// [`Self::precompute_groups`] with chains of at most `budget_bytes`
+    /// of textures (at least one group each); the timer times the first.
+    pub fn precompute_groups_within(
+        &self,
+        groups: &[AtmosphereParameters],
+        settings: &PrecomputeSettings,
+        timer: Option<&GpuTimer>,
+        progress: &dyn Progress,
+        budget_bytes: u64,
+    ) -> Result<Vec<GpuAtmosphere>> {
         for p in groups {
             self.check(p, settings)?;
         }
         check_same_geometry(groups)?;
-        let mut backend = chain::GpuChain::new(self, settings, groups, timer);
+        // Every chain cuts its rays as one chain of all groups would.
+        let envelope = ExtinctionEnvelope::of(&groups.iter().collect::<Vec<_>>());
+        let per_chain = (budget_bytes / chain_bytes_per_group(&settings.resolution)).max(1);
+        let mut out = Vec::with_capacity(groups.len());
+        for (i, chunk) in groups.chunks(per_chain as usize).enumerate() {
+            let timer = timer.filter(|_| i == 0);
+            out.extend(self.precompute_chain(chunk, envelope, settings, timer, progress)?);
+        }
+        Ok(out)
+    }
+
+    /// One run of the order chain over `groups`.
+    fn precompute_chain(
+        &self,
+        groups: &[AtmosphereParameters],
+        envelope: ExtinctionEnvelope,
+        settings: &PrecomputeSettings,
+        timer: Option<&GpuTimer>,
+        progress: &dyn Progress,
+    ) -> Result<Vec<GpuAtmosphere>> {
+        let mut backend = chain::GpuChain::new(self, settings, groups.len(), envelope, timer);
         let c = compute_orders(&mut backend, &groups.to_vec(), settings, progress)?;
         let encoder = &mut backend.encoder;
         let mut out = Vec::with_capacity(groups.len());
@@ -582,6 +621,19 @@ impl GpuPrecomputer {
         backend.submit();
         Ok(out)
     }
+}
+
+/// The most bytes of textures and buffers one order chain holds on the
+/// GPU (2 GiB): at the default tables (250 MB a group) 8 wavelength groups,
+/// 24 wavelengths.
+pub const CHAIN_BUDGET_BYTES: u64 = 2 << 30;
+
+/// What one wavelength group holds on the GPU at a chain's peak, bytes:
+/// about eight rgba32f scattering textures (the atmosphere's two and its
+/// δ-M twin's, the sum, its spare, the order in flight and the previous
+/// one's) and the density (24 bytes a texel); the 2D tables are small.
+fn chain_bytes_per_group(r: &aresky_atmosphere::tables::TableResolution) -> u64 {
+    r.scattering_texels() as u64 * (8 * 16 + 24)
 }
 
 /// 8 × 8 workgroups over the irradiance texture.
