@@ -65,7 +65,7 @@ pub fn run(args: PrecomputeArgs) -> Result<ExitCode> {
         anyhow::bail!("--groups: needs a spectral atmosphere (--wavelengths N)");
     }
     let group_count = match (args.groups, spectral) {
-        (true, Some(n)) => aresky_atmosphere::spectral::group_channels(n).len(),
+        (true, Some(n)) => aresky_atmosphere::spectral::WavelengthSet::visible(n)?.group_count(),
         _ => 0,
     };
     check_spares_input(&args, group_count)?;

@@ -12,7 +12,7 @@
 
 use crate::pixel::{composite, Inputs};
 use crate::{CameraFrame, LinearImage, PlanetFrame, Result};
-use aresky_atmosphere::spectral::{group_channels, SpectralModel};
+use aresky_atmosphere::spectral::SpectralModel;
 use aresky_frame::pass::{CompositeSettings, SurfaceMode};
 
 /// Linear interpolation of the samples `v` at `at` (ascending wavelengths,
@@ -43,9 +43,9 @@ pub fn composite_spectral(
     let rep = model.atmosphere.representative.wavelengths_nm;
     // Ascending: the channels are longest first.
     let at = [rep.z, rep.y, rep.x];
-    let n = model.atmosphere.wavelengths_nm.len();
-    let mut out = vec![Vec::new(); n];
-    for (g, c) in group_channels(n).iter().enumerate() {
+    let set = &model.atmosphere.wavelengths_nm;
+    let mut out = vec![Vec::new(); set.len()];
+    for (g, c) in set.groups().iter().enumerate() {
         let params = &model.groups[g].params;
         let colour: Vec<[f32; 3]> = inputs
             .color

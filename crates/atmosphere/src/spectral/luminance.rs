@@ -13,7 +13,7 @@
 //! folded the same way. The error this makes against full spectral
 //! integration is measured in `tests/spectral.rs`.
 
-use super::{group_channels, SpectralModel};
+use super::SpectralModel;
 use crate::evaluate::AtmosphereModel;
 use crate::physics::color::{apply, XYZ_TO_LINEAR_SRGB};
 use crate::tables::TableSet;
@@ -25,7 +25,10 @@ pub fn group_matrices(model: &SpectralModel) -> Vec<[[f64; 3]; 3]> {
     let n = model.weights.len();
     let norm: f64 = model.weights.iter().map(|w| w[1]).sum();
     let mut seen = vec![false; n];
-    group_channels(n)
+    model
+        .atmosphere
+        .wavelengths_nm
+        .groups()
         .iter()
         .map(|c| {
             let mut m = [[0.0; 3]; 3];
@@ -67,7 +70,7 @@ fn optical_depth_at(model: &SpectralModel, wavelength_nm: f64) -> Vec<f32> {
         .partition_point(|&x| x < wavelength_nm)
         .clamp(1, w.len() - 1);
     let channel = |i: usize| {
-        let groups = group_channels(w.len());
+        let groups = w.groups();
         let g = i / 3;
         let k = groups[g]
             .iter()

@@ -64,17 +64,6 @@ pub struct SpectralAtmosphere {
     pub representative: AtmosphereParameters,
 }
 
-/// Which wavelength (index into the spectrum) each group's channels are.
-pub fn group_channels(n: usize) -> Vec<[usize; 3]> {
-    (0..n.div_ceil(3))
-        .map(|g| {
-            let last = (3 * g + 2).min(n - 1);
-            // Longest first.
-            [last, (3 * g + 1).min(n - 1), 3 * g]
-        })
-        .collect()
-}
-
 impl SpectralAtmosphere {
     /// Every group and the representative over a ground `elevation_m`
     /// above the datum ([`AtmosphereParameters::with_ground_elevation`]).

@@ -65,7 +65,13 @@ impl WavelengthSet {
     /// (longest first, as every atmosphere; the last group repeats its
     /// last wavelength where N is not a multiple of 3).
     pub fn groups(&self) -> Vec<[usize; 3]> {
-        super::group_channels(self.nm.len())
+        let n = self.nm.len();
+        (0..self.group_count())
+            .map(|g| {
+                let last = (3 * g + 2).min(n - 1);
+                [last, (3 * g + 1).min(n - 1), 3 * g]
+            })
+            .collect()
     }
 
     /// The wavelengths of group `g`'s channels, nm.
