@@ -14,9 +14,7 @@
 
 use aresky_atmosphere::physics::color::{apply, chromaticity, xyz_to_lab, XYZ_TO_LINEAR_SRGB};
 use aresky_atmosphere::precompute::PrecomputeSettings;
-use aresky_atmosphere::spectral::{
-    visible_wavelengths_nm, SpectralAtmosphere, SpectralModel, Spectrum,
-};
+use aresky_atmosphere::spectral::{visible_wavelengths_nm, SpectralAtmosphere, SpectralModel};
 use aresky_atmosphere::tables::TableResolution;
 use glam::DVec3;
 use std::fmt::Write as _;
@@ -74,17 +72,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let scale = model.candela_per_unit();
         // The white card: horizontal, lit by sun and sky; its luminance is
         // the illuminance / π.
-        let (e_sun, e_sky): (Spectrum, Spectrum) = {
-            let per: Vec<(DVec3, DVec3)> = model
-                .groups
-                .iter()
-                .map(|g| g.sun_and_sky_irradiance(camera, DVec3::Z, sun))
-                .collect();
-            (
-                model.atmosphere.spectrum(|g| per[g].0),
-                model.atmosphere.spectrum(|g| per[g].1),
-            )
-        };
+        let (e_sun, e_sky) = model.sun_and_sky_irradiance(camera, DVec3::Z, sun);
         let e = &e_sun + &e_sky;
         let card_y = model.xyz(&e)[1] / std::f64::consts::PI;
         let white = apply(

@@ -146,3 +146,29 @@ fn fifteen_wavelengths_and_precomputed_luminance_match_full_spectral_integration
         worst[1]
     );
 }
+
+/// A spectral model's irradiance spectra are its groups' values, each
+/// wavelength from its own group's channel (5 wavelengths: the last group
+/// padded).
+#[test]
+fn irradiance_spectra_come_from_each_wavelengths_group() {
+    let atm = SpectralAtmosphere::mars("mars", 0.5, visible_wavelengths_nm(5)).unwrap();
+    // Two orders: the sky's irradiance starts at order 2.
+    let two_orders = PrecomputeSettings {
+        resolution: TableResolution::small(),
+        ..PrecomputeSettings::with_orders(2)
+    };
+    let m = SpectralModel::precompute(atm, &two_orders).unwrap();
+    let point = DVec3::new(0.0, 0.0, m.groups[0].params.bottom_radius_m + 2.0);
+    let (normal, sun) = (DVec3::new(0.3, 0.0, 1.0), DVec3::new(0.5, 0.2, 0.6));
+    let (e_sun, e_sky) = m.sun_and_sky_irradiance(point, normal, sun);
+    assert_eq!(e_sun.len(), 5);
+    let set = &m.atmosphere.wavelengths_nm;
+    for (g, channels) in set.groups().iter().enumerate() {
+        let (s, k) = m.groups[g].sun_and_sky_irradiance(point, normal, sun);
+        for (c, &i) in channels.iter().enumerate() {
+            assert_eq!((e_sun[i], e_sky[i]), (s[c], k[c]), "wavelength {i}");
+        }
+    }
+    assert!(e_sky.iter().all(|&e| e > 0.0) && e_sun.iter().all(|&e| e > 0.0));
+}

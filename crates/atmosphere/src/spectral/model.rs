@@ -52,18 +52,30 @@ impl SpectralModel {
         }
     }
 
-    fn gather(&self, per_group: impl Fn(&AtmosphereModel) -> (DVec3, DVec3)) -> SpectralSample {
+    /// Two per-channel quantities of every group, as two spectra.
+    fn gather(
+        &self,
+        per_group: impl Fn(&AtmosphereModel) -> (DVec3, DVec3),
+    ) -> (Spectrum, Spectrum) {
         let answers: Vec<(DVec3, DVec3)> = self.groups.iter().map(per_group).collect();
         let set = &self.atmosphere.wavelengths_nm;
+        (
+            set.from_groups(|g| answers[g].0),
+            set.from_groups(|g| answers[g].1),
+        )
+    }
+
+    fn sample(&self, per_group: impl Fn(&AtmosphereModel) -> (DVec3, DVec3)) -> SpectralSample {
+        let (radiance, transmittance) = self.gather(per_group);
         SpectralSample {
-            radiance: set.from_groups(|g| answers[g].0),
-            transmittance: set.from_groups(|g| answers[g].1),
+            radiance,
+            transmittance,
         }
     }
 
     /// [`AtmosphereModel::sky_radiance`] at every wavelength.
     pub fn sky_radiance(&self, camera: DVec3, view: DVec3, sun: DVec3) -> SpectralSample {
-        self.gather(|m| {
+        self.sample(|m| {
             let s = m.sky_radiance(camera, view, sun);
             (s.radiance, s.transmittance)
         })
@@ -71,10 +83,22 @@ impl SpectralModel {
 
     /// [`AtmosphereModel::sky_radiance_to_point`] at every wavelength.
     pub fn sky_radiance_to_point(&self, camera: DVec3, point: DVec3, sun: DVec3) -> SpectralSample {
-        self.gather(|m| {
+        self.sample(|m| {
             let s = m.sky_radiance_to_point(camera, point, sun);
             (s.radiance, s.transmittance)
         })
+    }
+
+    /// [`AtmosphereModel::sun_and_sky_irradiance`] at every wavelength: the
+    /// sun's and the sky's irradiance (W m⁻² nm⁻¹) on a surface at `point`
+    /// with `normal`.
+    pub fn sun_and_sky_irradiance(
+        &self,
+        point: DVec3,
+        normal: DVec3,
+        sun: DVec3,
+    ) -> (Spectrum, Spectrum) {
+        self.gather(|m| m.sun_and_sky_irradiance(point, normal, sun))
     }
 
     /// The sun's irradiance at the top of the atmosphere per wavelength,
