@@ -23,7 +23,7 @@ use aresky_atmosphere::tables::parameterization::{clamp_nu, cos_azimuth_from_uni
 use aresky_atmosphere::tables::TableResolution;
 use aresky_gpu::twin::run_precompute_twin;
 use aresky_gpu::{GpuAtmosphere, GpuContext, GpuPrecomputer};
-use common::{small_model, Bound, F32};
+use common::{check_rows, f32_rows, small_model, Bound, F32};
 
 /// What a twin runs on: the device, its precomputer, one atmosphere's
 /// tables on the GPU and the model they came from.
@@ -54,7 +54,7 @@ impl<'a> Bench<'a> {
 
     /// Runs `body` over `inputs` and checks output components `k <
     /// outputs` against `cpu` (given the inputs the GPU saw, rounded to
-    /// f32) within `bound`; returns the worst relative error.
+    /// f32) within `bound` (`common::check_rows`).
     fn check(
         &self,
         name: &str,
@@ -80,7 +80,7 @@ impl<'a> Bench<'a> {
         scale: impl Fn([f64; 4]) -> f64,
         cpu: impl Fn([f64; 4]) -> [f64; 4],
     ) {
-        let rows: Vec<[f32; 4]> = inputs.iter().map(|r| r.map(|v| v as f32)).collect();
+        let rows = f32_rows(inputs);
         let gpu = run_precompute_twin(
             self.precomputer,
             &self.atmosphere,
@@ -90,31 +90,8 @@ impl<'a> Bench<'a> {
             &rows,
         )
         .unwrap_or_else(|e| panic!("{name}: {e}"));
-        // The largest error as a share of its bound.
-        let mut worst = 0.0f64;
-        for (row, g) in rows.iter().zip(&gpu) {
-            let x = row.map(|v| v as f64);
-            let want = cpu(x);
-            for k in 0..outputs {
-                let (g, w) = (g[k] as f64, want[k]);
-                let err = (g - w).abs();
-                let allowed = bound.rel * w.abs() + bound.abs * scale(x);
-                assert!(
-                    err <= allowed,
-                    "{} {name}({x:?})[{k}]: GPU {g:e}, Rust {w:e} (|Δ| {err:e} > {allowed:e})",
-                    self.params().name
-                );
-                if allowed > 0.0 {
-                    worst = worst.max(err / allowed);
-                }
-            }
-        }
-        println!(
-            "{} {name}: {} inputs, worst error {:.0} % of its bound",
-            self.params().name,
-            inputs.len(),
-            100.0 * worst
-        );
+        let name = format!("{} {name}", self.params().name);
+        check_rows(&name, (&rows, &gpu), outputs, (bound, &scale), cpu);
     }
 }
 

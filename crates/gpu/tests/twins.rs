@@ -19,7 +19,7 @@ use aresky_atmosphere::tables::parameterization as param;
 use aresky_atmosphere::tables::TableResolution;
 use aresky_gpu::twin::run_twin;
 use aresky_gpu::{GpuAtmosphere, GpuContext};
-use common::{small_model, Bound, F32};
+use common::{check_rows, f32_rows, small_model, Bound, F32};
 use glam::DVec3;
 
 /// Runs `body` on the GPU over `inputs` and checks each output component
@@ -33,30 +33,10 @@ fn check(
     bound: Bound,
     cpu: impl Fn([f64; 4]) -> [f64; 4],
 ) {
-    let rows: Vec<[f32; 4]> = inputs.iter().map(|r| r.map(|v| v as f32)).collect();
+    let rows = f32_rows(inputs);
     let gpu = run_twin(&ctx.device, &ctx.queue, atmosphere, body, &rows)
         .unwrap_or_else(|e| panic!("{name}: {e}"));
-    let mut worst = 0.0f64;
-    for (row, (g, x)) in rows.iter().zip(gpu.iter().zip(inputs)) {
-        // The CPU gets the inputs the GPU saw (rounded to f32).
-        let want = cpu(row.map(|v| v as f64));
-        for k in 0..outputs {
-            let (g, w) = (g[k] as f64, want[k]);
-            let err = (g - w).abs();
-            let allowed = bound.rel * w.abs() + bound.abs;
-            assert!(
-                err <= allowed,
-                "{name}({x:?})[{k}]: GPU {g:e}, Rust {w:e} (|Δ| {err:e} > {allowed:e})"
-            );
-            if w != 0.0 {
-                worst = worst.max(err / w.abs());
-            }
-        }
-    }
-    println!(
-        "{name}: {} inputs, worst relative error {worst:.1e}",
-        inputs.len()
-    );
+    check_rows(name, (&rows, &gpu), outputs, (bound, &|_| 1.0), cpu);
 }
 
 /// (a, b) on an n × n grid, a from `a` and b from `b` (inclusive).

@@ -30,6 +30,46 @@ pub const F32: Bound = Bound {
     abs: 0.0,
 };
 
+/// Inputs as the GPU sees them (f32).
+pub fn f32_rows(inputs: &[[f64; 4]]) -> Vec<[f32; 4]> {
+    inputs.iter().map(|r| r.map(|v| v as f32)).collect()
+}
+
+/// Checks a twin's GPU rows `gpu` (one per row of `rows`) component `k <
+/// outputs` against `cpu` of the same f32 inputs: |Δ| ≤ rel |cpu| + abs ·
+/// scale(input) (`scale`: the conditioning of that row). Prints the worst
+/// error as a share of its bound under `name`.
+pub fn check_rows(
+    name: &str,
+    (rows, gpu): (&[[f32; 4]], &[[f32; 4]]),
+    outputs: usize,
+    (bound, scale): (Bound, &dyn Fn([f64; 4]) -> f64),
+    cpu: impl Fn([f64; 4]) -> [f64; 4],
+) {
+    let mut worst = 0.0f64;
+    for (row, g) in rows.iter().zip(gpu) {
+        let x = row.map(|v| v as f64);
+        let want = cpu(x);
+        for k in 0..outputs {
+            let (g, w) = (g[k] as f64, want[k]);
+            let err = (g - w).abs();
+            let allowed = bound.rel * w.abs() + bound.abs * scale(x);
+            assert!(
+                err <= allowed,
+                "{name}({x:?})[{k}]: GPU {g:e}, Rust {w:e} (|Δ| {err:e} > {allowed:e})"
+            );
+            if allowed > 0.0 {
+                worst = worst.max(err / allowed);
+            }
+        }
+    }
+    println!(
+        "{name}: {} inputs, worst error {:.0} % of its bound",
+        rows.len(),
+        100.0 * worst
+    );
+}
+
 /// `atmospheres/examples/mars-two-term-hg.toml`: the paper's Mars with
 /// two-term Henyey–Greenstein aerosols.
 pub fn two_term_params() -> aresky_atmosphere::params::AtmosphereParameters {
