@@ -70,9 +70,9 @@ fn optical_depth_at(model: &SpectralModel, wavelength_nm: f64) -> Vec<f32> {
         .partition_point(|&x| x < wavelength_nm)
         .clamp(1, w.len() - 1);
     let channel = |i: usize| {
-        let groups = w.groups();
         let g = i / 3;
-        let k = groups[g]
+        let k = w
+            .group(g)
             .iter()
             .position(|&x| x == i)
             .expect("in its group");

@@ -61,31 +61,31 @@ impl WavelengthSet {
         self.nm.len().div_ceil(3)
     }
 
-    /// Which wavelength (index into a spectrum) each group's channels are
+    /// Which wavelength (index into a spectrum) group `g`'s channels are
     /// (longest first, as every atmosphere; the last group repeats its
     /// last wavelength where N is not a multiple of 3).
-    pub fn groups(&self) -> Vec<[usize; 3]> {
+    pub fn group(&self, g: usize) -> [usize; 3] {
         let n = self.nm.len();
-        (0..self.group_count())
-            .map(|g| {
-                let last = (3 * g + 2).min(n - 1);
-                [last, (3 * g + 1).min(n - 1), 3 * g]
-            })
-            .collect()
+        [(3 * g + 2).min(n - 1), (3 * g + 1).min(n - 1), 3 * g]
+    }
+
+    /// [`Self::group`] of every group.
+    pub fn groups(&self) -> Vec<[usize; 3]> {
+        (0..self.group_count()).map(|g| self.group(g)).collect()
     }
 
     /// The wavelengths of group `g`'s channels, nm.
     pub fn group_nm(&self, g: usize) -> DVec3 {
-        let c = self.groups()[g];
+        let c = self.group(g);
         DVec3::new(self.nm[c[0]], self.nm[c[1]], self.nm[c[2]])
     }
 
     /// The spectrum whose group `g` channels are `per_group(g)`.
     pub fn from_groups(&self, mut per_group: impl FnMut(usize) -> DVec3) -> Spectrum {
         let mut out = Spectrum::zeros(self.nm.len());
-        for (g, c) in self.groups().iter().enumerate() {
+        for g in 0..self.group_count() {
             let v = per_group(g);
-            for (k, &i) in c.iter().enumerate() {
+            for (k, &i) in self.group(g).iter().enumerate() {
                 out[i] = v[k];
             }
         }
@@ -94,7 +94,7 @@ impl WavelengthSet {
 
     /// Group `g`'s channels of `spectrum` (a spectrum of this set).
     pub fn group_of(&self, spectrum: &Spectrum, g: usize) -> DVec3 {
-        let c = self.groups()[g];
+        let c = self.group(g);
         DVec3::new(spectrum[c[0]], spectrum[c[1]], spectrum[c[2]])
     }
 }
