@@ -30,7 +30,9 @@ pub use planet::PLANET;
 pub use recipe::{scene_ground_elevation_m, scene_recipe};
 pub use scene_file::load_scene;
 pub use spectral::spectral_images;
-pub use terrain::{heightfield_around, place_camera, terrain_spacing_m, TerrainSources};
+pub use terrain::{
+    heightfield_around, place_camera, place_over, terrain_spacing_m, TerrainSources,
+};
 
 #[derive(Debug, thiserror::Error)]
 pub enum Error {

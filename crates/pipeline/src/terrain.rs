@@ -27,23 +27,32 @@ pub fn heightfield_around(terrain: &ProceduralTerrain, camera: &SceneCamera) -> 
 }
 
 /// `camera` placed over the ground of `heightfield` on a planet of datum
-/// radius `radius_m`, with that ground's height (m above the datum); an
-/// error (naming `scene`) for a camera given above the datum that lies
-/// below the terrain.
+/// radius `radius_m`, with that ground's height (m above the datum).
+pub fn place_over(
+    heightfield: &Heightfield,
+    camera: &SceneCamera,
+    radius_m: f64,
+) -> (PlacedCamera, f64) {
+    let ground = heightfield.height(direction(camera.latitude_deg, camera.longitude_deg));
+    (camera.place(radius_m, ground), ground)
+}
+
+/// [`place_over`], and an error (naming `scene`) for a camera given above
+/// the datum that lies below the terrain.
 pub fn place_camera(
     heightfield: &Heightfield,
     camera: &SceneCamera,
     radius_m: f64,
     scene: &str,
 ) -> Result<(PlacedCamera, f64)> {
-    let ground = heightfield.height(direction(camera.latitude_deg, camera.longitude_deg));
+    let (placed, ground) = place_over(heightfield, camera, radius_m);
     if camera.altitude_reference == AltitudeReference::Datum && camera.altitude_m <= ground {
         return Err(Error::Input(format!(
             "scene `{scene}`: camera.altitude_m {} m (above the datum) is below the terrain there ({ground:.1} m)",
             camera.altitude_m
         )));
     }
-    Ok((camera.place(radius_m, ground), ground))
+    Ok((placed, ground))
 }
 
 /// What the terrain's samples are taken from: the terrain, the heightfield

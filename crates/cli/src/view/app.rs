@@ -11,7 +11,7 @@ use super::jobs::{self, Job, TablesKey, TablesUpdate, TerrainUpdate};
 use super::script::{Script, Step};
 use super::ui::{Controls, Hud, SunMode};
 use super::Session;
-use aresky_pipeline::TerrainSources;
+use aresky_pipeline::{place_over, TerrainSources};
 
 mod draw;
 mod meter;
@@ -337,8 +337,7 @@ impl Viewer {
         let camera = session.flight.camera(w as usize, h as usize);
         let heightfield = session.heightfield.clone();
         let radius = pipeline.model.datum_radius_m;
-        let ground = heightfield.height(direction(camera.latitude_deg, camera.longitude_deg));
-        let placed = camera.place(radius, ground);
+        let placed = place_over(&heightfield, &camera, radius).0;
         let (sun, scale) = sun_of(&session.controls.sun, &placed, &session.site)?;
         let lighting = pipeline.light(&session.scene, sun, scale).0;
         let (src, map) = jobs::whole_over(
@@ -631,12 +630,7 @@ impl Viewer {
             t.internal
         };
         let camera = self.flight.camera(w as usize, h as usize);
-        let ground = self
-            .terrain
-            .src
-            .heightfield
-            .height(direction(camera.latitude_deg, camera.longitude_deg));
-        let placed = camera.place(radius, ground);
+        let placed = place_over(&self.terrain.src.heightfield, &camera, radius).0;
         let (sun, solar_scale) = sun_of(&self.controls.sun, &placed, &session.site)?;
         self.start_jobs(session, sun, solar_scale, exact);
         if exact || screenshot.is_some() {
@@ -645,12 +639,8 @@ impl Viewer {
             self.collect_jobs(true)?;
         }
         let (placed, sun, solar_scale) = if exact || screenshot.is_some() {
-            let ground = self
-                .terrain
-                .src
-                .heightfield
-                .height(direction(camera.latitude_deg, camera.longitude_deg));
-            let placed = camera.place(radius, ground);
+            // Placed again: the jobs may have brought another heightfield.
+            let placed = place_over(&self.terrain.src.heightfield, &camera, radius).0;
             let (sun, s) = sun_of(&self.controls.sun, &placed, &session.site)?;
             (placed, sun, s)
         } else {

@@ -11,7 +11,7 @@ use aresky_gpu::{GpuAtmosphere, GpuPrecomputer};
 use aresky_model::{AtmosphereRecipe, Precomputer};
 use aresky_pipeline::TerrainSources;
 use aresky_scene::clipmap::{self, Clipmap, Layout, Patch, Relight};
-use aresky_scene::terrain::{direction, ProceduralTerrain};
+use aresky_scene::terrain::ProceduralTerrain;
 use aresky_scene::{Heightfield, Lighting, SceneCamera};
 use std::sync::mpsc::{channel, Receiver, TryRecvError};
 use std::sync::Arc;
@@ -127,8 +127,7 @@ pub fn whole_over(
     radius_m: f64,
     lighting: Lighting,
 ) -> (TerrainSources, Clipmap) {
-    let ground = heightfield.height(direction(camera.latitude_deg, camera.longitude_deg));
-    let placed = camera.place(radius_m, ground);
+    let (placed, ground) = aresky_pipeline::place_over(&heightfield, &camera, radius_m);
     let src = TerrainSources::new(terrain, heightfield, camera, lighting);
     let map = src.clipmap(&placed, ground);
     (src, map)
