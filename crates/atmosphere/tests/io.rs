@@ -66,7 +66,15 @@ fn npy_decoder_rejects_damage() {
 fn table_folder_round_trip_and_damage() {
     let p = preset("mars-collienne").unwrap();
     let s = settings();
-    let tables = precompute(&p, &s, &|_| {}).unwrap();
+    let mut sets = vec![precompute(&p, &s, &|_| {}).unwrap()];
+    // With the multiple-scattering pair: every file a folder may hold.
+    aresky_atmosphere::precompute::multiple::add_multiple_scattering(
+        std::slice::from_ref(&p),
+        &mut sets,
+        &s,
+    )
+    .unwrap();
+    let tables = sets.pop().unwrap();
     let dir = tempfile::tempdir().unwrap();
     let m = write_tables(dir.path(), &p, &s, &tables).unwrap();
     let names: Vec<_> = std::fs::read_dir(dir.path())
@@ -77,7 +85,7 @@ fn table_folder_round_trip_and_damage() {
         names.iter().all(|n| !n.contains(".tmp")),
         "temporary files left: {names:?}"
     );
-    assert_eq!(names.len(), 5, "{names:?}");
+    assert_eq!(names.len(), 7, "{names:?}");
     // The files `precompute` checks against its inputs before writing.
     let mut sorted = names.clone();
     sorted.sort();

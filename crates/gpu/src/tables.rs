@@ -501,6 +501,9 @@ impl GpuAtmosphere {
                 dims: dims4,
                 data: rgb(&self.single_mie_scattering)?,
             },
+            // The pass reads the classic tables (`precompute::multiple`
+            // derives the table of multiple scattering on the CPU).
+            multiple_scattering: None,
             order_contributions: self.order_contributions.clone(),
             extrapolated_tail: self.extrapolated_tail,
         })

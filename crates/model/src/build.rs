@@ -7,6 +7,7 @@ use crate::{Error, Result};
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::io::cache::{cache_dir, load_or_compute_groups_with, CacheOutcome};
 use aresky_atmosphere::params::AtmosphereParameters;
+use aresky_atmosphere::precompute::multiple::add_multiple_scattering;
 use aresky_atmosphere::precompute::{PrecomputeSettings, Precomputer as CpuPrecomputer, Progress};
 use aresky_atmosphere::spectral::luminance::luminance_model;
 use aresky_atmosphere::spectral::SpectralModel;
@@ -222,15 +223,18 @@ fn compute_on(
     settings: &PrecomputeSettings,
     progress: &dyn Progress,
 ) -> Result<(Vec<TableSet>, String)> {
-    match on {
-        Precomputer::Cpu => {
-            let sets =
-                CpuPrecomputer::default().precompute_groups_with(groups, settings, progress)?;
-            Ok((sets, "the CPU".to_string()))
-        }
-        Precomputer::Gpu(gpu) => {
-            let sets = gpu.precompute_groups_read_back(groups, settings, progress)?;
-            Ok((sets, "the GPU".to_string()))
-        }
-    }
+    let (mut sets, on) = match on {
+        Precomputer::Cpu => (
+            CpuPrecomputer::default().precompute_groups_with(groups, settings, progress)?,
+            "the CPU",
+        ),
+        Precomputer::Gpu(gpu) => (
+            gpu.precompute_groups_read_back(groups, settings, progress)?,
+            "the GPU",
+        ),
+    };
+    // The table of multiple scattering, so that models integrate single
+    // scattering along each ray (on the CPU, from either device's tables).
+    add_multiple_scattering(groups, &mut sets, settings)?;
+    Ok((sets, on.to_string()))
 }

@@ -4,11 +4,14 @@
 //! centre at the origin; directions need not be normalised.
 
 pub mod query;
+pub mod single;
 pub mod sky;
 
 pub use sky::SkySample;
 
 use crate::params::AtmosphereParameters;
+use crate::precompute::path::ExtinctionEnvelope;
+use crate::precompute::quadrature::RayQuadrature;
 use crate::tables::parameterization::{IrradianceGrid, ScatteringGrid, TransmittanceGrid};
 use crate::tables::TableSet;
 
@@ -33,6 +36,10 @@ pub struct AtmosphereModel {
     tgrid: TransmittanceGrid,
     sgrid: ScatteringGrid,
     igrid: IrradianceGrid,
+    /// Nodes of the single-scattering integral ([`single`]), the
+    /// precomputation's own rule and ladder.
+    quad: RayQuadrature,
+    envelope: ExtinctionEnvelope,
 }
 
 impl AtmosphereModel {
@@ -56,6 +63,11 @@ impl AtmosphereModel {
             tgrid: TransmittanceGrid { shell },
             igrid: IrradianceGrid { shell },
             sgrid,
+            quad: RayQuadrature::new(
+                &params,
+                crate::precompute::PrecomputeSettings::default().scattering_gauss_order,
+            ),
+            envelope: ExtinctionEnvelope::of(&[&params]),
             datum_radius_m: params.bottom_radius_m,
             params,
             tables,

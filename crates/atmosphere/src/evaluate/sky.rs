@@ -119,8 +119,16 @@ impl AtmosphereModel {
         })
     }
 
-    /// The two scattering tables at a geometry: (Rayleigh + multiple / p_R,
-    /// single Mie without phase).
+    /// Whether single scattering is integrated along each ray
+    /// (`evaluate::single`) rather than read from the tables: where the
+    /// tables hold the light scattered more than once on its own.
+    pub fn integrates_single_scattering(&self) -> bool {
+        self.tables.multiple_scattering.is_some()
+    }
+
+    /// The scattering tables at a geometry, without phase functions:
+    /// (Rayleigh + multiple / p_R, single Mie), or those of multiple
+    /// scattering alone where single scattering is integrated.
     fn combined_scattering(
         &self,
         r: f64,
@@ -160,10 +168,22 @@ impl AtmosphereModel {
             };
             DVec3::new(g(lo.x, hi.x), g(lo.y, hi.y), g(lo.z, hi.z)).max(DVec3::ZERO)
         };
-        (
-            sample(&self.tables.scattering),
-            sample(&self.tables.single_mie_scattering),
-        )
+        match &self.tables.multiple_scattering {
+            Some(m) => (sample(&m.rayleigh), sample(&m.mie)),
+            None => (
+                sample(&self.tables.scattering),
+                sample(&self.tables.single_mie_scattering),
+            ),
+        }
+    }
+
+    /// Single scattering along (r, μ) over [0, d] where it is integrated
+    /// per ray, else 0 (the tables hold it).
+    fn integrated_single(&self, r: f64, mu: f64, mu_s: f64, nu: f64, d: f64) -> DVec3 {
+        match self.integrates_single_scattering() {
+            true => self.single_scattering(r, mu, mu_s, nu, d),
+            false => DVec3::ZERO,
+        }
     }
 
     fn apply_phases(&self, (s, m): (DVec3, DVec3), nu: f64) -> DVec3 {
@@ -191,15 +211,18 @@ impl AtmosphereModel {
             self.transmittance_to_top(ray.r, ray.mu)
         };
         let s = self.combined_scattering(ray.r, ray.mu, ray.mu_s, ray.nu, ray.across, ground);
+        let d = shell.distance_to_nearest_boundary(ray.r, ray.mu, ground);
         SkySample {
-            radiance: self.apply_phases(s, ray.nu),
+            radiance: self.apply_phases(s, ray.nu)
+                + self.integrated_single(ray.r, ray.mu, ray.mu_s, ray.nu, d),
             transmittance,
         }
     }
 
-    /// In-scattering and transmittance of the segment (r, μ) → distance d,
-    /// as the difference of two table lookups (the paper's rough-terrain
-    /// correction, section 5.2).
+    /// In-scattering and transmittance of the segment (r, μ) → distance d:
+    /// the tables' part as the difference of two lookups (the paper's
+    /// rough-terrain correction, section 5.2), single scattering over
+    /// [0, d] itself where it is integrated.
     fn scattering_to_distance(
         &self,
         r: f64,
@@ -225,7 +248,8 @@ impl AtmosphereModel {
         let (s1, m1) = self.combined_scattering(r_p, mu_p, mu_s_p, nu, across, ground);
         let s = (s0 - t * s1).max(DVec3::ZERO);
         let m = (m0 - t * m1).max(DVec3::ZERO);
-        (self.apply_phases((s, m), nu), t)
+        let single = self.integrated_single(r, mu, mu_s, nu, d);
+        (self.apply_phases((s, m), nu) + single, t)
     }
 
     /// In-scattering and transmittance of the segment from `camera` along

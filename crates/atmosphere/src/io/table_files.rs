@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::params::file::to_toml_string;
 use crate::params::AtmosphereParameters;
 use crate::precompute::PrecomputeSettings;
-use crate::tables::{Table2D, Table4D, TableSet};
+use crate::tables::{MultipleScattering, Table2D, Table4D, TableSet};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -27,7 +27,7 @@ use std::path::{Path, PathBuf};
 /// same layout, but `--orders auto` adds each channel's own tail with its
 /// ratios extrapolated, `order_chain::tail_factor`, so dusty tables
 /// differ).
-pub const FORMAT_VERSION: u32 = 8;
+pub const FORMAT_VERSION: u32 = 9;
 pub const MANIFEST: &str = "manifest.json";
 
 /// The most a `.npy` header may add to its data (the format pads it to
@@ -96,7 +96,7 @@ struct TableSpec<'a> {
 
 fn specs(t: &TableSet) -> Vec<TableSpec<'_>> {
     let sd = t.scattering.dims;
-    vec![
+    let mut specs = vec![
         TableSpec {
             name: "optical_depth",
             shape: vec![t.optical_depth.height, t.optical_depth.width, 3],
@@ -129,15 +129,37 @@ fn specs(t: &TableSet) -> Vec<TableSpec<'_>> {
             description: "single Mie scattering without its phase function, per channel",
             data: &t.single_mie_scattering.data,
         },
-    ]
+    ];
+    if let Some(m) = &t.multiple_scattering {
+        specs.push(TableSpec {
+            name: "multiple_scattering",
+            shape: vec![sd[0], sd[1], sd[2], sd[3], 3],
+            axes: &["r", "mu", "mu_s", "nu", "channel"],
+            units: "W m^-2 nm^-1 (radiance x sr: multiply by the Rayleigh phase function in sr^-1)",
+            description: "scattering less the exact single Rayleigh scattering: orders >= 2 divided by the Rayleigh phase function",
+            data: &m.rayleigh.data,
+        });
+        specs.push(TableSpec {
+            name: "multiple_mie_scattering",
+            shape: vec![sd[0], sd[1], sd[2], sd[3], 3],
+            axes: &["r", "mu", "mu_s", "nu", "channel"],
+            units: "W m^-2 nm^-1 (multiply by the Mie phase function in sr^-1)",
+            description: "single_mie_scattering less the exact single Mie scattering (the delta-M beam's excess), without phase function",
+            data: &m.mie.data,
+        });
+    }
+    specs
 }
 
-/// The files of a table folder: one `.npy` per table, then the manifest.
-pub const TABLE_FOLDER_FILES: [&str; 5] = [
+/// The files a table folder may hold: one `.npy` per table (the last,
+/// multiple-scattering pair, where the set has it), then the manifest.
+pub const TABLE_FOLDER_FILES: [&str; 7] = [
     "optical_depth.npy",
     "irradiance.npy",
     "scattering.npy",
     "single_mie_scattering.npy",
+    "multiple_scattering.npy",
+    "multiple_mie_scattering.npy",
     MANIFEST,
 ];
 
@@ -308,6 +330,21 @@ pub fn read_tables(
     let s4 = [sd[0], sd[1], sd[2], sd[3], 3];
     let s = load_table(dir, &m, "scattering", &s4)?;
     let mie = load_table(dir, &m, "single_mie_scattering", &s4)?;
+    let multiple = match m.tables.contains_key("multiple_scattering") {
+        true => {
+            let table = |name: &str| -> Result<Table4D> {
+                Ok(Table4D {
+                    dims: sd,
+                    data: load_table(dir, &m, name, &s4)?,
+                })
+            };
+            Some(MultipleScattering {
+                rayleigh: table("multiple_scattering")?,
+                mie: table("multiple_mie_scattering")?,
+            })
+        }
+        false => None,
+    };
     let tables = TableSet {
         resolution: res,
         optical_depth: Table2D {
@@ -325,6 +362,7 @@ pub fn read_tables(
             dims: sd,
             data: mie,
         },
+        multiple_scattering: multiple,
         order_contributions: m.order_contributions,
         extrapolated_tail: m.extrapolated_tail,
     };

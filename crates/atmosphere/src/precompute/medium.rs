@@ -35,6 +35,20 @@ impl CpuMedium {
         }
     }
 
+    /// The medium with an optical-depth table computed already (a finished
+    /// table set's).
+    pub fn with_optical_depth(
+        params: &AtmosphereParameters,
+        settings: &PrecomputeSettings,
+        optical_depth: Table2D,
+    ) -> Self {
+        CpuMedium {
+            params: params.clone(),
+            optical_depth,
+            quad: RayQuadrature::new(params, settings.scattering_gauss_order),
+        }
+    }
+
     /// The pieces of a scattering integral along (r, μ) over [0, d] that
     /// every medium of a chain shares (`path::scattering_segments`).
     pub fn scattering_segments(

@@ -10,6 +10,7 @@ mod cpu_chain;
 pub mod delta_scaling;
 pub mod irradiance;
 pub mod medium;
+pub mod multiple;
 pub mod multiple_scattering;
 pub mod order_chain;
 pub mod path;
@@ -210,7 +211,7 @@ pub fn scattering_grid(params: &AtmosphereParameters, res: &TableResolution) -> 
 
 /// The ν every texel of the scattering grid stands for, in table order
 /// (rows in parallel).
-fn texel_nus(grid: &ScatteringGrid) -> Vec<f64> {
+pub fn texel_nus(grid: &ScatteringGrid) -> Vec<f64> {
     let [_, n_mu, n_mus, n_nu] = grid.dims;
     let mu_s: Vec<f64> = (0..n_mus).map(|i| grid.texel_mu_s(i)).collect();
     let mut out = vec![0.0; grid.dims.iter().product()];
@@ -412,6 +413,7 @@ impl Precomputer {
                 irradiance,
                 scattering,
                 single_mie_scattering: single.mie,
+                multiple_scattering: None,
                 order_contributions: c.order_contributions.clone(),
                 extrapolated_tail: c.extrapolated_tail,
             };

@@ -108,6 +108,10 @@ pub fn luminance_model(model: &SpectralModel) -> AtmosphereModel {
     let mut tables = first.clone();
     tables.scattering.data = data(&|t| &t.scattering.data);
     tables.single_mie_scattering.data = data(&|t| &t.single_mie_scattering.data);
+    // Single scattering integrated per ray would need every group's own
+    // coefficients and optical depth, not the representative's: the
+    // folded model reads the classic tables.
+    tables.multiple_scattering = None;
     tables.irradiance.data = data(&|t| &t.irradiance.data);
     let depths = [680.0, 550.0, 440.0].map(|w| optical_depth_at(model, w));
     for (p, o) in tables.optical_depth.data.chunks_exact_mut(3).enumerate() {

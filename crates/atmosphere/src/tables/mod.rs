@@ -185,11 +185,14 @@ impl TableSet {
     /// overflow from extreme coefficients, densities or irradiance): such
     /// tables are never stored or used.
     pub fn check_finite(&self) -> Result<()> {
-        let tables: [(&str, &[f32]); 4] = [
+        let m = self.multiple_scattering.as_ref();
+        let tables: [(&str, &[f32]); 6] = [
             ("optical_depth", &self.optical_depth.data),
             ("irradiance", &self.irradiance.data),
             ("scattering", &self.scattering.data),
             ("single_mie_scattering", &self.single_mie_scattering.data),
+            ("multiple_scattering", m.map_or(&[], |m| &m.rayleigh.data)),
+            ("multiple_mie_scattering", m.map_or(&[], |m| &m.mie.data)),
         ];
         for (name, data) in tables {
             if let Some(i) = data.iter().position(|v| !v.is_finite()) {
@@ -204,6 +207,17 @@ impl TableSet {
         }
         Ok(())
     }
+}
+
+/// The light scattered more than once, in the form of the two classic
+/// tables: every order ≥ 2 and the δ-M beam's excess single scattering.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MultipleScattering {
+    /// `scattering` less the exact single Rayleigh scattering (÷ p_R).
+    pub rayleigh: Table4D,
+    /// `single_mie_scattering` less the exact single Mie scattering
+    /// (without phase: the δ-M beam's excess; 0 without δ-M).
+    pub mie: Table4D,
 }
 
 /// The complete table set of one atmosphere, in f32 RGB (channel order of the
@@ -221,6 +235,12 @@ pub struct TableSet {
     pub scattering: Table4D,
     /// Single Mie scattering without its phase function, per channel.
     pub single_mie_scattering: Table4D,
+    /// The light scattered more than once (`precompute::multiple`). Where
+    /// present, evaluation integrates single scattering along each ray
+    /// (`evaluate::single`) and reads these tables instead of the two
+    /// above; None: the classic lookups (the GPU's pass, table files
+    /// without them).
+    pub multiple_scattering: Option<MultipleScattering>,
     /// For each order computed (1, 2, …), the fraction of the radiance
     /// accumulated up to it that it added (summed over the table; 1 for
     /// order 1). Its length is the number of orders in the tables.

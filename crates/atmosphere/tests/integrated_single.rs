@@ -1,0 +1,109 @@
+//! Single scattering integrated along each view ray (`evaluate::single`)
+//! against the tests' own direct integral (no tables, a point sun), by day,
+//! under a low sun, in twilight and 1° from the sun in dust; and the table
+//! of multiple scattering (`precompute::multiple`) against the chain it is
+//! derived from.
+
+mod common;
+use aresky_atmosphere::evaluate::AtmosphereModel;
+use aresky_atmosphere::params::presets::preset;
+use aresky_atmosphere::precompute::multiple::add_multiple_scattering;
+use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
+use aresky_atmosphere::tables::TableResolution;
+use glam::DVec3;
+
+/// Small scattering tables, the default transmittance (the sun's optical
+/// depth is read from it).
+fn settings(orders: usize) -> PrecomputeSettings {
+    PrecomputeSettings {
+        resolution: TableResolution {
+            transmittance_mu: 512,
+            transmittance_r: 128,
+            ..TableResolution::small()
+        },
+        ..PrecomputeSettings::with_orders(orders)
+    }
+}
+
+/// (classic, integrated) models of `name` with `orders` orders.
+fn models(name: &str, orders: usize) -> (AtmosphereModel, AtmosphereModel) {
+    let p = preset(name).unwrap();
+    let s = settings(orders);
+    let classic = precompute(&p, &s, &|_| {}).unwrap();
+    let mut sets = vec![classic.clone()];
+    add_multiple_scattering(std::slice::from_ref(&p), &mut sets, &s).unwrap();
+    let integrated = AtmosphereModel::new(p.clone(), sets.pop().unwrap());
+    assert!(integrated.integrates_single_scattering());
+    (AtmosphereModel::new(p, classic), integrated)
+}
+
+/// A view `elevation_deg` up, `azimuth_deg` from the sun's azimuth, with
+/// the sun at `sun_zenith_deg`.
+fn geometry(sun_zenith_deg: f64, elevation_deg: f64, azimuth_deg: f64) -> (DVec3, DVec3) {
+    (
+        common::direction(90.0 - elevation_deg, azimuth_deg),
+        common::direction(sun_zenith_deg, 0.0),
+    )
+}
+
+#[test]
+fn integrated_single_scattering_matches_a_direct_integral() {
+    // (atmosphere, altitude m, sun zenith °, view elevation °, azimuth °,
+    // bound): by day, a low sun, twilight (Earth's worst views), and dust
+    // 1° below a sun 85° from the zenith.
+    let cases = [
+        ("earth", 2.0, 45.0, 30.0, 90.0, 0.005),
+        ("earth", 2.0, 89.0, 2.0, 120.0, 0.005),
+        ("earth", 2.0, 91.0, 2.0, 180.0, 0.01),
+        ("earth", 10_000.0, 100.0, 2.0, 30.0, 0.01),
+        ("earth", 10_000.0, 95.0, 2.0, 120.0, 0.01),
+        ("mars", 2.0, 85.0, 4.0, 0.0, 0.005),
+    ];
+    let mut classic_worst = 0.0f64;
+    for name in ["earth", "mars"] {
+        let (classic, mut integrated) = models(name, 1);
+        // The direct integral's sun is a point (as `aresky truth`'s).
+        integrated.params.sun_angular_radius_rad = 1e-9;
+        let p = &integrated.params;
+        for &(_, h, sun_z, el, az, bound) in cases.iter().filter(|c| c.0 == name) {
+            let cam = common::camera_at(p, h);
+            let (view, sun) = geometry(sun_z, el, az);
+            let direct = common::single_scattering(p, cam, view, sun, 8000, 400);
+            let got = integrated.sky_radiance(cam, view, sun).radiance;
+            let old = classic.sky_radiance(cam, view, sun).radiance;
+            let err = common::max_rel_err(got, direct);
+            let old_err = common::max_rel_err(old, direct);
+            println!(
+                "{name} {h} m, sun {sun_z}°, {el}° up, {az}°: integrated {:.3} %, tables {:.2} %",
+                100.0 * err,
+                100.0 * old_err
+            );
+            assert!(err < bound, "{name} sun {sun_z} az {az}: {err}");
+            classic_worst = classic_worst.max(old_err);
+        }
+    }
+    // The twilight cases are what the tables cannot interpolate.
+    assert!(classic_worst > 0.1, "{classic_worst}");
+}
+
+/// With one order, the tables hold only single scattering, so their
+/// multiple scattering is zero; with two orders the Rayleigh part holds
+/// the order-2 light, and the Mie part is zero without δ-M (the same
+/// nodes give the same single scattering, bit for bit) and the stronger
+/// beam's excess with it (dust).
+#[test]
+fn multiple_scattering_tables_hold_what_single_scattering_leaves() {
+    for (name, orders) in [("earth", 1), ("earth", 2), ("mars", 2)] {
+        let (classic, integrated) = models(name, orders);
+        let m = integrated.tables.multiple_scattering.as_ref().unwrap();
+        let largest = |d: &[f32]| d.iter().fold(0.0f32, |a, &b| a.max(b));
+        let (rayleigh, mie) = (largest(&m.rayleigh.data), largest(&m.mie.data));
+        let scale = largest(&classic.tables.scattering.data);
+        println!("{name} {orders}: M_R {rayleigh:e}, M_M {mie:e}, S {scale:e}");
+        match (name, orders) {
+            ("earth", 1) => assert!(rayleigh < 1e-6 * scale && mie == 0.0),
+            ("earth", 2) => assert!(rayleigh > 1e-3 * scale && mie == 0.0),
+            _ => assert!(rayleigh > 1e-3 * scale && mie > 1e-3 * scale),
+        }
+    }
+}
