@@ -1,8 +1,10 @@
 //! Queries from loaded tables, one thread (issue target: ≥ 1 million sky
-//! radiance queries per second per core).
+//! radiance queries per second per core, from the classic tables), and
+//! with single scattering integrated along each ray (`integrated/…`).
 
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::presets::preset;
+use aresky_atmosphere::precompute::multiple::add_multiple_scattering;
 use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use glam::DVec3;
@@ -29,10 +31,11 @@ fn directions(n: usize, seed: u64) -> Vec<DVec3> {
 
 fn bench(c: &mut Criterion) {
     let p = preset("mars-collienne").unwrap();
-    let model = AtmosphereModel::new(
-        p.clone(),
-        precompute(&p, &PrecomputeSettings::default(), &|_| {}).unwrap(),
-    );
+    let settings = PrecomputeSettings::default();
+    let mut sets = vec![precompute(&p, &settings, &|_| {}).unwrap()];
+    add_multiple_scattering(std::slice::from_ref(&p), &mut sets, &settings).unwrap();
+    let integrated = AtmosphereModel::new(p.clone(), sets.pop().unwrap());
+    let model = integrated.clone().classic();
     let cam = DVec3::new(0.0, 0.0, p.bottom_radius_m + 2.0);
     let views = directions(4096, 0x9e37_79b9_7f4a_7c15);
     let suns = directions(4096, 0x1234_5678_9abc_def1);
@@ -52,6 +55,26 @@ fn bench(c: &mut Criterion) {
             let mut acc = DVec3::ZERO;
             for (v, s) in views.iter().zip(&suns) {
                 acc += model
+                    .sky_radiance_to_point(cam, cam + *v * 20_000.0, *s)
+                    .radiance;
+            }
+            black_box(acc)
+        })
+    });
+    g.bench_function("integrated/sky_radiance", |b| {
+        b.iter(|| {
+            let mut acc = DVec3::ZERO;
+            for (v, s) in views.iter().zip(&suns) {
+                acc += integrated.sky_radiance(cam, *v, *s).radiance;
+            }
+            black_box(acc)
+        })
+    });
+    g.bench_function("integrated/sky_radiance_to_point", |b| {
+        b.iter(|| {
+            let mut acc = DVec3::ZERO;
+            for (v, s) in views.iter().zip(&suns) {
+                acc += integrated
                     .sky_radiance_to_point(cam, cam + *v * 20_000.0, *s)
                     .radiance;
             }

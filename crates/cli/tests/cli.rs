@@ -92,7 +92,16 @@ fn query_answers_every_kind_and_matches_the_library() {
         resolution: TableResolution::small(),
         ..PrecomputeSettings::with_orders(2)
     };
-    let m = AtmosphereModel::new(p.clone(), precompute(&p, &s, &|_| {}).unwrap());
+    // The recipe's tables: with the multiple-scattering pair, so that
+    // single scattering is integrated per ray.
+    let mut sets = vec![precompute(&p, &s, &|_| {}).unwrap()];
+    aresky_atmosphere::precompute::multiple::add_multiple_scattering(
+        std::slice::from_ref(&p),
+        &mut sets,
+        &s,
+    )
+    .unwrap();
+    let m = AtmosphereModel::new(p.clone(), sets.pop().unwrap());
     let cam = glam::DVec3::new(0.0, 0.0, r);
     let sky = m.sky_radiance(
         cam,

@@ -126,6 +126,14 @@ impl AtmosphereModel {
         self.tables.multiple_scattering.is_some()
     }
 
+    /// The model reading single scattering from the classic tables, as
+    /// the GPU's pass does: 5–10× faster per query on the CPU, and 20–60 %
+    /// wrong in twilight (`tables::TableSet::multiple_scattering` dropped).
+    pub fn classic(mut self) -> Self {
+        self.tables.multiple_scattering = None;
+        self
+    }
+
     /// The scattering tables at a geometry, without phase functions:
     /// (Rayleigh + multiple / p_R, single Mie), or those of multiple
     /// scattering alone where single scattering is integrated.
