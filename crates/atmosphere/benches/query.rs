@@ -4,7 +4,7 @@
 
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::presets::preset;
-use aresky_atmosphere::precompute::multiple::add_multiple_scattering;
+use aresky_atmosphere::precompute::multiple::with_multiple_scattering;
 use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use glam::DVec3;
@@ -32,9 +32,11 @@ fn directions(n: usize, seed: u64) -> Vec<DVec3> {
 fn bench(c: &mut Criterion) {
     let p = preset("mars-collienne").unwrap();
     let settings = PrecomputeSettings::default();
-    let mut sets = vec![precompute(&p, &settings, &|_| {}).unwrap()];
-    add_multiple_scattering(std::slice::from_ref(&p), &mut sets, &settings).unwrap();
-    let integrated = AtmosphereModel::new(p.clone(), sets.pop().unwrap());
+    let tables = precompute(&p, &settings, &|_| {}).unwrap();
+    let integrated = AtmosphereModel::new(
+        p.clone(),
+        with_multiple_scattering(&p, tables, &settings).unwrap(),
+    );
     let model = integrated.clone().classic();
     let cam = DVec3::new(0.0, 0.0, p.bottom_radius_m + 2.0);
     let views = directions(4096, 0x9e37_79b9_7f4a_7c15);

@@ -7,7 +7,7 @@
 mod common;
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::presets::preset;
-use aresky_atmosphere::precompute::multiple::add_multiple_scattering;
+use aresky_atmosphere::precompute::multiple::with_multiple_scattering;
 use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
 use aresky_atmosphere::tables::TableResolution;
 use glam::DVec3;
@@ -30,9 +30,10 @@ fn models(name: &str, orders: usize) -> (AtmosphereModel, AtmosphereModel) {
     let p = preset(name).unwrap();
     let s = settings(orders);
     let classic = precompute(&p, &s, &|_| {}).unwrap();
-    let mut sets = vec![classic.clone()];
-    add_multiple_scattering(std::slice::from_ref(&p), &mut sets, &s).unwrap();
-    let integrated = AtmosphereModel::new(p.clone(), sets.pop().unwrap());
+    let integrated = AtmosphereModel::new(
+        p.clone(),
+        with_multiple_scattering(&p, classic.clone(), &s).unwrap(),
+    );
     assert!(integrated.integrates_single_scattering());
     (AtmosphereModel::new(p, classic), integrated)
 }

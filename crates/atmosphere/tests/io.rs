@@ -66,15 +66,13 @@ fn npy_decoder_rejects_damage() {
 fn table_folder_round_trip_and_damage() {
     let p = preset("mars-collienne").unwrap();
     let s = settings();
-    let mut sets = vec![precompute(&p, &s, &|_| {}).unwrap()];
     // With the multiple-scattering pair: every file a folder may hold.
-    aresky_atmosphere::precompute::multiple::add_multiple_scattering(
-        std::slice::from_ref(&p),
-        &mut sets,
+    let tables = aresky_atmosphere::precompute::multiple::with_multiple_scattering(
+        &p,
+        precompute(&p, &s, &|_| {}).unwrap(),
         &s,
     )
     .unwrap();
-    let tables = sets.pop().unwrap();
     let dir = tempfile::tempdir().unwrap();
     let m = write_tables(dir.path(), &p, &s, &tables).unwrap();
     let names: Vec<_> = std::fs::read_dir(dir.path())

@@ -94,14 +94,13 @@ fn query_answers_every_kind_and_matches_the_library() {
     };
     // The recipe's tables: with the multiple-scattering pair, so that
     // single scattering is integrated per ray.
-    let mut sets = vec![precompute(&p, &s, &|_| {}).unwrap()];
-    aresky_atmosphere::precompute::multiple::add_multiple_scattering(
-        std::slice::from_ref(&p),
-        &mut sets,
+    let tables = aresky_atmosphere::precompute::multiple::with_multiple_scattering(
+        &p,
+        precompute(&p, &s, &|_| {}).unwrap(),
         &s,
     )
     .unwrap();
-    let m = AtmosphereModel::new(p.clone(), sets.pop().unwrap());
+    let m = AtmosphereModel::new(p.clone(), tables);
     let cam = glam::DVec3::new(0.0, 0.0, r);
     let sky = m.sky_radiance(
         cam,

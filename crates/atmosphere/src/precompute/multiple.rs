@@ -70,6 +70,19 @@ pub fn add_multiple_scattering(
     Ok(())
 }
 
+/// One atmosphere's table set with its multiple-scattering pair added
+/// ([`add_multiple_scattering`] for a single group).
+pub fn with_multiple_scattering(
+    params: &AtmosphereParameters,
+    set: TableSet,
+    settings: &PrecomputeSettings,
+) -> Result<TableSet> {
+    let mut sets = [set];
+    add_multiple_scattering(std::slice::from_ref(params), &mut sets, settings)?;
+    let [set] = sets;
+    Ok(set)
+}
+
 /// a − b texel by texel, clamped at 0 (f32 rounding where single
 /// scattering is all the light).
 fn difference(a: &Table4D, b: &Table4D) -> Table4D {
