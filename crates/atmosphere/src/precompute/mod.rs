@@ -211,7 +211,7 @@ pub fn scattering_grid(params: &AtmosphereParameters, res: &TableResolution) -> 
 
 /// The ν every texel of the scattering grid stands for, in table order
 /// (rows in parallel).
-pub fn texel_nus(grid: &ScatteringGrid) -> Vec<f64> {
+fn texel_nus(grid: &ScatteringGrid) -> Vec<f64> {
     let [_, n_mu, n_mus, n_nu] = grid.dims;
     let mu_s: Vec<f64> = (0..n_mus).map(|i| grid.texel_mu_s(i)).collect();
     let mut out = vec![0.0; grid.dims.iter().product()];
