@@ -45,10 +45,13 @@ fn worst_difference(a: &[f32], b: &[f32]) -> f64 {
 /// at 6 and 15 wavelengths, small tables): up to 0.41 %, at rays that meet
 /// the ground, toward the sun's azimuth, where a piece holds the view's and
 /// the sun's transmittance at once and the two node sets sample them
-/// differently: the ray quadrature's own error, which the bound, 0.5 %, the
-/// GPU's against the CPU's, covers. Light copied from one group into
-/// another would move them by the groups' own difference instead. The
-/// transmittance does not depend on the cuts.
+/// differently: the ray quadrature's own error. With the scattering
+/// density on its own μ axis, uniform in angle (2.9° between texels in
+/// these small tables, `ScatteringGrid::density_texel_mu`), the nodes read
+/// it between texels differently too: 0.63 % at a ground ray near the
+/// horizon (r texel 5, μ texel 8). The bound, 0.8 %, covers that. Light
+/// copied from one group into another would move them by the groups' own
+/// difference instead. The transmittance does not depend on the cuts.
 fn assert_tables_of_the_same_light(together: &TableSet, alone: &TableSet, what: &str) {
     let pairs = [
         (
@@ -70,7 +73,7 @@ fn assert_tables_of_the_same_light(together: &TableSet, alone: &TableSet, what: 
     for (name, a, b) in pairs {
         let w = worst_difference(a, b);
         println!("{what}: {name} together vs alone {w:.2e}");
-        assert!(w < 5e-3, "{what}: {name} {w:.2e}");
+        assert!(w < 8e-3, "{what}: {name} {w:.2e}");
     }
     assert!(
         together.optical_depth == alone.optical_depth,

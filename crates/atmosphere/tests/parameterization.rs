@@ -203,3 +203,47 @@ fn mu_s_texels_invert_the_map_and_resolve_a_high_sun() {
         }
     }
 }
+
+/// The scattering density's μ axis: its texels invert their weights (a
+/// lookup at a texel reads that texel alone) and run from the zenith to
+/// the nadir evenly in angle, π / (n − 1) apart — unlike the distance map
+/// of the scattering table, whose ground half is 15–30° between texels
+/// looking steeply down from low altitudes.
+#[test]
+fn density_mu_texels_are_even_in_angle_and_invert_their_weights() {
+    for (name, grid) in grids() {
+        let n = grid.dims[1];
+        let step = std::f64::consts::PI / (n - 1) as f64;
+        for ir in [0, 1, grid.dims[0] / 2, grid.dims[0] - 1] {
+            let r = grid.texel_r(ir);
+            for imu in 0..n {
+                let mu = grid.density_texel_mu(imu);
+                let w = grid.density_r_mu_weights(r, mu);
+                let at = w.imu as f64 + w.fmu;
+                assert!(
+                    (at - imu as f64).abs() < 1e-9,
+                    "{name}: texel {imu} reads {at}"
+                );
+                assert!(
+                    (w.ir as f64 + w.fr - ir as f64).abs() < 1e-9,
+                    "{name}: r {ir}"
+                );
+                let angle = step * imu as f64;
+                assert!((mu.acos() - angle).abs() < 1e-9, "{name}: texel {imu}");
+            }
+        }
+        assert_eq!(grid.density_texel_mu(0), 1.0);
+        assert_eq!(grid.density_texel_mu(n - 1), -1.0);
+        // The distance map's widest step in angle, for comparison, a little
+        // above the ground (the step across the horizon left out).
+        let r = grid.texel_r(1);
+        let widest = (1..n)
+            .filter(|&i| i != n / 2)
+            .map(|i| (grid.texel_mu(r, i).0.acos() - grid.texel_mu(r, i - 1).0.acos()).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            widest > 4.0 * step,
+            "{name}: the distance map's widest gap {widest}"
+        );
+    }
+}

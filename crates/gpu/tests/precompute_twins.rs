@@ -431,6 +431,28 @@ fn texel_functions_match_their_rust_twins() {
             [mu, if ground { 1.0 } else { 0.0 }, 0.0, 0.0]
         },
     );
+    // The scattering density's μ axis (uniform in the view zenith angle)
+    // and its lookup weights at the texels (index +
+    // fraction, so that a texel read as the end of the interval below is
+    // the same point): 1e-3 of a texel, where f32's acos of a cosine near
+    // ±1 loses most.
+    bench.check(
+        "density_texel_mu, density_r_mu_weights",
+        "let mu = density_texel_mu(u32(x.y));
+    let w = density_r_mu_weights(texel_r(u32(x.x)), mu);
+    return vec4<f32>(mu, f32(w.imu) + w.fmu, f32(w.ir) + w.fr, 0.0);",
+        &texels,
+        3,
+        Bound {
+            rel: 0.0,
+            abs: 1e-3,
+        },
+        |x| {
+            let mu = grid.density_texel_mu(x[1] as usize);
+            let w = grid.density_r_mu_weights(grid.texel_r(x[0] as usize), mu);
+            [mu, w.imu as f64 + w.fmu, w.ir as f64 + w.fr, 0.0]
+        },
+    );
     let angles: Vec<[f64; 4]> = (0..res.scattering_mu_s)
         .flat_map(|imus| {
             (0..res.scattering_nu).flat_map(move |inu| {

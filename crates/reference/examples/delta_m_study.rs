@@ -23,7 +23,7 @@ use aresky_atmosphere::params::presets::preset;
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::order_chain::ChainParams;
 use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
-use aresky_reference::validation::{Camera, Case, View};
+use aresky_reference::validation::{down_nadir_deg, Camera, Case, View};
 use aresky_reference::{Reference, StopRule};
 use glam::DVec3;
 
@@ -61,8 +61,11 @@ fn main() {
     let orbit = Camera::Orbit { altitude_m: 400e3 };
     let ground = Camera::Ground { altitude_m: 2.0 };
     let high = Camera::Ground { altitude_m: 10e3 };
-    let limb = |azimuth_deg| View::Limb {
-        tangent_altitude_m: 10e3,
+    // The views the fourth round called "the limb": the ground 26° from
+    // the nadir (`validation::down_nadir_deg`).
+    let nadir_deg = down_nadir_deg(&params, 400e3);
+    let down = |azimuth_deg| View::Down {
+        nadir_deg,
         azimuth_deg,
     };
     let horizon = |azimuth_deg| View::Horizon {
@@ -70,8 +73,8 @@ fn main() {
         azimuth_deg,
     };
     let cases = [
-        (orbit, 89.0, limb(180.0)),
-        (orbit, 85.0, limb(180.0)),
+        (orbit, 89.0, down(180.0)),
+        (orbit, 85.0, down(180.0)),
         (high, 85.0, horizon(120.0)),
         (high, 85.0, horizon(60.0)),
         (ground, 85.0, horizon(180.0)),

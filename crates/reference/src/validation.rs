@@ -13,7 +13,8 @@ use glam::DVec3;
 pub enum Camera {
     /// At an altitude (metres) above the ground sphere.
     Ground { altitude_m: f64 },
-    /// In orbit at an altitude (metres), looking at the limb.
+    /// In orbit at an altitude (metres), looking at the limb and down
+    /// through the atmosphere at the ground.
     Orbit { altitude_m: f64 },
 }
 
@@ -49,6 +50,13 @@ pub enum View {
         tangent_altitude_m: f64,
         azimuth_deg: f64,
     },
+    /// From orbit: `nadir_deg` from the nadir toward an azimuth from the
+    /// sun's, a ray that meets the ground (the air's light over it, the
+    /// aerial perspective of a planet seen from space).
+    Down {
+        nadir_deg: f64,
+        azimuth_deg: f64,
+    },
 }
 
 impl View {
@@ -67,6 +75,10 @@ impl View {
                 tangent_altitude_m,
                 azimuth_deg,
             } => format!("limb {} km, {azimuth_deg}° az", tangent_altitude_m / 1000.0),
+            View::Down {
+                nadir_deg,
+                azimuth_deg,
+            } => format!("{nadir_deg:.1}° from the nadir, {azimuth_deg}° az"),
         }
     }
 }
@@ -142,11 +154,16 @@ impl Case {
                 azimuth_deg,
             } => {
                 // Depression below the local horizontal of the ray whose
-                // closest approach is at the tangent radius.
+                // closest approach is at the tangent radius: its nadir
+                // angle θ has r sin θ = tangent radius.
                 let r = bottom + altitude;
                 let dep = ((bottom + tangent_altitude_m) / r).clamp(-1.0, 1.0).acos();
-                spherical(-(90.0 - dep.to_degrees()), azimuth_deg)
+                spherical(-dep.to_degrees(), azimuth_deg)
             }
+            View::Down {
+                nadir_deg,
+                azimuth_deg,
+            } => spherical(nadir_deg - 90.0, azimuth_deg),
         };
         Geometry { camera, view, sun }
     }
@@ -165,8 +182,10 @@ pub fn sun_zeniths_text() -> String {
 
 /// The report's views for a camera: near the ground the zenith, the
 /// horizon ring every 30° (to 180°: the sky is mirror-symmetric about the
-/// sun's vertical) and a ring 1–30° around the sun; from orbit the limb.
-pub fn views(camera: Camera) -> Vec<View> {
+/// sun's vertical) and a ring 1–30° around the sun; from orbit the limb
+/// and the ground below it every 30°, for the ground at the nadir angle
+/// `down_nadir_deg` ([`down_nadir_deg`]).
+pub fn views(camera: Camera, down_nadir_deg: f64) -> Vec<View> {
     match camera {
         Camera::Ground { .. } => {
             let mut v = vec![View::Zenith];
@@ -188,12 +207,34 @@ pub fn views(camera: Camera) -> Vec<View> {
         }
         Camera::Orbit { .. } => (0..=180)
             .step_by(30)
-            .map(|az| View::Limb {
-                tangent_altitude_m: 10_000.0,
-                azimuth_deg: az as f64,
+            .flat_map(|az| {
+                [
+                    View::Limb {
+                        tangent_altitude_m: 10_000.0,
+                        azimuth_deg: az as f64,
+                    },
+                    View::Down {
+                        nadir_deg: down_nadir_deg,
+                        azimuth_deg: az as f64,
+                    },
+                ]
             })
             .collect(),
     }
+}
+
+/// The nadir angle (degrees) of the report's views of the ground from
+/// orbit: the depression below the horizontal of the ray from
+/// `altitude_m` that grazes 10 km (26.2° on Mars from 400 km, 19.6° on
+/// Earth). Until the limb views were mended these were the report's
+/// "limb" views (the depression taken for the elevation's complement),
+/// and the truth cache keeps their answers.
+pub fn down_nadir_deg(params: &AtmosphereParameters, altitude_m: f64) -> f64 {
+    let bottom = params.bottom_radius_m;
+    ((bottom + 10_000.0) / (bottom + altitude_m))
+        .clamp(-1.0, 1.0)
+        .acos()
+        .to_degrees()
 }
 
 /// The cameras of the report.
@@ -215,7 +256,11 @@ pub fn grid(params: &AtmosphereParameters) -> Vec<Case> {
     let mut out = Vec::new();
     for camera in cameras() {
         for &sun_zenith_deg in &SUN_ZENITHS_DEG {
-            for view in views(camera) {
+            let down = match camera {
+                Camera::Orbit { altitude_m } => down_nadir_deg(params, altitude_m),
+                Camera::Ground { .. } => 0.0,
+            };
+            for view in views(camera, down) {
                 let case = Case {
                     camera,
                     sun_zenith_deg,

@@ -26,8 +26,12 @@ use std::path::{Path, PathBuf};
 /// thick atmospheres differ and caches of 6 must not serve them; 8: the
 /// same layout, but `--orders auto` adds each channel's own tail with its
 /// ratios extrapolated, `order_chain::tail_factor`, so dusty tables
-/// differ).
-pub const FORMAT_VERSION: u32 = 9;
+/// differ; 9: `multiple_scattering.npy` and `multiple_mie_scattering.npy`
+/// where the recipe derives them, `precompute::multiple`; 10: the same
+/// layout, but the scattering density lies on its own μ axis, uniform in
+/// the view angle, `ScatteringGrid::density_texel_mu`, so the orders ≥ 2
+/// of dusty tables differ).
+pub const FORMAT_VERSION: u32 = 10;
 pub const MANIFEST: &str = "manifest.json";
 
 /// The most a `.npy` header may add to its data (the format pads it to

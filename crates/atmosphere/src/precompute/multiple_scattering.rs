@@ -63,7 +63,7 @@ pub fn compute_multiple_scattering(
                         t: n.t,
                         r: n.r,
                         mu: n.mu,
-                        rm: grid.r_mu_weights(n.r, n.mu, ground),
+                        rm: grid.density_r_mu_weights(n.r, n.mu),
                     })
                     .collect();
                 c_r = vec![0.0; nodes.len() * 3 * groups];

@@ -461,7 +461,7 @@ pub fn compute_scattering_density(
                     }
                 }
                 for imu in 0..n_mu {
-                    let (mu_v, _) = grid.texel_mu(r, imu);
+                    let mu_v = grid.density_texel_mu(imu);
                     // The two kernel view nodes about μ_v (every group's
                     // kernels have the same nodes).
                     let (iv, w) = groups[0].kernels.view_weights(mu_v);

@@ -257,6 +257,35 @@ impl ScatteringGrid {
         }
     }
 
+    /// The view zenith cosine of the scattering density's μ index `imu`:
+    /// uniform in the view zenith angle, zenith first, one axis for the
+    /// whole sphere. The density integrates over every incoming
+    /// direction, so it is smooth where a ray starts to meet the ground
+    /// and needs no ground and sky halves; Bruneton's distance map, made
+    /// for the radiance of such rays, leaves it 15–30° between texels
+    /// looking steeply down from low altitudes (dust's order-2 density
+    /// +30–48 % between texels there, ±4 % at them).
+    pub fn density_texel_mu(&self, imu: usize) -> f64 {
+        let n = self.dims[1];
+        if imu == 0 {
+            return 1.0;
+        }
+        if imu == n - 1 {
+            return -1.0;
+        }
+        (std::f64::consts::PI * imu as f64 / (n - 1) as f64).cos()
+    }
+
+    /// Interpolation weights of a (r, μ) lookup in the scattering density
+    /// ([`Self::density_texel_mu`]).
+    #[inline]
+    pub fn density_r_mu_weights(&self, r: f64, mu: f64) -> RMuWeights {
+        let (ir, fr) = lerp_index(self.unit_from_r(r), self.dims[0]);
+        let x = clamp_cosine(mu).acos() * std::f64::consts::FRAC_1_PI;
+        let (imu, fmu) = lerp_index(x, self.dims[1]);
+        RMuWeights { ir, fr, imu, fmu }
+    }
+
     /// Radius (m) of the r index.
     pub fn texel_r(&self, ir: usize) -> f64 {
         let h = self.shell.horizon_length_m();

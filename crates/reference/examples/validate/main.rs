@@ -490,7 +490,9 @@ fn write_report(
          the zenith; 2° above the horizon every 30° of azimuth from the sun's, \
          0–180°, the sky being mirror-symmetric; 1, 3, 10 and 30° from the sun \
          above it and beside it; views below 0.5° elevation left out) and orbit \
-         at 400 km (the limb, the ray grazing 10 km, every 30°); sun zenith \
+         at 400 km (every 30° of azimuth: the limb, the ray grazing 10 km, and \
+         the ground seen at the nadir angle of that ray's depression, 26.2° \
+         on Mars, 19.6° on Earth); sun zenith \
          {}. The error of a case is the largest \
          |tables − truth| / truth over the three channels less twice the \
          truth's relative standard error (at least 0): only what the truth's \
@@ -528,9 +530,10 @@ fn write_report(
             "near the ground (2 m and 10 km)",
             (|c: &Camera| matches!(c, Camera::Ground { .. })) as fn(&Camera) -> bool,
         ),
-        ("from orbit (400 km, the limb)", |c: &Camera| {
-            matches!(c, Camera::Orbit { .. })
-        }),
+        (
+            "from orbit (400 km, the limb and the ground)",
+            |c: &Camera| matches!(c, Camera::Orbit { .. }),
+        ),
     ] {
         writeln!(md, "### Sky radiance {title}\n")?;
         writeln!(md, "| atmosphere | {} |", band_labels())?;

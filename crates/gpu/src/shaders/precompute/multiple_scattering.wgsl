@@ -72,7 +72,7 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
         let s = exp(-w.optical_depth) * w.weight;
         let mu_s_t = clamp((x.r * x.mu_s + w.t * x.nu) / r_c, -1.0, 1.0);
         l += weighted_density_in_mu_s_nu(
-            r_mu_weights(r_c, mu_t, x.ground),
+            density_r_mu_weights(r_c, mu_t),
             mu_s_nu_weights_from_units(
                 unit_from_mu_s(mu_s_t),
                 unit_from_azimuth_angle(sun_azimuth(mu_t, mu_s_t, x.nu, across)),

@@ -75,13 +75,12 @@ fn compute_scattering_density(
     let dims = atmosphere.scattering_dims;
     let polar = pc.density_polar;
     let modes = pc.density_azimuth / 2u;
-    let r = texel_r(ir);
     let mu_s = texel_mu_s(imus);
     let field = (ir * dims.z + imus) * polar * modes;
     let n_mu = dims.y;
     let n_nu = dims.w;
     for (var imu = lid; imu < n_mu; imu += 64u) {
-        let mu_v = texel_mu(r, imu).mu;
+        let mu_v = density_texel_mu(imu);
         // The kernels of the two view nodes about μ_v.
         let vw = kernel_view_weights(pc.kernel_views, mu_v);
         let k0 = u32(vw.x) * polar * modes;

@@ -41,6 +41,26 @@ fn texel_mu(r: f32, imu: u32) -> TexelMu {
     return TexelMu(clamp_cosine((h * h - rho * rho - d * d) / (2.0 * r * d)), false);
 }
 
+// ScatteringGrid::density_texel_mu: uniform in the view zenith angle,
+// zenith first, the poles exact.
+fn density_texel_mu(imu: u32) -> f32 {
+    let n = atmosphere.scattering_dims.y;
+    if imu == 0u {
+        return 1.0;
+    }
+    if imu == n - 1u {
+        return -1.0;
+    }
+    return cos(PI * f32(imu) / f32(n - 1u));
+}
+
+// ScatteringGrid::density_r_mu_weights (acos_poly: see unit_from_azimuth).
+fn density_r_mu_weights(r: f32, mu: f32) -> RMuWeights {
+    let lr = lerp_index(unit_from_r(r), atmosphere.scattering_dims.x);
+    let lm = lerp_index(acos_poly(clamp_cosine(mu)) / PI, atmosphere.scattering_dims.y);
+    return RMuWeights(lr.i, lr.f, lm.i, lm.f);
+}
+
 fn texel_mu_s(imus: u32) -> f32 {
     // From the CPU (the map's inverse is a bisection, and a GPU's cos may
     // be 5·10⁻⁴ off): exactly the CPU's texels.
