@@ -432,10 +432,9 @@ fn texel_functions_match_their_rust_twins() {
         },
     );
     // The scattering density's μ axis (uniform in the view zenith angle)
-    // and its lookup weights at the texels (index +
-    // fraction, so that a texel read as the end of the interval below is
-    // the same point): 1e-3 of a texel, where f32's acos of a cosine near
-    // ±1 loses most.
+    // and its lookup weights at the texels, as index + fraction (a texel
+    // read as the end of the interval below is the same point): 1e-3 of a
+    // texel, where f32's acos of a cosine near ±1 loses most.
     bench.check(
         "density_texel_mu, density_r_mu_weights",
         "let mu = density_texel_mu(u32(x.y));

@@ -2,20 +2,24 @@
 //! catches a regression of the tables against the ground truth: a few
 //! skies of `earth`, `mars-collienne` and `mars` by day, and of `mars`
 //! under a low sun, near it and at twilight; tables (default size, orders
-//! until converged) against `aresky truth`'s estimator, errors net of 3σ.
-//! The bounds are today's errors with a margin.
+//! until converged, read as the recipe's are: single scattering integrated
+//! along each ray, `precompute::multiple`) against `aresky truth`'s
+//! estimator, errors net of 3σ. The bounds are today's errors with a
+//! margin.
 
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::file::load_atmosphere_file;
 use aresky_atmosphere::params::presets::preset;
 use aresky_atmosphere::params::AtmosphereParameters;
+use aresky_atmosphere::precompute::multiple::with_multiple_scattering;
 use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
 use aresky_reference::{Reference, StopRule};
 use glam::DVec3;
 use std::sync::OnceLock;
 
-/// The tables of a preset (default size, orders until converged), built
-/// once per test binary for `mars`, which two tests share.
+/// The tables of a preset (default size, orders until converged, with the
+/// multiple-scattering pair the recipe adds), built once per test binary
+/// for `mars`, which two tests share.
 fn model(name: &str) -> AtmosphereModel {
     static MARS: OnceLock<AtmosphereModel> = OnceLock::new();
     let build = || model_of(atmosphere(name));
@@ -26,8 +30,12 @@ fn model(name: &str) -> AtmosphereModel {
 }
 
 fn model_of(p: AtmosphereParameters) -> AtmosphereModel {
-    let tables = precompute(&p, &PrecomputeSettings::converged_orders(), &|_| {}).unwrap();
-    AtmosphereModel::new(p, tables)
+    let settings = PrecomputeSettings::converged_orders();
+    let tables = precompute(&p, &settings, &|_| {}).unwrap();
+    let tables = with_multiple_scattering(&p, tables, &settings).unwrap();
+    let model = AtmosphereModel::new(p, tables);
+    assert!(model.integrates_single_scattering());
+    model
 }
 
 /// A preset, or `two-term`: `atmospheres/examples/mars-two-term-hg.toml`,
@@ -148,8 +156,10 @@ fn the_dusty_mars_tables_stay_near_the_truth_under_a_low_sun_and_at_twilight() {
     // 10 km. Targets: 3 % / 6 % at 85–90°, 5 % / 15 % at twilight.
     // Net of 3σ at 2 %: 4.5 % (the aureole in blue) with the 32 × 32
     // density; 2.2 % since (64 × 64, δ-M per channel, its beam's single
-    // scattering phaseless), the horizon 150° from a sun 85° in blue. The
-    // bound is the 85–90° band's p95 target, which every case must meet.
+    // scattering phaseless), the horizon 150° from a sun 85° in blue; 2.4 %
+    // read as the recipe's tables are (single scattering integrated, the
+    // density on its own μ axis), there in green. The bound is the 85–90°
+    // band's p95 target, which every case must meet.
     let (s85, s89, s95) = (
         direction(85.0, 0.0),
         direction(89.0, 0.0),

@@ -303,7 +303,9 @@ pub enum GroundIrradiance<'a> {
 
 /// F_R and F_M of one order, interleaved per texel: F_R rgb of each
 /// wavelength group in turn, then F_M rgb of each, W m⁻² sr⁻¹ nm⁻¹
-/// (radiance convolved with a normalised phase function).
+/// (radiance convolved with a normalised phase function). On the
+/// scattering grid's r, μs and ν texels, with its own μ axis
+/// (`ScatteringGrid::density_texel_mu`, even in angle).
 pub struct ScatteringDensity {
     pub table: Table4DChannels,
 }
