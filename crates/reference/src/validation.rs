@@ -379,3 +379,62 @@ pub fn band_statistics(
     let p95 = e[((0.95 * e.len() as f64).ceil() as usize).clamp(1, e.len()) - 1];
     Some((p95, *e.last().unwrap(), e.len()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use aresky_atmosphere::params::presets::preset;
+
+    /// The orbit's views are what their names say: the limb ray's closest
+    /// approach to the planet's centre is the tangent radius, ahead of the
+    /// camera (it grazes, it does not meet the ground); the view down
+    /// meets the ground, `nadir_deg` from the nadir. (The limb views once
+    /// pointed 26° from the nadir, the depression taken for the
+    /// elevation's complement.)
+    #[test]
+    fn orbit_views_graze_the_limb_and_meet_the_ground_where_named() {
+        for name in ["mars", "earth"] {
+            let p = preset(name).unwrap();
+            let altitude_m = 400e3;
+            let nadir_deg = down_nadir_deg(&p, altitude_m);
+            let mut limbs = 0;
+            for case in grid(&p) {
+                if !matches!(case.camera, Camera::Orbit { .. }) {
+                    continue;
+                }
+                let g = case.geometry(&p);
+                let v = g.view.normalize();
+                let along = -g.camera.dot(v);
+                let closest = (g.camera + v * along).length();
+                match case.view {
+                    View::Limb {
+                        tangent_altitude_m, ..
+                    } => {
+                        limbs += 1;
+                        assert!(along > 0.0, "{name}: {}", case.id());
+                        let want = p.bottom_radius_m + tangent_altitude_m;
+                        assert!(
+                            (closest - want).abs() < 1.0,
+                            "{name}: {} at {closest}",
+                            case.id()
+                        );
+                    }
+                    View::Down { .. } => {
+                        assert!(closest < p.bottom_radius_m, "{name}: {}", case.id());
+                        let from_nadir = (-v.dot(g.camera.normalize())).acos().to_degrees();
+                        assert!(
+                            (from_nadir - nadir_deg).abs() < 1e-9,
+                            "{name}: {}",
+                            case.id()
+                        );
+                    }
+                    _ => panic!("{name}: {} from orbit", case.id()),
+                }
+            }
+            assert_eq!(limbs, 7 * SUN_ZENITHS_DEG.len(), "{name}");
+            // 26.2° on Mars, 19.6° on Earth (the labels of the report).
+            let want = if name == "mars" { 26.2 } else { 19.6 };
+            assert!((nadir_deg - want).abs() < 0.05, "{name}: {nadir_deg}");
+        }
+    }
+}
