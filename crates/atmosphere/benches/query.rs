@@ -43,46 +43,28 @@ fn bench(c: &mut Criterion) {
     let suns = directions(4096, 0x1234_5678_9abc_def1);
     let mut g = c.benchmark_group("query");
     g.throughput(Throughput::Elements(views.len() as u64));
-    g.bench_function("sky_radiance", |b| {
-        b.iter(|| {
-            let mut acc = DVec3::ZERO;
-            for (v, s) in views.iter().zip(&suns) {
-                acc += model.sky_radiance(cam, *v, *s).radiance;
-            }
-            black_box(acc)
-        })
-    });
-    g.bench_function("sky_radiance_to_point", |b| {
-        b.iter(|| {
-            let mut acc = DVec3::ZERO;
-            for (v, s) in views.iter().zip(&suns) {
-                acc += model
-                    .sky_radiance_to_point(cam, cam + *v * 20_000.0, *s)
-                    .radiance;
-            }
-            black_box(acc)
-        })
-    });
-    g.bench_function("integrated/sky_radiance", |b| {
-        b.iter(|| {
-            let mut acc = DVec3::ZERO;
-            for (v, s) in views.iter().zip(&suns) {
-                acc += integrated.sky_radiance(cam, *v, *s).radiance;
-            }
-            black_box(acc)
-        })
-    });
-    g.bench_function("integrated/sky_radiance_to_point", |b| {
-        b.iter(|| {
-            let mut acc = DVec3::ZERO;
-            for (v, s) in views.iter().zip(&suns) {
-                acc += integrated
-                    .sky_radiance_to_point(cam, cam + *v * 20_000.0, *s)
-                    .radiance;
-            }
-            black_box(acc)
-        })
-    });
+    for (prefix, m) in [("", &model), ("integrated/", &integrated)] {
+        g.bench_function(format!("{prefix}sky_radiance"), |b| {
+            b.iter(|| {
+                let mut acc = DVec3::ZERO;
+                for (v, s) in views.iter().zip(&suns) {
+                    acc += m.sky_radiance(cam, *v, *s).radiance;
+                }
+                black_box(acc)
+            })
+        });
+        g.bench_function(format!("{prefix}sky_radiance_to_point"), |b| {
+            b.iter(|| {
+                let mut acc = DVec3::ZERO;
+                for (v, s) in views.iter().zip(&suns) {
+                    acc += m
+                        .sky_radiance_to_point(cam, cam + *v * 20_000.0, *s)
+                        .radiance;
+                }
+                black_box(acc)
+            })
+        });
+    }
     g.bench_function("sun_and_sky_irradiance", |b| {
         b.iter(|| {
             let mut acc = DVec3::ZERO;

@@ -183,9 +183,8 @@ pub fn sun_zeniths_text() -> String {
 /// The report's views for a camera: near the ground the zenith, the
 /// horizon ring every 30° (to 180°: the sky is mirror-symmetric about the
 /// sun's vertical) and a ring 1–30° around the sun; from orbit the limb
-/// and the ground below it every 30°, for the ground at the nadir angle
-/// `down_nadir_deg` ([`down_nadir_deg`]).
-pub fn views(camera: Camera, down_nadir_deg: f64) -> Vec<View> {
+/// and the ground below it every 30° (at [`down_nadir_deg`] for `params`).
+pub fn views(camera: Camera, params: &AtmosphereParameters) -> Vec<View> {
     match camera {
         Camera::Ground { .. } => {
             let mut v = vec![View::Zenith];
@@ -205,21 +204,24 @@ pub fn views(camera: Camera, down_nadir_deg: f64) -> Vec<View> {
             }
             v
         }
-        Camera::Orbit { .. } => (0..=180)
-            .step_by(30)
-            .flat_map(|az| {
-                [
-                    View::Limb {
-                        tangent_altitude_m: 10_000.0,
-                        azimuth_deg: az as f64,
-                    },
-                    View::Down {
-                        nadir_deg: down_nadir_deg,
-                        azimuth_deg: az as f64,
-                    },
-                ]
-            })
-            .collect(),
+        Camera::Orbit { altitude_m } => {
+            let nadir_deg = down_nadir_deg(params, altitude_m);
+            (0..=180)
+                .step_by(30)
+                .flat_map(|az| {
+                    [
+                        View::Limb {
+                            tangent_altitude_m: 10_000.0,
+                            azimuth_deg: az as f64,
+                        },
+                        View::Down {
+                            nadir_deg,
+                            azimuth_deg: az as f64,
+                        },
+                    ]
+                })
+                .collect()
+        }
     }
 }
 
@@ -256,11 +258,7 @@ pub fn grid(params: &AtmosphereParameters) -> Vec<Case> {
     let mut out = Vec::new();
     for camera in cameras() {
         for &sun_zenith_deg in &SUN_ZENITHS_DEG {
-            let down = match camera {
-                Camera::Orbit { altitude_m } => down_nadir_deg(params, altitude_m),
-                Camera::Ground { .. } => 0.0,
-            };
-            for view in views(camera, down) {
+            for view in views(camera, params) {
                 let case = Case {
                     camera,
                     sun_zenith_deg,

@@ -188,9 +188,10 @@ impl AtmosphereModel {
     /// Single scattering along (r, μ) over [0, d] where it is integrated
     /// per ray, else 0 (the tables hold it).
     fn integrated_single(&self, r: f64, mu: f64, mu_s: f64, nu: f64, d: f64) -> DVec3 {
-        match self.integrates_single_scattering() {
-            true => self.single_scattering(r, mu, mu_s, nu, d),
-            false => DVec3::ZERO,
+        if self.integrates_single_scattering() {
+            self.single_scattering(r, mu, mu_s, nu, d)
+        } else {
+            DVec3::ZERO
         }
     }
 

@@ -100,6 +100,18 @@ struct TableSpec<'a> {
 
 fn specs(t: &TableSet) -> Vec<TableSpec<'_>> {
     let sd = t.scattering.dims;
+    // The 4D tables: one shape and one set of axes.
+    let scattering = |name, units, description, data| TableSpec {
+        name,
+        shape: vec![sd[0], sd[1], sd[2], sd[3], 3],
+        axes: &["r", "mu", "mu_s", "nu", "channel"],
+        units,
+        description,
+        data,
+    };
+    const TIMES_RAYLEIGH: &str =
+        "W m^-2 nm^-1 (radiance x sr: multiply by the Rayleigh phase function in sr^-1)";
+    const TIMES_MIE: &str = "W m^-2 nm^-1 (multiply by the Mie phase function in sr^-1)";
     let mut specs = vec![
         TableSpec {
             name: "optical_depth",
@@ -117,40 +129,32 @@ fn specs(t: &TableSet) -> Vec<TableSpec<'_>> {
             description: "indirect (sky) irradiance on a horizontal surface, orders >= 2",
             data: &t.irradiance.data,
         },
-        TableSpec {
-            name: "scattering",
-            shape: vec![sd[0], sd[1], sd[2], sd[3], 3],
-            axes: &["r", "mu", "mu_s", "nu", "channel"],
-            units: "W m^-2 nm^-1 (radiance x sr: multiply by the Rayleigh phase function in sr^-1)",
-            description: "single Rayleigh scattering + all higher orders divided by the Rayleigh phase function",
-            data: &t.scattering.data,
-        },
-        TableSpec {
-            name: "single_mie_scattering",
-            shape: vec![sd[0], sd[1], sd[2], sd[3], 3],
-            axes: &["r", "mu", "mu_s", "nu", "channel"],
-            units: "W m^-2 nm^-1 (multiply by the Mie phase function in sr^-1)",
-            description: "single Mie scattering without its phase function, per channel",
-            data: &t.single_mie_scattering.data,
-        },
+        scattering(
+            "scattering",
+            TIMES_RAYLEIGH,
+            "single Rayleigh scattering + all higher orders divided by the Rayleigh phase function",
+            &t.scattering.data,
+        ),
+        scattering(
+            "single_mie_scattering",
+            TIMES_MIE,
+            "single Mie scattering without its phase function, per channel",
+            &t.single_mie_scattering.data,
+        ),
     ];
     if let Some(m) = &t.multiple_scattering {
-        specs.push(TableSpec {
-            name: "multiple_scattering",
-            shape: vec![sd[0], sd[1], sd[2], sd[3], 3],
-            axes: &["r", "mu", "mu_s", "nu", "channel"],
-            units: "W m^-2 nm^-1 (radiance x sr: multiply by the Rayleigh phase function in sr^-1)",
-            description: "scattering less the exact single Rayleigh scattering: orders >= 2 divided by the Rayleigh phase function",
-            data: &m.rayleigh.data,
-        });
-        specs.push(TableSpec {
-            name: "multiple_mie_scattering",
-            shape: vec![sd[0], sd[1], sd[2], sd[3], 3],
-            axes: &["r", "mu", "mu_s", "nu", "channel"],
-            units: "W m^-2 nm^-1 (multiply by the Mie phase function in sr^-1)",
-            description: "single_mie_scattering less the exact single Mie scattering (the delta-M beam's excess), without phase function",
-            data: &m.mie.data,
-        });
+        specs.push(scattering(
+            "multiple_scattering",
+            TIMES_RAYLEIGH,
+            "scattering less the exact single Rayleigh scattering: orders >= 2 divided by the Rayleigh phase function",
+            &m.rayleigh.data,
+        ));
+        specs.push(scattering(
+            "multiple_mie_scattering",
+            TIMES_MIE,
+            "single_mie_scattering less the exact single Mie scattering (the delta-M beam's excess), without phase function",
+            &m.mie.data,
+        ));
     }
     specs
 }
@@ -332,22 +336,21 @@ pub fn read_tables(
         &[res.irradiance_r, res.irradiance_mu_s, 3],
     )?;
     let s4 = [sd[0], sd[1], sd[2], sd[3], 3];
-    let s = load_table(dir, &m, "scattering", &s4)?;
-    let mie = load_table(dir, &m, "single_mie_scattering", &s4)?;
-    let multiple = match m.tables.contains_key("multiple_scattering") {
-        true => {
-            let table = |name: &str| -> Result<Table4D> {
-                Ok(Table4D {
-                    dims: sd,
-                    data: load_table(dir, &m, name, &s4)?,
-                })
-            };
-            Some(MultipleScattering {
-                rayleigh: table("multiple_scattering")?,
-                mie: table("multiple_mie_scattering")?,
-            })
-        }
-        false => None,
+    let table = |name: &str| -> Result<Table4D> {
+        Ok(Table4D {
+            dims: sd,
+            data: load_table(dir, &m, name, &s4)?,
+        })
+    };
+    let scattering = table("scattering")?;
+    let single_mie_scattering = table("single_mie_scattering")?;
+    let multiple_scattering = if m.tables.contains_key("multiple_scattering") {
+        Some(MultipleScattering {
+            rayleigh: table("multiple_scattering")?,
+            mie: table("multiple_mie_scattering")?,
+        })
+    } else {
+        None
     };
     let tables = TableSet {
         resolution: res,
@@ -361,12 +364,9 @@ pub fn read_tables(
             height: res.irradiance_r,
             data: e,
         },
-        scattering: Table4D { dims: sd, data: s },
-        single_mie_scattering: Table4D {
-            dims: sd,
-            data: mie,
-        },
-        multiple_scattering: multiple,
+        scattering,
+        single_mie_scattering,
+        multiple_scattering,
         order_contributions: m.order_contributions,
         extrapolated_tail: m.extrapolated_tail,
     };

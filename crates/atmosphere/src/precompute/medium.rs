@@ -24,15 +24,9 @@ pub struct CpuMedium {
 impl CpuMedium {
     pub fn new(params: &AtmosphereParameters, settings: &PrecomputeSettings) -> Self {
         let t_quad = RayQuadrature::new(params, settings.transmittance_gauss_order);
-        CpuMedium {
-            params: params.clone(),
-            optical_depth: transmittance::compute_optical_depth_table(
-                params,
-                &t_quad,
-                &settings.resolution,
-            ),
-            quad: RayQuadrature::new(params, settings.scattering_gauss_order),
-        }
+        let optical_depth =
+            transmittance::compute_optical_depth_table(params, &t_quad, &settings.resolution);
+        Self::with_optical_depth(params, settings, optical_depth)
     }
 
     /// The medium with an optical-depth table computed already (a finished
