@@ -16,6 +16,7 @@
 //! their uniforms derive their layouts, and each uniform's reflection test
 //! holds it against naga's layout of the shader.
 
+pub mod medium;
 pub mod pass;
 pub mod precompute;
 pub mod shaders;

@@ -28,6 +28,8 @@ pub const ATMOSPHERE: Sources = sources!(
     "atmosphere/parameterization.wgsl",
     "atmosphere/lookup.wgsl",
     "atmosphere/phase.wgsl",
+    "atmosphere/medium.wgsl",
+    "atmosphere/path.wgsl",
     "atmosphere/sky.wgsl",
 );
 
@@ -35,8 +37,6 @@ pub const ATMOSPHERE: Sources = sources!(
 pub const PRECOMPUTE: Sources = sources!(
     "precompute/types.wgsl",
     "precompute/bindings.wgsl",
-    "precompute/medium.wgsl",
-    "precompute/path.wgsl",
     "precompute/texels.wgsl",
     "precompute/previous_order.wgsl",
     "precompute/transmittance.wgsl",

@@ -59,7 +59,7 @@ pub fn atmosphere_prelude() -> aresky_frame::gpu::prelude::Prelude {
     use aresky_atmosphere::evaluate::{sky, LOG_FLOOR};
     use aresky_atmosphere::tables::{grid, parameterization};
     let codes = PhaseCode::ALL.map(|(n, c)| (n, c as u32));
-    aresky_frame::gpu::prelude::Prelude::new()
+    crate::medium::with_medium_constants(aresky_frame::gpu::prelude::Prelude::new())
         .f32("PI", std::f64::consts::PI)
         .f32("LOG_FLOOR", LOG_FLOOR)
         .f32("HORIZON_BAND_MU", sky::HORIZON_BAND_MU)
@@ -320,6 +320,16 @@ pub(crate) fn atmosphere_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout 
                 }),
                 count: None,
             },
+            wgpu::BindGroupLayoutEntry {
+                binding: 7,
+                visibility: vis,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            },
         ],
     })
 }
@@ -377,6 +387,8 @@ impl GpuAtmosphere {
             contents: &uniform_bytes(&uniform_data),
             usage: wgpu::BufferUsages::UNIFORM,
         });
+        // The medium the evaluation integrates through; the bind group keeps it.
+        let medium = crate::medium::evaluation_medium(params)?.buffer(device);
         let layout = atmosphere_layout(device);
         let view = |t: &wgpu::Texture| t.create_view(&Default::default());
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -410,6 +422,10 @@ impl GpuAtmosphere {
                 wgpu::BindGroupEntry {
                     binding: 6,
                     resource: wgpu::BindingResource::Sampler(&table_sampler(device)),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 7,
+                    resource: medium.as_entire_binding(),
                 },
             ],
         });

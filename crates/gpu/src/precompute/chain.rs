@@ -12,6 +12,7 @@
 use super::uniforms::PrecomputeUniform;
 use super::{field_bytes, irradiance_groups, scattering_groups, texture, texture_3d, workgroups};
 use super::{GpuPrecomputer, Step};
+use crate::medium::MediumUniform;
 use crate::tables::{irradiance_texture_size, scattering_texture_size, GpuAtmosphere};
 use crate::timing::GpuTimer;
 use crate::{Error, Result};
@@ -27,11 +28,12 @@ use glam::DVec3;
 use std::sync::Arc;
 use wgpu::util::DeviceExt;
 
-/// An atmosphere's tables on the GPU, its scattering quadrature and its
-/// group 0 (constants, optical depth, phase).
+/// An atmosphere's tables on the GPU, the medium its scattering
+/// integrals walk (its quadrature, the chain's envelope) and its group 0
+/// (constants, optical depth, phase, that medium).
 pub(super) struct GpuMedium {
     pub(super) atmosphere: GpuAtmosphere,
-    quad: RayQuadrature,
+    medium: wgpu::Buffer,
     group: wgpu::BindGroup,
 }
 
@@ -84,18 +86,23 @@ impl<'a> GpuChain<'a> {
         }
     }
 
-    fn constants(&self, m: &GpuMedium, order: u32) -> Result<PrecomputeUniform> {
-        PrecomputeUniform::new(
-            &m.atmosphere.params,
-            &m.quad,
-            &self.envelope,
-            self.settings,
-            order,
-        )
+    fn constants(&self, m: &GpuMedium, order: u32) -> PrecomputeUniform {
+        PrecomputeUniform::new(&m.atmosphere.params, self.settings, order)
     }
 
     fn uniform(&self, m: &GpuMedium, order: u32) -> Result<wgpu::Buffer> {
-        Ok(self.gpu.uniform(&self.constants(m, order)?))
+        Ok(self.gpu.uniform(&self.constants(m, order)))
+    }
+
+    /// `params`' medium walked with a rule of `gauss_order` points, cut
+    /// by the chain's envelope.
+    fn medium_buffer(
+        &self,
+        params: &AtmosphereParameters,
+        gauss_order: usize,
+    ) -> Result<wgpu::Buffer> {
+        let quad = RayQuadrature::new(params, gauss_order);
+        Ok(MediumUniform::new(params, &quad, &self.envelope)?.buffer(&self.gpu.device))
     }
 
     /// Order 2 reads single-scattering tables, order 3 a radiance.
@@ -175,17 +182,11 @@ impl GpuChain<'_> {
         let gpu = self.gpu;
         let res = &self.settings.resolution;
         let atmosphere = GpuAtmosphere::new(&gpu.device, params, res)?;
-        let t_quad = RayQuadrature::new(params, self.settings.transmittance_gauss_order);
-        let t_uniform = gpu.uniform(&PrecomputeUniform::new(
-            params,
-            &t_quad,
-            &self.envelope,
-            self.settings,
-            1,
-        )?);
+        let t_medium = self.medium_buffer(params, self.settings.transmittance_gauss_order)?;
+        let t_uniform = gpu.uniform(&PrecomputeUniform::new(params, self.settings, 1));
         self.dispatch(
             &gpu.pipelines.optical_depth,
-            &gpu.atmosphere_group(&atmosphere, false),
+            &gpu.atmosphere_group(&atmosphere, &t_medium, false),
             &Step {
                 uniform: Some(&t_uniform),
                 out_2d: Some(&atmosphere.optical_depth),
@@ -197,13 +198,14 @@ impl GpuChain<'_> {
                 1,
             ],
         );
+        let medium = self.medium_buffer(params, self.settings.scattering_gauss_order)?;
         let m = GpuMedium {
-            group: gpu.atmosphere_group(&atmosphere, true),
-            quad: RayQuadrature::new(params, self.settings.scattering_gauss_order),
+            group: gpu.atmosphere_group(&atmosphere, &medium, true),
+            medium,
             atmosphere,
         };
         if self.first.is_none() {
-            self.first = Some((m.group.clone(), self.constants(&m, 3)?));
+            self.first = Some((m.group.clone(), self.constants(&m, 3)));
         }
         Ok(m)
     }
@@ -247,7 +249,7 @@ impl GpuChain<'_> {
         let mie = texture_3d(&gpu.device, "aresky δ-M single Mie", self.scattering_size());
         let u = self.uniform(exact, 3)?;
         // The exact group, with its single tables bound (S, p).
-        let exact_group = gpu.atmosphere_group_with(&exact.atmosphere, true, true);
+        let exact_group = gpu.atmosphere_group_with(&exact.atmosphere, &exact.medium, true, true);
         self.dispatch(
             &gpu.pipelines.delta_m_single,
             &exact_group,

@@ -15,6 +15,7 @@ mod chain;
 mod spectral;
 mod uniforms;
 
+use crate::medium::MediumUniform;
 use crate::tables::{
     irradiance_texture_size, scattering_texture_size, table_texture, GpuAtmosphere,
 };
@@ -160,16 +161,9 @@ fn field_bytes(
     (16 * r.scattering_r * r.scattering_mu_s * q.polar * (q.azimuth / 2)) as u64
 }
 
-/// The ray quadrature's constants for `shaders/precompute/path.wgsl`, from their one
-/// source (`precompute::path`).
+/// The constants of the steps' uniform arrays.
 fn precompute_prelude() -> aresky_frame::gpu::prelude::Prelude {
-    use aresky_atmosphere::precompute::path::{
-        FIRST_PIECE_OPTICAL_DEPTH, MAX_OPTICAL_PIECES, NEGLIGIBLE_OPTICAL_DEPTH,
-    };
     uniforms::array_sizes()
-        .f32("FIRST_PIECE_OPTICAL_DEPTH", FIRST_PIECE_OPTICAL_DEPTH)
-        .f32("NEGLIGIBLE_OPTICAL_DEPTH", NEGLIGIBLE_OPTICAL_DEPTH)
-        .u32("MAX_OPTICAL_PIECES", MAX_OPTICAL_PIECES as u32)
 }
 
 fn workgroups(n: u32, size: u32) -> u32 {
@@ -253,10 +247,16 @@ impl GpuPrecomputer {
         }
     }
 
-    /// Group 0 for a step: the atmosphere's constants and phase table, and
-    /// its optical depth if `with_optical_depth` (not while writing it).
-    fn atmosphere_group(&self, a: &GpuAtmosphere, with_optical_depth: bool) -> wgpu::BindGroup {
-        self.atmosphere_group_with(a, with_optical_depth, false)
+    /// Group 0 for a step: the atmosphere's constants and phase table, the
+    /// `medium` its rays are walked through (`crate::medium`), and its
+    /// optical depth if `with_optical_depth` (not while writing it).
+    fn atmosphere_group(
+        &self,
+        a: &GpuAtmosphere,
+        medium: &wgpu::Buffer,
+        with_optical_depth: bool,
+    ) -> wgpu::BindGroup {
+        self.atmosphere_group_with(a, medium, with_optical_depth, false)
     }
 
     /// With `with_scattering`, the atmosphere's own scattering tables are
@@ -264,6 +264,7 @@ impl GpuPrecomputer {
     fn atmosphere_group_with(
         &self,
         a: &GpuAtmosphere,
+        medium: &wgpu::Buffer,
         with_optical_depth: bool,
         with_scattering: bool,
     ) -> wgpu::BindGroup {
@@ -312,6 +313,10 @@ impl GpuPrecomputer {
                 wgpu::BindGroupEntry {
                     binding: 6,
                     resource: wgpu::BindingResource::Sampler(&self.sampler),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 7,
+                    resource: medium.as_entire_binding(),
                 },
             ],
         })
@@ -444,9 +449,8 @@ impl GpuPrecomputer {
             settings.scattering_gauss_order,
         );
         let envelope = aresky_atmosphere::precompute::path::ExtinctionEnvelope::of(&[params]);
-        let u = self.uniform(&PrecomputeUniform::new(
-            params, &quad, &envelope, settings, order,
-        )?);
+        let medium = MediumUniform::new(params, &quad, &envelope)?.buffer(&self.device);
+        let u = self.uniform(&PrecomputeUniform::new(params, settings, order));
         let step = self.step_group(&Step {
             uniform: Some(&u),
             ..Default::default()
@@ -454,7 +458,7 @@ impl GpuPrecomputer {
         Ok([
             (
                 &self.atmosphere_layout,
-                self.atmosphere_group_with(atmosphere, true, true),
+                self.atmosphere_group_with(atmosphere, &medium, true, true),
             ),
             (&self.step_layout, step),
         ])

@@ -13,6 +13,8 @@
 @group(0) @binding(5) var<storage, read> phase_table: array<vec4<f32>>;
 // Bilinear where the device filters rgba32float (HARDWARE_FILTERING).
 @group(0) @binding(6) var table_sampler: sampler;
+// The medium the ray quadrature integrates through (atmosphere/path.wgsl).
+@group(0) @binding(7) var<uniform> medium: Medium;
 
 // The constants PI, LOG_FLOOR, HORIZON_BAND_MU, LIFT_MARGIN_M,
 // MAX_LIFT_FRACTION, IRRADIANCE_MU_S_MIN, SHADOW_WEIGHT_MU_S,

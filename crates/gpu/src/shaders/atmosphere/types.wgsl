@@ -23,3 +23,42 @@ struct Atmosphere {
     // Transmittance (μ, r) and irradiance (μs, r) table sizes.
     table_dims: vec4<u32>,
 }
+
+// The medium (medium::MediumUniform; layout derived with encase, checked by
+// the reflection test): what the ray quadrature of atmosphere/path.wgsl
+// integrates through.
+
+// The last members are sized to 16 bytes so that uniform arrays of layers
+// and of profiles have strides that are multiples of 16 (32 and 144 bytes).
+struct DensityLayer {
+    width_m: f32,
+    exp_term: f32,
+    exp_scale_per_m: f32,
+    linear_term_per_m: f32,
+    @size(16) constant_term: f32,
+}
+
+struct DensityProfile {
+    layers: array<DensityLayer, MAX_LAYERS>,
+    @size(16) layer_count: u32,
+}
+
+struct Medium {
+    // m⁻¹ per channel.
+    rayleigh_scattering: vec4<f32>,
+    mie_scattering: vec4<f32>,
+    mie_extinction: vec4<f32>,
+    absorption_extinction: vec4<f32>,
+    // path::ExtinctionEnvelope: Rayleigh, Mie, absorption coefficients.
+    ladder_largest: vec4<f32>,
+    ladder_smallest: vec4<f32>,
+    // Rayleigh, Mie, absorption (no layers: absent).
+    profiles: array<DensityProfile, 3>,
+    // RayQuadrature::levels_m, 4 per entry.
+    levels: array<vec4<f32>, LEVEL_VEC4S>,
+    // Gauss–Legendre rule: x = node on [−1, 1], y = weight.
+    rule: array<vec4<f32>, MAX_RULE>,
+    level_count: u32,
+    rule_order: u32,
+    max_segment_m: f32,
+}

@@ -77,8 +77,8 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
                 unit_from_mu_s(mu_s_t),
                 unit_from_azimuth_angle(sun_azimuth(mu_t, mu_s_t, x.nu, across)),
             ),
-            s * pc.rayleigh_scattering.xyz * profile_density(0u, w.at.h),
-            s * pc.mie_scattering.xyz * profile_density(1u, w.at.h),
+            s * medium.rayleigh_scattering.xyz * profile_density(0u, w.at.h),
+            s * medium.mie_scattering.xyz * profile_density(1u, w.at.h),
             shadow_weight(mu_s_t),
         );
     }

@@ -21,6 +21,6 @@ fn compute_single_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
         mie += s * profile_density(1u, w.at.h);
     }
     let e = atmosphere.solar_irradiance.xyz;
-    textureStore(out_3d_a, id, vec4<f32>(ray * e * pc.rayleigh_scattering.xyz, 1.0));
-    textureStore(out_3d_b, id, vec4<f32>(mie * e * pc.mie_scattering.xyz, 1.0));
+    textureStore(out_3d_a, id, vec4<f32>(ray * e * medium.rayleigh_scattering.xyz, 1.0));
+    textureStore(out_3d_b, id, vec4<f32>(mie * e * medium.mie_scattering.xyz, 1.0));
 }

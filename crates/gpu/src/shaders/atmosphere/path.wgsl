@@ -41,8 +41,8 @@ fn ray_cuts(r: f32, mu: f32, d: f32) -> Cuts {
         c.t[c.count] = -r_mu;
         c.count++;
     }
-    for (var i = 0u; i < pc.level_count; i++) {
-        let rl = atmosphere.bottom_radius + pc.levels[i / 4u][i % 4u];
+    for (var i = 0u; i < medium.level_count; i++) {
+        let rl = atmosphere.bottom_radius + medium.levels[i / 4u][i % 4u];
         let disc = r_mu * r_mu - (r - rl) * (r + rl);
         if disc < 0.0 {
             continue;
@@ -72,7 +72,7 @@ fn ray_cuts(r: f32, mu: f32, d: f32) -> Cuts {
 // Number of pieces [a, b] is split into (RayQuadrature: ≤ max_segment_m).
 // RayQuadrature::geometric_pieces.
 fn piece_count(a: f32, b: f32) -> u32 {
-    return max(u32(ceil((b - a) / pc.max_segment_m)), 1u);
+    return max(u32(ceil((b - a) / medium.max_segment_m)), 1u);
 }
 
 // path::ladder_piece_end (its constants come from Rust, in the prelude):
@@ -108,8 +108,8 @@ fn ladder_enter(w: ptr<function, PathWalk>, a: f32, b: f32) -> bool {
         return false;
     }
     let integrals = segment_density_integrals((*w).r, (*w).mu, (*w).rho2, a, b);
-    (*w).ladder.tau = dot(pc.ladder_largest.xyz, integrals);
-    (*w).ladder.shallowest += dot(pc.ladder_smallest.xyz, integrals);
+    (*w).ladder.tau = dot(medium.ladder_largest.xyz, integrals);
+    (*w).ladder.shallowest += dot(medium.ladder_smallest.xyz, integrals);
     (*w).ladder.max_len = (b - a) / f32(piece_count(a, b));
     return true;
 }
@@ -130,9 +130,9 @@ fn segment_density_integrals(r: f32, mu: f32, rho2: f32, t0: f32, t1: f32) -> ve
     let half = 0.5 * (t1 - t0);
     let mid = 0.5 * (t1 + t0);
     var sum = vec3<f32>(0.0);
-    for (var j = 0u; j < pc.rule_order; j++) {
-        let h = point_at(r, mu, rho2, mid + half * pc.rule[j].x).h;
-        sum += vec3<f32>(profile_density(0u, h), profile_density(1u, h), profile_density(2u, h)) * (half * pc.rule[j].y);
+    for (var j = 0u; j < medium.rule_order; j++) {
+        let h = point_at(r, mu, rho2, mid + half * medium.rule[j].x).h;
+        sum += vec3<f32>(profile_density(0u, h), profile_density(1u, h), profile_density(2u, h)) * (half * medium.rule[j].y);
     }
     return sum;
 }
@@ -142,9 +142,9 @@ fn segment_optical_depth(r: f32, mu: f32, rho2: f32, t0: f32, t1: f32) -> vec3<f
     let half = 0.5 * (t1 - t0);
     let mid = 0.5 * (t1 + t0);
     var tau = vec3<f32>(0.0);
-    for (var j = 0u; j < pc.rule_order; j++) {
-        let t = mid + half * pc.rule[j].x;
-        tau += extinction_at(point_at(r, mu, rho2, t).h) * (half * pc.rule[j].y);
+    for (var j = 0u; j < medium.rule_order; j++) {
+        let t = mid + half * medium.rule[j].x;
+        tau += extinction_at(point_at(r, mu, rho2, t).h) * (half * medium.rule[j].y);
     }
     return tau;
 }
@@ -236,12 +236,12 @@ fn path_walk(r: f32, mu: f32, rho2: f32, d: f32) -> PathWalk {
 // path::trace_path's next node.
 fn path_next(w: ptr<function, PathWalk>) -> bool {
     loop {
-        if (*w).open && (*w).node < pc.rule_order {
+        if (*w).open && (*w).node < medium.rule_order {
             let half = 0.5 * ((*w).t1 - (*w).t0);
             let mid = 0.5 * ((*w).t1 + (*w).t0);
-            let t = mid + half * pc.rule[(*w).node].x;
+            let t = mid + half * medium.rule[(*w).node].x;
             (*w).t = t;
-            (*w).weight = half * pc.rule[(*w).node].y;
+            (*w).weight = half * medium.rule[(*w).node].y;
             (*w).optical_depth = (*w).depth_before + segment_optical_depth((*w).r, (*w).mu, (*w).rho2, (*w).t0, t);
             (*w).at = point_at((*w).r, (*w).mu, (*w).rho2, t);
             (*w).node++;

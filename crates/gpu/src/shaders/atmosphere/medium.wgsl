@@ -8,10 +8,10 @@ fn layer_density(l: DensityLayer, h: f32) -> f32 {
 
 // DensityProfile::density (altitudes absolute, as Bruneton 2017).
 fn profile_density(i: u32, h: f32) -> f32 {
-    let n = pc.profiles[i].layer_count;
+    let n = medium.profiles[i].layer_count;
     var base = 0.0;
     for (var k = 0u; k < n; k++) {
-        let l = pc.profiles[i].layers[k];
+        let l = medium.profiles[i].layers[k];
         if k + 1u == n || h < base + l.width_m {
             return layer_density(l, h);
         }
@@ -22,7 +22,7 @@ fn profile_density(i: u32, h: f32) -> f32 {
 
 // AtmosphereParameters::extinction_at, m⁻¹.
 fn extinction_at(h: f32) -> vec3<f32> {
-    return pc.rayleigh_scattering.xyz * profile_density(0u, h)
-        + pc.mie_extinction.xyz * profile_density(1u, h)
-        + pc.absorption_extinction.xyz * profile_density(2u, h);
+    return medium.rayleigh_scattering.xyz * profile_density(0u, h)
+        + medium.mie_extinction.xyz * profile_density(1u, h)
+        + medium.absorption_extinction.xyz * profile_density(2u, h);
 }
