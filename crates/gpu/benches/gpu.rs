@@ -3,7 +3,9 @@
 //! with a message when there is no adapter. On lavapipe (a CPU) each
 //! iteration takes seconds.
 
+use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::presets::preset;
+use aresky_atmosphere::precompute::multiple::with_multiple_scattering;
 use aresky_atmosphere::precompute::PrecomputeSettings;
 use aresky_atmosphere::spectral::{visible_wavelengths_nm, SpectralAtmosphere};
 use aresky_atmosphere::tables::TableResolution;
@@ -11,7 +13,9 @@ use aresky_composite::synthetic::{sphere_frame, SphereFrameSpec};
 use aresky_composite::CompositeSettings;
 use aresky_gpu::timing::GpuTimer;
 use aresky_gpu::transfer::{output_texture, upload_depth, upload_rgb};
-use aresky_gpu::{AtmospherePass, GpuContext, GpuPrecomputer, PassConfig, PassInputs};
+use aresky_gpu::{
+    AtmospherePass, GpuAtmosphere, GpuContext, GpuPrecomputer, PassConfig, PassInputs,
+};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::time::{Duration, Instant};
 
@@ -87,58 +91,90 @@ fn gpu(c: &mut Criterion) {
             })
         },
     );
+    // The pass over the classic tables (single scattering read from them),
+    // and over tables of multiple scattering alone with single scattering
+    // integrated along each pixel's ray (the CPU's model, uploaded).
     let settings = PrecomputeSettings::with_orders(4);
     let atmosphere = precomputer.precompute(&mars, &settings).unwrap();
-    let pass = AtmospherePass::new(&ctx.device, &atmosphere, PassConfig::default()).unwrap();
-    for (w, h) in [(1920, 1080), (3840, 2160)] {
-        let frame = sphere_frame(&SphereFrameSpec {
-            altitude_m: 2.0,
-            pitch_deg: -5.0,
-            terrain_above_datum_m: -30.0,
-            ..SphereFrameSpec::new(w, h, mars.bottom_radius_m)
-        });
-        let color = upload_rgb(&ctx.device, &ctx.queue, w, h, &frame.color.data).unwrap();
-        let depth = upload_depth(&ctx.device, &ctx.queue, w, h, &frame.depth).unwrap();
-        let out = output_texture(&ctx.device, w as u32, h as u32);
-        let view = out.create_view(&Default::default());
-        let inputs = PassInputs {
-            color: &color,
-            depth: &depth,
-            normals: None,
-            camera: frame.camera,
-            planet: frame.planet,
-            settings: CompositeSettings::new(glam::DVec3::new(0.6, 0.2, 0.4)),
-        };
-        group.bench_function(format!("pass mars {w}x{h}"), |b| {
-            b.iter_custom(|iters| {
-                let mut total = Duration::ZERO;
-                for _ in 0..iters {
-                    let t = Instant::now();
-                    let mut encoder = ctx.device.create_command_encoder(&Default::default());
-                    pass.encode_timed(
-                        &mut encoder,
-                        &inputs,
-                        &view,
-                        timer.as_ref().map(|t| t.render_pass_writes()),
-                    )
-                    .unwrap();
-                    if let Some(tm) = &timer {
-                        tm.resolve(&mut encoder);
-                    }
-                    ctx.queue.submit([encoder.finish()]);
-                    ctx.wait().unwrap();
-                    total += match &timer {
-                        Some(tm) => {
-                            Duration::from_secs_f64(tm.read_ms(&ctx.device).unwrap() * 1e-3)
-                        }
-                        None => t.elapsed(),
-                    };
-                }
-                total
-            })
-        });
+    let classic = atmosphere.read_tables(&ctx.device, &ctx.queue).unwrap();
+    let integrated = AtmosphereModel::new(
+        mars.clone(),
+        with_multiple_scattering(&mars, classic, &settings).unwrap(),
+    );
+    let integrated = GpuAtmosphere::upload(&ctx.device, &ctx.queue, &integrated).unwrap();
+    for (label, atmosphere) in [("", &atmosphere), (" single integrated", &integrated)] {
+        let pass = AtmospherePass::new(&ctx.device, atmosphere, PassConfig::default()).unwrap();
+        for (w, h) in [(1920, 1080), (3840, 2160)] {
+            let name = format!("pass mars {w}x{h}{label}");
+            bench_pass(
+                &mut group,
+                &ctx,
+                timer.as_ref(),
+                &pass,
+                &name,
+                (w, h),
+                &mars,
+            );
+        }
     }
     group.finish();
+}
+
+/// The pass over a w × h synthetic frame from 2 m above Mars, with GPU
+/// timestamps where the adapter has them.
+fn bench_pass(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    ctx: &GpuContext,
+    timer: Option<&GpuTimer>,
+    pass: &AtmospherePass,
+    name: &str,
+    (w, h): (usize, usize),
+    mars: &aresky_atmosphere::params::AtmosphereParameters,
+) {
+    let frame = sphere_frame(&SphereFrameSpec {
+        altitude_m: 2.0,
+        pitch_deg: -5.0,
+        terrain_above_datum_m: -30.0,
+        ..SphereFrameSpec::new(w, h, mars.bottom_radius_m)
+    });
+    let color = upload_rgb(&ctx.device, &ctx.queue, w, h, &frame.color.data).unwrap();
+    let depth = upload_depth(&ctx.device, &ctx.queue, w, h, &frame.depth).unwrap();
+    let out = output_texture(&ctx.device, w as u32, h as u32);
+    let view = out.create_view(&Default::default());
+    let inputs = PassInputs {
+        color: &color,
+        depth: &depth,
+        normals: None,
+        camera: frame.camera,
+        planet: frame.planet,
+        settings: CompositeSettings::new(glam::DVec3::new(0.6, 0.2, 0.4)),
+    };
+    group.bench_function(name, |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                let t = Instant::now();
+                let mut encoder = ctx.device.create_command_encoder(&Default::default());
+                pass.encode_timed(
+                    &mut encoder,
+                    &inputs,
+                    &view,
+                    timer.map(|t| t.render_pass_writes()),
+                )
+                .unwrap();
+                if let Some(tm) = timer {
+                    tm.resolve(&mut encoder);
+                }
+                ctx.queue.submit([encoder.finish()]);
+                ctx.wait().unwrap();
+                total += match timer {
+                    Some(tm) => Duration::from_secs_f64(tm.read_ms(&ctx.device).unwrap() * 1e-3),
+                    None => t.elapsed(),
+                };
+            }
+            total
+        })
+    });
 }
 
 criterion_group!(benches, gpu);

@@ -7,7 +7,11 @@
 //!   atmosphere's constants;
 //! - [`AtmospherePass`]: the post-process over any renderer's colour and
 //!   depth (Collienne et al., section 5), the GPU twin of
-//!   `aresky_composite::composite` with the same inputs and steps.
+//!   `aresky_composite::composite` with the same inputs and steps;
+//! - [`medium`]: the medium its shaders walk rays through (bind group 0),
+//!   so that the pass integrates single scattering along each pixel's ray
+//!   as the CPU does, where the uploaded model holds tables of multiple
+//!   scattering alone ([`GpuAtmosphere::upload`]).
 //!
 //! The WGSL in `src/shaders/` mirrors the Rust functions of the same names
 //! (see the comments there); [`twin`] runs one of them over a grid of

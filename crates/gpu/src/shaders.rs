@@ -30,6 +30,7 @@ pub const ATMOSPHERE: Sources = sources!(
     "atmosphere/phase.wgsl",
     "atmosphere/medium.wgsl",
     "atmosphere/path.wgsl",
+    "atmosphere/single.wgsl",
     "atmosphere/sky.wgsl",
 );
 

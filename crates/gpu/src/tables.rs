@@ -88,6 +88,10 @@ pub(crate) struct AtmosphereUniform {
     sun_angular_radius: f32,
     mie_phase_model: u32,
     phase_points: u32,
+    /// 1 where the scattering textures hold multiple scattering alone
+    /// (`TableSet::multiple_scattering`) and the shaders integrate single
+    /// scattering per ray.
+    single_integrated: u32,
     scattering_dims: Vec4u,
     table_dims: Vec4u,
 }
@@ -97,7 +101,12 @@ fn v4(v: glam::DVec3) -> Vec4f {
 }
 
 impl AtmosphereUniform {
-    fn new(p: &AtmosphereParameters, res: &TableResolution, phase_points: u32) -> Self {
+    fn new(
+        p: &AtmosphereParameters,
+        res: &TableResolution,
+        phase_points: u32,
+        single_integrated: bool,
+    ) -> Self {
         let (model, [g, g2, alpha]) = PhaseCode::of(p);
         AtmosphereUniform {
             solar_irradiance: v4(p.solar_irradiance),
@@ -112,6 +121,7 @@ impl AtmosphereUniform {
             sun_angular_radius: p.sun_angular_radius_rad as f32,
             mie_phase_model: model as u32,
             phase_points,
+            single_integrated: single_integrated as u32,
             scattering_dims: Vec4u([
                 res.scattering_r as u32,
                 res.scattering_mu as u32,
@@ -155,6 +165,11 @@ pub struct GpuAtmosphere {
     pub order_contributions: Vec<f64>,
     /// `TableSet::extrapolated_tail`.
     pub extrapolated_tail: f64,
+    /// Whether `scattering` and `single_mie_scattering` hold multiple
+    /// scattering alone (`TableSet::multiple_scattering`) and the shaders
+    /// integrate single scattering along each ray, as the CPU's
+    /// `AtmosphereModel` does where its tables have that pair.
+    pub single_integrated: bool,
     /// The constants (WGSL `Atmosphere`) and the phase table; bound in
     /// `bind_group`.
     pub(crate) uniform: wgpu::Buffer,
@@ -351,12 +366,23 @@ pub(crate) fn table_sampler(device: &wgpu::Device) -> wgpu::Sampler {
 }
 
 impl GpuAtmosphere {
-    /// Empty tables of `resolution` for the atmosphere `params` (to be
-    /// filled by [`Self::write_tables`] or the GPU precomputation).
+    /// Empty classic tables of `resolution` for the atmosphere `params` (to
+    /// be filled by [`Self::write_tables`] or the GPU precomputation).
     pub fn new(
         device: &wgpu::Device,
         params: &AtmosphereParameters,
         resolution: &TableResolution,
+    ) -> Result<Self> {
+        Self::with_single(device, params, resolution, false)
+    }
+
+    /// [`Self::new`], for tables of multiple scattering alone where
+    /// `single_integrated` (then single scattering is integrated per ray).
+    fn with_single(
+        device: &wgpu::Device,
+        params: &AtmosphereParameters,
+        resolution: &TableResolution,
+        single_integrated: bool,
     ) -> Result<Self> {
         resolution
             .validate()
@@ -381,7 +407,12 @@ impl GpuAtmosphere {
             contents: bytemuck::cast_slice(&phase_data),
             usage: wgpu::BufferUsages::STORAGE,
         });
-        let uniform_data = AtmosphereUniform::new(params, resolution, phase_data.len() as u32);
+        let uniform_data = AtmosphereUniform::new(
+            params,
+            resolution,
+            phase_data.len() as u32,
+            single_integrated,
+        );
         let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("aresky atmosphere constants"),
             contents: &uniform_bytes(&uniform_data),
@@ -438,6 +469,7 @@ impl GpuAtmosphere {
             single_mie_scattering,
             order_contributions: Vec::new(),
             extrapolated_tail: 0.0,
+            single_integrated,
             uniform,
             phase,
             layout,
@@ -445,21 +477,29 @@ impl GpuAtmosphere {
         })
     }
 
-    /// Uploads a CPU-precomputed model.
+    /// Uploads a CPU-precomputed model: where it integrates single
+    /// scattering (`AtmosphereModel::integrates_single_scattering`), its
+    /// tables of multiple scattering alone, and the shaders integrate single
+    /// scattering as the CPU does; else the classic tables (5–10× less work
+    /// per pixel, 20–60 % wrong in twilight: `AtmosphereModel::classic`).
     pub fn upload(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         model: &AtmosphereModel,
     ) -> Result<Self> {
-        let mut a = Self::new(device, &model.params, &model.tables.resolution)?;
-        a.write_tables(queue, &model.tables);
+        let integrated = model.integrates_single_scattering();
+        let mut a = Self::with_single(device, &model.params, &model.tables.resolution, integrated)?;
+        a.write_tables(queue, &model.tables)?;
         a.order_contributions = model.tables.order_contributions.clone();
         a.extrapolated_tail = model.tables.extrapolated_tail;
         Ok(a)
     }
 
-    /// Copies a table set (of this resolution) into the textures.
-    pub fn write_tables(&self, queue: &wgpu::Queue, tables: &TableSet) {
+    /// Copies a table set (of this resolution) into the textures: its
+    /// classic scattering pair, or its pair of multiple scattering alone
+    /// where this atmosphere integrates single scattering (and `tables`
+    /// has that pair).
+    pub fn write_tables(&self, queue: &wgpu::Queue, tables: &TableSet) -> Result<()> {
         let write = |texture: &wgpu::Texture, data: &[f32]| {
             let size = texture.size();
             queue.write_texture(
@@ -473,17 +513,33 @@ impl GpuAtmosphere {
                 size,
             );
         };
+        let (rayleigh, mie) = match (&tables.multiple_scattering, self.single_integrated) {
+            (_, false) => (&tables.scattering, &tables.single_mie_scattering),
+            (Some(m), true) => (&m.rayleigh, &m.mie),
+            (None, true) => {
+                return Err(crate::Error::input(
+                    "tables",
+                    "have no table of multiple scattering alone, which this atmosphere integrating single scattering reads",
+                ))
+            }
+        };
         write(&self.optical_depth, &tables.optical_depth.data);
         write(&self.irradiance, &tables.irradiance.data);
-        write(&self.scattering, &tables.scattering.data);
-        write(
-            &self.single_mie_scattering,
-            &tables.single_mie_scattering.data,
-        );
+        write(&self.scattering, &rayleigh.data);
+        write(&self.single_mie_scattering, &mie.data);
+        Ok(())
     }
 
-    /// Reads the four tables back, with the order statistics.
+    /// Reads the four classic tables back, with the order statistics (an
+    /// error where the textures hold multiple scattering alone: the
+    /// classic pair is not on the GPU then).
     pub fn read_tables(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<TableSet> {
+        if self.single_integrated {
+            return Err(crate::Error::input(
+                "tables",
+                "hold multiple scattering alone (single scattering is integrated per ray); the classic tables are not on the GPU",
+            ));
+        }
         let rgb = |t: &wgpu::Texture| -> Result<Vec<f32>> {
             Ok(read_texture_rgba32f(device, queue, t)?
                 .iter()
@@ -563,6 +619,7 @@ mod tests {
             sun_angular_radius,
             mie_phase_model,
             phase_points,
+            single_integrated,
             scattering_dims,
             table_dims,
         });

@@ -8,7 +8,10 @@ use aresky_composite::synthetic::{sphere_frame, SphereFrameSpec};
 use aresky_composite::{composite, CompositeSettings, DepthConvention, Inputs, SurfaceMode};
 use aresky_gpu::test_context;
 use aresky_gpu::PassConfig;
-use common::{gpu_composite, gpu_composite_shadowed, gpu_pass, gpu_pass_with, psnr, small_model};
+use common::{
+    gpu_composite, gpu_composite_shadowed, gpu_pass, gpu_pass_with, integrated_model, psnr,
+    small_model,
+};
 use glam::{DVec3, DVec4};
 
 const W: usize = 96;
@@ -63,8 +66,14 @@ fn views() -> [(&'static str, SphereFrameSpec, DVec3); 3] {
 fn gpu_pass_matches_the_cpu_twin() {
     let Some(ctx) = test_context() else { return };
     println!("adapter: {}", ctx.describe());
-    for preset in ["mars-collienne", "mars"] {
-        let model = small_model(preset, 2);
+    // The classic tables, and tables of multiple scattering alone with
+    // single scattering integrated per ray (both sides).
+    let models = [
+        ("mars-collienne", small_model("mars-collienne", 2)),
+        ("mars", small_model("mars", 2)),
+        ("mars, single integrated", integrated_model("mars", 2)),
+    ];
+    for (preset, model) in models {
         let pass = gpu_pass(&ctx, model);
         for (name, spec, sun) in views() {
             for surface in [SurfaceMode::LitColor, SurfaceMode::Albedo] {

@@ -576,6 +576,141 @@ fn the_sky_radiance_matches_its_rust_twin() {
     );
 }
 
+/// Single scattering integrated along each ray (`evaluate::single`): the
+/// shadow's crossings and the integral from a camera at radius x (m), a
+/// view of zenith cosine y, the sun at zenith cosine z, view–sun cosine w,
+/// to the ray's nearest boundary; then the sky's radiance of a model that
+/// integrates it (tables of multiple scattering alone), twilight included.
+#[test]
+fn integrated_single_scattering_matches_its_rust_twin() {
+    let Some(ctx) = aresky_gpu::test_context() else {
+        return;
+    };
+    let model = common::integrated_model("mars", 2);
+    let atm = GpuAtmosphere::upload(&ctx.device, &ctx.queue, model).unwrap();
+    assert!(atm.single_integrated);
+    let shell = model.params.shell();
+    let bottom = model.params.bottom_radius_m;
+    // Rays from 2 m, 5 km and 60 km up, up and down, suns from 30° above
+    // to 15° below the horizon, views toward and away from the sun (ν from
+    // the view's and the sun's zenith angles and their azimuth).
+    let mut cases = Vec::new();
+    for alt in [2.0, 5_000.0, 60_000.0] {
+        for mu in [-0.6, -0.1, 0.02, 0.3, 0.9] {
+            for mu_s in [0.5, 0.1, -0.02, -0.1, -0.25] {
+                for az in [0.0f64, 60.0, 120.0, 180.0] {
+                    let (sv, ss) = ((1.0f64 - mu * mu).sqrt(), (1.0f64 - mu_s * mu_s).sqrt());
+                    let nu = mu * mu_s + sv * ss * az.to_radians().cos();
+                    cases.push([bottom + alt, mu, mu_s, nu]);
+                }
+            }
+        }
+    }
+    let to_boundary = |x: [f64; 4]| {
+        let ground = shell.ray_intersects_ground(x[0], x[1]);
+        shell.distance_to_nearest_boundary(x[0], x[1], ground)
+    };
+    // The crossings are roots of a quadratic in f32 from radii of 3.4e6 m:
+    // held to 1e-5 of the radius, and only where they exist on both sides
+    // (a graze within f32's resolution of the edge may have one on one).
+    let crossings = run_twin(
+        &ctx.device,
+        &ctx.queue,
+        &atm,
+        "let d = distance_to_nearest_boundary(x.x, x.y, ray_intersects_ground(x.x, x.y));
+        return vec4<f32>(shadow_crossings(x.x, x.y, x.z, x.w, d), 0.0, 0.0);",
+        &f32_rows(&cases),
+    )
+    .unwrap();
+    let mut found = 0;
+    for (x, g) in cases.iter().zip(&crossings) {
+        let cpu = aresky_atmosphere::evaluate::single::shadow_crossings(
+            x[0],
+            x[1],
+            x[2],
+            x[3],
+            bottom,
+            to_boundary(*x),
+        );
+        for (c, g) in cpu.iter().zip(g) {
+            if c.is_finite() && *g >= 0.0 {
+                found += 1;
+                assert!((c - *g as f64).abs() <= 1e-5 * bottom, "{x:?}: {c} vs {g}");
+            }
+        }
+    }
+    assert!(found >= 20, "only {found} crossings on both sides");
+    // The integral over the GPU's own ray length: a ray 3 m long from 2 m
+    // up has its length from radii of 3.4e6 m in f32 (0.25 m steps).
+    let rows = f32_rows(&cases);
+    let lengths = run_twin(
+        &ctx.device,
+        &ctx.queue,
+        &atm,
+        "return vec4<f32>(distance_to_nearest_boundary(x.x, x.y, ray_intersects_ground(x.x, x.y)), 0.0, 0.0, 0.0);",
+        &rows,
+    )
+    .unwrap();
+    let length_of = |x: [f64; 4]| {
+        let i = rows
+            .iter()
+            .position(|r| r.iter().zip(x).all(|(a, b)| *a as f64 == b))
+            .expect("a case's row");
+        lengths[i][0] as f64
+    };
+    // f32 along the ray's nodes (optical depths to e⁻¹⁰ and the sun's
+    // table): 1e-4 relative (measured on lavapipe: 1e-5), and 1e-9 of the
+    // noon zenith where the planet's shadow leaves almost nothing.
+    let noon = model.single_scattering(
+        bottom,
+        1.0,
+        1.0,
+        1.0,
+        shell.distance_to_top_boundary(bottom, 1.0),
+    );
+    check(
+        (&ctx, &atm),
+        "single_scattering",
+        "let d = distance_to_nearest_boundary(x.x, x.y, ray_intersects_ground(x.x, x.y));
+        return vec4<f32>(single_scattering(x.x, x.y, x.z, x.w, d), 0.0);",
+        &cases,
+        3,
+        Bound {
+            rel: 1e-4,
+            abs: 1e-9 * noon.max_element(),
+        },
+        |x| v3(model.single_scattering(x[0], x[1], x[2], x[3], length_of(x))),
+    );
+    // The sky functions add it: the sky's radiance under suns up to 12°
+    // below the horizon, as the_sky_radiance_matches_its_rust_twin (1e-4,
+    // measured 1e-5).
+    let cases: Vec<[f64; 4]> = (0..2 * 4 * 6 * 7)
+        .map(|i| {
+            let alt = [2.0, 10_000.0][i % 2];
+            let view = [10.0f64, 35.0, 60.0, 80.0][(i / 2) % 4].to_radians();
+            let sun = [20.0f64, 45.0, 70.0, 85.0, 95.0, 102.0][(i / 8) % 6].to_radians();
+            let az = (5.0 + 29.0 * (i / 48) as f64).to_radians();
+            [alt, view, sun, az]
+        })
+        .collect();
+    let noon = model.sky_radiance(DVec3::Z * bottom, DVec3::Z, DVec3::Z);
+    check(
+        (&ctx, &atm),
+        "sky_radiance (single scattering integrated)",
+        SKY_BODY,
+        &cases,
+        3,
+        Bound {
+            rel: 1e-4,
+            abs: 1e-9 * noon.radiance.max_element(),
+        },
+        |x| {
+            let (c, v, s) = sky_geometry(model, x);
+            v3(model.sky_radiance(c, v, s).radiance)
+        },
+    );
+}
+
 /// The display's tone curves, sRGB encoding and dither noise
 /// (`display.wgsl`, `aresky_frame::tonemap`).
 #[test]

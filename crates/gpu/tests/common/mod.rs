@@ -96,6 +96,28 @@ pub fn small_model(name: &str, orders: usize) -> &'static AtmosphereModel {
     })
 }
 
+/// [`small_model`] with its table of multiple scattering alone: a model
+/// that integrates single scattering along each ray, on either device.
+pub fn integrated_model(name: &str, orders: usize) -> &'static AtmosphereModel {
+    static MODELS: OnceLock<Mutex<HashMap<(String, usize), &'static AtmosphereModel>>> =
+        OnceLock::new();
+    let classic = small_model(name, orders);
+    let mut models = MODELS.get_or_init(Default::default).lock().unwrap();
+    models.entry((name.to_string(), orders)).or_insert_with(|| {
+        let s = PrecomputeSettings {
+            resolution: TableResolution::small(),
+            ..PrecomputeSettings::with_orders(orders)
+        };
+        let t = aresky_atmosphere::precompute::multiple::with_multiple_scattering(
+            &classic.params,
+            classic.tables.clone(),
+            &s,
+        )
+        .unwrap();
+        Box::leak(Box::new(AtmosphereModel::new(classic.params.clone(), t)))
+    })
+}
+
 /// Composites `frame` with the GPU pass and reads the result back.
 pub fn gpu_composite(
     ctx: &GpuContext,

@@ -204,6 +204,10 @@ struct PathWalk {
     t1: f32,
     // Whether a piece is being walked (false before the first interval).
     open: bool,
+    // The end of the ladder's piece that [t0, t1] is part of, and at most
+    // two distances where that piece is split further (negative: none).
+    piece_end: f32,
+    splits: vec2<f32>,
     ladder: Ladder,
     // Optical depth from the origin to t0 (per channel).
     depth_before: vec3<f32>,
@@ -218,7 +222,15 @@ struct PathWalk {
 // path::scattering_segments and path::trace_path begin: the walk of the ray
 // (r, μ) over [0, d].
 fn path_walk(r: f32, mu: f32, rho2: f32, d: f32) -> PathWalk {
+    return path_walk_split(r, mu, rho2, d, vec2<f32>(-1.0));
+}
+
+// path_walk with the ladder's pieces split at the distances `splits`
+// (negative: none), as evaluate::single's split_at splits
+// path::scattering_segments' pieces before path::trace_path.
+fn path_walk_split(r: f32, mu: f32, rho2: f32, d: f32, splits: vec2<f32>) -> PathWalk {
     var w: PathWalk;
+    w.splits = splits;
     w.r = r;
     w.mu = mu;
     w.rho2 = rho2;
@@ -229,6 +241,20 @@ fn path_walk(r: f32, mu: f32, rho2: f32, d: f32) -> PathWalk {
     w.ladder = Ladder(0.0, 0.0, 0.0, 0.0);
     w.depth_before = vec3<f32>(0.0);
     return w;
+}
+
+// The end of the walk's next piece from t0: the first split inside
+// (t0, piece_end), else piece_end (the pieces of evaluate::single's
+// split_at).
+fn split_end(w: ptr<function, PathWalk>) -> f32 {
+    var end = (*w).piece_end;
+    for (var i = 0u; i < 2u; i++) {
+        let s = (*w).splits[i];
+        if s > (*w).t0 && s < end {
+            end = s;
+        }
+    }
+    return end;
 }
 
 // Moves the walk to its next node; false after the last (the ray's end,
@@ -249,13 +275,21 @@ fn path_next(w: ptr<function, PathWalk>) -> bool {
         }
         let b = (*w).cuts.t[(*w).interval + 1u];
         if (*w).open {
-            // The piece is done: on to the interval's next, or past it.
+            // The piece is done: on to the rest of the ladder's piece, the
+            // interval's next piece, or past it.
             (*w).depth_before += segment_optical_depth((*w).r, (*w).mu, (*w).rho2, (*w).t0, (*w).t1);
+            if (*w).t1 < (*w).piece_end {
+                (*w).t0 = (*w).t1;
+                (*w).t1 = split_end(w);
+                (*w).node = 0u;
+                continue;
+            }
             if (*w).t1 < b {
                 let a = (*w).cuts.t[(*w).interval];
                 (*w).piece++;
                 (*w).t0 = (*w).t1;
-                (*w).t1 = ladder_next(w, (*w).t0, a, b);
+                (*w).piece_end = ladder_next(w, (*w).t0, a, b);
+                (*w).t1 = split_end(w);
                 (*w).node = 0u;
                 continue;
             }
@@ -278,7 +312,8 @@ fn path_next(w: ptr<function, PathWalk>) -> bool {
         (*w).open = true;
         (*w).piece = 0u;
         (*w).t0 = a;
-        (*w).t1 = ladder_next(w, a, a, b_next);
+        (*w).piece_end = ladder_next(w, a, a, b_next);
+        (*w).t1 = split_end(w);
         (*w).node = 0u;
     }
     // Not reached (every way out of the loop returns); naga asks for it.

@@ -60,6 +60,8 @@ fn enter(camera_in: vec3<f32>, view: vec3<f32>, sun: vec3<f32>) -> RayInAtmosphe
     );
 }
 
+// The classic tables' pair, or where single scattering is integrated
+// (integrates_single_scattering) the pair of multiple scattering alone.
 struct ScatteringPair {
     // Rayleigh single + all multiple orders divided by the Rayleigh phase.
     rayleigh: vec3<f32>,
@@ -115,11 +117,13 @@ fn sky_radiance(camera: vec3<f32>, view_in: vec3<f32>, sun_in: vec3<f32>) -> Sky
         transmittance = transmittance_to_top(ray.r, ray.mu);
     }
     let s = combined_scattering(ray.r, ray.mu, ray.mu_s, ray.nu, ray.across, ground);
-    return SkySample(apply_phases(s, ray.nu), transmittance);
+    let d = distance_to_nearest_boundary(ray.r, ray.mu, ground);
+    return SkySample(apply_phases(s, ray.nu) + integrated_single(ray.r, ray.mu, ray.mu_s, ray.nu, d), transmittance);
 }
 
 // AtmosphereModel::scattering_to_distance: the paper's rough-terrain
-// correction (section 5.2), L(x) − T(x, p) L(p).
+// correction (section 5.2), L(x) − T(x, p) L(p), for the tables' part;
+// single scattering over [0, d] itself where it is integrated.
 fn scattering_to_distance(r: f32, mu: f32, mu_s: f32, nu: f32, across: f32, d_in: f32) -> SkySample {
     let ground = ray_intersects_ground(r, mu);
     var d = d_in;
@@ -136,7 +140,7 @@ fn scattering_to_distance(r: f32, mu: f32, mu_s: f32, nu: f32, across: f32, d_in
         max(s0.rayleigh - t * s1.rayleigh, vec3<f32>(0.0)),
         max(s0.mie - t * s1.mie, vec3<f32>(0.0))
     );
-    return SkySample(apply_phases(s, nu), t);
+    return SkySample(apply_phases(s, nu) + integrated_single(r, mu, mu_s, nu, d), t);
 }
 
 // AtmosphereModel::lift_above_ground: translates a segment dipping below

@@ -18,6 +18,9 @@ struct Atmosphere {
     // A PHASE_* code (tables::PhaseCode).
     mie_phase_model: u32,
     phase_points: u32,
+    // 1 where the scattering tables hold multiple scattering alone and
+    // single scattering is integrated per ray (atmosphere/single.wgsl).
+    single_integrated: u32,
     // Scattering table sizes (r, μ, μs, ν).
     scattering_dims: vec4<u32>,
     // Transmittance (μ, r) and irradiance (μs, r) table sizes.
