@@ -202,7 +202,7 @@ pub(crate) fn irradiance_texture_size(r: &TableResolution) -> [u32; 3] {
 /// Refuses a resolution whose textures this device cannot hold (wgpu
 /// would fail validation with a panic): the scattering table's 3D texture
 /// is (μs · ν) × μ × r texels.
-fn check_texture_limits(device: &wgpu::Device, r: &TableResolution) -> Result<()> {
+pub(crate) fn check_texture_limits(device: &wgpu::Device, r: &TableResolution) -> Result<()> {
     let limits = device.limits();
     let too_big = |what: &str, size: [u32; 3], max: u32| -> Result<()> {
         match size.iter().any(|&n| n > max) {

@@ -49,8 +49,12 @@ pub struct DensityQuadrature {
     /// (5.6°) the truncated part of Martian dust's forward peak (8–22 %) left
     /// the aureole of a low sun 6–17 % dark in blue (the validation report).
     pub polar: usize,
-    /// Azimuths of the incoming field over 2π, even (Bruneton: 32); as many
-    /// as polar cells (see [`DensityQuadrature::truncation_angle`]).
+    /// Azimuths of the incoming field over 2π, even (Bruneton: 32). 128
+    /// here, twice the polar cells: a low sun's aureole is narrow in
+    /// azimuth, and at 64 the density of a dusty sky 2° up, 120° from a sun
+    /// 85° was +1.3–4.0 % (Rayleigh part) and +0.8–8.9 % (Mie part) at its
+    /// texels against a brute-force sphere integral, within ±1.1 % at 128
+    /// (`density_study`; the resolution study's eighth round).
     pub azimuth: usize,
     /// Sub-samples per polar cell when integrating the phase kernels.
     pub kernel_polar_subsamples: usize,
@@ -63,7 +67,7 @@ impl Default for DensityQuadrature {
     fn default() -> Self {
         DensityQuadrature {
             polar: 64,
-            azimuth: 64,
+            azimuth: 128,
             kernel_polar_subsamples: 4,
             kernel_azimuth_samples: 256,
         }
@@ -82,8 +86,9 @@ impl DensityQuadrature {
     /// 3.9 / 9.1, 3.6 / 7.6, 4.5 / 6.1 and 9.5 / 11.2 %; at τ 2 and 5, 2
     /// cells beat 1.25 under a low sun (3.6 / 10.5 against 11.8 / 14.7 %)
     /// and by day in the storm (25.0 / 32.0 against 28.9 / 35.9 %). The
-    /// azimuths must be as many as the polar cells: 64 × 32 left 13 / 19 %
-    /// by day.
+    /// azimuths must be at least as many as the polar cells: 64 × 32 left
+    /// 13 / 19 % by day (twice as many resolve a low sun's aureole in
+    /// azimuth, [`DensityQuadrature::azimuth`]).
     pub fn truncation_angle(&self, tau: f64) -> f64 {
         let cells = 1.25 + 0.75 * (tau - 1.0).clamp(0.0, 1.0);
         cells * PI / self.polar as f64

@@ -469,6 +469,8 @@ impl GpuPrecomputer {
         settings
             .validate()
             .map_err(|e| Error::input("precompute settings", e.to_string()))?;
+        // The tables' textures first: what every use of them needs.
+        crate::tables::check_texture_limits(&self.device, &settings.resolution)?;
         let q = &settings.density;
         if q.polar > MAX_POLAR || q.azimuth / 2 > MAX_MODES {
             return Err(Error::input(

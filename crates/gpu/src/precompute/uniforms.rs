@@ -11,7 +11,7 @@ use aresky_frame::gpu::layout::{ShaderType, Vec4f};
 use bytemuck::Zeroable;
 
 pub(super) const MAX_POLAR: usize = 64;
-pub(super) const MAX_MODES: usize = 32;
+pub(super) const MAX_MODES: usize = 64;
 /// μs texels the constants hold (`tables::MAX_SCATTERING_AXES`).
 const MAX_MU_S: usize = aresky_atmosphere::tables::MAX_SCATTERING_AXES[2];
 
