@@ -298,19 +298,20 @@ pub(crate) fn atmosphere_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout 
         count: None,
     };
     let tex = |binding, dim| texture(binding, dim, false);
+    let uniform = |binding| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: vis,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    };
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("aresky atmosphere"),
         entries: &[
-            wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: vis,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            },
+            uniform(0),
             tex(1, wgpu::TextureViewDimension::D2),
             tex(2, wgpu::TextureViewDimension::D2),
             texture(3, wgpu::TextureViewDimension::D3, filtering),
@@ -335,16 +336,7 @@ pub(crate) fn atmosphere_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout 
                 }),
                 count: None,
             },
-            wgpu::BindGroupLayoutEntry {
-                binding: 7,
-                visibility: vis,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            },
+            uniform(7),
         ],
     })
 }
