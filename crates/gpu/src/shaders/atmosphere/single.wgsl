@@ -11,6 +11,7 @@
 fn shadow_crossings(r: f32, mu: f32, mu_s: f32, nu: f32, d: f32) -> vec2<f32> {
     var out = vec2<f32>(-1.0);
     let a = 1.0 - nu * nu;
+    // (The CPU's 1e-12 is below f32's resolution of 1 − ν².)
     if a <= 1e-6 {
         return out;
     }
