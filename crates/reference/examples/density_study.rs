@@ -25,6 +25,7 @@ use aresky_atmosphere::physics::phase::rayleigh_phase;
 use aresky_atmosphere::precompute::medium::CpuMedium;
 use aresky_atmosphere::precompute::order_chain::ChainParams;
 use aresky_atmosphere::precompute::path::{trace_path, ExtinctionEnvelope, PathNode};
+use aresky_atmosphere::precompute::phase_convolution::PhaseConvolution;
 use aresky_atmosphere::precompute::quadrature::{gauss_legendre, RayQuadrature};
 use aresky_atmosphere::precompute::radiance::PreviousOrder;
 use aresky_atmosphere::precompute::scattering_density::{
@@ -183,33 +184,9 @@ impl Twin {
             .reduce(|| (DVec3::ZERO, DVec3::ZERO), |a, b| (a.0 + b.0, a.1 + b.1))
     }
 
-    /// (p ⊛ p)(cos γ) = ∫ p(v·ω) p(ω·s) dω with v·s = cos γ, p the twin's
-    /// normalised aerosol phase (polar pieces refined at 0 and γ, 1440
-    /// azimuths).
-    fn phase_convolution(&self, gamma: f64) -> DVec3 {
-        let p = &self.params;
-        let mut cuts = vec![0.0, 0.01, 0.03, 0.08, 0.2, 0.5, 1.2, PI];
-        cuts.extend([-0.2, -0.08, -0.03, -0.01, 0.0, 0.01, 0.03, 0.08, 0.2].map(|d| gamma + d));
-        cuts.retain(|c| (0.0..=PI).contains(c));
-        cuts.sort_by(f64::total_cmp);
-        cuts.dedup_by(|a, b| (*a - *b).abs() < 1e-6);
-        let (x, w) = gauss_legendre(48);
-        let n_az = 1440;
-        let d_phi = 2.0 * PI / n_az as f64;
-        let mut sum = DVec3::ZERO;
-        for c in cuts.windows(2) {
-            let (a, b) = (c[0], c[1]);
-            for (x, w) in x.iter().zip(&w) {
-                let th = 0.5 * (a + b) + 0.5 * (b - a) * x;
-                let p1 = p.mie_phase(th.cos()) * (0.5 * (b - a) * w * th.sin() * d_phi);
-                for k in 0..n_az {
-                    let phi = (k as f64 + 0.5) * d_phi;
-                    let c = th.sin() * phi.cos() * gamma.sin() + th.cos() * gamma.cos();
-                    sum += p1 * p.mie_phase(c);
-                }
-            }
-        }
-        sum
+    /// p ⊛ p of the twin's aerosol phase (`precompute::phase_convolution`).
+    fn phase_convolution(&self) -> PhaseConvolution {
+        PhaseConvolution::new(|mu| self.params.mie_phase(mu), 400, 4096, 3601)
     }
 }
 
@@ -370,6 +347,7 @@ fn density(twin: &Twin) {
         );
     }
     println!();
+    let kernel = twin.phase_convolution();
     println!("| ground, μ_v {mu_v:.4}: sun, azimuth (between ν texels) | F_M interpolated in ν vs brute force: plain | ÷ p | ÷ p ⊛ p |");
     println!("|---|---|---|---|");
     for (j, lo, az) in [
@@ -391,7 +369,7 @@ fn density(twin: &Twin) {
             (mu_v * mu_s + s * deg.to_radians().cos()).acos()
         };
         let phase = |deg: f64| twin.params.mie_phase(gamma(deg).cos());
-        let conv = |deg: f64| twin.phase_convolution(gamma(deg));
+        let conv = |deg: f64| kernel.at(gamma(deg).cos());
         let over = |k: &dyn Fn(f64) -> DVec3| (fa / k(a) * (1.0 - f) + fb / k(b) * f) * k(az);
         println!(
             "| {:.2}°, {az}° ({a:.1}–{b:.1}°) | {} | {} | {} |",

@@ -14,6 +14,7 @@ pub mod multiple;
 pub mod multiple_scattering;
 pub mod order_chain;
 pub mod path;
+pub mod phase_convolution;
 pub mod quadrature;
 pub mod radiance;
 pub mod scattering_density;
