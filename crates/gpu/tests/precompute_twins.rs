@@ -3,7 +3,7 @@
 //! run_precompute_twin`): the density profiles, the extinction, the ray's
 //! points, the ladder of pieces, the optical depth, the path walk that every
 //! scattering integral goes through, the table texels and the kernels' view
-//! weights, each over a grid of inputs on the GPU (lavapipe in CI) against
+//! weights and Mie shape, each over a grid of inputs on the GPU (lavapipe in CI) against
 //! the Rust function in f64.
 //!
 //! The bound is a relative error of 1e-5 where the function is well
@@ -17,7 +17,9 @@ use aresky_atmosphere::precompute::path::{
     ladder_piece_end, optical_depth, scattering_segments, trace_path, ExtinctionEnvelope,
 };
 use aresky_atmosphere::precompute::quadrature::{RayQuadrature, Segment};
-use aresky_atmosphere::precompute::scattering_density::view_weights;
+use aresky_atmosphere::precompute::scattering_density::{
+    view_weights, PhaseKernels, ScatteringDensity,
+};
 use aresky_atmosphere::precompute::PrecomputeSettings;
 use aresky_atmosphere::tables::parameterization::{clamp_nu, cos_azimuth_from_unit};
 use aresky_atmosphere::tables::TableResolution;
@@ -532,6 +534,34 @@ fn texel_functions_match_their_rust_twins() {
         |x| {
             let (i, f) = view_weights(views, x[0]);
             [i as f64, f as f64, 0.0, 0.0]
+        },
+    );
+    // density_texel_nu and mie_shape_at (the kernels' p ⊛ p, read
+    // linearly in the angle: acos_poly's 2e-6 rad against a shape that
+    // changes by at most ~60 × its value a radian at a dusty peak).
+    let kernels = PhaseKernels::compute(bench.params(), &bench.settings.density);
+    let shape = kernels.mie_shape();
+    let angles: Vec<[f64; 4]> = (0..=90)
+        .flat_map(|i| {
+            [-0.95, -0.3, 0.2, 0.9].map(|mu_v| {
+                let phi = std::f64::consts::PI * i as f64 / 90.0;
+                [mu_v, 0.4, phi.cos(), (2.0 * i as f64 / 90.0 - 1.0)]
+            })
+        })
+        .collect();
+    bench.check(
+        "density_texel_nu, mie_shape_at",
+        "let k = mie_shape_at(x.w);
+    return vec4<f32>(density_texel_nu(x.x, x.y, x.z), k.x, k.y, k.z);",
+        &angles,
+        4,
+        Bound {
+            rel: 3e-4,
+            abs: 1e-6,
+        },
+        |x| {
+            let k = shape.at(x[3]);
+            [ScatteringDensity::texel_nu(x[0], x[1], x[2]), k.x, k.y, k.z]
         },
     );
 }

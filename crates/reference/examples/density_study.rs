@@ -29,7 +29,7 @@ use aresky_atmosphere::precompute::phase_convolution::PhaseConvolution;
 use aresky_atmosphere::precompute::quadrature::{gauss_legendre, RayQuadrature};
 use aresky_atmosphere::precompute::radiance::PreviousOrder;
 use aresky_atmosphere::precompute::scattering_density::{
-    compute_scattering_density, DensityGroup, GroundIrradiance, PhaseKernels,
+    compute_scattering_density, DensityGroup, GroundIrradiance, PhaseKernels, ScatteringDensity,
 };
 use aresky_atmosphere::precompute::{precompute, scattering_grid, PrecomputeSettings};
 use aresky_atmosphere::tables::lookup::transmittance_along_ray;
@@ -57,6 +57,10 @@ struct Twin {
     grid: ScatteringGrid,
     f_r: Table4D,
     f_m: Table4D,
+    /// F_M at the texels, to be interpolated as it is.
+    f_m_plain: Table4D,
+    /// What the table's F_M is divided by (order 2: p ⊛ p).
+    f_m_shape: Option<PhaseConvolution>,
 }
 
 impl Twin {
@@ -92,9 +96,29 @@ impl Twin {
                 .map(|i| density.table.data[6 * (i / 3) + o + i % 3])
                 .collect(),
         };
+        // F_M as the density held it before it was stored ÷ its shape
+        // (the shape multiplied back at each texel's own ν).
+        let mut f_m_plain = split(3);
+        if let Some(shape) = density.mie_shape.as_ref().map(|s| &s[0]) {
+            let [_, n_mu, n_mus, n_nu] = dims;
+            for (i, texel) in f_m_plain.data.chunks_exact_mut(3).enumerate() {
+                let (imu, imus, inu) = ((i / (n_nu * n_mus)) % n_mu, (i / n_nu) % n_mus, i % n_nu);
+                let nu = ScatteringDensity::texel_nu(
+                    grid.density_texel_mu(imu),
+                    grid.texel_mu_s(imus),
+                    cos_azimuth_from_unit(inu as f64 / (n_nu - 1) as f64),
+                );
+                let k = shape.at(nu);
+                for (c, v) in texel.iter_mut().enumerate() {
+                    *v *= k[c] as f32;
+                }
+            }
+        }
         Twin {
             f_r: split(0),
             f_m: split(3),
+            f_m_plain,
+            f_m_shape: density.mie_shape.and_then(|mut s| s.pop()),
             params: twin,
             settings,
             single,
@@ -111,7 +135,8 @@ impl Twin {
         let sn = self
             .grid
             .mu_s_nu_weights_across(mu_v, mu_s, nu, -sin_s * phi_v.sin());
-        (self.f_r.sample(&rm, &sn), self.f_m.sample(&rm, &sn))
+        let shape = self.f_m_shape.as_ref().map_or(DVec3::ONE, |s| s.at(nu));
+        (self.f_r.sample(&rm, &sn), self.f_m.sample(&rm, &sn) * shape)
     }
 
     /// F_R, F_M by brute force: the sphere integral of the exact single
@@ -192,7 +217,7 @@ impl Twin {
 
 /// The twin's order 2: its S table at the camera and its J₂ integrated
 /// along the view ray, against the twin's truth of order 2.
-fn rays(params: &AtmosphereParameters, twin: &Twin) {
+fn rays(params: &AtmosphereParameters, twin: &Twin, sweep: bool) {
     let p = &twin.params;
     let one = AtmosphereModel::new(p.clone(), twin.single.clone());
     let two = AtmosphereModel::new(
@@ -203,8 +228,9 @@ fn rays(params: &AtmosphereParameters, twin: &Twin) {
     let quad = RayQuadrature::new(p, twin.settings.scattering_gauss_order);
     let envelope = ExtinctionEnvelope::of(&[p]);
     let shell = p.shell();
-    // ∫ T J₂ dt from the camera (moved to the top if outside) along `view`.
-    let along = |camera: DVec3, view: DVec3, sun: DVec3| -> DVec3 {
+    // ∫ T J₂ dt from the camera (moved to the top if outside) along `view`,
+    // F_M interpolated ÷ its shape (`shaped`) or as it is.
+    let along = |camera: DVec3, view: DVec3, sun: DVec3, shaped: bool| -> DVec3 {
         let (mut camera, view) = (camera, view.normalize());
         let top = p.top_radius_m;
         if camera.length() > top {
@@ -234,12 +260,47 @@ fn rays(params: &AtmosphereParameters, twin: &Twin) {
                 let mu_s_n = ((r * mu_s + n.t * nu) / n.r).clamp(-1.0, 1.0);
                 let rm = twin.grid.density_r_mu_weights(n.r, n.mu);
                 let sn = twin.grid.mu_s_nu_weights_across(n.mu, mu_s_n, nu, across);
+                let f_m = match (shaped, &twin.f_m_shape) {
+                    (true, Some(s)) => twin.f_m.sample(&rm, &sn) * s.at(nu),
+                    _ => twin.f_m_plain.sample(&rm, &sn),
+                };
                 let j = b_r * n.rayleigh_density * twin.f_r.sample(&rm, &sn)
-                    + b_m * n.mie_density * twin.f_m.sample(&rm, &sn);
+                    + b_m * n.mie_density * f_m;
                 n.transmittance() * n.weight * j
             })
             .sum()
     };
+    if sweep {
+        // S against ∫ J₂ dt across the azimuth from the sun, 2 m, sun 85°,
+        // 2° up: where the table's ν texels fall, and between them.
+        let n_nu = twin.grid.dims[3];
+        let texels: Vec<String> = (0..n_nu)
+            .map(|i| {
+                let c = cos_azimuth_from_unit(i as f64 / (n_nu - 1) as f64);
+                format!("{:.1}", c.acos().to_degrees())
+            })
+            .collect();
+        println!("ν texels' azimuths (°): {}", texels.join(", "));
+        println!("| azimuth | S table vs ∫ J₂ dt |");
+        println!("|---|---|");
+        for az in (0..=60).map(|i| 3.0 * i as f64) {
+            let case = Case {
+                camera: Camera::Ground { altitude_m: 2.0 },
+                sun_zenith_deg: 85.0,
+                view: View::Horizon {
+                    elevation_deg: 2.0,
+                    azimuth_deg: az,
+                },
+            };
+            let g = case.geometry(params);
+            let at = |m: &AtmosphereModel| m.sky_radiance(g.camera, g.view, g.sun).radiance;
+            println!(
+                "| {az}° | {} |",
+                percent(at(&two) - at(&one), along(g.camera, g.view, g.sun, true))
+            );
+        }
+        return;
+    }
     let truth = Reference::new(p.clone());
     let rule = StopRule {
         rel_error: 0.01,
@@ -267,8 +328,8 @@ fn rays(params: &AtmosphereParameters, twin: &Twin) {
         (Camera::Orbit { altitude_m: 400e3 }, 75.0, limb),
         (ground, 45.0, View::Zenith),
     ];
-    println!("| case | twin's truth, order 2: σ | S table vs truth | ∫ J₂ dt vs truth |");
-    println!("|---|---:|---|---|");
+    println!("| case | twin's truth, order 2: σ | S table vs truth | ∫ J₂ dt vs truth: F_M as it is | ÷ p ⊛ p |");
+    println!("|---|---:|---|---|---|");
     for (i, (camera, sun_zenith_deg, view)) in cases.into_iter().enumerate() {
         let case = Case {
             camera,
@@ -280,11 +341,12 @@ fn rays(params: &AtmosphereParameters, twin: &Twin) {
         let at = |m: &AtmosphereModel| m.sky_radiance(g.camera, g.view, g.sun).radiance;
         let order_2 = t.orders[1];
         println!(
-            "| {} | {:.1} % | {} | {} |",
+            "| {} | {:.1} % | {} | {} | {} |",
             case.id().replace(" | ", ", "),
             100.0 * (t.orders_standard_error[1] / order_2).max_element(),
             percent(at(&two) - at(&one), order_2),
-            percent(along(g.camera, g.view, g.sun), order_2),
+            percent(along(g.camera, g.view, g.sun, false), order_2),
+            percent(along(g.camera, g.view, g.sun, true), order_2),
         );
     }
 }
@@ -387,7 +449,8 @@ fn main() {
     let params = preset(name).expect("preset");
     let twin = Twin::new(&params);
     match args.get(2).map_or("rays", String::as_str) {
-        "rays" => rays(&params, &twin),
+        "rays" => rays(&params, &twin, false),
+        "sweep" => rays(&params, &twin, true),
         "density" => density(&twin),
         other => eprintln!("unknown study {other:?}: rays or density"),
     }

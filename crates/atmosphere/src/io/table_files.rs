@@ -30,8 +30,10 @@ use std::path::{Path, PathBuf};
 /// where the recipe derives them, `precompute::multiple`; 10: the same
 /// layout, but the scattering density lies on its own μ axis, uniform in
 /// the view angle, `ScatteringGrid::density_texel_mu`, so the orders ≥ 2
-/// of dusty tables differ).
-pub const FORMAT_VERSION: u32 = 10;
+/// of dusty tables differ; 11: the same layout, but order 2's density
+/// holds its Mie part ÷ p ⊛ p, `ScatteringDensity::mie_shape`, so the
+/// orders ≥ 2 of dusty tables differ).
+pub const FORMAT_VERSION: u32 = 11;
 pub const MANIFEST: &str = "manifest.json";
 
 /// The most a `.npy` header may add to its data (the format pads it to

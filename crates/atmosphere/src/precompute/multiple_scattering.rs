@@ -9,6 +9,11 @@
 //! factors, into a (μs, ν) slice of J's three channels per group that
 //! every texel of the row reads with its own (μs, ν) weights (one lookup
 //! for all wavelength groups: they lie side by side).
+//!
+//! Order 2's density holds F_M ÷ K(ν), K = p ⊛ p
+//! (`ScatteringDensity::mie_shape`): its Mie part is then looked up apart
+//! and multiplied by K at the ray's ν, L₂ = ∫ T β_R ρ_R F_R dt +
+//! K(ν) ⊙ ∫ T β_M ρ_M (F_M / K) dt.
 
 use super::medium::{compute_rows, CpuMedium};
 use super::path::{trace_path, ExtinctionEnvelope, PathNode};
@@ -93,24 +98,30 @@ pub fn compute_multiple_scattering(
             .flat_map(|&mu_s| (0..n_nu).map(move |inu| grid.texel_sun_across(inu, mu_s)))
             .collect();
         let texels = n_mus * n_nu;
-        let mut slice = vec![0.0f32; texels * 3 * groups];
-        let mut ln_slice = vec![0.0f32; texels * 3 * groups];
+        // The density's Mie part apart from the rest where it is stored
+        // ÷ its shape in ν (order 2): each part is looked up alone, and
+        // the Mie part times the shape at the ray's ν at the end.
+        let mut parts = vec![Part::new(texels * 3 * groups)];
+        if density.mie_shape.is_some() {
+            parts.push(Part::new(texels * 3 * groups));
+        }
         // One lookup's ln J, every group's channels.
         let mut ln_acc = vec![0.0f32; 3 * groups];
         let mut scratch = vec![0.0f32; 6 * groups];
-        let mut l = vec![0.0f32; texels * 3 * groups];
         // The sun zenith cosine at the node, and the (μs, ν) units there.
         let mut mu_s_t = vec![0.0; texels];
         let (mut x_mu_s, mut x_nu) = (vec![0.0; texels], vec![0.0; texels]);
         for (j, n) in nodes.iter().enumerate() {
             let c = 3 * groups * j..3 * groups * (j + 1);
+            let (whole, mie) = parts.split_at_mut(1);
             weighted_slice_into(
                 density,
                 &n.rm,
                 &c_r[c.clone()],
                 &c_m[c],
                 &mut scratch,
-                &mut slice,
+                &mut whole[0].slice,
+                mie.first_mut().map(|p| p.slice.as_mut_slice()),
             );
             let inv_r = 1.0 / n.r;
             for ((m, &mu_s), &nu) in mu_s_t.iter_mut().zip(&mu_s_row).zip(&nu_values) {
@@ -127,29 +138,49 @@ pub fn compute_multiple_scattering(
             // Each texel's lookup blends linear and geometric (μs, ν)
             // interpolation by the sun's height there
             // (`Table4D::sample_in_mu_s_nu`); ln J only if some need it.
-            let mut logged = false;
-            for (((l, &xs), &xn), &mu_s) in l
-                .chunks_exact_mut(3 * groups)
-                .zip(&x_mu_s)
-                .zip(&x_nu)
-                .zip(&mu_s_t)
-            {
-                let sn = grid.mu_s_nu_weights_from_units(xs, xn);
-                let g = shadow_weight(mu_s) as f32;
-                if g < 1.0 {
-                    add_bilinear(&slice, n_nu, &sn, 1.0 - g, l);
-                }
-                if g > 0.0 {
-                    if !logged {
-                        to_log(&slice, &mut ln_slice);
-                        logged = true;
+            for part in &mut parts {
+                let mut logged = false;
+                for (((l, &xs), &xn), &mu_s) in part
+                    .l
+                    .chunks_exact_mut(3 * groups)
+                    .zip(&x_mu_s)
+                    .zip(&x_nu)
+                    .zip(&mu_s_t)
+                {
+                    let sn = grid.mu_s_nu_weights_from_units(xs, xn);
+                    let g = shadow_weight(mu_s) as f32;
+                    if g < 1.0 {
+                        add_bilinear(&part.slice, n_nu, &sn, 1.0 - g, l);
                     }
-                    add_geometric(&ln_slice, n_nu, &sn, g, &mut ln_acc, l);
+                    if g > 0.0 {
+                        if !logged {
+                            to_log(&part.slice, &mut part.ln_slice);
+                            logged = true;
+                        }
+                        add_geometric(&part.ln_slice, n_nu, &sn, g, &mut ln_acc, l);
+                    }
+                }
+            }
+        }
+        // The Mie part times its shape at each texel's ν (constant along
+        // the ray).
+        if let (Some(shapes), [whole, mie]) = (&density.mie_shape, parts.as_mut_slice()) {
+            for ((l, lm), &nu) in whole
+                .l
+                .chunks_exact_mut(3 * groups)
+                .zip(mie.l.chunks_exact(3 * groups))
+                .zip(&nu_values)
+            {
+                for ((l, lm), shape) in l.chunks_exact_mut(3).zip(lm.chunks_exact(3)).zip(shapes) {
+                    let k = shape.at(nu).as_vec3().to_array();
+                    for c in 0..3 {
+                        l[c] += lm[c] * k[c];
+                    }
                 }
             }
         }
         // [texel][group][channel] → rows [group][texel][channel]
-        for (texel, l) in l.chunks_exact(3 * groups).enumerate() {
+        for (texel, l) in parts[0].l.chunks_exact(3 * groups).enumerate() {
             for (g, l) in l.chunks_exact(3).enumerate() {
                 let o = g * row + 3 * texel;
                 rows[o..o + 3].copy_from_slice(l);
@@ -158,14 +189,33 @@ pub fn compute_multiple_scattering(
     })
 }
 
+/// One part of the density looked up along a ray: its weighted slice at
+/// the node, that slice's logarithm, and every texel's sum so far.
+struct Part {
+    slice: Vec<f32>,
+    ln_slice: Vec<f32>,
+    l: Vec<f32>,
+}
+
+impl Part {
+    fn new(len: usize) -> Self {
+        Part {
+            slice: vec![0.0; len],
+            ln_slice: vec![0.0; len],
+            l: vec![0.0; len],
+        }
+    }
+}
+
 /// The density at a node, weighted by the node's factors and summed over
 /// scatterers, as a (μs, ν) slice: slice[texel][group · 3 + channel] =
 /// Σ over the four (r, μ) taps of w · (c_R F_R + c_M F_M), with `c_r` and
 /// `c_m` the node's factors in the density's channel order (`slice` is
-/// overwritten). A texel's contribution is then a bilinear lookup in the
-/// slice: its (μs, ν) weights are the only per-texel work. `scratch`
-/// holds one tap's weighted factors (2 · `c_r.len()` values; the caller's,
-/// so that the per-node call allocates nothing).
+/// overwritten); the Mie part into `slice_m` instead where given. A
+/// texel's contribution is then a bilinear lookup in the slice: its
+/// (μs, ν) weights are the only per-texel work. `scratch` holds one tap's
+/// weighted factors (2 · `c_r.len()` values; the caller's, so that the
+/// per-node call allocates nothing).
 fn weighted_slice_into(
     density: &ScatteringDensity,
     rm: &RMuWeights,
@@ -173,6 +223,7 @@ fn weighted_slice_into(
     c_m: &[f32],
     scratch: &mut [f32],
     slice: &mut [f32],
+    mut slice_m: Option<&mut [f32]>,
 ) {
     let table = &density.table;
     let [_, n_mu, n_mus, n_nu] = table.dims;
@@ -180,6 +231,9 @@ fn weighted_slice_into(
     let half = k / 2;
     let len = n_mus * n_nu * k;
     slice.fill(0.0);
+    if let Some(s) = slice_m.as_deref_mut() {
+        s.fill(0.0);
+    }
     let (fr, fmu) = (rm.fr as f32, rm.fmu as f32);
     let (wc_r, wc_m) = scratch[..2 * half].split_at_mut(half);
     for (dr, wr) in [(0, 1.0 - fr), (1, fr)] {
@@ -194,10 +248,26 @@ fn weighted_slice_into(
             }
             let o = ((rm.ir + dr) * n_mu + rm.imu + dm) * len;
             let rows = table.data[o..o + len].chunks_exact(k);
-            for (out, f) in slice.chunks_exact_mut(half).zip(rows) {
-                let (f_r, f_m) = f.split_at(half);
-                for i in 0..half {
-                    out[i] += wc_r[i] * f_r[i] + wc_m[i] * f_m[i];
+            match slice_m.as_deref_mut() {
+                None => {
+                    for (out, f) in slice.chunks_exact_mut(half).zip(rows) {
+                        let (f_r, f_m) = f.split_at(half);
+                        for i in 0..half {
+                            out[i] += wc_r[i] * f_r[i] + wc_m[i] * f_m[i];
+                        }
+                    }
+                }
+                Some(slice_m) => {
+                    let outs = slice
+                        .chunks_exact_mut(half)
+                        .zip(slice_m.chunks_exact_mut(half));
+                    for ((out, out_m), f) in outs.zip(rows) {
+                        let (f_r, f_m) = f.split_at(half);
+                        for i in 0..half {
+                            out[i] += wc_r[i] * f_r[i];
+                            out_m[i] += wc_m[i] * f_m[i];
+                        }
+                    }
                 }
             }
         }

@@ -17,8 +17,19 @@
 //! tests' analytic case.
 
 use super::quadrature::gauss_legendre;
+use crate::params::AtmosphereParameters;
+use crate::physics::phase::PhaseArgument;
 use glam::DVec3;
 use std::f64::consts::PI;
+
+/// Angles of [`PhaseConvolution::mie_shape`], 0.1° apart: a δ-M-truncated
+/// peak is at least 1.25 density cells (3.5°) wide.
+pub const MIE_SHAPE_POINTS: usize = 1801;
+
+/// Legendre moments of [`PhaseConvolution::mie_shape`]: within 0.1 % of a
+/// direct sphere integral for the truncated Martian dust (`density_study`
+/// used 400).
+const MIE_SHAPE_MOMENTS: usize = 400;
 
 /// Legendre moments χ_l = 2π ∫₋₁¹ p(μ) P_l(μ) dμ, l < `count`, of a phase
 /// function per channel (sr⁻¹), by Gauss–Legendre quadrature on `nodes`
@@ -69,6 +80,38 @@ impl PhaseConvolution {
             })
             .collect();
         PhaseConvolution { values }
+    }
+
+    /// The shape the order-2 density's Mie part is stored divided by
+    /// (`scattering_density::ScatteringDensity::mie_shape`): p ⊛ p of the
+    /// aerosol phase of `params` (interpolated linearly in its tables, as
+    /// the density's kernels read it) on [`MIE_SHAPE_POINTS`] angles, held
+    /// above a floor of 10⁻³ of the isotropic 1/(4π) (the truncated
+    /// Legendre series may dip below 0 far from a peak). 1 everywhere
+    /// where there is no aerosol: the division is then none.
+    pub fn mie_shape(params: &AtmosphereParameters) -> Self {
+        if params.mie.is_none() {
+            return PhaseConvolution {
+                values: vec![DVec3::ONE; 2],
+            };
+        }
+        let mut shape = Self::new(
+            |mu| params.mie_phase_linear_at(&PhaseArgument::new(mu)),
+            MIE_SHAPE_MOMENTS,
+            4096,
+            MIE_SHAPE_POINTS,
+        );
+        let floor = 1e-3 / (4.0 * PI);
+        for v in &mut shape.values {
+            *v = v.max(DVec3::splat(floor));
+        }
+        shape
+    }
+
+    /// The values on angles θ_i = π i / (n − 1), sr⁻¹ per channel (what
+    /// the GPU uploads; its `mie_shape_at` reads them as [`Self::at`]).
+    pub fn values(&self) -> &[DVec3] {
+        &self.values
     }
 
     /// (p ⊛ p)(ν), sr⁻¹ per channel, ν the cosine of the angle between the

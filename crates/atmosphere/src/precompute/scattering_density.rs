@@ -27,6 +27,7 @@
 //! dusty Mars's forward peak). Energy: with L ≡ 1, F = Σ_k B_k0 = ∫ p dω.
 
 use super::irradiance::compute_direct_irradiance;
+use super::phase_convolution::PhaseConvolution;
 use super::radiance::PreviousOrder;
 use crate::params::AtmosphereParameters;
 use crate::physics::phase::{rayleigh_phase, PhaseArgument};
@@ -104,12 +105,14 @@ impl DensityQuadrature {
 pub const KERNEL_VIEWS_PER_CELL: usize = 8;
 
 /// Phase kernels B_km(μ_v) on a grid of view zenith angles: per k, m, four
-/// values (Rayleigh, Mie per channel).
+/// values (Rayleigh, Mie per channel); and the shape the order-2 density's
+/// Mie part is stored divided by.
 pub struct PhaseKernels {
     polar: usize,
     modes: usize,
     views: usize,
     data: Vec<[f32; 4]>,
+    mie_shape: PhaseConvolution,
 }
 
 impl PhaseKernels {
@@ -243,6 +246,7 @@ impl PhaseKernels {
                 polar,
                 modes,
                 views,
+                mie_shape: PhaseConvolution::mie_shape(groups[g]),
                 data: view_blocks
                     .iter()
                     .skip(g)
@@ -278,6 +282,23 @@ impl PhaseKernels {
         &self.data
     }
 
+    /// p ⊛ p of the group's aerosol phase
+    /// (`PhaseConvolution::mie_shape`): what the order-2 density's Mie
+    /// part is divided by.
+    pub fn mie_shape(&self) -> &PhaseConvolution {
+        &self.mie_shape
+    }
+
+    /// What the GPU uploads after [`Self::data`]: the Mie shape's values
+    /// (rgb, 0) on its angles.
+    pub fn mie_shape_data(&self) -> Vec<[f32; 4]> {
+        self.mie_shape
+            .values()
+            .iter()
+            .map(|v| [v.x as f32, v.y as f32, v.z as f32, 0.0])
+            .collect()
+    }
+
     /// (polar cells, azimuthal modes, view nodes).
     pub fn shape(&self) -> (usize, usize, usize) {
         (self.polar, self.modes, self.views)
@@ -311,8 +332,27 @@ pub enum GroundIrradiance<'a> {
 /// (radiance convolved with a normalised phase function). On the
 /// scattering grid's r, μs and ν texels, with its own μ axis
 /// (`ScatteringGrid::density_texel_mu`, even in angle).
+///
+/// Order 2's F_M is stored ÷ p ⊛ p of the chain's aerosol phase at each
+/// texel's ν, `mie_shape` (per group), and multiplied back at the ν of the
+/// ray that reads it: lit by single scattering, it is about p ⊛ p, whose
+/// peak its 14 ν texels cannot follow (interpolated as it is, +5–19 % 95–
+/// 150° from a sun 85° on `mars`; ÷ p ⊛ p, −1.9…0 %: the resolution
+/// study's eighth round). Later orders are lit by broader fields, where
+/// the division would put 1 / (p ⊛ p)'s peak between the texels instead.
 pub struct ScatteringDensity {
     pub table: Table4DChannels,
+    /// Each group's shape F_M is divided by, or None (orders ≥ 3).
+    pub mie_shape: Option<Vec<PhaseConvolution>>,
+}
+
+impl ScatteringDensity {
+    /// The texel's ν: cos of the angle between the view (zenith cosine
+    /// `mu_v`) and the sun (`mu_s`) at the azimuth cosine `cos_phi`.
+    pub fn texel_nu(mu_v: f64, mu_s: f64, cos_phi: f64) -> f64 {
+        let s = ((1.0 - mu_v * mu_v) * (1.0 - mu_s * mu_s)).max(0.0).sqrt();
+        (mu_v * mu_s + s * cos_phi).clamp(-1.0, 1.0)
+    }
 }
 
 /// An incoming polar cell of the density's sphere integral at one radius.
@@ -351,9 +391,13 @@ pub fn compute_scattering_density(
     let dphi = 2.0 * PI / q.azimuth as f64;
     let bottom = groups[0].params.bottom_radius_m;
     let channels = 6 * n_groups;
+    // Order 2 (lit by single scattering) is stored ÷ p ⊛ p.
+    let shaped = matches!(groups[0].previous, PreviousOrder::Single { .. });
     let mut out = ScatteringDensity {
         table: Table4DChannels::new(grid.dims, channels),
+        mie_shape: shaped.then(|| groups.iter().map(|g| g.kernels.mie_shape.clone()).collect()),
     };
+    let shapes = out.mie_shape.clone();
     // cos(mφ_l) of the incoming azimuths, shared by all table points.
     let half_az = q.azimuth / 2;
     let cos_in: Vec<f64> = (0..half_az)
@@ -369,8 +413,10 @@ pub fn compute_scattering_density(
     // each texel's own azimuth (not recovered from its ν, which loses it
     // near 0 and π in f32), by the Chebyshev recurrence.
     let mut cos_m = vec![0.0f32; n_nu * modes];
-    for (inu, cos_m) in cos_m.chunks_exact_mut(modes).enumerate() {
-        let cos_phi = cos_azimuth_from_unit(inu as f64 / (n_nu - 1) as f64);
+    let cos_phi_nu: Vec<f64> = (0..n_nu)
+        .map(|inu| cos_azimuth_from_unit(inu as f64 / (n_nu - 1) as f64))
+        .collect();
+    for (cos_m, &cos_phi) in cos_m.chunks_exact_mut(modes).zip(&cos_phi_nu) {
         let (mut c0, mut c1) = (1.0, cos_phi);
         for c in cos_m.iter_mut() {
             *c = c0 as f32;
@@ -500,7 +546,12 @@ pub fn compute_scattering_density(
                                 fr += *gr * c;
                                 fm += *gm * c;
                             }
-                            let (fr, fm) = (fr.max(Vec4::ZERO), fm.max(Vec4::ZERO));
+                            let (fr, mut fm) = (fr.max(Vec4::ZERO), fm.max(Vec4::ZERO));
+                            if let Some(shapes) = &shapes {
+                                let nu = ScatteringDensity::texel_nu(mu_v, mu_s, cos_phi_nu[inu]);
+                                let k = shapes[g].at(nu).as_vec3();
+                                fm /= Vec4::new(1.0, k.x, k.y, k.z);
+                            }
                             let o = channels * ((imu * n_mus + imus) * n_nu + inu) + 3 * g;
                             f_block[o..o + 3].copy_from_slice(&[fr.y, fr.z, fr.w]);
                             let o = o + 3 * n_groups;

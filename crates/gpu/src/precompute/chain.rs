@@ -45,6 +45,15 @@ pub(super) struct GpuSingle {
     mie: wgpu::Texture,
 }
 
+/// One group's scattering density (`ScatteringDensity::table`'s layout),
+/// the order it is of and the kernels whose Mie shape its order-2 Mie part
+/// is divided by (the multiple-scattering step multiplies it back).
+pub(super) struct GpuDensity {
+    buffer: wgpu::Buffer,
+    order: u32,
+    kernels: Arc<wgpu::Buffer>,
+}
+
 pub(super) struct GpuChain<'a> {
     gpu: &'a GpuPrecomputer,
     settings: &'a PrecomputeSettings,
@@ -280,7 +289,7 @@ impl GpuChain<'_> {
         kernels: &Arc<wgpu::Buffer>,
         source: Source<'_, Self>,
         ground: Ground<'_, Self>,
-    ) -> Result<wgpu::Buffer> {
+    ) -> Result<GpuDensity> {
         let gpu = self.gpu;
         let order = Self::order_of(source);
         // The shader takes direct sunlight on the ground exactly at order 2.
@@ -339,7 +348,11 @@ impl GpuChain<'_> {
             },
             [res.scattering_mu_s as u32, res.scattering_r as u32, 1],
         );
-        Ok(density)
+        Ok(GpuDensity {
+            buffer: density,
+            order,
+            kernels: kernels.clone(),
+        })
     }
 
     fn indirect_irradiance_one(
@@ -394,17 +407,19 @@ impl GpuChain<'_> {
     fn multiple_scattering_one(
         &mut self,
         m: &GpuMedium,
-        density: &wgpu::Buffer,
+        density: &GpuDensity,
     ) -> Result<wgpu::Texture> {
         let gpu = self.gpu;
         let out = texture_3d(&gpu.device, "aresky delta multiple", self.scattering_size());
-        let u = self.uniform(m, 3)?;
+        // The density's order: order 2's holds its Mie part ÷ p ⊛ p.
+        let u = self.uniform(m, density.order)?;
         self.dispatch(
             &gpu.pipelines.multiple,
             &m.group,
             &Step {
                 uniform: Some(&u),
-                density: Some(density),
+                kernels: Some(&density.kernels),
+                density: Some(&density.buffer),
                 out_3d_a: Some(&out),
                 ..Default::default()
             },
@@ -506,7 +521,7 @@ impl OrderBackend for GpuChain<'_> {
     type Single = Vec<GpuSingle>;
     type Radiance = Vec<wgpu::Texture>;
     type Irradiance = Vec<wgpu::Texture>;
-    type Density = Vec<wgpu::Buffer>;
+    type Density = Vec<GpuDensity>;
     type Kernels = Vec<Arc<wgpu::Buffer>>;
     const CHEAP_TOTALS: bool = false;
 
@@ -543,7 +558,7 @@ impl OrderBackend for GpuChain<'_> {
         kernels: &Vec<Arc<wgpu::Buffer>>,
         source: Source<'_, Self>,
         ground: Ground<'_, Self>,
-    ) -> Result<Vec<wgpu::Buffer>> {
+    ) -> Result<Vec<GpuDensity>> {
         m.iter()
             .enumerate()
             .map(|(g, medium)| {
@@ -566,7 +581,7 @@ impl OrderBackend for GpuChain<'_> {
     fn multiple_scattering(
         &mut self,
         m: &Vec<GpuMedium>,
-        density: &Vec<wgpu::Buffer>,
+        density: &Vec<GpuDensity>,
     ) -> Result<Vec<wgpu::Texture>> {
         m.iter()
             .zip(density)

@@ -26,6 +26,7 @@ use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::medium::check_same_geometry;
 use aresky_atmosphere::precompute::order_chain::compute_orders;
 use aresky_atmosphere::precompute::path::ExtinctionEnvelope;
+use aresky_atmosphere::precompute::phase_convolution::MIE_SHAPE_POINTS;
 use aresky_atmosphere::precompute::scattering_density::PhaseKernels;
 use aresky_atmosphere::precompute::{KernelKey, PrecomputeSettings, Progress, Stage};
 use std::sync::{Arc, Mutex};
@@ -413,11 +414,14 @@ impl GpuPrecomputer {
             return buffer;
         }
         let kernels = PhaseKernels::compute(chain, &settings.density);
+        // The kernels, then their Mie shape (the shaders' mie_shape_at).
+        let mut data = kernels.data().to_vec();
+        data.extend(kernels.mie_shape_data());
         let buffer = Arc::new(
             self.device
                 .create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: Some("aresky phase kernels"),
-                    contents: bytemuck::cast_slice(kernels.data()),
+                    contents: bytemuck::cast_slice(&data),
                     usage: wgpu::BufferUsages::STORAGE,
                 }),
         );
@@ -435,7 +439,8 @@ impl GpuPrecomputer {
     /// The bind groups a twin of a precomputation function reads
     /// (`twin::run_precompute_twin`): `atmosphere`'s whole group 0, and a
     /// step of order `order` of `atmosphere.params` alone in group 1 (its
-    /// rays cut by its own extinction), with no textures of its own.
+    /// rays cut by its own extinction), with its phase kernels and no
+    /// textures of its own.
     pub(crate) fn twin_groups(
         &self,
         atmosphere: &GpuAtmosphere,
@@ -451,8 +456,10 @@ impl GpuPrecomputer {
         let envelope = aresky_atmosphere::precompute::path::ExtinctionEnvelope::of(&[params]);
         let medium = MediumUniform::new(params, &quad, &envelope)?.buffer(&self.device);
         let u = self.uniform(&PrecomputeUniform::new(params, settings, order));
+        let kernels = self.kernels(params, settings);
         let step = self.step_group(&Step {
             uniform: Some(&u),
+            kernels: Some(&kernels),
             ..Default::default()
         });
         Ok([
@@ -496,7 +503,8 @@ impl GpuPrecomputer {
             ("density field", field_bytes(r, q)),
             (
                 "phase kernels",
-                (16 * PhaseKernels::view_count(q) * q.polar * (q.azimuth / 2)) as u64,
+                (16 * (PhaseKernels::view_count(q) * q.polar * (q.azimuth / 2) + MIE_SHAPE_POINTS))
+                    as u64,
             ),
         ];
         for (what, bytes) in buffers {

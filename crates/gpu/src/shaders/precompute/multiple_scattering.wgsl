@@ -12,7 +12,8 @@ fn load_density(ir: u32, imu: u32, imus: u32, inu: u32) -> array<f32, 6> {
 // multiple_scattering::weighted_slice_into, add_bilinear, to_log and
 // add_geometric at one lookup: the density weighted by the node's factors,
 // c_r ⊙ F_R + c_m ⊙ F_M, linear in (r, μ) and in (μs, ν) linear blended with
-// geometric by `geometric`.
+// geometric by `geometric`. With c_r or c_m zero, one part alone (order 2
+// looks its Mie part up apart: ScatteringDensity::mie_shape).
 fn weighted_density_in_mu_s_nu(rm: RMuWeights, sn: MuSNuWeights, c_r: vec3<f32>, c_m: vec3<f32>, geometric: f32) -> vec3<f32> {
     var ln = vec3<f32>(0.0);
     var lin = vec3<f32>(0.0);
@@ -61,6 +62,10 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
     // every node (parameterization::sun_azimuth).
     let across = texel_sun_across(x.inu, x.mu_s);
     var l = vec3<f32>(0.0);
+    // Order 2's density holds its Mie part ÷ p ⊛ p: that part is looked
+    // up alone and multiplied back at the ray's ν.
+    let shaped = pc.order == 2u;
+    var l_m = vec3<f32>(0.0);
     var w = path_walk(x.r, x.mu, x.rho2, distance_to_nearest_boundary(x.r, x.mu, x.ground));
     while path_next(&w) {
         let r_t = w.at.r;
@@ -71,16 +76,23 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
         }
         let s = exp(-w.optical_depth) * w.weight;
         let mu_s_t = clamp((x.r * x.mu_s + w.t * x.nu) / r_c, -1.0, 1.0);
-        l += weighted_density_in_mu_s_nu(
-            density_r_mu_weights(r_c, mu_t),
-            mu_s_nu_weights_from_units(
-                unit_from_mu_s(mu_s_t),
-                unit_from_azimuth_angle(sun_azimuth(mu_t, mu_s_t, x.nu, across)),
-            ),
-            s * medium.rayleigh_scattering.xyz * profile_density(0u, w.at.h),
-            s * medium.mie_scattering.xyz * profile_density(1u, w.at.h),
-            shadow_weight(mu_s_t),
+        let rm = density_r_mu_weights(r_c, mu_t);
+        let sn = mu_s_nu_weights_from_units(
+            unit_from_mu_s(mu_s_t),
+            unit_from_azimuth_angle(sun_azimuth(mu_t, mu_s_t, x.nu, across)),
         );
+        let c_r = s * medium.rayleigh_scattering.xyz * profile_density(0u, w.at.h);
+        let c_m = s * medium.mie_scattering.xyz * profile_density(1u, w.at.h);
+        let g = shadow_weight(mu_s_t);
+        if shaped {
+            l += weighted_density_in_mu_s_nu(rm, sn, c_r, vec3<f32>(0.0), g);
+            l_m += weighted_density_in_mu_s_nu(rm, sn, vec3<f32>(0.0), c_m, g);
+        } else {
+            l += weighted_density_in_mu_s_nu(rm, sn, c_r, c_m, g);
+        }
+    }
+    if shaped {
+        l += l_m * mie_shape_at(x.nu);
     }
     textureStore(out_3d_a, id, vec4<f32>(l, 1.0));
 }

@@ -10,6 +10,24 @@ fn kernel_view_weights(views: u32, mu_v: f32) -> vec2<f32> {
     return vec2<f32>(i, x - i);
 }
 
+// PhaseConvolution::at of the kernels' Mie shape (PhaseKernels::mie_shape,
+// uploaded after the kernels): p ⊛ p at ν, linear in the angle.
+fn mie_shape_at(nu: f32) -> vec3<f32> {
+    let first = pc.kernel_views * pc.density_polar * (pc.density_azimuth / 2u);
+    let n = arrayLength(&kernels) - first;
+    let x = acos_poly(clamp(nu, -1.0, 1.0)) / PI * f32(n - 1u);
+    let i = min(u32(floor(x)), n - 2u);
+    let f = x - f32(i);
+    return mix(kernels[first + i].xyz, kernels[first + i + 1u].xyz, f);
+}
+
+// ScatteringDensity::texel_nu: ν of the view (μ_v) and the sun (μs) at the
+// azimuth cosine cos φ.
+fn density_texel_nu(mu_v: f32, mu_s: f32, cos_phi: f32) -> f32 {
+    let s = safe_sqrt((1.0 - mu_v * mu_v) * (1.0 - mu_s * mu_s));
+    return clamp(mu_v * mu_s + s * cos_phi, -1.0, 1.0);
+}
+
 // The first part of scattering_density::compute_scattering_density: the
 // incoming field of the table point (r, μs) = (id.z, id.y) in polar cell
 // k = id.x, as a cosine series in azimuth.
@@ -114,7 +132,11 @@ fn compute_scattering_density(
             }
             let o = 6u * (((ir * n_mu + imu) * dims.z + imus) * n_nu + inu);
             let pr = max(fr, vec3<f32>(0.0));
-            let pm = max(fm, vec3<f32>(0.0));
+            var pm = max(fm, vec3<f32>(0.0));
+            // Order 2's Mie part ÷ p ⊛ p (ScatteringDensity::mie_shape).
+            if pc.order == 2u {
+                pm /= mie_shape_at(density_texel_nu(mu_v, mu_s, cos_phi));
+            }
             density[o] = pr.x;
             density[o + 1u] = pr.y;
             density[o + 2u] = pr.z;
