@@ -229,8 +229,9 @@ fn rays(params: &AtmosphereParameters, twin: &Twin, sweep: bool) {
     let envelope = ExtinctionEnvelope::of(&[p]);
     let shell = p.shell();
     // ∫ T J₂ dt from the camera (moved to the top if outside) along `view`,
-    // F_M interpolated ÷ its shape (`shaped`) or as it is.
-    let along = |camera: DVec3, view: DVec3, sun: DVec3, shaped: bool| -> DVec3 {
+    // F_M interpolated ÷ its shape (`shaped`) or as it is: the Rayleigh
+    // density's part and the Mie density's.
+    let parts = |camera: DVec3, view: DVec3, sun: DVec3, shaped: bool| -> (DVec3, DVec3) {
         let (mut camera, view) = (camera, view.normalize());
         let top = p.top_radius_m;
         if camera.length() > top {
@@ -264,11 +265,17 @@ fn rays(params: &AtmosphereParameters, twin: &Twin, sweep: bool) {
                     (true, Some(s)) => twin.f_m.sample(&rm, &sn) * s.at(nu),
                     _ => twin.f_m_plain.sample(&rm, &sn),
                 };
-                let j = b_r * n.rayleigh_density * twin.f_r.sample(&rm, &sn)
-                    + b_m * n.mie_density * f_m;
-                n.transmittance() * n.weight * j
+                let w = n.transmittance() * n.weight;
+                (
+                    w * b_r * n.rayleigh_density * twin.f_r.sample(&rm, &sn),
+                    w * b_m * n.mie_density * f_m,
+                )
             })
-            .sum()
+            .fold((DVec3::ZERO, DVec3::ZERO), |a, b| (a.0 + b.0, a.1 + b.1))
+    };
+    let along = |camera: DVec3, view: DVec3, sun: DVec3, shaped: bool| {
+        let (r, m) = parts(camera, view, sun, shaped);
+        r + m
     };
     if sweep {
         // S against ∫ J₂ dt across the azimuth from the sun, 2 m, sun 85°,
@@ -281,9 +288,11 @@ fn rays(params: &AtmosphereParameters, twin: &Twin, sweep: bool) {
             })
             .collect();
         println!("ν texels' azimuths (°): {}", texels.join(", "));
-        println!("| azimuth | S table vs ∫ J₂ dt |");
-        println!("|---|---|");
-        for az in (0..=60).map(|i| 3.0 * i as f64) {
+        // ∫ J₂ dt at the ν texels about each azimuth, interpolated in ν as
+        // the S table is (÷ p_R), and with its Mie density's part ÷ p ⊛ p.
+        println!("| azimuth | S table vs ∫ J₂ dt | ∫ J₂ dt of the ν texels, interpolated ÷ p_R | Rayleigh part ÷ p_R, Mie part ÷ p ⊛ p |");
+        println!("|---|---|---|---|");
+        let geometry = |az: f64| {
             let case = Case {
                 camera: Camera::Ground { altitude_m: 2.0 },
                 sun_zenith_deg: 85.0,
@@ -292,11 +301,42 @@ fn rays(params: &AtmosphereParameters, twin: &Twin, sweep: bool) {
                     azimuth_deg: az,
                 },
             };
-            let g = case.geometry(params);
+            case.geometry(params)
+        };
+        let shape = twin.f_m_shape.as_ref().expect("a dusty twin's order 2 is shaped");
+        let azimuths: Vec<f64> = (0..n_nu)
+            .map(|i| cos_azimuth_from_unit(i as f64 / (n_nu - 1) as f64).acos().to_degrees())
+            .collect();
+        for az in (0..=60).map(|i| 3.0 * i as f64) {
+            let g = geometry(az);
             let at = |m: &AtmosphereModel| m.sky_radiance(g.camera, g.view, g.sun).radiance;
+            let exact = along(g.camera, g.view, g.sun, true);
+            // The texels about az (azimuths fall with the index).
+            let i = (0..n_nu - 1)
+                .find(|&i| azimuths[i + 1] <= az)
+                .unwrap_or(n_nu - 2);
+            let x = |deg: f64| unit_from_azimuth_angle(deg.to_radians());
+            let (a, b) = (azimuths[i], azimuths[i + 1]);
+            let f = (x(az) - x(a)) / (x(b) - x(a));
+            let nu = |deg: f64| {
+                let g = geometry(deg);
+                g.view.normalize().dot(g.sun.normalize())
+            };
+            let part = |deg: f64| {
+                let g = geometry(deg);
+                parts(g.camera, g.view, g.sun, true)
+            };
+            let ((ra, ma), (rb, mb)) = (part(a), part(b));
+            let p_r = |deg: f64| rayleigh_phase(nu(deg));
+            let k = |deg: f64| shape.at(nu(deg));
+            let lerp = |u: DVec3, v: DVec3| u * (1.0 - f) + v * f;
+            let plain = lerp((ra + ma) / p_r(a), (rb + mb) / p_r(b)) * p_r(az);
+            let split = lerp(ra / p_r(a), rb / p_r(b)) * p_r(az) + lerp(ma / k(a), mb / k(b)) * k(az);
             println!(
-                "| {az}° | {} |",
-                percent(at(&two) - at(&one), along(g.camera, g.view, g.sun, true))
+                "| {az}° | {} | {} | {} |",
+                percent(at(&two) - at(&one), exact),
+                percent(plain, exact),
+                percent(split, exact)
             );
         }
         return;
