@@ -281,12 +281,14 @@ fn rays(params: &AtmosphereParameters, twin: &Twin, sweep: bool) {
         // S against ∫ J₂ dt across the azimuth from the sun, 2 m, sun 85°,
         // 2° up: where the table's ν texels fall, and between them.
         let n_nu = twin.grid.dims[3];
-        let texels: Vec<String> = (0..n_nu)
+        let azimuths: Vec<f64> = (0..n_nu)
             .map(|i| {
-                let c = cos_azimuth_from_unit(i as f64 / (n_nu - 1) as f64);
-                format!("{:.1}", c.acos().to_degrees())
+                cos_azimuth_from_unit(i as f64 / (n_nu - 1) as f64)
+                    .acos()
+                    .to_degrees()
             })
             .collect();
+        let texels: Vec<String> = azimuths.iter().map(|a| format!("{a:.1}")).collect();
         println!("ν texels' azimuths (°): {}", texels.join(", "));
         // ∫ J₂ dt at the ν texels about each azimuth, interpolated in ν as
         // the S table is (÷ p_R), and with its Mie density's part ÷ p ⊛ p.
@@ -303,10 +305,10 @@ fn rays(params: &AtmosphereParameters, twin: &Twin, sweep: bool) {
             };
             case.geometry(params)
         };
-        let shape = twin.f_m_shape.as_ref().expect("a dusty twin's order 2 is shaped");
-        let azimuths: Vec<f64> = (0..n_nu)
-            .map(|i| cos_azimuth_from_unit(i as f64 / (n_nu - 1) as f64).acos().to_degrees())
-            .collect();
+        let shape = twin
+            .f_m_shape
+            .as_ref()
+            .expect("a dusty twin's order 2 is shaped");
         for az in (0..=60).map(|i| 3.0 * i as f64) {
             let g = geometry(az);
             let at = |m: &AtmosphereModel| m.sky_radiance(g.camera, g.view, g.sun).radiance;
@@ -331,7 +333,8 @@ fn rays(params: &AtmosphereParameters, twin: &Twin, sweep: bool) {
             let k = |deg: f64| shape.at(nu(deg));
             let lerp = |u: DVec3, v: DVec3| u * (1.0 - f) + v * f;
             let plain = lerp((ra + ma) / p_r(a), (rb + mb) / p_r(b)) * p_r(az);
-            let split = lerp(ra / p_r(a), rb / p_r(b)) * p_r(az) + lerp(ma / k(a), mb / k(b)) * k(az);
+            let split =
+                lerp(ra / p_r(a), rb / p_r(b)) * p_r(az) + lerp(ma / k(a), mb / k(b)) * k(az);
             println!(
                 "| {az}° | {} | {} | {} |",
                 percent(at(&two) - at(&one), exact),
