@@ -9,15 +9,13 @@ use aresky_atmosphere::precompute::multiple::with_multiple_scattering;
 use aresky_atmosphere::precompute::PrecomputeSettings;
 use aresky_atmosphere::spectral::{visible_wavelengths_nm, SpectralAtmosphere};
 use aresky_atmosphere::tables::TableResolution;
-use aresky_composite::synthetic::{sphere_frame, SphereFrameSpec};
-use aresky_composite::CompositeSettings;
 use aresky_gpu::timing::GpuTimer;
-use aresky_gpu::transfer::{output_texture, upload_depth, upload_rgb};
-use aresky_gpu::{
-    AtmospherePass, GpuAtmosphere, GpuContext, GpuPrecomputer, PassConfig, PassInputs,
-};
+use aresky_gpu::{AtmospherePass, GpuAtmosphere, GpuContext, GpuPrecomputer, PassConfig};
 use criterion::{criterion_group, criterion_main, Criterion};
+use pass_frame::PassFrame;
 use std::time::{Duration, Instant};
+
+mod pass_frame;
 
 fn gpu(c: &mut Criterion) {
     let ctx = match GpuContext::new() {
@@ -131,46 +129,13 @@ fn bench_pass(
     (w, h): (usize, usize),
     mars: &aresky_atmosphere::params::AtmosphereParameters,
 ) {
-    let frame = sphere_frame(&SphereFrameSpec {
-        altitude_m: 2.0,
-        pitch_deg: -5.0,
-        terrain_above_datum_m: -30.0,
-        ..SphereFrameSpec::new(w, h, mars.bottom_radius_m)
-    });
-    let color = upload_rgb(&ctx.device, &ctx.queue, w, h, &frame.color.data).unwrap();
-    let depth = upload_depth(&ctx.device, &ctx.queue, w, h, &frame.depth).unwrap();
-    let out = output_texture(&ctx.device, w as u32, h as u32);
-    let view = out.create_view(&Default::default());
-    let inputs = PassInputs {
-        color: &color,
-        depth: &depth,
-        normals: None,
-        camera: frame.camera,
-        planet: frame.planet,
-        settings: CompositeSettings::new(glam::DVec3::new(0.6, 0.2, 0.4)),
-    };
+    let frame = PassFrame::new(ctx, (w, h), mars.bottom_radius_m).unwrap();
     group.bench_function(name, |b| {
         b.iter_custom(|iters| {
             let mut total = Duration::ZERO;
             for _ in 0..iters {
-                let t = Instant::now();
-                let mut encoder = ctx.device.create_command_encoder(&Default::default());
-                pass.encode_timed(
-                    &mut encoder,
-                    &inputs,
-                    &view,
-                    timer.map(|t| t.render_pass_writes()),
-                )
-                .unwrap();
-                if let Some(tm) = timer {
-                    tm.resolve(&mut encoder);
-                }
-                ctx.queue.submit([encoder.finish()]);
-                ctx.wait().unwrap();
-                total += match timer {
-                    Some(tm) => Duration::from_secs_f64(tm.read_ms(&ctx.device).unwrap() * 1e-3),
-                    None => t.elapsed(),
-                };
+                let (wall_ms, gpu_ms) = frame.run(ctx, pass, timer).unwrap();
+                total += Duration::from_secs_f64(gpu_ms.unwrap_or(wall_ms) * 1e-3);
             }
             total
         })

@@ -12,12 +12,13 @@
 use aresky_atmosphere::params::presets::preset;
 use aresky_atmosphere::precompute::PrecomputeSettings;
 use aresky_atmosphere::tables::TableResolution;
-use aresky_composite::synthetic::{sphere_frame, SphereFrameSpec};
-use aresky_composite::CompositeSettings;
 use aresky_gpu::timing::GpuTimer;
-use aresky_gpu::transfer::{output_texture, upload_depth, upload_rgb};
-use aresky_gpu::{AtmospherePass, GpuContext, GpuPrecomputer, PassConfig, PassInputs};
+use aresky_gpu::{AtmospherePass, GpuContext, GpuPrecomputer, PassConfig};
+use pass_frame::PassFrame;
 use std::time::Instant;
+
+#[path = "../benches/pass_frame/mod.rs"]
+mod pass_frame;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -124,44 +125,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &[(1920, 1080), (3840, 2160)]
     };
     for &(w, h) in sizes {
-        let frame = sphere_frame(&SphereFrameSpec {
-            altitude_m: 2.0,
-            pitch_deg: -5.0,
-            terrain_above_datum_m: -30.0,
-            ..SphereFrameSpec::new(w, h, atmosphere.params.bottom_radius_m)
-        });
-        let color = upload_rgb(&ctx.device, &ctx.queue, w, h, &frame.color.data)?;
-        let depth = upload_depth(&ctx.device, &ctx.queue, w, h, &frame.depth)?;
-        let out = output_texture(&ctx.device, w as u32, h as u32);
-        let view = out.create_view(&Default::default());
-        let inputs = PassInputs {
-            color: &color,
-            depth: &depth,
-            normals: None,
-            camera: frame.camera,
-            planet: frame.planet,
-            settings: CompositeSettings::new(glam::DVec3::new(0.6, 0.2, 0.4)),
-        };
+        let frame = PassFrame::new(&ctx, (w, h), atmosphere.params.bottom_radius_m)?;
         let (mut wall, mut gpu_ms) = (Vec::new(), Vec::new());
         for i in 0..runs + 1 {
-            let t = Instant::now();
-            let mut encoder = ctx.device.create_command_encoder(&Default::default());
-            pass.encode_timed(
-                &mut encoder,
-                &inputs,
-                &view,
-                timer.as_ref().map(|t| t.render_pass_writes()),
-            )?;
-            if let Some(tm) = &timer {
-                tm.resolve(&mut encoder);
-            }
-            ctx.queue.submit([encoder.finish()]);
-            ctx.wait()?;
+            let (wall_ms, frame_gpu_ms) = frame.run(&ctx, &pass, timer.as_ref())?;
             if i > 0 {
-                wall.push(t.elapsed().as_secs_f64() * 1e3);
-                if let Some(tm) = &timer {
-                    gpu_ms.push(tm.read_ms(&ctx.device)?);
-                }
+                wall.push(wall_ms);
+                gpu_ms.extend(frame_gpu_ms);
             }
         }
         report(

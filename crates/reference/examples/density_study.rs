@@ -209,6 +209,15 @@ impl Twin {
             .reduce(|| (DVec3::ZERO, DVec3::ZERO), |a, b| (a.0 + b.0, a.1 + b.1))
     }
 
+    /// The sun's azimuth (degrees from the view's vertical plane) at the
+    /// table's ν texel `i` (they fall from 180° to 0° with the index).
+    fn nu_texel_azimuth_deg(&self, i: usize) -> f64 {
+        let n_nu = self.grid.dims[3];
+        cos_azimuth_from_unit(i as f64 / (n_nu - 1) as f64)
+            .acos()
+            .to_degrees()
+    }
+
     /// p ⊛ p of the twin's aerosol phase (`precompute::phase_convolution`).
     fn phase_convolution(&self) -> PhaseConvolution {
         PhaseConvolution::new(|mu| self.params.mie_phase(mu), 400, 4096, 3601)
@@ -281,13 +290,7 @@ fn rays(params: &AtmosphereParameters, twin: &Twin, sweep: bool) {
         // S against ∫ J₂ dt across the azimuth from the sun, 2 m, sun 85°,
         // 2° up: where the table's ν texels fall, and between them.
         let n_nu = twin.grid.dims[3];
-        let azimuths: Vec<f64> = (0..n_nu)
-            .map(|i| {
-                cos_azimuth_from_unit(i as f64 / (n_nu - 1) as f64)
-                    .acos()
-                    .to_degrees()
-            })
-            .collect();
+        let azimuths: Vec<f64> = (0..n_nu).map(|i| twin.nu_texel_azimuth_deg(i)).collect();
         let texels: Vec<String> = azimuths.iter().map(|a| format!("{a:.1}")).collect();
         println!("ν texels' azimuths (°): {}", texels.join(", "));
         // ∫ J₂ dt at the ν texels about each azimuth, interpolated in ν as
@@ -406,11 +409,7 @@ fn density(twin: &Twin) {
         .map(|k| grid.density_texel_mu(k))
         .min_by(|a, b| (a - 0.035).abs().total_cmp(&(b - 0.035).abs()))
         .unwrap();
-    let azimuth_deg = |i: usize| {
-        cos_azimuth_from_unit(i as f64 / (n_nu - 1) as f64)
-            .acos()
-            .to_degrees()
-    };
+    let azimuth_deg = |i: usize| twin.nu_texel_azimuth_deg(i);
     println!("| where | F_R table vs brute force | F_M table vs brute force |");
     println!("|---|---|---|");
     for (alt, mu_v, az, sun_deg) in [

@@ -138,24 +138,21 @@ pub fn compute_multiple_scattering(
             // Each texel's lookup blends linear and geometric (μs, ν)
             // interpolation by the sun's height there
             // (`Table4D::sample_in_mu_s_nu`); ln J only if some need it.
-            for part in &mut parts {
-                let mut logged = false;
-                for (((l, &xs), &xn), &mu_s) in part
-                    .l
-                    .chunks_exact_mut(3 * groups)
-                    .zip(&x_mu_s)
-                    .zip(&x_nu)
-                    .zip(&mu_s_t)
-                {
-                    let sn = grid.mu_s_nu_weights_from_units(xs, xn);
-                    let g = shadow_weight(mu_s) as f32;
+            // The weights once per texel, for every part.
+            let mut logged = [false; 2];
+            for (t, ((&xs, &xn), &mu_s)) in x_mu_s.iter().zip(&x_nu).zip(&mu_s_t).enumerate() {
+                let sn = grid.mu_s_nu_weights_from_units(xs, xn);
+                let g = shadow_weight(mu_s) as f32;
+                let o = 3 * groups * t..3 * groups * (t + 1);
+                for (part, logged) in parts.iter_mut().zip(&mut logged) {
+                    let l = &mut part.l[o.clone()];
                     if g < 1.0 {
                         add_bilinear(&part.slice, n_nu, &sn, 1.0 - g, l);
                     }
                     if g > 0.0 {
-                        if !logged {
+                        if !*logged {
                             to_log(&part.slice, &mut part.ln_slice);
-                            logged = true;
+                            *logged = true;
                         }
                         add_geometric(&part.ln_slice, n_nu, &sn, g, &mut ln_acc, l);
                     }

@@ -393,11 +393,9 @@ pub fn compute_scattering_density(
     let channels = 6 * n_groups;
     // Order 2 (lit by single scattering) is stored ÷ p ⊛ p.
     let shaped = matches!(groups[0].previous, PreviousOrder::Single { .. });
-    let mut out = ScatteringDensity {
-        table: Table4DChannels::new(grid.dims, channels),
-        mie_shape: shaped.then(|| groups.iter().map(|g| g.kernels.mie_shape.clone()).collect()),
-    };
-    let shapes = out.mie_shape.clone();
+    let mie_shape: Option<Vec<PhaseConvolution>> =
+        shaped.then(|| groups.iter().map(|g| g.kernels.mie_shape.clone()).collect());
+    let mut table = Table4DChannels::new(grid.dims, channels);
     // cos(mφ_l) of the incoming azimuths, shared by all table points.
     let half_az = q.azimuth / 2;
     let cos_in: Vec<f64> = (0..half_az)
@@ -424,7 +422,7 @@ pub fn compute_scattering_density(
         }
     }
     let block = channels * n_mu * n_mus * n_nu;
-    out.table
+    table
         .data
         .par_chunks_mut(block)
         .enumerate()
@@ -547,7 +545,7 @@ pub fn compute_scattering_density(
                                 fm += *gm * c;
                             }
                             let (fr, mut fm) = (fr.max(Vec4::ZERO), fm.max(Vec4::ZERO));
-                            if let Some(shapes) = &shapes {
+                            if let Some(shapes) = &mie_shape {
                                 let nu = ScatteringDensity::texel_nu(mu_v, mu_s, cos_phi_nu[inu]);
                                 let k = shapes[g].at(nu).as_vec3();
                                 fm /= Vec4::new(1.0, k.x, k.y, k.z);
@@ -561,7 +559,7 @@ pub fn compute_scattering_density(
                 }
             }
         });
-    out
+    ScatteringDensity { table, mie_shape }
 }
 
 #[cfg(test)]
