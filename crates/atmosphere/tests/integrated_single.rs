@@ -108,3 +108,56 @@ fn multiple_scattering_tables_hold_what_single_scattering_leaves() {
         }
     }
 }
+
+/// Order 2's Mie part read apart (÷ p ⊛ p, `tables::OrderTwoMie`) between
+/// the ν texels of small tables, against tables of 4× the ν texels (whose
+/// own texels lie between those, where the interpolation is least
+/// exact): dust 2° up under a sun 85° from the zenith, where order 2's
+/// aureole is narrower than the texels. Read apart, the coarse tables
+/// follow the fine ones far closer than with order 2 whole in the
+/// Rayleigh table (÷ p_R); single scattering, integrated per ray, is the
+/// same in all of them.
+#[test]
+fn order_two_mie_read_apart_follows_finer_nu_texels() {
+    let p = preset("mars").unwrap();
+    let with_nu = |nu: usize| PrecomputeSettings {
+        resolution: TableResolution {
+            scattering_nu: nu,
+            ..settings(2).resolution
+        },
+        ..settings(2)
+    };
+    // (order 2's Mie part apart, whole in the Rayleigh table).
+    let models = |s: &PrecomputeSettings| {
+        let tables = precompute(&p, s, &|_| {}).unwrap();
+        assert!(tables.order_two_mie.is_some());
+        let mut whole = tables.clone();
+        whole.order_two_mie = None;
+        let pair = |t| AtmosphereModel::new(p.clone(), with_multiple_scattering(&p, t, s).unwrap());
+        (pair(tables), pair(whole))
+    };
+    let coarse = models(&with_nu(8));
+    let (fine, _) = models(&with_nu(29));
+    let cam = common::camera_at(&p, 2.0);
+    let (mut apart_worst, mut whole_worst) = (0.0f64, 0.0f64);
+    for az in (90..=175).step_by(5) {
+        let (view, sun) = geometry(85.0, 2.0, az as f64);
+        let want = fine.sky_radiance(cam, view, sun).radiance;
+        let apart = common::max_rel_err(coarse.0.sky_radiance(cam, view, sun).radiance, want);
+        let whole = common::max_rel_err(coarse.1.sky_radiance(cam, view, sun).radiance, want);
+        println!(
+            "{az}° from the sun: apart {:.2} %, whole {:.2} %",
+            100.0 * apart,
+            100.0 * whole
+        );
+        apart_worst = apart_worst.max(apart);
+        whole_worst = whole_worst.max(whole);
+    }
+    // Measured: apart ≤ 4.8 % (140–170°), whole up to 24 % (the small
+    // tables' 8 ν texels are 26° apart; the default's 14, 14°).
+    assert!(
+        apart_worst < 0.3 * whole_worst,
+        "apart {apart_worst}, whole {whole_worst}"
+    );
+    assert!(apart_worst < 0.06, "apart {apart_worst}");
+}

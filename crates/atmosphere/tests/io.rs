@@ -83,7 +83,7 @@ fn table_folder_round_trip_and_damage() {
         names.iter().all(|n| !n.contains(".tmp")),
         "temporary files left: {names:?}"
     );
-    assert_eq!(names.len(), 7, "{names:?}");
+    assert_eq!(names.len(), 9, "{names:?}");
     // The files `precompute` checks against its inputs before writing.
     let mut sorted = names.clone();
     sorted.sort();
@@ -93,6 +93,17 @@ fn table_folder_round_trip_and_damage() {
     assert_eq!(read_manifest(dir.path()).unwrap(), m);
     assert_eq!(m.tables["scattering"].shape, vec![16, 64, 16, 8, 3]);
     assert_eq!(read_tables(dir.path(), &p, &s).unwrap(), tables);
+
+    // A manifest claiming an absurd shape for order 2's Mie shape: an
+    // error naming it, before anything is sized by the claim.
+    let manifest = dir.path().join("manifest.json");
+    let text = std::fs::read_to_string(&manifest).unwrap();
+    let mut json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    json["tables"]["order_two_mie_shape"]["shape"] = serde_json::json!([1u64 << 62, 3]);
+    std::fs::write(&manifest, json.to_string()).unwrap();
+    let e = read_tables(dir.path(), &p, &s).unwrap_err().to_string();
+    assert!(e.contains("order_two_mie_shape"), "{e}");
+    std::fs::write(&manifest, text).unwrap();
 
     // Other parameters: stale.
     let mut other = p.clone();

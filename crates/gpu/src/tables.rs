@@ -7,7 +7,8 @@ use crate::Result;
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::physics::phase::PhaseFunction;
-use aresky_atmosphere::tables::{Table2D, Table4D, TableResolution, TableSet};
+use aresky_atmosphere::precompute::phase_convolution::PhaseConvolution;
+use aresky_atmosphere::tables::{OrderTwoMie, Table2D, Table4D, TableResolution, TableSet};
 use aresky_frame::gpu::layout::{uniform_bytes, ShaderType, Vec4f, Vec4u};
 use wgpu::util::DeviceExt;
 
@@ -92,6 +93,9 @@ pub(crate) struct AtmosphereUniform {
     /// (`TableSet::multiple_scattering`) and the shaders integrate single
     /// scattering per ray.
     single_integrated: u32,
+    /// Angles of the order-2 Mie shape the pass reads, 0 where it reads
+    /// no `TableSet::order_two_mie` (classic tables, or none).
+    order_two_points: u32,
     scattering_dims: Vec4u,
     table_dims: Vec4u,
 }
@@ -106,6 +110,7 @@ impl AtmosphereUniform {
         res: &TableResolution,
         phase_points: u32,
         single_integrated: bool,
+        order_two_points: u32,
     ) -> Self {
         let (model, [g, g2, alpha]) = PhaseCode::of(p);
         AtmosphereUniform {
@@ -122,6 +127,7 @@ impl AtmosphereUniform {
             mie_phase_model: model as u32,
             phase_points,
             single_integrated: single_integrated as u32,
+            order_two_points,
             scattering_dims: Vec4u([
                 res.scattering_r as u32,
                 res.scattering_mu as u32,
@@ -170,10 +176,18 @@ pub struct GpuAtmosphere {
     /// integrate single scattering along each ray, as the CPU's
     /// `AtmosphereModel` does where its tables have that pair.
     pub single_integrated: bool,
-    /// The constants (WGSL `Atmosphere`) and the phase table; bound in
-    /// `bind_group`.
+    /// Order 2's Mie part ÷ its shape (`TableSet::order_two_mie`): the
+    /// pass reads it where it integrates single scattering; the
+    /// precomputation leaves it here for [`Self::read_tables`].
+    pub order_two_mie: wgpu::Texture,
+    /// Its shape, where the texture holds one.
+    pub order_two_mie_shape: Option<PhaseConvolution>,
+    /// The constants (WGSL `Atmosphere`), the phase table and the order-2
+    /// shape the pass reads (one unused entry where it reads none); bound
+    /// in `bind_group`.
     pub(crate) uniform: wgpu::Buffer,
     pub(crate) phase: wgpu::Buffer,
+    pub(crate) order_two_shape: wgpu::Buffer,
     pub(crate) layout: wgpu::BindGroupLayout,
     pub(crate) bind_group: wgpu::BindGroup,
 }
@@ -337,6 +351,17 @@ pub(crate) fn atmosphere_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout 
                 count: None,
             },
             uniform(7),
+            texture(8, wgpu::TextureViewDimension::D3, filtering),
+            wgpu::BindGroupLayoutEntry {
+                binding: 9,
+                visibility: vis,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Storage { read_only: true },
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            },
         ],
     })
 }
@@ -365,16 +390,18 @@ impl GpuAtmosphere {
         params: &AtmosphereParameters,
         resolution: &TableResolution,
     ) -> Result<Self> {
-        Self::with_single(device, params, resolution, false)
+        Self::with_single(device, params, resolution, false, None)
     }
 
     /// [`Self::new`], for tables of multiple scattering alone where
-    /// `single_integrated` (then single scattering is integrated per ray).
+    /// `single_integrated` (then single scattering is integrated per ray),
+    /// read with order 2's Mie part apart where `order_two` gives its shape.
     fn with_single(
         device: &wgpu::Device,
         params: &AtmosphereParameters,
         resolution: &TableResolution,
         single_integrated: bool,
+        order_two: Option<&PhaseConvolution>,
     ) -> Result<Self> {
         resolution
             .validate()
@@ -393,6 +420,23 @@ impl GpuAtmosphere {
         let scattering = table_texture(device, "aresky scattering", size4, D3);
         let single_mie_scattering =
             table_texture(device, "aresky single Mie scattering", size4, D3);
+        let order_two_mie = table_texture(device, "aresky order-2 Mie ÷ shape", size4, D3);
+        // The pass reads it apart only beside the pair of multiple
+        // scattering alone (the classic scattering table holds it whole).
+        let read_apart = order_two.filter(|_| single_integrated);
+        let shape_data: Vec<[f32; 4]> = match read_apart {
+            Some(k) => k
+                .values()
+                .iter()
+                .map(|v| [v.x as f32, v.y as f32, v.z as f32, 0.0])
+                .collect(),
+            None => vec![[0.0; 4]],
+        };
+        let order_two_shape = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("aresky order-2 Mie shape"),
+            contents: bytemuck::cast_slice(&shape_data),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
         let phase_data = phase_table(params);
         let phase = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("aresky phase table"),
@@ -404,6 +448,7 @@ impl GpuAtmosphere {
             resolution,
             phase_data.len() as u32,
             single_integrated,
+            read_apart.map_or(0, |k| k.values().len() as u32),
         );
         let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("aresky atmosphere constants"),
@@ -450,6 +495,14 @@ impl GpuAtmosphere {
                     binding: 7,
                     resource: medium.as_entire_binding(),
                 },
+                wgpu::BindGroupEntry {
+                    binding: 8,
+                    resource: wgpu::BindingResource::TextureView(&view(&order_two_mie)),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 9,
+                    resource: order_two_shape.as_entire_binding(),
+                },
             ],
         });
         Ok(GpuAtmosphere {
@@ -462,8 +515,11 @@ impl GpuAtmosphere {
             order_contributions: Vec::new(),
             extrapolated_tail: 0.0,
             single_integrated,
+            order_two_mie,
+            order_two_mie_shape: order_two.cloned(),
             uniform,
             phase,
+            order_two_shape,
             layout,
             bind_group,
         })
@@ -480,7 +536,14 @@ impl GpuAtmosphere {
         model: &AtmosphereModel,
     ) -> Result<Self> {
         let integrated = model.integrates_single_scattering();
-        let mut a = Self::with_single(device, &model.params, &model.tables.resolution, integrated)?;
+        let shape = model.tables.order_two_mie.as_ref().map(|t| &t.shape);
+        let mut a = Self::with_single(
+            device,
+            &model.params,
+            &model.tables.resolution,
+            integrated,
+            shape,
+        )?;
         a.write_tables(queue, &model.tables)?;
         a.order_contributions = model.tables.order_contributions.clone();
         a.extrapolated_tail = model.tables.extrapolated_tail;
@@ -519,6 +582,9 @@ impl GpuAtmosphere {
         write(&self.irradiance, &tables.irradiance.data);
         write(&self.scattering, &rayleigh.data);
         write(&self.single_mie_scattering, &mie.data);
+        if let (Some(two), Some(_)) = (&tables.order_two_mie, &self.order_two_mie_shape) {
+            write(&self.order_two_mie, &two.quotient.data);
+        }
         Ok(())
     }
 
@@ -568,6 +634,16 @@ impl GpuAtmosphere {
             // The pass reads the classic tables (`precompute::multiple`
             // derives the table of multiple scattering on the CPU).
             multiple_scattering: None,
+            order_two_mie: match &self.order_two_mie_shape {
+                Some(shape) => Some(OrderTwoMie {
+                    quotient: Table4D {
+                        dims: dims4,
+                        data: rgb(&self.order_two_mie)?,
+                    },
+                    shape: shape.clone(),
+                }),
+                None => None,
+            },
             order_contributions: self.order_contributions.clone(),
             extrapolated_tail: self.extrapolated_tail,
         })
@@ -612,12 +688,13 @@ mod tests {
             mie_phase_model,
             phase_points,
             single_integrated,
+            order_two_points,
             scattering_dims,
             table_dims,
         });
         // Bound by every atmosphere shader: the pass's source holds it.
         let source = format!(
-            "{}\n@group(0) @binding(9) var<uniform> u: Atmosphere;",
+            "{}\n@group(0) @binding(15) var<uniform> u: Atmosphere;",
             GpuAtmosphere::wgsl()
         );
         aresky_frame::gpu::reflect::check_layout(&rust, &source, "Atmosphere");

@@ -25,7 +25,19 @@ fn worst_relative(gpu: &[f32], cpu: &[f32]) -> (f64, usize) {
 }
 
 fn compare(name: &str, orders: usize, gpu: &TableSet, cpu: &TableSet) -> Vec<(String, f64)> {
-    let tables: [(&str, &[f32], &[f32]); 4] = [
+    // Order 2's Mie quotient, where either side has it (both must).
+    let quotient = |t: &TableSet| -> Vec<f32> {
+        t.order_two_mie
+            .as_ref()
+            .map_or(Vec::new(), |o| o.quotient.data.clone())
+    };
+    let (quotient_gpu, quotient_cpu) = (quotient(gpu), quotient(cpu));
+    assert_eq!(
+        quotient_gpu.len(),
+        quotient_cpu.len(),
+        "{name}, {orders} orders: order 2's Mie quotient on one side only"
+    );
+    let tables: [(&str, &[f32], &[f32]); 5] = [
         (
             "optical depth",
             &gpu.optical_depth.data,
@@ -38,10 +50,12 @@ fn compare(name: &str, orders: usize, gpu: &TableSet, cpu: &TableSet) -> Vec<(St
             &gpu.single_mie_scattering.data,
             &cpu.single_mie_scattering.data,
         ),
+        ("order-2 Mie quotient", &quotient_gpu, &quotient_cpu),
     ];
     tables
         .iter()
         .filter(|(t, _, _)| !(orders == 1 && *t == "irradiance"))
+        .filter(|(_, _, c)| !c.is_empty())
         .map(|(t, g, c)| {
             let (w, i) = worst_relative(g, c);
             println!(

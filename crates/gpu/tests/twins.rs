@@ -19,7 +19,7 @@ use aresky_atmosphere::tables::parameterization as param;
 use aresky_atmosphere::tables::TableResolution;
 use aresky_gpu::twin::run_twin;
 use aresky_gpu::{GpuAtmosphere, GpuContext};
-use common::{check_rows, f32_rows, small_model, Bound, F32};
+use common::{check_rows, f32_rows, integrated_model, small_model, Bound, F32};
 use glam::DVec3;
 
 /// Runs `body` on the GPU over `inputs` and checks each output component
@@ -782,4 +782,45 @@ fn display_functions_match_their_rust_twins() {
             "triangular_noise({a}, {b}, {c})"
         );
     }
+}
+
+/// `phase_convolution_at` (the pass's K(ν) of order 2's Mie part) against
+/// `PhaseConvolution::at` of the tables' shape, over every angle: from the
+/// forward peak of the truncated dust through its backscatter. Relative
+/// 1e-4: the shape is read linearly between angles 0.1° apart, and an
+/// f32 angle near the peak moves the reading by its slope.
+#[test]
+fn phase_convolution_at_matches_its_rust_twin() {
+    let Some(ctx) = aresky_gpu::test_context() else {
+        return;
+    };
+    let model = integrated_model("mars", 2);
+    let shape = &model.tables.order_two_mie.as_ref().unwrap().shape;
+    let atm = GpuAtmosphere::upload(&ctx.device, &ctx.queue, model).unwrap();
+    let nus: Vec<[f64; 4]> = (0..=400)
+        .map(|i| {
+            [
+                (std::f64::consts::PI * i as f64 / 400.0).cos(),
+                0.0,
+                0.0,
+                0.0,
+            ]
+        })
+        .chain([0.9999, 0.99999, 1.0, -1.0].map(|nu| [nu, 0.0, 0.0, 0.0]))
+        .collect();
+    check(
+        (&ctx, &atm),
+        "phase_convolution_at",
+        "return vec4<f32>(phase_convolution_at(x.x), 0.0);",
+        &nus,
+        3,
+        Bound {
+            rel: 1e-4,
+            abs: 0.0,
+        },
+        |x| {
+            let k = shape.at(x[0]);
+            [k.x, k.y, k.z, 0.0]
+        },
+    );
 }

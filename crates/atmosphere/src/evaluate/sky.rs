@@ -135,8 +135,10 @@ impl AtmosphereModel {
     }
 
     /// The scattering tables at a geometry, without phase functions:
-    /// (Rayleigh + multiple / p_R, single Mie), or those of multiple
-    /// scattering alone where single scattering is integrated.
+    /// [Rayleigh + multiple / p_R, single Mie, 0], or those of multiple
+    /// scattering alone where single scattering is integrated, with order
+    /// 2's Mie part ÷ its shape third (`tables::OrderTwoMie`; 0 where the
+    /// set has none).
     fn combined_scattering(
         &self,
         r: f64,
@@ -145,7 +147,7 @@ impl AtmosphereModel {
         nu: f64,
         across: f64,
         ground: bool,
-    ) -> (DVec3, DVec3) {
+    ) -> [DVec3; 3] {
         let rm = self.sgrid.r_mu_weights(r, mu, ground);
         let sn = self.sgrid.mu_s_nu_weights_across(mu, mu_s, nu, across);
         let geometric = crate::tables::grid::shadow_weight(mu_s);
@@ -177,11 +179,19 @@ impl AtmosphereModel {
             DVec3::new(g(lo.x, hi.x), g(lo.y, hi.y), g(lo.z, hi.z)).max(DVec3::ZERO)
         };
         match &self.tables.multiple_scattering {
-            Some(m) => (sample(&m.rayleigh), sample(&m.mie)),
-            None => (
+            Some(m) => [
+                sample(&m.rayleigh),
+                sample(&m.mie),
+                self.tables
+                    .order_two_mie
+                    .as_ref()
+                    .map_or(DVec3::ZERO, |t| sample(&t.quotient)),
+            ],
+            None => [
                 sample(&self.tables.scattering),
                 sample(&self.tables.single_mie_scattering),
-            ),
+                DVec3::ZERO,
+            ],
         }
     }
 
@@ -195,8 +205,13 @@ impl AtmosphereModel {
         }
     }
 
-    fn apply_phases(&self, (s, m): (DVec3, DVec3), nu: f64) -> DVec3 {
-        s * rayleigh_phase(nu) + m * self.params.mie_phase(nu)
+    /// [`Self::combined_scattering`]'s parts times their phases at ν.
+    fn apply_phases(&self, [s, m, x]: [DVec3; 3], nu: f64) -> DVec3 {
+        let two = match &self.tables.order_two_mie {
+            Some(t) if x != DVec3::ZERO => x * t.shape.at(nu),
+            _ => DVec3::ZERO,
+        };
+        s * rayleigh_phase(nu) + m * self.params.mie_phase(nu) + two
     }
 
     /// Sky radiance along the ray from `camera` in direction `view` until it
@@ -250,15 +265,14 @@ impl AtmosphereModel {
             d
         };
         let t = transmittance_along_ray(&self.tables.optical_depth, &self.tgrid, r, mu, d, ground);
-        let (s0, m0) = self.combined_scattering(r, mu, mu_s, nu, across, ground);
+        let near = self.combined_scattering(r, mu, mu_s, nu, across, ground);
         let (r_p, mu_p) = shell.point_along_ray(r, mu, d);
         let r_p = shell.clamp_radius(r_p);
         let mu_s_p = ((r * mu_s + d * nu) / r_p).clamp(-1.0, 1.0);
-        let (s1, m1) = self.combined_scattering(r_p, mu_p, mu_s_p, nu, across, ground);
-        let s = (s0 - t * s1).max(DVec3::ZERO);
-        let m = (m0 - t * m1).max(DVec3::ZERO);
+        let far = self.combined_scattering(r_p, mu_p, mu_s_p, nu, across, ground);
+        let parts = [0, 1, 2].map(|i| (near[i] - t * far[i]).max(DVec3::ZERO));
         let single = self.integrated_single(r, mu, mu_s, nu, d);
-        (self.apply_phases((s, m), nu) + single, t)
+        (self.apply_phases(parts, nu) + single, t)
     }
 
     /// In-scattering and transmittance of the segment from `camera` along

@@ -7,8 +7,9 @@ use super::output::OutputSet;
 use crate::error::{Error, Result};
 use crate::params::file::to_toml_string;
 use crate::params::AtmosphereParameters;
+use crate::precompute::phase_convolution::PhaseConvolution;
 use crate::precompute::PrecomputeSettings;
-use crate::tables::{MultipleScattering, Table2D, Table4D, TableSet};
+use crate::tables::{MultipleScattering, OrderTwoMie, Table2D, Table4D, TableSet};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -32,13 +33,20 @@ use std::path::{Path, PathBuf};
 /// the view angle, `ScatteringGrid::density_texel_mu`, so the orders ≥ 2
 /// of dusty tables differ; 11: the same layout, but order 2's density
 /// holds its Mie part ÷ p ⊛ p, `ScatteringDensity::mie_shape`, so the
-/// orders ≥ 2 of dusty tables differ).
-pub const FORMAT_VERSION: u32 = 11;
+/// orders ≥ 2 of dusty tables differ; 12: `order_two_mie.npy` and
+/// `order_two_mie_shape.npy`, order 2's Mie part ÷ p ⊛ p and that shape,
+/// `tables::OrderTwoMie`, and the multiple-scattering pair's Rayleigh table
+/// without that part).
+pub const FORMAT_VERSION: u32 = 12;
 pub const MANIFEST: &str = "manifest.json";
 
 /// The most a `.npy` header may add to its data (the format pads it to
 /// 64 bytes; 64 KiB is far beyond any shape).
 const NPY_HEADER_MAX_BYTES: u64 = 64 << 10;
+
+/// The most angles an `order_two_mie_shape.npy` may hold (the chain
+/// writes `MIE_SHAPE_POINTS`).
+const MAX_SHAPE_ANGLES: usize = 1 << 16;
 
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct TableEntry {
@@ -97,7 +105,7 @@ struct TableSpec<'a> {
     axes: &'static [&'static str],
     units: &'static str,
     description: &'static str,
-    data: &'a [f32],
+    data: std::borrow::Cow<'a, [f32]>,
 }
 
 fn specs(t: &TableSet) -> Vec<TableSpec<'_>> {
@@ -109,7 +117,7 @@ fn specs(t: &TableSet) -> Vec<TableSpec<'_>> {
         axes: &["r", "mu", "mu_s", "nu", "channel"],
         units,
         description,
-        data,
+        data: std::borrow::Cow::Borrowed(data),
     };
     const TIMES_RAYLEIGH: &str =
         "W m^-2 nm^-1 (radiance x sr: multiply by the Rayleigh phase function in sr^-1)";
@@ -121,7 +129,7 @@ fn specs(t: &TableSet) -> Vec<TableSpec<'_>> {
             axes: &["r", "mu", "channel"],
             units: "dimensionless",
             description: "optical depth from (r, mu) to the top of the atmosphere; transmittance = exp(-value)",
-            data: &t.optical_depth.data,
+            data: (&t.optical_depth.data[..]).into(),
         },
         TableSpec {
             name: "irradiance",
@@ -129,7 +137,7 @@ fn specs(t: &TableSet) -> Vec<TableSpec<'_>> {
             axes: &["r", "mu_s", "channel"],
             units: "W m^-2 nm^-1",
             description: "indirect (sky) irradiance on a horizontal surface, orders >= 2",
-            data: &t.irradiance.data,
+            data: (&t.irradiance.data[..]).into(),
         },
         scattering(
             "scattering",
@@ -148,7 +156,7 @@ fn specs(t: &TableSet) -> Vec<TableSpec<'_>> {
         specs.push(scattering(
             "multiple_scattering",
             TIMES_RAYLEIGH,
-            "scattering less the exact single Rayleigh scattering: orders >= 2 divided by the Rayleigh phase function",
+            "scattering less the exact single Rayleigh scattering and less order_two_mie x its shape: orders >= 2 divided by the Rayleigh phase function",
             &m.rayleigh.data,
         ));
         specs.push(scattering(
@@ -158,18 +166,41 @@ fn specs(t: &TableSet) -> Vec<TableSpec<'_>> {
             &m.mie.data,
         ));
     }
+    if let Some(two) = &t.order_two_mie {
+        specs.push(scattering(
+            "order_two_mie",
+            "W m^-2 nm^-1 (multiply by order_two_mie_shape in sr^-1)",
+            "order 2's Mie part divided by its shape (p * p of the chain's aerosol phase), also in scattering",
+            &two.quotient.data,
+        ));
+        let values = two.shape.values();
+        specs.push(TableSpec {
+            name: "order_two_mie_shape",
+            shape: vec![values.len(), 3],
+            axes: &["scattering_angle", "channel"],
+            units: "sr^-1",
+            description: "order_two_mie's shape at scattering angles pi i / (n - 1), read linearly in the angle",
+            data: values
+                .iter()
+                .flat_map(|v| v.as_vec3().to_array())
+                .collect::<Vec<f32>>()
+                .into(),
+        });
+    }
     specs
 }
 
 /// The files a table folder may hold: one `.npy` per table (the last,
 /// multiple-scattering pair, where the set has it), then the manifest.
-pub const TABLE_FOLDER_FILES: [&str; 7] = [
+pub const TABLE_FOLDER_FILES: [&str; 9] = [
     "optical_depth.npy",
     "irradiance.npy",
     "scattering.npy",
     "single_mie_scattering.npy",
     "multiple_scattering.npy",
     "multiple_mie_scattering.npy",
+    "order_two_mie.npy",
+    "order_two_mie_shape.npy",
     MANIFEST,
 ];
 
@@ -202,7 +233,7 @@ pub fn stage_tables(
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let mut entries = BTreeMap::new();
     for s in specs(tables) {
-        let bytes = encode_f32(&s.shape, s.data);
+        let bytes = encode_f32(&s.shape, &s.data);
         let file = format!("{}.npy", s.name);
         outputs.stage(&dir.join(&file), &bytes)?;
         entries.insert(
@@ -354,6 +385,36 @@ pub fn read_tables(
     } else {
         None
     };
+    let order_two_mie = match m.tables.get("order_two_mie_shape") {
+        Some(entry) => {
+            // The manifest's count, bounded before anything is sized by it.
+            let n = entry.shape.first().copied().unwrap_or(0);
+            if n > MAX_SHAPE_ANGLES {
+                return Err(Error::TableFile {
+                    path: dir.join(MANIFEST),
+                    reason: format!(
+                        "order_two_mie_shape claims {n} angles, more than {MAX_SHAPE_ANGLES}"
+                    ),
+                });
+            }
+            let values = load_table(dir, &m, "order_two_mie_shape", &[n, 3])?;
+            let shape = PhaseConvolution::from_values(
+                values
+                    .chunks_exact(3)
+                    .map(|v| glam::Vec3::from_slice(v).as_dvec3())
+                    .collect(),
+            )
+            .ok_or_else(|| Error::TableFile {
+                path: dir.join(MANIFEST),
+                reason: format!("order_two_mie_shape has {n} angles, at least 2 expected"),
+            })?;
+            Some(OrderTwoMie {
+                quotient: table("order_two_mie")?,
+                shape,
+            })
+        }
+        None => None,
+    };
     let tables = TableSet {
         resolution: res,
         optical_depth: Table2D {
@@ -369,6 +430,7 @@ pub fn read_tables(
         scattering,
         single_mie_scattering,
         multiple_scattering,
+        order_two_mie,
         order_contributions: m.order_contributions,
         extrapolated_tail: m.extrapolated_tail,
     };

@@ -3,7 +3,7 @@
 //! groups of an atmosphere at once (one group for a plain precomputation).
 
 use super::medium::CpuMedium;
-use super::order_chain::{Ground, OrderBackend, Source};
+use super::order_chain::{Ground, OrderBackend, OrderRadiance, Source};
 use super::path::ExtinctionEnvelope;
 use super::radiance::PreviousOrder;
 use super::scattering_density::{DensityGroup, GroundIrradiance, PhaseKernels, ScatteringDensity};
@@ -184,13 +184,17 @@ impl OrderBackend for CpuChain<'_> {
         &mut self,
         m: &Vec<CpuMedium>,
         density: &ScatteringDensity,
-    ) -> Result<Vec<Table4D>, Error> {
-        Ok(multiple_scattering::compute_multiple_scattering(
+    ) -> Result<OrderRadiance<Vec<Table4D>>, Error> {
+        let (whole, mie_quotient) = multiple_scattering::compute_multiple_scattering(
             m,
             &self.grid,
             density,
             &self.envelope,
-        ))
+        );
+        Ok(OrderRadiance {
+            whole,
+            mie_quotient,
+        })
     }
 
     fn total(&mut self, t: Source<'_, Self>) -> Result<Vec<DVec3>, Error> {

@@ -1,13 +1,15 @@
 //! The tables of light scattered more than once: a finished table set's
 //! scattering tables less the exact single scattering, texel by texel,
 //!
-//! M_R = S − S₁,R,  M_M = S_M' − S₁,M,
+//! M_R = S − S₁,R − K X / p_R,  M_M = S_M' − S₁,M,
 //!
 //! where S is the scattering table (single Rayleigh and the higher orders
 //! ÷ p_R), S_M' the single Mie table (the δ-M beam's excess folded in,
-//! without phase) and S₁ the exact single scattering without phase. M_R
-//! p_R + M_M p_M holds every order ≥ 2 and the single scattering of the
-//! δ-M chain's stronger beam beyond the exact one: what evaluation adds
+//! without phase), S₁ the exact single scattering without phase, and X
+//! order 2's Mie part ÷ its shape K (`tables::OrderTwoMie`, where the
+//! set has it; K and p_R at the texel's ν). M_R p_R + M_M p_M + K X holds
+//! every order ≥ 2 and the single scattering of the δ-M chain's stronger
+//! beam beyond the exact one: what evaluation adds
 //! to the single scattering it integrates along each ray
 //! (`evaluate::single`), the consistent split of Nakajima & Tanaka's TMS
 //! correction (L = L_δM − L*₁ + L₁). The excess keeps its Mie form
@@ -24,7 +26,8 @@ use super::single_scattering::compute_single_scattering;
 use super::{scattering_grid, PrecomputeSettings};
 use crate::error::{Error, Result};
 use crate::params::AtmosphereParameters;
-use crate::tables::{MultipleScattering, Table4D, TableSet};
+use crate::physics::phase::rayleigh_phase;
+use crate::tables::{MultipleScattering, OrderTwoMie, Table4D, TableSet};
 use rayon::prelude::*;
 
 /// Fills each set's `multiple_scattering` from its scattering tables and
@@ -61,13 +64,32 @@ pub fn add_multiple_scattering(
     let refs: Vec<&CpuMedium> = media.iter().collect();
     let envelope = ExtinctionEnvelope::of(&groups.iter().collect::<Vec<_>>());
     let single = compute_single_scattering(&refs, &grid, &envelope);
+    let nus = super::texel_nus(&grid);
     for (set, exact) in sets.iter_mut().zip(single) {
+        let mut rayleigh = difference(&set.scattering, &exact.rayleigh);
+        if let Some(two) = &set.order_two_mie {
+            leave_out_order_two_mie(&mut rayleigh, two, &nus);
+        }
         set.multiple_scattering = Some(MultipleScattering {
-            rayleigh: difference(&set.scattering, &exact.rayleigh),
+            rayleigh,
             mie: difference(&set.single_mie_scattering, &exact.mie),
         });
     }
     Ok(())
+}
+
+/// t −= K(ν) X / p_R(ν) at each texel's ν (`nus`), clamped at 0.
+fn leave_out_order_two_mie(t: &mut Table4D, two: &OrderTwoMie, nus: &[f64]) {
+    t.data
+        .par_chunks_mut(3)
+        .zip(two.quotient.data.par_chunks(3))
+        .zip(nus.par_iter())
+        .for_each(|((o, x), &nu)| {
+            let k = (two.shape.at(nu) / rayleigh_phase(nu)).as_vec3();
+            for c in 0..3 {
+                o[c] = (o[c] - k[c] * x[c]).max(0.0);
+            }
+        });
 }
 
 /// One atmosphere's table set with its multiple-scattering pair added

@@ -31,15 +31,21 @@ struct Node {
 }
 
 /// Radiance of order n on the scattering grid for each wavelength group,
-/// W m⁻² sr⁻¹ nm⁻¹. Rays are cut by `envelope`
+/// W m⁻² sr⁻¹ nm⁻¹, and, where the density's Mie part is stored ÷ its
+/// shape (order 2), that part's radiance ÷ K(ν) per group,
+/// ∫ T β_M ρ_M (F_M / K) dt (W m⁻² sr⁻¹ nm⁻¹ · sr): smooth in ν, so a table
+/// of it read × K at a ray's own ν needs no ν texels across the peak
+/// (`tables::OrderTwoMie`). Rays are cut by `envelope`
 /// (`path::scattering_segments`).
 pub fn compute_multiple_scattering(
     media: &[CpuMedium],
     grid: &ScatteringGrid,
     density: &ScatteringDensity,
     envelope: &ExtinctionEnvelope,
-) -> Vec<Table4D> {
+) -> (Vec<Table4D>, Option<Vec<Table4D>>) {
     let groups = media.len();
+    let shaped = density.mie_shape.is_some();
+    let outputs = if shaped { 2 * groups } else { groups };
     let [_, n_mu, n_mus, n_nu] = grid.dims;
     let row = 3 * n_mus * n_nu;
     let mu_s_values: Vec<f64> = (0..n_mus).map(|i| grid.texel_mu_s(i)).collect();
@@ -48,7 +54,7 @@ pub fn compute_multiple_scattering(
         .iter()
         .flat_map(|&mu_s| std::iter::repeat_n(mu_s, n_nu))
         .collect();
-    compute_rows(grid.dims, groups, |i, rows| {
+    let mut tables = compute_rows(grid.dims, outputs, |i, rows| {
         let r = grid.texel_r(i / n_mu);
         let (mu, ground) = grid.texel_mu(r, i % n_mu);
         let d = grid.shell.distance_to_nearest_boundary(r, mu, ground);
@@ -159,8 +165,20 @@ pub fn compute_multiple_scattering(
                 }
             }
         }
-        // The Mie part times its shape at each texel's ν (constant along
-        // the ray).
+        // [texel][group][channel] → rows [table][texel][channel]
+        let mut put = |table: usize, texel: usize, l: &[f32]| {
+            let o = table * row + 3 * texel;
+            rows[o..o + 3].copy_from_slice(l);
+        };
+        // The Mie part ÷ K as it is (tables groups.. 2 groups), then
+        // times its shape at each texel's ν (constant along the ray).
+        if let Some(mie) = parts.get(1) {
+            for (texel, l) in mie.l.chunks_exact(3 * groups).enumerate() {
+                for (g, l) in l.chunks_exact(3).enumerate() {
+                    put(groups + g, texel, l);
+                }
+            }
+        }
         if let (Some(shapes), [whole, mie]) = (&density.mie_shape, parts.as_mut_slice()) {
             for ((l, lm), &nu) in whole
                 .l
@@ -176,14 +194,14 @@ pub fn compute_multiple_scattering(
                 }
             }
         }
-        // [texel][group][channel] → rows [group][texel][channel]
         for (texel, l) in parts[0].l.chunks_exact(3 * groups).enumerate() {
             for (g, l) in l.chunks_exact(3).enumerate() {
-                let o = g * row + 3 * texel;
-                rows[o..o + 3].copy_from_slice(l);
+                put(g, texel, l);
             }
         }
-    })
+    });
+    let quotients = shaped.then(|| tables.split_off(groups));
+    (tables, quotients)
 }
 
 /// One part of the density looked up along a ray: its weighted slice at

@@ -15,6 +15,7 @@
 //!    exact single scattering: it holds the aureole); radiance of order n;
 //! 4. with a tolerance, the orders still missing as a geometric tail.
 
+use super::phase_convolution::PhaseConvolution;
 use super::scattering_density::DensityQuadrature;
 use super::{delta_scaling, PrecomputeSettings, Progress, Stage};
 use crate::params::AtmosphereParameters;
@@ -50,6 +51,13 @@ impl<B: OrderBackend + ?Sized> Clone for Ground<'_, B> {
     }
 }
 impl<B: OrderBackend + ?Sized> Copy for Ground<'_, B> {}
+
+/// An order's radiance (phase included), and where its density's Mie part
+/// is stored ÷ its shape (order 2) that part's radiance ÷ the shape.
+pub struct OrderRadiance<R> {
+    pub whole: R,
+    pub mie_quotient: Option<R>,
+}
 
 /// The steps of the precomputation on one kind of hardware. Every step
 /// computes the function of the same name in `aresky_atmosphere`'s CPU
@@ -108,11 +116,14 @@ pub trait OrderBackend {
         m: &Self::Medium,
         previous: Source<'_, Self>,
     ) -> Result<Self::Irradiance, Self::Error>;
+    /// The order's radiance, and where the density's Mie part is stored
+    /// ÷ its shape (order 2) that part's radiance ÷ the shape
+    /// (`multiple_scattering::compute_multiple_scattering`).
     fn multiple_scattering(
         &mut self,
         m: &Self::Medium,
         density: &Self::Density,
-    ) -> Result<Self::Radiance, Self::Error>;
+    ) -> Result<OrderRadiance<Self::Radiance>, Self::Error>;
     /// The sum over a table's texels per channel (single: Rayleigh plus
     /// Mie, without phase), the convergence test's measure of an order:
     /// one per wavelength group.
@@ -146,11 +157,17 @@ pub trait ChainParams: Sized {
     /// at the quadrature's truncation angle for each channel's aerosol
     /// optical depth), or None if no aerosol peak is narrower than that.
     fn delta_scaled(&self, q: &DensityQuadrature) -> Option<Self>;
+    /// Each group's aerosol shape K = p ⊛ p (`PhaseConvolution::mie_shape`).
+    fn mie_shapes(&self) -> Vec<PhaseConvolution>;
 }
 
 impl ChainParams for AtmosphereParameters {
     fn delta_scaled(&self, q: &DensityQuadrature) -> Option<Self> {
         delta_scaling::delta_scaled(self, delta_scaling::column_angles(self, q))
+    }
+
+    fn mie_shapes(&self) -> Vec<PhaseConvolution> {
+        vec![PhaseConvolution::mie_shape(self)]
     }
 }
 
@@ -171,6 +188,10 @@ impl ChainParams for Vec<AtmosphereParameters> {
                 .collect(),
         )
     }
+
+    fn mie_shapes(&self) -> Vec<PhaseConvolution> {
+        self.iter().map(PhaseConvolution::mie_shape).collect()
+    }
 }
 
 /// What the chain leaves: the tables and how the orders converged.
@@ -183,6 +204,9 @@ pub struct ChainTables<B: OrderBackend> {
     pub scattering: B::Radiance,
     /// Sky irradiance of all orders.
     pub irradiance: B::Irradiance,
+    /// Order 2's Mie part ÷ its shape, and each group's shape (the chain's
+    /// aerosol p ⊛ p): `tables::OrderTwoMie`. Also in `scattering`.
+    pub order_two_mie: Option<(B::Radiance, Vec<PhaseConvolution>)>,
     /// Each order's share of the radiance accumulated up to it (order 1
     /// first, as 1); empty where the backend's totals are not cheap and no
     /// tolerance asked for them.
@@ -305,10 +329,15 @@ pub fn compute_orders<B: OrderBackend>(
     let medium = b.medium(params)?;
     // Orders ≥ 2 in the δ-M scaled atmosphere if the aerosol peak is
     // narrower than the density's cells.
-    let scaled = match params.delta_scaled(&settings.density) {
-        Some(sp) if settings.scattering_orders >= 2 => Some(b.medium(&sp)?),
+    let scaled_params = match params.delta_scaled(&settings.density) {
+        Some(sp) if settings.scattering_orders >= 2 => Some(sp),
         _ => None,
     };
+    let scaled = match &scaled_params {
+        Some(sp) => Some(b.medium(sp)?),
+        None => None,
+    };
+    let mut order_two_mie = None;
     tell(Stage::SingleScattering)?;
     let (single, mut scaled_single) = match &scaled {
         Some(m) => {
@@ -365,8 +394,15 @@ pub fn compute_orders<B: OrderBackend>(
                 _ => b.indirect_irradiance(chain, source)?,
             };
             b.accumulate_irradiance(&mut irradiance, &e, &[1.0; 3])?;
-            let delta = b.multiple_scattering(chain, &density)?;
+            let OrderRadiance {
+                whole: delta,
+                mie_quotient,
+            } = b.multiple_scattering(chain, &density)?;
             drop(density);
+            if let Some(q) = mie_quotient {
+                let shapes = scaled_params.as_ref().unwrap_or(params).mie_shapes();
+                order_two_mie = Some((q, shapes));
+            }
             b.accumulate_scattering(&mut scattering, &delta, &[1.0; 3])?;
             // The ground of the scaled chain is lit by its own sun.
             let e = match (n, &scaled) {
@@ -426,6 +462,7 @@ pub fn compute_orders<B: OrderBackend>(
         single,
         scattering,
         irradiance,
+        order_two_mie,
         order_contributions,
         extrapolated_tail,
     })

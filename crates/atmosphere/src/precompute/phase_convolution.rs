@@ -52,7 +52,7 @@ pub fn legendre_moments(phase: impl Fn(f64) -> DVec3, count: usize, nodes: usize
 
 /// p ⊛ p tabulated on scattering angles uniform in [0, π] and read
 /// linearly in the angle.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct PhaseConvolution {
     /// (p ⊛ p)(cos θ_i), θ_i = π i / (n − 1), sr⁻¹ per channel.
     values: Vec<DVec3>,
@@ -102,10 +102,18 @@ impl PhaseConvolution {
             MIE_SHAPE_POINTS,
         );
         let floor = 1e-3 / (4.0 * PI);
+        // In f32, as the tables store it: a set read back is the set
+        // written.
         for v in &mut shape.values {
-            *v = v.max(DVec3::splat(floor));
+            *v = v.max(DVec3::splat(floor)).as_vec3().as_dvec3();
         }
         shape
+    }
+
+    /// A tabulation read back ([`Self::values`]); None with fewer than
+    /// two values.
+    pub fn from_values(values: Vec<DVec3>) -> Option<Self> {
+        (values.len() >= 2).then_some(PhaseConvolution { values })
     }
 
     /// The values on angles θ_i = π i / (n − 1), sr⁻¹ per channel (what

@@ -76,6 +76,17 @@ impl Default for DensityQuadrature {
 }
 
 impl DensityQuadrature {
+    /// 16 × 32 cells, 1/16 of the default's work: for comparisons of one
+    /// implementation with another (GPU against CPU, table files), where
+    /// both sides run the same quadrature and its accuracy is not the point.
+    pub fn coarse() -> Self {
+        DensityQuadrature {
+            polar: 16,
+            azimuth: 32,
+            ..DensityQuadrature::default()
+        }
+    }
+
     /// The δ-M truncation angle θ_c (radians) for this quadrature and an
     /// aerosol column of vertical scattering optical depth `tau`: 1.25
     /// polar cells (π / polar) up to τ = 1, growing to 2 cells at τ = 2 and

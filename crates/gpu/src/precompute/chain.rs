@@ -19,7 +19,7 @@ use crate::{Error, Result};
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::delta_scaling::kept_fraction;
 use aresky_atmosphere::precompute::irradiance::order_one_phase_weights;
-use aresky_atmosphere::precompute::order_chain::{Ground, OrderBackend, Source};
+use aresky_atmosphere::precompute::order_chain::{Ground, OrderBackend, OrderRadiance, Source};
 use aresky_atmosphere::precompute::path::ExtinctionEnvelope;
 use aresky_atmosphere::precompute::quadrature::RayQuadrature;
 use aresky_atmosphere::precompute::PrecomputeSettings;
@@ -408,10 +408,18 @@ impl GpuChain<'_> {
         &mut self,
         m: &GpuMedium,
         density: &GpuDensity,
-    ) -> Result<wgpu::Texture> {
+    ) -> Result<(wgpu::Texture, Option<wgpu::Texture>)> {
         let gpu = self.gpu;
         let out = texture_3d(&gpu.device, "aresky delta multiple", self.scattering_size());
-        // The density's order: order 2's holds its Mie part ÷ p ⊛ p.
+        // The density's order: order 2's holds its Mie part ÷ p ⊛ p, and
+        // that part's radiance ÷ p ⊛ p is written apart.
+        let quotient = (density.order == 2).then(|| {
+            texture_3d(
+                &gpu.device,
+                "aresky order-2 Mie ÷ shape",
+                self.scattering_size(),
+            )
+        });
         let u = self.uniform(m, density.order)?;
         self.dispatch(
             &gpu.pipelines.multiple,
@@ -421,11 +429,12 @@ impl GpuChain<'_> {
                 kernels: Some(&density.kernels),
                 density: Some(&density.buffer),
                 out_3d_a: Some(&out),
+                out_3d_b: quotient.as_ref(),
                 ..Default::default()
             },
             scattering_groups(&self.settings.resolution),
         );
-        Ok(out)
+        Ok((out, quotient))
     }
 
     fn scattering_sum_one(&mut self, single: &GpuSingle) -> Result<wgpu::Texture> {
@@ -582,11 +591,18 @@ impl OrderBackend for GpuChain<'_> {
         &mut self,
         m: &Vec<GpuMedium>,
         density: &Vec<GpuDensity>,
-    ) -> Result<Vec<wgpu::Texture>> {
-        m.iter()
+    ) -> Result<OrderRadiance<Vec<wgpu::Texture>>> {
+        let (whole, quotients): (Vec<_>, Vec<_>) = m
+            .iter()
             .zip(density)
             .map(|(medium, d)| self.multiple_scattering_one(medium, d))
-            .collect()
+            .collect::<Result<Vec<_>>>()?
+            .into_iter()
+            .unzip();
+        Ok(OrderRadiance {
+            whole,
+            mie_quotient: quotients.into_iter().collect(),
+        })
     }
 
     /// Each group's sums recorded, then one submission and one wait for

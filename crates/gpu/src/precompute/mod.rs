@@ -319,6 +319,14 @@ impl GpuPrecomputer {
                     binding: 7,
                     resource: medium.as_entire_binding(),
                 },
+                wgpu::BindGroupEntry {
+                    binding: 8,
+                    resource: wgpu::BindingResource::TextureView(&view(&self.dummies.sampled_3d)),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 9,
+                    resource: a.order_two_shape.as_entire_binding(),
+                },
             ],
         })
     }
@@ -610,10 +618,19 @@ impl GpuPrecomputer {
         let c = compute_orders(&mut backend, &groups.to_vec(), settings, progress)?;
         let encoder = &mut backend.encoder;
         let mut out = Vec::with_capacity(groups.len());
+        let mut order_two = c.order_two_mie.as_ref().map(|(q, k)| q.iter().zip(k));
         for ((medium, scattering), irradiance) in
             c.medium.into_iter().zip(&c.scattering).zip(&c.irradiance)
         {
             let mut a = medium.atmosphere;
+            if let Some((quotient, shape)) = order_two.as_mut().and_then(Iterator::next) {
+                encoder.copy_texture_to_texture(
+                    quotient.as_image_copy(),
+                    a.order_two_mie.as_image_copy(),
+                    a.order_two_mie.size(),
+                );
+                a.order_two_mie_shape = Some(shape.clone());
+            }
             encoder.copy_texture_to_texture(
                 scattering.as_image_copy(),
                 a.scattering.as_image_copy(),
@@ -638,16 +655,17 @@ impl GpuPrecomputer {
 }
 
 /// The most bytes of textures and buffers one order chain holds on the
-/// GPU (2 GiB): at the default tables (250 MB a group) 8 wavelength groups,
-/// 24 wavelengths.
+/// GPU (2 GiB): at the default tables (330 MB a group) 6 wavelength groups,
+/// 18 wavelengths.
 pub const CHAIN_BUDGET_BYTES: u64 = 2 << 30;
 
 /// What one wavelength group holds on the GPU at a chain's peak, bytes:
-/// about eight rgba32f scattering textures (the atmosphere's two and its
-/// δ-M twin's, the sum, its spare, the order in flight and the previous
-/// one's) and the density (24 bytes a texel); the 2D tables are small.
+/// about eleven rgba32f scattering textures (the atmosphere's three and its
+/// δ-M twin's, the sum, its spare, the order in flight, the previous one's
+/// and order 2's Mie quotient) and the density (24 bytes a texel); the 2D
+/// tables are small.
 fn chain_bytes_per_group(r: &aresky_atmosphere::tables::TableResolution) -> u64 {
-    r.scattering_texels() as u64 * (8 * 16 + 24)
+    r.scattering_texels() as u64 * (11 * 16 + 24)
 }
 
 /// 8 × 8 workgroups over the irradiance texture.

@@ -5,6 +5,7 @@
 
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::presets::preset;
+use aresky_atmosphere::precompute::scattering_density::DensityQuadrature;
 use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
 use aresky_atmosphere::tables::TableResolution;
 use aresky_composite::synthetic::SyntheticFrame;
@@ -89,6 +90,7 @@ pub fn small_model(name: &str, orders: usize) -> &'static AtmosphereModel {
         let p = preset(name).unwrap();
         let s = PrecomputeSettings {
             resolution: TableResolution::small(),
+            density: DensityQuadrature::coarse(),
             ..PrecomputeSettings::with_orders(orders)
         };
         let t = precompute(&p, &s, &|_| {}).unwrap();
@@ -106,6 +108,7 @@ pub fn integrated_model(name: &str, orders: usize) -> &'static AtmosphereModel {
     models.entry((name.to_string(), orders)).or_insert_with(|| {
         let s = PrecomputeSettings {
             resolution: TableResolution::small(),
+            density: DensityQuadrature::coarse(),
             ..PrecomputeSettings::with_orders(orders)
         };
         let t = aresky_atmosphere::precompute::multiple::with_multiple_scattering(

@@ -4,7 +4,9 @@
 //! forward peak the tables truncate, which δ-M counts as the direct beam).
 //!
 //! The tables' orders come from chains cut after 1, 2 and 3 orders,
-//! differenced: each is what the chain adds at that step. Where δ-M
+//! differenced: each is what the chain adds at that step. They are read
+//! as the report's tables are (the recipe's): single scattering
+//! integrated per ray, order 2's Mie part apart (`tables::OrderTwoMie`). Where δ-M
 //! scales the aerosol (dust) these are not the truth's orders one for
 //! one: a deflection inside the peak is no scattering to the chain, so
 //! its order n holds light the truth counts at n and above, and its
@@ -14,6 +16,7 @@
 use anyhow::Result;
 use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::AtmosphereParameters;
+use aresky_atmosphere::precompute::multiple::with_multiple_scattering;
 use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
 use aresky_reference::validation::{Case, Compared};
 use aresky_reference::Estimate;
@@ -36,7 +39,8 @@ pub struct OrderBreakdown {
     pub peak: f64,
 }
 
-/// Tables of `settings` cut after 1, 2 and 3 orders (no convergence test).
+/// Tables of `settings` cut after 1, 2 and 3 orders (no convergence test),
+/// with their multiple-scattering pair (`precompute::multiple`).
 pub fn truncated_models(
     params: &AtmosphereParameters,
     settings: &PrecomputeSettings,
@@ -49,6 +53,7 @@ pub fn truncated_models(
                 ..*settings
             };
             let tables = precompute(params, &cut, &|_| {})?;
+            let tables = with_multiple_scattering(params, tables, &cut)?;
             Ok(AtmosphereModel::new(params.clone(), tables))
         })
         .collect()

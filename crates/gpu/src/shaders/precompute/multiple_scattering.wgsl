@@ -51,7 +51,8 @@ fn weighted_density_in_mu_s_nu(rm: RMuWeights, sn: MuSNuWeights, c_r: vec3<f32>,
     return mix(lin, unfloor(exp(ln)), geometric);
 }
 
-// multiple_scattering::compute_multiple_scattering → out_3d_a.
+// multiple_scattering::compute_multiple_scattering → out_3d_a; at order 2
+// its Mie part ÷ p ⊛ p (the quotient table) → out_3d_b.
 @compute @workgroup_size(8, 8, 1)
 fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
     if !in_scattering_table(id) {
@@ -93,6 +94,7 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     if shaped {
         l += l_m * mie_shape_at(x.nu);
+        textureStore(out_3d_b, id, vec4<f32>(l_m, 1.0));
     }
     textureStore(out_3d_a, id, vec4<f32>(l, 1.0));
 }
