@@ -109,7 +109,7 @@ fn multiple_scattering_tables_hold_what_single_scattering_leaves() {
     }
 }
 
-/// Order 2's Mie part read apart (÷ p ⊛ p, `tables::OrderTwoMie`) between
+/// Order 2's Mie part read apart (÷ p ⊛ p, `tables::MieQuotient`) between
 /// the ν texels of small tables, against tables of 4× the ν texels (whose
 /// own texels lie between those, where the interpolation is least
 /// exact): dust 2° up under a sun 85° from the zenith, where order 2's
@@ -118,7 +118,7 @@ fn multiple_scattering_tables_hold_what_single_scattering_leaves() {
 /// Rayleigh table (÷ p_R); single scattering, integrated per ray, is the
 /// same in all of them.
 #[test]
-fn order_two_mie_read_apart_follows_finer_nu_texels() {
+fn mie_quotient_read_apart_follows_finer_nu_texels() {
     let p = preset("mars").unwrap();
     let with_nu = |nu: usize| PrecomputeSettings {
         resolution: TableResolution {
@@ -130,9 +130,9 @@ fn order_two_mie_read_apart_follows_finer_nu_texels() {
     // (order 2's Mie part apart, whole in the Rayleigh table).
     let models = |s: &PrecomputeSettings| {
         let tables = precompute(&p, s, &|_| {}).unwrap();
-        assert!(tables.order_two_mie.is_some());
+        assert!(tables.mie_quotient.is_some());
         let mut whole = tables.clone();
-        whole.order_two_mie = None;
+        whole.mie_quotient = None;
         let pair = |t| AtmosphereModel::new(p.clone(), with_multiple_scattering(&p, t, s).unwrap());
         (pair(tables), pair(whole))
     };

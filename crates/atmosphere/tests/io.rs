@@ -94,15 +94,15 @@ fn table_folder_round_trip_and_damage() {
     assert_eq!(m.tables["scattering"].shape, vec![16, 64, 16, 8, 3]);
     assert_eq!(read_tables(dir.path(), &p, &s).unwrap(), tables);
 
-    // A manifest claiming an absurd shape for order 2's Mie shape: an
+    // A manifest claiming an absurd shape for the Mie quotient's shape: an
     // error naming it, before anything is sized by the claim.
     let manifest = dir.path().join("manifest.json");
     let text = std::fs::read_to_string(&manifest).unwrap();
     let mut json: serde_json::Value = serde_json::from_str(&text).unwrap();
-    json["tables"]["order_two_mie_shape"]["shape"] = serde_json::json!([1u64 << 62, 3]);
+    json["tables"]["mie_quotient_shape"]["shape"] = serde_json::json!([1u64 << 62, 3]);
     std::fs::write(&manifest, json.to_string()).unwrap();
     let e = read_tables(dir.path(), &p, &s).unwrap_err().to_string();
-    assert!(e.contains("order_two_mie_shape"), "{e}");
+    assert!(e.contains("mie_quotient_shape"), "{e}");
     std::fs::write(&manifest, text).unwrap();
 
     // Other parameters: stale.

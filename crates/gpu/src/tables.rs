@@ -8,7 +8,7 @@ use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::physics::phase::PhaseFunction;
 use aresky_atmosphere::precompute::phase_convolution::PhaseConvolution;
-use aresky_atmosphere::tables::{OrderTwoMie, Table2D, Table4D, TableResolution, TableSet};
+use aresky_atmosphere::tables::{MieQuotient, Table2D, Table4D, TableResolution, TableSet};
 use aresky_frame::gpu::layout::{uniform_bytes, ShaderType, Vec4f, Vec4u};
 use wgpu::util::DeviceExt;
 
@@ -93,9 +93,9 @@ pub(crate) struct AtmosphereUniform {
     /// (`TableSet::multiple_scattering`) and the shaders integrate single
     /// scattering per ray.
     single_integrated: u32,
-    /// Angles of the order-2 Mie shape the pass reads, 0 where it reads
-    /// no `TableSet::order_two_mie` (classic tables, or none).
-    order_two_points: u32,
+    /// Angles of the Mie quotient's shape the pass reads, 0 where it reads
+    /// no `TableSet::mie_quotient` (classic tables, or none).
+    mie_quotient_points: u32,
     scattering_dims: Vec4u,
     table_dims: Vec4u,
 }
@@ -110,7 +110,7 @@ impl AtmosphereUniform {
         res: &TableResolution,
         phase_points: u32,
         single_integrated: bool,
-        order_two_points: u32,
+        mie_quotient_points: u32,
     ) -> Self {
         let (model, [g, g2, alpha]) = PhaseCode::of(p);
         AtmosphereUniform {
@@ -127,7 +127,7 @@ impl AtmosphereUniform {
             mie_phase_model: model as u32,
             phase_points,
             single_integrated: single_integrated as u32,
-            order_two_points,
+            mie_quotient_points,
             scattering_dims: Vec4u([
                 res.scattering_r as u32,
                 res.scattering_mu as u32,
@@ -176,18 +176,18 @@ pub struct GpuAtmosphere {
     /// integrate single scattering along each ray, as the CPU's
     /// `AtmosphereModel` does where its tables have that pair.
     pub single_integrated: bool,
-    /// Order 2's Mie part ÷ its shape (`TableSet::order_two_mie`): the
+    /// The Mie part of orders ≥ 2 ÷ its shape (`TableSet::mie_quotient`): the
     /// pass reads it where it integrates single scattering; the
     /// precomputation leaves it here for [`Self::read_tables`].
-    pub order_two_mie: wgpu::Texture,
+    pub mie_quotient: wgpu::Texture,
     /// Its shape, where the texture holds one.
-    pub order_two_mie_shape: Option<PhaseConvolution>,
+    pub mie_quotient_shape: Option<PhaseConvolution>,
     /// The constants (WGSL `Atmosphere`), the phase table and the order-2
     /// shape the pass reads (one unused entry where it reads none); bound
     /// in `bind_group`.
     pub(crate) uniform: wgpu::Buffer,
     pub(crate) phase: wgpu::Buffer,
-    pub(crate) order_two_shape: wgpu::Buffer,
+    pub(crate) mie_quotient_shape_buffer: wgpu::Buffer,
     pub(crate) layout: wgpu::BindGroupLayout,
     pub(crate) bind_group: wgpu::BindGroup,
 }
@@ -395,13 +395,13 @@ impl GpuAtmosphere {
 
     /// [`Self::new`], for tables of multiple scattering alone where
     /// `single_integrated` (then single scattering is integrated per ray),
-    /// read with order 2's Mie part apart where `order_two` gives its shape.
+    /// read with the Mie part apart where `quotient_shape` gives its shape.
     fn with_single(
         device: &wgpu::Device,
         params: &AtmosphereParameters,
         resolution: &TableResolution,
         single_integrated: bool,
-        order_two: Option<&PhaseConvolution>,
+        quotient_shape: Option<&PhaseConvolution>,
     ) -> Result<Self> {
         resolution
             .validate()
@@ -420,10 +420,10 @@ impl GpuAtmosphere {
         let scattering = table_texture(device, "aresky scattering", size4, D3);
         let single_mie_scattering =
             table_texture(device, "aresky single Mie scattering", size4, D3);
-        let order_two_mie = table_texture(device, "aresky order-2 Mie ÷ shape", size4, D3);
+        let mie_quotient = table_texture(device, "aresky Mie ÷ shape", size4, D3);
         // The pass reads it apart only beside the pair of multiple
         // scattering alone (the classic scattering table holds it whole).
-        let read_apart = order_two.filter(|_| single_integrated);
+        let read_apart = quotient_shape.filter(|_| single_integrated);
         let shape_data: Vec<[f32; 4]> = match read_apart {
             Some(k) => k
                 .values()
@@ -432,11 +432,12 @@ impl GpuAtmosphere {
                 .collect(),
             None => vec![[0.0; 4]],
         };
-        let order_two_shape = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("aresky order-2 Mie shape"),
-            contents: bytemuck::cast_slice(&shape_data),
-            usage: wgpu::BufferUsages::STORAGE,
-        });
+        let mie_quotient_shape_buffer =
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("aresky Mie quotient's shape"),
+                contents: bytemuck::cast_slice(&shape_data),
+                usage: wgpu::BufferUsages::STORAGE,
+            });
         let phase_data = phase_table(params);
         let phase = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("aresky phase table"),
@@ -497,11 +498,11 @@ impl GpuAtmosphere {
                 },
                 wgpu::BindGroupEntry {
                     binding: 8,
-                    resource: wgpu::BindingResource::TextureView(&view(&order_two_mie)),
+                    resource: wgpu::BindingResource::TextureView(&view(&mie_quotient)),
                 },
                 wgpu::BindGroupEntry {
                     binding: 9,
-                    resource: order_two_shape.as_entire_binding(),
+                    resource: mie_quotient_shape_buffer.as_entire_binding(),
                 },
             ],
         });
@@ -515,11 +516,11 @@ impl GpuAtmosphere {
             order_contributions: Vec::new(),
             extrapolated_tail: 0.0,
             single_integrated,
-            order_two_mie,
-            order_two_mie_shape: order_two.cloned(),
+            mie_quotient,
+            mie_quotient_shape: quotient_shape.cloned(),
             uniform,
             phase,
-            order_two_shape,
+            mie_quotient_shape_buffer,
             layout,
             bind_group,
         })
@@ -536,7 +537,7 @@ impl GpuAtmosphere {
         model: &AtmosphereModel,
     ) -> Result<Self> {
         let integrated = model.integrates_single_scattering();
-        let shape = model.tables.order_two_mie.as_ref().map(|t| &t.shape);
+        let shape = model.tables.mie_quotient.as_ref().map(|t| &t.shape);
         let mut a = Self::with_single(
             device,
             &model.params,
@@ -582,8 +583,8 @@ impl GpuAtmosphere {
         write(&self.irradiance, &tables.irradiance.data);
         write(&self.scattering, &rayleigh.data);
         write(&self.single_mie_scattering, &mie.data);
-        if let (Some(two), Some(_)) = (&tables.order_two_mie, &self.order_two_mie_shape) {
-            write(&self.order_two_mie, &two.quotient.data);
+        if let (Some(two), Some(_)) = (&tables.mie_quotient, &self.mie_quotient_shape) {
+            write(&self.mie_quotient, &two.quotient.data);
         }
         Ok(())
     }
@@ -634,11 +635,11 @@ impl GpuAtmosphere {
             // The pass reads the classic tables (`precompute::multiple`
             // derives the table of multiple scattering on the CPU).
             multiple_scattering: None,
-            order_two_mie: match &self.order_two_mie_shape {
-                Some(shape) => Some(OrderTwoMie {
+            mie_quotient: match &self.mie_quotient_shape {
+                Some(shape) => Some(MieQuotient {
                     quotient: Table4D {
                         dims: dims4,
-                        data: rgb(&self.order_two_mie)?,
+                        data: rgb(&self.mie_quotient)?,
                     },
                     shape: shape.clone(),
                 }),
@@ -688,7 +689,7 @@ mod tests {
             mie_phase_model,
             phase_points,
             single_integrated,
-            order_two_points,
+            mie_quotient_points,
             scattering_dims,
             table_dims,
         });

@@ -25,9 +25,9 @@ fn worst_relative(gpu: &[f32], cpu: &[f32]) -> (f64, usize) {
 }
 
 fn compare(name: &str, orders: usize, gpu: &TableSet, cpu: &TableSet) -> Vec<(String, f64)> {
-    // Order 2's Mie quotient, where either side has it (both must).
+    // The Mie quotient, where either side has it (both must).
     let quotient = |t: &TableSet| -> Vec<f32> {
-        t.order_two_mie
+        t.mie_quotient
             .as_ref()
             .map_or(Vec::new(), |o| o.quotient.data.clone())
     };
@@ -35,7 +35,7 @@ fn compare(name: &str, orders: usize, gpu: &TableSet, cpu: &TableSet) -> Vec<(St
     assert_eq!(
         quotient_gpu.len(),
         quotient_cpu.len(),
-        "{name}, {orders} orders: order 2's Mie quotient on one side only"
+        "{name}, {orders} orders: the Mie quotient on one side only"
     );
     let tables: [(&str, &[f32], &[f32]); 5] = [
         (
@@ -50,7 +50,7 @@ fn compare(name: &str, orders: usize, gpu: &TableSet, cpu: &TableSet) -> Vec<(St
             &gpu.single_mie_scattering.data,
             &cpu.single_mie_scattering.data,
         ),
-        ("order-2 Mie quotient", &quotient_gpu, &quotient_cpu),
+        ("Mie quotient", &quotient_gpu, &quotient_cpu),
     ];
     tables
         .iter()

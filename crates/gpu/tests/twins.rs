@@ -784,7 +784,7 @@ fn display_functions_match_their_rust_twins() {
     }
 }
 
-/// `phase_convolution_at` (the pass's K(ν) of order 2's Mie part) against
+/// `phase_convolution_at` (the pass's K(ν) of the Mie quotient) against
 /// `PhaseConvolution::at` of the tables' shape, over every angle: from the
 /// forward peak of the truncated dust through its backscatter. Relative
 /// 1e-4: the shape is read linearly between angles 0.1° apart, and an
@@ -795,7 +795,7 @@ fn phase_convolution_at_matches_its_rust_twin() {
         return;
     };
     let model = integrated_model("mars", 2);
-    let shape = &model.tables.order_two_mie.as_ref().unwrap().shape;
+    let shape = &model.tables.mie_quotient.as_ref().unwrap().shape;
     let atm = GpuAtmosphere::upload(&ctx.device, &ctx.queue, model).unwrap();
     let nus: Vec<[f64; 4]> = (0..=400)
         .map(|i| {

@@ -99,7 +99,7 @@ impl Twin {
         // F_M as the density held it before it was stored ÷ its shape
         // (the shape multiplied back at each texel's own ν).
         let mut f_m_plain = split(3);
-        if let Some(shape) = density.mie_shape.as_ref().map(|s| &s[0]) {
+        if let Some(shape) = density.mie_shape.first().filter(|_| density.mie_divided) {
             let [_, n_mu, n_mus, n_nu] = dims;
             for (i, texel) in f_m_plain.data.chunks_exact_mut(3).enumerate() {
                 let (imu, imus, inu) = ((i / (n_nu * n_mus)) % n_mu, (i / n_nu) % n_mus, i % n_nu);
@@ -118,7 +118,7 @@ impl Twin {
             f_r: split(0),
             f_m: split(3),
             f_m_plain,
-            f_m_shape: density.mie_shape.and_then(|mut s| s.pop()),
+            f_m_shape: density.mie_divided.then(|| density.mie_shape[0].clone()),
             params: twin,
             settings,
             single,

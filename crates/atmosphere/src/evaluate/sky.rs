@@ -137,7 +137,7 @@ impl AtmosphereModel {
     /// The scattering tables at a geometry, without phase functions:
     /// [Rayleigh + multiple / p_R, single Mie, 0], or those of multiple
     /// scattering alone where single scattering is integrated, with order
-    /// 2's Mie part ÷ its shape third (`tables::OrderTwoMie`; 0 where the
+    /// 2's Mie part ÷ its shape third (`tables::MieQuotient`; 0 where the
     /// set has none).
     fn combined_scattering(
         &self,
@@ -183,7 +183,7 @@ impl AtmosphereModel {
                 sample(&m.rayleigh),
                 sample(&m.mie),
                 self.tables
-                    .order_two_mie
+                    .mie_quotient
                     .as_ref()
                     .map_or(DVec3::ZERO, |t| sample(&t.quotient)),
             ],
@@ -207,7 +207,7 @@ impl AtmosphereModel {
 
     /// [`Self::combined_scattering`]'s parts times their phases at ν.
     fn apply_phases(&self, [s, m, x]: [DVec3; 3], nu: f64) -> DVec3 {
-        let two = match &self.tables.order_two_mie {
+        let two = match &self.tables.mie_quotient {
             Some(t) if x != DVec3::ZERO => x * t.shape.at(nu),
             _ => DVec3::ZERO,
         };

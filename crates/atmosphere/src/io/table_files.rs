@@ -9,7 +9,7 @@ use crate::params::file::to_toml_string;
 use crate::params::AtmosphereParameters;
 use crate::precompute::phase_convolution::PhaseConvolution;
 use crate::precompute::PrecomputeSettings;
-use crate::tables::{MultipleScattering, OrderTwoMie, Table2D, Table4D, TableSet};
+use crate::tables::{MieQuotient, MultipleScattering, Table2D, Table4D, TableSet};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -33,9 +33,9 @@ use std::path::{Path, PathBuf};
 /// the view angle, `ScatteringGrid::density_texel_mu`, so the orders ≥ 2
 /// of dusty tables differ; 11: the same layout, but order 2's density
 /// holds its Mie part ÷ p ⊛ p, `ScatteringDensity::mie_shape`, so the
-/// orders ≥ 2 of dusty tables differ; 12: `order_two_mie.npy` and
-/// `order_two_mie_shape.npy`, order 2's Mie part ÷ p ⊛ p and that shape,
-/// `tables::OrderTwoMie`, and the multiple-scattering pair's Rayleigh table
+/// orders ≥ 2 of dusty tables differ; 12: `mie_quotient.npy` and
+/// `mie_quotient_shape.npy`, the Mie part of orders ≥ 2 ÷ p ⊛ p and that shape,
+/// `tables::MieQuotient`, and the multiple-scattering pair's Rayleigh table
 /// without that part).
 pub const FORMAT_VERSION: u32 = 12;
 pub const MANIFEST: &str = "manifest.json";
@@ -44,7 +44,7 @@ pub const MANIFEST: &str = "manifest.json";
 /// 64 bytes; 64 KiB is far beyond any shape).
 const NPY_HEADER_MAX_BYTES: u64 = 64 << 10;
 
-/// The most angles an `order_two_mie_shape.npy` may hold (the chain
+/// The most angles an `mie_quotient_shape.npy` may hold (the chain
 /// writes `MIE_SHAPE_POINTS`).
 const MAX_SHAPE_ANGLES: usize = 1 << 16;
 
@@ -156,7 +156,7 @@ fn specs(t: &TableSet) -> Vec<TableSpec<'_>> {
         specs.push(scattering(
             "multiple_scattering",
             TIMES_RAYLEIGH,
-            "scattering less the exact single Rayleigh scattering and less order_two_mie x its shape: orders >= 2 divided by the Rayleigh phase function",
+            "scattering less the exact single Rayleigh scattering and less mie_quotient x its shape: orders >= 2 divided by the Rayleigh phase function",
             &m.rayleigh.data,
         ));
         specs.push(scattering(
@@ -166,20 +166,20 @@ fn specs(t: &TableSet) -> Vec<TableSpec<'_>> {
             &m.mie.data,
         ));
     }
-    if let Some(two) = &t.order_two_mie {
+    if let Some(two) = &t.mie_quotient {
         specs.push(scattering(
-            "order_two_mie",
-            "W m^-2 nm^-1 (multiply by order_two_mie_shape in sr^-1)",
-            "order 2's Mie part divided by its shape (p * p of the chain's aerosol phase), also in scattering",
+            "mie_quotient",
+            "W m^-2 nm^-1 (multiply by mie_quotient_shape in sr^-1)",
+            "the Mie part of orders >= 2 divided by its shape (p * p of the chain's aerosol phase), also in scattering",
             &two.quotient.data,
         ));
         let values = two.shape.values();
         specs.push(TableSpec {
-            name: "order_two_mie_shape",
+            name: "mie_quotient_shape",
             shape: vec![values.len(), 3],
             axes: &["scattering_angle", "channel"],
             units: "sr^-1",
-            description: "order_two_mie's shape at scattering angles pi i / (n - 1), read linearly in the angle",
+            description: "mie_quotient's shape at scattering angles pi i / (n - 1), read linearly in the angle",
             data: values
                 .iter()
                 .flat_map(|v| v.as_vec3().to_array())
@@ -199,8 +199,8 @@ pub const TABLE_FOLDER_FILES: [&str; 9] = [
     "single_mie_scattering.npy",
     "multiple_scattering.npy",
     "multiple_mie_scattering.npy",
-    "order_two_mie.npy",
-    "order_two_mie_shape.npy",
+    "mie_quotient.npy",
+    "mie_quotient_shape.npy",
     MANIFEST,
 ];
 
@@ -385,7 +385,7 @@ pub fn read_tables(
     } else {
         None
     };
-    let order_two_mie = match m.tables.get("order_two_mie_shape") {
+    let mie_quotient = match m.tables.get("mie_quotient_shape") {
         Some(entry) => {
             // The manifest's count, bounded before anything is sized by it.
             let n = entry.shape.first().copied().unwrap_or(0);
@@ -393,11 +393,11 @@ pub fn read_tables(
                 return Err(Error::TableFile {
                     path: dir.join(MANIFEST),
                     reason: format!(
-                        "order_two_mie_shape claims {n} angles, more than {MAX_SHAPE_ANGLES}"
+                        "mie_quotient_shape claims {n} angles, more than {MAX_SHAPE_ANGLES}"
                     ),
                 });
             }
-            let values = load_table(dir, &m, "order_two_mie_shape", &[n, 3])?;
+            let values = load_table(dir, &m, "mie_quotient_shape", &[n, 3])?;
             let shape = PhaseConvolution::from_values(
                 values
                     .chunks_exact(3)
@@ -406,10 +406,10 @@ pub fn read_tables(
             )
             .ok_or_else(|| Error::TableFile {
                 path: dir.join(MANIFEST),
-                reason: format!("order_two_mie_shape has {n} angles, at least 2 expected"),
+                reason: format!("mie_quotient_shape has {n} angles, at least 2 expected"),
             })?;
-            Some(OrderTwoMie {
-                quotient: table("order_two_mie")?,
+            Some(MieQuotient {
+                quotient: table("mie_quotient")?,
                 shape,
             })
         }
@@ -430,7 +430,7 @@ pub fn read_tables(
         scattering,
         single_mie_scattering,
         multiple_scattering,
-        order_two_mie,
+        mie_quotient,
         order_contributions: m.order_contributions,
         extrapolated_tail: m.extrapolated_tail,
     };

@@ -246,6 +246,26 @@ impl OrderBackend for CpuChain<'_> {
         Ok(())
     }
 
+    fn accumulate_mie_quotient(
+        &mut self,
+        sum: &mut Vec<Table4D>,
+        delta: &Vec<Table4D>,
+        scale: &[f32],
+    ) -> Result<(), Error> {
+        for (g, (sum, delta)) in sum.iter_mut().zip(delta).enumerate() {
+            let scale = group_scale(scale, g);
+            sum.data
+                .par_chunks_mut(3)
+                .zip(delta.data.par_chunks(3))
+                .for_each(|(sum, delta)| {
+                    for c in 0..3 {
+                        sum[c] += delta[c] * scale[c];
+                    }
+                });
+        }
+        Ok(())
+    }
+
     fn accumulate_irradiance(
         &mut self,
         sum: &mut Vec<Table2D>,

@@ -25,7 +25,7 @@ use crate::error::{Error, Result};
 use crate::params::file::validate_parameters;
 use crate::params::AtmosphereParameters;
 use crate::tables::parameterization::{IrradianceGrid, ScatteringGrid};
-use crate::tables::{OrderTwoMie, TableResolution, TableSet};
+use crate::tables::{MieQuotient, TableResolution, TableSet};
 use rayon::prelude::*;
 use scattering_density::{DensityQuadrature, PhaseKernels};
 use serde::{Deserialize, Serialize};
@@ -401,7 +401,7 @@ impl Precomputer {
         };
         let c = order_chain::compute_orders(&mut backend, &groups.to_vec(), settings, progress)?;
         let mut sets = Vec::with_capacity(groups.len());
-        let mut order_two = c.order_two_mie.map(|(q, k)| q.into_iter().zip(k));
+        let mut quotients = c.mie_quotient.map(|(q, k)| q.into_iter().zip(k));
         for (((medium, irradiance), scattering), single) in c
             .medium
             .into_iter()
@@ -409,10 +409,10 @@ impl Precomputer {
             .zip(c.scattering)
             .zip(c.single)
         {
-            let order_two_mie = order_two
+            let mie_quotient = quotients
                 .as_mut()
                 .and_then(Iterator::next)
-                .map(|(quotient, shape)| OrderTwoMie { quotient, shape });
+                .map(|(quotient, shape)| MieQuotient { quotient, shape });
             let tables = TableSet {
                 resolution: *res,
                 optical_depth: medium.optical_depth,
@@ -420,7 +420,7 @@ impl Precomputer {
                 scattering,
                 single_mie_scattering: single.mie,
                 multiple_scattering: None,
-                order_two_mie,
+                mie_quotient,
                 order_contributions: c.order_contributions.clone(),
                 extrapolated_tail: c.extrapolated_tail,
             };

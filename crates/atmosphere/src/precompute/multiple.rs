@@ -6,7 +6,7 @@
 //! where S is the scattering table (single Rayleigh and the higher orders
 //! ÷ p_R), S_M' the single Mie table (the δ-M beam's excess folded in,
 //! without phase), S₁ the exact single scattering without phase, and X
-//! order 2's Mie part ÷ its shape K (`tables::OrderTwoMie`, where the
+//! the Mie part of orders ≥ 2 ÷ its shape K (`tables::MieQuotient`, where the
 //! set has it; K and p_R at the texel's ν). M_R p_R + M_M p_M + K X holds
 //! every order ≥ 2 and the single scattering of the δ-M chain's stronger
 //! beam beyond the exact one: what evaluation adds
@@ -27,7 +27,7 @@ use super::{scattering_grid, PrecomputeSettings};
 use crate::error::{Error, Result};
 use crate::params::AtmosphereParameters;
 use crate::physics::phase::rayleigh_phase;
-use crate::tables::{MultipleScattering, OrderTwoMie, Table4D, TableSet};
+use crate::tables::{MieQuotient, MultipleScattering, Table4D, TableSet};
 use rayon::prelude::*;
 
 /// Fills each set's `multiple_scattering` from its scattering tables and
@@ -67,8 +67,8 @@ pub fn add_multiple_scattering(
     let nus = super::texel_nus(&grid);
     for (set, exact) in sets.iter_mut().zip(single) {
         let mut rayleigh = difference(&set.scattering, &exact.rayleigh);
-        if let Some(two) = &set.order_two_mie {
-            leave_out_order_two_mie(&mut rayleigh, two, &nus);
+        if let Some(two) = &set.mie_quotient {
+            leave_out_mie_quotient(&mut rayleigh, two, &nus);
         }
         set.multiple_scattering = Some(MultipleScattering {
             rayleigh,
@@ -79,7 +79,7 @@ pub fn add_multiple_scattering(
 }
 
 /// t −= K(ν) X / p_R(ν) at each texel's ν (`nus`), clamped at 0.
-fn leave_out_order_two_mie(t: &mut Table4D, two: &OrderTwoMie, nus: &[f64]) {
+fn leave_out_mie_quotient(t: &mut Table4D, two: &MieQuotient, nus: &[f64]) {
     t.data
         .par_chunks_mut(3)
         .zip(two.quotient.data.par_chunks(3))

@@ -10,10 +10,10 @@
 //! every texel of the row reads with its own (μs, ν) weights (one lookup
 //! for all wavelength groups: they lie side by side).
 //!
-//! Order 2's density holds F_M ÷ K(ν), K = p ⊛ p
-//! (`ScatteringDensity::mie_shape`): its Mie part is then looked up apart
-//! and multiplied by K at the ray's ν, L₂ = ∫ T β_R ρ_R F_R dt +
-//! K(ν) ⊙ ∫ T β_M ρ_M (F_M / K) dt.
+//! The Mie part is looked up apart: its radiance ÷ K(ν), K = p ⊛ p
+//! (`ScatteringDensity::mie_shape`), is kept as a table of its own
+//! (`tables::MieQuotient`). Order 2's density holds F_M ÷ K already, so
+//! there L₂ = ∫ T β_R ρ_R F_R dt + K(ν) ⊙ ∫ T β_M ρ_M (F_M / K) dt.
 
 use super::medium::{compute_rows, CpuMedium};
 use super::path::{trace_path, ExtinctionEnvelope, PathNode};
@@ -31,21 +31,18 @@ struct Node {
 }
 
 /// Radiance of order n on the scattering grid for each wavelength group,
-/// W m⁻² sr⁻¹ nm⁻¹, and, where the density's Mie part is stored ÷ its
-/// shape (order 2), that part's radiance ÷ K(ν) per group,
-/// ∫ T β_M ρ_M (F_M / K) dt (W m⁻² sr⁻¹ nm⁻¹ · sr): smooth in ν, so a table
-/// of it read × K at a ray's own ν needs no ν texels across the peak
-/// (`tables::OrderTwoMie`). Rays are cut by `envelope`
+/// W m⁻² sr⁻¹ nm⁻¹, and its Mie part's radiance ÷ K at each texel's ν
+/// per group (W m⁻² sr⁻¹ nm⁻¹ · sr): smoother in ν than the radiance, so
+/// a table of it read × K at a ray's own ν needs no ν texels across the
+/// aerosol's peaks (`tables::MieQuotient`). Rays are cut by `envelope`
 /// (`path::scattering_segments`).
 pub fn compute_multiple_scattering(
     media: &[CpuMedium],
     grid: &ScatteringGrid,
     density: &ScatteringDensity,
     envelope: &ExtinctionEnvelope,
-) -> (Vec<Table4D>, Option<Vec<Table4D>>) {
+) -> (Vec<Table4D>, Vec<Table4D>) {
     let groups = media.len();
-    let shaped = density.mie_shape.is_some();
-    let outputs = if shaped { 2 * groups } else { groups };
     let [_, n_mu, n_mus, n_nu] = grid.dims;
     let row = 3 * n_mus * n_nu;
     let mu_s_values: Vec<f64> = (0..n_mus).map(|i| grid.texel_mu_s(i)).collect();
@@ -54,7 +51,7 @@ pub fn compute_multiple_scattering(
         .iter()
         .flat_map(|&mu_s| std::iter::repeat_n(mu_s, n_nu))
         .collect();
-    let mut tables = compute_rows(grid.dims, outputs, |i, rows| {
+    let mut tables = compute_rows(grid.dims, 2 * groups, |i, rows| {
         let r = grid.texel_r(i / n_mu);
         let (mu, ground) = grid.texel_mu(r, i % n_mu);
         let d = grid.shell.distance_to_nearest_boundary(r, mu, ground);
@@ -104,13 +101,12 @@ pub fn compute_multiple_scattering(
             .flat_map(|&mu_s| (0..n_nu).map(move |inu| grid.texel_sun_across(inu, mu_s)))
             .collect();
         let texels = n_mus * n_nu;
-        // The density's Mie part apart from the rest where it is stored
-        // ÷ its shape in ν (order 2): each part is looked up alone, and
-        // the Mie part times the shape at the ray's ν at the end.
-        let mut parts = vec![Part::new(texels * 3 * groups)];
-        if density.mie_shape.is_some() {
-            parts.push(Part::new(texels * 3 * groups));
-        }
+        // The density's Mie part apart from the rest: each part is looked
+        // up alone, and the two joined at the ray's ν at the end.
+        let mut parts = vec![
+            Part::new(texels * 3 * groups),
+            Part::new(texels * 3 * groups),
+        ];
         // One lookup's ln J, every group's channels.
         let mut ln_acc = vec![0.0f32; 3 * groups];
         let mut scratch = vec![0.0f32; 6 * groups];
@@ -165,42 +161,46 @@ pub fn compute_multiple_scattering(
                 }
             }
         }
-        // [texel][group][channel] → rows [table][texel][channel]
-        let mut put = |table: usize, texel: usize, l: &[f32]| {
-            let o = table * row + 3 * texel;
-            rows[o..o + 3].copy_from_slice(l);
+        // The Mie part joined to the rest at each texel's ν (constant
+        // along the ray), and kept ÷ K: order 2's was looked up ÷ K.
+        let [whole, mie] = parts.as_mut_slice() else {
+            unreachable!("two parts")
         };
-        // The Mie part ÷ K as it is (tables groups.. 2 groups), then
-        // times its shape at each texel's ν (constant along the ray).
-        if let Some(mie) = parts.get(1) {
-            for (texel, l) in mie.l.chunks_exact(3 * groups).enumerate() {
-                for (g, l) in l.chunks_exact(3).enumerate() {
-                    put(groups + g, texel, l);
-                }
-            }
-        }
-        if let (Some(shapes), [whole, mie]) = (&density.mie_shape, parts.as_mut_slice()) {
-            for ((l, lm), &nu) in whole
-                .l
-                .chunks_exact_mut(3 * groups)
-                .zip(mie.l.chunks_exact(3 * groups))
-                .zip(&nu_values)
+        for ((l, lm), &nu) in whole
+            .l
+            .chunks_exact_mut(3 * groups)
+            .zip(mie.l.chunks_exact_mut(3 * groups))
+            .zip(&nu_values)
+        {
+            let shapes = &density.mie_shape;
+            for ((l, lm), shape) in l
+                .chunks_exact_mut(3)
+                .zip(lm.chunks_exact_mut(3))
+                .zip(shapes)
             {
-                for ((l, lm), shape) in l.chunks_exact_mut(3).zip(lm.chunks_exact(3)).zip(shapes) {
-                    let k = shape.at(nu).as_vec3().to_array();
-                    for c in 0..3 {
+                let k = shape.at(nu).as_vec3().to_array();
+                for c in 0..3 {
+                    if density.mie_divided {
                         l[c] += lm[c] * k[c];
+                    } else {
+                        l[c] += lm[c];
+                        lm[c] /= k[c];
                     }
                 }
             }
         }
-        for (texel, l) in parts[0].l.chunks_exact(3 * groups).enumerate() {
-            for (g, l) in l.chunks_exact(3).enumerate() {
-                put(g, texel, l);
+        // [texel][group][channel] → rows [table][texel][channel]: the
+        // radiance (tables 0..groups), then the Mie quotient.
+        for (t, part) in parts.iter().enumerate() {
+            for (texel, l) in part.l.chunks_exact(3 * groups).enumerate() {
+                for (g, l) in l.chunks_exact(3).enumerate() {
+                    let o = (t * groups + g) * row + 3 * texel;
+                    rows[o..o + 3].copy_from_slice(l);
+                }
             }
         }
     });
-    let quotients = shaped.then(|| tables.split_off(groups));
+    let quotients = tables.split_off(groups);
     (tables, quotients)
 }
 

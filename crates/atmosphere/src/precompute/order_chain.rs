@@ -52,11 +52,12 @@ impl<B: OrderBackend + ?Sized> Clone for Ground<'_, B> {
 }
 impl<B: OrderBackend + ?Sized> Copy for Ground<'_, B> {}
 
-/// An order's radiance (phase included), and where its density's Mie part
-/// is stored ÷ its shape (order 2) that part's radiance ÷ the shape.
+/// An order's radiance (phase included), and its Mie part's radiance ÷
+/// the chain's aerosol shape K = p ⊛ p at each texel's ν
+/// (`tables::MieQuotient`).
 pub struct OrderRadiance<R> {
     pub whole: R,
-    pub mie_quotient: Option<R>,
+    pub mie_quotient: R,
 }
 
 /// The steps of the precomputation on one kind of hardware. Every step
@@ -116,8 +117,7 @@ pub trait OrderBackend {
         m: &Self::Medium,
         previous: Source<'_, Self>,
     ) -> Result<Self::Irradiance, Self::Error>;
-    /// The order's radiance, and where the density's Mie part is stored
-    /// ÷ its shape (order 2) that part's radiance ÷ the shape
+    /// The order's radiance, and its Mie part's ÷ the shape
     /// (`multiple_scattering::compute_multiple_scattering`).
     fn multiple_scattering(
         &mut self,
@@ -137,6 +137,13 @@ pub trait OrderBackend {
     /// `scale`: one per channel of every wavelength group (3 per group),
     /// or three for all.
     fn accumulate_scattering(
+        &mut self,
+        sum: &mut Self::Radiance,
+        delta: &Self::Radiance,
+        scale: &[f32],
+    ) -> Result<(), Self::Error>;
+    /// sum += scale · delta (`accumulate_mie_quotient`; `scale` as above).
+    fn accumulate_mie_quotient(
         &mut self,
         sum: &mut Self::Radiance,
         delta: &Self::Radiance,
@@ -204,9 +211,10 @@ pub struct ChainTables<B: OrderBackend> {
     pub scattering: B::Radiance,
     /// Sky irradiance of all orders.
     pub irradiance: B::Irradiance,
-    /// Order 2's Mie part ÷ its shape, and each group's shape (the chain's
-    /// aerosol p ⊛ p): `tables::OrderTwoMie`. Also in `scattering`.
-    pub order_two_mie: Option<(B::Radiance, Vec<PhaseConvolution>)>,
+    /// The Mie part of orders ≥ 2 ÷ its shape, and each group's shape (the
+    /// chain's aerosol p ⊛ p): `tables::MieQuotient`. Also in
+    /// `scattering`. None with one order.
+    pub mie_quotient: Option<(B::Radiance, Vec<PhaseConvolution>)>,
     /// Each order's share of the radiance accumulated up to it (order 1
     /// first, as 1); empty where the backend's totals are not cheap and no
     /// tolerance asked for them.
@@ -337,7 +345,7 @@ pub fn compute_orders<B: OrderBackend>(
         Some(sp) => Some(b.medium(sp)?),
         None => None,
     };
-    let mut order_two_mie = None;
+    let mut mie_quotient = None;
     tell(Stage::SingleScattering)?;
     let (single, mut scaled_single) = match &scaled {
         Some(m) => {
@@ -396,12 +404,17 @@ pub fn compute_orders<B: OrderBackend>(
             b.accumulate_irradiance(&mut irradiance, &e, &[1.0; 3])?;
             let OrderRadiance {
                 whole: delta,
-                mie_quotient,
+                mie_quotient: quotient,
             } = b.multiple_scattering(chain, &density)?;
             drop(density);
-            if let Some(q) = mie_quotient {
-                let shapes = scaled_params.as_ref().unwrap_or(params).mie_shapes();
-                order_two_mie = Some((q, shapes));
+            // The Mie parts of the orders computed, apart (the tail's stays
+            // in `scattering` alone: it is the broadest light).
+            match &mut mie_quotient {
+                None => {
+                    let shapes = scaled_params.as_ref().unwrap_or(params).mie_shapes();
+                    mie_quotient = Some((quotient, shapes));
+                }
+                Some((sum, _)) => b.accumulate_mie_quotient(sum, &quotient, &[1.0; 3])?,
             }
             b.accumulate_scattering(&mut scattering, &delta, &[1.0; 3])?;
             // The ground of the scaled chain is lit by its own sun.
@@ -462,7 +475,7 @@ pub fn compute_orders<B: OrderBackend>(
         single,
         scattering,
         irradiance,
-        order_two_mie,
+        mie_quotient,
         order_contributions,
         extrapolated_tail,
     })

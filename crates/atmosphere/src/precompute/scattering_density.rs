@@ -353,8 +353,11 @@ pub enum GroundIrradiance<'a> {
 /// the division would put 1 / (p ⊛ p)'s peak between the texels instead.
 pub struct ScatteringDensity {
     pub table: Table4DChannels,
-    /// Each group's shape F_M is divided by, or None (orders ≥ 3).
-    pub mie_shape: Option<Vec<PhaseConvolution>>,
+    /// Each group's aerosol shape (the radiance's Mie part is kept ÷ it,
+    /// `multiple_scattering::compute_multiple_scattering`).
+    pub mie_shape: Vec<PhaseConvolution>,
+    /// Whether F_M is stored ÷ `mie_shape` (order 2).
+    pub mie_divided: bool,
 }
 
 impl ScatteringDensity {
@@ -404,8 +407,8 @@ pub fn compute_scattering_density(
     let channels = 6 * n_groups;
     // Order 2 (lit by single scattering) is stored ÷ p ⊛ p.
     let shaped = matches!(groups[0].previous, PreviousOrder::Single { .. });
-    let mie_shape: Option<Vec<PhaseConvolution>> =
-        shaped.then(|| groups.iter().map(|g| g.kernels.mie_shape.clone()).collect());
+    let mie_shape: Vec<PhaseConvolution> =
+        groups.iter().map(|g| g.kernels.mie_shape.clone()).collect();
     let mut table = Table4DChannels::new(grid.dims, channels);
     // cos(mφ_l) of the incoming azimuths, shared by all table points.
     let half_az = q.azimuth / 2;
@@ -556,9 +559,9 @@ pub fn compute_scattering_density(
                                 fm += *gm * c;
                             }
                             let (fr, mut fm) = (fr.max(Vec4::ZERO), fm.max(Vec4::ZERO));
-                            if let Some(shapes) = &mie_shape {
+                            if shaped {
                                 let nu = ScatteringDensity::texel_nu(mu_v, mu_s, cos_phi_nu[inu]);
-                                let k = shapes[g].at(nu).as_vec3();
+                                let k = mie_shape[g].at(nu).as_vec3();
                                 fm /= Vec4::new(1.0, k.x, k.y, k.z);
                             }
                             let o = channels * ((imu * n_mus + imus) * n_nu + inu) + 3 * g;
@@ -570,7 +573,11 @@ pub fn compute_scattering_density(
                 }
             }
         });
-    ScatteringDensity { table, mie_shape }
+    ScatteringDensity {
+        table,
+        mie_shape,
+        mie_divided: shaped,
+    }
 }
 
 #[cfg(test)]

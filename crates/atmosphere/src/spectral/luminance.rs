@@ -112,7 +112,7 @@ pub fn luminance_model(model: &SpectralModel) -> AtmosphereModel {
     // coefficients and optical depth, not the representative's: the
     // folded model reads the classic tables.
     tables.multiple_scattering = None;
-    tables.order_two_mie = None;
+    tables.mie_quotient = None;
     tables.irradiance.data = data(&|t| &t.irradiance.data);
     let depths = [680.0, 550.0, 440.0].map(|w| optical_depth_at(model, w));
     for (p, o) in tables.optical_depth.data.chunks_exact_mut(3).enumerate() {

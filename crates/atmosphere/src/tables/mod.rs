@@ -186,7 +186,7 @@ impl TableSet {
     /// tables are never stored or used.
     pub fn check_finite(&self) -> Result<()> {
         let m = self.multiple_scattering.as_ref();
-        let two = self.order_two_mie.as_ref();
+        let two = self.mie_quotient.as_ref();
         let tables: [(&str, &[f32]); 7] = [
             ("optical_depth", &self.optical_depth.data),
             ("irradiance", &self.irradiance.data),
@@ -194,7 +194,7 @@ impl TableSet {
             ("single_mie_scattering", &self.single_mie_scattering.data),
             ("multiple_scattering", m.map_or(&[], |m| &m.rayleigh.data)),
             ("multiple_mie_scattering", m.map_or(&[], |m| &m.mie.data)),
-            ("order_two_mie", two.map_or(&[], |t| &t.quotient.data)),
+            ("mie_quotient", two.map_or(&[], |t| &t.quotient.data)),
         ];
         for (name, data) in tables {
             if let Some(i) = data.iter().position(|v| !v.is_finite()) {
@@ -211,20 +211,22 @@ impl TableSet {
     }
 }
 
-/// Order 2's Mie part, kept apart by the order chain: the radiance that the
-/// order-2 density's Mie part gives, divided by K(ν) = p ⊛ p of the chain's
-/// aerosol phase (`precompute::phase_convolution`), on the scattering grid
-/// (W m⁻² sr⁻¹ nm⁻¹ · sr). The radiance peaks toward a low sun more
-/// narrowly than the ν texels are spaced; the quotient does not, so read
-/// × K at a ray's own ν it needs no texels across the aureole (the
-/// resolution study's ninth round: +15 / −11 % between texels as a
-/// radiance ÷ p_R, −0.1…+0.5 % as this quotient). The whole order 2 is
+/// The Mie part of orders ≥ 2, kept apart by the order chain: the radiance
+/// that each order's density's Mie part gives, divided by K(ν) = p ⊛ p of
+/// the chain's aerosol phase (`precompute::phase_convolution`) at each
+/// texel's ν and summed over the orders computed (the tail's stays in
+/// `scattering`), on the scattering grid (W m⁻² sr⁻¹ nm⁻¹ · sr). That
+/// radiance follows the aerosol phase's peaks and backscatter more
+/// narrowly than the ν texels are spaced; the quotient much less, so read
+/// × K at a ray's own ν it needs no texels across them (order 2 alone,
+/// the resolution study's ninth round: +15 / −11 % between texels as a
+/// radiance ÷ p_R, −0.1…+0.5 % as this quotient). The whole radiance is
 /// also in `TableSet::scattering` (÷ p_R, the classic lookups); the
 /// multiple-scattering pair leaves this part out of its Rayleigh table and
 /// reads it here.
 #[derive(Debug, Clone, PartialEq)]
-pub struct OrderTwoMie {
-    /// L₂,M ÷ K per channel.
+pub struct MieQuotient {
+    /// Σ_n L_n,M ÷ K per channel.
     pub quotient: Table4D,
     /// K(ν), sr⁻¹ per channel.
     pub shape: crate::precompute::phase_convolution::PhaseConvolution,
@@ -262,9 +264,8 @@ pub struct TableSet {
     /// above; None: the classic lookups (the GPU's pass, table files
     /// without them).
     pub multiple_scattering: Option<MultipleScattering>,
-    /// Order 2's Mie part ÷ its shape (None with one order, and in table
-    /// files of formats before 12).
-    pub order_two_mie: Option<OrderTwoMie>,
+    /// The Mie part of orders ≥ 2 ÷ its shape (None with one order).
+    pub mie_quotient: Option<MieQuotient>,
     /// For each order computed (1, 2, …), the fraction of the radiance
     /// accumulated up to it that it added (summed over the table; 1 for
     /// order 1). Its length is the number of orders in the tables.

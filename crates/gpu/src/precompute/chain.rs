@@ -47,7 +47,8 @@ pub(super) struct GpuSingle {
 
 /// One group's scattering density (`ScatteringDensity::table`'s layout),
 /// the order it is of and the kernels whose Mie shape its order-2 Mie part
-/// is divided by (the multiple-scattering step multiplies it back).
+/// is divided by (the multiple-scattering step divides each order's Mie
+/// radiance by it, and multiplies order 2's density back).
 pub(super) struct GpuDensity {
     buffer: wgpu::Buffer,
     order: u32,
@@ -408,18 +409,12 @@ impl GpuChain<'_> {
         &mut self,
         m: &GpuMedium,
         density: &GpuDensity,
-    ) -> Result<(wgpu::Texture, Option<wgpu::Texture>)> {
+    ) -> Result<(wgpu::Texture, wgpu::Texture)> {
         let gpu = self.gpu;
         let out = texture_3d(&gpu.device, "aresky delta multiple", self.scattering_size());
-        // The density's order: order 2's holds its Mie part ÷ p ⊛ p, and
-        // that part's radiance ÷ p ⊛ p is written apart.
-        let quotient = (density.order == 2).then(|| {
-            texture_3d(
-                &gpu.device,
-                "aresky order-2 Mie ÷ shape",
-                self.scattering_size(),
-            )
-        });
+        // The Mie part's radiance ÷ p ⊛ p, apart. The density's order:
+        // order 2's holds its Mie part ÷ p ⊛ p already.
+        let quotient = texture_3d(&gpu.device, "aresky Mie ÷ shape", self.scattering_size());
         let u = self.uniform(m, density.order)?;
         self.dispatch(
             &gpu.pipelines.multiple,
@@ -429,7 +424,7 @@ impl GpuChain<'_> {
                 kernels: Some(&density.kernels),
                 density: Some(&density.buffer),
                 out_3d_a: Some(&out),
-                out_3d_b: quotient.as_ref(),
+                out_3d_b: Some(&quotient),
                 ..Default::default()
             },
             scattering_groups(&self.settings.resolution),
@@ -460,8 +455,11 @@ impl GpuChain<'_> {
         ))
     }
 
-    fn accumulate_scattering_one(
+    /// sum ← `pipeline`(sum, scale · delta) on the scattering grid (the
+    /// accumulations of scattering tables), into a spare it swaps with.
+    fn accumulate_3d_one(
         &mut self,
+        pipeline: &wgpu::ComputePipeline,
         sum: &mut wgpu::Texture,
         delta: &wgpu::Texture,
         scale: [f32; 3],
@@ -476,7 +474,7 @@ impl GpuChain<'_> {
             ),
         };
         self.dispatch(
-            &self.gpu.pipelines.accumulate_scattering,
+            pipeline,
             &group,
             &Step {
                 uniform: Some(&u),
@@ -601,7 +599,7 @@ impl OrderBackend for GpuChain<'_> {
             .unzip();
         Ok(OrderRadiance {
             whole,
-            mie_quotient: quotients.into_iter().collect(),
+            mie_quotient: quotients,
         })
     }
 
@@ -680,8 +678,22 @@ impl OrderBackend for GpuChain<'_> {
         delta: &Vec<wgpu::Texture>,
         scale: &[f32],
     ) -> Result<()> {
+        let pipeline = &self.gpu.pipelines.accumulate_scattering;
         for (g, (s, d)) in sum.iter_mut().zip(delta).enumerate() {
-            self.accumulate_scattering_one(s, d, Self::scale_of(scale, g))?;
+            self.accumulate_3d_one(pipeline, s, d, Self::scale_of(scale, g))?;
+        }
+        Ok(())
+    }
+
+    fn accumulate_mie_quotient(
+        &mut self,
+        sum: &mut Vec<wgpu::Texture>,
+        delta: &Vec<wgpu::Texture>,
+        scale: &[f32],
+    ) -> Result<()> {
+        let pipeline = &self.gpu.pipelines.accumulate_mie_quotient;
+        for (g, (s, d)) in sum.iter_mut().zip(delta).enumerate() {
+            self.accumulate_3d_one(pipeline, s, d, Self::scale_of(scale, g))?;
         }
         Ok(())
     }

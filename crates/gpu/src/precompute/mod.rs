@@ -41,6 +41,7 @@ struct Pipelines {
     irradiance: wgpu::ComputePipeline,
     multiple: wgpu::ComputePipeline,
     accumulate_scattering: wgpu::ComputePipeline,
+    accumulate_mie_quotient: wgpu::ComputePipeline,
     accumulate_irradiance: wgpu::ComputePipeline,
     delta_m_single: wgpu::ComputePipeline,
     table_total: wgpu::ComputePipeline,
@@ -214,6 +215,7 @@ impl GpuPrecomputer {
             irradiance: pipeline("compute_indirect_irradiance"),
             multiple: pipeline("compute_multiple_scattering"),
             accumulate_scattering: pipeline("accumulate_scattering"),
+            accumulate_mie_quotient: pipeline("accumulate_mie_quotient"),
             accumulate_irradiance: pipeline("accumulate_irradiance"),
             delta_m_single: pipeline("delta_m_single"),
             table_total: pipeline("table_total"),
@@ -325,7 +327,7 @@ impl GpuPrecomputer {
                 },
                 wgpu::BindGroupEntry {
                     binding: 9,
-                    resource: a.order_two_shape.as_entire_binding(),
+                    resource: a.mie_quotient_shape_buffer.as_entire_binding(),
                 },
             ],
         })
@@ -618,18 +620,18 @@ impl GpuPrecomputer {
         let c = compute_orders(&mut backend, &groups.to_vec(), settings, progress)?;
         let encoder = &mut backend.encoder;
         let mut out = Vec::with_capacity(groups.len());
-        let mut order_two = c.order_two_mie.as_ref().map(|(q, k)| q.iter().zip(k));
+        let mut quotients = c.mie_quotient.as_ref().map(|(q, k)| q.iter().zip(k));
         for ((medium, scattering), irradiance) in
             c.medium.into_iter().zip(&c.scattering).zip(&c.irradiance)
         {
             let mut a = medium.atmosphere;
-            if let Some((quotient, shape)) = order_two.as_mut().and_then(Iterator::next) {
+            if let Some((quotient, shape)) = quotients.as_mut().and_then(Iterator::next) {
                 encoder.copy_texture_to_texture(
                     quotient.as_image_copy(),
-                    a.order_two_mie.as_image_copy(),
-                    a.order_two_mie.size(),
+                    a.mie_quotient.as_image_copy(),
+                    a.mie_quotient.size(),
                 );
-                a.order_two_mie_shape = Some(shape.clone());
+                a.mie_quotient_shape = Some(shape.clone());
             }
             encoder.copy_texture_to_texture(
                 scattering.as_image_copy(),
@@ -660,12 +662,12 @@ impl GpuPrecomputer {
 pub const CHAIN_BUDGET_BYTES: u64 = 2 << 30;
 
 /// What one wavelength group holds on the GPU at a chain's peak, bytes:
-/// about eleven rgba32f scattering textures (the atmosphere's three and its
+/// about twelve rgba32f scattering textures (the atmosphere's three and its
 /// δ-M twin's, the sum, its spare, the order in flight, the previous one's
-/// and order 2's Mie quotient) and the density (24 bytes a texel); the 2D
+/// and the Mie quotient's sum and step) and the density (24 bytes a texel); the 2D
 /// tables are small.
 fn chain_bytes_per_group(r: &aresky_atmosphere::tables::TableResolution) -> u64 {
-    r.scattering_texels() as u64 * (11 * 16 + 24)
+    r.scattering_texels() as u64 * (12 * 16 + 24)
 }
 
 /// 8 × 8 workgroups over the irradiance texture.

@@ -6,7 +6,7 @@
 //! The tables' orders come from chains cut after 1, 2 and 3 orders,
 //! differenced: each is what the chain adds at that step. They are read
 //! as the report's tables are (the recipe's): single scattering
-//! integrated per ray, order 2's Mie part apart (`tables::OrderTwoMie`). Where δ-M
+//! integrated per ray, the Mie part of orders ≥ 2 apart (`tables::MieQuotient`). Where δ-M
 //! scales the aerosol (dust) these are not the truth's orders one for
 //! one: a deflection inside the peak is no scattering to the chain, so
 //! its order n holds light the truth counts at n and above, and its

@@ -15,10 +15,10 @@
 @group(0) @binding(6) var table_sampler: sampler;
 // The medium the ray quadrature integrates through (atmosphere/path.wgsl).
 @group(0) @binding(7) var<uniform> medium: Medium;
-// Order 2's Mie part ÷ its shape K (tables::OrderTwoMie), and K on
-// atmosphere.order_two_points angles θ_i = π i / (n − 1).
-@group(0) @binding(8) var order_two_mie_texture: texture_3d<f32>;
-@group(0) @binding(9) var<storage, read> order_two_shape: array<vec4<f32>>;
+// The Mie part of orders ≥ 2 ÷ its shape K (tables::MieQuotient), and K on
+// atmosphere.mie_quotient_points angles θ_i = π i / (n − 1).
+@group(0) @binding(8) var mie_quotient_texture: texture_3d<f32>;
+@group(0) @binding(9) var<storage, read> mie_quotient_shape: array<vec4<f32>>;
 
 // The constants PI, LOG_FLOOR, HORIZON_BAND_MU, LIFT_MARGIN_M,
 // MAX_LIFT_FRACTION, IRRADIANCE_MU_S_MIN, SHADOW_WEIGHT_MU_S,

@@ -67,17 +67,17 @@ struct ScatteringPair {
     rayleigh: vec3<f32>,
     // Single Mie without its phase function.
     mie: vec3<f32>,
-    // Order 2's Mie part ÷ its shape, 0 where it is not read apart.
-    order_two: vec3<f32>,
+    // The Mie part of orders ≥ 2 ÷ its shape, 0 where it is not read apart.
+    mie_quotient: vec3<f32>,
 }
 
-// PhaseConvolution::at of order_two_shape: K(ν), linear in the angle.
+// PhaseConvolution::at of mie_quotient_shape: K(ν), linear in the angle.
 fn phase_convolution_at(nu: f32) -> vec3<f32> {
-    let n = atmosphere.order_two_points;
+    let n = atmosphere.mie_quotient_points;
     let x = acos_poly(clamp(nu, -1.0, 1.0)) / PI * f32(n - 1u);
     let i = min(u32(floor(x)), n - 2u);
     let f = x - f32(i);
-    return mix(order_two_shape[i].xyz, order_two_shape[i + 1u].xyz, f);
+    return mix(mie_quotient_shape[i].xyz, mie_quotient_shape[i + 1u].xyz, f);
 }
 
 // The geometric blend of AtmosphereModel::combined_scattering's sample: exp
@@ -104,8 +104,8 @@ fn combined_scattering(r: f32, mu: f32, mu_s: f32, nu: f32, across: f32, ground:
     let sn = mu_s_nu_weights_across(mu, mu_s, nu, across);
     let geometric = shadow_weight(mu_s);
     var two = vec3<f32>(0.0);
-    if atmosphere.order_two_points > 0u {
-        two = sample_scattering_table(order_two_mie_texture, rm, sn, ground, geometric);
+    if atmosphere.mie_quotient_points > 0u {
+        two = sample_scattering_table(mie_quotient_texture, rm, sn, ground, geometric);
     }
     return ScatteringPair(
         sample_scattering_table(scattering_texture, rm, sn, ground, geometric),
@@ -116,8 +116,8 @@ fn combined_scattering(r: f32, mu: f32, mu_s: f32, nu: f32, across: f32, ground:
 
 fn apply_phases(s: ScatteringPair, nu: f32) -> vec3<f32> {
     var two = vec3<f32>(0.0);
-    if atmosphere.order_two_points > 0u {
-        two = s.order_two * phase_convolution_at(nu);
+    if atmosphere.mie_quotient_points > 0u {
+        two = s.mie_quotient * phase_convolution_at(nu);
     }
     return s.rayleigh * rayleigh_phase(nu) + s.mie * mie_phase(nu) + two;
 }
@@ -159,7 +159,7 @@ fn scattering_to_distance(r: f32, mu: f32, mu_s: f32, nu: f32, across: f32, d_in
     let s = ScatteringPair(
         max(s0.rayleigh - t * s1.rayleigh, vec3<f32>(0.0)),
         max(s0.mie - t * s1.mie, vec3<f32>(0.0)),
-        max(s0.order_two - t * s1.order_two, vec3<f32>(0.0))
+        max(s0.mie_quotient - t * s1.mie_quotient, vec3<f32>(0.0))
     );
     return SkySample(apply_phases(s, nu) + integrated_single(r, mu, mu_s, nu, d), t);
 }

@@ -21,9 +21,9 @@ struct Atmosphere {
     // 1 where the scattering tables hold multiple scattering alone and
     // single scattering is integrated per ray (atmosphere/single.wgsl).
     single_integrated: u32,
-    // Angles of order_two_shape, 0 where order_two_mie_texture is not
-    // read (tables::OrderTwoMie; with single_integrated only).
-    order_two_points: u32,
+    // Angles of mie_quotient_shape, 0 where mie_quotient_texture is not
+    // read (tables::MieQuotient; with single_integrated only).
+    mie_quotient_points: u32,
     // Scattering table sizes (r, μ, μs, ν).
     scattering_dims: vec4<u32>,
     // Transmittance (μ, r) and irradiance (μs, r) table sizes.

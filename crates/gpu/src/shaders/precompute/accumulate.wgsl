@@ -30,6 +30,16 @@ fn accumulate_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
     textureStore(out_3d_a, id, vec4<f32>(sum, 1.0));
 }
 
+// OrderBackend::accumulate_mie_quotient: out_3d_a = in_3d_a + scale in_3d_b.
+@compute @workgroup_size(8, 8, 1)
+fn accumulate_mie_quotient(@builtin(global_invocation_id) id: vec3<u32>) {
+    if !in_scattering_table(id) {
+        return;
+    }
+    let sum = textureLoad(in_3d_a, id, 0).rgb + textureLoad(in_3d_b, id, 0).rgb * pc.scale.rgb;
+    textureStore(out_3d_a, id, vec4<f32>(sum, 1.0));
+}
+
 // OrderBackend::accumulate_irradiance: out_2d = in_2d + scale in_2d_b.
 @compute @workgroup_size(8, 8, 1)
 fn accumulate_irradiance(@builtin(global_invocation_id) id: vec3<u32>) {

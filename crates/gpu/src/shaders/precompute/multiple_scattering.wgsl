@@ -51,8 +51,8 @@ fn weighted_density_in_mu_s_nu(rm: RMuWeights, sn: MuSNuWeights, c_r: vec3<f32>,
     return mix(lin, unfloor(exp(ln)), geometric);
 }
 
-// multiple_scattering::compute_multiple_scattering → out_3d_a; at order 2
-// its Mie part ÷ p ⊛ p (the quotient table) → out_3d_b.
+// multiple_scattering::compute_multiple_scattering → out_3d_a, and its
+// Mie part ÷ p ⊛ p at the texel's ν (the quotient table) → out_3d_b.
 @compute @workgroup_size(8, 8, 1)
 fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
     if !in_scattering_table(id) {
@@ -63,9 +63,8 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
     // every node (parameterization::sun_azimuth).
     let across = texel_sun_across(x.inu, x.mu_s);
     var l = vec3<f32>(0.0);
-    // Order 2's density holds its Mie part ÷ p ⊛ p: that part is looked
-    // up alone and multiplied back at the ray's ν.
-    let shaped = pc.order == 2u;
+    // The Mie part is looked up alone; order 2's density holds it ÷ p ⊛ p.
+    let divided = pc.order == 2u;
     var l_m = vec3<f32>(0.0);
     var w = path_walk(x.r, x.mu, x.rho2, distance_to_nearest_boundary(x.r, x.mu, x.ground));
     while path_next(&w) {
@@ -85,16 +84,17 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
         let c_r = s * medium.rayleigh_scattering.xyz * profile_density(0u, w.at.h);
         let c_m = s * medium.mie_scattering.xyz * profile_density(1u, w.at.h);
         let g = shadow_weight(mu_s_t);
-        if shaped {
-            l += weighted_density_in_mu_s_nu(rm, sn, c_r, vec3<f32>(0.0), g);
-            l_m += weighted_density_in_mu_s_nu(rm, sn, vec3<f32>(0.0), c_m, g);
-        } else {
-            l += weighted_density_in_mu_s_nu(rm, sn, c_r, c_m, g);
-        }
+        l += weighted_density_in_mu_s_nu(rm, sn, c_r, vec3<f32>(0.0), g);
+        l_m += weighted_density_in_mu_s_nu(rm, sn, vec3<f32>(0.0), c_m, g);
     }
-    if shaped {
-        l += l_m * mie_shape_at(x.nu);
-        textureStore(out_3d_b, id, vec4<f32>(l_m, 1.0));
+    let k = mie_shape_at(x.nu);
+    var quotient = l_m;
+    if divided {
+        l += l_m * k;
+    } else {
+        l += l_m;
+        quotient = l_m / k;
     }
+    textureStore(out_3d_b, id, vec4<f32>(quotient, 1.0));
     textureStore(out_3d_a, id, vec4<f32>(l, 1.0));
 }
