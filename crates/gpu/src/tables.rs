@@ -157,7 +157,7 @@ fn phase_table(p: &AtmosphereParameters) -> Vec<[f32; 4]> {
     }
 }
 
-/// An atmosphere on the GPU: its parameters, its four tables and the bind
+/// An atmosphere on the GPU: its parameters, its five tables and the bind
 /// group the shaders read them through.
 pub struct GpuAtmosphere {
     pub params: AtmosphereParameters,
@@ -182,9 +182,9 @@ pub struct GpuAtmosphere {
     pub mie_quotient: wgpu::Texture,
     /// Its shape, where the texture holds one.
     pub mie_quotient_shape: Option<PhaseConvolution>,
-    /// The constants (WGSL `Atmosphere`), the phase table and the order-2
-    /// shape the pass reads (one unused entry where it reads none); bound
-    /// in `bind_group`.
+    /// The constants (WGSL `Atmosphere`), the phase table and the Mie
+    /// quotient's shape the pass reads (one unused entry where it reads
+    /// none); bound in `bind_group`.
     pub(crate) uniform: wgpu::Buffer,
     pub(crate) phase: wgpu::Buffer,
     pub(crate) mie_quotient_shape_buffer: wgpu::Buffer,
@@ -312,15 +312,22 @@ pub(crate) fn atmosphere_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout 
         count: None,
     };
     let tex = |binding, dim| texture(binding, dim, false);
-    let uniform = |binding| wgpu::BindGroupLayoutEntry {
+    let buffer = |binding, ty| wgpu::BindGroupLayoutEntry {
         binding,
         visibility: vis,
         ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Uniform,
+            ty,
             has_dynamic_offset: false,
             min_binding_size: None,
         },
         count: None,
+    };
+    let uniform = |binding| buffer(binding, wgpu::BufferBindingType::Uniform);
+    let storage = |binding| {
+        buffer(
+            binding,
+            wgpu::BufferBindingType::Storage { read_only: true },
+        )
     };
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("aresky atmosphere"),
@@ -330,16 +337,7 @@ pub(crate) fn atmosphere_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout 
             tex(2, wgpu::TextureViewDimension::D2),
             texture(3, wgpu::TextureViewDimension::D3, filtering),
             texture(4, wgpu::TextureViewDimension::D3, filtering),
-            wgpu::BindGroupLayoutEntry {
-                binding: 5,
-                visibility: vis,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Storage { read_only: true },
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            },
+            storage(5),
             wgpu::BindGroupLayoutEntry {
                 binding: 6,
                 visibility: vis,
@@ -352,16 +350,7 @@ pub(crate) fn atmosphere_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout 
             },
             uniform(7),
             texture(8, wgpu::TextureViewDimension::D3, filtering),
-            wgpu::BindGroupLayoutEntry {
-                binding: 9,
-                visibility: vis,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Storage { read_only: true },
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            },
+            storage(9),
         ],
     })
 }

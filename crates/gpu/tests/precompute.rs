@@ -75,9 +75,12 @@ fn gpu_tables_match_cpu_tables_per_order() {
     // The storm (τ 5) for the rays its optical depth cuts finer
     // (path::scattering_segments). Its order 2 differs by 1.6 % at one
     // texel, as it did before those cuts (not yet located).
+    // Three orders: the density from single scattering with direct ground
+    // light, then from a radiance with ground irradiance (mars, with δ-M
+    // and its 9 orders' worth of cases, also at 2 and 4).
     let cases = [
-        ("earth", &[1, 2, 4][..]),
-        ("mars-collienne", &[1, 2, 4]),
+        ("earth", &[1, 3][..]),
+        ("mars-collienne", &[1, 3]),
         ("mars", &[1, 2, 4]),
         ("mars-dust-storm", &[1]),
         ("two-term", &[1, 2]),

@@ -136,9 +136,9 @@ impl AtmosphereModel {
 
     /// The scattering tables at a geometry, without phase functions:
     /// [Rayleigh + multiple / p_R, single Mie, 0], or those of multiple
-    /// scattering alone where single scattering is integrated, with order
-    /// 2's Mie part ÷ its shape third (`tables::MieQuotient`; 0 where the
-    /// set has none).
+    /// scattering alone where single scattering is integrated, with the
+    /// Mie part of orders ≥ 2 ÷ its shape third (`tables::MieQuotient`; 0
+    /// where the set has none).
     fn combined_scattering(
         &self,
         r: f64,
@@ -207,11 +207,11 @@ impl AtmosphereModel {
 
     /// [`Self::combined_scattering`]'s parts times their phases at ν.
     fn apply_phases(&self, [s, m, x]: [DVec3; 3], nu: f64) -> DVec3 {
-        let two = match &self.tables.mie_quotient {
-            Some(t) if x != DVec3::ZERO => x * t.shape.at(nu),
+        let apart = match &self.tables.mie_quotient {
+            Some(q) if x != DVec3::ZERO => x * q.shape.at(nu),
             _ => DVec3::ZERO,
         };
-        s * rayleigh_phase(nu) + m * self.params.mie_phase(nu) + two
+        s * rayleigh_phase(nu) + m * self.params.mie_phase(nu) + apart
     }
 
     /// Sky radiance along the ray from `camera` in direction `view` until it

@@ -44,7 +44,7 @@ pub const MANIFEST: &str = "manifest.json";
 /// 64 bytes; 64 KiB is far beyond any shape).
 const NPY_HEADER_MAX_BYTES: u64 = 64 << 10;
 
-/// The most angles an `mie_quotient_shape.npy` may hold (the chain
+/// The most angles a `mie_quotient_shape.npy` may hold (the chain
 /// writes `MIE_SHAPE_POINTS`).
 const MAX_SHAPE_ANGLES: usize = 1 << 16;
 
@@ -166,14 +166,14 @@ fn specs(t: &TableSet) -> Vec<TableSpec<'_>> {
             &m.mie.data,
         ));
     }
-    if let Some(two) = &t.mie_quotient {
+    if let Some(q) = &t.mie_quotient {
         specs.push(scattering(
             "mie_quotient",
             "W m^-2 nm^-1 (multiply by mie_quotient_shape in sr^-1)",
             "the Mie part of orders >= 2 divided by its shape (p * p of the chain's aerosol phase), also in scattering",
-            &two.quotient.data,
+            &q.quotient.data,
         ));
-        let values = two.shape.values();
+        let values = q.shape.values();
         specs.push(TableSpec {
             name: "mie_quotient_shape",
             shape: vec![values.len(), 3],

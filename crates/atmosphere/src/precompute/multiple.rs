@@ -67,8 +67,8 @@ pub fn add_multiple_scattering(
     let nus = super::texel_nus(&grid);
     for (set, exact) in sets.iter_mut().zip(single) {
         let mut rayleigh = difference(&set.scattering, &exact.rayleigh);
-        if let Some(two) = &set.mie_quotient {
-            leave_out_mie_quotient(&mut rayleigh, two, &nus);
+        if let Some(q) = &set.mie_quotient {
+            leave_out_mie_quotient(&mut rayleigh, q, &nus);
         }
         set.multiple_scattering = Some(MultipleScattering {
             rayleigh,
@@ -79,13 +79,13 @@ pub fn add_multiple_scattering(
 }
 
 /// t −= K(ν) X / p_R(ν) at each texel's ν (`nus`), clamped at 0.
-fn leave_out_mie_quotient(t: &mut Table4D, two: &MieQuotient, nus: &[f64]) {
+fn leave_out_mie_quotient(t: &mut Table4D, q: &MieQuotient, nus: &[f64]) {
     t.data
         .par_chunks_mut(3)
-        .zip(two.quotient.data.par_chunks(3))
+        .zip(q.quotient.data.par_chunks(3))
         .zip(nus.par_iter())
         .for_each(|((o, x), &nu)| {
-            let k = (two.shape.at(nu) / rayleigh_phase(nu)).as_vec3();
+            let k = (q.shape.at(nu) / rayleigh_phase(nu)).as_vec3();
             for c in 0..3 {
                 o[c] = (o[c] - k[c] * x[c]).max(0.0);
             }

@@ -657,7 +657,7 @@ impl GpuPrecomputer {
 }
 
 /// The most bytes of textures and buffers one order chain holds on the
-/// GPU (2 GiB): at the default tables (330 MB a group) 6 wavelength groups,
+/// GPU (2 GiB): at the default tables (350 MB a group) 6 wavelength groups,
 /// 18 wavelengths.
 pub const CHAIN_BUDGET_BYTES: u64 = 2 << 30;
 

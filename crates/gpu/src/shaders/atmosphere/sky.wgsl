@@ -103,23 +103,23 @@ fn combined_scattering(r: f32, mu: f32, mu_s: f32, nu: f32, across: f32, ground:
     let rm = r_mu_weights(r, mu, ground);
     let sn = mu_s_nu_weights_across(mu, mu_s, nu, across);
     let geometric = shadow_weight(mu_s);
-    var two = vec3<f32>(0.0);
+    var apart = vec3<f32>(0.0);
     if atmosphere.mie_quotient_points > 0u {
-        two = sample_scattering_table(mie_quotient_texture, rm, sn, ground, geometric);
+        apart = sample_scattering_table(mie_quotient_texture, rm, sn, ground, geometric);
     }
     return ScatteringPair(
         sample_scattering_table(scattering_texture, rm, sn, ground, geometric),
         sample_scattering_table(single_mie_scattering_texture, rm, sn, ground, geometric),
-        two
+        apart
     );
 }
 
 fn apply_phases(s: ScatteringPair, nu: f32) -> vec3<f32> {
-    var two = vec3<f32>(0.0);
+    var apart = vec3<f32>(0.0);
     if atmosphere.mie_quotient_points > 0u {
-        two = s.mie_quotient * phase_convolution_at(nu);
+        apart = s.mie_quotient * phase_convolution_at(nu);
     }
-    return s.rayleigh * rayleigh_phase(nu) + s.mie * mie_phase(nu) + two;
+    return s.rayleigh * rayleigh_phase(nu) + s.mie * mie_phase(nu) + apart;
 }
 
 // AtmosphereModel::sky_radiance: radiance along the ray until it leaves the
