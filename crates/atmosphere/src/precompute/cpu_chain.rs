@@ -52,6 +52,17 @@ fn group_scale(scale: &[f32], g: usize) -> [f32; 3] {
     [scale[3 * g], scale[3 * g + 1], scale[3 * g + 2]]
 }
 
+/// sum += scale ⊙ delta, texel by texel (RGB-interleaved data).
+fn add_scaled(sum: &mut [f32], delta: &[f32], scale: [f32; 3]) {
+    sum.par_chunks_mut(3)
+        .zip(delta.par_chunks(3))
+        .for_each(|(sum, delta)| {
+            for c in 0..3 {
+                sum[c] += delta[c] * scale[c];
+            }
+        });
+}
+
 /// A table's sum per channel.
 fn total_of(t: &Table4D) -> DVec3 {
     let mut sum = [0.0f64; 3];
@@ -253,15 +264,7 @@ impl OrderBackend for CpuChain<'_> {
         scale: &[f32],
     ) -> Result<(), Error> {
         for (g, (sum, delta)) in sum.iter_mut().zip(delta).enumerate() {
-            let scale = group_scale(scale, g);
-            sum.data
-                .par_chunks_mut(3)
-                .zip(delta.data.par_chunks(3))
-                .for_each(|(sum, delta)| {
-                    for c in 0..3 {
-                        sum[c] += delta[c] * scale[c];
-                    }
-                });
+            add_scaled(&mut sum.data, &delta.data, group_scale(scale, g));
         }
         Ok(())
     }
@@ -273,12 +276,7 @@ impl OrderBackend for CpuChain<'_> {
         scale: &[f32],
     ) -> Result<(), Error> {
         for (g, (sum, e)) in sum.iter_mut().zip(e).enumerate() {
-            let scale = group_scale(scale, g);
-            for (texel, e) in sum.data.chunks_exact_mut(3).zip(e.data.chunks_exact(3)) {
-                for c in 0..3 {
-                    texel[c] += e[c] * scale[c];
-                }
-            }
+            add_scaled(&mut sum.data, &e.data, group_scale(scale, g));
         }
         Ok(())
     }

@@ -103,7 +103,7 @@ pub fn compute_multiple_scattering(
         let texels = n_mus * n_nu;
         // The density's Mie part apart from the rest: each part is looked
         // up alone, and the two joined at the ray's ν at the end.
-        let mut parts = vec![
+        let mut parts = [
             Part::new(texels * 3 * groups),
             Part::new(texels * 3 * groups),
         ];
@@ -115,15 +115,15 @@ pub fn compute_multiple_scattering(
         let (mut x_mu_s, mut x_nu) = (vec![0.0; texels], vec![0.0; texels]);
         for (j, n) in nodes.iter().enumerate() {
             let c = 3 * groups * j..3 * groups * (j + 1);
-            let (whole, mie) = parts.split_at_mut(1);
+            let [whole, mie] = &mut parts;
             weighted_slice_into(
                 density,
                 &n.rm,
                 &c_r[c.clone()],
                 &c_m[c],
                 &mut scratch,
-                &mut whole[0].slice,
-                mie.first_mut().map(|p| p.slice.as_mut_slice()),
+                &mut whole.slice,
+                &mut mie.slice,
             );
             let inv_r = 1.0 / n.r;
             for ((m, &mu_s), &nu) in mu_s_t.iter_mut().zip(&mu_s_row).zip(&nu_values) {
@@ -163,9 +163,7 @@ pub fn compute_multiple_scattering(
         }
         // The Mie part joined to the rest at each texel's ν (constant
         // along the ray), and kept ÷ K: order 2's was looked up ÷ K.
-        let [whole, mie] = parts.as_mut_slice() else {
-            unreachable!("two parts")
-        };
+        let [whole, mie] = &mut parts;
         for ((l, lm), &nu) in whole
             .l
             .chunks_exact_mut(3 * groups)
@@ -222,11 +220,10 @@ impl Part {
     }
 }
 
-/// The density at a node, weighted by the node's factors and summed over
-/// scatterers, as a (μs, ν) slice: slice[texel][group · 3 + channel] =
-/// Σ over the four (r, μ) taps of w · (c_R F_R + c_M F_M), with `c_r` and
-/// `c_m` the node's factors in the density's channel order (`slice` is
-/// overwritten); the Mie part into `slice_m` instead where given. A
+/// The density at a node, weighted by the node's factors, as two (μs, ν)
+/// slices: slice[texel][group · 3 + channel] = Σ over the four (r, μ) taps
+/// of w · c_R F_R, and slice_m the same of c_M F_M, with `c_r` and `c_m`
+/// the node's factors in the density's channel order (both overwritten). A
 /// texel's contribution is then a bilinear lookup in the slice: its
 /// (μs, ν) weights are the only per-texel work. `scratch` holds one tap's
 /// weighted factors (2 · `c_r.len()` values; the caller's, so that the
@@ -238,7 +235,7 @@ fn weighted_slice_into(
     c_m: &[f32],
     scratch: &mut [f32],
     slice: &mut [f32],
-    mut slice_m: Option<&mut [f32]>,
+    slice_m: &mut [f32],
 ) {
     let table = &density.table;
     let [_, n_mu, n_mus, n_nu] = table.dims;
@@ -246,9 +243,7 @@ fn weighted_slice_into(
     let half = k / 2;
     let len = n_mus * n_nu * k;
     slice.fill(0.0);
-    if let Some(s) = slice_m.as_deref_mut() {
-        s.fill(0.0);
-    }
+    slice_m.fill(0.0);
     let (fr, fmu) = (rm.fr as f32, rm.fmu as f32);
     let (wc_r, wc_m) = scratch[..2 * half].split_at_mut(half);
     for (dr, wr) in [(0, 1.0 - fr), (1, fr)] {
@@ -263,26 +258,14 @@ fn weighted_slice_into(
             }
             let o = ((rm.ir + dr) * n_mu + rm.imu + dm) * len;
             let rows = table.data[o..o + len].chunks_exact(k);
-            match slice_m.as_deref_mut() {
-                None => {
-                    for (out, f) in slice.chunks_exact_mut(half).zip(rows) {
-                        let (f_r, f_m) = f.split_at(half);
-                        for i in 0..half {
-                            out[i] += wc_r[i] * f_r[i] + wc_m[i] * f_m[i];
-                        }
-                    }
-                }
-                Some(slice_m) => {
-                    let outs = slice
-                        .chunks_exact_mut(half)
-                        .zip(slice_m.chunks_exact_mut(half));
-                    for ((out, out_m), f) in outs.zip(rows) {
-                        let (f_r, f_m) = f.split_at(half);
-                        for i in 0..half {
-                            out[i] += wc_r[i] * f_r[i];
-                            out_m[i] += wc_m[i] * f_m[i];
-                        }
-                    }
+            let outs = slice
+                .chunks_exact_mut(half)
+                .zip(slice_m.chunks_exact_mut(half));
+            for ((out, out_m), f) in outs.zip(rows) {
+                let (f_r, f_m) = f.split_at(half);
+                for i in 0..half {
+                    out[i] += wc_r[i] * f_r[i];
+                    out_m[i] += wc_m[i] * f_m[i];
                 }
             }
         }

@@ -489,6 +489,21 @@ impl GpuChain<'_> {
         Ok(())
     }
 
+    /// [`Self::accumulate_3d_one`] for every group (`scale` as
+    /// `OrderBackend::accumulate_scattering` takes it).
+    fn accumulate_3d(
+        &mut self,
+        pipeline: &wgpu::ComputePipeline,
+        sum: &mut [wgpu::Texture],
+        delta: &[wgpu::Texture],
+        scale: &[f32],
+    ) -> Result<()> {
+        for (g, (s, d)) in sum.iter_mut().zip(delta).enumerate() {
+            self.accumulate_3d_one(pipeline, s, d, Self::scale_of(scale, g))?;
+        }
+        Ok(())
+    }
+
     fn accumulate_irradiance_one(
         &mut self,
         sum: &mut wgpu::Texture,
@@ -679,10 +694,7 @@ impl OrderBackend for GpuChain<'_> {
         scale: &[f32],
     ) -> Result<()> {
         let pipeline = &self.gpu.pipelines.accumulate_scattering;
-        for (g, (s, d)) in sum.iter_mut().zip(delta).enumerate() {
-            self.accumulate_3d_one(pipeline, s, d, Self::scale_of(scale, g))?;
-        }
-        Ok(())
+        self.accumulate_3d(pipeline, sum, delta, scale)
     }
 
     fn accumulate_mie_quotient(
@@ -692,10 +704,7 @@ impl OrderBackend for GpuChain<'_> {
         scale: &[f32],
     ) -> Result<()> {
         let pipeline = &self.gpu.pipelines.accumulate_mie_quotient;
-        for (g, (s, d)) in sum.iter_mut().zip(delta).enumerate() {
-            self.accumulate_3d_one(pipeline, s, d, Self::scale_of(scale, g))?;
-        }
-        Ok(())
+        self.accumulate_3d(pipeline, sum, delta, scale)
     }
 
     fn accumulate_irradiance(

@@ -9,14 +9,22 @@ fn load_density(ir: u32, imu: u32, imus: u32, inu: u32) -> array<f32, 6> {
     return array<f32, 6>(density[o], density[o + 1u], density[o + 2u], density[o + 3u], density[o + 4u], density[o + 5u]);
 }
 
+// The density's two parts at one lookup: c_r ⊙ F_R and c_m ⊙ F_M.
+struct DensityParts {
+    rayleigh: vec3<f32>,
+    mie: vec3<f32>,
+}
+
 // multiple_scattering::weighted_slice_into, add_bilinear, to_log and
 // add_geometric at one lookup: the density weighted by the node's factors,
-// c_r ⊙ F_R + c_m ⊙ F_M, linear in (r, μ) and in (μs, ν) linear blended with
-// geometric by `geometric`. With c_r or c_m zero, one part alone (order 2
-// looks its Mie part up apart: ScatteringDensity::mie_shape).
-fn weighted_density_in_mu_s_nu(rm: RMuWeights, sn: MuSNuWeights, c_r: vec3<f32>, c_m: vec3<f32>, geometric: f32) -> vec3<f32> {
-    var ln = vec3<f32>(0.0);
-    var lin = vec3<f32>(0.0);
+// c_r ⊙ F_R and c_m ⊙ F_M apart (the Mie part is kept ÷ its shape,
+// tables::MieQuotient), each linear in (r, μ) and in (μs, ν) linear
+// blended with geometric by `geometric`.
+fn weighted_density_in_mu_s_nu(rm: RMuWeights, sn: MuSNuWeights, c_r: vec3<f32>, c_m: vec3<f32>, geometric: f32) -> DensityParts {
+    var ln_r = vec3<f32>(0.0);
+    var ln_m = vec3<f32>(0.0);
+    var lin_r = vec3<f32>(0.0);
+    var lin_m = vec3<f32>(0.0);
     for (var ds = 0u; ds < 2u; ds++) {
         let ws = select(1.0 - sn.fmus, sn.fmus, ds == 1u);
         if ws == 0.0 {
@@ -27,7 +35,8 @@ fn weighted_density_in_mu_s_nu(rm: RMuWeights, sn: MuSNuWeights, c_r: vec3<f32>,
                 break;
             }
             let wn = ws * select(1.0 - sn.fnu, sn.fnu, dn == 1u);
-            var j = vec3<f32>(0.0);
+            var j_r = vec3<f32>(0.0);
+            var j_m = vec3<f32>(0.0);
             for (var dr = 0u; dr < 2u; dr++) {
                 let wr = select(1.0 - rm.fr, rm.fr, dr == 1u);
                 for (var dm = 0u; dm < 2u; dm++) {
@@ -36,19 +45,25 @@ fn weighted_density_in_mu_s_nu(rm: RMuWeights, sn: MuSNuWeights, c_r: vec3<f32>,
                         continue;
                     }
                     let v = load_density(rm.ir + dr, rm.imu + dm, sn.imus + ds, sn.inu + dn);
-                    j += (c_r * vec3<f32>(v[0], v[1], v[2]) + c_m * vec3<f32>(v[3], v[4], v[5])) * w;
+                    j_r += c_r * vec3<f32>(v[0], v[1], v[2]) * w;
+                    j_m += c_m * vec3<f32>(v[3], v[4], v[5]) * w;
                 }
             }
-            lin += j * wn;
+            lin_r += j_r * wn;
+            lin_m += j_m * wn;
             if geometric > 0.0 {
-                ln += log(max(j, vec3<f32>(0.0)) + LOG_FLOOR) * wn;
+                ln_r += log(max(j_r, vec3<f32>(0.0)) + LOG_FLOOR) * wn;
+                ln_m += log(max(j_m, vec3<f32>(0.0)) + LOG_FLOOR) * wn;
             }
         }
     }
     if geometric == 0.0 {
-        return lin;
+        return DensityParts(lin_r, lin_m);
     }
-    return mix(lin, unfloor(exp(ln)), geometric);
+    return DensityParts(
+        mix(lin_r, unfloor(exp(ln_r)), geometric),
+        mix(lin_m, unfloor(exp(ln_m)), geometric)
+    );
 }
 
 // multiple_scattering::compute_multiple_scattering → out_3d_a, and its
@@ -84,8 +99,9 @@ fn compute_multiple_scattering(@builtin(global_invocation_id) id: vec3<u32>) {
         let c_r = s * medium.rayleigh_scattering.xyz * profile_density(0u, w.at.h);
         let c_m = s * medium.mie_scattering.xyz * profile_density(1u, w.at.h);
         let g = shadow_weight(mu_s_t);
-        l += weighted_density_in_mu_s_nu(rm, sn, c_r, vec3<f32>(0.0), g);
-        l_m += weighted_density_in_mu_s_nu(rm, sn, vec3<f32>(0.0), c_m, g);
+        let j = weighted_density_in_mu_s_nu(rm, sn, c_r, c_m, g);
+        l += j.rayleigh;
+        l_m += j.mie;
     }
     let k = mie_shape_at(x.nu);
     var quotient = l_m;
