@@ -17,9 +17,7 @@ use aresky_atmosphere::precompute::path::{
     ladder_piece_end, optical_depth, scattering_segments, trace_path, ExtinctionEnvelope,
 };
 use aresky_atmosphere::precompute::quadrature::{RayQuadrature, Segment};
-use aresky_atmosphere::precompute::scattering_density::{
-    view_weights, PhaseKernels, ScatteringDensity,
-};
+use aresky_atmosphere::precompute::scattering_density::{PhaseKernels, ScatteringDensity};
 use aresky_atmosphere::precompute::PrecomputeSettings;
 use aresky_atmosphere::tables::parameterization::{clamp_nu, cos_azimuth_from_unit};
 use aresky_atmosphere::tables::TableResolution;
@@ -505,41 +503,14 @@ fn texel_functions_match_their_rust_twins() {
             ]
         },
     );
-    // kernel_view_weights: the node below μ_v exactly and the weight of
-    // the next, its angle (acos_poly: 2e-6 rad) over the node spacing
-    // π / (views − 1).
-    let views = aresky_atmosphere::precompute::scattering_density::PhaseKernels::view_count(
-        &bench.settings.density,
-    );
-    let cosines: Vec<[f64; 4]> = (0..=200)
-        .map(|i| [-1.0 + i as f64 / 100.0, 0.0, 0.0, 0.0])
-        .filter(|x| {
-            // Away from the nodes themselves, where the index may round
-            // either way.
-            let y = x[0].clamp(-1.0, 1.0).acos() / std::f64::consts::PI * (views - 1) as f64;
-            (y - y.round()).abs() > 1e-3 || y.round() as usize == views - 1 || y == 0.0
-        })
-        .collect();
-    let spacing = std::f64::consts::PI / (views - 1) as f64;
-    bench.check(
-        "kernel_view_weights",
-        "let w = kernel_view_weights(pc.kernel_views, x.x);
-    return vec4<f32>(w, 0.0, 0.0);",
-        &cosines,
-        2,
-        Bound {
-            rel: 0.0,
-            abs: 4e-6 / spacing,
-        },
-        |x| {
-            let (i, f) = view_weights(views, x[0]);
-            [i as f64, f as f64, 0.0, 0.0]
-        },
-    );
     // density_texel_nu and mie_shape_at (the kernels' p ⊛ p, read
     // linearly in the angle: acos_poly's 2e-6 rad against a shape that
     // changes by at most ~60 × its value a radian at a dusty peak).
-    let kernels = PhaseKernels::compute(bench.params(), &bench.settings.density);
+    let kernels = PhaseKernels::compute(
+        bench.params(),
+        &bench.settings.density,
+        bench.settings.resolution.scattering_mu,
+    );
     let shape = kernels.mie_shape();
     let angles: Vec<[f64; 4]> = (0..=90)
         .flat_map(|i| {

@@ -72,7 +72,7 @@ impl Twin {
         let settings = PrecomputeSettings::with_orders(2);
         let single = precompute(&twin, &PrecomputeSettings::with_orders(1), &|_| {}).unwrap();
         let grid = scattering_grid(&twin, &settings.resolution);
-        let kernels = PhaseKernels::compute(&twin, &settings.density);
+        let kernels = PhaseKernels::compute(&twin, &settings.density, grid.dims[1]);
         let density = compute_scattering_density(
             &[DensityGroup {
                 params: &twin,

@@ -36,8 +36,10 @@ use std::path::{Path, PathBuf};
 /// orders ≥ 2 of dusty tables differ; 12: `mie_quotient.npy` and
 /// `mie_quotient_shape.npy`, the Mie part of orders ≥ 2 ÷ p ⊛ p and that shape,
 /// `tables::MieQuotient`, and the multiple-scattering pair's Rayleigh table
-/// without that part).
-pub const FORMAT_VERSION: u32 = 12;
+/// without that part; 13: the same layout, but δ-M truncates a thin
+/// column at 1.8° on 128 polar cells and a thick one at 5.6° whatever the
+/// cells, `DensityQuadrature::truncation_angle`, so dusty tables differ).
+pub const FORMAT_VERSION: u32 = 13;
 pub const MANIFEST: &str = "manifest.json";
 
 /// The most a `.npy` header may add to its data (the format pads it to

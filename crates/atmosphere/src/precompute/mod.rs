@@ -297,19 +297,22 @@ pub fn precompute_groups(
     Precomputer::default().precompute_groups(groups, settings, progress)
 }
 
-/// What the phase kernels depend on: the sphere quadrature and the phase
-/// functions — not the table grid nor the amounts of gas and dust. (Also
-/// the GPU's cache key.)
+/// What the phase kernels depend on: the sphere quadrature, the phase
+/// functions and the number of μ texels (the kernels' views) — not the
+/// rest of the table grid nor the amounts of gas and dust. (Also the GPU's
+/// cache key.)
 #[derive(Debug, Clone, PartialEq)]
 pub struct KernelKey {
     density: DensityQuadrature,
+    views: usize,
     mie_phase: Option<crate::physics::phase::PhaseFunction>,
 }
 
 impl KernelKey {
-    pub fn new(params: &AtmosphereParameters, q: &DensityQuadrature) -> Self {
+    pub fn new(params: &AtmosphereParameters, settings: &PrecomputeSettings) -> Self {
         KernelKey {
-            density: *q,
+            density: settings.density,
+            views: settings.resolution.scattering_mu,
             mie_phase: params.mie.as_ref().map(|m| m.phase.clone()),
         }
     }
@@ -331,16 +334,20 @@ impl Precomputer {
     fn kernels(
         &self,
         groups: &[&AtmosphereParameters],
-        q: &DensityQuadrature,
+        settings: &PrecomputeSettings,
     ) -> Vec<std::sync::Arc<PhaseKernels>> {
-        let keys: Vec<KernelKey> = groups.iter().map(|p| KernelKey::new(p, q)).collect();
+        let keys: Vec<KernelKey> = groups.iter().map(|p| KernelKey::new(p, settings)).collect();
         let mut slot = self.kernels.lock().expect("kernel cache lock");
         let cached = |k: &KernelKey| slot.iter().find(|(c, _)| c == k).map(|(_, v)| v.clone());
         let mut found: Vec<Option<std::sync::Arc<PhaseKernels>>> =
             keys.iter().map(cached).collect();
         let missing: Vec<usize> = (0..groups.len()).filter(|&g| found[g].is_none()).collect();
         let params: Vec<&AtmosphereParameters> = missing.iter().map(|&g| groups[g]).collect();
-        for (g, k) in missing.iter().zip(PhaseKernels::compute_groups(&params, q)) {
+        let (q, views) = (&settings.density, settings.resolution.scattering_mu);
+        for (g, k) in missing
+            .iter()
+            .zip(PhaseKernels::compute_groups(&params, q, views))
+        {
             found[*g] = Some(std::sync::Arc::new(k));
         }
         let kernels: Vec<_> = found.into_iter().map(|k| k.expect("computed")).collect();

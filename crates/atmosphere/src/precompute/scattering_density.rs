@@ -45,14 +45,16 @@ use std::f64::consts::PI;
 /// Sampling of the sphere integral of the scattering density.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct DensityQuadrature {
-    /// Zenith-angle cells of the incoming field (Bruneton: 16). 64 here:
-    /// the cells must be as narrow as the δ-M truncation angle, and at 32
-    /// (5.6°) the truncated part of Martian dust's forward peak (8–22 %) left
-    /// the aureole of a low sun 6–17 % dark in blue (the validation report).
+    /// Zenith-angle cells of the incoming field (Bruneton: 16). 128 here:
+    /// the cells must be as narrow as the δ-M truncation angle, and the
+    /// narrower the truncation, the more of Martian dust's forward peak the
+    /// orders ≥ 2 keep. At 32 (5.6° cells) the truncated part (8–22 %) left
+    /// the aureole of a low sun 6–17 % dark in blue; at 64 `mars` by day
+    /// was 2.2 / 6.3 % (p95 / max) against the truth, at 128 0.9 / 3.5 %
+    /// (the resolution study's eleventh round).
     pub polar: usize,
     /// Azimuths of the incoming field over 2π, even (Bruneton: 32). 128
-    /// here, twice the polar cells: a low sun's aureole is narrow in
-    /// azimuth, and at 64 the density of a dusty sky 2° up, 120° from a sun
+    /// here: a low sun's aureole is narrow in azimuth, and at 64 the density of a dusty sky 2° up, 120° from a sun
     /// 85° was +1.3–4.0 % (Rayleigh part) and +0.8–8.9 % (Mie part) at its
     /// texels against a brute-force sphere integral, within ±1.1 % at 128
     /// (`density_study`; the resolution study's eighth round).
@@ -67,7 +69,7 @@ pub struct DensityQuadrature {
 impl Default for DensityQuadrature {
     fn default() -> Self {
         DensityQuadrature {
-            polar: 64,
+            polar: 128,
             azimuth: 128,
             kernel_polar_subsamples: 4,
             kernel_azimuth_samples: 256,
@@ -89,35 +91,41 @@ impl DensityQuadrature {
 
     /// The δ-M truncation angle θ_c (radians) for this quadrature and an
     /// aerosol column of vertical scattering optical depth `tau`: 1.25
-    /// polar cells (π / polar) up to τ = 1, growing to 2 cells at τ = 2 and
-    /// beyond. The grid does not resolve a phase function's peak below a
-    /// cell; over the many orders of a thick column a wider truncation is
-    /// the more robust. Measured against the truth at 64 × 64
-    /// (`docs/validation/resolution-study.md`, third round): on `mars` (τ
-    /// 0.5) 0.75, 1, 1.25, 1.5 and 2 cells gave p95 / max by day 4.7 / 7.7,
-    /// 3.9 / 9.1, 3.6 / 7.6, 4.5 / 6.1 and 9.5 / 11.2 %; at τ 2 and 5, 2
-    /// cells beat 1.25 under a low sun (3.6 / 10.5 against 11.8 / 14.7 %)
-    /// and by day in the storm (25.0 / 32.0 against 28.9 / 35.9 %). The
-    /// azimuths must be at least as many as the polar cells: 64 × 32 left
-    /// 13 / 19 % by day (twice as many resolve a low sun's aureole in
-    /// azimuth, [`DensityQuadrature::azimuth`]).
+    /// polar cells (π / polar) up to τ = 1, widening to
+    /// [`THICK_COLUMN_TRUNCATION_RAD`] at τ = 2 and beyond. Below a cell
+    /// the grid does not resolve a phase function's peak, so a thin column
+    /// is truncated as narrowly as the cells allow; over the many orders of
+    /// a thick column a wider truncation is the more robust, and that is an
+    /// angle, not a number of cells. Measured against the truth
+    /// (`docs/validation/resolution-study.md`): at 64 × 64 cells (third
+    /// round), on `mars` (τ 0.5) 0.75, 1, 1.25, 1.5 and 2 cells gave p95 /
+    /// max by day 4.7 / 7.7, 3.9 / 9.1, 3.6 / 7.6, 4.5 / 6.1 and 9.5 / 11.2
+    /// %, and at τ 2 and 5 2 cells (5.6°) beat 1.25 under a low sun (3.6 /
+    /// 10.5 against 11.8 / 14.7 %) and by day in the storm; at 128 × 128
+    /// (eleventh round) 1.25 cells (1.8°) took `mars` by day from 2.2 / 6.3
+    /// to 0.9 / 3.5 %, while τ 2 at 2 cells of 128 (2.8°) went from 6.6 to
+    /// 13.7 % at most.
     pub fn truncation_angle(&self, tau: f64) -> f64 {
-        let cells = 1.25 + 0.75 * (tau - 1.0).clamp(0.0, 1.0);
-        cells * PI / self.polar as f64
+        let thin = 1.25 * PI / self.polar as f64;
+        let thick = THICK_COLUMN_TRUNCATION_RAD.max(thin);
+        thin + (thick - thin) * (tau - 1.0).clamp(0.0, 1.0)
     }
 }
 
-/// Nodes of the kernels' view zenith angle per polar cell: the kernels are
-/// tabulated on θ_v = π i / (n − 1) and interpolated linearly, which keeps
-/// their memory independent of the table's size. At 8 per cell a kernel
-/// is within 0.26 % of its view's largest one (the tests), and the
-/// validation report is the same as with kernels computed at every texel's
-/// view (`mars` 3.9 / 9.1 % by day either way).
-pub const KERNEL_VIEWS_PER_CELL: usize = 8;
+/// The δ-M truncation angle (radians) of an aerosol column of scattering
+/// optical depth 2 and more: π / 32 (5.6°), two polar cells of the
+/// 64-cell quadrature the thick cases were first measured at
+/// ([`DensityQuadrature::truncation_angle`]).
+pub const THICK_COLUMN_TRUNCATION_RAD: f64 = PI / 32.0;
 
-/// Phase kernels B_km(μ_v) on a grid of view zenith angles: per k, m, four
-/// values (Rayleigh, Mie per channel); and the shape the order-2 density's
-/// Mie part is stored divided by.
+/// Phase kernels B_km(μ_v) at the density's view zenith angles
+/// (`ScatteringGrid::density_texel_mu`, θ_v = π i / (n − 1), the same at
+/// every radius): per k, m, four values (Rayleigh, Mie per channel); and
+/// the shape the order-2 density's Mie part is stored divided by. Exact at
+/// every texel, nothing interpolated between views: n views of the
+/// table's μ axis (128: 17 MB a wavelength group at 128 × 128 cells) are
+/// fewer than a grid fine enough to interpolate a 1.8° truncated peak
+/// (0.29 % at 4 nodes a cell of 128, 513 nodes, 67 MB).
 pub struct PhaseKernels {
     polar: usize,
     modes: usize,
@@ -127,28 +135,23 @@ pub struct PhaseKernels {
 }
 
 impl PhaseKernels {
-    pub fn compute(params: &AtmosphereParameters, q: &DensityQuadrature) -> Self {
-        Self::compute_groups(&[params], q).pop().expect("one group")
-    }
-
-    /// The number of view nodes for `q`.
-    pub fn view_count(q: &DensityQuadrature) -> usize {
-        KERNEL_VIEWS_PER_CELL * q.polar + 1
+    /// The kernels of `params` at `views` view zenith angles: the
+    /// density's μ texels (`TableResolution::scattering_mu`).
+    pub fn compute(params: &AtmosphereParameters, q: &DensityQuadrature, views: usize) -> Self {
+        Self::compute_groups(&[params], q, views)
+            .pop()
+            .expect("one group")
     }
 
     /// The kernels of each wavelength group (only the aerosol phase
     /// functions differ), sharing the quadrature's angles and the
     /// phase-table positions between groups.
-    pub fn compute_groups(groups: &[&AtmosphereParameters], q: &DensityQuadrature) -> Vec<Self> {
-        Self::compute_on_views(groups, q, Self::view_count(q))
-    }
-
-    /// [`Self::compute_groups`] on `views` view nodes.
-    fn compute_on_views(
+    pub fn compute_groups(
         groups: &[&AtmosphereParameters],
         q: &DensityQuadrature,
         views: usize,
     ) -> Vec<Self> {
+        assert!(views >= 2, "the kernels need the zenith and the nadir");
         if groups.is_empty() {
             return Vec::new(); // (every group's kernels were cached)
         }
@@ -268,13 +271,7 @@ impl PhaseKernels {
             .collect()
     }
 
-    /// The view node below the zenith cosine `mu_v` and the weight of the
-    /// next one (linear in θ_v).
-    pub fn view_weights(&self, mu_v: f64) -> (usize, f32) {
-        view_weights(self.views, mu_v)
-    }
-
-    /// ∫ p dω as the kernels integrate it (Σ_k B_k0) at view node `i`:
+    /// ∫ p dω as the kernels integrate it (Σ_k B_k0) at view `i`:
     /// (Rayleigh, Mie per channel); 1 for an exact integration.
     pub fn energy(&self, i: usize) -> [f64; 4] {
         let mut e = [0.0; 4];
@@ -287,7 +284,7 @@ impl PhaseKernels {
         e
     }
 
-    /// All kernels, indexed [(i · polar + k) · modes + m] for view node i:
+    /// All kernels, indexed [(i · polar + k) · modes + m] for view i:
     /// (Rayleigh, Mie per channel) (what the GPU uploads).
     pub fn data(&self) -> &[[f32; 4]] {
         &self.data
@@ -310,7 +307,7 @@ impl PhaseKernels {
             .collect()
     }
 
-    /// (polar cells, azimuthal modes, view nodes).
+    /// (polar cells, azimuthal modes, views).
     pub fn shape(&self) -> (usize, usize, usize) {
         (self.polar, self.modes, self.views)
     }
@@ -319,15 +316,6 @@ impl PhaseKernels {
         let n = self.polar * self.modes;
         &self.data[i * n..(i + 1) * n]
     }
-}
-
-/// The kernels' view node below `mu_v` of `views` nodes uniform in θ_v, and
-/// the weight of the next (`PhaseKernels::view_weights`; WGSL twin
-/// `kernel_view_weights`).
-pub fn view_weights(views: usize, mu_v: f64) -> (usize, f32) {
-    let x = mu_v.clamp(-1.0, 1.0).acos() / PI * (views - 1) as f64;
-    let i = (x.floor() as usize).min(views - 2);
-    (i, (x - i as f64) as f32)
 }
 
 /// Where the ground's irradiance of order n−2 comes from.
@@ -398,6 +386,11 @@ pub fn compute_scattering_density(
 ) -> ScatteringDensity {
     let n_groups = groups.len();
     let [_, n_mu, n_mus, n_nu] = grid.dims;
+    // The kernels of view i are read at μ texel i.
+    assert!(
+        groups.iter().all(|g| g.kernels.views == n_mu),
+        "phase kernels computed for another μ axis"
+    );
     let tgrid = TransmittanceGrid { shell: grid.shell };
     let igrid = IrradianceGrid { shell: grid.shell };
     let polar = q.polar;
@@ -527,26 +520,16 @@ pub fn compute_scattering_density(
                 }
                 for imu in 0..n_mu {
                     let mu_v = grid.density_texel_mu(imu);
-                    // The two kernel view nodes about μ_v (every group's
-                    // kernels have the same nodes).
-                    let (iv, w) = groups[0].kernels.view_weights(mu_v);
                     for (g, grp) in groups.iter().enumerate() {
-                        let (k0, k1) = (grp.kernels.view(iv), grp.kernels.view(iv + 1));
+                        let kernels = grp.kernels.view(imu);
                         let a = &a[g * polar * modes..(g + 1) * polar * modes];
                         g_r.fill(Vec4::ZERO);
                         g_m.fill(Vec4::ZERO);
                         // Lanes 1–3 carry the channels: (0, a) · B_R
                         // and (0, a) ⊙ (B_R, B_M rgb).
-                        for ((k0, k1), a) in k0
-                            .chunks_exact(modes)
-                            .zip(k1.chunks_exact(modes))
-                            .zip(a.chunks_exact(modes))
-                        {
-                            for ((((gr, gm), b0), b1), a) in
-                                g_r.iter_mut().zip(&mut g_m).zip(k0).zip(k1).zip(a)
-                            {
-                                let b0 = Vec4::from_array(*b0);
-                                let b = b0 + (Vec4::from_array(*b1) - b0) * w;
+                        for (b, a) in kernels.chunks_exact(modes).zip(a.chunks_exact(modes)) {
+                            for (((gr, gm), b), a) in g_r.iter_mut().zip(&mut g_m).zip(b).zip(a) {
+                                let b = Vec4::from_array(*b);
                                 *gr += *a * b.x;
                                 *gm += *a * b;
                             }
@@ -585,52 +568,24 @@ mod tests {
     use super::*;
     use crate::params::presets::preset;
 
-    /// The kernels interpolated between their view nodes against kernels
-    /// computed at the midpoints (the odd nodes of a grid twice as fine),
-    /// for the δ-M-truncated Martian dust the chain uses: within 0.3 % of
-    /// the largest kernel of the view (0.26 % measured).
+    /// The density reads the kernels of view i at its μ texel i: the two
+    /// must be the same angle, θ_v = π i / (n − 1), at every radius.
     #[test]
-    fn interpolated_kernels_match_kernels_computed_between_the_nodes() {
-        let q = DensityQuadrature::default();
+    fn kernel_views_are_the_density_texels() {
         let mars = preset("mars").unwrap();
-        let theta_c = glam::DVec3::splat(q.truncation_angle(0.5));
-        let chain = crate::precompute::delta_scaling::delta_scaled(&mars, theta_c)
-            .expect("Martian dust is truncated");
-        let n = PhaseKernels::view_count(&q);
-        let coarse = PhaseKernels::compute_on_views(&[&chain], &q, n)
-            .pop()
-            .unwrap();
-        let fine = PhaseKernels::compute_on_views(&[&chain], &q, 2 * n - 1)
-            .pop()
-            .unwrap();
-        // The largest |B − B_ref| over a view, relative to its largest |B_ref|.
-        let error = |b: &dyn Fn(usize, usize) -> f64, reference: &[[f32; 4]]| {
-            let peak = reference
-                .iter()
-                .flat_map(|v| v.iter().map(|x| x.abs() as f64))
-                .fold(0.0, f64::max);
-            (0..reference.len())
-                .flat_map(|j| (0..4).map(move |c| (j, c)))
-                .map(|(j, c)| (b(j, c) - reference[j][c] as f64).abs() / peak)
-                .fold(0.0, f64::max)
-        };
-        let mut worst = 0.0f64;
-        let mut shifted = 0.0f64;
-        for i in 0..n - 1 {
-            let mid = fine.view(2 * i + 1);
-            let (a, b) = (coarse.view(i), coarse.view(i + 1));
-            let lerp = |j: usize, c: usize| 0.5 * (a[j][c] as f64 + b[j][c] as f64);
-            worst = worst.max(error(&lerp, mid));
-            // Half a node off: what the comparison must be able to see.
-            shifted = shifted.max(error(&|j, c| a[j][c] as f64, mid));
+        let q = DensityQuadrature::coarse();
+        let res = crate::tables::TableResolution::small();
+        let grid = crate::precompute::scattering_grid(&mars, &res);
+        let n = grid.dims[1];
+        let kernels = PhaseKernels::compute(&mars, &q, n);
+        assert_eq!(kernels.shape().2, n);
+        for i in 0..n {
+            let theta_v = PI * i as f64 / (n - 1) as f64;
+            let texel = grid.density_texel_mu(i).clamp(-1.0, 1.0).acos();
+            assert!(
+                (texel - theta_v).abs() < 1e-9,
+                "μ texel {i}: {texel} rad, kernel view {theta_v} rad"
+            );
         }
-        assert!(
-            worst < 3e-3,
-            "worst interpolation error {worst:.2e} of the peak"
-        );
-        assert!(
-            shifted > 10.0 * worst,
-            "the test resolves a half-node shift"
-        );
     }
 }

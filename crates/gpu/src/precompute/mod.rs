@@ -7,8 +7,8 @@
 //!
 //! The chain of orders is the CPU's own (`order_chain::compute_orders`,
 //! with `chain::GpuChain` as its backend): the same δ-M branch, the same
-//! convergence test and tail. Differences: f32 geometry, and at most 64
-//! polar cells × 64 azimuths for the density and 4 layers per density
+//! convergence test and tail. Differences: f32 geometry, and at most 128
+//! polar cells × 128 azimuths for the density and 4 layers per density
 //! profile.
 
 mod chain;
@@ -415,7 +415,7 @@ impl GpuPrecomputer {
         chain: &AtmosphereParameters,
         settings: &PrecomputeSettings,
     ) -> Arc<wgpu::Buffer> {
-        let key = KernelKey::new(chain, &settings.density);
+        let key = KernelKey::new(chain, settings);
         let mut kept = self.kernels.lock().expect("kernel cache lock");
         if let Some(i) = kept.iter().position(|(k, _)| *k == key) {
             let entry = kept.remove(i);
@@ -423,7 +423,8 @@ impl GpuPrecomputer {
             kept.push(entry);
             return buffer;
         }
-        let kernels = PhaseKernels::compute(chain, &settings.density);
+        let kernels =
+            PhaseKernels::compute(chain, &settings.density, settings.resolution.scattering_mu);
         // The kernels, then their Mie shape (the shaders' mie_shape_at).
         let mut data = kernels.data().to_vec();
         data.extend(kernels.mie_shape_data());
@@ -513,8 +514,7 @@ impl GpuPrecomputer {
             ("density field", field_bytes(r, q)),
             (
                 "phase kernels",
-                (16 * (PhaseKernels::view_count(q) * q.polar * (q.azimuth / 2) + MIE_SHAPE_POINTS))
-                    as u64,
+                (16 * (r.scattering_mu * q.polar * (q.azimuth / 2) + MIE_SHAPE_POINTS)) as u64,
             ),
         ];
         for (what, bytes) in buffers {

@@ -5,12 +5,11 @@
 //! (`crate::medium`).
 
 use aresky_atmosphere::params::AtmosphereParameters;
-use aresky_atmosphere::precompute::scattering_density::PhaseKernels;
 use aresky_atmosphere::precompute::{scattering_grid, PrecomputeSettings};
 use aresky_frame::gpu::layout::{ShaderType, Vec4f};
 use bytemuck::Zeroable;
 
-pub(super) const MAX_POLAR: usize = 64;
+pub(super) const MAX_POLAR: usize = 128;
 pub(super) const MAX_MODES: usize = 64;
 /// μs texels the constants hold (`tables::MAX_SCATTERING_AXES`).
 const MAX_MU_S: usize = aresky_atmosphere::tables::MAX_SCATTERING_AXES[2];
@@ -34,7 +33,7 @@ pub(super) struct PrecomputeUniform {
     density_azimuth: u32,
     irradiance_polar: u32,
     irradiance_azimuth: u32,
-    /// View nodes of the phase kernels (`PhaseKernels::view_count`).
+    /// Views of the phase kernels: the density's μ texels.
     kernel_views: u32,
     /// `ScatteringGrid::texel_mu_s` of every μs index, 4 per entry.
     mu_s_texels: [Vec4f; MAX_MU_S / 4],
@@ -62,7 +61,7 @@ impl PrecomputeUniform {
         u.irradiance_polar = settings.irradiance_polar as u32;
         u.irradiance_azimuth = settings.irradiance_azimuth as u32;
         u.scale = Vec4f([1.0; 4]);
-        u.kernel_views = PhaseKernels::view_count(&settings.density) as u32;
+        u.kernel_views = settings.resolution.scattering_mu as u32;
         let grid = scattering_grid(p, &settings.resolution);
         for i in 0..settings.resolution.scattering_mu_s.min(MAX_MU_S) {
             u.mu_s_texels[i / 4][i % 4] = grid.texel_mu_s(i) as f32;

@@ -1,15 +1,6 @@
 // Step 3 of each order: the scattering density
 // (aresky_atmosphere::precompute::scattering_density).
 
-// scattering_density::view_weights: the kernels' view node below μ_v
-// (nodes uniform in θ_v) and the weight of the next. acos_poly, not acos:
-// lavapipe's acos is 1e-4 rad off, 2 % of the 0.35° between nodes.
-fn kernel_view_weights(views: u32, mu_v: f32) -> vec2<f32> {
-    let x = acos_poly(clamp(mu_v, -1.0, 1.0)) / PI * f32(views - 1u);
-    let i = min(floor(x), f32(views - 2u));
-    return vec2<f32>(i, x - i);
-}
-
 // PhaseConvolution::at of the kernels' Mie shape (PhaseKernels::mie_shape,
 // uploaded after the kernels): p ⊛ p at ν, linear in the angle.
 fn mie_shape_at(nu: f32) -> vec3<f32> {
@@ -99,16 +90,13 @@ fn compute_scattering_density(
     let n_nu = dims.w;
     for (var imu = lid; imu < n_mu; imu += 64u) {
         let mu_v = density_texel_mu(imu);
-        // The kernels of the two view nodes about μ_v.
-        let vw = kernel_view_weights(pc.kernel_views, mu_v);
-        let k0 = u32(vw.x) * polar * modes;
-        let k1 = k0 + polar * modes;
+        // The kernels of the texel's view (PhaseKernels: one per μ texel).
+        let k0 = imu * polar * modes;
         var g_r: array<vec3<f32>, MAX_MODES>;
         var g_m: array<vec3<f32>, MAX_MODES>;
         for (var k = 0u; k < polar; k++) {
             for (var m = 0u; m < modes; m++) {
-                let b0 = kernels[k0 + k * modes + m];
-                let b = b0 + (kernels[k1 + k * modes + m] - b0) * vw.y;
+                let b = kernels[k0 + k * modes + m];
                 let ak = field_modes[field + k * modes + m].xyz;
                 g_r[m] += ak * b.x;
                 g_m[m] += ak * b.yzw;

@@ -11,7 +11,7 @@ struct Precompute {
     density_azimuth: u32,
     irradiance_polar: u32,
     irradiance_azimuth: u32,
-    // View nodes of the phase kernels (PhaseKernels::view_count).
+    // Views of the phase kernels: the density's μ texels.
     kernel_views: u32,
     // ScatteringGrid::texel_mu_s of every μs index, 4 per entry.
     mu_s_texels: array<vec4<f32>, MU_S_VEC4S>,
