@@ -250,19 +250,31 @@ fn optical_depth_sets_the_dust_column() {
 
 #[test]
 fn delta_m_truncation_keeps_smooth_phase_functions_and_cuts_the_dust_peak() {
-    use aresky_atmosphere::precompute::delta_scaling::delta_scaled;
-    use aresky_atmosphere::precompute::scattering_density::DensityQuadrature;
+    use aresky_atmosphere::precompute::delta_scaling::{delta_scaled, MIN_TRUNCATION};
+    use aresky_atmosphere::precompute::scattering_density::{
+        DensityQuadrature, THICK_COLUMN_TRUNCATION_RAD,
+    };
     let theta_c = DVec3::splat(DensityQuadrature::default().truncation_angle(0.5));
     let iso = PhaseFunction::HenyeyGreenstein { g: DVec3::ZERO };
     let (_, f) = truncate_phase(&iso, theta_c);
     assert!(f.max_element() < 1e-4, "isotropic: f = {f:?}");
     let dust = preset("mars").unwrap().mie.unwrap().phase;
     let (flat, f) = truncate_phase(&dust, theta_c);
-    // 2.3, 4.5 and 9.1 % at 680, 550 and 440 nm (the peak is narrower in
-    // blue): every channel truncated, each being above MIN_TRUNCATION.
+    // The peak is narrower in blue, so f grows from red to blue and with
+    // the angle. At a thin column's 1.8° (0.2, 0.5 and 1.2 % at 680, 550
+    // and 440 nm) only blue is worth truncating; at a thick column's 5.6°
+    // every channel is.
     assert!(
-        f.min_element() > 0.01 && f.max_element() > 0.05 && f.max_element() < 0.4,
-        "dust: f = {f:?}"
+        f.x < f.y && f.y < f.z && f.x < MIN_TRUNCATION && f.z > MIN_TRUNCATION,
+        "dust at {:.2}°: f = {f:?}",
+        theta_c.x.to_degrees()
+    );
+    let (_, f_thick) = truncate_phase(&dust, DVec3::splat(THICK_COLUMN_TRUNCATION_RAD));
+    assert!(
+        f_thick.cmpgt(f).all()
+            && f_thick.min_element() > MIN_TRUNCATION
+            && f_thick.max_element() < 0.4,
+        "dust at 5.6°: f = {f_thick:?}"
     );
     let cap = dust.evaluate(theta_c.x.cos());
     let top = flat.evaluate(1.0);

@@ -49,7 +49,11 @@ fn worst_difference(a: &[f32], b: &[f32]) -> f64 {
 /// density on its own μ axis, uniform in angle (2.9° between texels in
 /// these small tables, `ScatteringGrid::density_texel_mu`), the nodes read
 /// it between texels differently too: 0.63 % at a ground ray near the
-/// horizon (r texel 5, μ texel 8). The bound, 0.8 %, covers that. Light
+/// horizon (r texel 5, μ texel 8); with thin dust truncated at 1.8° (3.5°
+/// before), the orders ≥ 2 keep nearly all of its forward peak, and the
+/// most is 0.87 % (r texel 3, a ground ray at μ texel 54, μs texel 3, the
+/// fourth channel, 2e-3 of the table's largest value). The bound, 1.2 %,
+/// covers that. Light
 /// copied from one group into another would move them by the groups' own
 /// difference instead. The transmittance does not depend on the cuts.
 fn assert_tables_of_the_same_light(together: &TableSet, alone: &TableSet, what: &str) {
@@ -73,7 +77,7 @@ fn assert_tables_of_the_same_light(together: &TableSet, alone: &TableSet, what: 
     for (name, a, b) in pairs {
         let w = worst_difference(a, b);
         println!("{what}: {name} together vs alone {w:.2e}");
-        assert!(w < 8e-3, "{what}: {name} {w:.2e}");
+        assert!(w < 1.2e-2, "{what}: {name} {w:.2e}");
     }
     assert!(
         together.optical_depth == alone.optical_depth,
