@@ -116,7 +116,7 @@ impl OrderBackend for CpuChain<'_> {
 
     fn phase_kernels(&mut self, chain: &Vec<CpuMedium>) -> Result<Vec<Arc<PhaseKernels>>, Error> {
         let params: Vec<&AtmosphereParameters> = chain.iter().map(|m| &m.params).collect();
-        Ok(self.cache.kernels(&params, &self.settings))
+        Ok(self.cache.kernels(&params, self.settings))
     }
 
     fn delta_m_single(
