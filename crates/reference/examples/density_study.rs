@@ -366,6 +366,7 @@ fn rays(params: &AtmosphereParameters, twin: &Twin, sweep: bool) {
         azimuth_deg: 120.0,
     };
     let cases = [
+        (ground, 85.0, horizon(0.0)),
         (ground, 85.0, horizon(120.0)),
         (high, 85.0, horizon(120.0)),
         (ground, 91.0, horizon(120.0)),
@@ -413,6 +414,8 @@ fn density(twin: &Twin) {
     println!("| where | F_R table vs brute force | F_M table vs brute force |");
     println!("|---|---|---|");
     for (alt, mu_v, az, sun_deg) in [
+        (2.0, 0.035, 0.0, 85.0),
+        (2.0, 0.035, 20.0, 85.0),
         (2.0, 0.035, 120.0, 85.0),
         (2.0, 0.035, 180.0, 85.0),
         (2000.0, 0.035, 120.0, 85.0),
