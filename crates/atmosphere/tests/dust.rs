@@ -356,7 +356,8 @@ fn phase_kernels_integrate_each_phase_function_to_one() {
     use aresky_atmosphere::precompute::scattering_density::{DensityQuadrature, PhaseKernels};
     for name in ["earth", "mars"] {
         let p = preset(name).unwrap();
-        let k = PhaseKernels::compute(&p, &DensityQuadrature::default(), 128);
+        let views = aresky_atmosphere::tables::TableResolution::default().scattering_mu;
+        let k = PhaseKernels::compute(&p, &DensityQuadrature::default(), views);
         for i in 0..k.shape().2 {
             for (c, e) in k.energy(i).iter().enumerate() {
                 // Rayleigh and Cornette–Shanks to 0.2 %; Martian dust's

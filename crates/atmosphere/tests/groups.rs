@@ -53,9 +53,8 @@ fn worst_difference(a: &[f32], b: &[f32]) -> f64 {
 /// before), the orders ≥ 2 keep nearly all of its forward peak, and the
 /// most is 0.87 % (r texel 3, a ground ray at μ texel 54, μs texel 3, the
 /// fourth channel, 2e-3 of the table's largest value). The bound, 1.2 %,
-/// covers that. Light
-/// copied from one group into another would move them by the groups' own
-/// difference instead. The transmittance does not depend on the cuts.
+/// covers that. Light copied from one group into another would move them
+/// by the groups' own difference instead. The transmittance does not depend on the cuts.
 fn assert_tables_of_the_same_light(together: &TableSet, alone: &TableSet, what: &str) {
     let pairs = [
         (

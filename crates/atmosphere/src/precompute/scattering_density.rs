@@ -54,10 +54,14 @@ pub struct DensityQuadrature {
     /// (the resolution study's eleventh round).
     pub polar: usize,
     /// Azimuths of the incoming field over 2π, even (Bruneton: 32). 128
-    /// here: a low sun's aureole is narrow in azimuth, and at 64 the density of a dusty sky 2° up, 120° from a sun
-    /// 85° was +1.3–4.0 % (Rayleigh part) and +0.8–8.9 % (Mie part) at its
-    /// texels against a brute-force sphere integral, within ±1.1 % at 128
-    /// (`density_study`; the resolution study's eighth round).
+    /// here: a low sun's aureole is narrow in azimuth, and at 64 the
+    /// density of a dusty sky 2° up, 120° from a sun 85° was +1.3–4.0 %
+    /// (Rayleigh part) and +0.8–8.9 % (Mie part) at its texels against a
+    /// brute-force sphere integral, within ±1.1 % at 128 (`density_study`;
+    /// the resolution study's eighth round). 256 would take `mars-dusty`'s
+    /// horizon toward a sun 85° closer (its aerial perspective 7.6 → 5.9 %,
+    /// the thirteenth round), but the GPU's density field would then pass
+    /// a 128 MiB storage binding.
     pub azimuth: usize,
     /// Sub-samples per polar cell when integrating the phase kernels.
     pub kernel_polar_subsamples: usize,
