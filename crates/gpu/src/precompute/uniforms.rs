@@ -33,8 +33,6 @@ pub(super) struct PrecomputeUniform {
     density_azimuth: u32,
     irradiance_polar: u32,
     irradiance_azimuth: u32,
-    /// Views of the phase kernels: the density's μ texels.
-    kernel_views: u32,
     /// `ScatteringGrid::texel_mu_s` of every μs index, 4 per entry.
     mu_s_texels: [Vec4f; MAX_MU_S / 4],
 }
@@ -61,7 +59,6 @@ impl PrecomputeUniform {
         u.irradiance_polar = settings.irradiance_polar as u32;
         u.irradiance_azimuth = settings.irradiance_azimuth as u32;
         u.scale = Vec4f([1.0; 4]);
-        u.kernel_views = settings.resolution.scattering_mu as u32;
         let grid = scattering_grid(p, &settings.resolution);
         for i in 0..settings.resolution.scattering_mu_s.min(MAX_MU_S) {
             u.mu_s_texels[i / 4][i % 4] = grid.texel_mu_s(i) as f32;
@@ -88,7 +85,6 @@ mod tests {
             density_azimuth,
             irradiance_polar,
             irradiance_azimuth,
-            kernel_views,
             mu_s_texels,
         });
         check_layout(&precompute, &source, "Precompute");

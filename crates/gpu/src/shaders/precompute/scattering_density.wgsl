@@ -2,9 +2,10 @@
 // (aresky_atmosphere::precompute::scattering_density).
 
 // PhaseConvolution::at of the kernels' Mie shape (PhaseKernels::mie_shape,
-// uploaded after the kernels): p ⊛ p at ν, linear in the angle.
+// uploaded after the kernels, one view per μ texel): p ⊛ p at ν, linear in
+// the angle.
 fn mie_shape_at(nu: f32) -> vec3<f32> {
-    let first = pc.kernel_views * pc.density_polar * (pc.density_azimuth / 2u);
+    let first = atmosphere.scattering_dims.y * pc.density_polar * (pc.density_azimuth / 2u);
     let n = arrayLength(&kernels) - first;
     let x = acos_poly(clamp(nu, -1.0, 1.0)) / PI * f32(n - 1u);
     let i = min(u32(floor(x)), n - 2u);

@@ -11,8 +11,6 @@ struct Precompute {
     density_azimuth: u32,
     irradiance_polar: u32,
     irradiance_azimuth: u32,
-    // Views of the phase kernels: the density's μ texels.
-    kernel_views: u32,
     // ScatteringGrid::texel_mu_s of every μs index, 4 per entry.
     mu_s_texels: array<vec4<f32>, MU_S_VEC4S>,
 }
