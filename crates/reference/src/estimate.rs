@@ -44,6 +44,9 @@ pub struct Estimate {
     pub orders_standard_error: [DVec3; REPORTED_ORDERS],
     /// Mean of the peak-only light ([`PathSample::peak`]).
     pub peak: DVec3,
+    /// The largest total of a single path, per channel: see
+    /// [`Estimate::largest_path_share`].
+    pub largest: DVec3,
     pub paths: u64,
 }
 
@@ -64,7 +67,37 @@ impl Estimate {
             })
             .fold(0.0, f64::max)
     }
+
+    /// The share of each channel's sum held by its largest path (0 where
+    /// the sum is 0). A light-tailed estimate of N paths has shares of a
+    /// few σ/√N; a share near the relative standard error says a handful
+    /// of rare paths make the answer, so that both the mean and its σ are
+    /// likely low (see [`Estimate::outlier_dominated`]).
+    pub fn largest_path_share(&self) -> DVec3 {
+        let sum = self.mean * self.paths as f64;
+        DVec3::select(sum.cmpgt(DVec3::ZERO), self.largest / sum, DVec3::ZERO)
+    }
+
+    /// Whether, in some channel, one path holds more than
+    /// [`OUTLIER_SHARE_OF_ERROR`] of the relative standard error: the
+    /// estimate rests on rare paths and its σ is not to be trusted.
+    pub fn outlier_dominated(&self) -> bool {
+        let share = self.largest_path_share();
+        (0..3).any(|c| {
+            let (m, s) = (self.mean[c], self.standard_error[c]);
+            m > 0.0 && share[c] > OUTLIER_SHARE_OF_ERROR * s / m
+        })
+    }
 }
+
+/// A path holding more than this fraction of the relative standard error
+/// (one path moving the mean by more than a quarter of σ) makes an
+/// estimate outlier-dominated. Measured (`aresky truth`, 6–10 s a query):
+/// `mars` and `mars-dusty` under a sun 45° 0.03–0.19 at 0.2–2.4 M paths;
+/// the τ 5 storm under a sun 85° 0.31–0.50 at 1 M paths, where runs of
+/// other seeds or lengths differ by several of their σ (blue 30° from the
+/// sun: 336 k paths said −25 % ± 4 % against 4.9 M).
+pub const OUTLIER_SHARE_OF_ERROR: f64 = 0.25;
 
 /// Paths per chunk of a batch.
 const CHUNK: u64 = 256;
@@ -77,6 +110,7 @@ struct Sums {
     orders: [DVec3; REPORTED_ORDERS],
     orders_sq: [DVec3; REPORTED_ORDERS],
     peak: DVec3,
+    largest: DVec3,
 }
 
 impl Sums {
@@ -91,6 +125,7 @@ impl Sums {
             *a += *b * *b;
         }
         self.peak += s.peak;
+        self.largest = self.largest.max(s.total);
     }
 
     fn merge(mut self, o: Sums) -> Sums {
@@ -104,6 +139,7 @@ impl Sums {
             *a += *b;
         }
         self.peak += o.peak;
+        self.largest = self.largest.max(o.largest);
         self
     }
 
@@ -130,6 +166,7 @@ impl Sums {
                 self.standard_error(self.orders[k], self.orders_sq[k])
             }),
             peak: self.peak / n,
+            largest: self.largest,
             paths: self.n,
         }
     }
@@ -185,5 +222,49 @@ pub fn estimate(
             .clamp(1024, sums.n * 4)
             .min(affordable)
             .min(rule.max_paths - sums.n);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A path whose total is `draw(u)` in every channel, u uniform.
+    fn run(paths: u64, draw: fn(f64) -> f64) -> Estimate {
+        let rule = StopRule {
+            rel_error: 0.0,
+            max_paths: paths,
+            ..StopRule::default()
+        };
+        estimate(&rule, 7, |rng| {
+            let mut s = PathSample::zero();
+            s.total = DVec3::splat(draw(rng.uniform()));
+            s
+        })
+    }
+
+    #[test]
+    fn the_largest_share_is_the_largest_path_over_the_sum() {
+        let draw: fn(f64) -> f64 = |u| u * u;
+        let e = run(20_000, draw);
+        // The same paths again, one by one.
+        let rule = StopRule::default();
+        let samples: Vec<f64> = (0..e.paths)
+            .map(|i| draw(Rng::new(rule.seed, 7, i).uniform()))
+            .collect();
+        let want = samples.iter().cloned().fold(0.0, f64::max) / samples.iter().sum::<f64>();
+        let got = e.largest_path_share();
+        assert!((got.x - want).abs() <= 1e-12 * want, "{got} vs {want}");
+    }
+
+    #[test]
+    fn heavy_tails_are_flagged_and_light_ones_are_not() {
+        // Uniform: every path is alike.
+        let light = run(1 << 16, |u| u);
+        assert!(!light.outlier_dominated(), "{light:?}");
+        // Pareto of index 1.1: a finite mean (11) and an infinite variance,
+        // the sum made by its few largest terms.
+        let heavy = run(1 << 16, |u| (1.0 - u).powf(-1.0 / 1.1));
+        assert!(heavy.outlier_dominated(), "{heavy:?}");
     }
 }

@@ -53,6 +53,7 @@ fn nothing() -> Estimate {
         orders: [DVec3::ZERO; REPORTED_ORDERS],
         orders_standard_error: [DVec3::ZERO; REPORTED_ORDERS],
         peak: DVec3::ZERO,
+        largest: DVec3::ZERO,
         paths: 0,
     }
 }

@@ -4,8 +4,9 @@
 //! events), `standard_error`, `orders` (orders 1–10) and
 //! `orders_standard_error`, `peak_only` (orders ≥ 2 of light scattered
 //! only inside the forward peak, θ < `peak_angle_deg`, the angle at which
-//! default tables truncate it: the light δ-M counts as the direct beam)
-//! and `paths`.
+//! default tables truncate it: the light δ-M counts as the direct beam),
+//! `largest_path_share`, `paths` and `outlier_dominated`
+//! ([`Estimate::outlier_dominated`]).
 
 use crate::{Estimate, Reference, StopRule};
 use aresky_atmosphere::evaluate::query::{
@@ -31,6 +32,8 @@ fn put_estimate(out: &mut Fields, key: &str, e: &Estimate, peak_deg: DVec3) {
     out.insert("peak_only".into(), arr(e.peak));
     out.insert("peak_angle_deg".into(), arr(peak_deg));
     out.insert("paths".into(), json!(e.paths));
+    out.insert("largest_path_share".into(), arr(e.largest_path_share()));
+    out.insert("outlier_dominated".into(), json!(e.outlier_dominated()));
 }
 
 /// The kinds `aresky truth` answers.

@@ -94,6 +94,7 @@ impl TruthCache {
                     orders: vec3s::<REPORTED_ORDERS>(&e["orders"])?,
                     orders_standard_error: vec3s::<REPORTED_ORDERS>(&e["orders_standard_error"])?,
                     peak: vec3(&e["peak_only"])?,
+                    largest: vec3(&e["largest"])?,
                     paths: e["paths"].as_u64()?,
                 })
             };
@@ -111,6 +112,7 @@ impl TruthCache {
                 "orders": list(&e.orders),
                 "orders_standard_error": list(&e.orders_standard_error),
                 "peak_only": e.peak.to_array(),
+                "largest": e.largest.to_array(),
                 "peak_angle_deg": degrees.to_array(),
                 "method": METHOD_VERSION,
             }),

@@ -12,6 +12,7 @@
 //! cargo run --release -p aresky-reference --example validate -- \
 //!     [--rel-error 0.01] [--max-seconds 3] [--atmospheres earth,mars] [--gpu]
 //!     [--resolution R,MU,MUS,NU --report other.md --images other/] [--no-energy]
+//!     [--worst-seconds 20]
 //! ```
 
 mod cache;
@@ -68,6 +69,8 @@ struct Args {
     density: Option<[usize; 2]>,
     /// The energy table (`--no-energy` leaves it out).
     energy: bool,
+    /// The time limit of a rerun truth (seconds a query).
+    worst_seconds: f64,
 }
 
 fn parse_args() -> Result<Args> {
@@ -85,6 +88,7 @@ fn parse_args() -> Result<Args> {
         scattering: None,
         density: None,
         energy: true,
+        worst_seconds: 20.0,
     };
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
@@ -100,6 +104,9 @@ fn parse_args() -> Result<Args> {
             "--images" => a.images = value()?.into(),
             "--gpu" => a.gpu = true,
             "--no-energy" => a.energy = false,
+            "--worst-seconds" => {
+                a.worst_seconds = value()?.parse().context("--worst-seconds")?;
+            }
             "--resolution" => a.scattering = Some(sizes(&value()?, "--resolution: R,MU,MUS,NU")?),
             "--density" => a.density = Some(sizes(&value()?, "--density: POLAR,AZIMUTH")?),
             _ => bail!("unknown argument `{k}`"),
@@ -333,15 +340,46 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
             .find(|r| r.case == noon)
             .map(|r| r.truth.min_element())
             .unwrap_or(0.0);
-    // The worst cases order by order, their truths rerun in detail.
+    // The largest errors of each band and the worst cases, their truths
+    // rerun longer and in detail (replacing the grid's); again for the
+    // cases that then rise among them until none does, so that a band's
+    // p95 and max rest on the longer truths.
     let started = Instant::now();
     let cut = orders::truncated_models(&params, &settings)?;
-    let worst = orders::worst_rows(&rows, floor, WORST_CASES);
-    let by_order = orders::breakdown(&worst, &mut rows, &params, &cut, |case| {
+    let worst_rule = StopRule {
+        max_seconds: args.worst_seconds.max(rule.max_seconds),
+        ..*rule
+    };
+    let detailed = |case: &Case, cache: &mut TruthCache| {
         let key = truth_key(name, &fingerprint, case, rule);
         cache.detailed_or(&key, peak_angles, || {
-            truth_of(&reference, case, rule, fnv(&key))
+            truth_of(&reference, case, &worst_rule, fnv(&key))
         })
+    };
+    let mut rerun = std::collections::HashSet::new();
+    for _ in 0..RERUN_ROUNDS {
+        let todo: Vec<usize> = SunBand::ALL
+            .iter()
+            .flat_map(|&b| {
+                orders::worst_rows_where(&rows, floor, RERUN_PER_BAND, |r| {
+                    SunBand::of(r.case.sun_zenith_deg) == b
+                })
+            })
+            .chain(orders::worst_rows(&rows, floor, WORST_CASES))
+            .filter(|i| !rerun.contains(i))
+            .collect();
+        if todo.is_empty() {
+            break;
+        }
+        for i in todo {
+            let e = detailed(&rows[i].case, cache);
+            (rows[i].truth, rows[i].truth_standard_error) = (e.mean, e.standard_error);
+            rerun.insert(i);
+        }
+    }
+    let worst = orders::worst_rows(&rows, floor, WORST_CASES);
+    let by_order = orders::breakdown(&worst, &mut rows, &params, &cut, |case| {
+        detailed(case, cache)
     });
     cache.save()?;
     eprintln!(
@@ -365,6 +403,12 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
 
 /// The worst cases shown (and broken down by order) per atmosphere.
 const WORST_CASES: usize = 5;
+/// Cases of largest error per sun band whose truths are rerun for
+/// `--worst-seconds` (a band's p95 and max), and at most how many times
+/// the cases that then rise among them are rerun in turn (a rerun truth
+/// is cached, so a later report goes on where this one stopped).
+const RERUN_PER_BAND: usize = 4;
+const RERUN_ROUNDS: usize = 10;
 
 /// A sky case's key in the truth cache.
 fn truth_key(name: &str, fingerprint: &str, case: &Case, rule: &StopRule) -> String {
@@ -480,9 +524,15 @@ fn write_report(
          (do not edit by hand). Tables: default size, `--orders auto` \
          (`PrecomputeSettings::converged_orders`), evaluated as `aresky query` \
          does. Truth: `aresky truth` at {} relative standard error (or {} s per \
-         query), all orders, cached in `docs/validation/truth.json`.\n",
+         query), all orders, cached in `docs/validation/truth.json`; the {} \
+         largest errors of each sun band and each atmosphere's worst cases are \
+         rerun for up to {} s (the same paths and more), and again for those \
+         that then rise among them until none does ({} rounds at most).\n",
         pct(r.rel_error),
-        r.max_seconds
+        r.max_seconds,
+        RERUN_PER_BAND,
+        args.worst_seconds.max(r.max_seconds),
+        RERUN_ROUNDS
     )?;
     writeln!(
         md,

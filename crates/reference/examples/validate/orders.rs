@@ -18,6 +18,7 @@ use aresky_atmosphere::evaluate::AtmosphereModel;
 use aresky_atmosphere::params::AtmosphereParameters;
 use aresky_atmosphere::precompute::multiple::with_multiple_scattering;
 use aresky_atmosphere::precompute::{precompute, PrecomputeSettings};
+use aresky_reference::estimate::OUTLIER_SHARE_OF_ERROR;
 use aresky_reference::validation::{Case, Compared};
 use aresky_reference::Estimate;
 use glam::DVec3;
@@ -37,6 +38,10 @@ pub struct OrderBreakdown {
     pub truth_standard_error: [f64; SEPARATE + 1],
     pub truth_total: f64,
     pub peak: f64,
+    /// The truth's largest path, its share of the channel's sum, and
+    /// whether it makes the estimate outlier-dominated (any channel).
+    pub largest_share: f64,
+    pub outlier_dominated: bool,
 }
 
 /// Tables of `settings` cut after 1, 2 and 3 orders (no convergence test),
@@ -61,8 +66,18 @@ pub fn truncated_models(
 
 /// The `count` rows of largest error whose truth is above `floor`.
 pub fn worst_rows(rows: &[Compared], floor: f64, count: usize) -> Vec<usize> {
+    worst_rows_where(rows, floor, count, |_| true)
+}
+
+/// [`worst_rows`] among the rows that `keep` keeps.
+pub fn worst_rows_where(
+    rows: &[Compared],
+    floor: f64,
+    count: usize,
+    keep: impl Fn(&Compared) -> bool,
+) -> Vec<usize> {
     let mut worst: Vec<usize> = (0..rows.len())
-        .filter(|&i| rows[i].truth.min_element() > floor)
+        .filter(|&i| rows[i].truth.min_element() > floor && keep(&rows[i]))
         .collect();
     worst.sort_by(|&a, &b| rows[b].worst_error().total_cmp(&rows[a].worst_error()));
     worst.truncate(count);
@@ -119,6 +134,8 @@ pub fn breakdown(
                 truth_standard_error,
                 truth_total: e.mean[channel],
                 peak: e.peak[channel],
+                largest_share: e.largest_path_share()[channel],
+                outlier_dominated: e.outlier_dominated(),
             }
         })
         .collect()
@@ -144,13 +161,17 @@ pub fn write_section(
          single scattering of the δ-M beam's excess). Peak-only: the truth's \
          share of light scattered two or more times, every time within θ_c, \
          never by the ground: light that δ-M counts as the direct beam and \
-         leaves out of the sky.\n"
+         leaves out of the sky. One path: the truth's largest single path, in \
+         % of its sum; † where in some channel it exceeds {:.0} % of the \
+         relative σ: a few rare paths make that truth, and its mean and σ \
+         are likely low.\n",
+        100.0 * OUTLIER_SHARE_OF_ERROR
     )?;
     writeln!(
         md,
-        "| atmosphere | case | channel | order 1 | order 2 | order 3 | orders ≥ 4 | peak-only |"
+        "| atmosphere | case | channel | order 1 | order 2 | order 3 | orders ≥ 4 | peak-only | one path |"
     )?;
-    writeln!(md, "|---|---|---|---|---|---|---|---|")?;
+    writeln!(md, "|---|---|---|---|---|---|---|---|---|")?;
     for (name, rows, theta_c) in atmospheres {
         for b in rows.iter() {
             let total = b.truth_total;
@@ -169,12 +190,14 @@ pub fn write_section(
                 true => format!("{:.1} % (θ_c {deg:.1}°)", 100.0 * b.peak / b.truth_total),
                 false => "– (no δ-M)".into(),
             };
+            let dagger = if b.outlier_dominated { " †" } else { "" };
             writeln!(
                 md,
-                "| {name} | {} | {} | {} | {peak} |",
+                "| {name} | {} | {} | {} | {peak} | {:.2} %{dagger} |",
                 b.case.id(),
                 ["R", "G", "B"][b.channel],
-                cells.join(" | ")
+                cells.join(" | "),
+                100.0 * b.largest_share
             )?;
         }
     }
