@@ -25,6 +25,7 @@ fn main() -> Result<()> {
     };
     let params = preset_or_file(name)?;
     let paths: u64 = paths.parse().context("PATHS")?;
+    anyhow::ensure!(paths > 0, "PATHS must be at least 1");
     let zenith = sun_zenith
         .parse::<f64>()
         .context("SUN_ZENITH_DEG")?

@@ -69,10 +69,11 @@ impl Estimate {
     }
 
     /// The share of each channel's sum held by its largest path (0 where
-    /// the sum is 0). A light-tailed estimate of N paths has shares of a
-    /// few σ/√N; a share near the relative standard error says a handful
-    /// of rare paths make the answer, so that both the mean and its σ are
-    /// likely low (see [`Estimate::outlier_dominated`]).
+    /// the sum is 0). In a light-tailed estimate it is a small fraction of
+    /// the relative standard error, one that shrinks like 1/√N; a share
+    /// near the relative standard error says a handful of rare paths make
+    /// the answer, so that both the mean and its σ are likely low (see
+    /// [`Estimate::outlier_dominated`]).
     pub fn largest_path_share(&self) -> DVec3 {
         let sum = self.mean * self.paths as f64;
         DVec3::select(sum.cmpgt(DVec3::ZERO), self.largest / sum, DVec3::ZERO)
