@@ -73,6 +73,17 @@ struct Args {
     worst_seconds: f64,
 }
 
+impl Args {
+    /// The stop rule of a rerun truth: the grid's, with `--worst-seconds`
+    /// (never less than the grid's own limit).
+    fn worst_rule(&self) -> StopRule {
+        StopRule {
+            max_seconds: self.worst_seconds.max(self.rule.max_seconds),
+            ..self.rule
+        }
+    }
+}
+
 fn parse_args() -> Result<Args> {
     let mut a = Args {
         atmospheres: ATMOSPHERES.iter().map(|s| s.to_string()).collect(),
@@ -346,10 +357,7 @@ fn run_atmosphere(name: &str, args: &Args, cache: &mut TruthCache) -> Result<Atm
     // p95 and max rest on the longer truths.
     let started = Instant::now();
     let cut = orders::truncated_models(&params, &settings)?;
-    let worst_rule = StopRule {
-        max_seconds: args.worst_seconds.max(rule.max_seconds),
-        ..*rule
-    };
+    let worst_rule = args.worst_rule();
     let detailed = |case: &Case, cache: &mut TruthCache| {
         let key = truth_key(name, &fingerprint, case, rule);
         cache.detailed_or(&key, peak_angles, || {
@@ -531,7 +539,7 @@ fn write_report(
         pct(r.rel_error),
         r.max_seconds,
         RERUN_PER_BAND,
-        args.worst_seconds.max(r.max_seconds),
+        args.worst_rule().max_seconds,
         RERUN_ROUNDS
     )?;
     writeln!(
